@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.25)
+project(headmotion VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# -march=native is right where the README builds on the machine that runs it; packaged
+# binaries use the portable x86-64-v3 level instead.
+set(HEADMOTION_ARCH "native" CACHE STRING "CPU level: native, x86-64-v3 or none")
+option(HEADMOTION_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(HEADMOTION_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(HEADMOTION_TESTS "Build the tests" ON)
+
+if(NOT HEADMOTION_ARCH STREQUAL "none")
+  add_compile_options(-march=${HEADMOTION_ARCH})
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(HEADMOTION_SANITIZE OR HEADMOTION_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+find_package(Threads REQUIRED)
+
+# ../shared (the real take and the head asset) is found here by default; HEADMOTION_SHARED
+# in the environment overrides it at run time.
+get_filename_component(HEADMOTION_SHARED_DEFAULT "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+
+# ---- core: no OpenGL, no windows ------------------------------------------------------------
+file(GLOB HEADMOTION_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/src/*/*.cpp)
+add_library(headmotion_core STATIC ${HEADMOTION_CORE_SOURCES})
+target_include_directories(headmotion_core PUBLIC ${CMAKE_SOURCE_DIR}/core/include)
+target_link_libraries(headmotion_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads
+                      PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
+target_compile_definitions(headmotion_core PUBLIC
+  HEADMOTION_SHARED_DEFAULT="${HEADMOTION_SHARED_DEFAULT}"
+  HEADMOTION_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  HEADMOTION_VERSION="${PROJECT_VERSION}")
+
+# ---- the command line -----------------------------------------------------------------------
+file(GLOB HEADMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*.cpp)
+add_executable(headmotion ${HEADMOTION_CLI_SOURCES})
+target_link_libraries(headmotion PRIVATE headmotion_core)
+
+# ---- tests ----------------------------------------------------------------------------------
+if(HEADMOTION_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB HEADMOTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
+  foreach(src ${HEADMOTION_TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src} ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+    target_link_libraries(${name} PRIVATE headmotion_core GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
+      HEADMOTION_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+    add_dependencies(${name} headmotion)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endforeach()
+endif()
+
+# ---- fuzzers (clang -fsanitize=fuzzer) ------------------------------------------------------
+if(HEADMOTION_FUZZ)
+  file(GLOB HEADMOTION_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_*.cpp)
+  foreach(src ${HEADMOTION_FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE headmotion_core)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()

@@ -1,0 +1,97 @@
+#include "args.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "headmotion/error.h"
+
+namespace headmotion::cli {
+
+Args::Args(const CommandSpec& spec, const std::vector<std::string>& argv) : spec_(spec) {
+    for (size_t i = 0; i < argv.size(); ++i) {
+        const std::string& a = argv[i];
+        if (a == "--help" || a == "-h") {
+            help_ = true;
+            continue;
+        }
+        if (a.rfind("--", 0) != 0)
+            throw UsageError("headmotion " + spec.name + ": unexpected argument '" + a + "' (see --help)");
+        std::string name = a.substr(2), value;
+        bool inlineValue = false;
+        if (size_t eq = name.find('='); eq != std::string::npos) {
+            value = name.substr(eq + 1);
+            name = name.substr(0, eq);
+            inlineValue = true;
+        }
+        const OptionSpec* opt = nullptr;
+        for (const auto& o : spec.options)
+            if (o.name == name) opt = &o;
+        if (!opt) throw UsageError("headmotion " + spec.name + ": unknown option --" + name + " (see --help)");
+        if (opt->valueName.empty()) {
+            if (inlineValue) throw UsageError("headmotion " + spec.name + ": --" + name + " takes no value");
+            value = "1";
+        } else if (!inlineValue) {
+            if (i + 1 >= argv.size()) throw UsageError("headmotion " + spec.name + ": --" + name + " needs a value " + opt->valueName);
+            value = argv[++i];
+        }
+        auto& slot = values_[name];
+        if (!slot.empty() && !opt->repeatable)
+            throw UsageError("headmotion " + spec.name + ": --" + name + " given twice");
+        slot.push_back(value);
+    }
+}
+
+std::string Args::get(const std::string& name) const {
+    auto it = values_.find(name);
+    if (it == values_.end()) throw UsageError("headmotion " + spec_.name + ": missing --" + name + " (see --help)");
+    return it->second.back();
+}
+
+std::string Args::get(const std::string& name, const std::string& fallback) const {
+    auto it = values_.find(name);
+    return it == values_.end() ? fallback : it->second.back();
+}
+
+std::vector<std::string> Args::all(const std::string& name) const {
+    auto it = values_.find(name);
+    return it == values_.end() ? std::vector<std::string>{} : it->second;
+}
+
+double Args::number(const std::string& name, double fallback) const {
+    if (!has(name)) return fallback;
+    const std::string s = get(name);
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        throw UsageError("headmotion " + spec_.name + ": --" + name + " needs a number, got '" + s + "'");
+    return v;
+}
+
+long Args::integer(const std::string& name, long fallback) const {
+    if (!has(name)) return fallback;
+    const std::string s = get(name);
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || errno == ERANGE)
+        throw UsageError("headmotion " + spec_.name + ": --" + name + " needs a whole number, got '" + s + "'");
+    return v;
+}
+
+std::string usageText(const CommandSpec& spec) {
+    std::ostringstream o;
+    o << "usage: headmotion " << spec.name << " [options]\n\n" << spec.summary << "\n\noptions:\n";
+    for (const auto& opt : spec.options) {
+        std::string left = "  --" + opt.name + (opt.valueName.empty() ? "" : " " + opt.valueName);
+        if (left.size() < 30) left.append(30 - left.size(), ' ');
+        else left += "  ";
+        o << left << opt.help << (opt.repeatable ? " (repeatable)" : "") << "\n";
+    }
+    o << "  --help                      this text\n";
+    return o.str();
+}
+
+}  // namespace headmotion::cli

@@ -1,0 +1,44 @@
+// Tables in and out: CSV with a header row, and NumPy .npy. Outputs are written to a temporary
+// name beside the target and renamed into place, so a failed run never leaves half a file and
+// never touches what was there before.
+#pragma once
+#include <Eigen/Core>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace headmotion {
+
+// Records as rows, one named column each (the natural layout of a file).
+struct Table {
+    std::vector<std::string> columns;
+    Eigen::MatrixXd rows;  // rows.cols() == columns.size()
+};
+
+// Writes `table` to `path`: NumPy .npy (float64, shape rows×columns) when the path ends in
+// ".npy", CSV with a header row otherwise. Atomic (temporary name + rename).
+void writeTable(const std::string& path, const Table& table);
+
+// Reads a numeric CSV with a header row. Fields may be separated by commas (spaces around them
+// are ignored); "nan"/"NaN"/empty fields become NaN, the caller decides whether that is allowed.
+// Errors name the file, line and field. Lines starting with '#' are comments.
+Table readCsv(const std::string& path);
+// The same on text in memory; `name` stands for the file in error messages (and fuzzing).
+Table parseCsv(const std::string& text, const std::string& name);
+
+// Reads a .npy file written by writeTable (float64 or float32, 1-D or 2-D, C order).
+Eigen::MatrixXd readNpy(const std::string& path);
+
+// Writes whatever `write` puts into the stream to `path` atomically: to "<path>.tmp-<pid>" first,
+// renamed over `path` only if `write` returns without throwing and the stream is good.
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+// Creates `dir` (and parents) if missing; InputError if it exists and is not a folder.
+void ensureDirectory(const std::string& dir);
+
+// The ../shared folder: $HEADMOTION_SHARED if set, else the one beside the source tree.
+// Empty string when neither exists.
+std::string sharedDirectory();
+
+}  // namespace headmotion

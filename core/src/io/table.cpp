@@ -1,0 +1,254 @@
+#include "headmotion/table.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "headmotion/error.h"
+
+namespace headmotion {
+
+namespace fs = std::filesystem;
+
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+    // The temporary sits beside the target so the rename stays on one file system (atomic).
+    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+    try {
+        {
+            std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+            if (!out) failInput(path, "", std::string("cannot write: ") + std::strerror(errno));
+            write(out);
+            out.flush();
+            if (!out) failInput(path, "", "write failed (disk full?)");
+        }
+        std::error_code ec;
+        fs::rename(tmp, path, ec);
+        if (ec) failInput(path, "", "cannot rename temporary file into place: " + ec.message());
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw;
+    }
+}
+
+void ensureDirectory(const std::string& dir) {
+    std::error_code ec;
+    if (fs::exists(dir, ec)) {
+        if (!fs::is_directory(dir, ec)) failInput(dir, "", "exists and is not a folder");
+        return;
+    }
+    fs::create_directories(dir, ec);
+    if (ec) failInput(dir, "", "cannot create folder: " + ec.message());
+}
+
+std::string sharedDirectory() {
+    std::error_code ec;
+    if (const char* env = std::getenv("HEADMOTION_SHARED"); env && *env) {
+        return fs::is_directory(env, ec) ? std::string(env) : std::string();
+    }
+    return fs::is_directory(HEADMOTION_SHARED_DEFAULT, ec) ? std::string(HEADMOTION_SHARED_DEFAULT)
+                                                           : std::string();
+}
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void writeCsv(std::ostream& out, const Table& t) {
+    for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
+    out << '\n';
+    char buf[64];
+    for (Eigen::Index r = 0; r < t.rows.rows(); ++r) {
+        for (Eigen::Index c = 0; c < t.rows.cols(); ++c) {
+            // %.9g keeps float32 features exact and doubles to ~1e-9, in a form every tool reads.
+            std::snprintf(buf, sizeof buf, "%.9g", t.rows(r, c));
+            if (c) out << ',';
+            out << buf;
+        }
+        out << '\n';
+    }
+}
+
+void writeNpy(std::ostream& out, const Eigen::MatrixXd& m) {
+    std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
+                         std::to_string(m.rows()) + ", " + std::to_string(m.cols()) + "), }";
+    // NPY 1.0: magic(6) + version(2) + len(2) + header, padded with spaces to a multiple of 64.
+    size_t total = 10 + header.size() + 1;
+    header.append((64 - total % 64) % 64, ' ');
+    header.push_back('\n');
+    out.write("\x93NUMPY\x01\x00", 8);
+    const uint16_t len = uint16_t(header.size());
+    const char lenBytes[2] = {char(len & 0xff), char(len >> 8)};
+    out.write(lenBytes, 2);
+    out.write(header.data(), std::streamsize(header.size()));
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rowMajor = m;
+    out.write(reinterpret_cast<const char*>(rowMajor.data()), std::streamsize(rowMajor.size() * sizeof(double)));
+}
+
+}  // namespace
+
+void writeTable(const std::string& path, const Table& table) {
+    if (table.rows.cols() != Eigen::Index(table.columns.size()))
+        throw std::logic_error("writeTable: column names do not match the matrix");
+    writeFileAtomically(path, [&](std::ostream& out) {
+        if (endsWith(path, ".npy"))
+            writeNpy(out, table.rows);
+        else
+            writeCsv(out, table);
+    });
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+    size_t b = s.find_first_not_of(" \t\r");
+    if (b == std::string::npos) return "";
+    size_t e = s.find_last_not_of(" \t\r");
+    return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> splitFields(const std::string& line) {
+    std::vector<std::string> fields;
+    size_t start = 0;
+    while (true) {
+        size_t comma = line.find(',', start);
+        fields.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return fields;
+}
+
+}  // namespace
+
+Table parseCsv(const std::string& text, const std::string& name) {
+    Table table;
+    std::vector<double> values;
+    size_t pos = 0;
+    long lineNo = 0;
+    bool haveHeader = false;
+    while (pos < text.size()) {
+        size_t nl = text.find('\n', pos);
+        std::string line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+        pos = nl == std::string::npos ? text.size() : nl + 1;
+        ++lineNo;
+        if (line.find('\0') != std::string::npos) failInput(name, atLine(lineNo), "binary data in a CSV file");
+        std::string t = trim(line);
+        if (t.empty() || t[0] == '#') continue;
+        std::vector<std::string> fields = splitFields(t);
+        if (!haveHeader) {
+            for (size_t f = 0; f < fields.size(); ++f)
+                if (fields[f].empty()) failInput(name, atField(lineNo, long(f + 1)), "empty column name in header");
+            table.columns = fields;
+            haveHeader = true;
+            continue;
+        }
+        if (fields.size() != table.columns.size())
+            failInput(name, atLine(lineNo),
+                      "expected " + std::to_string(table.columns.size()) + " fields, got " + std::to_string(fields.size()));
+        for (size_t f = 0; f < fields.size(); ++f) {
+            const std::string& s = fields[f];
+            double v;
+            if (s.empty() || s == "nan" || s == "NaN" || s == "NAN") {
+                v = std::nan("");
+            } else {
+                char* end = nullptr;
+                errno = 0;
+                v = std::strtod(s.c_str(), &end);
+                if (end == s.c_str() || *end != '\0')
+                    failInput(name, atField(lineNo, long(f + 1)), "not a number: '" + s.substr(0, 40) + "'");
+            }
+            values.push_back(v);
+        }
+    }
+    if (!haveHeader) failInput(name, "", "empty CSV file (no header row)");
+    const Eigen::Index cols = Eigen::Index(table.columns.size());
+    const Eigen::Index rows = cols ? Eigen::Index(values.size()) / cols : 0;
+    table.rows = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), rows, cols);
+    return table;
+}
+
+namespace {
+std::string readWholeFile(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) failInput(path, "", "no such file");
+    if (fs::is_directory(path, ec)) failInput(path, "", "is a folder, not a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) failInput(path, "", std::string("cannot open: ") + std::strerror(errno));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+}  // namespace
+
+Table readCsv(const std::string& path) { return parseCsv(readWholeFile(path), path); }
+
+Eigen::MatrixXd readNpy(const std::string& path) {
+    const std::string data = readWholeFile(path);
+    if (data.size() < 10 || data.compare(0, 6, "\x93NUMPY") != 0) failInput(path, "byte 0", "not a NumPy .npy file");
+    const int major = (unsigned char)data[6];
+    size_t headerLen, headerStart;
+    if (major == 1) {
+        headerLen = (unsigned char)data[8] | ((unsigned char)data[9] << 8);
+        headerStart = 10;
+    } else {
+        if (data.size() < 12) failInput(path, "byte 8", "truncated .npy header");
+        headerLen = 0;
+        for (int i = 0; i < 4; ++i) headerLen |= size_t((unsigned char)data[8 + i]) << (8 * i);
+        headerStart = 12;
+    }
+    if (headerStart + headerLen > data.size()) failInput(path, "byte 8", "truncated .npy header");
+    const std::string header = data.substr(headerStart, headerLen);
+    const bool f8 = header.find("'<f8'") != std::string::npos;
+    const bool f4 = header.find("'<f4'") != std::string::npos;
+    if (!f8 && !f4) failInput(path, "header", "only little-endian float32/float64 .npy is supported");
+    if (header.find("'fortran_order': True") != std::string::npos) failInput(path, "header", "Fortran-order .npy is not supported");
+    size_t sp = header.find("'shape':");
+    size_t lp = header.find('(', sp), rp = header.find(')', lp);
+    if (sp == std::string::npos || lp == std::string::npos || rp == std::string::npos) failInput(path, "header", "no shape");
+    std::vector<long long> shape;
+    std::stringstream dims(header.substr(lp + 1, rp - lp - 1));
+    std::string item;
+    while (std::getline(dims, item, ',')) {
+        item = trim(item);
+        if (item.empty()) continue;
+        char* end = nullptr;
+        long long d = std::strtoll(item.c_str(), &end, 10);
+        if (*end != '\0' || d < 0 || d > (1LL << 40)) failInput(path, "header", "bad shape entry '" + item + "'");
+        shape.push_back(d);
+    }
+    if (shape.size() > 2) failInput(path, "header", "only 1-D and 2-D arrays are supported");
+    const long long rows = shape.empty() ? 1 : shape[0];
+    const long long cols = shape.size() == 2 ? shape[1] : 1;
+    const size_t elem = f8 ? 8 : 4;
+    const size_t body = headerStart + headerLen;
+    if (rows && cols && (unsigned long long)rows > (data.size() / elem) / (unsigned long long)cols)
+        failInput(path, "byte " + std::to_string(body), "truncated: shape needs more data than the file holds");
+    if (body + size_t(rows * cols) * elem > data.size())
+        failInput(path, "byte " + std::to_string(body), "truncated: shape needs more data than the file holds");
+    Eigen::MatrixXd m(rows, cols);
+    for (long long r = 0; r < rows; ++r)
+        for (long long c = 0; c < cols; ++c) {
+            const char* p = data.data() + body + size_t(r * cols + c) * elem;
+            if (f8) {
+                double v;
+                std::memcpy(&v, p, 8);
+                m(r, c) = v;
+            } else {
+                float v;
+                std::memcpy(&v, p, 4);
+                m(r, c) = v;
+            }
+        }
+    return m;
+}
+
+}  // namespace headmotion
