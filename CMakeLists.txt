@@ -23,6 +23,10 @@ if(HEADMOTION_SANITIZE OR HEADMOTION_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(HEADMOTION_FUZZ)
+  # Coverage instrumentation for everything the fuzzers reach; the fuzz mains add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
