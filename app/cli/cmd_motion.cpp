@@ -1,6 +1,30 @@
+#include <cstdio>
+
 #include "commands.h"
 #include "headmotion/error.h"
+#include "headmotion/motion.h"
+
 namespace headmotion::cli {
-static int runmotion(const Args&) { throw UsageError("headmotion motion: not wired yet"); }
-Command motionCommand() { return {{"motion", "(being built)", {}}, runmotion}; }
+
+static int runMotion(const Args& args) {
+    const std::string mocap = args.get("mocap");
+    const std::string out = args.get("out");
+    const MotionTrack m = loadMotion(mocap, args.get("joint", "Head"), args.get("relative-to", ""), kMotionRate);
+    writeMotionTable(out, m);
+    std::fprintf(stderr, "%s: %lld frames at %.0f Hz (%.2f s, %lld valid) -> %s\n", m.source.c_str(),
+                 (long long)m.frames(), m.rate, m.duration(), (long long)m.validFrames(), out.c_str());
+    return 0;
+}
+
+Command motionCommand() {
+    return {{"motion",
+             "Head rotation at 100 Hz as rotation vectors (axis-angle, radians) relative to the take's mean\n"
+             "orientation, from a BVH, a rotation CSV (time,rx,ry,rz) or a marker CSV (time, x,y,z per marker).",
+             {{"mocap", "M", "motion capture: .bvh, rotation CSV or marker CSV"},
+              {"joint", "J", "BVH joint to follow (case-insensitive; default Head)"},
+              {"relative-to", "J", "BVH joint the rotation is relative to (default: global)"},
+              {"out", "R", "output .csv (time,rx,ry,rz,valid) or .npy"}}},
+            runMotion};
+}
+
 }  // namespace headmotion::cli
