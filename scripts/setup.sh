@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev
   sptk espeak-ng sox
   clang libclang-rt-14-dev
+  nlohmann-json3-dev
   python3-numpy python3-scipy
 )
 

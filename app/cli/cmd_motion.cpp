@@ -2,14 +2,25 @@
 
 #include "commands.h"
 #include "headmotion/error.h"
+#include "headmotion/markers.h"
 #include "headmotion/motion.h"
+#include "headmotion/table.h"
 
 namespace headmotion::cli {
 
 static int runMotion(const Args& args) {
     const std::string mocap = args.get("mocap");
     const std::string out = args.get("out");
-    const MotionTrack m = loadMotion(mocap, args.get("joint", "Head"), args.get("relative-to", ""), kMotionRate);
+    MotionTrack m;
+    const bool csv = mocap.size() > 4 && mocap.compare(mocap.size() - 4, 4, ".csv") == 0;
+    if (csv && !isRotationTable(readCsv(mocap))) {
+        // Marker data: say which gaps were filled and which frames are masked.
+        const MarkerMotion mm = readMarkerMotion(mocap, kMotionRate);
+        for (const MarkerGap& g : mm.gaps) std::fprintf(stderr, "%s: %s\n", mocap.c_str(), describe(g).c_str());
+        m = mm.track;
+    } else {
+        m = loadMotion(mocap, args.get("joint", "Head"), args.get("relative-to", ""), kMotionRate);
+    }
     writeMotionTable(out, m);
     std::fprintf(stderr, "%s: %lld frames at %.0f Hz (%.2f s, %lld valid) -> %s\n", m.source.c_str(),
                  (long long)m.frames(), m.rate, m.duration(), (long long)m.validFrames(), out.c_str());

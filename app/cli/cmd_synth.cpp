@@ -1,6 +1,35 @@
+#include <cstdio>
+
 #include "commands.h"
 #include "headmotion/error.h"
+#include "headmotion/synth.h"
+
 namespace headmotion::cli {
-static int runsynth(const Args&) { throw UsageError("headmotion synth: not wired yet"); }
-Command synthCommand() { return {{"synth", "(being built)", {}}, runsynth}; }
+
+static int runSynth(const Args& args) {
+    const double minutes = args.number("minutes", 2.0);
+    if (!(minutes > 0) || minutes > 48 * 60) throw UsageError("headmotion synth: --minutes must be in (0, 2880]");
+    const long seed = args.integer("seed", 1);
+    if (seed < 0) throw UsageError("headmotion synth: --seed must be >= 0");
+    SynthOptions options;
+    options.voice = args.get("voice", "auto");
+    if (options.voice != "auto" && options.voice != "espeak" && options.voice != "builtin")
+        throw UsageError("headmotion synth: --voice must be auto, espeak or builtin");
+    const SynthReport r = synthCorpus(minutes, uint64_t(seed), args.get("out"), options);
+    std::printf("synth: %zu takes, %.1f s (%.1f s speech, %d utterances, %s) in %s; rule in %s\n", r.takes.size(),
+                r.totalSeconds, r.speechSeconds, r.utterances, r.engine.c_str(), r.outDir.c_str(), r.ruleFile.c_str());
+    return 0;
+}
+
+Command synthCommand() {
+    return {{"synth",
+             "A synthetic corpus (16 kHz WAV + 100 fps BVH + segments per take) whose head pitch follows the\n"
+             "speech's smoothed log energy 200 ms later, plus a seeded yaw sway and roll noise (rule.txt).",
+             {{"minutes", "N", "corpus length in minutes (default 2)"},
+              {"seed", "S", "random seed (default 1); the same seed gives the same files"},
+              {"voice", "V", "auto (espeak-ng when installed) | espeak | builtin"},
+              {"out", "DIR", "output folder"}}},
+            runSynth};
+}
+
 }  // namespace headmotion::cli
