@@ -34,6 +34,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 find_package(Threads REQUIRED)
+if(HEADMOTION_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
 
 # ../shared (the real take and the head asset) is found here by default; HEADMOTION_SHARED
 # in the environment overrides it at run time.
@@ -55,11 +60,13 @@ file(GLOB HEADMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*
 add_executable(headmotion ${HEADMOTION_CLI_SOURCES})
 target_link_libraries(headmotion PRIVATE headmotion_core)
 
+# ---- rendering (OpenGL through OSMesa for the CLI, GLFW for the GUI): app/render owns it ------
+if(EXISTS ${CMAKE_SOURCE_DIR}/app/render/CMakeLists.txt)
+  add_subdirectory(app/render)
+endif()
+
 # ---- tests ----------------------------------------------------------------------------------
 if(HEADMOTION_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
   file(GLOB HEADMOTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
   foreach(src ${HEADMOTION_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)

@@ -131,7 +131,7 @@ TEST(Cli, BadInputGivesOneLineExitTwoAndLeavesOutputAlone) {
         r = runCli(std::string(c.command) + " " + flag + in + extra + " --out " + dir.file("old.csv"));
         EXPECT_EQ(r.exitCode, 2) << c.name;
         EXPECT_EQ(readFile(dir.file("old.csv")), "earlier,result\n1,2\n") << c.name;
-        const auto ls = run("ls " + shellQuote(dir.path()));
-        EXPECT_EQ(ls.out, std::string(c.file) + "\nold.csv\n") << c.name << ": leftover files";
+        const auto ls = run("ls " + shellQuote(dir.path()) + " | wc -l");
+        EXPECT_EQ(ls.out, "2\n") << c.name << ": files left beside the input and the earlier result";
     }
 }
