@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev
   sptk espeak-ng sox
   clang libclang-rt-14-dev
-  nlohmann-json3-dev
+  nlohmann-json3-dev libstb-dev
   python3-numpy python3-scipy
 )
 

@@ -1,0 +1,141 @@
+// The paper's objective metrics (section 3.3) with the statistics that make them readable:
+// NMSE, SD of rotation and of its velocity (Figure 2), local CCA with a 95 % bootstrap interval
+// over windows, a chance distribution from circular shifts with p-values, and the
+// chance-corrected score for speech features (Table 1). Local CCA itself is headmotion/cca.h.
+//
+//   MetricOptions o;                                       // window 300, hop 300, 1 component
+//   Nmse e = nmse(pred, truth, speaking);                  // e.perAxis(0..2), e.mean
+//   MotionSd s = sd(truth, speaking);                      // s.sd (rad), s.sdVelocity (rad/s)
+//   LocalCcaSummary l = localCcaSummary(pred, truth, speaking, o);  // l.mean in [l.low, l.high]
+//   ChanceDistribution c = chanceDistribution(truth, speaking, o);  // c.mean, c.p95, c.values
+//   double p = pValue(c, l.mean);                          // (1 + #{chance >= score}) / (1 + n)
+//   ChanceCorrected t = chanceCorrectedLocalCca(mfcc39, truth, speaking, o);  // t.corrected
+//   std::string text = describeOptions(o);                 // one paragraph for report tables
+//
+// Conventions: frames are COLUMNS; motion is 3 × N radians (rx, ry, rz) at o.frameRate
+// (100 Hz); a mask has one entry per frame, nonzero = evaluate the frame (e.g. speaking); an
+// empty mask means every frame. Exact definitions:
+//   NMSE(axis)  = mean over masked frames of (pred − truth)² / population variance of truth
+//                 over the same frames (so predicting the constant mean scores exactly 1);
+//                 NaN for an axis whose truth is constant there. mean = mean over the axes.
+//   SD(axis)    = population SD over masked frames, in radians.
+//   SD velocity = population SD of (x[t+1] − x[t])·frameRate over pairs t, t+1 that are
+//                 BOTH masked, in rad/s (per-frame difference × 100 at 100 Hz).
+//   local CCA   = cca.h localCca: mean over windows of `window` frames every `hop` frames of
+//                 the mean of the first `components` canonical correlations; masked-out frames
+//                 are dropped inside each window, windows with too few frames are skipped.
+//   interval    = percentile bootstrap: `bootstrap` resamples (with replacement) of the
+//                 per-window scores, the 2.5th and 97.5th percentiles of their means.
+//   chance      = local CCA between the ground truth and circular shifts of it (or of another
+//                 track of the same length), shift s in [window, N − window] so that no window
+//                 meets its own true time; the shifted track is used at all its frames and the
+//                 mask stays that of the time axis, so the chance windows hold exactly the
+//                 frames the systems are scored on. Shifts are distinct, drawn with `seed`.
+//   p-value     = (1 + number of chance values ≥ score) / (1 + number of chance values).
+//   chance-corrected score (Table 1) = local CCA(feature, motion) − mean over the shifts of
+//                 local CCA(feature, shifted motion). Per-window CCA of a d-dimensional feature
+//                 against 3-d motion grows with d even without any relation (300 frames, 100
+//                 dims: about 0.62 for white noise
+//                 against smooth motion, measured), so raw Table-1 numbers rank features by
+//                 dimension; the shifted baseline has the same dimension, frames and
+//                 smoothness, and removes that bias. 0 = no better than chance.
+// Percentiles use linear interpolation between order statistics (numpy's default).
+// Random draws use std::mt19937_64 with our own bounded sampling, so the same seed gives the
+// same numbers on every platform. Mismatched shapes, wrong mask lengths, non-finite values in
+// evaluated frames and bad options throw InputError ("<metric>:<place>: <what>").
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace headmotion {
+
+using FrameMask = std::vector<uint8_t>;
+
+struct MetricOptions {
+    int window = 300;      // local CCA window, frames (3 s at 100 Hz, the paper's)
+    int hop = 300;         // frames between window starts (300 = non-overlapping)
+    int components = 1;    // canonical correlations averaged per window (1 = the first)
+    double reg = 1e-6;     // relative ridge of cca.h (reg·trace(C)/d added to each covariance)
+    int bootstrap = 1000;  // bootstrap resamples for the 95 % interval
+    int shifts = 20;       // circular shifts in the chance distribution / correction
+    uint64_t seed = 1;     // bootstrap and shift draws
+    double frameRate = 100;  // Hz, for velocity in rad/s and times in the description
+};
+
+// One paragraph saying what every option means, for report tables and exports.
+std::string describeOptions(const MetricOptions& options);
+// The same as name/value pairs (window, hop, components, reg, bootstrap, shifts, seed,
+// frame_rate, interval, chance_shift_range), e.g. for config.json.
+std::vector<std::pair<std::string, std::string>> optionPairs(const MetricOptions& options);
+// InputError naming the field if an option is out of range.
+void validateOptions(const MetricOptions& options);
+
+struct Nmse {
+    Eigen::VectorXd perAxis;  // one per row (rx, ry, rz)
+    double mean = 0;          // mean of perAxis
+    long frames = 0;          // frames evaluated
+};
+Nmse nmse(const Eigen::MatrixXd& prediction, const Eigen::MatrixXd& truth, const FrameMask& mask = {});
+
+struct MotionSd {
+    Eigen::VectorXd sd;          // per axis, radians
+    Eigen::VectorXd sdVelocity;  // per axis, rad/s (first difference × frameRate)
+    long frames = 0;             // masked frames
+    long velocityPairs = 0;      // consecutive masked pairs
+};
+MotionSd sd(const Eigen::MatrixXd& track, const FrameMask& mask = {}, double frameRate = 100);
+
+struct Interval {
+    double low = 0, high = 0;
+};
+// Percentile bootstrap interval of the mean of `values` (NaN entries ignored): `resamples`
+// means of resamples with replacement, their (1−level)/2 and (1+level)/2 percentiles.
+// One value gives [v, v]; none gives NaN.
+Interval bootstrapInterval(const std::vector<double>& values, int resamples, uint64_t seed, double level = 0.95);
+
+struct LocalCcaSummary {
+    double mean = 0;                  // mean over evaluated windows; NaN if none
+    double low = 0, high = 0;         // 95 % bootstrap interval of the mean
+    std::vector<double> windowScores;
+    std::vector<long> windowStarts;   // first frame of each evaluated window
+    int windowsSkipped = 0;           // windows with too few masked frames
+};
+LocalCcaSummary localCcaSummary(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask,
+                                const MetricOptions& options = {});
+
+// Column t of the result is column (t − shift) mod N of `track`.
+Eigen::MatrixXd circularShift(const Eigen::MatrixXd& track, long shift);
+
+// `options.shifts` distinct seeded shifts in [window, frames − window], ascending; all of them
+// if the range holds fewer. InputError if frames < 2·window (no shift avoids overlap).
+std::vector<long> chanceShifts(long frames, const MetricOptions& options);
+
+struct ChanceDistribution {
+    std::vector<long> shifts;
+    std::vector<double> values;  // local CCA for each shift
+    double mean = 0;
+    double p95 = 0;              // 95th percentile of values
+};
+// Local CCA between `truth` and circular shifts of `other` (nullptr: of `truth` itself).
+ChanceDistribution chanceDistribution(const Eigen::MatrixXd& truth, const FrameMask& mask, const MetricOptions& options = {},
+                                      const Eigen::MatrixXd* other = nullptr);
+// (1 + #{values ≥ score}) / (1 + n); NaN for a NaN score.
+double pValue(const ChanceDistribution& chance, double score);
+
+struct ChanceCorrected {
+    double raw = 0;          // local CCA(feature, motion)
+    double shiftedMean = 0;  // mean local CCA(feature, shifted motion)
+    double corrected = 0;    // raw − shiftedMean
+    std::vector<long> shifts;
+    std::vector<double> shifted;  // one per shift
+};
+ChanceCorrected chanceCorrectedLocalCca(const Eigen::MatrixXd& feature, const Eigen::MatrixXd& motion,
+                                        const FrameMask& mask, const MetricOptions& options = {});
+// Float features (as the feature extractors return them) are promoted to double.
+ChanceCorrected chanceCorrectedLocalCca(const Eigen::MatrixXf& feature, const Eigen::MatrixXd& motion,
+                                        const FrameMask& mask, const MetricOptions& options = {});
+
+}  // namespace headmotion
