@@ -14,14 +14,14 @@ echo "== tests (Release)"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEADMOTION_SANITIZE=ON >/dev/null
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEADMOTION_SANITIZE=ON -DHEADMOTION_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs"
 
 echo "== fuzzing (libFuzzer, ${FUZZ_SECONDS:-60} s each)"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DHEADMOTION_FUZZ=ON -DHEADMOTION_TESTS=OFF >/dev/null
+  -DHEADMOTION_FUZZ=ON -DHEADMOTION_TESTS=OFF -DHEADMOTION_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j "$jobs"
 for fuzzer in build-fuzz/fuzz_*; do
   [ -x "$fuzzer" ] || continue
