@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libsndfile1-dev libsamplerate0-dev
   libgtest-dev libgmock-dev
-  sptk espeak-ng sox
+  sptk espeak-ng sox bc
   clang libclang-rt-14-dev
   nlohmann-json3-dev libstb-dev
   python3-numpy python3-scipy
