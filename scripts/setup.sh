@@ -12,6 +12,9 @@ packages=(
   clang libclang-rt-14-dev
   nlohmann-json3-dev libstb-dev
   python3-numpy python3-scipy
+  libtinygltf-dev libglm-dev libosmesa6-dev libmeshoptimizer-dev
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
+  libglfw3-dev libimgui-dev xvfb xauth
 )
 
 missing=()

@@ -16,6 +16,9 @@ Command infoCommand();
 Command featuresCommand();
 Command motionCommand();
 Command synthCommand();
+#ifdef HEADMOTION_HAVE_RENDER
+Command renderCommand();
+#endif
 
 // Writes a one-line progress message to stderr (overwritten in place on a terminal).
 void progress(const std::string& message);

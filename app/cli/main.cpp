@@ -21,7 +21,11 @@ void progress(const std::string& message) {
 }  // namespace headmotion::cli
 
 static std::vector<Command> commands() {
-    return {infoCommand(), featuresCommand(), motionCommand(), synthCommand()};
+    std::vector<Command> all = {infoCommand(), featuresCommand(), motionCommand(), synthCommand()};
+#ifdef HEADMOTION_HAVE_RENDER
+    all.push_back(renderCommand());
+#endif
+    return all;
 }
 
 static void printOverview() {

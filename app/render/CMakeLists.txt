@@ -1,0 +1,59 @@
+# Rendering: glTF heads (headmotion_render, GL entry points called directly, no GL library
+# linked), the OSMesa context (headmotion_headless: only for executables that do not link
+# libGL), the FFmpeg encoder (headmotion_video), the fallback-head tool, and the `render`
+# subcommand of build/headmotion.
+find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+
+set(HM_RENDER_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(headmotion_render STATIC
+  ${HM_RENDER_DIR}/head_model.cpp
+  ${HM_RENDER_DIR}/renderer.cpp
+  ${HM_RENDER_DIR}/compose.cpp
+  ${HM_RENDER_DIR}/assets.cpp)
+target_include_directories(headmotion_render PUBLIC ${HM_RENDER_DIR} ${GLM_INCLUDE_DIR})
+target_link_libraries(headmotion_render PUBLIC headmotion_core PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer PkgConfig::STB)
+target_compile_definitions(headmotion_render PRIVATE HEADMOTION_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")
+# stb_easy_font is a header of static functions, not all of them used.
+set_source_files_properties(${HM_RENDER_DIR}/compose.cpp PROPERTIES COMPILE_OPTIONS "-Wno-unused-function")
+
+add_library(headmotion_headless STATIC ${HM_RENDER_DIR}/osmesa_context.cpp)
+target_include_directories(headmotion_headless PUBLIC ${HM_RENDER_DIR})
+target_link_libraries(headmotion_headless PUBLIC PkgConfig::OSMESA)
+
+add_library(headmotion_video STATIC ${HM_RENDER_DIR}/video_writer.cpp)
+target_include_directories(headmotion_video PUBLIC ${HM_RENDER_DIR})
+target_link_libraries(headmotion_video PUBLIC headmotion_core Threads::Threads PRIVATE PkgConfig::FFMPEG PkgConfig::STB)
+
+# The fallback head: committed as assets/fallback_head.glb; `cmake --build B --target
+# fallback_head_asset` regenerates it.
+add_executable(make_fallback_head ${HM_RENDER_DIR}/make_fallback_head.cpp)
+target_compile_options(make_fallback_head PRIVATE -ffp-contract=off)
+add_custom_target(fallback_head_asset
+  COMMAND make_fallback_head ${CMAKE_SOURCE_DIR}/assets/fallback_head.glb
+  COMMENT "Writing assets/fallback_head.glb")
+
+target_sources(headmotion PRIVATE ${HM_RENDER_DIR}/cmd_render.cpp)
+target_link_libraries(headmotion PRIVATE headmotion_render headmotion_video headmotion_headless)
+target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_RENDER=1)
+
+if(HEADMOTION_TESTS)
+  foreach(name test_render test_render_cli)
+    add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+    target_link_libraries(${name} PRIVATE headmotion_render headmotion_video headmotion_headless GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
+      HEADMOTION_MAKE_FALLBACK_HEAD="$<TARGET_FILE:make_fallback_head>"
+      HEADMOTION_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/tests/render/golden"
+      HEADMOTION_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+    add_dependencies(${name} headmotion make_fallback_head)
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()

@@ -1,0 +1,94 @@
+#include "assets.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "headmotion/error.h"
+#include "headmotion/table.h"
+
+namespace headmotion::render {
+
+namespace fs = std::filesystem;
+
+std::string projectAssetDirectory() { return std::string(HEADMOTION_SOURCE_DIR) + "/assets"; }
+
+std::vector<std::string> assetSearchPath(const std::string& option) {
+    std::vector<std::string> dirs;
+    if (!option.empty()) dirs.push_back(option);
+    if (const char* env = std::getenv("HEADMOTION_ASSETS"); env && *env) dirs.push_back(env);
+    if (const std::string shared = sharedDirectory(); !shared.empty()) dirs.push_back(shared + "/assets");
+    dirs.push_back(projectAssetDirectory());
+    return dirs;
+}
+
+std::string defaultHeadPath(const std::string& option) {
+    std::error_code ec;
+    std::string searched;
+    for (const std::string& dir : assetSearchPath(option)) {
+        for (const char* name : {"ict-facekit/ict_head_skinned.glb", "fallback_head.glb"}) {
+            const std::string p = dir + "/" + name;
+            if (fs::is_regular_file(p, ec)) return p;
+        }
+        searched += (searched.empty() ? "" : ", ") + dir;
+    }
+    failInput(searched, "", "no head asset (ict-facekit/ict_head_skinned.glb or fallback_head.glb) in these folders");
+}
+
+double MotionClip::end() const {
+    if (times.empty()) return 0.0;
+    const double step = times.size() > 1 ? (times.back() - times.front()) / double(times.size() - 1) : 0.01;
+    return times.back() + step;
+}
+
+glm::vec3 MotionClip::sample(double t) const {
+    if (times.empty()) return glm::vec3(0.0f);
+    if (t <= times.front()) return rotvecs.front();
+    if (t >= times.back()) return rotvecs.back();
+    const std::size_t hi = std::size_t(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+    const std::size_t lo = hi - 1;
+    const float a = float((t - times[lo]) / (times[hi] - times[lo]));
+    auto quat = [](const glm::vec3& r) {
+        const float angle = glm::length(r);
+        return angle < 1e-9f ? glm::quat(1, 0, 0, 0) : glm::angleAxis(angle, r / angle);
+    };
+    const glm::quat q = glm::slerp(quat(rotvecs[lo]), quat(rotvecs[hi]), a);
+    const glm::quat qp = q.w < 0 ? -q : q;
+    const float angle = 2.0f * std::atan2(glm::length(glm::vec3(qp.x, qp.y, qp.z)), qp.w);
+    const glm::vec3 axis(qp.x, qp.y, qp.z);
+    const float s = glm::length(axis);
+    return s < 1e-9f ? glm::vec3(0.0f) : axis / s * angle;
+}
+
+MotionClip readMotionClip(const std::string& name, const std::string& path) {
+    const Table table = readCsv(path);
+    MotionClip clip;
+    clip.name = name;
+    clip.path = path;
+    if (table.columns.size() < 4) failInput(path, "", "needs columns time,rx,ry,rz; has " + std::to_string(table.columns.size()));
+    auto column = [&](const std::string& want, int fallback) {
+        for (std::size_t c = 0; c < table.columns.size(); ++c)
+            if (table.columns[c] == want) return int(c);
+        return fallback;
+    };
+    const int ct = column("time", 0), cx = column("rx", 1), cy = column("ry", 2), cz = column("rz", 3);
+    const Eigen::Index rows = table.rows.rows();
+    if (rows == 0) failInput(path, "", "no motion rows");
+    for (Eigen::Index i = 0; i < rows; ++i) {
+        const double t = table.rows(i, ct);
+        const glm::dvec3 r(table.rows(i, cx), table.rows(i, cy), table.rows(i, cz));
+        const char* names[4] = {"time", "rx", "ry", "rz"};
+        const double vals[4] = {t, r.x, r.y, r.z};
+        for (int k = 0; k < 4; ++k)
+            if (!std::isfinite(vals[k])) failInput(path, atFrame(long(i)), std::string(names[k]) + " is " + (std::isnan(vals[k]) ? "NaN" : "infinite"));
+        if (!clip.times.empty() && t <= clip.times.back()) failInput(path, atFrame(long(i)), "time " + std::to_string(t) + " does not increase");
+        clip.times.push_back(t);
+        clip.rotvecs.push_back(glm::vec3(r));
+    }
+    return clip;
+}
+
+}  // namespace headmotion::render

@@ -1,0 +1,39 @@
+// Finding the head asset and reading head-motion tracks for rendering (no GL).
+//
+//   std::string head = defaultHeadPath(args.get("assets", ""));   // ICT head, else the fallback
+//   MotionClip gt = readMotionClip("gt", "gt.csv");                // time,rx,ry,rz[,...] at 100 Hz
+//   glm::vec3 r = gt.sample(1.25);                                  // slerp between rows
+#pragma once
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace headmotion::render {
+
+// The asset folders searched, in order: `option` (--assets) if given, $HEADMOTION_ASSETS if
+// set, <shared>/assets (../shared or $HEADMOTION_SHARED), then the project's assets/.
+std::vector<std::string> assetSearchPath(const std::string& option);
+
+// The first ict-facekit/ict_head_skinned.glb, else fallback_head.glb, along assetSearchPath;
+// InputError naming the folders searched when there is neither.
+std::string defaultHeadPath(const std::string& option);
+
+// The project's own assets/ folder (where fallback_head.glb is committed).
+std::string projectAssetDirectory();
+
+struct MotionClip {
+    std::string name, path;
+    std::vector<double> times;          // seconds, strictly increasing
+    std::vector<glm::vec3> rotvecs;     // radians, the project's head-motion convention
+    double end() const;                 // last time + one row spacing
+    // The rotation at time t: slerp between the rows around t, held at the ends.
+    glm::vec3 sample(double t) const;
+};
+
+// Reads a CSV with a header (time, then rx, ry, rz by name or as columns 2-4; more columns are
+// ignored). InputError naming the file and frame for NaN/Inf, too few columns, time not
+// increasing, an empty table.
+MotionClip readMotionClip(const std::string& name, const std::string& path);
+
+}  // namespace headmotion::render

@@ -1,0 +1,94 @@
+#include "compose.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <stb_easy_font.h>
+
+namespace headmotion::render {
+
+std::vector<Viewport> gridLayout(int n, int width, int height, int gap) {
+    std::vector<Viewport> cells;
+    if (n <= 0) return cells;
+    int bestCols = 1;
+    float bestScale = -1.0f;
+    for (int cols = 1; cols <= n; ++cols) {
+        const int rows = (n + cols - 1) / cols;
+        const float cw = float(width) / cols, ch = float(height) / rows;
+        const float scale = std::min(cw, ch);  // a head with its neck framed about square
+        if (scale > bestScale + 1e-3f) { bestScale = scale; bestCols = cols; }
+    }
+    const int rows = (n + bestCols - 1) / bestCols;
+    for (int i = 0; i < n; ++i) {
+        const int r = i / bestCols, c = i % bestCols;
+        const int x0 = c * width / bestCols, x1 = (c + 1) * width / bestCols;
+        const int y0 = r * height / rows, y1 = (r + 1) * height / rows;
+        const int g = n > 1 ? gap : 0;
+        cells.push_back({x0 + g / 2, y0 + g / 2, x1 - x0 - g, y1 - y0 - g});
+    }
+    return cells;
+}
+
+std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen) {
+    std::vector<float> jaw(std::max(0L, frames), 0.0f);
+    if (audio.rate <= 0 || audio.frames() == 0 || frames <= 0) return jaw;
+    const Signal mono = audio.channels == 1 ? audio : mixToMono(audio);
+    const long n = long(mono.samples.size());
+    const long half = std::max(1L, long(0.02 * mono.rate));
+    std::vector<double> db(jaw.size());
+    for (long k = 0; k < frames; ++k) {
+        const long centre = long(std::llround(double(k) / fps * mono.rate));
+        double sum = 0.0;
+        long count = 0;
+        for (long i = std::max(0L, centre - half); i < std::min(n, centre + half); ++i, ++count) sum += double(mono.samples[i]) * mono.samples[i];
+        const double rms = count > 0 ? std::sqrt(sum / count) : 0.0;
+        db[k] = 20.0 * std::log10(rms + 1e-9);
+    }
+    std::vector<double> sorted = db;
+    const std::size_t at = std::min(sorted.size() - 1, std::size_t(0.98 * double(sorted.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
+    const double loud = std::max(sorted[at], -80.0);
+    for (long k = 0; k < frames; ++k) {
+        const double t = std::clamp((db[k] - (loud - 35.0)) / 35.0, 0.0, 1.0);
+        jaw[k] = float(t) * maxOpen;
+    }
+    return jaw;
+}
+
+void drawSeparators(std::vector<uint8_t>& rgba, int width, int height, const std::vector<Viewport>& cells) {
+    if (cells.size() < 2) return;
+    std::vector<char> inside(std::size_t(width) * height, 0);
+    for (const Viewport& v : cells)
+        for (int y = std::max(0, v.y); y < std::min(height, v.y + v.height); ++y)
+            std::fill(inside.begin() + std::size_t(y) * width + std::max(0, v.x), inside.begin() + std::size_t(y) * width + std::min(width, v.x + v.width), 1);
+    for (std::size_t i = 0; i < inside.size(); ++i)
+        if (!inside[i]) {
+            uint8_t* p = &rgba[i * 4];
+            p[0] = p[1] = p[2] = 90;
+            p[3] = 255;
+        }
+}
+
+void drawLabel(std::vector<uint8_t>& rgba, int width, int height, int x, int y, const std::string& text, int scale) {
+    std::vector<char> str(text.begin(), text.end());
+    str.push_back('\0');
+    std::vector<float> quads(text.size() * 270 + 64);  // stb_easy_font's worst case is ~270 floats a char
+    const int count = stb_easy_font_print(0.0f, 0.0f, str.data(), nullptr, quads.data(), int(quads.size() * sizeof(float)));
+    auto fill = [&](int ox, int oy, uint8_t value) {
+        for (int q = 0; q < count; ++q) {
+            const float* v = &quads[q * 16];  // 4 vertices of (x, y, z, colour)
+            const int qx0 = x + ox + int(std::lround(v[0] * scale)), qy0 = y + oy + int(std::lround(v[1] * scale));
+            const int qx1 = x + ox + int(std::lround(v[8] * scale)), qy1 = y + oy + int(std::lround(v[9] * scale));
+            for (int py = std::max(0, qy0); py < std::min(height, qy1); ++py)
+                for (int px = std::max(0, qx0); px < std::min(width, qx1); ++px) {
+                    uint8_t* p = &rgba[(std::size_t(py) * width + px) * 4];
+                    p[0] = p[1] = p[2] = value;
+                    p[3] = 255;
+                }
+        }
+    };
+    fill(scale, scale, 20);
+    fill(0, 0, 245);
+}
+
+}  // namespace headmotion::render

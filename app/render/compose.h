@@ -1,0 +1,34 @@
+// The GL-free parts of a rendered frame: where each head goes, how far the jaw opens with the
+// audio, and the labels drawn into the finished pixels.
+//
+//   auto cells = gridLayout(4, 1280, 720);                   // 2x2 for 16:9
+//   auto jaw = jawFromAudio(speech.analysis, 25.0, frames);  // one weight per video frame
+//   drawLabel(rgba, 1280, 720, cells[0].x + 8, cells[0].y + 8, "gt", 2);
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "headmotion/audio.h"
+#include "renderer.h"
+
+namespace headmotion::render {
+
+// n cells of equal size covering a width x height frame, in rows, choosing the column count
+// that makes the largest square fit in a cell (2x2 for four heads at 16:9). Cells are inset by `gap` pixels.
+std::vector<Viewport> gridLayout(int n, int width, int height, int gap = 2);
+
+// The jawOpen weight (0..maxOpen) per video frame from the short-time energy of `audio`
+// (mono): RMS over a 40 ms window centred on each frame time, in dB relative to the loud
+// end of the take (its 98th percentile), mapped linearly from -35 dB (closed) to 0 dB
+// (maxOpen). The same for every head, so it does not favour any system.
+std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen = 0.6f);
+
+// Light lines in the gaps between cells (the frame was cleared whole, gaps included).
+void drawSeparators(std::vector<uint8_t>& rgba, int width, int height, const std::vector<Viewport>& cells);
+
+// White text with a dark shadow into an RGBA image (top row first); stb_easy_font glyphs,
+// each font pixel drawn as scale x scale pixels. Clipped to the image.
+void drawLabel(std::vector<uint8_t>& rgba, int width, int height, int x, int y, const std::string& text, int scale);
+
+}  // namespace headmotion::render

@@ -1,0 +1,151 @@
+// A head in memory, ready to pose and draw: glTF 2.0 (.glb, or .gltf with external buffers and
+// images) read through tinygltf into plain arrays, with no OpenGL here so tests and tools can
+// pose it on the CPU.
+//
+//   HeadModel head = loadHeadModel("ict_head_skinned.glb");        // InputError on bad files
+//   HeadModel lod = simplifyHead(head, 0.25f);                      // a quarter of the triangles
+//   HeadPose pose{.rotvec = {0, 0.35, 0}, .jawOpen = 0.4f};          // 20 degrees of yaw
+//   PoseMatrices m = computePose(head, pose.rotvec);                 // node and joint matrices
+//   glm::vec3 p = posedVertex(head, m, pose, mesh, primitive, vertex);  // the GPU's answer, on CPU
+//   Camera cam = frameHead(head.bounds, 16.0f / 9.0f);               // front view that fits it
+//
+// The head-motion convention (the project's rotation vectors, axis * angle in radians): the
+// vector is expressed in the model's own frame, which glTF fixes as +Y up, +Z out of the face,
+// +X towards the head's left (the viewer's right in the front view). It rotates the head node
+// (and everything below it) about the head node's rest position, the neck pivot:
+//   x = pitch: positive nods DOWN (the nose moves towards -Y),
+//   y = yaw:   positive turns the face towards the head's LEFT (+X, the viewer's right),
+//   z = roll:  positive tilts the top of the head towards the head's RIGHT shoulder (-X),
+// i.e. the right-hand rule about each axis. BVH takes (Y-up, facing +Z) use the same frame.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace headmotion::render {
+
+struct MorphTarget {
+    std::vector<glm::vec3> positionDelta;  // one per vertex
+    std::vector<glm::vec3> normalDelta;    // one per vertex (zeros when the file has none)
+};
+
+struct Primitive {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;       // computed (area-weighted) when the file has none
+    std::vector<glm::vec2> uvs;           // empty when the file has none
+    std::vector<glm::u16vec4> joints;     // empty for an unskinned primitive
+    std::vector<glm::vec4> weights;       // normalised to sum 1
+    std::vector<uint32_t> indices;        // triangles
+    std::vector<MorphTarget> targets;
+    int material = -1;                    // -1: the glTF default material
+};
+
+struct Mesh {
+    std::string name;
+    std::vector<Primitive> primitives;
+    std::vector<std::string> targetNames;  // from extras.targetNames, may be empty
+    std::vector<float> defaultWeights;     // one per target
+    int jawOpenTarget = -1;                // index of the target named jawOpen (case-insensitive)
+};
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgba;  // top row first
+};
+
+struct Material {
+    glm::vec4 baseColor{1.0f};   // linear
+    int baseColorImage = -1;     // index into HeadModel::images, sRGB
+    float metallic = 1.0f, roughness = 1.0f;
+    bool doubleSided = false;
+};
+
+struct Node {
+    std::string name;
+    int parent = -1;
+    std::vector<int> children;
+    glm::mat4 local{1.0f};
+    int mesh = -1, skin = -1;
+};
+
+struct Skin {
+    std::vector<int> joints;              // node indices
+    std::vector<glm::mat4> inverseBind;   // one per joint
+};
+
+struct Bounds {
+    glm::vec3 min{0.0f}, max{0.0f};
+    glm::vec3 centre() const { return (min + max) * 0.5f; }
+    glm::vec3 size() const { return max - min; }
+};
+
+struct HeadModel {
+    std::string path;
+    std::vector<Node> nodes;
+    std::vector<int> roots;               // the scene's root nodes
+    std::vector<Mesh> meshes;
+    std::vector<Skin> skins;
+    std::vector<Material> materials;
+    std::vector<Image> images;
+    // The node the head rotation applies to; -1 rotates the whole model rigidly about `pivot`.
+    int headNode = -1;
+    glm::vec3 pivot{0.0f};                // model space, rest pose
+    Bounds bounds;                        // of every posed vertex at rest, model space
+    std::size_t triangleCount() const;
+};
+
+struct LoadOptions {
+    std::string headNodeName;       // empty: the first node named Head, else Neck (case-insensitive)
+    bool hasPivot = false;          // for a model without a head node: rotate about this point
+    glm::vec3 pivot{0.0f};
+};
+
+// Reads a .glb or .gltf. InputError "<file>: <what>" for a missing/truncated/invalid file, a
+// missing buffer or image, an accessor outside its buffer, or a required extension this loader
+// does not implement (named in the message, e.g. KHR_draco_mesh_compression).
+HeadModel loadHeadModel(const std::string& path, const LoadOptions& options = {});
+
+// A level of detail: every primitive simplified with meshoptimizer towards `triangleRatio` of
+// its triangles (0 < ratio <= 1), vertices compacted, skins and morphs kept.
+HeadModel simplifyHead(const HeadModel& model, float triangleRatio);
+
+struct HeadPose {
+    glm::vec3 rotvec{0.0f};   // the head rotation (already multiplied by any gain)
+    float jawOpen = 0.0f;     // weight of the jawOpen morph target, 0..1
+};
+
+struct PoseMatrices {
+    std::vector<glm::mat4> nodeGlobal;             // per node
+    std::vector<std::vector<glm::mat4>> joints;    // per skin: global(joint) * inverseBind
+};
+
+// Model-space transforms with the head rotated by `rotvec` (see the convention above).
+PoseMatrices computePose(const HeadModel& model, const glm::vec3& rotvec);
+
+// The model-space position of one vertex of the mesh drawn by node `node` under `pose`, with
+// the morph weights (jawOpen from the pose, the mesh's defaults otherwise) and skinning the
+// shader applies: the CPU reference for tests.
+glm::vec3 posedVertex(const HeadModel& model, const PoseMatrices& matrices, const HeadPose& pose,
+                      int node, int primitive, uint32_t vertex);
+
+// Rotation matrix of a rotation vector (axis * angle, radians).
+glm::mat4 rotationFromRotvec(const glm::vec3& rotvec);
+
+struct Camera {
+    glm::mat4 view{1.0f};
+    glm::mat4 projection{1.0f};
+    glm::vec3 eye{0.0f};
+};
+
+// A perspective camera in front of the head (+Z), looking at the centre of `bounds`, far
+// enough that the box (plus a margin for the motion) fits an image of this aspect (w / h).
+// orbitYaw/orbitPitch (radians) turn the camera about the centre, zoom > 1 moves it closer.
+Camera frameHead(const Bounds& bounds, float aspect, float orbitYaw = 0.0f, float orbitPitch = 0.0f,
+                 float zoom = 1.0f);
+
+// Where the model-space point lands in pixels (x right, y down) in a w x h image.
+glm::vec2 projectToPixels(const Camera& camera, const glm::vec3& point, int width, int height);
+
+}  // namespace headmotion::render

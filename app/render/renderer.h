@@ -1,0 +1,84 @@
+// Drawing heads with OpenGL 3.3 core: skinning (any number of joints, 4 weights a vertex) and
+// morph targets on the GPU, key/fill/rim lighting, into an offscreen 4x MSAA target or into
+// whatever framebuffer is bound (the GUI's window). Needs a current 3.3+ core context (see
+// osmesa_context.h for the headless one); GL objects are made and freed on that context.
+//
+//   OsMesaContext gl;                                   // or a GLFW window's context
+//   HeadRenderer heads(model, shaderDirectory());       // uploads the model once
+//   OffscreenTarget target(1280, 720);                  // 4x MSAA colour + depth
+//   target.begin();
+//   heads.draw({{.viewport = {0, 0, 640, 720}, .camera = cam, .pose = pose}, ...});
+//   std::vector<uint8_t> rgba = target.finish();        // resolved, top row first
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "head_model.h"
+
+namespace headmotion::render {
+
+// Where the GLSL files are: $HEADMOTION_SHADERS if set, else the source tree's shaders/.
+std::string shaderDirectory();
+
+struct Viewport {
+    int x = 0, y = 0, width = 0, height = 0;  // pixels, y from the TOP of the target
+};
+
+struct HeadInstance {
+    Viewport viewport;
+    Camera camera;
+    HeadPose pose;
+    glm::vec3 background{0.16f, 0.17f, 0.19f};
+    // Clear the viewport to `background` first. A scissored clear is slow on llvmpipe (it is
+    // drawn, not fast-cleared): when heads tile a target, clear it whole in begin() instead.
+    bool clear = true;
+};
+
+class HeadRenderer {
+public:
+    // Uploads every primitive of `model` (which may be freed afterwards).
+    HeadRenderer(const HeadModel& model, const std::string& shaderDir);
+    ~HeadRenderer();
+    HeadRenderer(const HeadRenderer&) = delete;
+    HeadRenderer& operator=(const HeadRenderer&) = delete;
+
+    // Clears each viewport to its background and draws one head in it. `targetHeight` is the
+    // bound framebuffer's height (viewports are given from the top).
+    void draw(const std::vector<HeadInstance>& heads, int targetHeight);
+
+    std::size_t triangleCount() const { return triangles_; }
+
+private:
+    struct Gpu;
+    std::unique_ptr<Gpu> gpu_;
+    std::size_t triangles_ = 0;
+};
+
+// A w x h framebuffer with `samples`-times multisampling, resolved for read-back.
+class OffscreenTarget {
+public:
+    OffscreenTarget(int width, int height, int samples = 4);
+    ~OffscreenTarget();
+    OffscreenTarget(const OffscreenTarget&) = delete;
+    OffscreenTarget& operator=(const OffscreenTarget&) = delete;
+
+    void begin();                                  // binds it and sets the viewport
+    void begin(const glm::vec3& clearColour);      // the same, and clears colour and depth
+    std::vector<uint8_t> finish();                 // resolves; RGBA, top row first
+    void finish(std::vector<uint8_t>& rgba);       // the same into a reused buffer
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int samples() const { return samples_; }
+
+private:
+    int width_, height_, samples_;
+    unsigned msaaFbo_ = 0, msaaColor_ = 0, msaaDepth_ = 0, resolveFbo_ = 0, resolveColor_ = 0;
+    std::vector<uint8_t> bottomUp_;
+};
+
+// "OpenGL 4.5 (Core Profile) Mesa 22.3.6 / llvmpipe ..." for logs.
+std::string glDescription();
+
+}  // namespace headmotion::render

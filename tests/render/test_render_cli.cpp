@@ -1,0 +1,212 @@
+// `headmotion render` end to end: MP4 streams and durations (ffprobe), audio/video sync with a
+// click and a marked frame, PNG sequences, labels, the fallback head without ../shared, and
+// the bad-input errors (exit 2, one line naming the file).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "headmotion/audio.h"
+#include "render_test_util.h"
+#include "video_writer.h"
+
+using namespace headmotion;
+using namespace headmotion::test;
+
+namespace {
+
+// A quiet tone with one click at `clickAt` seconds.
+std::string writeClickWav(const TempDir& dir, double seconds, double clickAt) {
+    Signal s;
+    s.rate = 16000;
+    s.channels = 1;
+    s.samples.assign(std::size_t(seconds * s.rate), 0.0f);
+    for (std::size_t i = 0; i < s.samples.size(); ++i) s.samples[i] = 0.01f * float(std::sin(2 * M_PI * 150.0 * double(i) / s.rate));
+    const std::size_t c = std::size_t(clickAt * s.rate);
+    for (std::size_t i = c; i < c + 80 && i < s.samples.size(); ++i) s.samples[i] = (i - c) % 2 ? -0.9f : 0.9f;
+    const std::string path = dir.file("click.wav");
+    writeWav(path, s);
+    return path;
+}
+
+// time,rx,ry,rz at 100 Hz for `seconds` (+ one row), still except a 0.6 rad yaw from markAt
+// for 40 ms (one 25 fps frame), when markAt >= 0.
+std::string writeMotion(const TempDir& dir, const std::string& name, double seconds, double markAt = -1, bool nan = false) {
+    std::ostringstream s;
+    s << "time,rx,ry,rz\n";
+    const int rows = int(std::lround(seconds * 100)) + 1;
+    for (int i = 0; i < rows; ++i) {
+        const double t = i / 100.0;
+        const bool marked = markAt >= 0 && t >= markAt - 1e-9 && t < markAt + 0.04 - 1e-9;
+        s << t << ",0," << (marked ? 0.6 : 0.0) << "," << (nan && i == 17 ? "nan" : "0") << "\n";
+    }
+    const std::string path = dir.file(name);
+    writeFile(path, s.str());
+    return path;
+}
+
+std::string fallbackArgs() { return " --head " + shellQuote(fallbackHeadPath()); }
+
+double probeNumber(const std::string& file, const std::string& stream, const std::string& entry) {
+    const CommandResult r = run("ffprobe -v error -select_streams " + stream + " -show_entries stream=" + entry +
+                                " -of default=nw=1:nk=1 " + shellQuote(file));
+    return std::atof(r.out.c_str());
+}
+
+std::string probeText(const std::string& file, const std::string& stream, const std::string& entry) {
+    CommandResult r = run("ffprobe -v error -select_streams " + stream + " -show_entries stream=" + entry + " -of default=nw=1:nk=1 " +
+                          shellQuote(file));
+    while (!r.out.empty() && (r.out.back() == '\n' || r.out.back() == '\r')) r.out.pop_back();
+    return r.out;
+}
+
+void expectBadInput(const std::string& args, const std::string& file, const std::string& words) {
+    const CommandResult r = runCli("render" + args);
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+}
+
+}  // namespace
+
+TEST(RenderCli, Mp4HasH264AndAacOfTheTakesDurationInSync) {
+    if (run("command -v ffprobe").exitCode != 0) GTEST_SKIP() << "ffprobe (Debian ffmpeg) not installed";
+    TempDir dir;
+    const double seconds = 2.0, clickAt = 1.2;
+    const std::string wav = writeClickWav(dir, seconds, clickAt);
+    const std::string gt = writeMotion(dir, "gt.csv", seconds, clickAt);
+    const std::string out = dir.file("v.mp4");
+    const CommandResult r = runCli("render" + fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) +
+                                   " --size 160x120 --fps 25 --out " + shellQuote(out));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(probeText(out, "v:0", "codec_name"), "h264");
+    EXPECT_EQ(probeText(out, "v:0", "pix_fmt"), "yuv420p");
+    EXPECT_EQ(probeText(out, "a:0", "codec_name"), "aac");
+    const double frame = 1.0 / 25.0;
+    EXPECT_NEAR(probeNumber(out, "v:0", "duration"), seconds, frame + 1e-6);
+    EXPECT_NEAR(probeNumber(out, "a:0", "duration"), seconds, frame + 1e-6);
+    EXPECT_EQ(int(probeNumber(out, "v:0", "nb_frames")), 50);
+
+    // The marked frame: the one that differs most from the first (the head turned 34 degrees).
+    const CommandResult frames = run("ffmpeg -v error -i " + shellQuote(out) + " -fps_mode passthrough -vf scale=40:30 -f rawvideo -pix_fmt gray -");
+    ASSERT_EQ(frames.exitCode, 0) << frames.err;
+    const std::size_t size = 40 * 30, count = frames.out.size() / size;
+    ASSERT_EQ(count, 50u);
+    std::size_t marked = 0;
+    double most = -1;
+    for (std::size_t k = 0; k < count; ++k) {
+        double d = 0;
+        for (std::size_t i = 0; i < size; ++i) d += std::abs(int(uint8_t(frames.out[k * size + i])) - int(uint8_t(frames.out[i])));
+        if (d > most) { most = d; marked = k; }
+    }
+    // The click: the loudest decoded sample (AAC priming is undone by the MP4 edit list).
+    const CommandResult pcm = run("ffmpeg -v error -i " + shellQuote(out) + " -f s16le -ac 1 -ar 16000 -");
+    ASSERT_EQ(pcm.exitCode, 0) << pcm.err;
+    std::size_t loudest = 0;
+    int peak = -1;
+    for (std::size_t i = 0; i + 1 < pcm.out.size(); i += 2) {
+        int16_t v;
+        std::memcpy(&v, &pcm.out[i], 2);
+        if (std::abs(int(v)) > peak) { peak = std::abs(int(v)); loudest = i / 2; }
+    }
+    const double videoTime = double(marked) * frame, audioTime = double(loudest) / 16000.0;
+    EXPECT_NEAR(audioTime, clickAt, 0.005);
+    EXPECT_LE(std::abs(videoTime - audioTime), frame + 1e-6) << "video mark at " << videoTime << " s, click at " << audioTime << " s";
+}
+
+TEST(RenderCli, PngSequenceWithLabelsInEveryCell) {
+    TempDir dir;
+    const std::string wav = writeClickWav(dir, 0.5, 0.25);
+    const std::string gt = writeMotion(dir, "gt.csv", 0.5);
+    std::string motions;
+    for (const char* n : {"gt", "mfcc", "ae", "cccae"}) motions += std::string(" --motion ") + n + "=" + shellQuote(gt);
+    const std::string out = dir.file("frames");
+    const CommandResult r = runCli("render" + fallbackArgs() + " --audio " + shellQuote(wav) + motions + " --size 320x180 --fps 10 --out " + shellQuote(out));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    int n = 0;
+    for (auto& e : std::filesystem::directory_iterator(out)) n += e.path().extension() == ".png";
+    EXPECT_EQ(n, 5);
+    int w = 0, h = 0;
+    const std::vector<uint8_t> img = render::readPng(out + "/frame_00002.png", w, h);
+    ASSERT_EQ(w, 320);
+    ASSERT_EQ(h, 180);
+    // 2x2 grid: each cell has a head (foreground) and a white label in its top-left corner.
+    for (int cell = 0; cell < 4; ++cell) {
+        const int x0 = (cell % 2) * 160, y0 = (cell / 2) * 90;
+        EXPECT_GT(foregroundFraction(img, x0 + 2, y0 + 2, 156, 86, 320), 0.08) << "cell " << cell;
+        int white = 0;
+        for (int y = y0; y < y0 + 30; ++y)
+            for (int x = x0; x < x0 + 60; ++x) white += img[(std::size_t(y) * 320 + x) * 4] > 230;
+        EXPECT_GT(white, 10) << "label in cell " << cell;
+    }
+}
+
+TEST(RenderCli, FallbackHeadWithoutShared) {
+    TempDir dir;
+    const std::string wav = writeClickWav(dir, 0.2, 0.1);
+    const std::string gt = writeMotion(dir, "gt.csv", 0.2);
+    const std::string out = dir.file("frames");
+    const CommandResult r = run("env -u HEADMOTION_ASSETS HEADMOTION_SHARED=" + shellQuote(dir.file("no-shared")) + " " + HEADMOTION_CLI +
+                                " render --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) + " --size 128x128 --fps 10 --out " + shellQuote(out));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("render: 1 head"), std::string::npos) << r.err;
+    int w = 0, h = 0;
+    const std::vector<uint8_t> img = render::readPng(out + "/frame_00000.png", w, h);
+    EXPECT_GT(foregroundFraction(img, 0, 0, w, h, w), 0.15) << "the fallback head is drawn";
+}
+
+TEST(RenderCli, AssetsOptionIsSearchedFirst) {
+    TempDir dir, assets;
+    std::filesystem::copy_file(fallbackHeadPath(), assets.file("fallback_head.glb"));
+    const std::string wav = writeClickWav(dir, 0.1, 0.05);
+    const std::string gt = writeMotion(dir, "gt.csv", 0.1);
+    // An asset folder whose head is broken: the error proves that folder was used.
+    writeFile(assets.file("fallback_head.glb"), "glTF");
+    const CommandResult r = runCli("render --assets " + shellQuote(assets.path()) + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) +
+                                   " --size 64x64 --out " + shellQuote(dir.file("f")));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(assets.file("fallback_head.glb")), std::string::npos) << r.err;
+}
+
+TEST(RenderCli, BadInputsAreOneLineErrors) {
+    TempDir dir;
+    const std::string wav = writeClickWav(dir, 1.0, 0.5);
+    const std::string gt = writeMotion(dir, "gt.csv", 1.0);
+    const std::string out = " --size 64x64 --out " + shellQuote(dir.file("v.mp4"));
+    const std::string base = " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) + out;
+
+    writeQuadGltf(dir.path(), "missing.bin", false);
+    expectBadInput(" --head " + shellQuote(dir.file("quad.gltf")) + base, dir.file("quad.gltf"), "missing.bin");
+
+    const std::string bytes = readFile(fallbackHeadPath());
+    writeFile(dir.file("cut.glb"), bytes.substr(0, bytes.size() - 1000));
+    expectBadInput(" --head " + shellQuote(dir.file("cut.glb")) + base, dir.file("cut.glb"), "truncated");
+
+    TempDir extDir;
+    writeQuadGltf(extDir.path(), "quad.bin", false, R"("extensionsRequired":["KHR_draco_mesh_compression"],)");
+    expectBadInput(" --head " + shellQuote(extDir.file("quad.gltf")) + base, extDir.file("quad.gltf"), "KHR_draco_mesh_compression");
+
+    const std::string shortMotion = writeMotion(dir, "short.csv", 0.5);
+    expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(shortMotion) + out, shortMotion, "shorter than the audio");
+
+    const std::string nanMotion = writeMotion(dir, "nan.csv", 1.0, -1, true);
+    expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "NaN");
+    expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "frame 17");
+
+    EXPECT_FALSE(fileExists(dir.file("v.mp4"))) << "no output after an error";
+    for (auto& e : std::filesystem::directory_iterator(dir.path())) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST(RenderCli, UsageErrors) {
+    TempDir dir;
+    const std::string wav = writeClickWav(dir, 0.2, 0.1);
+    const std::string gt = writeMotion(dir, "gt.csv", 0.2);
+    const std::string base = fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt);
+    EXPECT_EQ(runCli("render" + base + " --size 101x100 --out " + shellQuote(dir.file("v.mp4"))).exitCode, 1);
+    EXPECT_EQ(runCli("render" + base + " --layout single --motion b=" + shellQuote(gt) + " --out " + shellQuote(dir.file("v.mp4"))).exitCode, 1);
+    EXPECT_EQ(runCli("render" + base + " --out " + shellQuote(dir.file("v.avi"))).exitCode, 1);
+    EXPECT_EQ(runCli("render --audio " + shellQuote(wav) + " --motion gt" + " --out " + shellQuote(dir.file("v.mp4"))).exitCode, 1);
+}
