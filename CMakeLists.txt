@@ -64,6 +64,9 @@ target_link_libraries(headmotion PRIVATE headmotion_core)
 if(EXISTS ${CMAKE_SOURCE_DIR}/app/render/CMakeLists.txt)
   add_subdirectory(app/render)
 endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/app/gui/CMakeLists.txt)
+  add_subdirectory(app/gui)
+endif()
 
 # ---- tests ----------------------------------------------------------------------------------
 if(HEADMOTION_TESTS)
