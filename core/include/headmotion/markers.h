@@ -1,0 +1,75 @@
+// Head motion from CSV files: rotation vectors (time,rx,ry,rz) or raw 3-D marker positions.
+//
+//   MotionTrack r = readRotationCsv("rot.csv");           // resampled to 100 Hz if needed
+//   MarkerMotion m = readMarkerMotion("markers.csv");     // rigid-body rotation per frame
+//   for (const MarkerGap& g : m.gaps) if (!g.interpolated) puts(describe(g).c_str());
+//   MotionTrack head = m.track;                           // same as readMarkerCsv(path)
+//
+// Rotation CSV: a header with time, rx, ry, rz (any order, other columns ignored); time in
+// seconds, strictly increasing; rx, ry, rz a rotation vector in radians. NaN/empty/Inf in any
+// of them is an error naming the line and field. If the time steps are not already 1/rate the
+// rotations are resampled by slerp onto a grid t0 + k/rate; output frames inside a time jump
+// longer than 100 ms are masked. Values are kept as given (not re-centred). An optional
+// "valid" column (0/1, as writeMotionTable writes) masks rows; masked rows may hold NaN.
+//
+// Marker CSV: first column time (seconds, increasing), then x,y,z of each of 3 or more markers
+// rigidly attached to the head (any unit). A marker is missing in a row when any of its three
+// coordinates is NaN/empty. Missing runs of at most 100 ms with a sample on both sides are
+// filled by linear interpolation per coordinate; longer runs stay missing, and a row with fewer
+// than 3 markers left is masked. The rotation of each row is the least-squares rigid rotation
+// (Kabsch / Soederkvist & Wedin SVD with the reflection fix) taking the centred reference onto
+// the row's centred markers, where the reference is the per-marker mean of the complete rows
+// refined by generalised Procrustes (each row aligned to the mean shape, then re-averaged).
+// Rotations are resampled by slerp to `rate` and returned relative to their mean orientation,
+// as headMotion() does for BVH.
+#pragma once
+#include "headmotion/motion.h"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace headmotion {
+
+struct Table;
+
+// Gaps longer than this are masked instead of interpolated.
+constexpr double kMaxInterpolatedGapSeconds = 0.100;
+
+MotionTrack readRotationCsv(const std::string& path, double rate = kMotionRate);
+MotionTrack parseRotationCsv(const std::string& text, const std::string& name, double rate = kMotionRate);
+
+// A run of rows where one marker is missing.
+struct MarkerGap {
+    int marker = 0;               // 0-based marker index (columns 2+3*marker .. 4+3*marker, 1-based)
+    Eigen::Index firstRow = 0;    // 0-based data row
+    Eigen::Index rows = 0;
+    long firstLine = 0;           // line in the file of the first missing row
+    double startSeconds = 0;      // time of the first missing row
+    double endSeconds = 0;        // end of the gap: last missing row's time + one time step
+    bool interpolated = false;    // filled (<= 100 ms) or left missing
+};
+// e.g. "marker 2: 0.350 s missing from 12.340 s (line 1236), masked"
+std::string describe(const MarkerGap& gap);
+
+struct MarkerMotion {
+    MotionTrack track;
+    std::vector<MarkerGap> gaps;   // every gap, interpolated or not, in order of marker then time
+    int markers = 0;
+    double inputRate = 0;          // 1 / median time step of the file
+    Eigen::Index maskedRows = 0;   // input rows left with fewer than 3 markers
+    Eigen::Matrix3Xd reference;    // centred reference shape (3 x markers)
+};
+
+MarkerMotion readMarkerMotion(const std::string& path, double rate = kMotionRate);
+MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name, double rate = kMotionRate);
+MotionTrack readMarkerCsv(const std::string& path, double rate = kMotionRate);
+
+// The least-squares rotation R minimising sum |R * from_i - to_i|^2 over the columns of two
+// centred point sets (3 x n each), always a proper rotation (det +1).
+Eigen::Matrix3d kabschRotation(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to);
+
+// True when a CSV header (from readCsv/parseCsv) has rx, ry and rz columns.
+bool isRotationTable(const Table& table);
+
+}  // namespace headmotion

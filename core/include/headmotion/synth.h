@@ -1,0 +1,92 @@
+// A synthetic corpus whose head motion is tied to the speech by a known rule, so the whole
+// pipeline (features -> CCCAE -> regression -> metrics) can be checked end to end without
+// real motion capture.
+//
+//   SynthReport r = synthCorpus(30, 1, "corpus/");   // 30 minutes, seed 1
+//   // corpus/take_000.wav, take_000.bvh, take_000_segments.csv, take_000_rule.csv, rule.txt
+//
+// THE RULE (also written to rule.txt in the folder). Motion runs at 100 frames/s; frame k
+// covers samples [k*160, k*160 + 400) of the 16 kHz audio as written to the WAV (read back,
+// so 16-bit quantisation is included), shortened at the end of the take.
+//   e[k]     = ln(1e-6 + mean of x^2 over frame k)                  log-energy, nepers
+//   s[k]     = s[k-1] + a * (e[k] - s[k-1]), s[0] = e[0],
+//              a = 1 - exp(-1 / (100 * 0.1))                         1st-order low-pass, tau 100 ms
+//   d[k]     = s[max(0, k - 20)]                                     delayed by 200 ms
+//   pitch[k] = 0.01 rad * (d[k] - mean over the take of d)           (nod; rotation about x)
+//   yaw[k]   = sum_{i=1..3} A_i sin(2 pi f_i k / 100 + phi_i),        (about y)
+//              A_i ~ U(0.02, 0.05) rad, f_i ~ U(0.05, 0.4) Hz, phi_i ~ U(0, 2 pi), per take
+//   roll[k]  = 0.01 rad * n[k], n[k] = rho n[k-1] + sqrt(1 - rho^2) w[k], n[0] = w[0],
+//              w ~ N(0, 1), rho = exp(-1/5) (tau 50 ms)                (about z)
+//   head orientation R[k] = exp([pitch, yaw, roll]) (rotation vector, radians)
+// The BVH (headSkeletonBvh: Hips -> Spine -> Neck -> Head, 100 fps, ZYX degrees) carries R[k]
+// on the Head joint; take_NNN_rule.csv holds time,pitch,yaw,roll exactly; so
+// headMotion(readBvh(bvh)) == relativeRotvecs(R, meanOrientation(R)) up to BVH rounding.
+//
+// Speech: espeak-ng, one call per utterance (`espeak-ng -w u.wav -v <voice> -s <speed> -p
+// <pitch> "<sentence>"`), seeded sentences from word lists; one voice per take, speed 130-190
+// words/min and pitch 30-70 per utterance; leading/trailing silence of each utterance trimmed,
+// resampled to 16 kHz (libsamplerate medium sinc), separated by 0.3-2 s of digital silence (a take starts with 0.3-1 s of
+// silence and ends with silence). take_NNN_segments.csv lists start,end (seconds) of each
+// utterance. Without espeak-ng (or with SynthOptions::voice = "builtin") a small additive
+// vowel synthesiser stands in, so the corpus can always be made.
+// Everything is drawn from one seeded generator (splitmix64): the same seed and options give
+// byte-identical files.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace headmotion {
+
+struct SynthOptions {
+    double minTakeSeconds = 60;   // takes are U(min, max) long; the last absorbs a remainder < min
+    double maxTakeSeconds = 120;
+    int sampleRate = 16000;
+    std::string voice = "auto";   // "auto" (espeak-ng if found, else builtin), "espeak", "builtin"
+    std::string espeakProgram = "espeak-ng";
+};
+
+struct SynthTake {
+    std::string wav, bvh, segments, rule;  // paths
+    double seconds = 0;                    // take duration
+    double speechSeconds = 0;              // sum of utterance lengths
+    int utterances = 0;
+    std::string voice;                     // espeak voice or "builtin"
+};
+
+struct SynthReport {
+    std::string outDir;
+    std::string ruleFile;          // outDir/rule.txt
+    std::string engine;            // "espeak-ng" or "builtin"
+    uint64_t seed = 0;
+    std::vector<SynthTake> takes;
+    double totalSeconds = 0;
+    double speechSeconds = 0;
+    int utterances = 0;
+};
+
+// Makes `minutes` of corpus in outDir (created if missing; existing take files are replaced
+// atomically). std::runtime_error if espeak is asked for and cannot run; InputError if
+// outDir is not a folder.
+SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir);
+SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir, const SynthOptions& options);
+
+// The rule's constants.
+constexpr double kSynthMotionRate = 100.0;
+constexpr double kSynthPitchGain = 0.01;        // rad per neper
+constexpr double kSynthSmoothingSeconds = 0.1;  // low-pass time constant
+constexpr double kSynthLagSeconds = 0.2;
+constexpr double kSynthRollScale = 0.01;        // rad
+
+// Motion frames for a take of `samples` samples at `rate` Hz: floor(samples * 100 / rate).
+Eigen::Index synthFrameCount(std::size_t samples, int rate);
+// e[k] of the rule (nepers), one per motion frame.
+Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate);
+// pitch[k] of the rule (radians) from the mono samples of a take.
+Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate);
+
+// The rule text written to rule.txt.
+std::string synthRuleText();
+
+}  // namespace headmotion

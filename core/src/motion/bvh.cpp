@@ -1,0 +1,522 @@
+#include "headmotion/bvh.h"
+
+#include "headmotion/error.h"
+#include "headmotion/rotation.h"
+#include "headmotion/table.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+namespace headmotion {
+
+namespace {
+
+constexpr double kDegree = M_PI / 180.0;
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+
+bool equalsNoCase(std::string_view a, std::string_view b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+            return false;
+    return true;
+}
+
+// Splits on whitespace (spaces, tabs, a stray CR).
+void splitWords(std::string_view line, std::vector<std::string_view>& words) {
+    words.clear();
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && isSpace(line[i])) ++i;
+        const std::size_t start = i;
+        while (i < line.size() && !isSpace(line[i])) ++i;
+        if (i > start) words.push_back(line.substr(start, i - start));
+    }
+}
+
+// Full-token number parse; false for garbage, trailing characters, NaN or Inf.
+bool parseNumber(std::string_view s, double& value) {
+    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    if (s.empty()) return false;
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(value);
+}
+
+std::string quoted(std::string_view s) {
+    std::string out(s.substr(0, 40));
+    if (s.size() > 40) out += "...";
+    return "'" + out + "'";
+}
+
+struct Token {
+    std::string_view text;
+    long line;
+};
+
+// Lines of the text, LF or CRLF (a lone CR also ends a line).
+std::vector<std::string_view> splitLines(const std::string& text) {
+    std::vector<std::string_view> lines;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] == '\n' || text[i] == '\r') {
+            lines.emplace_back(text.data() + start, i - start);
+            if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+            start = i + 1;
+        }
+    }
+    if (start < text.size()) lines.emplace_back(text.data() + start, text.size() - start);
+    return lines;
+}
+
+bool parseChannel(std::string_view s, BvhChannel& channel) {
+    static constexpr std::array<std::pair<const char*, BvhChannel>, 6> names = {{
+        {"Xposition", BvhChannel::Xposition}, {"Yposition", BvhChannel::Yposition},
+        {"Zposition", BvhChannel::Zposition}, {"Xrotation", BvhChannel::Xrotation},
+        {"Yrotation", BvhChannel::Yrotation}, {"Zrotation", BvhChannel::Zrotation}}};
+    for (const auto& [name, c] : names)
+        if (equalsNoCase(s, name)) {
+            channel = c;
+            return true;
+        }
+    return false;
+}
+
+int rotationAxis(BvhChannel c) {
+    switch (c) {
+        case BvhChannel::Xrotation: return 0;
+        case BvhChannel::Yrotation: return 1;
+        case BvhChannel::Zrotation: return 2;
+        default: return -1;
+    }
+}
+
+std::string formatFixed(double v, int decimals = 6) {
+    char buf[64];
+    if (!std::isfinite(v)) v = 0;
+    const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+    if (ec != std::errc()) return "0";
+    return std::string(buf, ptr);
+}
+
+}  // namespace
+
+const char* channelName(BvhChannel channel) {
+    switch (channel) {
+        case BvhChannel::Xposition: return "Xposition";
+        case BvhChannel::Yposition: return "Yposition";
+        case BvhChannel::Zposition: return "Zposition";
+        case BvhChannel::Xrotation: return "Xrotation";
+        case BvhChannel::Yrotation: return "Yrotation";
+        case BvhChannel::Zrotation: return "Zrotation";
+    }
+    return "?";
+}
+
+Bvh parseBvh(const std::string& text, const std::string& name) {
+    Bvh bvh;
+    bvh.source = name;
+    const std::vector<std::string_view> lines = splitLines(text);
+    if (lines.empty()) failInput(name, "", "empty file, not a BVH");
+
+    // ---- hierarchy: tokens up to the MOTION line -------------------------------------------
+    std::vector<Token> tokens;
+    std::vector<std::string_view> words;
+    std::size_t motionLine = lines.size();  // index into lines
+    for (std::size_t li = 0; li < lines.size(); ++li) {
+        splitWords(lines[li], words);
+        if (!words.empty() && equalsNoCase(words[0], "MOTION")) {
+            motionLine = li;
+            break;
+        }
+        for (auto w : words) tokens.push_back({w, long(li + 1)});
+    }
+    const long lastLine = long(lines.size());
+    if (tokens.empty() || !equalsNoCase(tokens[0].text, "HIERARCHY"))
+        failInput(name, atLine(tokens.empty() ? 1 : tokens[0].line),
+                  "not a BVH file: expected HIERARCHY, got " + (tokens.empty() ? std::string("nothing") : quoted(tokens[0].text)));
+
+    std::vector<int> open;  // stack of joints whose '{' is not closed yet
+    std::size_t p = 1;
+    auto need = [&](std::size_t at, const char* what) -> const Token& {
+        if (at >= tokens.size())
+            failInput(name, atLine(tokens.back().line), std::string("hierarchy ends early: expected ") + what);
+        return tokens[at];
+    };
+    // A joint's name is the rest of its line (names with spaces exist), up to a '{'.
+    auto readName = [&](long line) {
+        std::string n;
+        while (p < tokens.size() && tokens[p].line == line && tokens[p].text != "{") {
+            if (!n.empty()) n += ' ';
+            n += tokens[p].text;
+            ++p;
+        }
+        if (n.empty()) failInput(name, atLine(line), "joint without a name");
+        return n;
+    };
+    auto expectBrace = [&]() {
+        const Token& t = need(p, "'{'");
+        if (t.text != "{") failInput(name, atLine(t.line), "expected '{', got " + quoted(t.text));
+        ++p;
+    };
+    int channelTotal = 0;
+    while (p < tokens.size()) {
+        const Token& t = tokens[p];
+        const std::string_view w = t.text;
+        if (open.empty()) {
+            if (!equalsNoCase(w, "ROOT"))
+                failInput(name, atLine(t.line), "expected ROOT, got " + quoted(w));
+            ++p;
+            BvhJoint j;
+            j.name = readName(t.line);
+            bvh.joints.push_back(std::move(j));
+            expectBrace();
+            open.push_back(int(bvh.joints.size()) - 1);
+            continue;
+        }
+        BvhJoint& top = bvh.joints[std::size_t(open.back())];
+        if (equalsNoCase(w, "OFFSET")) {
+            for (int k = 0; k < 3; ++k) {
+                const Token& v = need(p + 1 + k, "three OFFSET values");
+                if (!parseNumber(v.text, top.offset[k]))
+                    failInput(name, atLine(v.line), "OFFSET value " + quoted(v.text) + " is not a number");
+            }
+            p += 4;
+        } else if (equalsNoCase(w, "CHANNELS")) {
+            if (top.endSite) failInput(name, atLine(t.line), "End Site with CHANNELS");
+            const Token& nt = need(p + 1, "a channel count");
+            int n = -1;
+            const auto [ptr, ec] = std::from_chars(nt.text.data(), nt.text.data() + nt.text.size(), n);
+            if (ec != std::errc() || ptr != nt.text.data() + nt.text.size() || n < 0 || n > 6)
+                failInput(name, atLine(nt.line), "CHANNELS count " + quoted(nt.text) + " must be 0 to 6");
+            top.channels.clear();
+            for (int k = 0; k < n; ++k) {
+                const Token& c = need(p + 2 + k, "channel names");
+                BvhChannel ch;
+                if (!parseChannel(c.text, ch))
+                    failInput(name, atLine(c.line), "unknown channel " + quoted(c.text) + " (expected Xposition..Zrotation)");
+                top.channels.push_back(ch);
+            }
+            top.firstChannel = channelTotal;
+            channelTotal += n;
+            p += 2 + std::size_t(n);
+        } else if (equalsNoCase(w, "JOINT")) {
+            if (top.endSite) failInput(name, atLine(t.line), "JOINT inside an End Site");
+            ++p;
+            BvhJoint j;
+            j.parent = open.back();
+            j.name = readName(t.line);
+            bvh.joints.push_back(std::move(j));
+            expectBrace();
+            open.push_back(int(bvh.joints.size()) - 1);
+        } else if (equalsNoCase(w, "End")) {
+            const Token& s = need(p + 1, "'Site'");
+            if (!equalsNoCase(s.text, "Site")) failInput(name, atLine(s.line), "expected 'End Site', got 'End " + std::string(s.text.substr(0, 40)) + "'");
+            if (top.endSite) failInput(name, atLine(t.line), "End Site inside an End Site");
+            p += 2;
+            BvhJoint j;
+            j.name = "End Site";
+            j.endSite = true;
+            j.parent = open.back();
+            j.firstChannel = channelTotal;
+            bvh.joints.push_back(std::move(j));
+            expectBrace();
+            open.push_back(int(bvh.joints.size()) - 1);
+        } else if (w == "}") {
+            open.pop_back();
+            ++p;
+        } else {
+            failInput(name, atLine(t.line), "unexpected " + quoted(w) + " in the hierarchy");
+        }
+    }
+    if (motionLine == lines.size())
+        failInput(name, atLine(lastLine), "no MOTION section (the file ends after the hierarchy)");
+    if (!open.empty())
+        failInput(name, atLine(long(motionLine + 1)),
+                  "hierarchy not closed before MOTION: missing '}' for " + bvh.joints[std::size_t(open.back())].name);
+    if (bvh.joints.empty()) failInput(name, atLine(long(motionLine + 1)), "no ROOT joint before MOTION");
+    if (channelTotal == 0) failInput(name, atLine(long(motionLine + 1)), "the hierarchy has no channels");
+
+    // ---- MOTION header ---------------------------------------------------------------------
+    std::size_t li = motionLine + 1;
+    auto nextNonBlank = [&]() {
+        while (li < lines.size()) {
+            splitWords(lines[li], words);
+            if (!words.empty()) return true;
+            ++li;
+        }
+        return false;
+    };
+    // "Frames: N", "Frames N", "Frames:N"; "Frame Time: t", "Frame Time t".
+    auto valueAfter = [&](std::string_view line, std::size_t keyLength) {
+        std::string_view rest = line;
+        while (!rest.empty() && isSpace(rest.front())) rest.remove_prefix(1);
+        rest.remove_prefix(std::min(keyLength, rest.size()));
+        while (!rest.empty() && (isSpace(rest.front()) || rest.front() == ':')) rest.remove_prefix(1);
+        while (!rest.empty() && isSpace(rest.back())) rest.remove_suffix(1);
+        return rest;
+    };
+    auto startsWithKey = [&](std::string_view key) {
+        std::string_view s = lines[li];
+        while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+        return s.size() >= key.size() && equalsNoCase(s.substr(0, key.size()), key);
+    };
+    if (!nextNonBlank() || !startsWithKey("Frames"))
+        failInput(name, atLine(long(std::min(li, lines.size() - 1) + 1)), "missing 'Frames:' after MOTION");
+    const long framesLine = long(li + 1);
+    const std::string_view framesText = valueAfter(lines[li], 6);
+    long long declared = -1;
+    {
+        const auto [ptr, ec] = std::from_chars(framesText.data(), framesText.data() + framesText.size(), declared);
+        if (ec != std::errc() || ptr != framesText.data() + framesText.size() || declared < 0)
+            failInput(name, atLine(framesLine), "Frames: " + quoted(framesText) + " is not a frame count");
+    }
+    if (declared == 0) failInput(name, atLine(framesLine), "Frames: 0, the take has no motion");
+    ++li;
+    if (!nextNonBlank() || !startsWithKey("Frame Time"))
+        failInput(name, atLine(long(std::min(li, lines.size() - 1) + 1)), "missing 'Frame Time:' after Frames:");
+    const long frameTimeLine = long(li + 1);
+    {
+        std::string_view s = lines[li];
+        while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+        s.remove_prefix(5);  // "Frame"
+        while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+        const std::string_view ft = valueAfter(s, 4);  // "Time"
+        double frameTime = 0;
+        if (!parseNumber(ft, frameTime))
+            failInput(name, atLine(frameTimeLine), "Frame Time " + quoted(ft) + " is not a number");
+        if (!(frameTime > 0))
+            failInput(name, atLine(frameTimeLine), "Frame Time must be positive, got " + std::string(ft));
+        bvh.frameTime = frameTime;
+    }
+    ++li;
+
+    // Reject hostile counts before allocating: every value needs at least a digit and a
+    // separator, so the rest of the text bounds how many frames it can hold.
+    const std::size_t dataStart = li < lines.size() ? std::size_t(lines[li].data() - text.data()) : text.size();
+    const double bytesLeft = double(text.size() - dataStart);
+    const double maxFrames = std::floor((bytesLeft + 1.0) / (2.0 * channelTotal));
+    // A count a little above the bound is a truncated file (reported below as fewer frames
+    // than declared); far above it, the header itself is wrong.
+    if (double(declared) > 2.0 * maxFrames + 1000.0)
+        failInput(name, atLine(framesLine),
+                  "Frames: " + std::to_string(declared) + " is more than the file can hold (" +
+                      std::to_string(std::size_t(bytesLeft)) + " bytes of motion data hold at most " +
+                      std::to_string((long long)maxFrames) + " frames of " + std::to_string(channelTotal) + " values)");
+    if (double(declared) * bvh.frameTime > kMaxTakeSeconds)
+        failInput(name, atLine(framesLine),
+                  "Frames: " + std::to_string(declared) + " at Frame Time " + std::to_string(bvh.frameTime) +
+                      " s is longer than 48 hours");
+
+    // ---- frames: one line each ------------------------------------------------------------
+    bvh.values.resize(channelTotal, Eigen::Index(std::min<double>(double(declared), maxFrames)));
+    for (long long f = 0; f < declared; ++f, ++li) {
+        if (!nextNonBlank())
+            failInput(name, atLine(lastLine),
+                      "only " + std::to_string(f) + " frames, fewer than the " + std::to_string(declared) +
+                          " declared by Frames: at line " + std::to_string(framesLine));
+        const long line = long(li + 1);
+        if (long(words.size()) != channelTotal)
+            failInput(name, atLine(line),
+                      "frame " + std::to_string(f) + " has " + std::to_string(words.size()) + " values, expected " +
+                          std::to_string(channelTotal) + " (one per channel of the hierarchy)");
+        if (f >= bvh.values.cols())  // cannot happen by the size bound above; never write past it
+            failInput(name, atLine(line), "more frames than the file size allows");
+        for (int c = 0; c < channelTotal; ++c) {
+            double v;
+            if (!parseNumber(words[std::size_t(c)], v))
+                failInput(name, atField(line, c + 1),
+                          quoted(words[std::size_t(c)]) + " is not a number (frame " + std::to_string(f) + ")");
+            bvh.values(c, Eigen::Index(f)) = v;
+        }
+    }
+    if (nextNonBlank())
+        failInput(name, atLine(long(li + 1)),
+                  "more motion lines than the " + std::to_string(declared) + " frames declared by Frames: at line " +
+                      std::to_string(framesLine));
+    return bvh;
+}
+
+Bvh readBvh(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) failInput(path, "", "cannot open BVH file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) failInput(path, "", "read error");
+    return parseBvh(ss.str(), path);
+}
+
+std::string formatBvh(const Bvh& bvh) {
+    std::string out = "HIERARCHY\n";
+    // Depth of each joint, to indent and to close braces when the walk goes back up.
+    std::vector<int> depth(bvh.joints.size(), 0);
+    std::vector<int> open;
+    auto closeTo = [&](int d) {
+        while (int(open.size()) > d) {
+            out += std::string(open.size() - 1, '\t') + "}\n";
+            open.pop_back();
+        }
+    };
+    for (std::size_t i = 0; i < bvh.joints.size(); ++i) {
+        const BvhJoint& j = bvh.joints[i];
+        depth[i] = j.parent < 0 ? 0 : depth[std::size_t(j.parent)] + 1;
+        closeTo(depth[i]);
+        const std::string ind(std::size_t(depth[i]), '\t');
+        if (j.endSite) out += ind + "End Site\n";
+        else out += ind + (j.parent < 0 ? "ROOT " : "JOINT ") + j.name + "\n";
+        out += ind + "{\n";
+        out += ind + "\tOFFSET " + formatFixed(j.offset.x()) + " " + formatFixed(j.offset.y()) + " " +
+               formatFixed(j.offset.z()) + "\n";
+        if (!j.endSite) {
+            out += ind + "\tCHANNELS " + std::to_string(j.channels.size());
+            for (BvhChannel c : j.channels) out += std::string(" ") + channelName(c);
+            out += "\n";
+        }
+        open.push_back(int(i));
+    }
+    closeTo(0);
+    out += "MOTION\nFrames: " + std::to_string(bvh.frames()) + "\n";
+    char buf[64];
+    const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, bvh.frameTime);
+    out += "Frame Time: " + std::string(buf, ec == std::errc() ? ptr : buf) + "\n";
+    out.reserve(out.size() + std::size_t(bvh.values.size()) * 11);
+    for (Eigen::Index f = 0; f < bvh.frames(); ++f) {
+        for (Eigen::Index c = 0; c < bvh.values.rows(); ++c) {
+            if (c) out += ' ';
+            char v[64];
+            double x = bvh.values(c, f);
+            if (!std::isfinite(x)) x = 0;
+            const auto [e, err] = std::to_chars(v, v + sizeof v, x, std::chars_format::fixed, 6);
+            out.append(v, err == std::errc() ? e : v);
+        }
+        out += '\n';
+    }
+    return out;
+}
+
+void writeBvh(const std::string& path, const Bvh& bvh) {
+    const std::string text = formatBvh(bvh);
+    writeFileAtomically(path, [&](std::ostream& os) { os.write(text.data(), std::streamsize(text.size())); });
+}
+
+std::vector<std::string> jointNames(const Bvh& bvh) {
+    std::vector<std::string> names;
+    for (const BvhJoint& j : bvh.joints)
+        if (!j.endSite) names.push_back(j.name);
+    return names;
+}
+
+int findJoint(const Bvh& bvh, const std::string& name) {
+    for (std::size_t i = 0; i < bvh.joints.size(); ++i)
+        if (!bvh.joints[i].endSite && equalsNoCase(bvh.joints[i].name, name)) return int(i);
+    const std::vector<std::string> names = jointNames(bvh);
+    std::string list;
+    for (std::size_t i = 0; i < names.size() && i < 8; ++i) list += (i ? ", " : "") + names[i];
+    if (names.size() > 8) list += ", ... (" + std::to_string(names.size()) + " joints)";
+    failInput(bvh.source, "", "no joint named '" + name + "' (joints: " + list + ")");
+}
+
+Eigen::Quaterniond localRotation(const Bvh& bvh, int joint, Eigen::Index frame) {
+    const BvhJoint& j = bvh.joints.at(std::size_t(joint));
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    for (std::size_t k = 0; k < j.channels.size(); ++k) {
+        const int axis = rotationAxis(j.channels[k]);
+        if (axis < 0) continue;
+        const double angle = bvh.values(j.firstChannel + Eigen::Index(k), frame) * kDegree;
+        q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::Unit(axis)));
+    }
+    return q;
+}
+
+std::vector<Eigen::Quaterniond> globalOrientations(const Bvh& bvh, int joint) {
+    std::vector<int> chain;  // root first
+    for (int j = joint; j >= 0; j = bvh.joints.at(std::size_t(j)).parent) chain.push_back(j);
+    std::reverse(chain.begin(), chain.end());
+    std::vector<Eigen::Quaterniond> out(std::size_t(bvh.frames()));
+    for (Eigen::Index f = 0; f < bvh.frames(); ++f) {
+        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+        for (int j : chain) q = q * localRotation(bvh, j, f);
+        out[std::size_t(f)] = q.normalized();
+    }
+    makeHemisphereContinuous(out);
+    return out;
+}
+
+std::vector<Eigen::Quaterniond> relativeOrientations(const Bvh& bvh, int joint, int reference) {
+    std::vector<Eigen::Quaterniond> a = globalOrientations(bvh, joint);
+    const std::vector<Eigen::Quaterniond> r = globalOrientations(bvh, reference);
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] = (r[i].conjugate() * a[i]).normalized();
+    makeHemisphereContinuous(a);
+    return a;
+}
+
+MotionTrack headMotion(const Bvh& bvh, const std::string& joint, const std::string& relativeTo, double rate) {
+    const int j = findJoint(bvh, joint);
+    std::vector<Eigen::Quaterniond> q;
+    std::string what = bvh.joints[std::size_t(j)].name;
+    if (relativeTo.empty()) {
+        q = globalOrientations(bvh, j);
+    } else {
+        const int r = findJoint(bvh, relativeTo);
+        q = relativeOrientations(bvh, j, r);
+        what += " relative to " + bvh.joints[std::size_t(r)].name;
+    }
+    if (!(rate > 0) || !std::isfinite(rate)) failInput(bvh.source, "", "motion rate must be positive");
+    // A hostile rate (or a hand-built Bvh) must not allocate without bound.
+    const double outFrames = bvh.duration() * rate;
+    if (outFrames > kMaxTakeSeconds * kMotionRate)
+        failInput(bvh.source, "", "take too long to resample to " + std::to_string(rate) + " Hz");
+    if (outFrames > 1e5 && outFrames > 1000.0 * double(bvh.frames()))
+        failInput(bvh.source, "", "Frame Time " + std::to_string(bvh.frameTime) + " s is too coarse to resample to " +
+                                      std::to_string(rate) + " Hz");
+    const std::vector<Eigen::Quaterniond> resampled = resampleSlerp(q, bvh.rate(), rate);
+    MotionTrack track;
+    track.rate = rate;
+    track.rotvec = relativeRotvecs(resampled, meanOrientation(resampled));
+    track.valid.assign(resampled.size(), 1);
+    track.source = bvh.source + ":" + what;
+    return track;
+}
+
+Bvh headSkeletonBvh(const MotionTrack& head) {
+    Bvh bvh;
+    bvh.source = head.source;
+    bvh.frameTime = head.rate > 0 ? 1.0 / head.rate : 0.01;
+    using C = BvhChannel;
+    const std::vector<C> zyx = {C::Zrotation, C::Yrotation, C::Xrotation};
+    auto add = [&](const char* name, int parent, Eigen::Vector3d offset, std::vector<C> channels, bool endSite = false) {
+        BvhJoint j;
+        j.name = name;
+        j.parent = parent;
+        j.offset = offset;
+        j.channels = std::move(channels);
+        j.endSite = endSite;
+        j.firstChannel = bvh.joints.empty() ? 0
+                                            : bvh.joints.back().firstChannel + int(bvh.joints.back().channels.size());
+        bvh.joints.push_back(std::move(j));
+    };
+    add("Hips", -1, {0, 0, 0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Yrotation, C::Xrotation});
+    add("Spine", 0, {0, 10, 0}, zyx);
+    add("Neck", 1, {0, 45, 0}, zyx);
+    add("Head", 2, {0, 10, 0}, zyx);
+    add("End Site", 3, {0, 18, 0}, {}, true);
+    const Eigen::Index frames = head.frames();
+    bvh.values = Eigen::MatrixXd::Zero(15, frames);
+    const EulerOrder order = eulerOrder("ZYX");
+    for (Eigen::Index f = 0; f < frames; ++f) {
+        bvh.values(1, f) = 100.0;  // hips 1 m above the floor
+        const bool ok = (std::size_t(f) >= head.valid.size() || head.valid[std::size_t(f)]) && head.rotvec.col(f).allFinite();
+        if (!ok) continue;
+        const Eigen::Vector3d e = eulerFromMatrix(matrixFromRotvec(head.rotvec.col(f)), order) / kDegree;
+        bvh.values.block<3, 1>(12, f) = e;
+    }
+    return bvh;
+}
+
+}  // namespace headmotion

@@ -1,0 +1,390 @@
+#include "headmotion/markers.h"
+
+#include "headmotion/error.h"
+#include "headmotion/rotation.h"
+#include "headmotion/table.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace headmotion {
+
+namespace {
+
+std::string readText(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) failInput(path, "", "no such file");
+    if (std::filesystem::is_directory(path, ec)) failInput(path, "", "is a folder, not a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) failInput(path, "", "cannot open");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// File line of each data row, skipping blank and '#' lines as parseCsv does (first kept line
+// is the header). Falls back to row + 2 if the counts disagree.
+std::vector<long> dataLineNumbers(const std::string& text, Eigen::Index rows) {
+    std::vector<long> lines;
+    std::size_t pos = 0;
+    long lineNo = 0;
+    bool header = false;
+    while (pos < text.size()) {
+        std::size_t nl = text.find('\n', pos);
+        if (nl == std::string::npos) nl = text.size();
+        ++lineNo;
+        std::size_t b = pos;
+        while (b < nl && (text[b] == ' ' || text[b] == '\t' || text[b] == '\r')) ++b;
+        const bool skip = b == nl || text[b] == '#';
+        if (!skip) {
+            if (header) lines.push_back(lineNo);
+            header = true;
+        }
+        pos = nl + 1;
+    }
+    if (Eigen::Index(lines.size()) != rows) {
+        lines.resize(std::size_t(rows));
+        for (Eigen::Index r = 0; r < rows; ++r) lines[std::size_t(r)] = long(r + 2);
+    }
+    return lines;
+}
+
+std::string lowerTrim(const std::string& s) {
+    std::string out;
+    for (char c : s)
+        if (c != ' ' && c != '\t' && c != '"') out += char(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+}
+
+int findColumn(const Table& table, const std::string& name) {
+    for (std::size_t i = 0; i < table.columns.size(); ++i)
+        if (lowerTrim(table.columns[i]) == name) return int(i);
+    return -1;
+}
+
+std::string headerList(const Table& table) {
+    std::string s;
+    for (std::size_t i = 0; i < table.columns.size() && i < 8; ++i) s += (i ? "," : "") + table.columns[i];
+    if (table.columns.size() > 8) s += ",...";
+    return s;
+}
+
+std::string number(double v, int decimals = 3) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+// Checks the time column (finite, strictly increasing) and returns it with the median step.
+std::vector<double> checkedTimes(const Table& table, int column, const std::string& name,
+                                 const std::vector<long>& lines, double& medianStep) {
+    const Eigen::Index rows = table.rows.rows();
+    std::vector<double> times(static_cast<std::size_t>(rows));
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        const double t = table.rows(r, column);
+        if (!std::isfinite(t))
+            failInput(name, atField(lines[std::size_t(r)], column + 1), "time is " + std::string(std::isnan(t) ? "NaN" : "infinite"));
+        if (r > 0 && !(t > times[std::size_t(r - 1)]))
+            failInput(name, atField(lines[std::size_t(r)], column + 1),
+                      "time " + number(t, 6) + " does not increase (previous row " + number(times[std::size_t(r - 1)], 6) + ")");
+        times[std::size_t(r)] = t;
+    }
+    if (rows < 2) {
+        medianStep = 0;
+        return times;
+    }
+    std::vector<double> steps(std::size_t(rows - 1));
+    for (std::size_t i = 1; i < times.size(); ++i) steps[i - 1] = times[i] - times[i - 1];
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    medianStep = steps[steps.size() / 2];
+    return times;
+}
+
+// Resamples per-row orientations onto t0 + k/rate. `usable` rows carry a rotation; others
+// are skipped by the interpolation and mask the output frames around them, as do time jumps
+// longer than maxJump.
+MotionTrack resampleRows(const std::vector<double>& times, const std::vector<Eigen::Quaterniond>& rowQuats,
+                         const std::vector<uint8_t>& usable, double medianStep, double rate, double maxJump,
+                         const std::string& name) {
+    if (!(rate > 0) || !std::isfinite(rate)) failInput(name, "", "motion rate must be positive");
+    const std::size_t rows = times.size();
+    const double step = rows > 1 ? medianStep : 1.0 / rate;
+    const double span = times.back() - times.front() + step;
+    if (span > kMaxTakeSeconds || span * rate > kMaxTakeSeconds * kMotionRate)
+        failInput(name, "", "time column spans " + number(span, 1) + " s, more than 48 hours at " + number(rate, 0) + " Hz");
+    const Eigen::Index n = std::max<Eigen::Index>(1, Eigen::Index(std::floor(span * rate + 1e-6)));
+    // Upsampling by more than 1000x is not a motion file but a time column gone wrong.
+    if (n > 100000 && double(n) > 1000.0 * double(rows))
+        failInput(name, "", "time column spans " + number(span, 1) + " s for only " + std::to_string(rows) + " rows");
+
+    MotionTrack track;
+    track.rate = rate;
+    track.source = name;
+    track.startSeconds = times.front();
+    std::vector<Eigen::Quaterniond> out;
+    track.valid.assign(std::size_t(n), 0);
+
+    bool steady = Eigen::Index(rows) == n;
+    for (std::size_t i = 1; i < rows && steady; ++i)
+        steady = std::abs((times[i] - times[i - 1]) * rate - 1.0) < 1e-6;
+    if (steady) {
+        // Already on the grid: copy, so a file at the target rate comes back unchanged.
+        out = rowQuats;
+        for (std::size_t i = 0; i < rows; ++i) track.valid[i] = usable[i];
+    } else {
+        std::vector<double> tu;
+        std::vector<Eigen::Quaterniond> qu;
+        for (std::size_t i = 0; i < rows; ++i)
+            if (usable[i]) {
+                tu.push_back(times[i]);
+                qu.push_back(rowQuats[i]);
+            }
+        std::vector<double> outTimes(static_cast<std::size_t>(n));
+        for (Eigen::Index k = 0; k < n; ++k) outTimes[std::size_t(k)] = times.front() + double(k) / rate;
+        if (qu.empty()) {
+            out.assign(std::size_t(n), Eigen::Quaterniond::Identity());
+        } else {
+            out = resampleSlerpAt(tu, qu, outTimes);
+        }
+        std::size_t i = 0;
+        for (Eigen::Index k = 0; k < n; ++k) {
+            const double t = outTimes[std::size_t(k)];
+            while (i + 1 < rows && times[i + 1] <= t + 1e-9) ++i;
+            bool ok;
+            if (std::abs(t - times[i]) <= 1e-9) ok = usable[i];
+            else if (i + 1 < rows) ok = usable[i] && usable[i + 1] && times[i + 1] - times[i] <= maxJump;
+            else ok = usable[i] && t - times[i] <= step + 1e-9;
+            track.valid[std::size_t(k)] = ok;
+        }
+    }
+    makeHemisphereContinuous(out);
+    track.rotvec = rotvecsFromQuats(out);
+    return track;
+}
+
+MotionTrack rotationTrack(const Table& table, const std::string& name, const std::vector<long>& lines, double rate) {
+    const int ct = findColumn(table, "time");
+    const int cx = findColumn(table, "rx"), cy = findColumn(table, "ry"), cz = findColumn(table, "rz");
+    if (ct < 0 || cx < 0 || cy < 0 || cz < 0)
+        failInput(name, atLine(1), "a rotation CSV needs columns time,rx,ry,rz (header: " + headerList(table) + ")");
+    const Eigen::Index rows = table.rows.rows();
+    if (rows == 0) failInput(name, "", "no data rows after the header");
+    double medianStep = 0;
+    const std::vector<double> times = checkedTimes(table, ct, name, lines, medianStep);
+    // A "valid" column (as writeMotionTable writes) masks rows; masked rows may hold NaN.
+    const int cv = findColumn(table, "valid");
+    std::vector<uint8_t> usable(static_cast<std::size_t>(rows), 1);
+    std::vector<Eigen::Quaterniond> q(static_cast<std::size_t>(rows), Eigen::Quaterniond::Identity());
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        if (cv >= 0) {
+            const double flag = table.rows(r, cv);
+            if (flag != 0 && flag != 1)
+                failInput(name, atField(lines[std::size_t(r)], cv + 1), "valid must be 0 or 1");
+            if (flag == 0) {
+                usable[std::size_t(r)] = 0;
+                continue;
+            }
+        }
+        Eigen::Vector3d v;
+        const int cols[3] = {cx, cy, cz};
+        for (int a = 0; a < 3; ++a) {
+            v[a] = table.rows(r, cols[a]);
+            if (!std::isfinite(v[a]))
+                failInput(name, atField(lines[std::size_t(r)], cols[a] + 1),
+                          table.columns[std::size_t(cols[a])] + " is " + (std::isnan(v[a]) ? "NaN or empty" : "infinite"));
+        }
+        q[std::size_t(r)] = quatFromRotvec(v);
+    }
+    const double maxJump = std::max(kMaxInterpolatedGapSeconds, 1.5 * medianStep) + 1e-9;
+    // Keep the file's values exactly when no resampling is needed.
+    MotionTrack track = resampleRows(times, q, usable, medianStep, rate, maxJump, name);
+    bool copied = track.frames() == rows;
+    for (Eigen::Index r = 1; r < rows && copied; ++r)
+        copied = std::abs((times[std::size_t(r)] - times[std::size_t(r - 1)]) * rate - 1.0) < 1e-6;
+    if (copied)
+        for (Eigen::Index r = 0; r < rows; ++r) {
+            if (usable[std::size_t(r)]) track.rotvec.col(r) << table.rows(r, cx), table.rows(r, cy), table.rows(r, cz);
+            else track.rotvec.col(r).setZero();
+        }
+    return track;
+}
+
+}  // namespace
+
+bool isRotationTable(const Table& table) {
+    return findColumn(table, "rx") >= 0 && findColumn(table, "ry") >= 0 && findColumn(table, "rz") >= 0;
+}
+
+MotionTrack parseRotationCsv(const std::string& text, const std::string& name, double rate) {
+    const Table table = parseCsv(text, name);
+    return rotationTrack(table, name, dataLineNumbers(text, table.rows.rows()), rate);
+}
+
+MotionTrack readRotationCsv(const std::string& path, double rate) { return parseRotationCsv(readText(path), path, rate); }
+
+Eigen::Matrix3d kabschRotation(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
+    const Eigen::Matrix3d h = to * from.transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    // Reflection fix: flip the weakest axis when U V^T would be a reflection.
+    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
+    return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+std::string describe(const MarkerGap& gap) {
+    const double length = gap.endSeconds - gap.startSeconds;
+    return "marker " + std::to_string(gap.marker + 1) + ": " + std::to_string(gap.rows) + " rows (" +
+           number(length, 3) + " s) missing from " + number(gap.startSeconds, 3) + " s (line " +
+           std::to_string(gap.firstLine) + "), " + (gap.interpolated ? "interpolated" : "not interpolated");
+}
+
+MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name, double rate) {
+    const Table table = parseCsv(text, name);
+    const Eigen::Index rows = table.rows.rows();
+    const std::vector<long> lines = dataLineNumbers(text, rows);
+    const int cols = int(table.columns.size());
+    int ct = findColumn(table, "time");
+    if (ct < 0) ct = 0;
+    if (ct != 0) failInput(name, atLine(1), "the first column of a marker CSV must be time (header: " + headerList(table) + ")");
+    const int coords = cols - 1;
+    if (coords % 3 != 0)
+        failInput(name, atLine(1), std::to_string(coords) + " columns after time is not x,y,z per marker (not a multiple of 3)");
+    const int markers = coords / 3;
+    if (markers < 3)
+        failInput(name, atLine(1), "only " + std::to_string(markers) + " marker(s) (" + std::to_string(coords) +
+                                       " columns after time); a head rotation needs at least 3 markers");
+    if (rows == 0) failInput(name, "", "no data rows after the header");
+
+    MarkerMotion result;
+    result.markers = markers;
+    double medianStep = 0;
+    const std::vector<double> times = checkedTimes(table, 0, name, lines, medianStep);
+    const double step = rows > 1 ? medianStep : 1.0 / rate;
+    result.inputRate = rows > 1 ? 1.0 / medianStep : 0.0;
+
+    // positions[m] is 3 x rows; present(m, r) after gap filling.
+    std::vector<Eigen::Matrix3Xd> positions(std::size_t(markers), Eigen::Matrix3Xd(3, rows));
+    Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic> present(markers, rows);
+    for (int m = 0; m < markers; ++m)
+        for (Eigen::Index r = 0; r < rows; ++r) {
+            const Eigen::Vector3d p = table.rows.block<1, 3>(r, 1 + 3 * m).transpose();
+            positions[std::size_t(m)].col(r) = p;
+            present(m, r) = p.allFinite();
+        }
+
+    for (int m = 0; m < markers; ++m) {
+        Eigen::Index r = 0;
+        while (r < rows) {
+            if (present(m, r)) {
+                ++r;
+                continue;
+            }
+            Eigen::Index e = r;
+            while (e < rows && !present(m, e)) ++e;  // [r, e) missing
+            MarkerGap gap;
+            gap.marker = m;
+            gap.firstRow = r;
+            gap.rows = e - r;
+            gap.firstLine = lines[std::size_t(r)];
+            gap.startSeconds = times[std::size_t(r)];
+            gap.endSeconds = times[std::size_t(e - 1)] + step;
+            const bool bounded = r > 0 && e < rows;
+            if (bounded && gap.endSeconds - gap.startSeconds <= kMaxInterpolatedGapSeconds + 1e-9) {
+                const double t0 = times[std::size_t(r - 1)], t1 = times[std::size_t(e)];
+                const Eigen::Vector3d p0 = positions[std::size_t(m)].col(r - 1), p1 = positions[std::size_t(m)].col(e);
+                for (Eigen::Index k = r; k < e; ++k) {
+                    const double u = (times[std::size_t(k)] - t0) / (t1 - t0);
+                    positions[std::size_t(m)].col(k) = (1 - u) * p0 + u * p1;
+                    present(m, k) = 1;
+                }
+                gap.interpolated = true;
+            }
+            result.gaps.push_back(gap);
+            r = e;
+        }
+    }
+
+    // Reference: mean shape of the complete rows, refined by generalised Procrustes.
+    std::vector<Eigen::Index> complete;
+    for (Eigen::Index r = 0; r < rows; ++r)
+        if (present.col(r).cast<int>().sum() == markers) complete.push_back(r);
+    if (complete.empty())
+        failInput(name, "", "no row has all " + std::to_string(markers) + " markers, so there is no reference shape");
+    auto frame = [&](Eigen::Index r) {
+        Eigen::Matrix3Xd x(3, markers);
+        for (int m = 0; m < markers; ++m) x.col(m) = positions[std::size_t(m)].col(r);
+        return x;
+    };
+    auto centred = [](Eigen::Matrix3Xd x) {
+        x.colwise() -= x.rowwise().mean();
+        return x;
+    };
+    Eigen::Matrix3Xd reference = Eigen::Matrix3Xd::Zero(3, markers);
+    for (Eigen::Index r : complete) reference += centred(frame(r));
+    reference /= double(complete.size());
+    for (int iteration = 0; iteration < 3; ++iteration) {
+        Eigen::Matrix3Xd next = Eigen::Matrix3Xd::Zero(3, markers);
+        for (Eigen::Index r : complete) {
+            const Eigen::Matrix3Xd x = centred(frame(r));
+            next += kabschRotation(reference, x).transpose() * x;
+        }
+        reference = centred(next / double(complete.size()));
+    }
+    {
+        Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(reference);
+        const Eigen::Vector3d s = svd.singularValues();
+        if (!(s[1] > 1e-9 * s[0]))
+            failInput(name, "", "the markers are (nearly) collinear, their rotation is not defined");
+    }
+    result.reference = reference;
+
+    // Per-row rotation from the markers present in that row.
+    std::vector<Eigen::Quaterniond> rowQuats(std::size_t(rows), Eigen::Quaterniond::Identity());
+    std::vector<uint8_t> usable(std::size_t(rows), 0);
+    std::vector<int> subset;
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        subset.clear();
+        for (int m = 0; m < markers; ++m)
+            if (present(m, r)) subset.push_back(m);
+        if (int(subset.size()) < 3) {
+            ++result.maskedRows;
+            continue;
+        }
+        Eigen::Matrix3Xd a(3, subset.size()), b(3, subset.size());
+        for (std::size_t k = 0; k < subset.size(); ++k) {
+            a.col(Eigen::Index(k)) = reference.col(subset[k]);
+            b.col(Eigen::Index(k)) = positions[std::size_t(subset[k])].col(r);
+        }
+        a = centred(a);
+        b = centred(b);
+        Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(a);
+        if (!(svd.singularValues()[1] > 1e-6 * svd.singularValues()[0])) {
+            ++result.maskedRows;  // the markers left are collinear
+            continue;
+        }
+        rowQuats[std::size_t(r)] = quatFromMatrix(kabschRotation(a, b));
+        usable[std::size_t(r)] = 1;
+    }
+
+    const double maxJump = std::max(kMaxInterpolatedGapSeconds, 1.5 * step) + 1e-9;
+    MotionTrack raw = resampleRows(times, rowQuats, usable, step, rate, maxJump, name);
+    // Relative to the take's mean orientation, as for BVH.
+    std::vector<Eigen::Quaterniond> q = quatsFromRotvecs(raw.rotvec);
+    raw.rotvec = relativeRotvecs(q, meanOrientation(q, raw.valid));
+    for (Eigen::Index k = 0; k < raw.frames(); ++k)
+        if (!raw.valid[std::size_t(k)]) raw.rotvec.col(k).setZero();
+    result.track = std::move(raw);
+    return result;
+}
+
+MarkerMotion readMarkerMotion(const std::string& path, double rate) { return parseMarkerMotion(readText(path), path, rate); }
+
+MotionTrack readMarkerCsv(const std::string& path, double rate) { return readMarkerMotion(path, rate).track; }
+
+}  // namespace headmotion

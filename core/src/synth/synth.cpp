@@ -1,0 +1,410 @@
+#include "headmotion/synth.h"
+
+#include "headmotion/audio.h"
+#include "headmotion/bvh.h"
+#include "headmotion/error.h"
+#include "headmotion/motion.h"
+#include "headmotion/table.h"
+
+#include <fcntl.h>
+#include <samplerate.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace headmotion {
+
+namespace {
+
+// splitmix64: tiny, fast, and the same on every platform (std:: distributions are not).
+class Rng {
+public:
+    explicit Rng(uint64_t seed) : state_(seed) {}
+    uint64_t next() {
+        uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+    double uniform(double a, double b) { return a + (b - a) * uniform(); }
+    int pick(int n) { return int(uniform() * n) % n; }
+    double normal() {  // Box-Muller, one value per call
+        const double u1 = 1.0 - uniform(), u2 = uniform();
+        return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    }
+
+private:
+    uint64_t state_;
+};
+
+template <std::size_t N>
+const char* pickWord(Rng& rng, const std::array<const char*, N>& words) {
+    return words[std::size_t(rng.pick(int(N)))];
+}
+
+std::string makeSentence(Rng& rng) {
+    static constexpr std::array<const char*, 16> determiners = {
+        "The", "A", "My", "Our", "That", "This", "Every", "Her", "His", "Their", "One", "Some", "No", "Your", "Each", "Another"};
+    static constexpr std::array<const char*, 24> adjectives = {
+        "quiet", "bright", "old", "little", "careful", "strange", "heavy", "gentle", "tired", "clever", "yellow",
+        "distant", "patient", "noisy", "curious", "silver", "broken", "famous", "simple", "narrow", "happy",
+        "sudden", "ancient", "wooden"};
+    static constexpr std::array<const char*, 28> nouns = {
+        "teacher", "river", "engine", "garden", "window", "doctor", "letter", "mountain", "student", "kitchen",
+        "painter", "village", "question", "machine", "forest", "singer", "market", "bridge", "morning", "story",
+        "captain", "library", "island", "neighbour", "picture", "station", "farmer", "problem"};
+    static constexpr std::array<const char*, 24> verbs = {
+        "found", "crossed", "remembered", "followed", "carried", "opened", "noticed", "painted", "visited",
+        "described", "repaired", "watched", "explained", "answered", "cleaned", "measured", "borrowed", "built",
+        "ignored", "discovered", "finished", "changed", "defended", "reached"};
+    static constexpr std::array<const char*, 16> endings = {
+        "before the rain started", "after a long day", "without saying a word", "on the other side of town",
+        "late in the evening", "for the very first time", "just as we expected", "in the middle of winter",
+        "with great care", "near the old station", "while everyone was watching", "at the end of the summer",
+        "as quickly as possible", "in a hurry", "without any help", "once again"};
+    static constexpr std::array<const char*, 8> openers = {
+        "Well,", "Honestly,", "You know,", "Actually,", "So,", "Yesterday,", "Of course,", "I think"};
+    std::string s;
+    const int form = rng.pick(5);
+    if (form == 0) s += std::string(pickWord(rng, openers)) + " ";
+    std::string det = pickWord(rng, determiners);
+    if (form == 0) det[0] = char(std::tolower(static_cast<unsigned char>(det[0])));
+    if (form == 1) {
+        s += "Did ";
+        det[0] = char(std::tolower(static_cast<unsigned char>(det[0])));
+    }
+    s += det + " " + pickWord(rng, adjectives) + " " + pickWord(rng, nouns) + " ";
+    if (form == 1) return s + "really notice the " + pickWord(rng, nouns) + "?";
+    s += std::string(pickWord(rng, verbs)) + " the " + pickWord(rng, adjectives) + " " + pickWord(rng, nouns);
+    if (form >= 2) s += std::string(", ") + pickWord(rng, endings);
+    if (form == 4) s += std::string(", and then ") + pickWord(rng, verbs) + " the " + pickWord(rng, nouns);
+    s += rng.pick(6) == 0 ? "!" : ".";
+    return s;
+}
+
+// Runs a program with argv, stdin/stdout/stderr on /dev/null; exit status, or -1.
+int runQuiet(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid = 0;
+    const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) return -1;
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Drops leading and trailing near-silence so a segment starts and ends with speech.
+std::vector<float> trimSilence(const std::vector<float>& x) {
+    constexpr float threshold = 1e-3f;
+    std::size_t b = 0, e = x.size();
+    while (b < e && std::abs(x[b]) <= threshold) ++b;
+    while (e > b && std::abs(x[e - 1]) <= threshold) --e;
+    return std::vector<float>(x.begin() + std::ptrdiff_t(b), x.begin() + std::ptrdiff_t(e));
+}
+
+std::vector<float> espeakUtterance(const SynthOptions& options, const std::string& tmpWav, const std::string& voice,
+                                   int speed, int pitch, const std::string& sentence) {
+    const int rc = runQuiet({options.espeakProgram, "-w", tmpWav, "-v", voice, "-s", std::to_string(speed), "-p",
+                             std::to_string(pitch), sentence});
+    if (rc != 0)
+        throw std::runtime_error(options.espeakProgram + " failed (exit " + std::to_string(rc) + ") on: " + sentence);
+    const Signal s = mixToMono(readAudio(tmpWav));
+    if (s.rate == options.sampleRate) return trimSilence(s.samples);
+    // Medium-quality sinc (97 dB, 90 % band) is plenty for a synthetic voice and five times
+    // faster than the best converter that audio.h uses: it keeps 30 minutes under a minute.
+    std::vector<float> out(std::size_t(double(s.samples.size()) * options.sampleRate / s.rate) + 64);
+    SRC_DATA d{};
+    d.data_in = s.samples.data();
+    d.input_frames = long(s.samples.size());
+    d.data_out = out.data();
+    d.output_frames = long(out.size());
+    d.src_ratio = double(options.sampleRate) / s.rate;
+    const int err = src_simple(&d, SRC_SINC_MEDIUM_QUALITY, 1);
+    if (err != 0) throw std::runtime_error(std::string("synth: resampling failed: ") + src_strerror(err));
+    out.resize(std::size_t(d.output_frames_gen));
+    return trimSilence(out);
+}
+
+// Stand-in voice: voiced syllables with a declining F0 and two-formant harmonic spectra.
+std::vector<float> builtinUtterance(Rng& rng, int rate, int speed, int pitch, const std::string& sentence) {
+    static constexpr std::array<std::array<double, 2>, 6> vowels = {
+        {{730, 1090}, {270, 2290}, {300, 870}, {530, 1840}, {570, 840}, {640, 1190}}};
+    int words = 1;
+    for (char c : sentence) words += c == ' ';
+    const int syllables = std::max(2, int(words * 1.5));
+    const double tempo = 160.0 / std::max(speed, 60);
+    const double f0Base = 90.0 + 1.5 * pitch;
+    std::vector<float> out;
+    double phase = 0;
+    for (int k = 0; k < syllables; ++k) {
+        const double dur = rng.uniform(0.12, 0.25) * tempo;
+        const auto& v = vowels[std::size_t(rng.pick(int(vowels.size())))];
+        const double f0 = f0Base * (1.15 - 0.3 * double(k) / syllables) * rng.uniform(0.95, 1.05);
+        const int harmonics = std::max(1, std::min(40, int(0.45 * rate / f0)));
+        std::vector<double> amp(static_cast<std::size_t>(harmonics));
+        for (int h = 1; h <= harmonics; ++h) {
+            const double f = h * f0;
+            amp[std::size_t(h - 1)] = (std::exp(-std::pow((f - v[0]) / 120.0, 2)) +
+                                       0.6 * std::exp(-std::pow((f - v[1]) / 180.0, 2)) + 0.05) / std::sqrt(double(h));
+        }
+        const std::size_t n = std::size_t(dur * rate);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double u = double(i) / double(n);
+            const double env = std::sqrt(std::sin(M_PI * u));
+            phase += 2.0 * M_PI * f0 / rate;
+            if (phase > 2.0 * M_PI) phase -= 2.0 * M_PI;
+            double y = 0;
+            for (int h = 0; h < harmonics; ++h) y += amp[std::size_t(h)] * std::sin((h + 1) * phase);
+            out.push_back(float(0.15 * env * y));
+        }
+        if (rng.pick(3) == 0) out.insert(out.end(), std::size_t(0.04 * rate), 0.0f);  // word break
+    }
+    return trimSilence(out);
+}
+
+bool espeakWorks(const SynthOptions& options) { return runQuiet({options.espeakProgram, "--version"}) == 0; }
+
+std::string takeName(std::size_t i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "take_%03zu", i);
+    return buf;
+}
+
+struct TempFolder {
+    std::string path;
+    ~TempFolder() {
+        std::error_code ec;
+        if (!path.empty()) std::filesystem::remove_all(path, ec);
+    }
+};
+
+}  // namespace
+
+Eigen::Index synthFrameCount(std::size_t samples, int rate) {
+    if (rate <= 0) return 0;
+    return Eigen::Index(double(samples) * kSynthMotionRate / rate + 1e-9);
+}
+
+Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate) {
+    const Eigen::Index frames = synthFrameCount(samples.size(), rate);
+    const std::size_t hop = std::size_t(std::lround(rate / kSynthMotionRate));
+    const std::size_t window = std::size_t(std::lround(rate * 0.025));
+    std::vector<double> prefix(samples.size() + 1, 0.0);
+    for (std::size_t i = 0; i < samples.size(); ++i) prefix[i + 1] = prefix[i] + double(samples[i]) * samples[i];
+    Eigen::VectorXd e(frames);
+    for (Eigen::Index k = 0; k < frames; ++k) {
+        const std::size_t b = std::size_t(k) * hop;
+        const std::size_t end = std::min(samples.size(), b + window);
+        const double mean = end > b ? (prefix[end] - prefix[b]) / double(end - b) : 0.0;
+        e[k] = std::log(1e-6 + mean);
+    }
+    return e;
+}
+
+Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate) {
+    const Eigen::VectorXd e = synthLogEnergy(samples, rate);
+    const Eigen::Index n = e.size();
+    Eigen::VectorXd s(n), d(n);
+    const double a = 1.0 - std::exp(-1.0 / (kSynthMotionRate * kSynthSmoothingSeconds));
+    for (Eigen::Index k = 0; k < n; ++k) s[k] = k == 0 ? e[0] : s[k - 1] + a * (e[k] - s[k - 1]);
+    const Eigen::Index lag = Eigen::Index(std::lround(kSynthLagSeconds * kSynthMotionRate));
+    for (Eigen::Index k = 0; k < n; ++k) d[k] = s[std::max<Eigen::Index>(0, k - lag)];
+    if (n > 0) d.array() -= d.mean();
+    return kSynthPitchGain * d;
+}
+
+std::string synthRuleText() {
+    return "headmotion synthetic corpus: head motion made from the speech by a known rule.\n"
+           "Motion at 100 frames/s; frame k covers samples [k*160, k*160+400) of the 16 kHz WAV as\n"
+           "written (16-bit), shortened at the end of the take. Rotation vectors in radians.\n"
+           "  e[k]     = ln(1e-6 + mean(x^2) over frame k)\n"
+           "  s[k]     = s[k-1] + a*(e[k] - s[k-1]), s[0] = e[0], a = 1 - exp(-1/(100*0.1))  (low-pass, tau 100 ms)\n"
+           "  d[k]     = s[max(0, k-20)]                                            (lag 200 ms)\n"
+           "  pitch[k] = 0.01 * (d[k] - mean_k d[k])                                (about x: nod)\n"
+           "  yaw[k]   = sum_{i=1..3} A_i*sin(2*pi*f_i*k/100 + phi_i),\n"
+           "             A_i ~ U(0.02,0.05), f_i ~ U(0.05,0.4) Hz, phi_i ~ U(0,2*pi), per take   (about y)\n"
+           "  roll[k]  = 0.01 * n[k], n[k] = rho*n[k-1] + sqrt(1-rho^2)*w[k], n[0] = w[0],\n"
+           "             w ~ N(0,1), rho = exp(-1/5)                                (about z)\n"
+           "  head orientation R[k] = exp([pitch, yaw, roll]) (rotation vector)\n"
+           "Files per take: take_NNN.wav (16 kHz mono), take_NNN.bvh (Hips->Spine->Neck->Head, Head joint\n"
+           "carries R[k], ZYX degrees, 100 fps), take_NNN_segments.csv (start,end of each utterance, s),\n"
+           "take_NNN_rule.csv (time,pitch,yaw,roll exactly as above).\n"
+           "Only pitch depends on the speech: a model that predicts pitch from audio is right; yaw and\n"
+           "roll are unpredictable from the audio by construction.\n";
+}
+
+SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir) {
+    return synthCorpus(minutes, seed, outDir, SynthOptions{});
+}
+
+SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir, const SynthOptions& options) {
+    if (!(minutes >= 0.05) || !(minutes <= 60.0 * 24.0))
+        throw UsageError("synth: minutes must be between 0.05 and 1440, got " + std::to_string(minutes));
+    if (!(options.minTakeSeconds > 0) || options.maxTakeSeconds < options.minTakeSeconds || options.sampleRate < 8000)
+        throw UsageError("synth: bad take length or sample rate options");
+    ensureDirectory(outDir);
+
+    SynthReport report;
+    report.outDir = outDir;
+    report.seed = seed;
+    bool useEspeak;
+    if (options.voice == "builtin") {
+        useEspeak = false;
+    } else if (options.voice == "espeak") {
+        if (!espeakWorks(options))
+            throw std::runtime_error(options.espeakProgram + " not found or not working (Debian package espeak-ng)");
+        useEspeak = true;
+    } else if (options.voice == "auto") {
+        useEspeak = espeakWorks(options);
+    } else {
+        throw UsageError("synth: voice must be auto, espeak or builtin, got '" + options.voice + "'");
+    }
+    report.engine = useEspeak ? "espeak-ng" : "builtin";
+
+    TempFolder tmp;
+    tmp.path = outDir + "/.synth-tmp-" + std::to_string(::getpid());
+    std::filesystem::create_directories(tmp.path);
+    const std::string tmpWav = tmp.path + "/utterance.wav";
+
+    // Take lengths: U(min, max), the last one absorbing a remainder shorter than a take.
+    Rng master(seed);
+    std::vector<double> lengths;
+    double remaining = minutes * 60.0;
+    while (remaining > 1e-9) {
+        double len = master.uniform(options.minTakeSeconds, options.maxTakeSeconds);
+        if (len > remaining || remaining - len < options.minTakeSeconds) len = remaining;
+        lengths.push_back(len);
+        remaining -= len;
+    }
+
+    static constexpr std::array<const char*, 6> voices = {"en-us", "en-gb", "en-gb-x-rp", "en-gb-scotland", "en-029",
+                                                          "en-gb-x-gbclan"};
+    static constexpr std::array<const char*, 9> variants = {"", "+f1", "+f2", "+f3", "+f4", "+m1", "+m2", "+m3", "+m4"};
+    const int rate = options.sampleRate;
+
+    for (std::size_t t = 0; t < lengths.size(); ++t) {
+        Rng rng(master.next());
+        SynthTake take;
+        const std::string stem = outDir + "/" + takeName(t);
+        take.wav = stem + ".wav";
+        take.bvh = stem + ".bvh";
+        take.segments = stem + "_segments.csv";
+        take.rule = stem + "_rule.csv";
+        take.voice = useEspeak ? std::string(voices[std::size_t(rng.pick(int(voices.size())))]) +
+                                     variants[std::size_t(rng.pick(int(variants.size())))]
+                               : "builtin";
+        // Motion parameters first, so they do not depend on how long the speech came out.
+        std::array<double, 3> amp, freq, phase;
+        for (int i = 0; i < 3; ++i) {
+            amp[std::size_t(i)] = rng.uniform(0.02, 0.05);
+            freq[std::size_t(i)] = rng.uniform(0.05, 0.4);
+            phase[std::size_t(i)] = rng.uniform(0.0, 2.0 * M_PI);
+        }
+
+        const std::size_t target = std::size_t(std::llround(lengths[t] * rate));
+        std::vector<float> audio(std::size_t(rng.uniform(0.3, 1.0) * rate), 0.0f);
+        std::vector<std::pair<double, double>> segments;
+        int silentUtterances = 0;
+        while (true) {
+            const std::string sentence = makeSentence(rng);
+            const int speed = 130 + rng.pick(61);
+            const int pitch = 30 + rng.pick(41);
+            const double pause = rng.uniform(0.3, 2.0);
+            std::vector<float> u = useEspeak ? espeakUtterance(options, tmpWav, take.voice, speed, pitch, sentence)
+                                             : builtinUtterance(rng, rate, speed, pitch, sentence);
+            if (u.empty()) {
+                if (++silentUtterances > 20) throw std::runtime_error("synth: the voice produces no sound");
+                continue;
+            }
+            // Keep at least 0.3 s of silence at the end of the take.
+            if (audio.size() + u.size() + std::size_t(0.3 * rate) > target) break;
+            segments.emplace_back(double(audio.size()) / rate, double(audio.size() + u.size()) / rate);
+            take.speechSeconds += double(u.size()) / rate;
+            audio.insert(audio.end(), u.begin(), u.end());
+            audio.insert(audio.end(), std::size_t(pause * rate), 0.0f);
+            if (audio.size() >= target) break;
+        }
+        audio.resize(target, 0.0f);
+        for (float& x : audio) x = std::clamp(x, -1.0f, 1.0f);
+        take.utterances = int(segments.size());
+        take.seconds = double(target) / rate;
+
+        Signal signal;
+        signal.rate = rate;
+        signal.channels = 1;
+        signal.samples = std::move(audio);
+        writeWav(take.wav, signal);
+        // The rule runs on the audio as stored (16-bit), so it can be recomputed from the WAV.
+        const Signal stored = mixToMono(readAudio(take.wav));
+        const Eigen::VectorXd pitch = synthPitch(stored.samples, stored.rate);
+        const Eigen::Index frames = pitch.size();
+
+        MotionTrack head;
+        head.rate = kSynthMotionRate;
+        head.rotvec.resize(3, frames);
+        head.valid.assign(std::size_t(frames), 1);
+        head.source = take.bvh;
+        const double rho = std::exp(-1.0 / 5.0);
+        double noise = 0;
+        for (Eigen::Index k = 0; k < frames; ++k) {
+            const double w = rng.normal();
+            noise = k == 0 ? w : rho * noise + std::sqrt(1.0 - rho * rho) * w;
+            double yaw = 0;
+            for (int i = 0; i < 3; ++i)
+                yaw += amp[std::size_t(i)] * std::sin(2.0 * M_PI * freq[std::size_t(i)] * double(k) / kSynthMotionRate +
+                                                      phase[std::size_t(i)]);
+            head.rotvec.col(k) << pitch[k], yaw, kSynthRollScale * noise;
+        }
+        writeBvh(take.bvh, headSkeletonBvh(head));
+
+        Table rule;
+        rule.columns = {"time", "pitch", "yaw", "roll"};
+        rule.rows.resize(frames, 4);
+        for (Eigen::Index k = 0; k < frames; ++k) {
+            rule.rows(k, 0) = double(k) / kSynthMotionRate;
+            rule.rows.block<1, 3>(k, 1) = head.rotvec.col(k).transpose();
+        }
+        writeTable(take.rule, rule);
+
+        Table seg;
+        seg.columns = {"start", "end"};
+        seg.rows.resize(Eigen::Index(segments.size()), 2);
+        for (std::size_t i = 0; i < segments.size(); ++i) {
+            seg.rows(Eigen::Index(i), 0) = segments[i].first;
+            seg.rows(Eigen::Index(i), 1) = segments[i].second;
+        }
+        writeTable(take.segments, seg);
+
+        report.totalSeconds += take.seconds;
+        report.speechSeconds += take.speechSeconds;
+        report.utterances += take.utterances;
+        report.takes.push_back(std::move(take));
+    }
+
+    report.ruleFile = outDir + "/rule.txt";
+    const std::string text = synthRuleText();
+    writeFileAtomically(report.ruleFile, [&](std::ostream& os) { os << text; });
+    return report;
+}
+
+}  // namespace headmotion

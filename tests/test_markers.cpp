@@ -1,0 +1,247 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+
+#include "headmotion/error.h"
+#include "headmotion/markers.h"
+#include "headmotion/motion.h"
+#include "headmotion/rotation.h"
+#include "test_support.h"
+
+using namespace headmotion;
+using headmotion::test::TempDir;
+using headmotion::test::writeFile;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no InputError)";
+}
+
+// Smooth head rotation around identity, up to ~15 degrees per axis.
+Eigen::Vector3d trueRotvec(double t) {
+    return Eigen::Vector3d(0.20 * std::sin(2 * M_PI * 0.3 * t), 0.25 * std::sin(2 * M_PI * 0.17 * t + 1.0),
+                           0.10 * std::cos(2 * M_PI * 0.41 * t));
+}
+
+std::string fmt(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+}  // namespace
+
+TEST(RotationCsv, AtTheTargetRateValuesComeBackUnchanged) {
+    TempDir dir;
+    std::string text = "# comment line\ntime,rx,ry,rz\n";
+    for (int i = 0; i < 200; ++i) {
+        const Eigen::Vector3d r = trueRotvec(i / 100.0);
+        text += fmt(i / 100.0) + "," + fmt(r.x()) + "," + fmt(r.y()) + "," + fmt(r.z()) + "\n";
+    }
+    writeFile(dir.file("r.csv"), text);
+    const MotionTrack m = readRotationCsv(dir.file("r.csv"));
+    ASSERT_EQ(m.frames(), 200);
+    EXPECT_EQ(m.validFrames(), 200);
+    for (int i = 0; i < 200; ++i) EXPECT_LT((m.rotvec.col(i) - trueRotvec(i / 100.0)).norm(), 1e-8);
+    // loadMotion picks the rotation reader from the header.
+    const MotionTrack viaLoad = loadMotion(dir.file("r.csv"));
+    EXPECT_EQ((viaLoad.rotvec - m.rotvec).norm(), 0.0);
+}
+
+TEST(RotationCsv, OtherSteadyRateIsResampledTo100Hz) {
+    TempDir dir;
+    // Constant angular velocity about a fixed axis: slerp reproduces it exactly.
+    const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, -1).normalized();
+    std::string text = "time, rx, ry, rz\n";
+    for (int i = 0; i < 60; ++i) {
+        const Eigen::Vector3d r = axis * (0.02 * i - 0.5);
+        text += fmt(i / 30.0) + ", " + fmt(r.x()) + ", " + fmt(r.y()) + ", " + fmt(r.z()) + "\n";
+    }
+    writeFile(dir.file("r30.csv"), text);
+    const MotionTrack m = readRotationCsv(dir.file("r30.csv"));
+    EXPECT_EQ(m.rate, 100);
+    EXPECT_EQ(m.frames(), 200);  // 60 frames at 30 fps = 2 s
+    for (int k = 0; k < m.frames(); ++k) {
+        const double t = std::min(k / 100.0, 59 / 30.0);
+        EXPECT_LT((m.rotvec.col(k) - axis * (0.02 * 30 * t - 0.5)).norm(), 1e-7) << k;
+    }
+}
+
+TEST(RotationCsv, NaNIsAnErrorNamingLineAndField) {
+    TempDir dir;
+    writeFile(dir.file("nan.csv"), "time,rx,ry,rz\n0,0,0,0\n0.01,0.1,0.2,0.3\n0.02,0.1,nan,0.3\n");
+    const std::string msg = errorOf([&] { readRotationCsv(dir.file("nan.csv")); });
+    EXPECT_NE(msg.find(dir.file("nan.csv") + ":line 4, field 3"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("ry"), std::string::npos) << msg;
+
+    writeFile(dir.file("t.csv"), "time,rx,ry,rz\n0,0,0,0\n0.01,0,0,0\n0.01,0,0,0\n");
+    const std::string t = errorOf([&] { readRotationCsv(dir.file("t.csv")); });
+    EXPECT_NE(t.find(dir.file("t.csv") + ":line 4, field 1"), std::string::npos) << t;
+    EXPECT_NE(t.find("does not increase"), std::string::npos) << t;
+
+    const std::string span = errorOf([&] { parseRotationCsv("time,rx,ry,rz\n0,0,0,0\n1e12,0,0,0\n", "span.csv"); });
+    EXPECT_NE(span.find("span.csv"), std::string::npos) << span;
+    EXPECT_NE(span.find("48 hours"), std::string::npos) << span;
+}
+
+TEST(Markers, KabschIsAProperRotationEvenForReflectedData) {
+    std::mt19937 gen(5);
+    std::normal_distribution<double> n;
+    Eigen::Matrix3Xd from(3, 6);
+    for (int i = 0; i < 6; ++i) from.col(i) = Eigen::Vector3d(n(gen), n(gen), n(gen));
+    from.colwise() -= from.rowwise().mean();
+    const Eigen::Matrix3d r = matrixFromRotvec({0.3, -1.2, 0.8});
+    EXPECT_LT((kabschRotation(from, r * from) - r).norm(), 1e-12);
+    Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
+    mirror(0, 0) = -1;
+    const Eigen::Matrix3d k = kabschRotation(from, mirror * from);
+    EXPECT_NEAR(k.determinant(), 1.0, 1e-12);
+    EXPECT_LT((k.transpose() * k - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+}
+
+TEST(Markers, RigidMarkerSetWithNoiseAndGapsIsRecoveredWithinHalfADegree) {
+    std::mt19937 gen(6);
+    std::normal_distribution<double> noise(0.0, 0.2);  // mm, typical optical mocap jitter
+    // Four markers on a head band / cap (mm, about 100 mm from the centre), not coplanar.
+    Eigen::Matrix3Xd shape(3, 4);
+    shape << 95, -95, 0, 15,  //
+        25, 30, 120, -40,     //
+        80, 75, 55, 135;
+    const int rows = 1000;  // 10 s at 100 Hz
+    std::string text = "time,m1_x,m1_y,m1_z,m2_x,m2_y,m2_z,m3_x,m3_y,m3_z,m4_x,m4_y,m4_z\n";
+    for (int i = 0; i < rows; ++i) {
+        const double t = i / 100.0;
+        const Eigen::Matrix3d r = matrixFromRotvec(trueRotvec(t));
+        const Eigen::Vector3d shift(5 * std::sin(t), 1000 + 3 * t, -2 * std::cos(0.5 * t));
+        text += fmt(t);
+        for (int m = 0; m < 4; ++m) {
+            const Eigen::Vector3d p = r * shape.col(m) + shift + Eigen::Vector3d(noise(gen), noise(gen), noise(gen));
+            const bool shortGap = m == 1 && i >= 200 && i < 205;               // 50 ms: interpolated
+            const bool longGap = (m == 0 || m == 2) && i >= 500 && i < 530;    // 300 ms on two markers: masked
+            for (int a = 0; a < 3; ++a) text += "," + ((shortGap || longGap) ? std::string("nan") : fmt(p[a]));
+        }
+        text += "\n";
+    }
+    TempDir dir;
+    writeFile(dir.file("markers.csv"), text);
+    const MarkerMotion mm = readMarkerMotion(dir.file("markers.csv"));
+    const MotionTrack& m = mm.track;
+    EXPECT_EQ(mm.markers, 4);
+    EXPECT_NEAR(mm.inputRate, 100, 1e-6);
+    ASSERT_EQ(m.frames(), rows);
+    EXPECT_EQ(mm.maskedRows, 30);
+    EXPECT_EQ(m.validFrames(), rows - 30);
+    for (int i = 500; i < 530; ++i) EXPECT_EQ(m.valid[std::size_t(i)], 0) << i;
+
+    // Gaps: marker 2's short one interpolated, the long ones on markers 1 and 3 reported.
+    ASSERT_EQ(mm.gaps.size(), 3u);
+    int interpolated = 0;
+    for (const MarkerGap& g : mm.gaps) {
+        interpolated += g.interpolated;
+        if (!g.interpolated) {
+            EXPECT_EQ(g.rows, 30);
+            EXPECT_NEAR(g.startSeconds, 5.0, 1e-9);
+            EXPECT_EQ(g.firstLine, 502);
+            EXPECT_NE(describe(g).find("not interpolated"), std::string::npos);
+        } else {
+            EXPECT_EQ(g.marker, 1);
+            EXPECT_EQ(g.rows, 5);
+        }
+    }
+    EXPECT_EQ(interpolated, 1);
+
+    // Expected: the true rotations relative to their mean orientation (world axes here, since
+    // the reference shape sits at about the mean pose and the motion is around identity).
+    std::vector<Eigen::Quaterniond> truth;
+    std::vector<uint8_t> valid;
+    for (int i = 0; i < rows; ++i) {
+        truth.push_back(quatFromRotvec(trueRotvec(i / 100.0)));
+        valid.push_back(m.valid[std::size_t(i)]);
+    }
+    const Eigen::Quaterniond mean = meanOrientation(truth, valid);
+    double worst = 0;
+    for (int i = 0; i < rows; ++i) {
+        if (!m.valid[std::size_t(i)]) continue;
+        const Eigen::Quaterniond expected = truth[std::size_t(i)] * mean.conjugate();
+        worst = std::max(worst, angleBetween(quatFromRotvec(m.rotvec.col(i)), expected));
+    }
+    EXPECT_LT(worst, 0.5 * kDeg) << "worst error " << worst / kDeg << " deg";
+    // Frame-to-frame rotations do not depend on any reference: compare them too.
+    for (int i = 1; i < rows; i += 37) {
+        if (!m.valid[std::size_t(i)] || !m.valid[0]) continue;
+        const double got = angleBetween(quatFromRotvec(m.rotvec.col(0)), quatFromRotvec(m.rotvec.col(i)));
+        const double want = angleBetween(truth[0], truth[std::size_t(i)]);
+        EXPECT_NEAR(got, want, 0.5 * kDeg);
+    }
+    // loadMotion treats a CSV without rx,ry,rz as markers.
+    EXPECT_EQ(loadMotion(dir.file("markers.csv")).validFrames(), rows - 30);
+}
+
+TEST(Markers, FewerThanThreeMarkersIsAnError) {
+    TempDir dir;
+    writeFile(dir.file("two.csv"), "time,ax,ay,az,bx,by,bz\n0,1,2,3,4,5,6\n0.01,1,2,3,4,5,6\n");
+    const std::string msg = errorOf([&] { readMarkerCsv(dir.file("two.csv")); });
+    EXPECT_NE(msg.find(dir.file("two.csv") + ":line 1"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("only 2 marker"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("at least 3"), std::string::npos) << msg;
+
+    writeFile(dir.file("odd.csv"), "time,ax,ay,az,bx,by,bz,cx,cy\n0,1,2,3,4,5,6,7,8\n");
+    EXPECT_NE(errorOf([&] { readMarkerCsv(dir.file("odd.csv")); }).find("multiple of 3"), std::string::npos);
+
+    // Collinear markers have no defined rotation.
+    writeFile(dir.file("line.csv"), "time,ax,ay,az,bx,by,bz,cx,cy,cz\n0,0,0,0,1,0,0,2,0,0\n0.01,0,0,0,1,0,0,2,0,0\n");
+    EXPECT_NE(errorOf([&] { readMarkerCsv(dir.file("line.csv")); }).find("collinear"), std::string::npos);
+}
+
+TEST(Motion, AlignDurationsReportsMismatchOverATenthOfASecond) {
+    const Alignment a = alignDurations(68.80, 68.83);
+    EXPECT_FALSE(a.mismatchReported);
+    EXPECT_NEAR(a.commonSeconds, 68.80, 1e-12);
+    EXPECT_NEAR(a.mismatchSeconds, 0.03, 1e-9);
+    const Alignment b = alignDurations(70.0, 68.83);
+    EXPECT_TRUE(b.mismatchReported);
+    EXPECT_NEAR(b.commonSeconds, 68.83, 1e-12);
+    EXPECT_NE(describe(b).find("68.83"), std::string::npos);
+
+    MotionTrack t;
+    t.rotvec = Eigen::Matrix3Xd::Random(3, 100);
+    t.valid.assign(100, 1);
+    const MotionTrack trimmed = trimFrames(t, 40);
+    EXPECT_EQ(trimmed.frames(), 40);
+    EXPECT_EQ(trimmed.valid.size(), 40u);
+    EXPECT_EQ((trimmed.rotvec - t.rotvec.leftCols(40)).norm(), 0.0);
+    EXPECT_EQ(trimFrames(t, 500).frames(), 100);
+}
+
+TEST(RotationCsv, ValidColumnRoundTripsThroughWriteMotionTable) {
+    MotionTrack t;
+    t.rotvec.resize(3, 50);
+    for (int i = 0; i < 50; ++i) t.rotvec.col(i) = trueRotvec(i / 100.0);
+    t.valid.assign(50, 1);
+    for (int i = 20; i < 25; ++i) t.valid[std::size_t(i)] = 0;
+    TempDir dir;
+    writeMotionTable(dir.file("m.csv"), t);
+    std::vector<std::string> notes;
+    const MotionTrack back = loadMotion(dir.file("m.csv"), "Head", "", 100, &notes);
+    ASSERT_EQ(back.frames(), 50);
+    EXPECT_EQ(back.validFrames(), 45);
+    EXPECT_EQ(back.valid[22], 0);
+    for (int i = 0; i < 50; ++i)
+        if (back.valid[std::size_t(i)]) {
+            EXPECT_LT((back.rotvec.col(i) - t.rotvec.col(i)).norm(), 1e-9) << i;
+        }
+    ASSERT_EQ(notes.size(), 1u);
+    EXPECT_NE(notes[0].find("5 of 50 frames masked"), std::string::npos) << notes[0];
+    EXPECT_THROW(loadMotion(dir.file("m.csv"), "Neck"), UsageError);
+}
