@@ -1,0 +1,38 @@
+// The heads, one per visible system, tiled with gridLayout into a region of the window and
+// drawn straight into the window's framebuffer, labelled with ImGui text. Mouse drag over the
+// region orbits the shared camera, the wheel zooms.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app_state.h"
+#include "head_model.h"
+#include "renderer.h"
+
+namespace headmotion::gui {
+
+struct LabelledViewport {
+    std::string name;
+    render::Viewport viewport;  // pixels, y from the top of the framebuffer
+};
+
+class HeadsView {
+public:
+    // Loads the head (InputError on a bad file) and uploads it; needs the GL context current.
+    HeadsView(const std::string& headPath, double lod);
+
+    // Draws the visible heads at time t into region `area` of a framebuffer `fbHeight` tall;
+    // returns where each went.
+    std::vector<LabelledViewport> draw(const AppState& app, double t, const render::Viewport& area, int fbHeight);
+    // Orbit/zoom from ImGui's mouse state when the pointer is over `area` (window coordinates).
+    static void handleMouse(OrbitCamera& camera, const render::Viewport& area, float pixelScale);
+    // The names over each head, in window coordinates (framebuffer pixels / pixelScale).
+    static void drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale);
+
+private:
+    render::HeadModel model_;
+    std::unique_ptr<render::HeadRenderer> renderer_;
+};
+
+}  // namespace headmotion::gui

@@ -1,0 +1,167 @@
+// headmotion-gui: the systems' heads side by side with the take's audio, the timeline and the
+// metric plots (GLFW + Dear ImGui 1.86 + the project's renderer, linked against libGL).
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+#include "gl.h"  // before GLFW, so it does not include an older GL header first
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include "app_state.h"
+#include "assets.h"
+#include "headmotion/error.h"
+#include "heads_view.h"
+#include "options.h"
+#include "panels.h"
+#include "screenshot.h"
+
+using namespace headmotion;
+using namespace headmotion::gui;
+
+namespace {
+
+// Loads what the command line names; failures go to the window's messages.
+void openInputs(AppState& app, const Options& o) {
+    app.audioOption = o.audio;
+    if (!o.experiment.empty()) app.openExperiment(o.experiment);
+    for (const auto& [name, file] : o.motions) {
+        try {
+            addMotion(app.session, name, file);
+        } catch (const std::exception& e) {
+            app.report(e.what());
+        }
+    }
+    if (o.experiment.empty() && !o.audio.empty()) {
+        try {
+            setAudio(app.session, o.audio);
+        } catch (const std::exception& e) {
+            app.report(e.what());
+        }
+    }
+    computeMetrics(app.session);
+    app.resetClock();
+    if (o.play || o.frames > 0) app.clock->play();
+}
+
+std::unique_ptr<HeadsView> openHeads(AppState& app, const Options& o) {
+    try {
+        const std::string path = o.head.empty() ? render::defaultHeadPath("") : o.head;
+        // llvmpipe's geometry stage is the cost: several small heads use a simplified mesh.
+        const double n = double(std::max<std::size_t>(1, app.session.systems.size()));
+        const double lod = o.lod > 0 ? o.lod : (n <= 1 ? 1.0 : std::clamp(1.0 / n, 0.15, 0.5));
+        return std::make_unique<HeadsView>(path, lod);
+    } catch (const std::exception& e) {
+        app.report(std::string("head: ") + e.what());
+        return nullptr;
+    }
+}
+
+// The panel under the heads: controls on the left, timeline and plots on the right.
+void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
+    ImGui::SetNextWindowPos(ImVec2(0, top));
+    ImGui::SetNextWindowSize(ImVec2(window.x, window.y - top));
+    ImGui::Begin("panel", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
+    ImGui::BeginChild("controls", ImVec2(std::min(420.0f, window.x * 0.3f), 0), false);
+    drawControls(app);
+    ImGui::EndChild();
+    ImGui::SameLine();
+    ImGui::BeginChild("plots", ImVec2(0, 0), false);
+    drawTimeline(app, t);
+    const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
+    ImGui::BeginChild("sd", ImVec2(half, 0), false, ImGuiWindowFlags_NoScrollbar);
+    drawSdPlot(app.session);
+    ImGui::EndChild();
+    ImGui::SameLine();
+    ImGui::BeginChild("cca", ImVec2(0, 0), false, ImGuiWindowFlags_NoScrollbar);
+    drawCcaPlot(app.session, t);
+    ImGui::EndChild();
+    ImGui::EndChild();
+    ImGui::End();
+}
+
+int runGui(const Options& o) {
+    if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no display? try xvfb-run)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_SAMPLES, 4);
+    GLFWwindow* window = glfwCreateWindow(o.width, o.height, "headmotion", nullptr, nullptr);
+    if (!window) {
+        glfwTerminate();
+        throw std::runtime_error("cannot open a 3.3 core OpenGL window");
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(o.frames > 0 ? 0 : 1);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+
+    AppState app;
+    openInputs(app, o);
+    std::unique_ptr<HeadsView> heads = openHeads(app, o);
+    int exitCode = 0;
+    for (long frame = 1; !glfwWindowShouldClose(window); ++frame) {
+        glfwPollEvents();
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        handleKeys(app);
+
+        int fbWidth = 0, fbHeight = 0;
+        glfwGetFramebufferSize(window, &fbWidth, &fbHeight);
+        const ImVec2 windowSize = ImGui::GetIO().DisplaySize;
+        const float pixelScale = windowSize.x > 0 ? float(fbWidth) / windowSize.x : 1.0f;
+        const render::Viewport area{0, 0, fbWidth, int(fbHeight * 0.58f)};
+        const double t = app.clock->time();
+
+        HeadsView::handleMouse(app.camera, area, pixelScale);
+        glViewport(0, 0, fbWidth, fbHeight);
+        glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        std::vector<LabelledViewport> drawn;
+        if (heads) drawn = heads->draw(app, t, area, fbHeight);
+        HeadsView::drawLabels(drawn, pixelScale);
+        drawPanel(app, t, float(area.height) / pixelScale, windowSize);
+
+        ImGui::Render();
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        if (o.frames > 0 && frame >= o.frames) {
+            if (!o.screenshot.empty()) exitCode = saveScreenshot(o.screenshot, fbWidth, fbHeight, drawn) ? 0 : 1;
+            break;
+        }
+        glfwSwapBuffers(window);
+    }
+    heads.reset();  // GL objects go before the context
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return exitCode;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        bool help = false;
+        const Options o = parseOptions(argc, argv, help);
+        if (help) {
+            std::fputs(kUsage, stdout);
+            return 0;
+        }
+        return runGui(o);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "headmotion-gui: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,63 @@
+#include <algorithm>
+#include <cstdio>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "panels.h"
+
+namespace headmotion::gui {
+
+unsigned systemColour(std::size_t index) {
+    static const unsigned palette[] = {IM_COL32(230, 230, 230, 255), IM_COL32(86, 180, 233, 255), IM_COL32(230, 159, 0, 255),
+                                       IM_COL32(0, 158, 115, 255),   IM_COL32(204, 121, 167, 255), IM_COL32(240, 228, 66, 255),
+                                       IM_COL32(213, 94, 0, 255),    IM_COL32(0, 114, 178, 255)};
+    return palette[index % (sizeof palette / sizeof palette[0])];
+}
+
+void handleKeys(AppState& app) {
+    if (ImGui::GetIO().WantTextInput) return;
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) app.clock->playing() ? app.clock->pause() : app.clock->play();
+    const double step = ImGui::GetIO().KeyShift ? 5.0 : 1.0;
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) app.clock->seek(app.clock->time() - step);
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) app.clock->seek(app.clock->time() + step);
+}
+
+void drawControls(AppState& app) {
+    Session& s = app.session;
+    if (ImGui::Button(app.clock->playing() ? "Pause" : "Play ")) app.clock->playing() ? app.clock->pause() : app.clock->play();
+    ImGui::SameLine();
+    ImGui::Text("%7.2f s / %.2f s", app.clock->time(), s.end);
+    ImGui::SetNextItemWidth(160);
+    ImGui::SliderFloat("motion gain", &app.gain, 0.0f, 3.0f, "%.2f");
+    if (ImGui::Button("reset camera")) app.camera.reset();
+    ImGui::SameLine();
+    ImGui::TextDisabled("drag: orbit, wheel: zoom");
+    ImGui::TextDisabled(s.hasAudio() ? "audio: %s (silent clock)" : "audio: none (jaw closed)", s.audio.path.c_str());
+
+    ImGui::Separator();
+    for (std::size_t i = 0; i < s.systems.size(); ++i) {
+        SystemTrack& sys = s.systems[i];
+        ImGui::PushStyleColor(ImGuiCol_Text, systemColour(i));
+        ImGui::Checkbox(sys.clip.name.c_str(), &sys.visible);
+        ImGui::PopStyleColor();
+        if (i > 0) {
+            ImGui::SameLine();
+            ImGui::TextDisabled("local CCA %.3f", sys.ccaMean);
+        }
+    }
+
+    ImGui::Separator();
+    ImGui::SetNextItemWidth(220);
+    const bool enter = ImGui::InputText("##folder", &app.folderBox, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    if (ImGui::Button("open experiment") || enter) app.openExperiment(app.folderBox);
+    if (!app.errors.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 100, 255));
+        for (const std::string& e : app.errors) ImGui::TextWrapped("%s", e.c_str());
+        ImGui::PopStyleColor();
+        if (ImGui::SmallButton("clear messages")) app.errors.clear();
+    }
+}
+
+}  // namespace headmotion::gui

@@ -1,0 +1,15 @@
+// Reading the window's back buffer into a PNG (for --frames N --screenshot P.png).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "heads_view.h"
+
+namespace headmotion::gui {
+
+// Reads the finished frame (before the swap), writes `path`, and prints one line per head,
+// "viewport NAME X Y W H" (pixels, y from the top), so tests can check each head drew. false
+// (with a message on stderr) when the file cannot be written.
+bool saveScreenshot(const std::string& path, int width, int height, const std::vector<LabelledViewport>& heads);
+
+}  // namespace headmotion::gui
