@@ -16,6 +16,9 @@ Command infoCommand();
 Command featuresCommand();
 Command motionCommand();
 Command synthCommand();
+Command experimentCommand();
+Command predictCommand();
+Command exportCommand();
 #ifdef HEADMOTION_HAVE_RENDER
 Command renderCommand();
 #endif

@@ -21,7 +21,8 @@ void progress(const std::string& message) {
 }  // namespace headmotion::cli
 
 static std::vector<Command> commands() {
-    std::vector<Command> all = {infoCommand(), featuresCommand(), motionCommand(), synthCommand()};
+    std::vector<Command> all = {infoCommand(), featuresCommand(), motionCommand(), synthCommand(),
+                                experimentCommand(), predictCommand(), exportCommand()};
 #ifdef HEADMOTION_HAVE_RENDER
     all.push_back(renderCommand());
 #endif

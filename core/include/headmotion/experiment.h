@@ -1,0 +1,71 @@
+// The paper's whole evaluation in one call: `headmotion experiment`.
+//
+//   ExperimentOptions o;
+//   o.takes = {parseTake("a.wav:a.bvh")};  o.split = parseSplit("time:0.7,0.15,0.15");
+//   o.outDir = "out/experiment";  o.config = ExperimentConfig{};
+//   ExperimentResults r = runExperiment(o);
+//
+// Steps: load each take (audio → 4 kHz mono; motion → 100 Hz rotation vectors of the head;
+// durations aligned to the shorter), speaking mask (VAD on the audio, or the take's segments
+// file), split (whole takes, or each take cut in time), features (waveform, MFCC-39, FBank-27,
+// F0+E-6); pre-train the waveform autoencoder once, fine-tune it with alpha = 0 (AE) and with
+// alpha (CCCAE); extract W_AE and W_CCCAE; Table 1 (local CCA of each feature with the motion,
+// chance-corrected); train M_MFCC, M_AE, M_CCCAE on ±25 frames of their features; the
+// post-filter on clean training motion; predict every split; Table 2 (NMSE, local CCA with a
+// bootstrap interval, global CCA, p-value against the chance distribution of circular shifts);
+// SD per axis (Figure 2); figures; report; models.
+//
+// Outputs go to "<outDir>.tmp-<pid>" and the folder is renamed to outDir only when everything
+// is written; an existing outDir is replaced only then (kept until that moment), so a failed or
+// cancelled run leaves it untouched. Metrics use only the speaking frames of each split. For
+// a split holding several sequences (takes, or one piece per take), the sequences are
+// concatenated in order for the metrics (windows may straddle a boundary).
+#pragma once
+#include <atomic>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "headmotion/config.h"
+#include "headmotion/report.h"
+
+namespace headmotion {
+
+struct TakeSpec {
+    std::string audio, motion, segments;  // segments optional ("" = VAD on the audio)
+};
+// "A.wav:M.bvh" or "A.wav:M.bvh:S.csv" (UsageError otherwise).
+TakeSpec parseTake(const std::string& text);
+
+struct SplitSpec {
+    enum class Kind { Takes, Time } kind = Kind::Time;
+    std::vector<int> train, valid, test;          // take indices (Kind::Takes)
+    double trainFraction = 0.7, validFraction = 0.15, testFraction = 0.15;  // Kind::Time
+    std::string text;                             // as given
+};
+// "takes:0,1/2/3" or "time:0.7,0.15,0.15"; UsageError naming the problem. validate() checks
+// indices against the take count.
+SplitSpec parseSplit(const std::string& text);
+void validateSplit(const SplitSpec& split, int takes);
+
+// Ctrl-C: the run stopped at the cancel flag; nothing was written to outDir.
+class Cancelled : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ExperimentOptions {
+    std::vector<TakeSpec> takes;
+    SplitSpec split;
+    ExperimentConfig config;                        // already with --alpha/--seed/--quick applied
+    std::string outDir;
+    std::string commandLine;                        // recorded in the report and log
+    const std::atomic<bool>* cancel = nullptr;      // checked between batches and stages
+    std::function<void(const std::string&)> progress;  // one-line status (stage, epoch, loss, CCA, time left)
+    std::function<void(const std::string&)> log;       // every log line (also written to log.txt)
+};
+
+ExperimentResults runExperiment(const ExperimentOptions& options);
+
+}  // namespace headmotion

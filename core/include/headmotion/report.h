@@ -1,0 +1,85 @@
+// The experiment's results as values, and their files: table1.csv, table2.csv, sd.csv,
+// chance.csv, report.md (the paper's tables beside ours, the metric definitions) and the PNG
+// figures (Figure-2-style SD bars, local CCA over time) via plot.h.
+//
+//   ExperimentResults r = ...;            // filled by runExperiment (experiment.h)
+//   writeResultTables(dir, r);            // table1.csv, table2.csv, sd.csv, chance.csv
+//   writeFigures(dir + "/figures", r);    // sd.png, local_cca_test.png, chance_test.png
+//   writeReportMarkdown(dir + "/report.md", r);
+#pragma once
+#include <string>
+#include <vector>
+
+#include "headmotion/config.h"
+
+namespace headmotion {
+
+// Table 1: a speech feature against the head motion.
+struct Table1Row {
+    std::string feature;   // "f0e", "fbank", "mfcc", "waveform", "w_ae", "w_cccae"
+    std::string split;     // "train", "valid", "test"
+    double localCca = 0;   // raw local CCA
+    double low = 0, high = 0;  // 95 % bootstrap interval over windows
+    double shiftedMean = 0;    // mean local CCA against circularly shifted motion
+    double chanceCorrected = 0;  // localCca − shiftedMean
+    int windows = 0;
+};
+
+// Table 2: a system's prediction against the ground truth.
+struct Table2Row {
+    std::string system;    // "mfcc", "ae", "cccae", "mfcc_pf", …
+    std::string split;
+    double nmse = 0;
+    double localCca = 0, low = 0, high = 0;
+    double globalCca = 0;  // first canonical correlation over all evaluated frames
+    double pValue = 0;     // against the split's chance distribution
+    int windows = 0;
+};
+
+struct ChanceRow {
+    std::string split;
+    double mean = 0, p95 = 0;
+    std::vector<long> shifts;
+    std::vector<double> values;
+};
+
+struct SdRow {
+    std::string system;    // "groundtruth" or a system
+    int axis = 0;          // 0 rx, 1 ry, 2 rz
+    double sd = 0;         // rad (test split, speaking frames)
+    double sdVelocity = 0; // rad/s
+};
+
+struct LocalCcaCurve {
+    std::string system;
+    std::vector<double> seconds;  // window centre, seconds from the start of the split
+    std::vector<double> scores;
+};
+
+struct SplitSummary {
+    std::string split;
+    double seconds = 0;
+    long frames = 0, speakingFrames = 0;
+    std::string what;  // e.g. "take 0, 0.0–48.2 s" or "takes 2"
+};
+
+struct ExperimentResults {
+    ExperimentConfig config;
+    std::vector<std::string> takes;          // "A.wav : M.bvh"
+    std::string split;                       // the --split text
+    std::vector<SplitSummary> splits;
+    std::vector<Table1Row> table1;
+    std::vector<Table2Row> table2;
+    std::vector<ChanceRow> chance;
+    std::vector<SdRow> sd;
+    std::vector<LocalCcaCurve> curves;       // test split, ground truth vs each system
+    std::vector<std::string> training;       // one line per trained model (epochs, losses)
+    double seconds = 0;                      // wall time of the run
+    std::string commandLine;
+};
+
+void writeResultTables(const std::string& dir, const ExperimentResults& results);
+void writeFigures(const std::string& dir, const ExperimentResults& results);
+void writeReportMarkdown(const std::string& path, const ExperimentResults& results);
+
+}  // namespace headmotion

@@ -1,0 +1,650 @@
+// runExperiment: data → models → metrics → files (experiment.h).
+#include "headmotion/experiment.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <unistd.h>
+
+#include "headmotion/audio.h"
+#include "headmotion/cca.h"
+#include "headmotion/error.h"
+#include "headmotion/features.h"
+#include "headmotion/metrics.h"
+#include "headmotion/models.h"
+#include "headmotion/motion.h"
+#include "headmotion/table.h"
+#include "headmotion/vad.h"
+
+namespace headmotion {
+
+namespace fs = std::filesystem;
+
+// ---- parsing ------------------------------------------------------------------------------------
+
+TakeSpec parseTake(const std::string& text) {
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t colon = text.find(':', start);
+        parts.push_back(text.substr(start, colon == std::string::npos ? std::string::npos : colon - start));
+        if (colon == std::string::npos) break;
+        start = colon + 1;
+    }
+    if (parts.size() < 2 || parts.size() > 3 || parts[0].empty() || parts[1].empty())
+        throw UsageError("--take " + text + ": expected AUDIO:MOTION or AUDIO:MOTION:SEGMENTS (e.g. a.wav:a.bvh)");
+    return {parts[0], parts[1], parts.size() == 3 ? parts[2] : ""};
+}
+
+namespace {
+
+std::vector<std::string> splitOn(const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (char c : s) {
+        if (c == sep) {
+            out.push_back(cur);
+            cur.clear();
+        } else {
+            cur += c;
+        }
+    }
+    out.push_back(cur);
+    return out;
+}
+
+double parseFraction(const std::string& s, const std::string& whole) {
+    try {
+        std::size_t used = 0;
+        const double v = std::stod(s, &used);
+        if (used == s.size() && v >= 0 && v <= 1) return v;
+    } catch (const std::exception&) {
+    }
+    throw UsageError("--split " + whole + ": '" + s + "' is not a fraction in [0, 1]");
+}
+
+}  // namespace
+
+SplitSpec parseSplit(const std::string& text) {
+    SplitSpec s;
+    s.text = text;
+    if (text.rfind("time:", 0) == 0) {
+        s.kind = SplitSpec::Kind::Time;
+        const auto f = splitOn(text.substr(5), ',');
+        if (f.size() != 3) throw UsageError("--split " + text + ": expected time:TRAIN,VALID,TEST fractions, e.g. time:0.7,0.15,0.15");
+        s.trainFraction = parseFraction(f[0], text);
+        s.validFraction = parseFraction(f[1], text);
+        s.testFraction = parseFraction(f[2], text);
+        if (std::abs(s.trainFraction + s.validFraction + s.testFraction - 1.0) > 1e-6)
+            throw UsageError("--split " + text + ": the fractions must add up to 1");
+        if (s.trainFraction <= 0 || s.testFraction <= 0) throw UsageError("--split " + text + ": train and test must not be empty");
+        return s;
+    }
+    if (text.rfind("takes:", 0) == 0) {
+        s.kind = SplitSpec::Kind::Takes;
+        const auto groups = splitOn(text.substr(6), '/');
+        if (groups.size() != 3) throw UsageError("--split " + text + ": expected takes:TRAIN/VALID/TEST, e.g. takes:0,1/2/3");
+        std::vector<int>* lists[3] = {&s.train, &s.valid, &s.test};
+        for (int g = 0; g < 3; ++g) {
+            if (groups[std::size_t(g)].empty()) continue;
+            for (const auto& item : splitOn(groups[std::size_t(g)], ',')) {
+                try {
+                    std::size_t used = 0;
+                    const long v = std::stol(item, &used);
+                    if (used != item.size() || v < 0 || v > 100000) throw std::invalid_argument(item);
+                    lists[g]->push_back(int(v));
+                } catch (const std::exception&) {
+                    throw UsageError("--split " + text + ": '" + item + "' is not a take index");
+                }
+            }
+        }
+        if (s.train.empty() || s.test.empty()) throw UsageError("--split " + text + ": train and test need at least one take each");
+        return s;
+    }
+    throw UsageError("--split " + text + ": expected takes:TRAIN/VALID/TEST or time:TRAIN,VALID,TEST");
+}
+
+void validateSplit(const SplitSpec& split, int takes) {
+    if (split.kind != SplitSpec::Kind::Takes) return;
+    std::vector<int> seen(std::size_t(std::max(0, takes)), 0);
+    for (const auto* list : {&split.train, &split.valid, &split.test})
+        for (int i : *list) {
+            if (i >= takes)
+                throw UsageError("--split " + split.text + ": take " + std::to_string(i) + " does not exist (" + std::to_string(takes) +
+                                 " --take given, indices from 0)");
+            if (seen[std::size_t(i)]++) throw UsageError("--split " + split.text + ": take " + std::to_string(i) + " is in two splits");
+        }
+}
+
+// ---- the run ------------------------------------------------------------------------------------
+
+namespace {
+
+const char* kSplits[3] = {"train", "valid", "test"};
+
+struct Piece {
+    int take = 0;
+    int split = 0;  // 0 train, 1 valid, 2 test
+    Eigen::Index start = 0;
+    Eigen::MatrixXf waveform, mfcc, fbank, f0e, wAe, wCccae;
+    Eigen::MatrixXf motion;  // 3 × n radians
+    FrameMask speaking;
+    Eigen::Index frames() const { return motion.cols(); }
+};
+
+uint64_t seedFor(uint64_t base, uint64_t tag) {
+    uint64_t z = base * 0x9E3779B97F4A7C15ull + tag * 0xBF58476D1CE4E5B9ull + 0x94D049BB133111EBull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+std::string fmt(double v, int digits = 3) {
+    if (!std::isfinite(v)) return "nan";
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(digits);
+    s << v;
+    return s.str();
+}
+
+std::string duration(double seconds) {
+    if (!std::isfinite(seconds) || seconds < 0) return "?";
+    const long s = long(seconds + 0.5);
+    std::ostringstream o;
+    if (s >= 3600) o << s / 3600 << "h";
+    if (s >= 60) o << (s / 60) % 60 << "m";
+    o << s % 60 << "s";
+    return o.str();
+}
+
+class Runner {
+public:
+    explicit Runner(const ExperimentOptions& o) : opt_(o), cfg_(o.config) {}
+
+    ExperimentResults run();
+
+private:
+    const ExperimentOptions& opt_;
+    ExperimentConfig cfg_;
+    std::string tmp_;
+    std::ofstream log_;
+    std::vector<Piece> pieces_;
+    ExperimentResults res_;
+    int stage_ = 0;
+    const int stages_ = 11;
+    std::string stageName_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+
+    void log(const std::string& line) {
+        if (log_) {
+            log_ << line << "\n";
+            log_.flush();
+        }
+        if (opt_.log) opt_.log(line);
+    }
+    void progress(const std::string& line) {
+        if (opt_.progress) opt_.progress(line);
+    }
+    void checkCancel() {
+        if (opt_.cancel && opt_.cancel->load()) throw Cancelled("cancelled during " + stageName_);
+    }
+    void stage(const std::string& name) {
+        checkCancel();
+        ++stage_;
+        stageName_ = name;
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const std::string line = "[" + std::to_string(stage_) + "/" + std::to_string(stages_) + "] " + name + "  (" + duration(t) + " elapsed)";
+        log(line);
+        progress(line);
+    }
+    TrainHooks hooks() {
+        TrainHooks h;
+        h.threads = cfg_.threads;
+        h.cancel = opt_.cancel;
+        h.onEpoch = [this](const nn::EpochReport& r) {
+            std::ostringstream s;
+            s << "[" << stage_ << "/" << stages_ << "] " << r.modelName << " epoch " << r.epoch << "/" << r.maxEpochs << " loss "
+              << fmt(r.trainLoss, 4);
+            if (std::isfinite(r.validLoss)) s << " valid " << fmt(r.validLoss, 4) << (r.improved ? "*" : "");
+            for (const auto& [k, v] : r.metrics)
+                if (k == "cca" || k == "valid_cca") s << " " << k << " " << fmt(v, 3);
+            s << " | " << fmt(r.seconds, 1) << " s/epoch, <= " << duration(r.seconds * (r.maxEpochs - r.epoch)) << " left in this model";
+            log(s.str());
+            progress(s.str());
+        };
+        return h;
+    }
+    void requireNotCancelled(bool cancelled) {
+        if (cancelled) throw Cancelled("cancelled during " + stageName_);
+    }
+
+    void load();
+    std::vector<SequenceView> views(int split, Eigen::MatrixXf Piece::*feature) const {
+        std::vector<SequenceView> v;
+        for (const auto& p : pieces_)
+            if (p.split == split) v.push_back({&(p.*feature), &p.motion, &p.speaking});
+        return v;
+    }
+    // A split's pieces concatenated: matrices side by side, the mask, the time of each frame.
+    Eigen::MatrixXd concat(int split, Eigen::MatrixXf Piece::*feature) const {
+        Eigen::Index n = 0, d = 0;
+        for (const auto& p : pieces_)
+            if (p.split == split) {
+                n += p.frames();
+                d = (p.*feature).rows();
+            }
+        Eigen::MatrixXd out(d, n);
+        Eigen::Index j = 0;
+        for (const auto& p : pieces_)
+            if (p.split == split) {
+                out.middleCols(j, p.frames()) = (p.*feature).leftCols(p.frames()).cast<double>();
+                j += p.frames();
+            }
+        return out;
+    }
+    FrameMask concatMask(int split) const {
+        FrameMask m;
+        for (const auto& p : pieces_)
+            if (p.split == split) m.insert(m.end(), p.speaking.begin(), p.speaking.end());
+        return m;
+    }
+    std::vector<double> times(int split) const {
+        std::vector<double> t;
+        double offset = -1;
+        for (const auto& p : pieces_)
+            if (p.split == split) {
+                if (offset < 0) offset = double(p.start) / kMotionRate;
+                for (Eigen::Index i = 0; i < p.frames(); ++i) t.push_back(offset + double(i) / kMotionRate);
+                offset += double(p.frames()) / kMotionRate;
+            }
+        return t;
+    }
+    std::vector<double> takeColumn(int split) const {
+        std::vector<double> t;
+        for (const auto& p : pieces_)
+            if (p.split == split) t.insert(t.end(), std::size_t(p.frames()), double(p.take));
+        return t;
+    }
+    void writeMotionCsv(const std::string& path, int split, const Eigen::MatrixXd& motion) const {
+        const auto t = times(split);
+        const auto take = takeColumn(split);
+        const FrameMask m = concatMask(split);
+        Table table;
+        table.columns = {"time", "rx", "ry", "rz", "speaking", "take"};
+        table.rows.resize(motion.cols(), 6);
+        for (Eigen::Index i = 0; i < motion.cols(); ++i) {
+            table.rows(i, 0) = t[std::size_t(i)];
+            table.rows.block(i, 1, 1, 3) = motion.col(i).transpose();
+            table.rows(i, 4) = m[std::size_t(i)] ? 1 : 0;
+            table.rows(i, 5) = take[std::size_t(i)];
+        }
+        writeTable(path, table);
+    }
+    bool hasSplit(int split) const {
+        for (const auto& p : pieces_)
+            if (p.split == split) return true;
+        return false;
+    }
+    void finish();
+};
+
+void Runner::load() {
+    stage("loading " + std::to_string(opt_.takes.size()) + " take(s)");
+    for (std::size_t k = 0; k < opt_.takes.size(); ++k) {
+        checkCancel();
+        const TakeSpec& spec = opt_.takes[k];
+        Signal analysis = loadSpeech(spec.audio).analysis;
+        MotionTrack motion = loadMotion(spec.motion, cfg_.motion.joint, cfg_.motion.relativeTo, kMotionRate);
+        const Alignment a = alignDurations(analysis.duration(), motion.duration());
+        log("take " + std::to_string(k) + ": " + spec.audio + " + " + spec.motion + ": " + describe(a) +
+            (a.mismatchReported ? "  (durations differ: the shorter is used)" : ""));
+        Eigen::MatrixXf wave = waveformFrames(analysis);
+        const Eigen::Index n = std::min<Eigen::Index>(wave.cols(), motion.frames());
+        if (n < 2 * cfg_.regression.context + 2)
+            failInput(spec.audio, "", "too short for the experiment (" + std::to_string(n) + " frames)");
+        FrameMask speaking = spec.segments.empty() ? voiceActivity(analysis, cfg_.vad) : readSegments(spec.segments, int(wave.cols()));
+        speaking.resize(std::size_t(n));
+        for (Eigen::Index t = 0; t < n; ++t)
+            if (!motion.valid[std::size_t(t)]) speaking[std::size_t(t)] = 0;
+        progress("[" + std::to_string(stage_) + "/" + std::to_string(stages_) + "] features of take " + std::to_string(k));
+        const Eigen::MatrixXf mfcc = mfcc39(analysis), fbank = fbank27(analysis), f0e = f0e6(analysis);
+        const Eigen::MatrixXf rot = motion.rotvec.leftCols(n).cast<float>();
+        long sp = 0;
+        for (uint8_t s : speaking) sp += s;
+        log("take " + std::to_string(k) + ": " + std::to_string(n) + " frames (" + fmt(double(n) / kMotionRate, 1) + " s), " +
+            fmt(100.0 * double(sp) / double(n), 1) + " % speaking (" + (spec.segments.empty() ? "VAD" : spec.segments) + ")");
+        res_.takes.push_back(spec.audio + " : " + spec.motion);
+
+        // Cut into pieces.
+        std::vector<std::pair<int, std::pair<Eigen::Index, Eigen::Index>>> cuts;  // split, [a, b)
+        if (opt_.split.kind == SplitSpec::Kind::Time) {
+            const Eigen::Index a = Eigen::Index(std::llround(double(n) * opt_.split.trainFraction));
+            const Eigen::Index b = Eigen::Index(std::llround(double(n) * (opt_.split.trainFraction + opt_.split.validFraction)));
+            cuts = {{0, {0, a}}, {1, {a, b}}, {2, {b, n}}};
+        } else {
+            int which = -1;
+            for (int s = 0; s < 3; ++s) {
+                const auto& list = s == 0 ? opt_.split.train : s == 1 ? opt_.split.valid : opt_.split.test;
+                if (std::find(list.begin(), list.end(), int(k)) != list.end()) which = s;
+            }
+            if (which < 0) {
+                log("take " + std::to_string(k) + " is in no split: not used");
+                continue;
+            }
+            cuts = {{which, {0, n}}};
+        }
+        for (const auto& [split, range] : cuts) {
+            const Eigen::Index a = range.first, len = range.second - range.first;
+            if (len <= 0) continue;
+            Piece p;
+            p.take = int(k);
+            p.split = split;
+            p.start = a;
+            p.waveform = wave.middleCols(a, len);
+            p.mfcc = mfcc.middleCols(a, len);
+            p.fbank = fbank.middleCols(a, len);
+            p.f0e = f0e.middleCols(a, len);
+            p.motion = rot.middleCols(a, len);
+            p.speaking.assign(speaking.begin() + a, speaking.begin() + a + len);
+            pieces_.push_back(std::move(p));
+        }
+    }
+    for (int s = 0; s < 3; ++s) {
+        SplitSummary sum;
+        sum.split = kSplits[s];
+        std::ostringstream what;
+        for (const auto& p : pieces_)
+            if (p.split == s) {
+                sum.frames += p.frames();
+                for (uint8_t m : p.speaking) sum.speakingFrames += m;
+                if (!what.str().empty()) what << "; ";
+                what << "take " << p.take << " " << fmt(double(p.start) / kMotionRate, 1) << "–"
+                     << fmt(double(p.start + p.frames()) / kMotionRate, 1) << " s";
+            }
+        sum.seconds = double(sum.frames) / kMotionRate;
+        sum.what = what.str();
+        res_.splits.push_back(sum);
+        log(std::string(kSplits[s]) + ": " + fmt(sum.seconds, 1) + " s, " + std::to_string(sum.speakingFrames) + " speaking frames (" +
+            sum.what + ")");
+    }
+    if (res_.splits[0].speakingFrames < 2 * cfg_.cccae.bottleneck + 2)
+        failInput(opt_.takes[0].audio, "", "the training split has only " + std::to_string(res_.splits[0].speakingFrames) +
+                                                " speaking frames");
+    if (res_.splits[2].speakingFrames == 0) failInput(opt_.takes[0].audio, "", "the test split has no speaking frames");
+}
+
+ExperimentResults Runner::run() {
+    if (opt_.takes.empty()) throw UsageError("experiment: at least one --take is needed");
+    validateSplit(opt_.split, int(opt_.takes.size()));
+    if (opt_.outDir.empty()) throw UsageError("experiment: --out is needed");
+    cfg_.threads = nn::resolveThreads(cfg_.threads);
+    cfg_.metrics.seed = cfg_.metrics.seed;  // recorded as used
+    validateConfig(cfg_, "config");
+    res_.config = cfg_;
+    res_.split = opt_.split.text;
+    res_.commandLine = opt_.commandLine;
+
+    // The temporary output folder beside the target.
+    const fs::path out = fs::absolute(opt_.outDir).lexically_normal();
+    if (out.has_parent_path()) ensureDirectory(out.parent_path().string());
+    tmp_ = out.string() + ".tmp-" + std::to_string(::getpid());
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+    ensureDirectory(tmp_);
+    try {
+        log_.open(tmp_ + "/log.txt");
+        log("headmotion experiment, " + std::to_string(cfg_.threads) + " threads, seed " + std::to_string(cfg_.seed) +
+            (cfg_.quick ? ", --quick" : ""));
+        if (!opt_.commandLine.empty()) log("command: " + opt_.commandLine);
+        load();
+
+        // ---- (A) waveform embedding: AE and CCCAE from one pre-trained autoencoder
+        const TrainHooks h = hooks();
+        const auto trainWave = views(0, &Piece::waveform), validWave = views(1, &Piece::waveform);
+        stage("pre-training the waveform autoencoder (layer-wise)");
+        WaveformEmbedder pre = makeEmbedder(cfg_.cccae, "autoencoder", 0.0, seedFor(cfg_.seed, 1));
+        for (const auto& r : pretrainEmbedder(pre, trainWave, validWave, cfg_.cccae, seedFor(cfg_.seed, 2), h))
+            requireNotCancelled(r.cancelled);
+        ModelSet models;
+        models.configJson = configJson(cfg_);
+        for (const auto& [name, alpha, tag] : {std::tuple<std::string, double, int>{"ae", 0.0, 3}, {"cccae", cfg_.cccae.alpha, 4}}) {
+            stage(std::string(name == "ae" ? "AE (alpha = 0)" : "CCCAE (alpha = " + fmt(alpha, 2) + ")") + ": fine-tuning");
+            WaveformEmbedder m = makeEmbedder(cfg_.cccae, name, alpha, seedFor(cfg_.seed, uint64_t(tag)));
+            const EmbedderTraining t = trainEmbedder(m, trainWave, validWave, cfg_.cccae, seedFor(cfg_.seed, uint64_t(tag) + 10), h, &pre);
+            requireNotCancelled(t.fineTuning.cancelled);
+            const std::string line = name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " +
+                                     std::to_string(t.fineTuning.bestEpoch) + "), valid reconstruction MSE " +
+                                     fmt(t.validReconstruction, 4) + ", valid deep-CCA (sum of top " +
+                                     std::to_string(cfg_.cccae.ccaComponents) + ") " + fmt(t.validCca, 3);
+            log(line);
+            res_.training.push_back(line);
+            models.embedders[name] = std::move(m);
+        }
+        for (auto& p : pieces_) {
+            p.wAe = models.embedders["ae"].embed(p.waveform, cfg_.threads);
+            p.wCccae = models.embedders["cccae"].embed(p.waveform, cfg_.threads);
+        }
+
+        // ---- Table 1
+        stage("Table 1: local CCA of each speech feature with the head motion");
+        {
+            const std::vector<std::pair<std::string, Eigen::MatrixXf Piece::*>> feats = {
+                {"f0e", &Piece::f0e}, {"fbank", &Piece::fbank}, {"mfcc", &Piece::mfcc},
+                {"waveform", &Piece::waveform}, {"w_ae", &Piece::wAe}, {"w_cccae", &Piece::wCccae}};
+            std::vector<std::pair<int, int>> jobs;
+            for (int s = 0; s < 3; ++s)
+                if (hasSplit(s))
+                    for (int f = 0; f < int(feats.size()); ++f) jobs.push_back({f, s});
+            std::vector<Table1Row> rows(jobs.size());
+            std::vector<std::string> errors(jobs.size());
+#pragma omp parallel for schedule(dynamic) num_threads(cfg_.threads)
+            for (int j = 0; j < int(jobs.size()); ++j) {
+                const auto [f, s] = jobs[std::size_t(j)];
+                Table1Row& r = rows[std::size_t(j)];
+                r.feature = feats[std::size_t(f)].first;
+                r.split = kSplits[s];
+                try {
+                    const Eigen::MatrixXd x = concat(s, feats[std::size_t(f)].second);
+                    const Eigen::MatrixXd y = concat(s, &Piece::motion);
+                    const FrameMask m = concatMask(s);
+                    const LocalCcaSummary l = localCcaSummary(x, y, m, cfg_.metrics);
+                    r.localCca = l.mean;
+                    r.low = l.low;
+                    r.high = l.high;
+                    r.windows = int(l.windowScores.size());
+                    try {
+                        const ChanceCorrected c = chanceCorrectedLocalCca(x, y, m, cfg_.metrics);
+                        r.shiftedMean = c.shiftedMean;
+                        r.chanceCorrected = c.corrected;
+                    } catch (const InputError& e) {
+                        r.shiftedMean = r.chanceCorrected = std::numeric_limits<double>::quiet_NaN();
+                        errors[std::size_t(j)] = std::string("table 1, ") + r.feature + "/" + r.split + ": no chance correction: " + e.what();
+                    }
+                } catch (const std::exception& e) {
+                    errors[std::size_t(j)] = std::string("table 1, ") + r.feature + "/" + r.split + ": " + e.what();
+                    r.localCca = r.low = r.high = r.shiftedMean = r.chanceCorrected = std::numeric_limits<double>::quiet_NaN();
+                }
+            }
+            for (const auto& e : errors)
+                if (!e.empty()) log(e);
+            res_.table1 = rows;
+            for (const auto& r : rows)
+                log("table1 " + r.feature + " " + r.split + ": local CCA " + fmt(r.localCca) + " [" + fmt(r.low) + ", " + fmt(r.high) +
+                    "], chance-corrected " + fmt(r.chanceCorrected));
+        }
+
+        // ---- (B) regression
+        struct System {
+            std::string name;
+            Eigen::MatrixXf Piece::*feature;
+        };
+        const std::vector<System> systems = {{"mfcc", &Piece::mfcc}, {"ae", &Piece::wAe}, {"cccae", &Piece::wCccae}};
+        int tag = 20;
+        for (const auto& sys : systems) {
+            stage("M_" + std::string(sys.name == "mfcc" ? "MFCC" : sys.name == "ae" ? "AE" : "CCCAE") + ": regression on ±" +
+                  std::to_string(cfg_.regression.context) + " frames");
+            const auto tr = views(0, sys.feature), va = views(1, sys.feature);
+            ContextRegressor m = makeRegressor(cfg_.regression, sys.name, int(tr.front().features->rows()), seedFor(cfg_.seed, uint64_t(tag)));
+            const RegressorTraining t = trainRegressor(m, tr, va, cfg_.regression, seedFor(cfg_.seed, uint64_t(tag) + 1), h,
+                                                       "M_" + sys.name);
+            requireNotCancelled(t.fineTuning.cancelled);
+            const std::string line = "M_" + sys.name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " +
+                                     std::to_string(t.fineTuning.bestEpoch) + "), valid MSE (normalised) " +
+                                     fmt(t.fineTuning.bestValidLoss, 4) + ", train MSE " + fmt(t.fineTuning.finalTrainLoss, 4);
+            log(line);
+            res_.training.push_back(line);
+            models.regressors[sys.name] = std::move(m);
+            tag += 2;
+        }
+
+        // ---- (C) post-filter
+        stage("post-filter: denoising autoencoder on clean training motion");
+        {
+            models.postfilter = makePostFilter(cfg_.postfilter, seedFor(cfg_.seed, 40));
+            const auto tr = views(0, &Piece::motion), va = views(1, &Piece::motion);
+            const auto r = trainPostFilter(models.postfilter, tr, va, cfg_.postfilter, seedFor(cfg_.seed, 41), h);
+            for (const auto& x : r) requireNotCancelled(x.cancelled);
+            models.hasPostfilter = true;
+            const std::string line = "postfilter: " + std::to_string(r.back().epochs) + " epochs (best " + std::to_string(r.back().bestEpoch) +
+                                     "), valid reconstruction MSE " + fmt(r.back().bestValidLoss, 4) + " (corruption " +
+                                     cfg_.postfilter.corruption + ")";
+            log(line);
+            res_.training.push_back(line);
+        }
+
+        // ---- evaluation
+        stage("evaluating: NMSE, local CCA, chance distribution, SD");
+        ensureDirectory(tmp_ + "/predictions");
+        for (int s = 0; s < 3; ++s) {
+            checkCancel();
+            if (!hasSplit(s)) continue;
+            const Eigen::MatrixXd truth = concat(s, &Piece::motion);
+            const FrameMask mask = concatMask(s);
+            writeMotionCsv(tmp_ + "/groundtruth_" + kSplits[s] + ".csv", s, truth);
+            ChanceRow chance;
+            chance.split = kSplits[s];
+            ChanceDistribution dist;
+            bool haveChance = true;
+            try {
+                dist = chanceDistribution(truth, mask, cfg_.metrics);
+                chance.mean = dist.mean;
+                chance.p95 = dist.p95;
+                chance.shifts = dist.shifts;
+                chance.values = dist.values;
+            } catch (const InputError& e) {
+                haveChance = false;
+                chance.mean = chance.p95 = std::numeric_limits<double>::quiet_NaN();
+                log(std::string("chance distribution for ") + kSplits[s] + ": " + e.what());
+            }
+            res_.chance.push_back(chance);
+            log(std::string("chance ") + kSplits[s] + ": mean " + fmt(chance.mean) + ", 95th percentile " + fmt(chance.p95) + " over " +
+                std::to_string(chance.values.size()) + " shifts");
+            if (s == 2) {
+                const MotionSd g = sd(truth, mask, cfg_.metrics.frameRate);
+                for (int a = 0; a < 3; ++a) res_.sd.push_back({"groundtruth", a, g.sd(a), g.sdVelocity(a)});
+            }
+            for (const auto& sys : systems)
+                for (int pf = 0; pf < 2; ++pf) {
+                    const std::string name = sys.name + (pf ? "_pf" : "");
+                    Eigen::MatrixXd pred(3, truth.cols());
+                    Eigen::Index j = 0;
+                    for (const auto& p : pieces_)
+                        if (p.split == s) {
+                            Eigen::MatrixXf m = models.regressors[sys.name].predict(p.*(sys.feature), cfg_.threads);
+                            if (pf) m = models.postfilter.apply(m, cfg_.threads);
+                            pred.middleCols(j, p.frames()) = m.cast<double>();
+                            j += p.frames();
+                        }
+                    writeMotionCsv(tmp_ + "/predictions/" + name + "_" + kSplits[s] + ".csv", s, pred);
+                    Table2Row r;
+                    r.system = name;
+                    r.split = kSplits[s];
+                    r.nmse = nmse(pred, truth, mask).mean;
+                    const LocalCcaSummary l = localCcaSummary(pred, truth, mask, cfg_.metrics);
+                    r.localCca = l.mean;
+                    r.low = l.low;
+                    r.high = l.high;
+                    r.windows = int(l.windowScores.size());
+                    {
+                        long count = 0;
+                        for (uint8_t v : mask) count += v;
+                        Eigen::MatrixXd a(3, count), b(3, count);
+                        Eigen::Index c = 0;
+                        for (Eigen::Index t = 0; t < truth.cols(); ++t)
+                            if (mask[std::size_t(t)]) {
+                                a.col(c) = pred.col(t);
+                                b.col(c) = truth.col(t);
+                                ++c;
+                            }
+                        r.globalCca = count >= 8 ? cca(a, b, 1, cfg_.metrics.reg).correlations(0) : std::numeric_limits<double>::quiet_NaN();
+                    }
+                    r.pValue = haveChance ? pValue(dist, r.localCca) : std::numeric_limits<double>::quiet_NaN();
+                    res_.table2.push_back(r);
+                    log("table2 " + name + " " + kSplits[s] + ": NMSE " + fmt(r.nmse) + ", local CCA " + fmt(r.localCca) + " [" + fmt(r.low) +
+                        ", " + fmt(r.high) + "], global CCA " + fmt(r.globalCca) + ", p " + fmt(r.pValue, 4));
+                    if (s == 2) {
+                        const MotionSd v = sd(pred, mask, cfg_.metrics.frameRate);
+                        for (int a = 0; a < 3; ++a) res_.sd.push_back({name, a, v.sd(a), v.sdVelocity(a)});
+                        LocalCcaCurve curve;
+                        curve.system = name;
+                        const double t0 = 0;
+                        for (std::size_t w = 0; w < l.windowStarts.size(); ++w) {
+                            curve.seconds.push_back(t0 + (double(l.windowStarts[w]) + 0.5 * cfg_.metrics.window) / cfg_.metrics.frameRate);
+                            curve.scores.push_back(l.windowScores[w]);
+                        }
+                        res_.curves.push_back(curve);
+                    }
+                }
+        }
+
+        // ---- files
+        stage("writing tables, figures, report and models");
+        saveModels(tmp_ + "/models", models);
+        writeFileAtomically(tmp_ + "/config.json", [&](std::ostream& o) { o << configJson(cfg_); });
+        res_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        writeResultTables(tmp_, res_);
+        writeFigures(tmp_ + "/figures", res_);
+        writeReportMarkdown(tmp_ + "/report.md", res_);
+        checkCancel();
+        log("done in " + duration(res_.seconds) + "; results in " + out.string());
+        log_.close();
+        finish();
+    } catch (...) {
+        log_.close();
+        fs::remove_all(tmp_, ec);
+        throw;
+    }
+    return res_;
+}
+
+void Runner::finish() {
+    const fs::path out = fs::absolute(opt_.outDir).lexically_normal();
+    std::error_code ec;
+    const bool existed = fs::exists(out, ec);
+    const std::string old = out.string() + ".old-" + std::to_string(::getpid());
+    if (existed) {
+        fs::remove_all(old, ec);
+        fs::rename(out, old, ec);
+        if (ec) failInput(out.string(), "", "cannot move the earlier results aside: " + ec.message());
+    }
+    fs::rename(tmp_, out, ec);
+    if (ec) {
+        std::error_code ec2;
+        if (existed) fs::rename(old, out, ec2);
+        failInput(out.string(), "", "cannot move the results into place: " + ec.message());
+    }
+    if (existed) fs::remove_all(old, ec);
+}
+
+}  // namespace
+
+ExperimentResults runExperiment(const ExperimentOptions& options) {
+    Runner r(options);
+    return r.run();
+}
+
+}  // namespace headmotion

@@ -1,0 +1,684 @@
+// The CCCAE / AE embedder, the context regression DNN and the post-filter DAE (models.h).
+#include "headmotion/models.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "headmotion/cca.h"
+#include "headmotion/error.h"
+#include "headmotion/table.h"
+
+namespace headmotion {
+
+namespace {
+
+nn::TrainOptions trainOptions(const TrainingConfig& t, const std::string& name, uint64_t seed, const TrainHooks& hooks) {
+    nn::TrainOptions o;
+    o.modelName = name;
+    o.maxEpochs = t.epochs;
+    o.batchSize = t.batch;
+    o.patience = t.patience;
+    o.seed = seed;
+    o.threads = hooks.threads;
+    o.adam.learningRate = t.learningRate;
+    o.cancel = hooks.cancel;
+    o.onEpoch = hooks.onEpoch;
+    return o;
+}
+
+// The masked frames of all sequences, side by side (order kept: consecutive frames stay
+// consecutive), for the per-frame models.
+void gatherMasked(const std::vector<SequenceView>& seqs, Eigen::MatrixXf* features, Eigen::MatrixXf* motion) {
+    Eigen::Index total = 0, dims = -1;
+    for (const auto& s : seqs) {
+        for (uint8_t m : *s.mask) total += m ? 1 : 0;
+        if (dims < 0) dims = s.features->rows();
+    }
+    if (features) features->resize(std::max<Eigen::Index>(dims, 0), total);
+    if (motion) motion->resize(3, total);
+    Eigen::Index j = 0;
+    for (const auto& s : seqs)
+        for (Eigen::Index t = 0; t < s.features->cols(); ++t) {
+            if (!(*s.mask)[std::size_t(t)]) continue;
+            if (features) features->col(j) = s.features->col(t);
+            if (motion) motion->col(j) = s.motion->col(t);
+            ++j;
+        }
+}
+
+Normaliser fitMasked(const std::vector<SequenceView>& seqs, bool motion) {
+    Eigen::MatrixXf x;
+    if (motion)
+        gatherMasked(seqs, nullptr, &x);
+    else
+        gatherMasked(seqs, &x, nullptr);
+    if (x.cols() == 0) throw std::invalid_argument("no speaking frames in the training split");
+    return Normaliser::fit(x, {});
+}
+
+Eigen::MatrixXf denormalise(const Normaliser& n, const Eigen::MatrixXf& x) {
+    return (x.array().colwise() / n.scale.array()).colwise() + n.mean.array();
+}
+
+std::string number(double v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+}
+
+}  // namespace
+
+// ---- (A) ----------------------------------------------------------------------------------------
+
+Eigen::MatrixXf WaveformEmbedder::embed(const Eigen::MatrixXf& waveform, int threads) const {
+    return net.encode(input.apply(waveform), threads);
+}
+
+WaveformEmbedder makeEmbedder(const CccaeConfig& config, const std::string& name, double alpha, uint64_t seed) {
+    std::vector<int> sizes{kFrameLength};
+    for (int h : config.encoderHidden) sizes.push_back(h);
+    sizes.push_back(config.bottleneck);
+    WaveformEmbedder m;
+    m.name = name;
+    m.alpha = alpha;
+    m.net = nn::makeAutoencoder(sizes, config.hiddenActivation, config.codeActivation, config.outputActivation, seed);
+    return m;
+}
+
+std::vector<nn::TrainResult> pretrainEmbedder(WaveformEmbedder& model, const std::vector<SequenceView>& train,
+                                              const std::vector<SequenceView>& valid, const CccaeConfig& config,
+                                              uint64_t seed, const TrainHooks& hooks) {
+    model.input = fitMasked(train, false);
+    model.motion = fitMasked(train, true);
+    if (config.train.pretrainEpochs <= 0) return {};
+    Eigen::MatrixXf x, xv;
+    gatherMasked(train, &x, nullptr);
+    gatherMasked(valid, &xv, nullptr);
+    x = model.input.apply(x);
+    if (xv.cols()) xv = model.input.apply(xv);
+    TrainingConfig t = config.train;
+    t.epochs = t.pretrainEpochs;
+    return nn::pretrainAutoencoder(model.net, x, xv.cols() ? &xv : nullptr,
+                                   trainOptions(t, "pretrain " + model.name, seed, hooks));
+}
+
+EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<SequenceView>& train,
+                               const std::vector<SequenceView>& valid, const CccaeConfig& config, uint64_t seed,
+                               const TrainHooks& hooks, const WaveformEmbedder* pretrained) {
+    EmbedderTraining result;
+    if (pretrained) {
+        const std::string name = model.name;
+        const double alpha = model.alpha;
+        model = *pretrained;
+        model.name = name;
+        model.alpha = alpha;
+    } else {
+        result.pretraining = pretrainEmbedder(model, train, valid, config, seed, hooks);
+        for (const auto& r : result.pretraining)
+            if (r.cancelled) {
+                result.fineTuning.cancelled = true;
+                return result;
+            }
+    }
+    Eigen::MatrixXf x, y, xv, yv;
+    gatherMasked(train, &x, &y);
+    gatherMasked(valid, &xv, &yv);
+    x = model.input.apply(x);
+    y = model.motion.apply(y);
+    if (xv.cols()) {
+        xv = model.input.apply(xv);
+        yv = model.motion.apply(yv);
+    }
+
+    const int threads = nn::resolveThreads(hooks.threads);
+    const Eigen::Index frames = x.cols();
+    const int batch = int(std::min<Eigen::Index>(config.train.batch, std::max<Eigen::Index>(1, frames)));
+    const bool consecutive = config.ccaBatching == "consecutive";
+    // Consecutive batching: each "frame" the loop shuffles is a block of `batch` consecutive
+    // training frames (the last block takes the remainder), one block per step.
+    const Eigen::Index blocks = std::max<Eigen::Index>(1, frames / batch);
+    const int maxBatch = consecutive ? int(frames - (blocks - 1) * batch) : batch;
+    nn::MlpPass<float> enc(model.net.encoder, maxBatch, threads), dec(model.net.decoder, maxBatch, threads);
+    Eigen::MatrixXf xb(x.rows(), maxBatch), yb(3, maxBatch), dOut, dCode, dCca;
+    DeepCcaOptions cca;
+    cca.components = config.ccaComponents;
+    cca.r1 = cca.r2 = config.ccaReg;
+    const double alpha = model.alpha;
+    const Eigen::Index minCcaBatch = std::max<Eigen::Index>(2 * config.bottleneck, batch / 2);
+    double ccaSum = 0;
+    long ccaCount = 0;
+
+    nn::TrainingProblem problem;
+    problem.nets = {&model.net.encoder, &model.net.decoder};
+    problem.trainFrames = consecutive ? blocks : frames;
+    std::vector<Eigen::Index> cols;
+    problem.batchStep = [&](const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
+        const std::vector<Eigen::Index>* use = &b;
+        if (consecutive) {
+            const Eigen::Index first = b[0] * batch, last = b[0] == blocks - 1 ? frames : first + batch;
+            cols.resize(std::size_t(last - first));
+            for (Eigen::Index i = first; i < last; ++i) cols[std::size_t(i - first)] = i;
+            use = &cols;
+        }
+        const Eigen::Index n = Eigen::Index(use->size());
+        nn::gatherColumns(x, *use, xb);
+        nn::gatherColumns(y, *use, yb);
+        auto code = enc.forward(xb, 0, n);
+        auto recon = dec.forward(code);
+        const double loss = nn::mseLoss<float>(recon, xb.leftCols(n), &dOut);
+        dec.backward(dOut, grads[1], &dCode);
+        double c = 0;
+        if (n >= minCcaBatch) {
+            // The CCA value is always computed (it is reported for the AE too); its gradient only
+            // enters the objective with alpha > 0.
+            c = deepCca(Eigen::Ref<const Eigen::MatrixXf>(code), Eigen::Ref<const Eigen::MatrixXf>(yb.leftCols(n)), cca,
+                        alpha > 0 ? &dCca : nullptr);
+            if (alpha > 0) dCode -= float(alpha) * dCca;
+            ccaSum += c;
+            ++ccaCount;
+        }
+        enc.backward(dCode, grads[0]);
+        return loss - alpha * c;
+    };
+    double lastValidRecon = std::numeric_limits<double>::quiet_NaN(), lastValidCca = lastValidRecon;
+    auto evaluateValid = [&] {
+        const Eigen::MatrixXf code = model.net.encoder.predict(xv, threads);
+        const Eigen::MatrixXf recon = model.net.decoder.predict(code, threads);
+        lastValidRecon = nn::mseLoss<float>(recon, xv);
+        lastValidCca = xv.cols() >= 2 ? deepCca(Eigen::Ref<const Eigen::MatrixXf>(code), Eigen::Ref<const Eigen::MatrixXf>(yv), cca)
+                                      : std::numeric_limits<double>::quiet_NaN();
+    };
+    if (xv.cols() > 2 * config.bottleneck)
+        problem.validationLoss = [&] {
+            evaluateValid();
+            return lastValidRecon - alpha * lastValidCca;
+        };
+    problem.addMetrics = [&](nn::EpochReport& r) {
+        r.metrics.push_back({"cca", ccaCount ? ccaSum / double(ccaCount) : std::numeric_limits<double>::quiet_NaN()});
+        if (problem.validationLoss) {
+            r.metrics.push_back({"valid_recon", lastValidRecon});
+            r.metrics.push_back({"valid_cca", lastValidCca});
+        }
+        ccaSum = 0;
+        ccaCount = 0;
+    };
+    nn::TrainOptions opt = trainOptions(config.train, model.name, seed, hooks);
+    if (consecutive) opt.batchSize = 1;
+    result.fineTuning = nn::train(problem, opt);
+    if (xv.cols() > 2 * config.bottleneck) {
+        evaluateValid();
+        result.validReconstruction = lastValidRecon;
+        result.validCca = lastValidCca;
+    }
+    return result;
+}
+
+// ---- (B) ----------------------------------------------------------------------------------------
+
+Eigen::MatrixXf contextWindows(const Eigen::MatrixXf& normalised, const std::vector<Eigen::Index>& frames, int context) {
+    const Eigen::Index d = normalised.rows(), n = normalised.cols();
+    const int span = 2 * context + 1;
+    Eigen::MatrixXf out(d * span, Eigen::Index(frames.size()));
+    for (std::size_t j = 0; j < frames.size(); ++j) {
+        const Eigen::Index t = frames[j];
+        for (int o = 0; o < span; ++o) {
+            const Eigen::Index f = std::clamp<Eigen::Index>(t + o - context, 0, n - 1);
+            out.block(Eigen::Index(o) * d, Eigen::Index(j), d, 1) = normalised.col(f);
+        }
+    }
+    return out;
+}
+
+Eigen::MatrixXf ContextRegressor::predict(const Eigen::MatrixXf& features, int threads) const {
+    const Eigen::MatrixXf x = input.apply(features);
+    Eigen::MatrixXf out(3, x.cols());
+    const Eigen::Index chunk = 2048;
+    std::vector<Eigen::Index> frames;
+    for (Eigen::Index c = 0; c < x.cols(); c += chunk) {
+        const Eigen::Index m = std::min(chunk, x.cols() - c);
+        frames.resize(std::size_t(m));
+        for (Eigen::Index i = 0; i < m; ++i) frames[std::size_t(i)] = c + i;
+        out.middleCols(c, m) = net.predict(contextWindows(x, frames, context), threads);
+    }
+    return denormalise(target, out);
+}
+
+ContextRegressor makeRegressor(const RegressionConfig& config, const std::string& feature, int featureDim, uint64_t seed) {
+    nn::MlpSpec spec;
+    spec.sizes.push_back((2 * config.context + 1) * featureDim);
+    for (int h : config.hidden) {
+        spec.sizes.push_back(h);
+        spec.activations.push_back(config.hiddenActivation);
+    }
+    spec.sizes.push_back(3);
+    spec.activations.push_back(config.outputActivation);
+    ContextRegressor m;
+    m.feature = feature;
+    m.context = config.context;
+    m.net = nn::Mlp(spec, seed);
+    return m;
+}
+
+RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<SequenceView>& train,
+                                 const std::vector<SequenceView>& valid, const RegressionConfig& config, uint64_t seed,
+                                 const TrainHooks& hooks, const std::string& modelName) {
+    RegressorTraining result;
+    model.input = fitMasked(train, false);
+    model.target = fitMasked(train, true);
+    const int threads = nn::resolveThreads(hooks.threads);
+    const int context = model.context;
+
+    // Normalised copies of every sequence and the (sequence, frame) list of masked frames.
+    struct Prepared {
+        std::vector<Eigen::MatrixXf> x, y;
+        std::vector<std::pair<int, Eigen::Index>> frames;
+    };
+    auto prepare = [&](const std::vector<SequenceView>& seqs) {
+        Prepared p;
+        for (std::size_t s = 0; s < seqs.size(); ++s) {
+            p.x.push_back(model.input.apply(*seqs[s].features));
+            p.y.push_back(model.target.apply(*seqs[s].motion));
+            for (Eigen::Index t = 0; t < seqs[s].features->cols(); ++t)
+                if ((*seqs[s].mask)[std::size_t(t)]) p.frames.push_back({int(s), t});
+        }
+        return p;
+    };
+    const Prepared tr = prepare(train), va = prepare(valid);
+    const Eigen::Index d = model.input.mean.size();
+    const int span = 2 * context + 1;
+    auto gather = [&](const Prepared& p, const std::vector<Eigen::Index>& which, Eigen::MatrixXf& xb, Eigen::MatrixXf* yb) {
+        for (std::size_t j = 0; j < which.size(); ++j) {
+            const auto [s, t] = p.frames[std::size_t(which[j])];
+            const Eigen::MatrixXf& x = p.x[std::size_t(s)];
+            const Eigen::Index n = x.cols();
+            for (int o = 0; o < span; ++o) {
+                const Eigen::Index f = std::clamp<Eigen::Index>(t + o - context, 0, n - 1);
+                xb.block(Eigen::Index(o) * d, Eigen::Index(j), d, 1) = x.col(f);
+            }
+            if (yb) yb->col(Eigen::Index(j)) = p.y[std::size_t(s)].col(t);
+        }
+    };
+
+    // Greedy layer-wise pre-training of the hidden layers on a random subset of inputs.
+    const std::size_t hidden = model.net.layers.size() - 1;
+    if (config.train.pretrainEpochs > 0 && hidden > 0 && !tr.frames.empty()) {
+        std::mt19937_64 rng(seed ^ 0x5bd1e995ull);
+        std::vector<Eigen::Index> pick(tr.frames.size());
+        for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = Eigen::Index(i);
+        for (std::size_t i = pick.size(); i > 1; --i) std::swap(pick[i - 1], pick[rng() % i]);  // tiny modulo bias: fine here
+        pick.resize(std::min<std::size_t>(pick.size(), std::size_t(config.pretrainFrames)));
+        std::sort(pick.begin(), pick.end());
+        Eigen::MatrixXf xp(d * span, Eigen::Index(pick.size()));
+        gather(tr, pick, xp, nullptr);
+        nn::Autoencoder ae;
+        for (std::size_t i = 0; i < hidden; ++i) ae.encoder.layers.push_back(model.net.layers[i]);
+        std::vector<int> sizes{model.net.inputSize()};
+        for (std::size_t i = 0; i < hidden; ++i) sizes.push_back(model.net.layers[i].outputSize());
+        const nn::Autoencoder mirror =
+            nn::makeAutoencoder(sizes, config.hiddenActivation, config.hiddenActivation, nn::Activation::Linear, seed + 17);
+        ae.decoder = mirror.decoder;
+        TrainingConfig t = config.train;
+        t.epochs = t.pretrainEpochs;
+        result.pretraining = nn::pretrainAutoencoder(ae, xp, nullptr, trainOptions(t, "pretrain " + modelName, seed, hooks));
+        for (std::size_t i = 0; i < hidden; ++i) model.net.layers[i] = ae.encoder.layers[i];
+        for (const auto& r : result.pretraining)
+            if (r.cancelled) {
+                result.fineTuning.cancelled = true;
+                return result;
+            }
+    }
+
+    const int batch = int(std::min<std::size_t>(std::size_t(config.train.batch), std::max<std::size_t>(1, tr.frames.size())));
+    nn::MlpPass<float> pass(model.net, batch, threads);
+    Eigen::MatrixXf xb(d * span, batch), yb(3, batch), dOut;
+    nn::TrainingProblem problem;
+    problem.nets = {&model.net};
+    problem.trainFrames = Eigen::Index(tr.frames.size());
+    problem.batchStep = [&](const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
+        const Eigen::Index n = Eigen::Index(b.size());
+        gather(tr, b, xb, &yb);
+        auto out = pass.forward(xb, 0, n);
+        const double loss = nn::mseLoss<float>(out, yb.leftCols(n), &dOut);
+        pass.backward(dOut, grads[0]);
+        return loss;
+    };
+    if (!va.frames.empty())
+        problem.validationLoss = [&] {
+            const Eigen::Index chunk = 2048;
+            Eigen::MatrixXf xc(d * span, chunk), yc(3, chunk);
+            std::vector<Eigen::Index> which;
+            double sum = 0;
+            for (std::size_t c = 0; c < va.frames.size(); c += std::size_t(chunk)) {
+                const std::size_t m = std::min<std::size_t>(std::size_t(chunk), va.frames.size() - c);
+                which.resize(m);
+                for (std::size_t i = 0; i < m; ++i) which[i] = Eigen::Index(c + i);
+                gather(va, which, xc, &yc);
+                const Eigen::MatrixXf pred = model.net.predict(xc.leftCols(Eigen::Index(m)), threads);
+                sum += (pred - yc.leftCols(Eigen::Index(m))).cast<double>().squaredNorm();
+            }
+            return sum / double(3 * va.frames.size());
+        };
+    result.fineTuning = nn::train(problem, trainOptions(config.train, modelName, seed, hooks));
+    return result;
+}
+
+// ---- (C) ----------------------------------------------------------------------------------------
+
+PostFilter makePostFilter(const PostFilterConfig& config, uint64_t seed) {
+    PostFilter p;
+    p.window = config.window;
+    p.hop = config.applyHop;
+    std::vector<int> sizes{3 * config.window};
+    for (int h : config.hidden) sizes.push_back(h);
+    p.net = nn::makeAutoencoder(sizes, config.hiddenActivation, config.codeActivation, config.outputActivation, seed);
+    return p;
+}
+
+namespace {
+// Windows of `window` frames every `hop` frames of a 3 × n track as columns of 3·window values
+// (frame-major: x0 y0 z0 x1 …, which is the track's own memory layout). The last window is
+// always the one ending at the last frame.
+std::vector<Eigen::Index> windowStarts(Eigen::Index n, int window, int hop) {
+    std::vector<Eigen::Index> s;
+    if (n < window) return s;
+    for (Eigen::Index i = 0; i + window <= n; i += hop) s.push_back(i);
+    if (s.back() != n - window) s.push_back(n - window);
+    return s;
+}
+Eigen::MatrixXf padTo(const Eigen::MatrixXf& m, int window) {
+    if (m.cols() >= window) return m;
+    Eigen::MatrixXf p(m.rows(), window);
+    p.leftCols(m.cols()) = m;
+    for (Eigen::Index c = m.cols(); c < window; ++c)
+        p.col(c) = m.cols() ? Eigen::VectorXf(m.col(m.cols() - 1)) : Eigen::VectorXf::Zero(m.rows());
+    return p;
+}
+}  // namespace
+
+Eigen::MatrixXf PostFilter::apply(const Eigen::MatrixXf& motionIn, int threads) const {
+    const Eigen::Index n0 = motionIn.cols();
+    if (n0 == 0) return motionIn;
+    const Eigen::MatrixXf x = padTo(motion.apply(motionIn), window);
+    const Eigen::Index n = x.cols();
+    const auto starts = windowStarts(n, window, hop);
+    Eigen::MatrixXf sum = Eigen::MatrixXf::Zero(3, n);
+    Eigen::VectorXf count = Eigen::VectorXf::Zero(n);
+    const std::size_t chunk = 4096;
+    Eigen::MatrixXf in(3 * window, Eigen::Index(std::min(chunk, starts.size())));
+    for (std::size_t c = 0; c < starts.size(); c += chunk) {
+        const std::size_t m = std::min(chunk, starts.size() - c);
+        for (std::size_t i = 0; i < m; ++i)
+            in.col(Eigen::Index(i)) = Eigen::Map<const Eigen::VectorXf>(x.data() + 3 * starts[c + i], 3 * window);
+        const Eigen::MatrixXf out = net.reconstruct(in.leftCols(Eigen::Index(m)), threads);
+        for (std::size_t i = 0; i < m; ++i) {
+            const Eigen::Index s = starts[c + i];
+            sum.middleCols(s, window) += Eigen::Map<const Eigen::MatrixXf>(out.col(Eigen::Index(i)).data(), 3, window);
+            count.segment(s, window).array() += 1.0f;
+        }
+    }
+    Eigen::MatrixXf filtered = sum.array().rowwise() / count.transpose().array();
+    return denormalise(motion, filtered.leftCols(n0));
+}
+
+std::vector<nn::TrainResult> trainPostFilter(PostFilter& model, const std::vector<SequenceView>& train,
+                                             const std::vector<SequenceView>& valid, const PostFilterConfig& config,
+                                             uint64_t seed, const TrainHooks& hooks) {
+    // The motion normaliser comes from all training frames (the filter sees whole tracks).
+    {
+        Eigen::Index total = 0;
+        for (const auto& s : train) total += s.motion->cols();
+        Eigen::MatrixXf all(3, total);
+        Eigen::Index j = 0;
+        for (const auto& s : train) {
+            all.middleCols(j, s.motion->cols()) = *s.motion;
+            j += s.motion->cols();
+        }
+        if (total == 0) throw std::invalid_argument("post-filter: no training motion");
+        model.motion = Normaliser::fit(all, {});
+    }
+    auto windows = [&](const std::vector<SequenceView>& seqs, int hop) {
+        std::vector<Eigen::MatrixXf> norm;
+        Eigen::Index count = 0;
+        for (const auto& s : seqs) {
+            norm.push_back(padTo(model.motion.apply(*s.motion), model.window));
+            count += Eigen::Index(windowStarts(norm.back().cols(), model.window, hop).size());
+        }
+        Eigen::MatrixXf w(3 * model.window, count);
+        Eigen::Index j = 0;
+        for (const auto& x : norm)
+            for (Eigen::Index s : windowStarts(x.cols(), model.window, hop))
+                w.col(j++) = Eigen::Map<const Eigen::VectorXf>(x.data() + 3 * s, 3 * model.window);
+        return w;
+    };
+    const Eigen::MatrixXf w = windows(train, config.trainHop), wv = windows(valid, config.trainHop);
+    const double noise = config.corruption == "jitter" ? config.jitter : 0.0;
+    std::vector<nn::TrainResult> results;
+    if (config.train.pretrainEpochs > 0) {
+        TrainingConfig t = config.train;
+        t.epochs = t.pretrainEpochs;
+        results = nn::pretrainAutoencoder(model.net, w, wv.cols() ? &wv : nullptr, trainOptions(t, "pretrain postfilter", seed, hooks),
+                                          noise);
+        for (const auto& r : results)
+            if (r.cancelled) return results;
+    }
+    results.push_back(nn::trainAutoencoder(model.net, w, wv.cols() ? &wv : nullptr,
+                                           trainOptions(config.train, "postfilter", seed + 1, hooks), noise));
+    return results;
+}
+
+// ---- files ----------------------------------------------------------------------------------------
+
+namespace {
+
+void putNormaliser(ModelFile& f, const std::string& prefix, const Normaliser& n) {
+    f.vectors[prefix + "_mean"] = n.mean;
+    f.vectors[prefix + "_scale"] = n.scale;
+}
+
+const std::string& text(const ModelFile& f, const std::string& file, const std::string& key) {
+    auto it = f.texts.find(key);
+    if (it == f.texts.end()) failInput(file, "entry " + key, "missing (not a headmotion model of this kind?)");
+    return it->second;
+}
+double textNumber(const ModelFile& f, const std::string& file, const std::string& key) {
+    const std::string& s = text(f, file, key);
+    try {
+        std::size_t used = 0;
+        const double v = std::stod(s, &used);
+        if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+        return v;
+    } catch (const std::exception&) {
+        failInput(file, "entry " + key, "not a number: \"" + s.substr(0, 40) + "\"");
+    }
+}
+void checkKind(const ModelFile& f, const std::string& file, const std::string& kind) {
+    const std::string& k = text(f, file, "kind");
+    if (k != kind) failInput(file, "entry kind", "is a " + k + " model, expected a " + kind + " model");
+}
+const nn::Mlp& net(const ModelFile& f, const std::string& file, const std::string& key) {
+    auto it = f.nets.find(key);
+    if (it == f.nets.end() || it->second.layers.empty()) failInput(file, "entry " + key, "missing network");
+    return it->second;
+}
+Normaliser getNormaliser(const ModelFile& f, const std::string& file, const std::string& prefix, Eigen::Index dims) {
+    Normaliser n;
+    for (const char* part : {"_mean", "_scale"}) {
+        auto it = f.vectors.find(prefix + part);
+        if (it == f.vectors.end()) failInput(file, "entry " + prefix + part, "missing");
+        if (it->second.size() != dims)
+            failInput(file, "entry " + prefix + part,
+                      "has " + std::to_string(it->second.size()) + " values, expected " + std::to_string(dims));
+        if (!it->second.allFinite()) failInput(file, "entry " + prefix + part, "holds NaN or Inf");
+        (std::string(part) == "_mean" ? n.mean : n.scale) = it->second;
+    }
+    return n;
+}
+void checkChain(const std::string& file, const std::string& what, int out, int in) {
+    if (out != in)
+        failInput(file, "entry " + what, "layer sizes do not fit (" + std::to_string(out) + " vs " + std::to_string(in) + ")");
+}
+
+}  // namespace
+
+ModelFile toModelFile(const WaveformEmbedder& m) {
+    ModelFile f;
+    f.texts["kind"] = "embedder";
+    f.texts["name"] = m.name;
+    f.texts["alpha"] = number(m.alpha);
+    f.nets["encoder"] = m.net.encoder;
+    f.nets["decoder"] = m.net.decoder;
+    putNormaliser(f, "input", m.input);
+    putNormaliser(f, "motion", m.motion);
+    return f;
+}
+
+ModelFile toModelFile(const ContextRegressor& m) {
+    ModelFile f;
+    f.texts["kind"] = "regressor";
+    f.texts["feature"] = m.feature;
+    f.texts["context"] = std::to_string(m.context);
+    f.nets["regression"] = m.net;
+    putNormaliser(f, "input", m.input);
+    putNormaliser(f, "target", m.target);
+    return f;
+}
+
+ModelFile toModelFile(const PostFilter& m) {
+    ModelFile f;
+    f.texts["kind"] = "postfilter";
+    f.texts["window"] = std::to_string(m.window);
+    f.texts["hop"] = std::to_string(m.hop);
+    f.nets["encoder"] = m.net.encoder;
+    f.nets["decoder"] = m.net.decoder;
+    putNormaliser(f, "motion", m.motion);
+    return f;
+}
+
+WaveformEmbedder embedderFromFile(const ModelFile& f, const std::string& file) {
+    checkKind(f, file, "embedder");
+    WaveformEmbedder m;
+    m.name = text(f, file, "name");
+    m.alpha = textNumber(f, file, "alpha");
+    m.net.encoder = net(f, file, "encoder");
+    m.net.decoder = net(f, file, "decoder");
+    checkChain(file, "decoder", m.net.encoder.outputSize(), m.net.decoder.inputSize());
+    checkChain(file, "decoder", m.net.decoder.outputSize(), m.net.encoder.inputSize());
+    if (m.net.encoder.inputSize() != kFrameLength)
+        failInput(file, "entry encoder", "takes " + std::to_string(m.net.encoder.inputSize()) + " inputs, expected " +
+                                             std::to_string(kFrameLength) + " waveform samples");
+    m.input = getNormaliser(f, file, "input", kFrameLength);
+    m.motion = getNormaliser(f, file, "motion", 3);
+    return m;
+}
+
+ContextRegressor regressorFromFile(const ModelFile& f, const std::string& file) {
+    checkKind(f, file, "regressor");
+    ContextRegressor m;
+    m.feature = text(f, file, "feature");
+    const double c = textNumber(f, file, "context");
+    if (c < 0 || c > 1000 || c != std::floor(c)) failInput(file, "entry context", "out of range");
+    m.context = int(c);
+    m.net = net(f, file, "regression");
+    if (m.net.outputSize() != 3) failInput(file, "entry regression", "does not output 3 rotation components");
+    const int span = 2 * m.context + 1;
+    if (m.net.inputSize() % span != 0)
+        failInput(file, "entry regression", "input size " + std::to_string(m.net.inputSize()) + " is not a multiple of " +
+                                                std::to_string(span) + " context frames");
+    m.input = getNormaliser(f, file, "input", m.net.inputSize() / span);
+    m.target = getNormaliser(f, file, "target", 3);
+    return m;
+}
+
+PostFilter postFilterFromFile(const ModelFile& f, const std::string& file) {
+    checkKind(f, file, "postfilter");
+    PostFilter m;
+    const double w = textNumber(f, file, "window"), h = textNumber(f, file, "hop");
+    if (w < 2 || w > 100000 || w != std::floor(w)) failInput(file, "entry window", "out of range");
+    if (h < 1 || h > w || h != std::floor(h)) failInput(file, "entry hop", "out of range");
+    m.window = int(w);
+    m.hop = int(h);
+    m.net.encoder = net(f, file, "encoder");
+    m.net.decoder = net(f, file, "decoder");
+    checkChain(file, "decoder", m.net.encoder.outputSize(), m.net.decoder.inputSize());
+    checkChain(file, "decoder", m.net.decoder.outputSize(), m.net.encoder.inputSize());
+    if (m.net.encoder.inputSize() != 3 * m.window) failInput(file, "entry encoder", "input size is not 3 × window");
+    m.motion = getNormaliser(f, file, "motion", 3);
+    return m;
+}
+
+void saveModels(const std::string& dir, const ModelSet& models) {
+    ensureDirectory(dir);
+    auto save = [&](const std::string& stem, const ModelFile& f) {
+        ModelFile g = f;
+        g.texts["config"] = models.configJson;
+        saveModelFile(dir + "/" + stem + ".hmm", g);
+        exportNpz(dir + "/" + stem + ".npz", g);
+    };
+    for (const auto& [name, m] : models.embedders) save(name, toModelFile(m));
+    for (const auto& [name, m] : models.regressors) save("regression_" + name, toModelFile(m));
+    if (models.hasPostfilter) save("postfilter", toModelFile(models.postfilter));
+    writeFileAtomically(dir + "/config.json", [&](std::ostream& o) { o << models.configJson; });
+}
+
+ModelSet loadModels(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) failInput(dir, "", "not a models folder (expected the DIR/models of an experiment)");
+    ModelSet m;
+    auto load = [&](const std::string& stem) -> std::optional<ModelFile> {
+        const std::string path = dir + "/" + stem + ".hmm";
+        if (!fs::exists(path, ec)) return std::nullopt;
+        return loadModelFile(path);
+    };
+    for (const std::string name : {"ae", "cccae"})
+        if (auto f = load(name)) {
+            m.embedders[name] = embedderFromFile(*f, dir + "/" + name + ".hmm");
+            m.configJson = f->texts.count("config") ? f->texts.at("config") : m.configJson;
+        }
+    for (const std::string& name : systemNames())
+        if (auto f = load("regression_" + name)) m.regressors[name] = regressorFromFile(*f, dir + "/regression_" + name + ".hmm");
+    if (auto f = load("postfilter")) {
+        m.postfilter = postFilterFromFile(*f, dir + "/postfilter.hmm");
+        m.hasPostfilter = true;
+    }
+    if (m.regressors.empty()) failInput(dir, "", "no regression model (regression_*.hmm) in this folder");
+    return m;
+}
+
+const std::vector<std::string>& systemNames() {
+    static const std::vector<std::string> names{"mfcc", "ae", "cccae"};
+    return names;
+}
+
+Eigen::MatrixXf systemFeatures(const ModelSet& models, const std::string& system, const Signal& mono4k, int threads) {
+    if (system == "mfcc") return mfcc39(mono4k);
+    auto it = models.embedders.find(system);
+    if (it == models.embedders.end())
+        throw UsageError("no " + system + " embedder (" + system + ".hmm) in the models folder");
+    return it->second.embed(waveformFrames(mono4k), threads);
+}
+
+Eigen::MatrixXf predictMotion(const ModelSet& models, const std::string& system, const Signal& mono4k, bool postfilter,
+                              int threads) {
+    auto it = models.regressors.find(system);
+    if (it == models.regressors.end())
+        throw UsageError("no regression model for system '" + system + "' (regression_" + system + ".hmm) in the models folder");
+    const Eigen::MatrixXf f = systemFeatures(models, system, mono4k, threads);
+    if (f.rows() != it->second.input.mean.size())
+        failInput("regression_" + system + ".hmm", "entry input_mean",
+                  "expects " + std::to_string(it->second.input.mean.size()) + "-d features, got " + std::to_string(f.rows()));
+    Eigen::MatrixXf motion = it->second.predict(f, threads);
+    if (postfilter) {
+        if (!models.hasPostfilter) throw UsageError("--postfilter: no postfilter.hmm in the models folder");
+        motion = models.postfilter.apply(motion, threads);
+    }
+    return motion;
+}
+
+}  // namespace headmotion

@@ -1,0 +1,296 @@
+// Result tables (CSV), figures (PNG via plot.h) and report.md (report.h).
+#include "headmotion/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "headmotion/metrics.h"
+#include "headmotion/plot.h"
+#include "headmotion/table.h"
+
+namespace headmotion {
+
+namespace {
+
+// Fixed notation so the same numbers always give the same bytes.
+std::string num(double v, int digits = 6) {
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    std::string s = buf;
+    if (s == "-0.000000" || s == "-0.000" || s == "-0.00") s = s.substr(1);
+    return s;
+}
+
+const char* kAxes[3] = {"rx", "ry", "rz"};
+
+std::string systemLabel(const std::string& s) {
+    std::string base = s, suffix;
+    if (s.size() > 3 && s.substr(s.size() - 3) == "_pf") {
+        base = s.substr(0, s.size() - 3);
+        suffix = " + post-filter";
+    }
+    if (base == "mfcc") return "M_MFCC" + suffix;
+    if (base == "ae") return "M_AE" + suffix;
+    if (base == "cccae") return "M_CCCAE" + suffix;
+    return s;
+}
+
+std::string featureLabel(const std::string& f) {
+    static const std::map<std::string, std::string> names = {{"f0e", "F0+Energy"}, {"fbank", "FBank"}, {"mfcc", "MFCC"},
+                                                             {"waveform", "waveform"}, {"w_ae", "W_AE"}, {"w_cccae", "W_CCCAE"}};
+    auto it = names.find(f);
+    return it == names.end() ? f : it->second;
+}
+
+const Table1Row* find1(const ExperimentResults& r, const std::string& feature, const std::string& split) {
+    for (const auto& x : r.table1)
+        if (x.feature == feature && x.split == split) return &x;
+    return nullptr;
+}
+const Table2Row* find2(const ExperimentResults& r, const std::string& system, const std::string& split) {
+    for (const auto& x : r.table2)
+        if (x.system == system && x.split == split) return &x;
+    return nullptr;
+}
+const ChanceRow* findChance(const ExperimentResults& r, const std::string& split) {
+    for (const auto& x : r.chance)
+        if (x.split == split) return &x;
+    return nullptr;
+}
+
+std::vector<std::string> systemsOf(const ExperimentResults& r) {
+    std::vector<std::string> s;
+    for (const auto& x : r.table2)
+        if (std::find(s.begin(), s.end(), x.system) == s.end()) s.push_back(x.system);
+    return s;
+}
+
+}  // namespace
+
+void writeResultTables(const std::string& dir, const ExperimentResults& r) {
+    writeFileAtomically(dir + "/table1.csv", [&](std::ostream& o) {
+        o << "feature,split,local_cca,chance_corrected,ci_low,ci_high,shifted_mean,windows\n";
+        for (const auto& x : r.table1)
+            o << x.feature << "," << x.split << "," << num(x.localCca) << "," << num(x.chanceCorrected) << "," << num(x.low) << ","
+              << num(x.high) << "," << num(x.shiftedMean) << "," << x.windows << "\n";
+    });
+    writeFileAtomically(dir + "/table2.csv", [&](std::ostream& o) {
+        o << "system,split,nmse,local_cca,global_cca,ci_low,ci_high,p_value,windows\n";
+        for (const auto& x : r.table2)
+            o << x.system << "," << x.split << "," << num(x.nmse) << "," << num(x.localCca) << "," << num(x.globalCca) << ","
+              << num(x.low) << "," << num(x.high) << "," << num(x.pValue) << "," << x.windows << "\n";
+    });
+    writeFileAtomically(dir + "/sd.csv", [&](std::ostream& o) {
+        o << "system,axis,sd,sd_velocity\n";
+        for (const auto& x : r.sd) o << x.system << "," << kAxes[x.axis] << "," << num(x.sd) << "," << num(x.sdVelocity) << "\n";
+    });
+    writeFileAtomically(dir + "/chance.csv", [&](std::ostream& o) {
+        o << "split,shift,local_cca\n";
+        for (const auto& c : r.chance)
+            for (std::size_t i = 0; i < c.values.size(); ++i) o << c.split << "," << c.shifts[i] << "," << num(c.values[i]) << "\n";
+    });
+}
+
+void writeFigures(const std::string& dir, const ExperimentResults& r) {
+    ensureDirectory(dir);
+    // Figure 2: SD of each axis and of its velocity, per system (test split).
+    {
+        std::vector<std::string> series;
+        for (const auto& x : r.sd)
+            if (std::find(series.begin(), series.end(), x.system) == series.end()) series.push_back(x.system);
+        BarChart pos, vel;
+        pos.title = "SD of rotation (test, speaking)";
+        pos.yLabel = "rad";
+        vel.title = "SD of velocity (test, speaking)";
+        vel.yLabel = "rad/s";
+        pos.groups = vel.groups = {"rx", "ry", "rz"};
+        pos.series = vel.series = series;
+        for (const auto& s : series) {
+            std::vector<double> a(3, std::nan("")), b(3, std::nan(""));
+            for (const auto& x : r.sd)
+                if (x.system == s) {
+                    a[std::size_t(x.axis)] = x.sd;
+                    b[std::size_t(x.axis)] = x.sdVelocity;
+                }
+            pos.values.push_back(a);
+            vel.values.push_back(b);
+        }
+        if (!series.empty()) writePng(dir + "/sd.png", sideBySide({drawBarChart(pos, 720, 480), drawBarChart(vel, 720, 480)}, 10));
+    }
+    // Local CCA over time on the test split, with the chance mean and 95th percentile.
+    if (!r.curves.empty()) {
+        LineChart c;
+        c.title = "local CCA per window (test, speaking frames)";
+        c.xLabel = "seconds from the start of the test split";
+        c.yLabel = "local CCA";
+        c.yMin = 0;
+        c.yMax = 1;
+        for (const auto& curve : r.curves) {
+            LineSeries s;
+            s.name = curve.system;
+            s.x = curve.seconds;
+            s.y = curve.scores;
+            s.dashed = curve.system.size() > 3 && curve.system.substr(curve.system.size() - 3) == "_pf";
+            c.series.push_back(s);
+        }
+        if (const ChanceRow* ch = findChance(r, "test"); ch && std::isfinite(ch->mean)) {
+            c.horizontalLines.push_back({ch->mean, "chance mean"});
+            c.horizontalLines.push_back({ch->p95, "chance 95th pct"});
+        }
+        writePng(dir + "/local_cca_test.png", drawLineChart(c, 1100, 520));
+    }
+    // Table 1 as bars: raw and chance-corrected local CCA on the test split.
+    {
+        BarChart b;
+        b.title = "Table 1 (test): local CCA of speech features with head motion";
+        b.series = {"raw", "chance-corrected"};
+        b.colours = {{"raw", {90, 90, 200}}, {"chance-corrected", {40, 160, 70}}};
+        std::vector<double> raw, corr, lo, hi, lo2, hi2;
+        for (const auto& x : r.table1)
+            if (x.split == "test") {
+                b.groups.push_back(featureLabel(x.feature));
+                raw.push_back(x.localCca);
+                corr.push_back(x.chanceCorrected);
+                lo.push_back(x.low);
+                hi.push_back(x.high);
+                lo2.push_back(x.chanceCorrected - (x.localCca - x.low));
+                hi2.push_back(x.chanceCorrected + (x.high - x.localCca));
+            }
+        b.values = {raw, corr};
+        b.errorLow = {lo, lo2};
+        b.errorHigh = {hi, hi2};
+        double lowest = 0;
+        for (double v : lo2)
+            if (std::isfinite(v)) lowest = std::min(lowest, v);
+        b.yMin = lowest < 0 ? lowest - 0.05 : 0;
+        if (!b.groups.empty()) writePng(dir + "/table1_test.png", drawBarChart(b, 960, 520));
+    }
+    // Table 2 local CCA per system with intervals, against chance (test).
+    {
+        BarChart b;
+        b.title = "Table 2 (test): local CCA of predictions with ground truth (95 % CI)";
+        b.groups = {"test"};
+        for (const auto& s : systemsOf(r))
+            if (const Table2Row* x = find2(r, s, "test")) {
+                b.series.push_back(s);
+                b.values.push_back({x->localCca});
+                b.errorLow.push_back({x->low});
+                b.errorHigh.push_back({x->high});
+            }
+        if (const ChanceRow* ch = findChance(r, "test"); ch && std::isfinite(ch->mean)) {
+            b.series.push_back("chance");
+            b.values.push_back({ch->mean});
+            b.errorLow.push_back({ch->mean});
+            b.errorHigh.push_back({ch->p95});
+        }
+        b.yMin = 0;
+        b.yMax = 1;
+        if (!b.series.empty()) writePng(dir + "/table2_test.png", drawBarChart(b, 960, 520));
+    }
+}
+
+void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
+    std::ostringstream o;
+    const auto& m = r.config.metrics;
+    o << "# headmotion experiment report\n\n";
+    if (!r.commandLine.empty()) o << "Command: `" << r.commandLine << "`\n\n";
+    o << "Wall time " << num(r.seconds, 1) << " s, " << r.config.threads << " threads, seed " << r.config.seed
+      << (r.config.quick ? ", **--quick** (few epochs: a smoke test, not a result)" : "") << ".\n\n";
+    o << "## Data\n\n";
+    for (std::size_t i = 0; i < r.takes.size(); ++i) o << "- take " << i << ": `" << r.takes[i] << "`\n";
+    o << "\nSplit `" << r.split << "`:\n\n| split | seconds | frames | speaking frames | pieces |\n|---|---|---|---|---|\n";
+    for (const auto& s : r.splits)
+        o << "| " << s.split << " | " << num(s.seconds, 1) << " | " << s.frames << " | " << s.speakingFrames << " | " << s.what << " |\n";
+    o << "\nTraining and objective evaluation use only the speaking frames (the paper's protocol).\n\n";
+
+    o << "## Metrics (exact definitions)\n\n" << describeOptions(m) << "\n\n";
+    o << "- **NMSE**: per axis, mean squared error over the evaluated (speaking) frames divided by the ground truth's "
+         "variance over the same frames; the mean over rx, ry, rz. Predicting the constant mean scores 1.\n"
+         "- **Local CCA**: the first canonical correlation (" << m.components << " component(s) averaged) inside windows of "
+      << m.window << " frames every " << m.hop << " frames, non-speaking frames dropped inside each window, averaged over "
+         "windows; regularisation " << m.reg << " (relative ridge). **[low, high]** is a 95 % percentile bootstrap "
+         "interval over windows (" << m.bootstrap << " resamples).\n"
+         "- **Global CCA**: the first canonical correlation over all evaluated frames of the split.\n"
+         "- **Chance**: local CCA between the ground truth and " << m.shifts << " circular shifts of itself by at least "
+         "one window (no window meets its own time), scored on the same frames; mean and 95th percentile. "
+         "**p** = (1 + #{chance ≥ score}) / (1 + #shifts): the smallest possible value is 1/" << (m.shifts + 1) << ".\n"
+         "- **Chance-corrected** (Table 1): local CCA(feature, motion) minus the mean local CCA(feature, shifted motion). "
+         "Per-window CCA of a d-dimensional feature against 3-d motion grows with d without any relation (300 frames "
+         "and 100 dimensions give about 0.7 for pure noise), so the raw column ranks features by dimension; the "
+         "corrected one does not.\n"
+         "- **SD** (Figure 2): population SD of each axis over the test split's speaking frames (rad) and of its "
+         "velocity, the frame-to-frame difference × " << m.frameRate << " (rad/s), over consecutive speaking pairs.\n\n";
+
+    // Table 1
+    o << "## Table 1: local CCA between speech features and head motion\n\n"
+         "Paper (Subjects A / B, test; W features also train/valid) beside ours (raw [95 % CI], and chance-corrected).\n\n"
+         "| feature | paper A test | paper B test | ours train | ours valid | ours test | ours test, chance-corrected |\n"
+         "|---|---|---|---|---|---|---|\n";
+    const std::map<std::string, std::pair<std::string, std::string>> paper1 = {
+        {"f0e", {"0.107", "0.117"}},   {"fbank", {"0.143", "0.157"}},
+        {"mfcc", {"0.238", "0.257"}},  {"waveform", {"0.186", "0.157"}},
+        {"w_ae", {"0.221 / 0.196 / 0.196", "0.110 / 0.135 / 0.176"}},
+        {"w_cccae", {"0.264 / 0.234 / 0.248", "0.220 / 0.240 / 0.266"}}};
+    for (const std::string f : {"f0e", "fbank", "mfcc", "waveform", "w_ae", "w_cccae"}) {
+        const auto p = paper1.at(f);
+        o << "| " << featureLabel(f) << " | " << p.first << " | " << p.second;
+        for (const std::string s : {"train", "valid", "test"}) {
+            const Table1Row* x = find1(r, f, s);
+            o << " | " << (x ? num(x->localCca, 3) + " [" + num(x->low, 3) + ", " + num(x->high, 3) + "]" : "–");
+        }
+        const Table1Row* t = find1(r, f, "test");
+        o << " | " << (t ? num(t->chanceCorrected, 3) : "–") << " |\n";
+    }
+    o << "\n(Paper W rows: train / valid / test.) ![Table 1](figures/table1_test.png)\n\n";
+
+    // Table 2
+    o << "## Table 2: predicted head motion against the ground truth\n\n"
+         "| system | paper A train NMSE / CCA | paper A test NMSE / CCA | paper B test NMSE / CCA | ours train NMSE | ours train "
+         "local CCA [CI] | ours test NMSE | ours test local CCA [CI] | ours test global CCA | p (test) |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
+    const std::map<std::string, std::vector<std::string>> paper2 = {
+        {"mfcc", {"0.82 / 0.47", "1.58 / 0.33", "1.71 / 0.34"}},
+        {"ae", {"1.01 / 0.18", "1.07 / 0.20", "1.16 / 0.08"}},
+        {"cccae", {"0.58 / 0.42", "1.52 / 0.29", "1.33 / 0.24"}}};
+    for (const auto& s : systemsOf(r)) {
+        auto p = paper2.find(s);
+        o << "| " << systemLabel(s);
+        for (int i = 0; i < 3; ++i) o << " | " << (p != paper2.end() ? p->second[std::size_t(i)] : "–");
+        const Table2Row* tr = find2(r, s, "train");
+        const Table2Row* te = find2(r, s, "test");
+        auto ci = [](const Table2Row* x) {
+            return x ? num(x->localCca, 3) + " [" + num(x->low, 3) + ", " + num(x->high, 3) + "]" : std::string("–");
+        };
+        o << " | " << (tr ? num(tr->nmse, 3) : "–") << " | " << ci(tr) << " | " << (te ? num(te->nmse, 3) : "–") << " | " << ci(te)
+          << " | " << (te ? num(te->globalCca, 3) : "–") << " | " << (te ? num(te->pValue, 3) : "–") << " |\n";
+    }
+    o << "\nChance (local CCA of the ground truth with its own circular shifts): paper ρA = 0.16, ρB = 0.11 "
+         "(another speaker's motion). Ours:\n\n| split | mean | 95th percentile | shifts |\n|---|---|---|---|\n";
+    for (const auto& c : r.chance)
+        o << "| " << c.split << " | " << num(c.mean, 3) << " | " << num(c.p95, 3) << " | " << c.values.size() << " |\n";
+    o << "\nA system is distinguishable from unsynchronised motion only when its score is above the 95th percentile "
+         "(p < 0.05). ![Table 2](figures/table2_test.png)\n\n";
+
+    // SD
+    o << "## Figure 2: SD of rotation and velocity (test split)\n\n![SD](figures/sd.png)\n\n"
+         "| system | axis | SD (rad) | SD velocity (rad/s) |\n|---|---|---|---|\n";
+    for (const auto& x : r.sd)
+        o << "| " << (x.system == "groundtruth" ? "ground truth" : systemLabel(x.system)) << " | " << kAxes[x.axis] << " | "
+          << num(x.sd, 4) << " | " << num(x.sdVelocity, 4) << " |\n";
+    o << "\n## Local CCA over time (test split)\n\n![local CCA](figures/local_cca_test.png)\n\n";
+
+    o << "## Training\n\n";
+    for (const auto& line : r.training) o << "- " << line << "\n";
+    o << "\nEvery parameter is in `config.json`; the models (with their normalisers) are in `models/` "
+         "(`headmotion predict --models models --system cccae --audio X.wav --out P.csv`). Predictions: "
+         "`predictions/<system>_<split>.csv` and `groundtruth_<split>.csv` (time, rx, ry, rz in radians at 100 Hz, "
+         "speaking, take). The log is `log.txt`.\n";
+    const std::string text = o.str();
+    writeFileAtomically(path, [&](std::ostream& out) { out << text; });
+}
+
+}  // namespace headmotion
