@@ -14,10 +14,18 @@ take="$shared/data/zeggs-067-speech2/067_Speech_2_x_1_0"
 if [ -f "$take.wav" ] && [ -f "$take.bvh" ]; then
   audio="$take.wav"; mocap="$take.bvh"
   echo "== the real take: $audio"
+  takes=(--take "$audio:$mocap"); split="time:0.7,0.15,0.15"
 else
-  echo "== no ../shared data: making a 2-minute synthetic corpus in $out/synth"
-  "$hm" synth --minutes 2 --seed 1 --out "$out/synth"
+  echo "== no ../shared data: making a 5-minute synthetic corpus in $out/synth"
+  "$hm" synth --minutes 5 --seed 1 --out "$out/synth"
+  takes=(); n=0
+  for wav in "$out"/synth/take_*.wav; do
+    base=${wav%.wav}
+    takes+=(--take "$base.wav:$base.bvh:${base}_segments.csv"); n=$((n + 1))
+  done
   audio="$out/synth/take_000.wav"; mocap="$out/synth/take_000.bvh"
+  # All but the last two takes train, one validates, one tests.
+  train=$(seq -s, 0 $((n - 3))); split="takes:$train/$((n - 2))/$((n - 1))"
 fi
 
 "$hm" info --audio "$audio" --mocap "$mocap"
@@ -25,4 +33,5 @@ for set in waveform mfcc fbank f0e; do
   "$hm" features --audio "$audio" --set "$set" --out "$out/features_$set.csv"
 done
 "$hm" motion --mocap "$mocap" --out "$out/motion.csv"
-echo "== done: features and head motion at 100 frames/s are in $out"
+"$hm" experiment "${takes[@]}" --split "$split" --seed 1 --out "$out/experiment"
+echo "== done: features and head motion of $audio in $out; the experiment's report is $out/experiment/report.md"
