@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Regenerates the PNGs in screenshots/ from the real take (../shared): the GUI after an
+# experiment (under Xvfb) and one frame of the headless 4-up render. Needs a built tree.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$here/build}
+shared=${HEADMOTION_SHARED:-$here/../shared}
+take="$shared/data/zeggs-067-speech2/067_Speech_2_x_1_0"
+[ -f "$take.wav" ] || { echo "make_screenshots: needs the real take in $shared/data" >&2; exit 1; }
+tmp=$(mktemp -d /tmp/headmotion-shots-XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+
+"$build/headmotion" experiment --take "$take.wav:$take.bvh" --split time:0.7,0.15,0.15 --seed 1 \
+  --out "$tmp/exp" > "$tmp/exp.log" 2>&1
+
+xvfb-run -a -s "-screen 0 1600x900x24" "$build/headmotion-gui" --experiment "$tmp/exp" --audio "$take.wav" \
+  --size 1600x900 --frames 90 --screenshot "$here/screenshots/gui.png" > /dev/null
+
+# The 4-up render of the test split: audio and motion cut to the split and started at 0 s.
+start=$(awk -F, 'NR == 2 {print $1}' "$tmp/exp/groundtruth_test.csv")
+sox "$take.wav" "$tmp/test.wav" trim "$start"
+shift_time() { awk -F, -v OFS=, -v s="$start" 'NR == 1 {print; next} {$1 = sprintf("%.2f", $1 - s); print}' "$1" > "$2"; }
+shift_time "$tmp/exp/groundtruth_test.csv" "$tmp/gt.csv"
+for sys in mfcc ae cccae; do shift_time "$tmp/exp/predictions/${sys}_pf_test.csv" "$tmp/$sys.csv"; done
+mkdir -p "$tmp/frames"
+"$build/headmotion" render --audio "$tmp/test.wav" --motion "ground truth=$tmp/gt.csv" --motion "M_MFCC=$tmp/mfcc.csv" \
+  --motion "M_AE=$tmp/ae.csv" --motion "M_CCCAE=$tmp/cccae.csv" --duration 2 --out "$tmp/frames" > /dev/null
+cp "$tmp/frames/$(ls "$tmp/frames" | tail -n 1)" "$here/screenshots/render_4up.png"
+echo "screenshots: $here/screenshots/gui.png, $here/screenshots/render_4up.png"
