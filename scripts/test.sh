@@ -16,8 +16,13 @@ ctest --test-dir build --output-on-failure -j "$jobs"
 echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEADMOTION_SANITIZE=ON -DHEADMOTION_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$here/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j "$jobs"
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$here/tests/lsan.supp \
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" -E '^Gui\.'
+# The GUI links libGL, which dlopens Mesa's driver and unloads it at exit, so LeakSanitizer sees
+# the driver's allocations as an "<unknown module>" that no suppression can name: the GUI tests
+# run with every ASan/UBSan check but the leak check.
+ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ctest --test-dir build-asan --output-on-failure -j "$jobs" -R '^Gui\.'
 
 echo "== fuzzing (libFuzzer, ${FUZZ_SECONDS:-60} s each)"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
