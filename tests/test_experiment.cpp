@@ -63,21 +63,6 @@ SplitSpec takesSplit(int n) {
     return parseSplit(s);
 }
 
-std::map<std::pair<std::string, std::string>, std::vector<std::string>> readRows(const std::string& path) {
-    std::map<std::pair<std::string, std::string>, std::vector<std::string>> rows;
-    std::istringstream in(test::readFile(path));
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-        std::vector<std::string> f;
-        std::stringstream ss(line);
-        std::string x;
-        while (std::getline(ss, x, ',')) f.push_back(x);
-        if (f.size() >= 3) rows[{f[0], f[1]}] = f;
-    }
-    return rows;
-}
-
 }  // namespace
 
 TEST(Experiment, ParseSplitAndTake) {
@@ -121,6 +106,10 @@ TEST(Experiment, SameSeedSameTable2AndEveryOutput) {
     const ExperimentConfig used = loadConfig(out.file("a/config.json"));
     EXPECT_EQ(used.threads, 2);
     EXPECT_EQ(used.metrics.window, 300);
+    // ... and records the takes and where each split's pieces lie ("data", ignored when read back).
+    const std::string json = test::readFile(out.file("a/config.json"));
+    EXPECT_NE(json.find("\"audio\": \"" + fs::absolute(c.takes.back().audio).lexically_normal().string() + "\""), std::string::npos);
+    EXPECT_NE(json.find("\"split\": \"test\",\n        \"take\": " + std::to_string(c.takes.size() - 1)), std::string::npos) << json;
     // Predict on a different WAV with the saved models: one frame per 10 ms of audio.
     const ModelSet models = loadModels(out.file("a/models"));
     const SpeechAudio other = loadSpeech(c.takes.front().audio);

@@ -89,6 +89,7 @@ struct RegressionConfig {
     nn::Activation hiddenActivation = nn::Activation::Tanh;
     nn::Activation outputActivation = nn::Activation::Linear;
     int pretrainFrames = 16384;                // frames materialised for pre-training (memory cap)
+    double inputDropout = 0.2;                 // fraction of input values zeroed per training batch (README)
     TrainingConfig train{20, 512, 4, 2, 2e-4};
 };
 

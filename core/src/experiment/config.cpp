@@ -181,6 +181,7 @@ void visit(Section& s, ExperimentConfig& c) {
         r.field("hidden_activation", c.regression.hiddenActivation);
         r.field("output_activation", c.regression.outputActivation);
         r.field("pretrain_frames", c.regression.pretrainFrames, 1, 1 << 24);
+        r.field("input_dropout", c.regression.inputDropout, 0.0, 0.95);
         r.section("train", [&](Section& t) { visitTraining(t, c.regression.train); });
     });
     s.section("postfilter", [&](Section& p) {
@@ -239,6 +240,9 @@ ExperimentConfig parseConfig(const std::string& text, const std::string& name, c
         failInput(name, "byte " + std::to_string(e.byte), std::string("not valid JSON: ") + e.what());
     }
     if (!j.is_object()) failInput(name, "", "expected a JSON object at the top");
+    // "data" is what an experiment recorded about its inputs (takes, split pieces): not a
+    // setting, so a config.json written by `experiment` can be passed back with --config.
+    j.erase("data");
     ExperimentConfig c = base;
     Section s;
     s.in = &j;

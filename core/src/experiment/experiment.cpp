@@ -1,6 +1,8 @@
 // runExperiment: data → models → metrics → files (experiment.h).
 #include "headmotion/experiment.h"
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -283,6 +285,35 @@ private:
             table.rows(i, 5) = take[std::size_t(i)];
         }
         writeTable(path, table);
+    }
+    // config.json: every setting, plus "data": the takes as given and where each split piece
+    // lies in its take (start/end in take seconds; first_time = the CSVs' time of its first row).
+    std::string recordedConfigJson() const {
+        nlohmann::ordered_json j = nlohmann::ordered_json::parse(configJson(cfg_));
+        nlohmann::ordered_json data;
+        data["command_line"] = opt_.commandLine;
+        data["split"] = opt_.split.text;
+        data["takes"] = nlohmann::ordered_json::array();
+        for (const auto& t : opt_.takes)
+            data["takes"].push_back({{"audio", fs::absolute(t.audio).lexically_normal().string()},
+                                     {"motion", fs::absolute(t.motion).lexically_normal().string()},
+                                     {"segments", t.segments.empty() ? "" : fs::absolute(t.segments).lexically_normal().string()}});
+        data["pieces"] = nlohmann::ordered_json::array();
+        for (int split = 0; split < 3; ++split) {
+            double offset = -1;
+            for (const auto& p : pieces_)
+                if (p.split == split) {
+                    if (offset < 0) offset = double(p.start) / kMotionRate;
+                    data["pieces"].push_back({{"split", kSplits[split]},
+                                              {"take", p.take},
+                                              {"start", double(p.start) / kMotionRate},
+                                              {"end", double(p.start + p.frames()) / kMotionRate},
+                                              {"first_time", offset}});
+                    offset += double(p.frames()) / kMotionRate;
+                }
+        }
+        j["data"] = data;
+        return j.dump(2) + "\n";
     }
     bool hasSplit(int split) const {
         for (const auto& p : pieces_)
@@ -604,7 +635,7 @@ ExperimentResults Runner::run() {
         // ---- files
         stage("writing tables, figures, report and models");
         saveModels(tmp_ + "/models", models);
-        writeFileAtomically(tmp_ + "/config.json", [&](std::ostream& o) { o << configJson(cfg_); });
+        writeFileAtomically(tmp_ + "/config.json", [&](std::ostream& o) { o << recordedConfigJson(); });
         res_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         writeResultTables(tmp_, res_);
         writeFigures(tmp_ + "/figures", res_);

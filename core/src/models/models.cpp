@@ -337,12 +337,21 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
     const int batch = int(std::min<std::size_t>(std::size_t(config.train.batch), std::max<std::size_t>(1, tr.frames.size())));
     nn::MlpPass<float> pass(model.net, batch, threads);
     Eigen::MatrixXf xb(d * span, batch), yb(3, batch), dOut;
+    std::mt19937_64 dropRng(seed ^ 0x9e3779b97f4a7c15ull);
     nn::TrainingProblem problem;
     problem.nets = {&model.net};
     problem.trainFrames = Eigen::Index(tr.frames.size());
     problem.batchStep = [&](const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
         const Eigen::Index n = Eigen::Index(b.size());
         gather(tr, b, xb, &yb);
+        if (config.inputDropout > 0) {
+            // Inverted dropout on the inputs: each value kept with probability 1 - p and
+            // scaled by 1/(1 - p), so prediction needs no rescaling.
+            const uint64_t keepBelow = uint64_t((1.0 - config.inputDropout) * 0x1.0p32);
+            const float scale = float(1.0 / (1.0 - config.inputDropout));
+            float* v = xb.data();
+            for (Eigen::Index i = 0; i < xb.rows() * n; ++i) v[i] = (dropRng() >> 32) < keepBelow ? v[i] * scale : 0.0f;
+        }
         auto out = pass.forward(xb, 0, n);
         const double loss = nn::mseLoss<float>(out, yb.leftCols(n), &dOut);
         pass.backward(dOut, grads[0]);

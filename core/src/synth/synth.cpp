@@ -239,7 +239,7 @@ std::string synthRuleText() {
            "written (16-bit), shortened at the end of the take. Rotation vectors in radians.\n"
            "  e[k]     = ln(1e-6 + mean(x^2) over frame k)\n"
            "  s[k]     = s[k-1] + a*(e[k] - s[k-1]), s[0] = e[0], a = 1 - exp(-1/(100*0.1))  (low-pass, tau 100 ms)\n"
-           "  d[k]     = s[max(0, k-20)]                                            (lag 200 ms)\n"
+           "  d[k]     = s[k]                                                       (no lag)\n"
            "  pitch[k] = 0.01 * (d[k] - mean_k d[k])                                (about x: nod)\n"
            "  yaw[k]   = sum_{i=1..3} A_i*sin(2*pi*f_i*k/100 + phi_i),\n"
            "             A_i ~ U(0.02,0.05), f_i ~ U(0.05,0.4) Hz, phi_i ~ U(0,2*pi), per take   (about y)\n"
