@@ -25,12 +25,7 @@ Signal tone(double hz, double seconds, int rate, int channels) {
 }
 
 std::string errorOf(const std::string& path) {
-    try {
-        readAudio(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return headmotion::test::inputErrorOf([&] { readAudio(path); });
 }
 
 }  // namespace

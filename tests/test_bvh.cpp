@@ -84,14 +84,7 @@ std::vector<Eigen::Vector3d> randomAngles(std::mt19937& gen, int frames, double 
     return a;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no InputError)";
-}
+std::string errorOf(const std::function<void()>& f) { return headmotion::test::inputErrorOf(f); }
 
 }  // namespace
 

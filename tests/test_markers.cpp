@@ -19,14 +19,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no InputError)";
-}
+std::string errorOf(const std::function<void()>& f) { return headmotion::test::inputErrorOf(f); }
 
 // Smooth head rotation around identity, up to ~15 degrees per axis.
 Eigen::Vector3d trueRotvec(double t) {

@@ -402,12 +402,7 @@ ModelFile sampleModel() {
 }
 
 std::string loadError(const std::string& path) {
-    try {
-        loadModelFile(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return headmotion::test::inputErrorOf([&] { loadModelFile(path); });
 }
 }  // namespace
 
@@ -447,7 +442,9 @@ TEST(ModelFile, TruncatedForeignAndCorruptFilesGiveOneLineErrors) {
         ASSERT_EQ(e.rfind(path + ":", 0), 0u) << "length " << len << ": " << e;
         EXPECT_NE(e.find("byte "), std::string::npos) << e;
         EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-        if (len >= 8) EXPECT_NE(e.find("truncated"), std::string::npos) << "length " << len << ": " << e;
+        if (len >= 8) {
+            EXPECT_NE(e.find("truncated"), std::string::npos) << "length " << len << ": " << e;
+        }
     }
     test::writeFile(path, "time,rx,ry,rz\n0,0,0,0\n");
     EXPECT_NE(loadError(path).find("not a headmotion model file"), std::string::npos);

@@ -12,12 +12,7 @@ using namespace headmotion::test;
 
 namespace {
 std::string csvError(const std::string& text) {
-    try {
-        parseCsv(text, "x.csv");
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return inputErrorOf([&] { parseCsv(text, "x.csv"); });
 }
 Table sample() {
     Table t;

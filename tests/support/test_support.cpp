@@ -8,11 +8,21 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "headmotion/error.h"
 #include "headmotion/table.h"
 
 namespace headmotion::test {
 
 namespace fs = std::filesystem;
+
+std::string inputErrorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no InputError)";
+}
 
 TempDir::TempDir() {
     std::string tmpl = (fs::temp_directory_path() / "headmotion-test-XXXXXX").string();

@@ -1,5 +1,6 @@
 // Helpers shared by the tests: temporary folders, running the CLI, the ../shared data.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ bool fileExists(const std::string& path);
 std::string sharedDir();
 std::string realTakeWav();  // shared/data/zeggs-067-speech2/067_Speech_2_x_1_0.wav
 std::string realTakeBvh();
+
+// The message of the headmotion::InputError that f throws, or "(no InputError)".
+std::string inputErrorOf(const std::function<void()>& f);
 
 // Single-quotes a string for the shell.
 std::string shellQuote(const std::string& s);
