@@ -15,6 +15,8 @@ packages=(
   libtinygltf-dev libglm-dev libosmesa6-dev libmeshoptimizer-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
   libglfw3-dev libimgui-dev xvfb xauth
+  portaudio19-dev
+  chromium chromium-driver
 )
 
 missing=()
@@ -28,6 +30,18 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   $sudo_cmd apt-get update -qq
   $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The MUSHRA page test drives Debian's chromium with playwright-core (tests/mushra, locked by
+# package-lock.json). Node.js and npm: the machine's own if present, else Debian's.
+if ! command -v npm >/dev/null 2>&1; then
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+if [ ! -d "$here/tests/mushra/node_modules/playwright-core" ]; then
+  echo "setup: npm ci in tests/mushra"
+  npm ci --prefix "$here/tests/mushra" --no-audit --no-fund --loglevel=error
 fi
 
 build_type=${HEADMOTION_BUILD_TYPE:-Release}

@@ -19,8 +19,10 @@ Command synthCommand();
 Command experimentCommand();
 Command predictCommand();
 Command exportCommand();
+Command mushraAnalyzeCommand();
 #ifdef HEADMOTION_HAVE_RENDER
 Command renderCommand();
+Command mushraCommand();
 #endif
 
 // Writes a one-line progress message to stderr (overwritten in place on a terminal).

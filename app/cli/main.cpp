@@ -23,8 +23,10 @@ void progress(const std::string& message) {
 static std::vector<Command> commands() {
     std::vector<Command> all = {infoCommand(), featuresCommand(), motionCommand(), synthCommand(),
                                 experimentCommand(), predictCommand(), exportCommand()};
+    all.push_back(mushraAnalyzeCommand());
 #ifdef HEADMOTION_HAVE_RENDER
     all.push_back(renderCommand());
+    all.push_back(mushraCommand());
 #endif
     return all;
 }

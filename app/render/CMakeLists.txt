@@ -39,6 +39,7 @@ add_custom_target(fallback_head_asset
   COMMENT "Writing assets/fallback_head.glb")
 
 target_sources(headmotion PRIVATE ${HM_RENDER_DIR}/cmd_render.cpp)
+target_sources(headmotion PRIVATE ${HM_RENDER_DIR}/cmd_mushra.cpp)
 target_link_libraries(headmotion PRIVATE headmotion_render headmotion_video headmotion_headless)
 target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_RENDER=1)
 

@@ -1,0 +1,236 @@
+// headmotion mushra: the MUSHRA stimuli of a finished experiment (paper 3.4): test groups of
+// seeded test-set segments, each rendered headless with one head per video for the hidden
+// reference, every system and the anchor, all with the segment's own audio; names carry only
+// hidden ids (manifest.csv maps them), plus the participants' page (index.html, hemvip.json).
+// Each MP4 appears under its name only when complete (VideoWriter: temporary name, rename), so
+// a re-run renders only the missing ones.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "../cli/commands.h"
+#include "assets.h"
+#include "compose.h"
+#include "head_model.h"
+#include "headmotion/audio.h"
+#include "headmotion/error.h"
+#include "headmotion/mushra.h"
+#include "headmotion/table.h"
+#include "osmesa_context.h"
+#include "renderer.h"
+#include "video_writer.h"
+
+namespace headmotion::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace headmotion::render;
+
+void sizeOption(const std::string& s, int& w, int& h) {
+    char tail = 0;
+    if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) == 2 && w >= 16 && h >= 16 && w <= 8192 && h <= 8192 && w % 2 == 0 && h % 2 == 0) return;
+    throw UsageError("headmotion mushra: --size needs WIDTHxHEIGHT, even numbers from 16 to 8192, got '" + s + "'");
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+        const std::size_t comma = std::min(s.find(',', start), s.size());
+        if (comma > start) out.push_back(s.substr(start, comma - start));
+        start = comma + 1;
+    }
+    return out;
+}
+
+struct TakeAudio {
+    SpeechAudio speech;
+    std::vector<float> jaw;  // per video frame of the whole take
+};
+
+int runMushra(const Args& args) {
+    // ---- options ----
+    mushra::DesignOptions o;
+    o.groups = int(args.integer("groups", 5));
+    o.samples = int(args.integer("samples", 3));
+    o.minSeconds = args.number("min", 8.0);
+    o.maxSeconds = args.number("max", 12.0);
+    o.anchor = args.get("anchor", "shifted");
+    const long seed = args.integer("seed", 1);
+    if (seed < 0) throw UsageError("headmotion mushra: --seed must be >= 0");
+    o.seed = std::uint64_t(seed);
+    const long fps = args.integer("fps", 25);
+    if (fps < 1 || fps > 120) throw UsageError("headmotion mushra: --fps must be 1..120");
+    o.frameStep = 1.0 / double(fps);
+    o.systems = splitList(args.get("systems", "ae,cccae,mfcc"));
+    for (const std::string& a : args.all("audio")) {
+        const std::size_t eq = a.find('=');
+        char* end = nullptr;
+        const long take = eq == std::string::npos ? -1 : std::strtol(a.c_str(), &end, 10);
+        if (eq == std::string::npos || end != a.c_str() + eq || take < 0 || eq + 1 == a.size())
+            throw UsageError("headmotion mushra: --audio needs TAKE=FILE (take index as in the experiment), got '" + a + "'");
+        o.audioOverride[int(take)] = a.substr(eq + 1);
+    }
+    int width = 960, height = 720;
+    sizeOption(args.get("size", "960x720"), width, height);
+    const long msaa = args.integer("msaa", 4);
+    if (msaa < 0 || msaa > 16) throw UsageError("headmotion mushra: --msaa is 0..16 samples");
+    const std::string out = args.get("out");
+    const std::string experiment = args.get("experiment");
+
+    // ---- the design and every input, before any output ----
+    const mushra::ExperimentInfo ex = mushra::readExperiment(experiment, o.audioOverride);
+    const mushra::Design design = mushra::planDesign(ex, o);
+    for (const std::string& w : design.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    std::map<std::string, mushra::Track> tracks;  // condition -> its motion
+    tracks["reference"] = ex.testTruth;
+    tracks["anchor"] = mushra::mergeTracks(ex.allTruth);
+    for (const std::string& s : o.systems) {
+        tracks[s] = mushra::readTrack(experiment + "/predictions/" + s + "_test.csv", ex.pieceStarts.count("test") ? ex.pieceStarts.at("test") : std::map<int, double>{});
+    }
+    std::vector<mushra::StimulusMotion> motions;
+    for (const mushra::Stimulus& s : design.stimuli) motions.push_back(mushra::stimulusMotion(s, tracks.at(s.condition)));
+    std::map<int, TakeAudio> audio;
+    for (const mushra::Stimulus& s : design.stimuli) {
+        if (audio.count(s.segment.take)) continue;
+        TakeAudio& a = audio[s.segment.take];
+        a.speech = loadSpeech(s.audioFile);
+        if (a.speech.original.duration() + 0.05 < s.segment.end) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "audio lasts %.2f s, the segment ends at %.2f s (is this the experiment's take %d?)",
+                          a.speech.original.duration(), s.segment.end, s.segment.take);
+            failInput(s.audioFile, "", buf);
+        }
+        a.jaw = jawFromAudio(a.speech.analysis, double(fps), long(std::ceil(a.speech.original.duration() * double(fps))) + 2);
+    }
+    LoadOptions load;
+    load.headNodeName = args.get("head-node", "");
+    const std::string headPath = args.has("head") ? args.get("head") : defaultHeadPath(args.get("assets", ""));
+    const HeadModel full = loadHeadModel(headPath, load);
+    const double lod = args.number("lod", 1.0);
+    if (!(lod > 0.0 && lod <= 1.0)) throw UsageError("headmotion mushra: --lod is a triangle ratio in (0, 1]");
+    const HeadModel model = lod < 1.0 ? simplifyHead(full, float(lod)) : full;
+
+    // ---- manifest and page ----
+    ensureDirectory(out);
+    ensureDirectory(out + "/videos");
+    mushra::writeManifest(out + "/manifest.csv", design);
+    mushra::writeTestPage(out, design);
+    // Leftovers of a killed run (VideoWriter's temporary names) go; finished videos stay.
+    for (const auto& e : fs::directory_iterator(out + "/videos"))
+        if (e.path().filename().string().find(".mp4.tmp-") != std::string::npos) fs::remove(e.path());
+
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < design.stimuli.size(); ++i)
+        if (!fs::exists(out + "/" + design.stimuli[i].file)) todo.push_back(i);
+    std::printf("%s: %zu stimuli (%d group(s) x %d segment(s) x %zu conditions), %zu already rendered, %zu to render\n", out.c_str(),
+                design.stimuli.size(), o.groups, o.samples, design.conditions.size(), design.stimuli.size() - todo.size(), todo.size());
+    if (todo.empty()) return 0;
+
+    // ---- render ----
+    OsMesaContext context;
+    HeadRenderer renderer(model, shaderDirectory());
+    OffscreenTarget target(width, height, int(msaa));
+    const Viewport cell{0, 0, width, height};
+    const Camera camera = frameHead(model.bounds, float(width) / float(height));
+    const auto start = std::chrono::steady_clock::now();
+    long framesDone = 0, framesTotal = 0;
+    for (std::size_t i : todo) framesTotal += long(std::llround(design.stimuli[i].segment.length() * double(fps)));
+    std::vector<uint8_t> rgba;
+    for (std::size_t n = 0; n < todo.size(); ++n) {
+        const mushra::Stimulus& s = design.stimuli[todo[n]];
+        const mushra::StimulusMotion& m = motions[todo[n]];
+        const TakeAudio& take = audio.at(s.segment.take);
+        const long frames = long(std::llround(s.segment.length() * double(fps)));
+        const long firstFrame = long(std::llround(s.segment.start * double(fps)));
+
+        // The segment's audio: the same samples for every condition of the segment.
+        const Signal& full = take.speech.original;
+        Signal clip;
+        clip.rate = full.rate;
+        clip.channels = full.channels;
+        const std::size_t from = std::size_t(std::llround(s.segment.start * full.rate));
+        const std::size_t count = std::size_t(std::llround(double(frames) / double(fps) * full.rate));
+        clip.samples.assign(count * std::size_t(full.channels), 0.0f);
+        for (std::size_t k = 0; k < count && from + k < full.frames(); ++k)
+            for (int c = 0; c < full.channels; ++c)
+                clip.samples[k * std::size_t(full.channels) + std::size_t(c)] = full.samples[(from + k) * std::size_t(full.channels) + std::size_t(c)];
+
+        MotionClip motion;
+        motion.name = s.id;
+        motion.path = s.motionFile;
+        for (std::size_t k = 0; k < m.time.size(); ++k) {
+            motion.times.push_back(m.time[k]);
+            motion.rotvecs.emplace_back(float(m.rx[k]), float(m.ry[k]), float(m.rz[k]));
+        }
+
+        VideoSettings settings;
+        settings.width = width;
+        settings.height = height;
+        settings.fps = int(fps);
+        settings.preset = args.get("preset", "superfast");
+        VideoWriter video(out + "/" + s.file, settings, &clip);
+        std::vector<HeadInstance> heads(1);
+        heads[0].viewport = cell;
+        heads[0].camera = camera;
+        heads[0].clear = false;
+        for (long k = 0; k < frames; ++k) {
+            heads[0].pose.rotvec = motion.sample(double(k) / double(fps));
+            const long j = std::min(long(take.jaw.size()) - 1, firstFrame + k);
+            heads[0].pose.jawOpen = take.jaw[std::size_t(std::max(0L, j))];
+            target.begin(heads[0].background);
+            renderer.draw(heads, height);
+            target.finish(rgba);
+            video.addFrame(rgba);
+            ++framesDone;
+            if ((k + 1) % 25 == 0 || k + 1 == frames) {
+                const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                char buf[200];
+                std::snprintf(buf, sizeof buf, "mushra: video %zu/%zu (%s %s), frame %ld/%ld, %.1f fps, about %.0f s left", n + 1, todo.size(),
+                              s.trialId.c_str(), s.condition.c_str(), k + 1, frames, double(framesDone) / secs,
+                              double(framesTotal - framesDone) * secs / double(framesDone));
+                progress(buf);
+            }
+        }
+        video.finish();
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "\n");
+    std::printf("%s: rendered %zu video(s), %ld frames in %.1f s; open %s/index.html\n", out.c_str(), todo.size(), framesDone, secs, out.c_str());
+    return 0;
+}
+
+}  // namespace
+
+Command mushraCommand() {
+    return {{"mushra",
+             "MUSHRA stimuli of an experiment: hidden-id MP4s (reference, systems, anchor), manifest.csv, index.html test page",
+             {
+                 {"experiment", "DIR", "a finished `headmotion experiment --out DIR`"},
+                 {"groups", "N", "test groups (default 5; each participant takes one)"},
+                 {"samples", "N", "test-set segments per group (default 3)"},
+                 {"min", "S", "shortest segment in seconds (default 8)"},
+                 {"max", "S", "longest segment in seconds (default 12)"},
+                 {"anchor", "shifted|other-take", "anchor motion: the same take's ground truth elsewhere (default), or another test take's"},
+                 {"systems", "LIST", "systems to show, comma separated (default ae,cccae,mfcc; mfcc_pf etc. for post-filtered)"},
+                 {"seed", "S", "random seed (default 1); the same seed gives the same stimuli and ids"},
+                 {"audio", "TAKE=FILE", "the audio of take TAKE when the experiment folder does not record it (repeatable)", true},
+                 {"size", "WxH", "video size (default 960x720)"},
+                 {"fps", "N", "video frame rate (default 25)"},
+                 {"head", "H.glb", "the head (default: the ICT head from the assets, else the fallback head)"},
+                 {"assets", "DIR", "asset folder searched first for the head (also $HEADMOTION_ASSETS)"},
+                 {"head-node", "NAME", "the node the rotation applies to (default: Head, else Neck)"},
+                 {"lod", "RATIO", "triangle ratio of a simplified head (default 1: every triangle)"},
+                 {"msaa", "N", "multisampling samples (default 4)"},
+                 {"preset", "NAME", "x264 preset (default superfast)"},
+                 {"out", "STIM", "output folder: videos/, manifest.csv, index.html, hemvip.json"},
+             }},
+            runMushra};
+}
+
+}  // namespace headmotion::cli

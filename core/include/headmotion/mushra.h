@@ -1,0 +1,243 @@
+// The MUSHRA viewing test of the paper (section 3.4), without GL: choosing the stimuli from a
+// finished experiment, the participants' page, and the analysis of their ratings.
+//
+//   mushra::DesignOptions o;  o.groups = 5;  o.samples = 3;  o.seed = 7;
+//   mushra::Design d = mushra::planDesign("out/experiment", o);   // segments, hidden ids
+//   mushra::writeManifest("stim/manifest.csv", d);                 // id -> group, condition, ...
+//   mushra::writeTestPage("stim", d);                              // index.html + hemvip.json
+//   ... render d.stimuli[i] to stim/<d.stimuli[i].file> (app/render/cmd_mushra.cpp) ...
+//   auto manifest = mushra::readManifest("stim/manifest.csv");
+//   auto ratings = mushra::readRatings({"p1.csv", "p2.csv"}, manifest);  // validated
+//   mushra::Analysis a = mushra::analyse(ratings, manifest);
+//   mushra::writeAnalysis("results", a);                           // report.md, boxplot.png, CSVs
+//
+// Design (paper 3.4; our choices marked). `groups` test groups of `samples` segments each,
+// drawn from the test split's ground truth with the seed; each segment is 8-12 s (uniform,
+// snapped to whole video frames) and, where the test split allows, holds both speaking and
+// listening frames and does not overlap the segments chosen before it (a test split shorter
+// than groups x samples segments forces overlaps: said on the terminal and in manifest.csv).
+// Conditions per segment: "reference" (the ground truth: the hidden reference), one per system
+// (default ae, cccae, mfcc: the raw predictions; mfcc_pf etc. select the post-filtered ones),
+// and "anchor": natural head motion not in sync with the audio. Anchor "shifted" (default): the
+// same take's ground truth (any split) from a stretch of the same length that does not overlap
+// the segment; "other-take" (needs at least two test takes): another test take's ground truth.
+// Every condition of a segment plays the segment's own audio. Hidden ids ("s" + 10 hex digits)
+// come from the same seeded generator (our own: splitmix64 + integer arithmetic, so the same
+// seed gives the same manifest on every platform and compiler).
+//
+// Ratings: webMUSHRA's CSV columns session_test_id (the participant), trial_id,
+// rating_stimulus (a hidden id), rating_score (0-100), rating_time (ms on the page),
+// rating_comment; other columns are ignored. Every problem is an InputError "<file>:line N:
+// ..." and nothing is written: a missing column, a score that is not a number in 0-100, an
+// unknown stimulus id, a trial_id that is not the stimulus's trial, the same participant
+// rating the same stimulus twice (in one file or across files).
+//
+// Statistics (exact definitions):
+// - Post-screening (ITU-R BS.1534-3, 4.1.2): a participant who rated the hidden reference below
+//   90 in more than 15 % of the trials they took is excluded; every statistic below uses the
+//   remaining participants (all participants, with a warning, if nobody remains).
+// - Per condition over all its ratings: median; 95 % interval of the median: the distribution-
+//   free order-statistic interval [x_(k), x_(n+1-k)], k the largest integer with
+//   P(Binomial(n, 1/2) <= k-1) <= 0.025 (its coverage is >= 95 %; whole range when n < 6);
+//   mean; 95 % interval of the mean: mean +- t_{0.975, n-1} s / sqrt(n), s the sample SD (n-1).
+// - Between every pair of conditions (A, B): the Wilcoxon signed-rank test on the paired
+//   differences A - B, paired by (participant, trial), exactly as scipy.stats.wilcoxon's
+//   defaults in scipy 1.10 (Debian 12): zero_method "wilcox", no continuity correction,
+//   two-sided, method "auto". That is: when the number of pairs n (zeros included) is <= 50 and
+//   no difference is zero, the exact null distribution of R+ (ranks 1..n) with the p-value
+//   2 min(P(R+ <= r), P(R+ >= r)) clipped to 1 (p = 1 at the centre), where r is R+ with
+//   average ranks for ties truncated to an integer (as scipy does); otherwise zeros are dropped
+//   (n' non-zero pairs) and the normal approximation z = (T - n'(n'+1)/4) / sigma,
+//   sigma^2 = (n'(n'+1)(2n'+1) - sum t(t^2-1)/2) / 24 over tie groups of size t, p = 2 Phi(-|z|).
+//   The statistic is T = min(R+, R-). All differences zero: p = 1 (scipy raises there).
+//   Holm's step-down correction over the m = C(k, 2) pairs: sorted p_(1) <= ... <= p_(m),
+//   adjusted p_(i) = min(1, max_{j <= i} (m - j + 1) p_(j)); significant when adjusted < 0.05.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace headmotion::mushra {
+
+// ---- the experiment folder --------------------------------------------------------------------
+
+// A head-motion CSV of an experiment (time,rx,ry,rz,speaking[,take]) with take-local times.
+struct Track {
+    std::string path;
+    std::vector<int> take;
+    std::vector<double> time;  // seconds in the take's audio
+    std::vector<double> rx, ry, rz;
+    std::vector<uint8_t> speaking;
+    std::size_t size() const { return time.size(); }
+};
+
+// What mushra needs from `headmotion experiment --out DIR`.
+struct ExperimentInfo {
+    std::string dir;
+    std::map<int, std::string> audio;  // take -> audio file (config.json "takes", else log.txt)
+    double alpha = 1.0;                // config.json cccae.alpha
+    // split -> take -> start second of that take's piece, for rows after a split's first
+    // take (config.json "pieces"; 0 for whole-take splits); see readTrack.
+    std::map<std::string, std::map<int, double>> pieceStarts;
+    Track testTruth;                   // groundtruth_test.csv
+    std::vector<Track> allTruth;       // groundtruth_{train,valid,test}.csv that exist
+};
+// Reads DIR; InputError naming the file for anything missing or malformed. `audioOverride`
+// (take -> path) wins over what the folder records.
+ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::string>& audioOverride = {});
+// Reads one track; rows of a take after the first block are placed with `pieceStarts`
+// (take -> start second of its piece) when given.
+// The experiment writes one time axis running on across a split's pieces, so the first take's
+// rows carry take-local times and later takes' rows are placed at pieceStarts[take] (InputError
+// naming the line when a later take has no entry).
+Track readTrack(const std::string& path, const std::map<int, double>& pieceStarts = {});
+// Rows of several tracks (e.g. every split's ground truth) sorted by take and time, duplicates
+// dropped; `path` lists the sources.
+Track mergeTracks(const std::vector<Track>& tracks);
+
+// ---- the design -------------------------------------------------------------------------------
+
+struct DesignOptions {
+    int groups = 5, samples = 3;
+    double minSeconds = 8.0, maxSeconds = 12.0;
+    std::string anchor = "shifted";  // or "other-take"
+    std::uint64_t seed = 1;
+    double frameStep = 0.04;         // starts and lengths are whole multiples (1 / video fps)
+    std::vector<std::string> systems = {"ae", "cccae", "mfcc"};
+    std::map<int, std::string> audioOverride;
+};
+
+struct Stretch {
+    int take = 0;
+    double start = 0, end = 0;  // seconds in the take
+    double length() const { return end - start; }
+};
+
+struct Stimulus {
+    std::string id;          // hidden id
+    std::string file;        // "videos/<id>.mp4", relative to the stimulus folder
+    int group = 1, trial = 1;  // both from 1
+    std::string trialId;     // "g<group>t<trial>"
+    std::string condition;   // "reference", a system, or "anchor"
+    Stretch segment;         // the audio played (and the reference's motion)
+    Stretch source;          // where the motion comes from (== segment but for the anchor)
+    std::string audioFile;   // the segment take's audio
+    std::string motionFile;  // the CSV the motion is read from
+    double alpha = -1;       // the CCCAE/AE's alpha; < 0 when not a waveform model
+    std::string modelFiles;  // models/... used, space separated ("" for ground truth)
+    std::string modelHash;   // SHA-256 of each model file, space separated
+};
+
+struct Design {
+    std::string experimentDir;
+    DesignOptions options;
+    std::vector<std::string> conditions;  // reference, systems..., anchor
+    std::vector<Stimulus> stimuli;        // by group, trial, condition
+    std::vector<std::string> warnings;    // e.g. forced overlaps
+};
+
+// InputError when the experiment lacks a file, the test split has no stretch of minSeconds,
+// or the anchor has no source; UsageError for bad options.
+Design planDesign(const std::string& experimentDir, const DesignOptions& options);
+Design planDesign(const ExperimentInfo& experiment, const DesignOptions& options);
+
+// The motion of a stimulus: rows of the source stretch (take-local times shifted so the
+// segment starts at 0), 3 x N radians, and their times.
+struct StimulusMotion {
+    std::vector<double> time;
+    std::vector<double> rx, ry, rz;
+};
+StimulusMotion stimulusMotion(const Stimulus& s, const Track& track);
+
+std::string sha256File(const std::string& path);  // hex; InputError when unreadable
+std::string sha256(const std::string& bytes);
+
+// ---- manifest, page ---------------------------------------------------------------------------
+
+// manifest.csv: '#' comment lines (the design, warnings), then id,file,group,trial,trial_id,condition,take,start,end,source_take,source_start,
+// source_end,audio,motion_file,alpha,model_files,model_sha256.
+void writeManifest(const std::string& path, const Design& design);
+std::string manifestText(const Design& design);
+
+struct ManifestEntry {
+    std::string id, file, trialId, condition;
+    int group = 1, trial = 1;
+};
+struct Manifest {
+    std::string path;
+    std::vector<ManifestEntry> entries;
+    std::map<std::string, std::size_t> byId;
+    std::vector<std::string> conditions;  // in manifest order of first appearance
+};
+Manifest readManifest(const std::string& path);
+
+// STIM/index.html (the test, self-contained: works from file:// and behind any static server;
+// videos by relative path) and STIM/hemvip.json (the same test as a webMUSHRA/HEMVIP page
+// config; JSON is valid YAML, so webMUSHRA reads it).
+void writeTestPage(const std::string& stimDir, const Design& design);
+std::string testPageHtml(const Design& design);
+std::string hemvipJson(const Design& design);
+
+// ---- ratings and statistics -------------------------------------------------------------------
+
+struct Rating {
+    std::string participant, trialId, stimulus, comment, file;
+    double score = 0, timeMs = 0;
+    long line = 0;
+};
+// Parses a CSV with a header (RFC 4180 quoting). Every rating is checked against `manifest`.
+std::vector<Rating> readRatings(const std::vector<std::string>& files, const Manifest& manifest);
+std::vector<Rating> parseRatings(const std::string& text, const std::string& name, const Manifest& manifest);
+
+struct Interval {
+    double low = 0, high = 0;
+};
+struct ConditionSummary {
+    std::string condition;
+    long n = 0;
+    double median = 0, mean = 0, sd = 0;
+    Interval medianCi, meanCi;
+};
+struct WilcoxonResult {
+    long n = 0;            // pairs used (non-zero differences when the approximation is used)
+    double statistic = 0;  // min(R+, R-)
+    double p = 1;
+    bool exact = false;
+};
+WilcoxonResult wilcoxonSignedRank(const std::vector<double>& differences);
+std::vector<double> holm(const std::vector<double>& p);
+ConditionSummary summarise(const std::string& condition, std::vector<double> scores);
+double studentTQuantile(double p, double df);  // inverse CDF of Student's t
+double normalSf(double z);                     // 1 - Phi(z)
+
+struct PairTest {
+    std::string a, b;
+    WilcoxonResult test;
+    double pHolm = 1;
+    double medianDifference = 0;
+};
+struct ScreeningRow {
+    std::string participant;
+    long trials = 0, referenceBelow90 = 0;
+    bool excluded = false;
+};
+struct Analysis {
+    std::vector<std::string> files;
+    std::vector<ScreeningRow> screening;
+    bool screeningRemovedEveryone = false;
+    std::vector<ConditionSummary> conditions;  // manifest order
+    std::vector<PairTest> pairs;
+    std::map<std::string, std::vector<double>> scores;  // condition -> kept ratings
+    long participants = 0, kept = 0;
+};
+Analysis analyse(const std::vector<Rating>& ratings, const Manifest& manifest);
+
+// DIR/report.md, DIR/boxplot.png (paper Figure 3), DIR/summary.csv, DIR/wilcoxon.csv,
+// DIR/screening.csv; each atomically.
+void writeAnalysis(const std::string& dir, const Analysis& analysis);
+
+// A display name: reference -> "Ground truth", mfcc -> "M_MFCC", cccae_pf -> "M_CCCAE+PF", ...
+std::string conditionLabel(const std::string& condition);
+
+}  // namespace headmotion::mushra

@@ -1,0 +1,504 @@
+// MUSHRA design: reading the experiment folder, choosing segments and anchors with the seed,
+// hidden ids, model hashes, the manifest.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include "headmotion/error.h"
+#include "headmotion/mushra.h"
+#include "headmotion/table.h"
+
+namespace headmotion::mushra {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) failInput(path, "", "cannot open");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// splitmix64: a fixed, portable generator (std:: distributions differ between libraries).
+class Rng {
+public:
+    explicit Rng(std::uint64_t seed) : state_(seed) {}
+    std::uint64_t next() {
+        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+    std::uint64_t below(std::uint64_t n) { return n == 0 ? 0 : next() % n; }
+
+private:
+    std::uint64_t state_;
+};
+
+struct Run {
+    int take = 0;
+    double start = 0, end = 0;  // end = last row + one frame
+};
+
+constexpr double kRowStep = 0.01;  // the experiment's 100 Hz
+
+std::vector<Run> runsOf(const Track& t) {
+    std::vector<Run> runs;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        if (runs.empty() || runs.back().take != t.take[i] || std::abs(t.time[i] - (runs.back().end)) > 0.5 * kRowStep) {
+            runs.push_back({t.take[i], t.time[i], t.time[i] + kRowStep});
+        } else {
+            runs.back().end = t.time[i] + kRowStep;
+        }
+    }
+    return runs;
+}
+
+double overlap(const Stretch& a, const Stretch& b) {
+    if (a.take != b.take) return 0;
+    return std::max(0.0, std::min(a.end, b.end) - std::max(a.start, b.start));
+}
+
+// Speaking and listening seconds of a stretch of the track.
+std::pair<double, double> speakingSeconds(const Track& t, const Stretch& s) {
+    double sp = 0, li = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (t.take[i] == s.take && t.time[i] >= s.start - 1e-9 && t.time[i] < s.end - 1e-9) (t.speaking[i] ? sp : li) += kRowStep;
+    return {sp, li};
+}
+
+// Every start (in whole steps) of a stretch of `length` inside one of `runs`, filtered.
+template <class Keep>
+std::vector<Stretch> candidates(const std::vector<Run>& runs, double length, double step, Keep keep) {
+    std::vector<Stretch> out;
+    for (const Run& r : runs) {
+        const long first = long(std::ceil(r.start / step - 1e-6));
+        const long last = long(std::floor((r.end - length) / step + 1e-6));
+        for (long k = first; k <= last; ++k) {
+            Stretch s{r.take, double(k) * step, double(k) * step + length};
+            if (keep(s)) out.push_back(s);
+        }
+    }
+    return out;
+}
+
+std::string baseSystem(const std::string& s) {
+    const std::size_t pf = s.rfind("_pf");
+    return pf != std::string::npos && pf + 3 == s.size() ? s.substr(0, pf) : s;
+}
+
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+std::string fixed(double v, int digits = 2) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
+}  // namespace
+
+// ---- SHA-256 (FIPS 180-4), so a manifest's hashes can be checked with sha256sum --------------
+
+std::string sha256(const std::string& bytes) {
+    static const std::uint32_t k[64] = {
+        0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5, 0xd807aa98, 0x12835b01, 0x243185be,
+        0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa,
+        0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967, 0x27b70a85,
+        0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3,
+        0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f,
+        0x682e6ff3, 0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
+    std::uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+    std::string m = bytes;
+    const std::uint64_t bits = std::uint64_t(bytes.size()) * 8;
+    m += char(0x80);
+    while (m.size() % 64 != 56) m += char(0);
+    for (int i = 7; i >= 0; --i) m += char((bits >> (8 * i)) & 0xff);
+    auto rotr = [](std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); };
+    for (std::size_t off = 0; off < m.size(); off += 64) {
+        std::uint32_t w[64];
+        for (int i = 0; i < 16; ++i)
+            w[i] = std::uint32_t((unsigned char)m[off + 4 * i]) << 24 | std::uint32_t((unsigned char)m[off + 4 * i + 1]) << 16 |
+                   std::uint32_t((unsigned char)m[off + 4 * i + 2]) << 8 | std::uint32_t((unsigned char)m[off + 4 * i + 3]);
+        for (int i = 16; i < 64; ++i) {
+            const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
+            const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
+            w[i] = w[i - 16] + s0 + w[i - 7] + s1;
+        }
+        std::uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], hh = h[7];
+        for (int i = 0; i < 64; ++i) {
+            const std::uint32_t t1 = hh + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + k[i] + w[i];
+            const std::uint32_t t2 = (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
+            hh = g, g = f, f = e, e = d + t1, d = c, c = b, b = a, a = t1 + t2;
+        }
+        h[0] += a, h[1] += b, h[2] += c, h[3] += d, h[4] += e, h[5] += f, h[6] += g, h[7] += hh;
+    }
+    char out[65];
+    for (int i = 0; i < 8; ++i) std::snprintf(out + 8 * i, 9, "%08x", h[i]);
+    return std::string(out, 64);
+}
+
+std::string sha256File(const std::string& path) { return sha256(readText(path)); }
+
+// ---- tracks -----------------------------------------------------------------------------------
+
+Track readTrack(const std::string& path, const std::map<int, double>& pieceStarts) {
+    const Table t = readCsv(path);
+    auto col = [&](const std::string& name, bool required) -> long {
+        for (std::size_t c = 0; c < t.columns.size(); ++c)
+            if (t.columns[c] == name) return long(c);
+        if (required) failInput(path, atLine(1), "missing column '" + name + "'");
+        return -1;
+    };
+    const long ct = col("time", true), cx = col("rx", true), cy = col("ry", true), cz = col("rz", true);
+    const long cs = col("speaking", false), ck = col("take", false);
+    Track track;
+    track.path = path;
+    const Eigen::Index n = t.rows.rows();
+    if (n == 0) failInput(path, "", "no rows");
+    int blockTake = -1;
+    double blockFirst = 0, blockStart = 0;
+    bool firstBlock = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const long line = long(i) + 2;
+        for (long c : {ct, cx, cy, cz})
+            if (!std::isfinite(t.rows(i, c))) failInput(path, atField(line, c + 1), "not a finite number");
+        const double takeValue = ck >= 0 ? t.rows(i, ck) : 0.0;
+        if (!(takeValue >= 0 && takeValue < 1e6 && takeValue == std::floor(takeValue))) failInput(path, atField(line, ck + 1), "take is not a take index");
+        const int take = int(takeValue);
+        if (take != blockTake) {
+            if (blockTake >= 0) {
+                firstBlock = false;
+                const auto it = pieceStarts.find(take);
+                if (it == pieceStarts.end())
+                    failInput(path, atLine(line),
+                              "rows of take " + std::to_string(take) +
+                                  " follow another take's on one time axis and the experiment does not record where this take's piece "
+                                  "starts (config.json \"pieces\")");
+                blockStart = it->second;
+            }
+            blockTake = take;
+            blockFirst = t.rows(i, ct);
+        }
+        const double time = firstBlock ? t.rows(i, ct) : t.rows(i, ct) - blockFirst + blockStart;
+        if (!track.time.empty() && track.take.back() == take && time <= track.time.back())
+            failInput(path, atLine(line), "time does not increase");
+        track.take.push_back(take);
+        track.time.push_back(time);
+        track.rx.push_back(t.rows(i, cx));
+        track.ry.push_back(t.rows(i, cy));
+        track.rz.push_back(t.rows(i, cz));
+        track.speaking.push_back(cs >= 0 && t.rows(i, cs) > 0.5 ? 1 : 0);
+    }
+    return track;
+}
+
+Track mergeTracks(const std::vector<Track>& tracks) {
+    struct Row {
+        int take;
+        double time;
+        const Track* t;
+        std::size_t i;
+    };
+    std::vector<Row> rows;
+    Track out;
+    for (const Track& t : tracks) {
+        out.path += (out.path.empty() ? "" : " ") + t.path;
+        for (std::size_t i = 0; i < t.size(); ++i) rows.push_back({t.take[i], t.time[i], &t, i});
+    }
+    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.take != b.take ? a.take < b.take : a.time < b.time; });
+    for (const Row& r : rows) {
+        if (!out.time.empty() && out.take.back() == r.take && r.time - out.time.back() < 0.5 * kRowStep) continue;
+        out.take.push_back(r.take);
+        out.time.push_back(r.time);
+        out.rx.push_back(r.t->rx[r.i]);
+        out.ry.push_back(r.t->ry[r.i]);
+        out.rz.push_back(r.t->rz[r.i]);
+        out.speaking.push_back(r.t->speaking[r.i]);
+    }
+    return out;
+}
+
+// ---- the experiment folder --------------------------------------------------------------------
+
+ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::string>& audioOverride) {
+    ExperimentInfo info;
+    info.dir = dir;
+    const std::string configPath = dir + "/config.json";
+    if (!fs::exists(configPath)) failInput(configPath, "", "missing: not an experiment folder (headmotion experiment --out DIR writes it)");
+    nlohmann::json config;
+    try {
+        config = nlohmann::json::parse(readText(configPath));
+    } catch (const nlohmann::json::exception& e) {
+        failInput(configPath, "", std::string("not valid JSON: ") + e.what());
+    }
+    if (config.contains("cccae") && config["cccae"].is_object() && config["cccae"].contains("alpha") && config["cccae"]["alpha"].is_number())
+        info.alpha = config["cccae"]["alpha"].get<double>();
+    // What the experiment recorded about its inputs: config.json "data" (older folders: none).
+    const nlohmann::json rec = config.contains("data") && config["data"].is_object() ? config["data"] : config;
+    // Takes' audio: "takes" [{"audio": ..., "motion": ...}] when recorded ...
+    if (rec.contains("takes") && rec["takes"].is_array()) {
+        for (std::size_t k = 0; k < rec["takes"].size(); ++k) {
+            const auto& t = rec["takes"][k];
+            if (t.is_object() && t.contains("audio") && t["audio"].is_string()) info.audio[int(k)] = t["audio"].get<std::string>();
+            else if (t.is_string()) info.audio[int(k)] = t.get<std::string>().substr(0, t.get<std::string>().find(':'));
+        }
+    }
+    // ... and where each split's pieces start ("pieces": [{"split": "test", "take": 1, "start": 51.2}]).
+    if (rec.contains("pieces") && rec["pieces"].is_array())
+        for (const auto& p : rec["pieces"])
+            if (p.is_object() && p.contains("split") && p.contains("take") && p.contains("start") && p["split"].is_string() &&
+                p["take"].is_number_integer() && p["start"].is_number())
+                info.pieceStarts[p["split"].get<std::string>()][p["take"].get<int>()] = p["start"].get<double>();
+    // Else the log: "take 0: A.wav + M.bvh: audio ..." and the command's --split.
+    const std::string logPath = dir + "/log.txt";
+    if (fs::exists(logPath)) {
+        std::istringstream log(readText(logPath));
+        std::string line;
+        bool takesSplit = false;
+        std::set<int> takes;
+        while (std::getline(log, line)) {
+            if (line.rfind("command:", 0) == 0 && line.find("--split takes:") != std::string::npos) takesSplit = true;
+            if (line.rfind("take ", 0) != 0) continue;
+            char* end = nullptr;
+            const long k = std::strtol(line.c_str() + 5, &end, 10);
+            if (end == line.c_str() + 5 || end[0] != ':' || end[1] != ' ' || k < 0 || k > 100000) continue;
+            takes.insert(int(k));
+            const std::string rest(end + 2);
+            const std::size_t audioAt = rest.find(": audio ");
+            const std::size_t plus = rest.rfind(" + ", audioAt);
+            if (audioAt == std::string::npos || plus == std::string::npos) continue;
+            if (!info.audio.count(int(k))) info.audio[int(k)] = rest.substr(0, plus);
+        }
+        // Whole-take splits: every piece starts at 0 s of its take.
+        if (takesSplit)
+            for (const char* split : {"train", "valid", "test"})
+                for (int k : takes) info.pieceStarts[split].emplace(k, 0.0);
+    }
+    for (const auto& [k, path] : audioOverride) info.audio[k] = path;
+
+    const std::string testPath = dir + "/groundtruth_test.csv";
+    if (!fs::exists(testPath)) failInput(testPath, "", "missing: the experiment has no test split");
+    info.testTruth = readTrack(testPath, info.pieceStarts["test"]);
+    for (const char* split : {"train", "valid", "test"}) {
+        const std::string p = dir + "/groundtruth_" + split + ".csv";
+        if (fs::exists(p)) info.allTruth.push_back(std::string(split) == "test" ? info.testTruth : readTrack(p, info.pieceStarts[split]));
+    }
+    for (int take : std::set<int>(info.testTruth.take.begin(), info.testTruth.take.end()))
+        if (!info.audio.count(take))
+            failInput(configPath, "",
+                      "the audio of test take " + std::to_string(take) +
+                          " is not recorded (neither config.json \"takes\" nor log.txt names it); give --audio " + std::to_string(take) + "=FILE");
+    return info;
+}
+
+// ---- the design -------------------------------------------------------------------------------
+
+Design planDesign(const std::string& experimentDir, const DesignOptions& options) {
+    return planDesign(readExperiment(experimentDir, options.audioOverride), options);
+}
+
+Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
+    if (o.groups < 1 || o.groups > 1000) throw UsageError("mushra: --groups must be 1..1000");
+    if (o.samples < 1 || o.samples > 1000) throw UsageError("mushra: --samples must be 1..1000");
+    if (!(o.minSeconds > 0) || !(o.maxSeconds >= o.minSeconds) || o.maxSeconds > 600)
+        throw UsageError("mushra: --min and --max need 0 < min <= max <= 600 seconds");
+    if (!(o.frameStep > 0) || o.frameStep > 1) throw UsageError("mushra: the frame step must be in (0, 1] s");
+    if (o.anchor != "shifted" && o.anchor != "other-take") throw UsageError("mushra: --anchor is shifted or other-take");
+    if (o.systems.empty()) throw UsageError("mushra: give at least one system");
+
+    Design d;
+    d.experimentDir = ex.dir;
+    d.options = o;
+    d.conditions.push_back("reference");
+    std::set<std::string> seen;
+    for (const std::string& s : o.systems) {
+        if (s == "reference" || s == "anchor" || !seen.insert(s).second) throw UsageError("mushra: system '" + s + "' given twice or reserved");
+        const std::string pred = ex.dir + "/predictions/" + s + "_test.csv";
+        if (!fs::exists(pred)) failInput(pred, "", "missing: the experiment has no test predictions of system '" + s + "'");
+        d.conditions.push_back(s);
+    }
+    d.conditions.push_back("anchor");
+
+    const Track& test = ex.testTruth;
+    const std::vector<Run> testRuns = runsOf(test);
+    std::set<int> testTakes(test.take.begin(), test.take.end());
+    if (o.anchor == "other-take" && testTakes.size() < 2)
+        throw UsageError("mushra: --anchor other-take needs an experiment with at least two test takes (this one has " +
+                         std::to_string(testTakes.size()) + "); use --anchor shifted");
+    double longest = 0;
+    for (const Run& r : testRuns) longest = std::max(longest, r.end - r.start);
+    const double step = o.frameStep;
+    const long minSteps = long(std::ceil(o.minSeconds / step - 1e-6));
+    const long maxSteps = long(std::floor(o.maxSeconds / step + 1e-6));
+    const long longestSteps = long(std::floor(longest / step + 1e-6));
+    if (longestSteps < minSteps || maxSteps < minSteps) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "the longest stretch of the test split is %.2f s, shorter than a %.2f s segment", longest, o.minSeconds);
+        failInput(test.path, "", buf);
+    }
+    const Track truth = mergeTracks(ex.allTruth.empty() ? std::vector<Track>{test} : ex.allTruth);
+    const std::vector<Run> truthRuns = runsOf(truth);
+
+    Rng rng(o.seed ^ 0x6d75736872614d55ULL);
+    std::set<std::string> ids;
+    auto hiddenId = [&]() {
+        for (;;) {
+            char buf[16];
+            std::snprintf(buf, sizeof buf, "s%010llx", (unsigned long long)(rng.next() & 0xffffffffffULL));
+            if (ids.insert(buf).second) return std::string(buf);
+        }
+    };
+    std::map<std::string, std::pair<std::string, std::string>> modelCache;
+    auto models = [&](const std::string& system) {
+        if (auto it = modelCache.find(system); it != modelCache.end()) return it->second;
+        const std::string base = baseSystem(system);
+        std::vector<std::string> files;
+        if (base == "ae" || base == "cccae") files.push_back("models/" + base + ".hmm");
+        files.push_back("models/regression_" + base + ".hmm");
+        if (base != system) files.push_back("models/postfilter.hmm");
+        std::string names, hashes;
+        for (const std::string& f : files) {
+            const std::string full = ex.dir + "/" + f;
+            names += (names.empty() ? "" : " ") + f;
+            hashes += (hashes.empty() ? "" : " ") + (fs::exists(full) ? sha256File(full) : std::string("missing"));
+        }
+        return modelCache[system] = {names, hashes};
+    };
+
+    std::vector<Stretch> chosen;
+    bool overlapped = false;
+    for (int g = 1; g <= o.groups; ++g) {
+        for (int t = 1; t <= o.samples; ++t) {
+            long steps = minSteps + long(rng.below(std::uint64_t(maxSteps - minSteps + 1)));
+            steps = std::min(steps, longestSteps);
+            const double length = double(steps) * step;
+            std::vector<Stretch> all = candidates(testRuns, length, step, [](const Stretch&) { return true; });
+            if (all.empty()) failInput(test.path, "", "no stretch of " + fixed(length) + " s in the test split");
+            // Up to 64 random placements: the first without overlap that holds both speaking and
+            // listening (>= 0.5 s each) wins, else the one with the least overlap.
+            Stretch best{};
+            double bestScore = 1e300;
+            for (int c = 0; c < 64; ++c) {
+                const Stretch s = all[rng.below(all.size())];
+                double ov = 0;
+                for (const Stretch& p : chosen) ov += overlap(s, p);
+                const auto [sp, li] = speakingSeconds(test, s);
+                const double score = ov * 10.0 + ((sp >= 0.5 && li >= 0.5) ? 0.0 : 1.0);
+                if (score < bestScore) bestScore = score, best = s;
+                if (score == 0) break;
+            }
+            if (bestScore >= 10.0) overlapped = true;
+            chosen.push_back(best);
+
+            // The anchor's source.
+            Stretch source{};
+            if (o.anchor == "shifted") {
+                const std::vector<Stretch> pool =
+                    candidates(truthRuns, length, step, [&](const Stretch& s) { return s.take == best.take && overlap(s, best) <= 1e-9; });
+                if (pool.empty())
+                    failInput(truth.path, "",
+                              "take " + std::to_string(best.take) + " has no " + fixed(length) +
+                                  " s of ground truth outside the segment for a shifted anchor (shorter --max, or --anchor other-take)");
+                source = pool[rng.below(pool.size())];
+            } else {
+                const std::vector<Stretch> pool = candidates(truthRuns, length, step, [&](const Stretch& s) {
+                    return s.take != best.take && testTakes.count(s.take);
+                });
+                if (pool.empty()) failInput(truth.path, "", "no other test take has " + fixed(length) + " s of ground truth for the anchor");
+                source = pool[rng.below(pool.size())];
+            }
+
+            for (const std::string& c : d.conditions) {
+                Stimulus s;
+                s.id = hiddenId();
+                s.file = "videos/" + s.id + ".mp4";
+                s.group = g;
+                s.trial = t;
+                s.trialId = "g" + std::to_string(g) + "t" + std::to_string(t);
+                s.condition = c;
+                s.segment = best;
+                s.source = c == "anchor" ? source : best;
+                s.audioFile = ex.audio.at(best.take);
+                if (c == "reference") {
+                    s.motionFile = test.path;
+                } else if (c == "anchor") {
+                    std::string files;
+                    for (const Track& tr : ex.allTruth.empty() ? std::vector<Track>{test} : ex.allTruth) {
+                        bool has = false;
+                        for (std::size_t i = 0; i < tr.size() && !has; ++i)
+                            has = tr.take[i] == source.take && tr.time[i] >= source.start - 1e-9 && tr.time[i] < source.end - 1e-9;
+                        if (has) files += (files.empty() ? "" : " ") + tr.path;
+                    }
+                    s.motionFile = files;
+                } else {
+                    s.motionFile = ex.dir + "/predictions/" + c + "_test.csv";
+                    const std::string base = baseSystem(c);
+                    s.alpha = base == "ae" ? 0.0 : base == "cccae" ? ex.alpha : -1.0;
+                    std::tie(s.modelFiles, s.modelHash) = models(c);
+                }
+                d.stimuli.push_back(std::move(s));
+            }
+        }
+    }
+    if (overlapped) {
+        double total = 0;
+        for (const Run& r : testRuns) total += r.end - r.start;
+        d.warnings.push_back("the test split holds " + fixed(total, 1) + " s, too little for " + std::to_string(o.groups * o.samples) +
+                             " separate segments of " + fixed(o.minSeconds, 0) + "-" + fixed(o.maxSeconds, 0) + " s: some segments overlap");
+    }
+    return d;
+}
+
+StimulusMotion stimulusMotion(const Stimulus& s, const Track& track) {
+    StimulusMotion m;
+    for (std::size_t i = 0; i < track.size(); ++i) {
+        if (track.take[i] != s.source.take || track.time[i] < s.source.start - 0.05 || track.time[i] > s.source.end + 0.05) continue;
+        m.time.push_back(track.time[i] - s.source.start);
+        m.rx.push_back(track.rx[i]);
+        m.ry.push_back(track.ry[i]);
+        m.rz.push_back(track.rz[i]);
+    }
+    if (m.time.empty() || m.time.front() > 0.02 || m.time.back() < s.source.length() - 0.02)
+        failInput(track.path, "", "does not cover take " + std::to_string(s.source.take) + " " + fixed(s.source.start) + "-" + fixed(s.source.end) + " s");
+    return m;
+}
+
+// ---- manifest ---------------------------------------------------------------------------------
+
+std::string manifestText(const Design& d) {
+    std::ostringstream o;
+    o << "# headmotion mushra manifest: experiment " << d.experimentDir << ", seed " << d.options.seed << ", " << d.options.groups << " group(s) x "
+      << d.options.samples << " segment(s), anchor " << d.options.anchor << "; times in seconds of the take\n";
+    for (const std::string& w : d.warnings) o << "# warning: " << w << "\n";
+    o << "id,file,group,trial,trial_id,condition,take,start,end,source_take,source_start,source_end,audio,motion_file,alpha,model_files,model_sha256\n";
+    for (const Stimulus& s : d.stimuli) {
+        o << s.id << ',' << s.file << ',' << s.group << ',' << s.trial << ',' << s.trialId << ',' << s.condition << ',' << s.segment.take << ','
+          << fixed(s.segment.start) << ',' << fixed(s.segment.end) << ',' << s.source.take << ',' << fixed(s.source.start) << ','
+          << fixed(s.source.end) << ',' << csvField(s.audioFile) << ',' << csvField(s.motionFile) << ',' << (s.alpha >= 0 ? fixed(s.alpha, 4) : "")
+          << ',' << csvField(s.modelFiles) << ',' << s.modelHash << '\n';
+    }
+    return o.str();
+}
+
+void writeManifest(const std::string& path, const Design& d) {
+    const std::string text = manifestText(d);
+    writeFileAtomically(path, [&](std::ostream& o) { o << text; });
+}
+
+}  // namespace headmotion::mushra

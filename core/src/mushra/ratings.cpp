@@ -1,0 +1,215 @@
+// Text CSV (RFC 4180 quoting) for the manifest and the participants' ratings, with checks.
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "headmotion/error.h"
+#include "headmotion/mushra.h"
+
+namespace headmotion::mushra {
+namespace {
+
+struct Record {
+    long line = 0;
+    std::vector<std::string> fields;
+};
+
+constexpr std::size_t kMaxBytes = std::size_t(256) << 20;
+
+// Records of a CSV text; blank lines and lines starting with '#' are skipped.
+std::vector<Record> parseRecords(const std::string& text, const std::string& name) {
+    std::vector<Record> out;
+    std::size_t i = 0;
+    long line = 1;
+    if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;  // UTF-8 BOM (spreadsheets)
+    while (i < text.size()) {
+        if (text[i] == '\n' || text[i] == '\r') {
+            if (text[i] == '\n') ++line;
+            ++i;
+            continue;
+        }
+        if (text[i] == '#') {
+            while (i < text.size() && text[i] != '\n') ++i;
+            continue;
+        }
+        Record r;
+        r.line = line;
+        std::string field;
+        bool quoted = false, wasQuoted = false;
+        for (;;) {
+            if (i >= text.size()) {
+                if (quoted) failInput(name, atLine(r.line), "a quoted field is not closed");
+                r.fields.push_back(field);
+                break;
+            }
+            const char c = text[i];
+            if (quoted) {
+                if (c == '"') {
+                    if (i + 1 < text.size() && text[i + 1] == '"') {
+                        field += '"';
+                        i += 2;
+                    } else {
+                        quoted = false;
+                        ++i;
+                    }
+                } else {
+                    if (c == '\n') ++line;
+                    field += c;
+                    ++i;
+                }
+                continue;
+            }
+            if (c == '"' && field.empty() && !wasQuoted) {
+                quoted = wasQuoted = true;
+                ++i;
+            } else if (c == ',') {
+                r.fields.push_back(field);
+                field.clear();
+                wasQuoted = false;
+                ++i;
+            } else if (c == '\n' || c == '\r') {
+                r.fields.push_back(field);
+                if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+                ++i;
+                ++line;
+                break;
+            } else if (wasQuoted) {
+                failInput(name, atLine(line), "text after a closing quote");
+            } else {
+                field += c;
+                ++i;
+            }
+        }
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) failInput(path, "", "cannot open");
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (size < 0 || std::size_t(size) > kMaxBytes) failInput(path, "", "larger than 256 MiB: not a ratings or manifest file");
+    in.seekg(0);
+    std::string s(std::size_t(size), '\0');
+    in.read(s.data(), size);
+    return s;
+}
+
+std::string trim(const std::string& s) {
+    const std::size_t a = s.find_first_not_of(" \t");
+    if (a == std::string::npos) return "";
+    return s.substr(a, s.find_last_not_of(" \t") - a + 1);
+}
+
+std::map<std::string, long> headerIndex(const Record& header) {
+    std::map<std::string, long> index;
+    for (std::size_t c = 0; c < header.fields.size(); ++c) index.emplace(trim(header.fields[c]), long(c));
+    return index;
+}
+
+bool parseNumber(const std::string& text, double& value) {
+    const std::string t = trim(text);
+    if (t.empty()) return false;
+    char* end = nullptr;
+    value = std::strtod(t.c_str(), &end);
+    return end == t.c_str() + t.size() && std::isfinite(value);
+}
+
+}  // namespace
+
+Manifest readManifest(const std::string& path) {
+    const std::vector<Record> records = parseRecords(readText(path), path);
+    if (records.empty()) failInput(path, "", "empty: not a manifest");
+    const auto index = headerIndex(records[0]);
+    for (const char* need : {"id", "file", "group", "trial", "trial_id", "condition"})
+        if (!index.count(need)) failInput(path, atLine(records[0].line), std::string("missing column '") + need + "'");
+    Manifest m;
+    m.path = path;
+    std::set<std::string> conditions;
+    for (std::size_t r = 1; r < records.size(); ++r) {
+        const Record& rec = records[r];
+        if (rec.fields.size() != records[0].fields.size())
+            failInput(path, atLine(rec.line),
+                      std::to_string(rec.fields.size()) + " fields, the header has " + std::to_string(records[0].fields.size()));
+        auto get = [&](const char* c) { return trim(rec.fields[std::size_t(index.at(c))]); };
+        ManifestEntry e;
+        e.id = get("id");
+        e.file = get("file");
+        e.trialId = get("trial_id");
+        e.condition = get("condition");
+        double g = 0, t = 0;
+        if (!parseNumber(get("group"), g) || g < 1 || g != std::floor(g) || g > 1e6) failInput(path, atField(rec.line, index.at("group") + 1), "group is not a positive integer");
+        if (!parseNumber(get("trial"), t) || t < 1 || t != std::floor(t) || t > 1e6) failInput(path, atField(rec.line, index.at("trial") + 1), "trial is not a positive integer");
+        e.group = int(g);
+        e.trial = int(t);
+        if (e.id.empty() || e.condition.empty() || e.trialId.empty()) failInput(path, atLine(rec.line), "empty id, trial_id or condition");
+        if (m.byId.count(e.id)) failInput(path, atLine(rec.line), "stimulus id '" + e.id + "' appears twice");
+        m.byId[e.id] = m.entries.size();
+        if (conditions.insert(e.condition).second) m.conditions.push_back(e.condition);
+        m.entries.push_back(std::move(e));
+    }
+    if (m.entries.empty()) failInput(path, "", "no stimuli");
+    return m;
+}
+
+std::vector<Rating> parseRatings(const std::string& text, const std::string& name, const Manifest& manifest) {
+    const std::vector<Record> records = parseRecords(text, name);
+    if (records.empty()) failInput(name, "", "empty: no header row");
+    const auto index = headerIndex(records[0]);
+    for (const char* need : {"session_test_id", "trial_id", "rating_stimulus", "rating_score", "rating_time", "rating_comment"})
+        if (!index.count(need)) failInput(name, atLine(records[0].line), std::string("missing column '") + need + "'");
+    std::vector<Rating> out;
+    for (std::size_t r = 1; r < records.size(); ++r) {
+        const Record& rec = records[r];
+        if (rec.fields.size() != records[0].fields.size())
+            failInput(name, atLine(rec.line),
+                      std::to_string(rec.fields.size()) + " fields, the header has " + std::to_string(records[0].fields.size()));
+        auto get = [&](const char* c) { return rec.fields[std::size_t(index.at(c))]; };
+        auto place = [&](const char* c) { return atField(rec.line, index.at(c) + 1); };
+        Rating x;
+        x.file = name;
+        x.line = rec.line;
+        x.participant = trim(get("session_test_id"));
+        x.trialId = trim(get("trial_id"));
+        x.stimulus = trim(get("rating_stimulus"));
+        x.comment = get("rating_comment");
+        if (x.participant.empty()) failInput(name, place("session_test_id"), "empty session_test_id (the participant)");
+        if (!parseNumber(get("rating_score"), x.score)) failInput(name, place("rating_score"), "rating_score '" + get("rating_score") + "' is not a number");
+        if (x.score < 0 || x.score > 100) failInput(name, place("rating_score"), "rating_score " + trim(get("rating_score")) + " is outside 0-100");
+        const std::string time = trim(get("rating_time"));
+        if (!time.empty() && (!parseNumber(time, x.timeMs) || x.timeMs < 0)) failInput(name, place("rating_time"), "rating_time '" + time + "' is not a duration");
+        const auto it = manifest.byId.find(x.stimulus);
+        if (it == manifest.byId.end())
+            failInput(name, place("rating_stimulus"), "unknown stimulus '" + x.stimulus + "' (not in " + manifest.path + ")");
+        const ManifestEntry& e = manifest.entries[it->second];
+        if (e.trialId != x.trialId)
+            failInput(name, place("trial_id"), "trial_id '" + x.trialId + "' but stimulus " + x.stimulus + " belongs to trial '" + e.trialId + "'");
+        out.push_back(std::move(x));
+    }
+    if (out.empty()) failInput(name, "", "no ratings");
+    return out;
+}
+
+std::vector<Rating> readRatings(const std::vector<std::string>& files, const Manifest& manifest) {
+    if (files.empty()) throw UsageError("mushra-analyze: give at least one --ratings file");
+    std::vector<Rating> all;
+    std::map<std::pair<std::string, std::string>, const Rating*> seen;
+    std::vector<std::vector<Rating>> perFile;
+    for (const std::string& f : files) perFile.push_back(parseRatings(readText(f), f, manifest));
+    for (auto& v : perFile)
+        for (Rating& r : v) all.push_back(std::move(r));
+    for (const Rating& r : all) {
+        const auto [it, fresh] = seen.emplace(std::make_pair(r.participant, r.stimulus), &r);
+        if (!fresh)
+            failInput(r.file, atLine(r.line),
+                      "duplicate: participant '" + r.participant + "' already rated stimulus " + r.stimulus + " (" + it->second->file + " line " +
+                          std::to_string(it->second->line) + ")");
+    }
+    return all;
+}
+
+}  // namespace headmotion::mushra
