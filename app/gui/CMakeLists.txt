@@ -1,24 +1,17 @@
 # build/headmotion-gui: GLFW + Dear ImGui (Debian's 1.86, GLFW and OpenGL3 backends inside
-# libimgui.a) on the headmotion_render library, linked against libGL (never OSMesa).
+# libimgui.a) on the headmotion_render library, linked against libGL (never OSMesa); sound
+# through PortAudio (a silent clock when no device opens).
 find_package(OpenGL REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)  # Debian: portaudio19-dev
 
 set(HM_GUI_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-add_executable(headmotion-gui
-  ${HM_GUI_DIR}/main.cpp
-  ${HM_GUI_DIR}/options.cpp
-  ${HM_GUI_DIR}/session.cpp
-  ${HM_GUI_DIR}/playback.cpp
-  ${HM_GUI_DIR}/app_state.cpp
-  ${HM_GUI_DIR}/heads_view.cpp
-  ${HM_GUI_DIR}/panel_controls.cpp
-  ${HM_GUI_DIR}/panel_timeline.cpp
-  ${HM_GUI_DIR}/panel_plots.cpp
-  ${HM_GUI_DIR}/screenshot.cpp)
+file(GLOB HM_GUI_SOURCES CONFIGURE_DEPENDS ${HM_GUI_DIR}/*.cpp)
+add_executable(headmotion-gui ${HM_GUI_SOURCES})
 target_include_directories(headmotion-gui PRIVATE ${HM_GUI_DIR} /usr/include/imgui/backends)
 target_link_libraries(headmotion-gui PRIVATE headmotion_render headmotion_video headmotion_core
-                      PkgConfig::IMGUI PkgConfig::GLFW OpenGL::GL ${CMAKE_DL_LIBS})
+                      PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::PORTAUDIO OpenGL::GL ${CMAKE_DL_LIBS})
 set_target_properties(headmotion-gui PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(HEADMOTION_TESTS)

@@ -1,9 +1,18 @@
 #include "app_state.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <thread>
+
+#include "headmotion/config.h"
+#include "headmotion/error.h"
 
 namespace headmotion::gui {
+
+namespace fs = std::filesystem;
 
 void AppState::report(const std::string& message) {
     std::fprintf(stderr, "headmotion-gui: %s\n", message.c_str());
@@ -12,8 +21,16 @@ void AppState::report(const std::string& message) {
 }
 
 void AppState::resetClock() {
-    clock = openPlaybackClock(session.start, session.end);
+    clock = openPlaybackClock(session.start, session.end, session.hasAudio() ? &session.audio.original : nullptr, clockNotice);
     clock->seek(session.start);
+    loop = false;
+    loopFrom = loopTo = session.start;
+    if (autoplay) clock->play();
+}
+
+void AppState::applyLoop() {
+    if (loop && loopTo > loopFrom) clock->setLoop(loopFrom, loopTo);
+    else clock->setLoop(session.start, session.end);
 }
 
 void AppState::openExperiment(const std::string& dir) {
@@ -23,6 +40,85 @@ void AppState::openExperiment(const std::string& dir) {
         resetClock();
     } catch (const std::exception& e) {
         report(e.what());
+        return;
+    }
+    retrain.reset();
+    alpha.requested = -1;
+    if (fs::is_directory(fs::path(dir) / "models")) {
+        retrain = std::make_unique<RetrainJob>(dir, retrainThreads);
+        try {
+            const fs::path config = fs::path(dir) / "config.json";
+            if (fs::exists(config)) alpha.alpha = float(loadConfig(config.string()).cccae.alpha);
+        } catch (const std::exception&) {
+            // The worker reports a bad config.
+        }
+    }
+}
+
+void AppState::runExperiment() {
+    try {
+        if (take.audio.empty() || take.motion.empty()) throw UsageError("run experiment: give the take's audio and motion (or drop them on the window)");
+        ExperimentOptions o;
+        o.takes = {TakeSpec{take.audio, take.motion, ""}};
+        o.split = parseSplit(take.split);
+        ExperimentConfig c = take.configPath.empty() ? ExperimentConfig{} : loadConfig(take.configPath);
+        if (take.quick) c = quickConfig(c);
+        c.quick = take.quick;
+        // Leave a core to the window (llvmpipe draws on the CPU): all but one for training.
+        if (c.threads <= 0) c.threads = std::max(1, int(std::thread::hardware_concurrency()) - 1);
+        o.config = c;
+        o.outDir = take.outDir;
+        o.commandLine = "headmotion-gui --take " + take.audio + ":" + take.motion + " --out " + take.outDir + (take.quick ? " --quick" : "");
+        if (!experiment.start(std::move(o))) report("an experiment is already running");
+    } catch (const std::exception& e) {
+        report(e.what());
+    }
+}
+
+void AppState::dropped(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (fs::is_directory(path)) openExperiment(path);
+    else if (ext == ".wav" || ext == ".flac" || ext == ".ogg" || ext == ".aiff" || ext == ".aif") take.audio = path;
+    else if (ext == ".bvh") take.motion = path;
+    else if (ext == ".csv") {
+        try {
+            addMotion(session, fs::path(path).stem().string(), path);
+            computeMetrics(session);
+            if (session.systems.size() == 1) resetClock();
+        } catch (const std::exception& e) {
+            report(e.what());
+        }
+    } else {
+        report(path + ": not an audio file, a BVH, a motion CSV or an experiment folder");
+    }
+}
+
+void AppState::requestAlpha() {
+    if (!retrain || retrain->failed()) return;
+    if (alpha.alpha == alpha.requested && alpha.epochs == alpha.requestedEpochs) return;
+    alpha.requested = alpha.alpha;
+    alpha.requestedEpochs = alpha.epochs;
+    retrain->request(alpha.alpha, alpha.epochs);
+}
+
+void AppState::update() {
+    if (auto done = experiment.takeOutcome()) {
+        if (done->ok) openExperiment(done->folder);
+        else report(done->message);
+    }
+    if (!retrain) return;
+    if (auto u = retrain->poll()) {
+        bool changed = false;
+        for (SystemTrack& sys : session.systems) {
+            auto it = u->predictions.find(sys.clip.name);
+            if (it == u->predictions.end()) continue;
+            const Eigen::MatrixXf& m = it->second;
+            const std::size_t n = std::min<std::size_t>(sys.clip.rotvecs.size(), std::size_t(m.cols()));
+            for (std::size_t i = 0; i < n; ++i) sys.clip.rotvecs[i] = glm::vec3(m(0, Eigen::Index(i)), m(1, Eigen::Index(i)), m(2, Eigen::Index(i)));
+            changed = true;
+        }
+        if (changed) computeMetrics(session);  // the plots follow the predictions
     }
 }
 

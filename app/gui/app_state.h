@@ -4,7 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "experiment_job.h"
 #include "playback.h"
+#include "retrain_job.h"
 #include "session.h"
 
 namespace headmotion::gui {
@@ -14,18 +16,51 @@ struct OrbitCamera {
     void reset() { *this = OrbitCamera{}; }
 };
 
+// The take box and the experiment run from the window.
+struct TakeInputs {
+    std::string audio, motion, outDir = "headmotion-experiment", split = "time:0.7,0.15,0.15";
+    bool quick = false;
+    std::string configPath;  // --config, "" for the defaults
+};
+
+struct AlphaControl {
+    float alpha = 1.0f;
+    int epochs = 10;
+    float requested = -1.0f;  // the last alpha sent to the worker
+    int requestedEpochs = 0;
+};
+
 struct AppState {
     Session session;
-    std::unique_ptr<PlaybackClock> clock = openPlaybackClock(0, 0);
+    std::unique_ptr<PlaybackClock> clock = std::make_unique<SilentClock>(0, 0);
+    std::string clockNotice;          // e.g. "no sound device (...): silent clock", shown once per change
     OrbitCamera camera;
     float gain = 1.0f;
     std::vector<std::string> errors;  // shown in the window, newest last
     std::string folderBox;            // the "open experiment" path box
-    std::string audioOption;          // --audio, used when config.json names no audio
+    std::string audioOption;          // --audio, used when the folder names no audio
+    TakeInputs take;
+    ExperimentJob experiment;
+    std::unique_ptr<RetrainJob> retrain;
+    AlphaControl alpha;
+    int retrainThreads = 1;
+    bool autoplay = false;            // a new session starts playing (--play, --frames, --benchmark)
+    double loopFrom = 0, loopTo = 0;  // the timeline's selection (seconds); empty when equal
+    bool loop = false;                // loop the selection
+    bool selecting = false;           // a drag on the timeline is under way
 
-    // Replaces the session (the old one stays on error, which goes to `errors`).
+    // Replaces the session (the old one stays on error, which goes to `errors`) and starts the
+    // alpha worker on the folder's models.
     void openExperiment(const std::string& dir);
+    // Starts the experiment on take.audio + take.motion (errors go to `errors`).
+    void runExperiment();
+    // A file or folder dropped on the window: audio/BVH fill the take box, a folder opens.
+    void dropped(const std::string& path);
+    // Per frame: a finished experiment is opened, new alpha predictions go into the session.
+    void update();
+    void requestAlpha();
     void resetClock();
+    void applyLoop();
     void report(const std::string& message);
 };
 

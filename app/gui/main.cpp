@@ -1,8 +1,10 @@
 // headmotion-gui: the systems' heads side by side with the take's audio, the timeline and the
 // metric plots (GLFW + Dear ImGui 1.86 + the project's renderer, linked against libGL).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
+#include <optional>
 
 #include "gl.h"  // before GLFW, so it does not include an older GL header first
 #include <GLFW/glfw3.h>
@@ -12,7 +14,9 @@
 
 #include "app_state.h"
 #include "assets.h"
+#include "benchmark_meter.h"
 #include "headmotion/error.h"
+#include "heads_target.h"
 #include "heads_view.h"
 #include "options.h"
 #include "panels.h"
@@ -26,6 +30,18 @@ namespace {
 // Loads what the command line names; failures go to the window's messages.
 void openInputs(AppState& app, const Options& o) {
     app.audioOption = o.audio;
+    app.retrainThreads = o.threads;
+    app.take.outDir = o.out;
+    app.take.split = o.split;
+    app.take.quick = o.quick;
+    app.take.configPath = o.config;
+    app.alpha.epochs = o.epochs;
+    app.autoplay = o.play || o.frames > 0 || o.seconds > 0 || o.benchmark > 0;
+    if (!o.takeAudio.empty()) {
+        app.take.audio = o.takeAudio;
+        app.take.motion = o.takeMotion;
+        app.runExperiment();
+    }
     if (!o.experiment.empty()) app.openExperiment(o.experiment);
     for (const auto& [name, file] : o.motions) {
         try {
@@ -43,15 +59,18 @@ void openInputs(AppState& app, const Options& o) {
     }
     computeMetrics(app.session);
     app.resetClock();
-    if (o.play || o.frames > 0) app.clock->play();
+    if (app.autoplay) app.clock->play();
 }
+
+// The number of heads the level of detail is chosen for (an experiment from --take has none yet).
+std::size_t headCount(const AppState& app) { return std::max<std::size_t>(1, app.session.systems.size()); }
 
 std::unique_ptr<HeadsView> openHeads(AppState& app, const Options& o) {
     try {
         const std::string path = o.head.empty() ? render::defaultHeadPath("") : o.head;
         // llvmpipe's geometry stage is the cost: several small heads use a simplified mesh.
-        const double n = double(std::max<std::size_t>(1, app.session.systems.size()));
-        const double lod = o.lod > 0 ? o.lod : (n <= 1 ? 1.0 : std::clamp(1.0 / n, 0.15, 0.5));
+        const double n = double(headCount(app));
+        const double lod = o.lod > 0 ? o.lod : (n <= 1 ? 1.0 : std::clamp(0.6 / n, 0.08, 0.5));
         return std::make_unique<HeadsView>(path, lod);
     } catch (const std::exception& e) {
         app.report(std::string("head: ") + e.what());
@@ -87,14 +106,14 @@ int runGui(const Options& o) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_SAMPLES, 4);
+    glfwWindowHint(GLFW_SAMPLES, 0);  // the heads have their own MSAA target (heads_target.h)
     GLFWwindow* window = glfwCreateWindow(o.width, o.height, "headmotion", nullptr, nullptr);
     if (!window) {
         glfwTerminate();
         throw std::runtime_error("cannot open a 3.3 core OpenGL window");
     }
     glfwMakeContextCurrent(window);
-    glfwSwapInterval(o.frames > 0 ? 0 : 1);
+    glfwSwapInterval(o.frames > 0 || o.seconds > 0 || o.benchmark > 0 ? 0 : 1);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
@@ -103,11 +122,33 @@ int runGui(const Options& o) {
     ImGui_ImplOpenGL3_Init("#version 330 core");
 
     AppState app;
+    glfwSetWindowUserPointer(window, &app);
+    glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
+        auto* a = static_cast<AppState*>(glfwGetWindowUserPointer(w));
+        for (int i = 0; i < count; ++i) a->dropped(paths[i]);
+    });
     openInputs(app, o);
     std::unique_ptr<HeadsView> heads = openHeads(app, o);
+    auto headsTarget = std::make_unique<HeadsTarget>();
+    std::size_t lodHeads = headCount(app);
+    std::unique_ptr<BenchmarkMeter> meter = o.benchmark > 0 ? std::make_unique<BenchmarkMeter>(o.benchmark) : nullptr;
+    bool alphaAsked = o.alpha < 0;
+    std::optional<std::chrono::steady_clock::time_point> countingSince;
+    const auto started = std::chrono::steady_clock::now();
     int exitCode = 0;
-    for (long frame = 1; !glfwWindowShouldClose(window); ++frame) {
+    for (long frame = 1; !glfwWindowShouldClose(window);) {
         glfwPollEvents();
+        app.update();
+        if (!alphaAsked && app.retrain && app.retrain->ready()) {
+            app.alpha.alpha = float(o.alpha);
+            app.requestAlpha();
+            alphaAsked = true;
+        }
+        if (o.lod < 0 && headCount(app) != lodHeads) {  // a new session: the mesh detail for its head count
+            lodHeads = headCount(app);
+            heads = openHeads(app, o);
+        }
+        if (o.benchmark > 0 && !app.clock->playing()) app.clock->play();
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -125,19 +166,44 @@ int runGui(const Options& o) {
         glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         std::vector<LabelledViewport> drawn;
-        if (heads) drawn = heads->draw(app, t, area, fbHeight);
+        if (heads && area.width > 0 && area.height > 0) {
+            headsTarget->begin(area.width, area.height);
+            drawn = heads->draw(app, t, render::Viewport{0, 0, area.width, area.height}, area.height);
+            headsTarget->finish(area, fbHeight);
+            for (LabelledViewport& h : drawn) h.viewport.x += area.x, h.viewport.y += area.y;
+            glViewport(0, 0, fbWidth, fbHeight);
+        }
         HeadsView::drawLabels(drawn, pixelScale);
         drawPanel(app, t, float(area.height) / pixelScale, windowSize);
 
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-        if (o.frames > 0 && frame >= o.frames) {
+        // --wait: frames count once the background work is done (or after 15 minutes).
+        const bool working = app.experiment.status().running || (app.retrain && app.retrain->busy()) ||
+                             (!alphaAsked && app.retrain && !app.retrain->failed());
+        const bool waitOver = std::chrono::steady_clock::now() - started > std::chrono::minutes(15);
+        const bool counting = !(o.wait && working && !waitOver);
+        if (counting) {
+            ++frame;
+            if (!countingSince) {
+                countingSince = std::chrono::steady_clock::now();
+                if (o.seconds > 0) app.clock->seek(app.session.start);  // play the whole S seconds from the start
+            }
+        }
+        if (meter && meter->frame()) break;
+        const bool timeUp = o.seconds > 0 && countingSince &&
+                            std::chrono::duration<double>(std::chrono::steady_clock::now() - *countingSince).count() >= o.seconds;
+        if ((o.frames > 0 && frame > o.frames) || timeUp) {
             if (!o.screenshot.empty()) exitCode = saveScreenshot(o.screenshot, fbWidth, fbHeight, drawn) ? 0 : 1;
+            std::printf("playhead %.3f s (span %.3f to %.3f s), %ld frames, %s clock\n", t, app.session.start, app.session.end, frame - 1,
+                        app.clock->audible() ? "portaudio" : "silent");
             break;
         }
         glfwSwapBuffers(window);
     }
     heads.reset();  // GL objects go before the context
+    headsTarget.reset();
+    app.retrain.reset();
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();

@@ -9,12 +9,22 @@ namespace headmotion::gui {
 
 const char* const kUsage =
     "usage: headmotion-gui [--experiment DIR] [--audio A.wav] [--motion NAME=R.csv ...] [--head H.glb] [--lod R]\n"
-    "                      [--size WxH] [--play] [--frames N [--screenshot P.png]]\n"
+    "                      [--size WxH] [--play] [--frames N [--screenshot P.png]] [--seconds S] [--wait]\n"
+    "                      [--take A.wav:M.bvh [--out DIR] [--split S] [--quick] [--config C.json]]\n"
+    "                      [--alpha A [--epochs N]] [--threads N] [--benchmark SECONDS]\n"
     "  --experiment DIR   a finished `headmotion experiment` folder: ground truth and every prediction of the test split\n"
     "  --audio A.wav      the take's audio when DIR/config.json names none (the jaw follows its energy)\n"
     "  --motion NAME=R.csv  one more head (time,rx,ry,rz at 100 Hz); the first track is the reference\n"
     "  --frames N         run N frames and exit 0; with --screenshot, save the last one as PNG\n"
-    "keys: space play/pause, left/right seek 1 s (shift: 5 s); mouse drag orbits, wheel zooms\n";
+    "  --seconds S        like --frames, but run S seconds of wall time (playback plays S seconds)\n"
+    "  --wait             with --frames/--seconds: start counting once the experiment and any retraining are done\n"
+    "  --take A.wav:M.bvh run the experiment on this take in the background (into --out, default\n"
+    "                     ./headmotion-experiment), then show it; --quick for few epochs\n"
+    "  --alpha A          retrain the CCCAE and its regressor for alpha A (--epochs N, default 10) once loaded\n"
+    "  --threads N        threads for retraining (default 1: the other core draws the window)\n"
+    "  --benchmark S      loop playback for S seconds; print frames/s and resident memory every minute\n"
+    "keys: space play/pause, left/right seek 1 s (shift: 5 s), L loop the timeline selection; drag on the\n"
+    "timeline selects, a click seeks; mouse drag on the heads orbits, wheel zooms; drop files on the window\n";
 
 Options parseOptions(int argc, char** argv, bool& help) {
     Options o;
@@ -38,6 +48,36 @@ Options parseOptions(int argc, char** argv, bool& help) {
         else if (a == "--head") o.head = value(i);
         else if (a == "--screenshot") o.screenshot = value(i);
         else if (a == "--play") o.play = true;
+        else if (a == "--quick") o.quick = true;
+        else if (a == "--wait") o.wait = true;
+        else if (a == "--out") o.out = value(i);
+        else if (a == "--split") o.split = value(i);
+        else if (a == "--config") o.config = value(i);
+        else if (a == "--take") {
+            const std::string t = value(i);
+            const std::size_t colon = t.find(':');
+            if (colon == std::string::npos || colon == 0 || colon + 1 == t.size())
+                throw UsageError("headmotion-gui: --take needs AUDIO:MOTION, e.g. a.wav:a.bvh, got '" + t + "'");
+            o.takeAudio = t.substr(0, colon);
+            o.takeMotion = t.substr(colon + 1);
+        } else if (a == "--alpha") {
+            o.alpha = number(i);
+            if (!(o.alpha >= 0 && o.alpha <= 100)) throw UsageError("headmotion-gui: --alpha needs a number from 0 to 100");
+        } else if (a == "--epochs") {
+            const double e = number(i);
+            if (e < 1 || e > 10000 || e != long(e)) throw UsageError("headmotion-gui: --epochs needs a whole number from 1");
+            o.epochs = int(e);
+        } else if (a == "--threads") {
+            const double e = number(i);
+            if (e < 1 || e > 256 || e != long(e)) throw UsageError("headmotion-gui: --threads needs a whole number from 1");
+            o.threads = int(e);
+        } else if (a == "--seconds") {
+            o.seconds = number(i);
+            if (!(o.seconds > 0 && o.seconds <= 86400)) throw UsageError("headmotion-gui: --seconds needs a duration, more than 0");
+        } else if (a == "--benchmark") {
+            o.benchmark = number(i);
+            if (!(o.benchmark > 0 && o.benchmark <= 86400)) throw UsageError("headmotion-gui: --benchmark needs seconds, more than 0");
+        }
         else if (a == "--lod") {
             o.lod = number(i);
             if (!(o.lod > 0 && o.lod <= 1)) throw UsageError("headmotion-gui: --lod is a triangle ratio in (0, 1]");
@@ -60,7 +100,7 @@ Options parseOptions(int argc, char** argv, bool& help) {
             throw UsageError("headmotion-gui: unknown option '" + a + "' (see --help)");
         }
     }
-    if (!o.screenshot.empty() && o.frames == 0) throw UsageError("headmotion-gui: --screenshot needs --frames N");
+    if (!o.screenshot.empty() && o.frames == 0 && o.seconds == 0) throw UsageError("headmotion-gui: --screenshot needs --frames N");
     return o;
 }
 

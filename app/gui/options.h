@@ -12,6 +12,15 @@ struct Options {
     int width = 1600, height = 900;
     double lod = -1;            // < 0: chosen from the number of heads
     bool play = false;
+    std::string takeAudio, takeMotion;  // --take A.wav:M.bvh: run the experiment on it at start
+    std::string out = "headmotion-experiment", split = "time:0.7,0.15,0.15", config;
+    bool quick = false;
+    double alpha = -1;          // >= 0: retrain the CCCAE for this alpha once the models are loaded
+    int epochs = 10;
+    bool wait = false;          // with --frames: count frames only once the experiment/retraining finished
+    double seconds = 0;         // > 0: run this long (wall time) like --frames, then exit
+    double benchmark = 0;       // > 0: loop playback this many seconds, print frames/s and memory, exit
+    int threads = 1;            // retraining threads (a core stays with the window)
 };
 
 // UsageError with a one-line message for a bad command line; `help` set for --help.

@@ -21,6 +21,10 @@ void handleKeys(AppState& app) {
     const double step = ImGui::GetIO().KeyShift ? 5.0 : 1.0;
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) app.clock->seek(app.clock->time() - step);
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) app.clock->seek(app.clock->time() + step);
+    if (ImGui::IsKeyPressed('L', false)) {
+        app.loop = !app.loop;
+        app.applyLoop();
+    }
 }
 
 void drawControls(AppState& app) {
@@ -28,12 +32,17 @@ void drawControls(AppState& app) {
     if (ImGui::Button(app.clock->playing() ? "Pause" : "Play ")) app.clock->playing() ? app.clock->pause() : app.clock->play();
     ImGui::SameLine();
     ImGui::Text("%7.2f s / %.2f s", app.clock->time(), s.end);
+    ImGui::SameLine();
+    if (ImGui::Checkbox("loop selection (L)", &app.loop)) app.applyLoop();
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("motion gain", &app.gain, 0.0f, 3.0f, "%.2f");
     if (ImGui::Button("reset camera")) app.camera.reset();
     ImGui::SameLine();
     ImGui::TextDisabled("drag: orbit, wheel: zoom");
-    ImGui::TextDisabled(s.hasAudio() ? "audio: %s (silent clock)" : "audio: none (jaw closed)", s.audio.path.c_str());
+    if (!s.hasAudio()) ImGui::TextDisabled("audio: none (jaw closed)");
+    else if (app.clock->audible()) ImGui::TextDisabled("audio: %s (playing through PortAudio)", s.audio.path.c_str());
+    else ImGui::TextDisabled("audio: %s", s.audio.path.c_str());
+    if (!app.clockNotice.empty() && s.hasAudio()) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", app.clockNotice.c_str());
 
     ImGui::Separator();
     for (std::size_t i = 0; i < s.systems.size(); ++i) {
@@ -47,6 +56,10 @@ void drawControls(AppState& app) {
         }
     }
 
+    ImGui::Separator();
+    drawAlphaBox(app);
+    ImGui::Separator();
+    drawExperimentBox(app);
     ImGui::Separator();
     ImGui::SetNextItemWidth(220);
     const bool enter = ImGui::InputText("##folder", &app.folderBox, ImGuiInputTextFlags_EnterReturnsTrue);

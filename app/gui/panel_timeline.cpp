@@ -41,14 +41,28 @@ void drawTimeline(AppState& app, double t) {
             draw->AddLine(ImVec2(origin.x + px, mid - *hi * half), ImVec2(origin.x + px, mid - *lo * half + 1), IM_COL32(120, 140, 170, 255));
         }
     }
+    // The loop selection: a band, brighter while looping.
+    if (app.loopTo > app.loopFrom)
+        draw->AddRectFilled(ImVec2(xAt(app.loopFrom), origin.y), ImVec2(xAt(app.loopTo), origin.y + size.y),
+                            app.loop ? IM_COL32(240, 200, 80, 70) : IM_COL32(200, 200, 200, 40));
     // Playhead.
     const float x = xAt(t);
     draw->AddLine(ImVec2(x, origin.y), ImVec2(x, origin.y + size.y), IM_COL32(255, 80, 60, 255), 2.0f);
 
-    // Scrub: click or drag.
-    if (ImGui::IsItemActive()) {
-        const double f = std::clamp(double(ImGui::GetIO().MousePos.x - origin.x) / size.x, 0.0, 1.0);
-        app.clock->seek(s.start + f * span);
+    // A click seeks; a drag selects the range to loop (the loop follows a new selection).
+    auto timeAt = [&](float px) { return s.start + std::clamp(double(px - origin.x) / size.x, 0.0, 1.0) * span; };
+    if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 4.0f)) {
+        const double a = timeAt(ImGui::GetIO().MouseClickedPos[0].x), b = timeAt(ImGui::GetIO().MousePos.x);
+        app.loopFrom = std::min(a, b);
+        app.loopTo = std::max(a, b);
+        app.selecting = true;
+    } else if (ImGui::IsItemDeactivated()) {
+        if (app.selecting) {
+            app.selecting = false;
+            if (app.loop) app.applyLoop();
+        } else {
+            app.clock->seek(timeAt(ImGui::GetIO().MousePos.x));
+        }
     }
 }
 

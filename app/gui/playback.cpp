@@ -5,6 +5,20 @@
 
 namespace headmotion::gui {
 
+void LoopRange::set(double a, double b) {
+    a = std::clamp(a, spanStart, spanEnd);
+    b = std::clamp(b, spanStart, spanEnd);
+    if (b - a < 0.05) a = spanStart, b = spanEnd;  // too short to loop: the whole span
+    from = a;
+    to = b;
+}
+
+double LoopRange::wrap(double t) const {
+    const double span = to - from;
+    if (span <= 0) return from;
+    return t < to ? t : from + std::fmod(t - from, span);
+}
+
 void SilentClock::play() {
     if (playing_) return;
     since_ = Clock::now();
@@ -17,17 +31,34 @@ void SilentClock::pause() {
 }
 
 void SilentClock::seek(double seconds) {
-    position_ = std::clamp(seconds, start_, end_);
+    position_ = std::clamp(seconds, loop_.spanStart, loop_.spanEnd);
     since_ = Clock::now();
 }
 
 double SilentClock::time() const {
     if (!playing_) return position_;
-    const double t = position_ + std::chrono::duration<double>(Clock::now() - since_).count();
-    const double span = end_ - start_;
-    return span > 0 ? start_ + std::fmod(t - start_, span) : start_;
+    return loop_.wrap(position_ + std::chrono::duration<double>(Clock::now() - since_).count());
 }
 
-std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end) { return std::make_unique<SilentClock>(start, end); }
+void SilentClock::setLoop(double from, double to) {
+    position_ = time();
+    since_ = Clock::now();
+    loop_.set(from, to);
+    if (position_ < loop_.from || position_ >= loop_.to) position_ = loop_.from;
+}
+
+std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end, const Signal* audio, std::string& notice) {
+    if (audio && audio->rate > 0 && !audio->samples.empty()) {
+        std::string why;
+        if (auto clock = openAudioClock(*audio, start, end, why)) {
+            notice.clear();
+            return clock;
+        }
+        notice = "no sound device (" + why + "): silent clock";
+    } else {
+        notice = "no audio: silent clock";
+    }
+    return std::make_unique<SilentClock>(start, end);
+}
 
 }  // namespace headmotion::gui

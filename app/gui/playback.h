@@ -1,9 +1,12 @@
-// The playback clock the heads follow. Only a silent (steady_clock) clock exists here: there
-// is no sound device on these machines. An audio output (PortAudio) would implement the same
-// interface and report the time of the sample being heard, so the heads follow the sound.
+// The playback clock the heads follow: PortAudio playing the take's audio and reporting the
+// time of the sample being heard, or, without a sound device, a silent (steady_clock) clock.
+// Both loop: over the whole span, or over a selection set with setLoop.
 #pragma once
 #include <chrono>
 #include <memory>
+#include <string>
+
+#include "headmotion/audio.h"
 
 namespace headmotion::gui {
 
@@ -15,26 +18,44 @@ public:
     virtual bool playing() const = 0;
     virtual void seek(double seconds) = 0;
     virtual double time() const = 0;  // seconds on the take's time axis
+    // Loops over [from, to) (inside the span) instead of the whole span; from >= to: the span.
+    virtual void setLoop(double from, double to) = 0;
+    virtual bool audible() const { return false; }
 };
 
-// Wall-clock time from the last seek; loops back to `start` after `end`.
+// The loop range both clocks share: [start, end) of the span, or a selection inside it.
+struct LoopRange {
+    double spanStart = 0, spanEnd = 0, from = 0, to = 0;
+    LoopRange(double start, double end) : spanStart(start), spanEnd(end), from(start), to(end) {}
+    void set(double a, double b);
+    double wrap(double t) const;  // folds t past `to` back into [from, to)
+};
+
+// Wall-clock time from the last seek.
 class SilentClock : public PlaybackClock {
 public:
-    SilentClock(double start, double end) : start_(start), end_(end), position_(start) {}
+    SilentClock(double start, double end) : loop_(start, end), position_(start) {}
     void play() override;
     void pause() override;
     bool playing() const override { return playing_; }
     void seek(double seconds) override;
     double time() const override;
+    void setLoop(double from, double to) override;
 
 private:
     using Clock = std::chrono::steady_clock;
-    double start_, end_, position_;
+    LoopRange loop_;
+    double position_;
     bool playing_ = false;
     Clock::time_point since_;
 };
 
-// The best clock available: today always a SilentClock.
-std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end);
+// PortAudio on the default output device playing `audio` (file rate and channels) from the
+// span [start, end) of the take's time axis; nullptr with `why` set when no device opens.
+std::unique_ptr<PlaybackClock> openAudioClock(const Signal& audio, double start, double end, std::string& why);
+
+// The best clock available: the audio clock when `audio` has samples and a device opens, else a
+// SilentClock; `notice` says which (and why not audio), for the window.
+std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end, const Signal* audio, std::string& notice);
 
 }  // namespace headmotion::gui

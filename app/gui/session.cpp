@@ -10,6 +10,7 @@
 
 #include "compose.h"
 #include "headmotion/error.h"
+#include "headmotion/retrain.h"
 #include "headmotion/table.h"
 
 namespace headmotion::gui {
@@ -100,6 +101,18 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, con
         addMotion(s, n.substr(0, n.size() - suffix.size()), p.string());
     }
     std::string audio = audioFromConfig(dir);
+    if (audio.empty()) {
+        // The take the shown split starts in, as config.json "takes" or log.txt name it.
+        try {
+            const std::vector<std::string> takes = experimentTakeAudio(dir);
+            const Table t = readCsv(truth.string());
+            const auto col = std::find(t.columns.begin(), t.columns.end(), "take");
+            const double k = col != t.columns.end() && t.rows.rows() > 0 ? t.rows(0, long(col - t.columns.begin())) : 0.0;
+            if (k >= 0 && k < double(takes.size()) && fs::exists(takes[std::size_t(k)])) audio = takes[std::size_t(k)];
+        } catch (const InputError&) {
+            // Neither names the audio: --audio, or none.
+        }
+    }
     if (audio.empty()) audio = audioPath;
     if (!audio.empty()) setAudio(s, audio);
     computeMetrics(s);

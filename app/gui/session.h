@@ -35,7 +35,8 @@ struct Session {
 };
 
 // DIR/groundtruth_<split>.csv and every DIR/predictions/*_<split>.csv; the audio named by
-// DIR/config.json (keys "audio" or takes[0].audio), else `audioPath` ("" for none).
+// DIR/config.json (keys "audio" or takes[0].audio), else the take retrain.h's experimentTakeAudio names
+// (config.json "takes" or log.txt), else `audioPath` ("" for none).
 Session loadExperiment(const std::string& dir, const std::string& audioPath, const std::string& split = "test");
 // A track from a CSV (time,rx,ry,rz[,speaking]); the first one added becomes the reference and
 // gives the speaking mask when it has that column.

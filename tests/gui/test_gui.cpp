@@ -1,9 +1,12 @@
 // headmotion-gui under Xvfb: a tiny experiment folder made here (ground truth, two predictions,
-// a WAV), N frames, a screenshot; the picture is not blank and every head's viewport drew.
-// Bad input shows a message and the GUI goes on; a bad command line exits 2.
+// a WAV), N frames, a screenshot; the picture is not blank and every head's viewport drew. The
+// real take: the experiment run from the window (--take, in its worker), then 5 s of playback.
+// Bad input (a NaN in a motion CSV, a truncated .glb, a missing take) shows a message in the
+// window (its red text is in the screenshot) and the GUI goes on; a bad command line exits 2.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -68,6 +71,58 @@ std::vector<ViewportLine> viewports(const std::string& out) {
             v.push_back(l);
         }
     return v;
+}
+
+struct Picture {
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgba;
+    const uint8_t* at(int x, int y) const { return &rgba[(std::size_t(y) * width + x) * 4]; }
+};
+
+Picture readPicture(const std::string& png) {
+    Picture p;
+    p.rgba = render::readPng(png, p.width, p.height);
+    return p;
+}
+
+std::size_t distinctColours(const Picture& p) {
+    std::set<uint32_t> colours;
+    for (std::size_t i = 0; i < p.rgba.size(); i += 4) colours.insert(uint32_t(p.rgba[i]) << 16 | uint32_t(p.rgba[i + 1]) << 8 | p.rgba[i + 2]);
+    return colours.size();
+}
+
+// The fraction of a head's viewport that differs from its background (the bottom-right corner).
+double drawnFraction(const Picture& pic, const ViewportLine& h) {
+    const uint8_t* corner = pic.at(h.x + h.w - 3, h.y + h.h - 3);
+    long drawn = 0;
+    for (int y = h.y; y < h.y + h.h; ++y)
+        for (int x = h.x; x < h.x + h.w; ++x) {
+            const uint8_t* p = pic.at(x, y);
+            int d = 0;
+            for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(p[c]) - int(corner[c])));
+            drawn += d > 24;
+        }
+    return double(drawn) / (double(h.w) * h.h);
+}
+
+// Pixels of the message text colour (IM_COL32(255, 110, 100)) below the heads: the error is in
+// the window, not only on stderr.
+long messagePixels(const Picture& p) {
+    long n = 0;
+    for (int y = p.height / 2; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x) {
+            const uint8_t* c = p.at(x, y);
+            n += c[0] > 225 && c[1] >= 90 && c[1] <= 130 && c[2] >= 80 && c[2] <= 120;
+        }
+    return n;
+}
+
+double playhead(const std::string& out, double& start, double& end) {
+    const std::size_t at = out.find("playhead ");
+    double t = -1;
+    start = end = -1;
+    if (at != std::string::npos) std::sscanf(out.c_str() + at, "playhead %lf s (span %lf to %lf s)", &t, &start, &end);
+    return t;
 }
 
 }  // namespace
@@ -143,6 +198,113 @@ TEST(Gui, BadMotionFileNamesTheFrame) {
     EXPECT_EQ(heads[0].name, "gt");
 }
 
+TEST(Gui, RealTakeExperimentRunsInTheWindowThenPlaysFiveSeconds) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    if (sharedDir().empty() || realTakeWav().empty()) GTEST_SKIP() << "../shared (the real take) is missing";
+    TempDir dir;
+    const std::string exp = dir.file("exp"), png = dir.file("shot.png");
+    writeFile(dir.file("one-epoch.json"), "{\"quick_epochs\": 1}\n");  // the run's length is not what is tested
+    const CommandResult r = runGui("--take " + shellQuote(realTakeWav() + ":" + realTakeBvh()) + " --quick --config " +
+                                   shellQuote(dir.file("one-epoch.json")) + " --out " + shellQuote(exp) +
+                                   " --size 1280x720 --wait --seconds 5 --screenshot " + shellQuote(png));
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_EQ(r.err.find("headmotion-gui:"), std::string::npos) << r.err;  // no message reported
+    EXPECT_TRUE(fileExists(exp + "/groundtruth_test.csv")) << "the experiment did not finish into --out";
+    EXPECT_TRUE(fileExists(exp + "/models/cccae.hmm"));
+
+    // The window opened the result: ground truth and the six systems, each drew a head.
+    const std::vector<ViewportLine> heads = viewports(r.out);
+    std::set<std::string> names;
+    for (const auto& h : heads) names.insert(h.name);
+    EXPECT_EQ(names, (std::set<std::string>{"groundtruth", "mfcc", "mfcc_pf", "ae", "ae_pf", "cccae", "cccae_pf"})) << r.out;
+    const Picture pic = readPicture(png);
+    ASSERT_EQ(pic.width, 1280);
+    ASSERT_EQ(pic.height, 720);
+    EXPECT_GT(distinctColours(pic), 200u) << "the picture is (nearly) blank";
+    for (const auto& h : heads) {
+        ASSERT_GT(h.w, 20);
+        ASSERT_LE(h.x + h.w, pic.width);
+        ASSERT_LE(h.y + h.h, pic.height);
+        EXPECT_GT(drawnFraction(pic, h), 0.05) << h.name << " viewport has (almost) nothing drawn";
+    }
+    // 5 s of playback of the test split (10.3 s long, so no wrap): the playhead moved ~5 s.
+    double start = 0, end = 0;
+    const double t = playhead(r.out, start, end);
+    EXPECT_GT(end - start, 6.0) << r.out;
+    EXPECT_NEAR(t - start, 5.0, 0.6) << r.out;
+}
+
+// There is no sound card here: the silent clock, and the window says so. With ALSA's null device
+// as the default (a HOME whose .asoundrc says so), PortAudio opens and drives the clock. The null
+// device takes samples faster than real time, so only "it plays and moves forward" is checked.
+TEST(Gui, AudioClockFallsBackToSilentAndUsesPortAudioWhenADeviceOpens) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    writeExperiment(dir);
+    const std::string args = "--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) + " --seconds 2";
+    const CommandResult silent = runGui(args + " --screenshot " + shellQuote(dir.file("silent.png")));
+    ASSERT_EQ(silent.exitCode, 0) << silent.err;
+    EXPECT_NE(silent.out.find("silent clock"), std::string::npos) << silent.out;
+    double start = 0, end = 0;
+    EXPECT_NEAR(playhead(silent.out, start, end) - start, 2.0, 0.5) << silent.out;
+
+    writeFile(dir.file(".asoundrc"), "pcm.!default { type null }\n");
+    const CommandResult audio = run("HOME=" + shellQuote(dir.path()) + " xvfb-run -a -s '-screen 0 1600x900x24' " + shellQuote(HEADMOTION_GUI) +
+                                    " --head " + shellQuote(HEADMOTION_FALLBACK_HEAD) + " " + args);
+    ASSERT_EQ(audio.exitCode, 0) << audio.err;
+    if (audio.out.find("portaudio clock") == std::string::npos) GTEST_SKIP() << "ALSA's null device did not open here: " << audio.out;
+    const double t = playhead(audio.out, start, end);
+    EXPECT_GT(t, start + 0.01) << audio.out;  // it moved (it may have looped: the null device is fast)
+    EXPECT_LE(t, end) << audio.out;
+}
+
+TEST(Gui, TruncatedHeadShowsTheErrorInTheWindow) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    const std::string glb = readFile(HEADMOTION_FALLBACK_HEAD);
+    ASSERT_GT(glb.size(), 400u);
+    writeFile(dir.file("cut.glb"), glb.substr(0, glb.size() / 3));
+    writeTrack(dir.file("good.csv"), 0.0, 2.0, 0.2, 0.0);
+    const std::string png = dir.file("shot.png");
+    const CommandResult r = run("xvfb-run -a -s '-screen 0 1600x900x24' " + shellQuote(HEADMOTION_GUI) + " --head " + shellQuote(dir.file("cut.glb")) +
+                                " --motion gt=" + shellQuote(dir.file("good.csv")) + " --size 1280x720 --frames 5 --screenshot " + shellQuote(png));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("headmotion-gui: head: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("cut.glb"), std::string::npos) << r.err;
+    EXPECT_GT(messagePixels(readPicture(png)), 30) << "no message text in the window";
+}
+
+TEST(Gui, NanInAMotionCsvShowsTheErrorInTheWindow) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    writeFile(dir.file("bad.csv"), "time,rx,ry,rz\n0,0,0,0\n0.01,nan,0,0\n");
+    writeTrack(dir.file("good.csv"), 0.0, 2.0, 0.2, 0.0);
+    const std::string png = dir.file("shot.png");
+    const CommandResult r = runGui("--motion gt=" + shellQuote(dir.file("good.csv")) + " --motion bad=" + shellQuote(dir.file("bad.csv")) +
+                                   " --size 1280x720 --frames 5 --screenshot " + shellQuote(png));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("bad.csv"), std::string::npos) << r.err;
+    const Picture pic = readPicture(png);
+    EXPECT_GT(messagePixels(pic), 30) << "no message text in the window";
+    // The same run without the bad file has no message text: the pixels are the message's.
+    const CommandResult clean = runGui("--motion gt=" + shellQuote(dir.file("good.csv")) + " --size 1280x720 --frames 5 --screenshot " +
+                                       shellQuote(dir.file("clean.png")));
+    ASSERT_EQ(clean.exitCode, 0) << clean.err;
+    EXPECT_LT(messagePixels(readPicture(dir.file("clean.png"))), 5);
+}
+
+TEST(Gui, MissingTakeFailsTheExperimentInTheWindowAndGoesOn) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    const CommandResult r = runGui("--take " + shellQuote(dir.file("nope.wav") + ":" + dir.file("nope.bvh")) + " --out " +
+                                   shellQuote(dir.file("exp")) + " --wait --frames 3 --screenshot " + shellQuote(dir.file("shot.png")));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("headmotion-gui: experiment: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("nope.wav"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("exp")));
+    EXPECT_GT(messagePixels(readPicture(dir.file("shot.png"))), 30);
+}
+
 TEST(Gui, BadCommandLineExitsTwo) {
     const CommandResult r = run(shellQuote(HEADMOTION_GUI) + " --frames x");
     EXPECT_EQ(r.exitCode, 2);
@@ -150,4 +312,9 @@ TEST(Gui, BadCommandLineExitsTwo) {
     const CommandResult s = run(shellQuote(HEADMOTION_GUI) + " --screenshot a.png");
     EXPECT_EQ(s.exitCode, 2);
     EXPECT_NE(s.err.find("--screenshot needs --frames"), std::string::npos) << s.err;
+    const CommandResult t = run(shellQuote(HEADMOTION_GUI) + " --take a.wav");
+    EXPECT_EQ(t.exitCode, 2);
+    EXPECT_NE(t.err.find("--take needs AUDIO:MOTION"), std::string::npos) << t.err;
+    const CommandResult b = run(shellQuote(HEADMOTION_GUI) + " --benchmark 0");
+    EXPECT_EQ(b.exitCode, 2);
 }
