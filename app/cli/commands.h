@@ -24,6 +24,9 @@ Command mushraAnalyzeCommand();
 Command renderCommand();
 Command mushraCommand();
 #endif
+#ifdef HEADMOTION_HAVE_UI
+Command screenshotCommand();
+#endif
 
 // Writes a one-line progress message to stderr (overwritten in place on a terminal).
 void progress(const std::string& message);

@@ -28,6 +28,9 @@ static std::vector<Command> commands() {
     all.push_back(renderCommand());
     all.push_back(mushraCommand());
 #endif
+#ifdef HEADMOTION_HAVE_UI
+    all.push_back(screenshotCommand());
+#endif
     return all;
 }
 

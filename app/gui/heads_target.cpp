@@ -37,9 +37,9 @@ void HeadsTarget::begin(int width, int height) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 }
 
-void HeadsTarget::finish(const render::Viewport& area, int fbHeight) {
+void HeadsTarget::finish(const render::Viewport& area, int fbHeight, unsigned destination) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination);
     const int y0 = fbHeight - area.y - area.height;
     glBlitFramebuffer(0, 0, width_, height_, area.x, y0, area.x + width_, y0 + height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

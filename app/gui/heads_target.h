@@ -15,8 +15,9 @@ public:
 
     // Binds a width x height MSAA framebuffer (re-made when the size changes) and clears it.
     void begin(int width, int height);
-    // Resolves it into the window's framebuffer (fbHeight tall) at `area` (y from the top).
-    void finish(const render::Viewport& area, int fbHeight);
+    // Resolves it into `destination` (the window's framebuffer 0, or an offscreen one; fbHeight
+    // tall) at `area` (y from the top).
+    void finish(const render::Viewport& area, int fbHeight, unsigned destination = 0);
 
 private:
     void release();

@@ -13,11 +13,9 @@
 #include <imgui_impl_opengl3.h>
 
 #include "app_state.h"
-#include "assets.h"
 #include "benchmark_meter.h"
 #include "headmotion/error.h"
-#include "heads_target.h"
-#include "heads_view.h"
+#include "frame.h"
 #include "options.h"
 #include "panels.h"
 #include "screenshot.h"
@@ -62,45 +60,6 @@ void openInputs(AppState& app, const Options& o) {
     if (app.autoplay) app.clock->play();
 }
 
-// The number of heads the level of detail is chosen for (an experiment from --take has none yet).
-std::size_t headCount(const AppState& app) { return std::max<std::size_t>(1, app.session.systems.size()); }
-
-std::unique_ptr<HeadsView> openHeads(AppState& app, const Options& o) {
-    try {
-        const std::string path = o.head.empty() ? render::defaultHeadPath("") : o.head;
-        // llvmpipe's geometry stage is the cost: several small heads use a simplified mesh.
-        const double n = double(headCount(app));
-        const double lod = o.lod > 0 ? o.lod : (n <= 1 ? 1.0 : std::clamp(0.6 / n, 0.08, 0.5));
-        return std::make_unique<HeadsView>(path, lod);
-    } catch (const std::exception& e) {
-        app.report(std::string("head: ") + e.what());
-        return nullptr;
-    }
-}
-
-// The panel under the heads: controls on the left, timeline and plots on the right.
-void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
-    ImGui::SetNextWindowPos(ImVec2(0, top));
-    ImGui::SetNextWindowSize(ImVec2(window.x, window.y - top));
-    ImGui::Begin("panel", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
-    ImGui::BeginChild("controls", ImVec2(std::min(420.0f, window.x * 0.3f), 0), false);
-    drawControls(app);
-    ImGui::EndChild();
-    ImGui::SameLine();
-    ImGui::BeginChild("plots", ImVec2(0, 0), false);
-    drawTimeline(app, t);
-    const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
-    ImGui::BeginChild("sd", ImVec2(half, 0), false, ImGuiWindowFlags_NoScrollbar);
-    drawSdPlot(app.session);
-    ImGui::EndChild();
-    ImGui::SameLine();
-    ImGui::BeginChild("cca", ImVec2(0, 0), false, ImGuiWindowFlags_NoScrollbar);
-    drawCcaPlot(app.session, t);
-    ImGui::EndChild();
-    ImGui::EndChild();
-    ImGui::End();
-}
-
 int runGui(const Options& o) {
     if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no display? try xvfb-run)");
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -128,7 +87,7 @@ int runGui(const Options& o) {
         for (int i = 0; i < count; ++i) a->dropped(paths[i]);
     });
     openInputs(app, o);
-    std::unique_ptr<HeadsView> heads = openHeads(app, o);
+    std::unique_ptr<HeadsView> heads = openHeads(app, o.head, o.lod);
     auto headsTarget = std::make_unique<HeadsTarget>();
     std::size_t lodHeads = headCount(app);
     std::unique_ptr<BenchmarkMeter> meter = o.benchmark > 0 ? std::make_unique<BenchmarkMeter>(o.benchmark) : nullptr;
@@ -146,7 +105,7 @@ int runGui(const Options& o) {
         }
         if (o.lod < 0 && headCount(app) != lodHeads) {  // a new session: the mesh detail for its head count
             lodHeads = headCount(app);
-            heads = openHeads(app, o);
+            heads = openHeads(app, o.head, o.lod);
         }
         if (o.benchmark > 0 && !app.clock->playing()) app.clock->play();
         ImGui_ImplOpenGL3_NewFrame();
@@ -158,23 +117,8 @@ int runGui(const Options& o) {
         glfwGetFramebufferSize(window, &fbWidth, &fbHeight);
         const ImVec2 windowSize = ImGui::GetIO().DisplaySize;
         const float pixelScale = windowSize.x > 0 ? float(fbWidth) / windowSize.x : 1.0f;
-        const render::Viewport area{0, 0, fbWidth, int(fbHeight * 0.58f)};
         const double t = app.clock->time();
-
-        HeadsView::handleMouse(app.camera, area, pixelScale);
-        glViewport(0, 0, fbWidth, fbHeight);
-        glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        std::vector<LabelledViewport> drawn;
-        if (heads && area.width > 0 && area.height > 0) {
-            headsTarget->begin(area.width, area.height);
-            drawn = heads->draw(app, t, render::Viewport{0, 0, area.width, area.height}, area.height);
-            headsTarget->finish(area, fbHeight);
-            for (LabelledViewport& h : drawn) h.viewport.x += area.x, h.viewport.y += area.y;
-            glViewport(0, 0, fbWidth, fbHeight);
-        }
-        HeadsView::drawLabels(drawn, pixelScale);
-        drawPanel(app, t, float(area.height) / pixelScale, windowSize);
+        const std::vector<LabelledViewport> drawn = drawFrame(app, t, heads.get(), *headsTarget, fbWidth, fbHeight, pixelScale);
 
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

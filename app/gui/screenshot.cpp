@@ -9,10 +9,11 @@
 
 namespace headmotion::gui {
 
-bool saveScreenshot(const std::string& path, int width, int height, const std::vector<LabelledViewport>& heads) {
+bool saveScreenshot(const std::string& path, int width, int height, const std::vector<LabelledViewport>& heads,
+                    unsigned framebuffer) {
     std::vector<uint8_t> bottomUp(std::size_t(width) * height * 4), rgba(bottomUp.size());
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    glReadBuffer(GL_BACK);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadBuffer(framebuffer ? GL_COLOR_ATTACHMENT0 : GL_BACK);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
     const std::size_t row = std::size_t(width) * 4;

@@ -105,6 +105,21 @@ double drawnFraction(const Picture& pic, const ViewportLine& h) {
     return double(drawn) / (double(h.w) * h.h);
 }
 
+// The picture is not blank and every head's viewport has the head drawn over a good part of it.
+void expectEveryHeadDrawn(const std::string& png, const std::vector<ViewportLine>& heads, int width, int height) {
+    const Picture pic = readPicture(png);
+    ASSERT_EQ(pic.width, width);
+    ASSERT_EQ(pic.height, height);
+    EXPECT_GT(distinctColours(pic), 200u) << "the picture is (nearly) blank";
+    for (const auto& h : heads) {
+        ASSERT_GT(h.w, 20);
+        ASSERT_GT(h.h, 20);
+        ASSERT_LE(h.x + h.w, width);
+        ASSERT_LE(h.y + h.h, height);
+        EXPECT_GT(drawnFraction(pic, h), 0.05) << h.name << " viewport has (almost) nothing drawn";
+    }
+}
+
 // Pixels of the message text colour (IM_COL32(255, 110, 100)) below the heads: the error is in
 // the window, not only on stderr.
 long messagePixels(const Picture& p) {
@@ -143,32 +158,36 @@ TEST(Gui, ScreenshotOfAnExperimentShowsEveryHead) {
     for (const auto& h : heads) names.insert(h.name);
     EXPECT_EQ(names, (std::set<std::string>{"groundtruth", "cccae", "mfcc"}));
 
-    int width = 0, height = 0;
-    const std::vector<uint8_t> rgba = render::readPng(png, width, height);
-    ASSERT_EQ(width, 1280);
-    ASSERT_EQ(height, 720);
-    std::set<uint32_t> colours;
-    for (std::size_t i = 0; i < rgba.size(); i += 4) colours.insert(uint32_t(rgba[i]) << 16 | uint32_t(rgba[i + 1]) << 8 | rgba[i + 2]);
-    EXPECT_GT(colours.size(), 200u) << "the picture is (nearly) blank";
+    expectEveryHeadDrawn(png, heads, 1280, 720);
+}
 
-    for (const auto& h : heads) {
-        ASSERT_GT(h.w, 20);
-        ASSERT_GT(h.h, 20);
-        ASSERT_LE(h.x + h.w, width);
-        ASSERT_LE(h.y + h.h, height);
-        // The background is the colour at the viewport's bottom-right corner; the head covers
-        // a good part of the viewport in other colours.
-        const std::size_t corner = (std::size_t(h.y + h.h - 3) * width + (h.x + h.w - 3)) * 4;
-        long drawn = 0;
-        for (int y = h.y; y < h.y + h.h; ++y)
-            for (int x = h.x; x < h.x + h.w; ++x) {
-                const std::size_t p = (std::size_t(y) * width + x) * 4;
-                int d = 0;
-                for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(rgba[p + c]) - int(rgba[corner + c])));
-                drawn += d > 24;
-            }
-        EXPECT_GT(double(drawn) / (double(h.w) * h.h), 0.05) << h.name << " viewport has (almost) nothing drawn";
-    }
+// The same UI code drawn headless (OSMesa) by the CLI, no X server involved.
+TEST(Gui, HeadlessScreenshotCommandDrawsTheGui) {
+    TempDir dir;
+    writeExperiment(dir);
+    const std::string png = dir.file("headless.png");
+    const std::string common = "screenshot --experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
+                               " --head " + shellQuote(HEADMOTION_FALLBACK_HEAD) + " --size 1280x720";
+    const CommandResult r = runCli(common + " --time 3 --out " + shellQuote(png));
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    const std::vector<ViewportLine> heads = viewports(r.out);
+    std::set<std::string> names;
+    for (const auto& h : heads) names.insert(h.name);
+    EXPECT_EQ(names, (std::set<std::string>{"groundtruth", "cccae", "mfcc"}));
+    expectEveryHeadDrawn(png, heads, 1280, 720);
+    // The panel is there too: the timeline's playhead colour and the plot lines below the heads.
+    const Picture pic = readPicture(png);
+    EXPECT_GT(distinctColours(pic), 200u);
+
+    // A time off the timeline is a usage error; a folder that is not an experiment names its file.
+    const CommandResult late = runCli(common + " --time 99 --out " + shellQuote(dir.file("late.png")));
+    EXPECT_EQ(late.exitCode, 1);
+    EXPECT_NE(late.err.find("--time 99 is outside the experiment's timeline"), std::string::npos) << late.err;
+    EXPECT_FALSE(fileExists(dir.file("late.png")));
+    const CommandResult none = runCli("screenshot --experiment " + shellQuote(dir.path()) + " --out " + shellQuote(dir.file("none.png")));
+    EXPECT_EQ(none.exitCode, 2) << none.err;
+    EXPECT_NE(none.err.find(dir.path()), std::string::npos) << none.err;
+    EXPECT_FALSE(fileExists(dir.file("none.png")));
 }
 
 TEST(Gui, BadExperimentShowsAMessageAndKeepsRunning) {

@@ -1,0 +1,77 @@
+#include "frame.h"
+
+#include <algorithm>
+#include <exception>
+
+#include <imgui.h>
+
+#include "assets.h"
+#include "gl.h"
+#include "panels.h"
+
+namespace headmotion::gui {
+
+namespace {
+
+// The panel under the heads: controls on the left, timeline and plots on the right.
+void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
+    ImGui::SetNextWindowPos(ImVec2(0, top));
+    ImGui::SetNextWindowSize(ImVec2(window.x, window.y - top));
+    ImGui::Begin("panel", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
+    ImGui::BeginChild("controls", ImVec2(std::min(420.0f, window.x * 0.3f), 0), false);
+    drawControls(app);
+    ImGui::EndChild();
+    ImGui::SameLine();
+    ImGui::BeginChild("plots", ImVec2(0, 0), false);
+    drawTimeline(app, t);
+    const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
+    ImGui::BeginChild("sd", ImVec2(half, 0), false, ImGuiWindowFlags_NoScrollbar);
+    drawSdPlot(app.session);
+    ImGui::EndChild();
+    ImGui::SameLine();
+    ImGui::BeginChild("cca", ImVec2(0, 0), false, ImGuiWindowFlags_NoScrollbar);
+    drawCcaPlot(app.session, t);
+    ImGui::EndChild();
+    ImGui::EndChild();
+    ImGui::End();
+}
+
+}  // namespace
+
+std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
+                                        int fbHeight, float pixelScale, unsigned framebuffer) {
+    const render::Viewport area{0, 0, fbWidth, int(fbHeight * 0.58f)};
+    HeadsView::handleMouse(app.camera, area, pixelScale);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glViewport(0, 0, fbWidth, fbHeight);
+    glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    std::vector<LabelledViewport> drawn;
+    if (heads && area.width > 0 && area.height > 0) {
+        target.begin(area.width, area.height);
+        drawn = heads->draw(app, t, render::Viewport{0, 0, area.width, area.height}, area.height);
+        target.finish(area, fbHeight, framebuffer);
+        for (LabelledViewport& h : drawn) h.viewport.x += area.x, h.viewport.y += area.y;
+        glViewport(0, 0, fbWidth, fbHeight);
+    }
+    HeadsView::drawLabels(drawn, pixelScale);
+    drawPanel(app, t, float(area.height) / pixelScale, ImGui::GetIO().DisplaySize);
+    return drawn;
+}
+
+std::size_t headCount(const AppState& app) { return std::max<std::size_t>(1, app.session.systems.size()); }
+
+std::unique_ptr<HeadsView> openHeads(AppState& app, const std::string& path, double lod) {
+    try {
+        const std::string head = path.empty() ? render::defaultHeadPath("") : path;
+        // llvmpipe's geometry stage is the cost: several small heads use a simplified mesh.
+        const double n = double(headCount(app));
+        const double detail = lod > 0 ? lod : (n <= 1 ? 1.0 : std::clamp(0.6 / n, 0.08, 0.5));
+        return std::make_unique<HeadsView>(head, detail);
+    } catch (const std::exception& e) {
+        app.report(std::string("head: ") + e.what());
+        return nullptr;
+    }
+}
+
+}  // namespace headmotion::gui
