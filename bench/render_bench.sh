@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Headless 4-up rendering benchmark: `headmotion render` with four heads, 1280x720, 25 fps,
 # H.264 + AAC encode included, on the real take's audio when ../shared is there (else a
-# synthetic tone). Prints the ratio to real time (>= 1 means faster than playback).
+# synthetic tone). Prints the ratio to real time (>= 1 means faster than playback), frames/s,
+# the CPU time, and where the time goes (drawing incl. llvmpipe's rasteriser, resolve+read-back,
+# waiting for the encoder; and on the encoder thread: RGBA->yuv420p, x264+AAC+mux).
 #   bench/render_bench.sh [BUILD_DIR]        BENCH_SECONDS=20 (how much of the take to render)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,11 +25,19 @@ for k in 1 2 3 4; do
     for (i = 0; i < n; i++) { t = i / 100; printf "%.2f,%.5f,%.5f,%.5f\n", t, 0.12*sin(t*1.3*k), 0.3*sin(t*0.7+k), 0.08*sin(t*2.1/k) } }' > "$work/m$k.csv"
 done
 [ -f "$wav" ] || { echo "no audio"; exit 1; }
-start=$(date +%s.%N)
-"$cli" render --audio "$wav" --duration "$seconds" --size 1280x720 --fps 25 --layout grid \
-  --motion gt="$work/m1.csv" --motion mfcc="$work/m2.csv" --motion ae="$work/m3.csv" --motion cccae="$work/m4.csv" \
-  --out "$work/bench.mp4" 2> "$work/log" >/dev/null || { cat "$work/log"; exit 1; }
-end=$(date +%s.%N)
-grep -m1 "render:" "$work/log" | sed 's/^/  /'
-awk -v s="$seconds" -v a="$start" -v b="$end" 'BEGIN {
-  w = b - a; printf "render 4-up 1280x720 25 fps to MP4 (encode included): %.1f s of video in %.1f s wall = %.2fx real time (%.1f fps)\n", s, w, s / w, s * 25 / w }'
+# Each run is timed twice (the machine is shared: the load average is printed beside each).
+# RENDER_ARGS adds options, e.g. RENDER_ARGS="--cull off --boxes off --lod 0.25" for the old path.
+for run in 1 2; do
+  load=$(cut -d' ' -f1-3 /proc/loadavg)
+  start=$(date +%s.%N)
+  /usr/bin/time -f "%U %S" -o "$work/cpu" "$cli" render --audio "$wav" --duration "$seconds" --size 1280x720 --fps 25 --layout grid \
+    --motion gt="$work/m1.csv" --motion mfcc="$work/m2.csv" --motion ae="$work/m3.csv" --motion cccae="$work/m4.csv" \
+    ${RENDER_ARGS:-} --out "$work/bench.mp4" 2> "$work/log" >/dev/null || { cat "$work/log"; exit 1; }
+  end=$(date +%s.%N)
+  [ "$run" = 1 ] && tr '\r' '\n' < "$work/log" | grep -m1 "triangles each" | sed 's/^/  /'
+  awk -v s="$seconds" -v a="$start" -v b="$end" -v load="$load" -v cpu="$(cat "$work/cpu")" 'BEGIN {
+    split(cpu, c, " "); w = b - a
+    printf "run %s: render 4-up 1280x720 25 fps to MP4 (encode included): %.1f s of video in %.1f s wall = %.2fx real time (%.1f fps); CPU %.1f s (%.0f ms a frame, %.2fx real time if both cores were ours); load %s\n",
+      '"$run"', s, w, s / w, s * 25 / w, c[1] + c[2], 1000 * (c[1] + c[2]) / (s * 25), s / ((c[1] + c[2]) / 2), load }'
+  tr '\r' '\n' < "$work/log" | grep -m1 "per frame" | sed 's/^render: /  where the time goes: /'
+done

@@ -1,6 +1,7 @@
 #include "compose.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <stb_easy_font.h>
@@ -27,6 +28,47 @@ std::vector<Viewport> gridLayout(int n, int width, int height, int gap) {
         cells.push_back({x0 + g / 2, y0 + g / 2, x1 - x0 - g, y1 - y0 - g});
     }
     return cells;
+}
+
+namespace {
+std::array<glm::vec3, 8> corners(const Bounds& b) {
+    std::array<glm::vec3, 8> c;
+    for (int i = 0; i < 8; ++i) c[i] = {i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z};
+    return c;
+}
+}  // namespace
+
+Viewport headScreenRect(const HeadModel& model, const Camera& camera, const glm::vec3& rotvec, const Viewport& viewport, int margin) {
+    Bounds grown = model.bounds;
+    const glm::vec3 pad = 0.04f * model.bounds.size();
+    grown.min -= pad;
+    grown.max += pad;
+    const glm::mat3 turn(rotationFromRotvec(rotvec));
+    const glm::mat4 viewProjection = camera.projection * camera.view;
+    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+    for (const glm::vec3& c : corners(grown))
+        for (const glm::vec3& p : {c, model.pivot + turn * (c - model.pivot)}) {
+            const glm::vec4 clip = viewProjection * glm::vec4(p, 1.0f);
+            if (!(clip.w > 1e-6f)) return viewport;
+            const float px = (clip.x / clip.w * 0.5f + 0.5f) * float(viewport.width);
+            const float py = (0.5f - clip.y / clip.w * 0.5f) * float(viewport.height);
+            x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+        }
+    if (!std::isfinite(x0 + x1 + y0 + y1)) return viewport;
+    const int left = std::clamp(int(std::floor(x0)) - margin, 0, viewport.width);
+    const int right = std::clamp(int(std::ceil(x1)) + margin, 0, viewport.width);
+    const int top = std::clamp(int(std::floor(y0)) - margin, 0, viewport.height);
+    const int bottom = std::clamp(int(std::ceil(y1)) + margin, 0, viewport.height);
+    return {viewport.x + left, viewport.y + top, right - left, bottom - top};
+}
+
+float headPixelHeight(const HeadModel& model, const Camera& camera, int height) {
+    float y0 = 1e30f, y1 = -1e30f;
+    for (const glm::vec3& c : corners(model.bounds)) {
+        const float y = projectToPixels(camera, c, height, height).y;
+        y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    return std::isfinite(y1 - y0) ? y1 - y0 : float(height);
 }
 
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen) {

@@ -18,6 +18,17 @@ namespace headmotion::render {
 // that makes the largest square fit in a cell (2x2 for four heads at 16:9). Cells are inset by `gap` pixels.
 std::vector<Viewport> gridLayout(int n, int width, int height, int gap = 2);
 
+// A rectangle inside `viewport` (from the top) that holds every pixel of the head drawn with
+// `camera` at rotation `rotvec`: the rest bounds' corners, unturned and turned about the pivot,
+// projected (a skinned vertex blends the two, so it stays inside), plus a 4% and `margin`-pixel
+// allowance for morphs. The whole viewport when a corner is behind the camera.
+Viewport headScreenRect(const HeadModel& model, const Camera& camera, const glm::vec3& rotvec, const Viewport& viewport,
+                        int margin = 3);
+
+// The projected height in pixels of the head's rest bounds in a viewport `height` pixels
+// tall, the measure a level of detail is chosen by (lodRatioForHeight in head_model.h).
+float headPixelHeight(const HeadModel& model, const Camera& camera, int height);
+
 // The jawOpen weight (0..maxOpen) per video frame from the short-time energy of `audio`
 // (mono): RMS over a 40 ms window centred on each frame time, in dB relative to the loud
 // end of the take (its 98th percentile), mapped linearly from -35 dB (closed) to 0 dB

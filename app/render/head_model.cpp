@@ -421,6 +421,7 @@ HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
         mat.metallic = float(pbr.metallicFactor);
         mat.roughness = float(pbr.roughnessFactor);
         mat.doubleSided = m.doubleSided;
+        mat.name = m.name;
         if (pbr.baseColorTexture.index >= 0) {
             if (pbr.baseColorTexture.index >= int(gltf.textures.size())) failInput(path, "material '" + m.name + "'", "texture " + std::to_string(pbr.baseColorTexture.index) + " does not exist");
             const int source = gltf.textures[pbr.baseColorTexture.index].source;
@@ -578,12 +579,23 @@ HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
     return model;
 }
 
-HeadModel simplifyHead(const HeadModel& model, float ratio) {
+bool isMouthInterior(const HeadModel& model, int material) {
+    if (material < 0 || material >= int(model.materials.size())) return false;
+    std::string n = model.materials[material].name;
+    for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return n.find("teeth") != std::string::npos || n.find("tooth") != std::string::npos || n.find("gum") != std::string::npos ||
+           n.find("tongue") != std::string::npos;
+}
+
+HeadModel simplifyHead(const HeadModel& model, float headRatio, float mouthInteriorRatio) {
     HeadModel out = model;
-    if (ratio >= 1.0f) return out;
-    ratio = std::max(ratio, 0.01f);
+    if (headRatio >= 1.0f && !(mouthInteriorRatio > 0.0f && mouthInteriorRatio < 1.0f)) return out;
     for (auto& mesh : out.meshes) {
         for (auto& p : mesh.primitives) {
+            float ratio = headRatio;
+            if (mouthInteriorRatio > 0.0f && isMouthInterior(model, p.material)) ratio = mouthInteriorRatio;
+            if (ratio >= 1.0f) continue;
+            ratio = std::max(ratio, 0.01f);
             const std::size_t target = std::size_t(double(p.indices.size()) * ratio) / 3 * 3;
             std::vector<uint32_t> simplified(p.indices.size());
             float error = 0.0f;
@@ -615,6 +627,12 @@ HeadModel simplifyHead(const HeadModel& model, float ratio) {
         }
     }
     return out;
+}
+
+float lodRatioForHeight(float pixelHeight, float fullDetailPixels, float minRatio) {
+    if (!(pixelHeight > 0.0f) || !(fullDetailPixels > 0.0f)) return 1.0f;
+    const float r = (pixelHeight / fullDetailPixels) * (pixelHeight / fullDetailPixels);
+    return std::clamp(r, std::clamp(minRatio, 0.01f, 1.0f), 1.0f);
 }
 
 Camera frameHead(const Bounds& bounds, float aspect, float orbitYaw, float orbitPitch, float zoom) {

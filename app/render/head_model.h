@@ -60,6 +60,7 @@ struct Material {
     int baseColorImage = -1;     // index into HeadModel::images, sRGB
     float metallic = 1.0f, roughness = 1.0f;
     bool doubleSided = false;
+    std::string name;            // as in the file
 };
 
 struct Node {
@@ -108,8 +109,21 @@ struct LoadOptions {
 HeadModel loadHeadModel(const std::string& path, const LoadOptions& options = {});
 
 // A level of detail: every primitive simplified with meshoptimizer towards `triangleRatio` of
-// its triangles (0 < ratio <= 1), vertices compacted, skins and morphs kept.
-HeadModel simplifyHead(const HeadModel& model, float triangleRatio);
+// its triangles (0 < ratio <= 1), vertices compacted, skins and morphs kept. With
+// `mouthInteriorRatio` > 0, the primitives of the mouth's inside (isMouthInterior) use that
+// ratio instead: they hide behind the lips unless the jaw opens, yet cost llvmpipe as much a
+// triangle as the face (the ICT head's teeth and gums are 30% of its triangles).
+HeadModel simplifyHead(const HeadModel& model, float triangleRatio, float mouthInteriorRatio = -1.0f);
+
+// Whether `material` (an index into model.materials) is teeth, gums or tongue, by its name.
+bool isMouthInterior(const HeadModel& model, int material);
+
+// The triangle ratio for a head whose rest bounds project `pixelHeight` pixels tall (see
+// headPixelHeight in compose.h): the full mesh from `fullDetailPixels` up, below that in
+// proportion to the head's pixel area (about 4 px^2 a triangle for the 49k-triangle ICT head,
+// whose simplified face looks the same down to that), never under `minRatio`. A 2x2 grid at
+// 1280x720 gets about 0.25, a single head at 720p the full mesh.
+float lodRatioForHeight(float pixelHeight, float fullDetailPixels = 580.0f, float minRatio = 0.1f);
 
 struct HeadPose {
     glm::vec3 rotvec{0.0f};   // the head rotation (already multiplied by any gain)

@@ -4,6 +4,7 @@
 // in use by the previous frame's draws).
 #include "renderer.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -254,7 +255,8 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
     glBindTexture(GL_TEXTURE_BUFFER, g.jointTexture);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glDisable(GL_CULL_FACE);  // scanned heads have open and double-sided parts; the shader flips normals
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
     glDisable(GL_BLEND);
     glEnable(GL_SCISSOR_TEST);
     for (std::size_t h = 0; h < heads.size(); ++h) {
@@ -296,6 +298,9 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
                 }
                 Material mat;
                 if (p.material >= 0) mat = g.model.materials[p.material];
+                // glTF: a doubleSided material is never culled (the shader flips its back faces' normals).
+                if (head.cullBackFaces && !mat.doubleSided) glEnable(GL_CULL_FACE);
+                else glDisable(GL_CULL_FACE);
                 glUniform4fv(g.u.baseColor, 1, glm::value_ptr(mat.baseColor));
                 glUniform1f(g.u.metallic, mat.metallic);
                 glUniform1f(g.u.roughness, mat.roughness);
@@ -310,6 +315,7 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
     }
     glBindVertexArray(0);
     glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_CULL_FACE);
     glUseProgram(0);
 }
 
@@ -355,6 +361,7 @@ void OffscreenTarget::begin() {
 
 void OffscreenTarget::begin(const glm::vec3& clearColour) {
     begin();
+    clearColour_ = clearColour;
     glDisable(GL_SCISSOR_TEST);
     glClearColor(clearColour.r, clearColour.g, clearColour.b, 1.0f);
     glClearDepth(1.0);
@@ -371,6 +378,40 @@ void OffscreenTarget::finish(std::vector<uint8_t>& rgba) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo_);
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    readBack(rgba);
+}
+
+namespace {
+// A top-origin region clipped to the target, in GL's bottom-origin coordinates; false if empty.
+bool glRegion(const Viewport& r, int width, int height, int& x, int& y, int& w, int& h) {
+    const int x0 = std::max(0, r.x), x1 = std::min(width, r.x + r.width);
+    const int y0 = std::max(0, r.y), y1 = std::min(height, r.y + r.height);
+    if (x1 <= x0 || y1 <= y0) return false;
+    x = x0;
+    y = height - y1;
+    w = x1 - x0;
+    h = y1 - y0;
+    return true;
+}
+}  // namespace
+
+void OffscreenTarget::finish(std::vector<uint8_t>& rgba, const std::vector<Viewport>& regions) {
+    // The single-sampled image: background everywhere (a cheap full clear), then each region
+    // resolved from the multisampled one (same rectangle on both sides, as a resolve needs).
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo_);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(clearColour_.r, clearColour_.g, clearColour_.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_);
+    for (const Viewport& r : regions) {
+        int x, y, w, h;
+        if (!glRegion(r, width_, height_, x, y, w, h)) continue;
+        glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    readBack(rgba);
+}
+
+void OffscreenTarget::readBack(std::vector<uint8_t>& rgba) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolveFbo_);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     const std::size_t row = std::size_t(width_) * 4;

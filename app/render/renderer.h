@@ -34,6 +34,10 @@ struct HeadInstance {
     // Clear the viewport to `background` first. A scissored clear is slow on llvmpipe (it is
     // drawn, not fast-cleared): when heads tile a target, clear it whole in begin() instead.
     bool clear = true;
+    // Closed scanned heads hide their back faces anyway; culling them halves llvmpipe's
+    // rasterisation. Materials marked doubleSided (glTF) are never culled; false draws every
+    // back face of the others too (the old behaviour, for a mesh whose inside shows).
+    bool cullBackFaces = true;
 };
 
 class HeadRenderer {
@@ -68,6 +72,11 @@ public:
     void begin(const glm::vec3& clearColour);      // the same, and clears colour and depth
     std::vector<uint8_t> finish();                 // resolves; RGBA, top row first
     void finish(std::vector<uint8_t>& rgba);       // the same into a reused buffer
+    // After begin(clearColour): resolves only `regions` (viewports from the top, e.g.
+    // headScreenRect boxes) and fills the rest of the image with the clear colour, which saves
+    // most of the 4x MSAA resolve for a grid of small heads. Whatever is drawn outside is lost.
+    // (Clearing only the regions, a scissored clear, measured no faster than the full clear.)
+    void finish(std::vector<uint8_t>& rgba, const std::vector<Viewport>& regions);
     int width() const { return width_; }
     int height() const { return height_; }
     int samples() const { return samples_; }
@@ -76,6 +85,8 @@ private:
     int width_, height_, samples_;
     unsigned msaaFbo_ = 0, msaaColor_ = 0, msaaDepth_ = 0, resolveFbo_ = 0, resolveColor_ = 0;
     std::vector<uint8_t> bottomUp_;
+    glm::vec3 clearColour_{0.0f};
+    void readBack(std::vector<uint8_t>& rgba);
 };
 
 // "OpenGL 4.5 (Core Profile) Mesa 22.3.6 / llvmpipe ..." for logs.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -53,6 +54,7 @@ struct VideoWriter::Impl {
     SwsContext* sws = nullptr;
     std::size_t audioPosition = 0;  // next sample frame to encode
     std::atomic<long> frames{0};
+    std::atomic<double> convertSeconds{0.0}, encodeSeconds{0.0};
     bool headerWritten = false, finished = false;
 
     std::mutex mutex;
@@ -100,16 +102,22 @@ struct VideoWriter::Impl {
     }
 
     void encodeVideo(const std::vector<uint8_t>& rgba) {
+        using Clock = std::chrono::steady_clock;
+        const auto t0 = Clock::now();
         check(av_frame_make_writable(yuv), "video frame");
         const uint8_t* src[1] = {rgba.data()};
         const int stride[1] = {settings.width * 4};
         sws_scale(sws, src, stride, 0, settings.height, yuv->data, yuv->linesize);
+        const auto t1 = Clock::now();
         yuv->pts = frames;
         check(avcodec_send_frame(videoCodec, yuv), "encoding video");
         drain(videoCodec, videoStream);
         ++frames;
         // Keep the audio just ahead of the video so the muxer's interleaving queue stays short.
         if (audioCodec) encodeAudio(std::size_t(double(frames) / settings.fps * audio.rate) + audioCodec->frame_size, false);
+        const auto t2 = Clock::now();
+        convertSeconds = convertSeconds + std::chrono::duration<double>(t1 - t0).count();
+        encodeSeconds = encodeSeconds + std::chrono::duration<double>(t2 - t1).count();
     }
 
     void run() {
@@ -280,6 +288,8 @@ void VideoWriter::addFrame(const std::vector<uint8_t>& rgba) {
 }
 
 long VideoWriter::framesWritten() const { return impl_->frames; }
+
+VideoStats VideoWriter::stats() const { return {impl_->frames, impl_->convertSeconds, impl_->encodeSeconds}; }
 
 void VideoWriter::finish() {
     Impl& m = *impl_;

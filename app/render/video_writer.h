@@ -23,6 +23,13 @@ struct VideoSettings {
     std::string preset = "superfast";
 };
 
+// Time the encoder thread spent, summed over the frames so far (for benchmarks).
+struct VideoStats {
+    long frames = 0;
+    double convertSeconds = 0;  // RGBA -> yuv420p
+    double encodeSeconds = 0;   // x264, the AAC audio alongside, muxing
+};
+
 class VideoWriter {
 public:
     // `audio` may be null (no audio stream); it is copied. Throws std::runtime_error when
@@ -35,6 +42,7 @@ public:
     void addFrame(const std::vector<uint8_t>& rgba);
     void finish();
     long framesWritten() const;
+    VideoStats stats() const;
 
 private:
     struct Impl;

@@ -12,6 +12,7 @@
 #include "render_test_util.h"
 #include "renderer.h"
 #include "video_writer.h"
+#include "compose.h"
 
 using namespace headmotion;
 using namespace headmotion::render;
@@ -282,4 +283,96 @@ TEST(RenderGolden, IctHeadAtKnownRotations) {
     }
     // The cases differ from each other far beyond the tolerance, so the comparison has teeth.
     for (std::size_t i = 1; i < images.size(); ++i) EXPECT_GT(compareImages(images[0], images[i]).fractionOver, 0.03) << cases[i].name;
+}
+
+TEST(RenderSpeed, LevelOfDetailFollowsTheHeadsSizeOnScreen) {
+    const HeadModel m = loadHeadModel(ictHeadPath().empty() ? fallbackHeadPath() : ictHeadPath());
+    auto ratioIn = [&](const Viewport& cell) {
+        return lodRatioForHeight(headPixelHeight(m, frameHead(m.bounds, float(cell.width) / float(cell.height)), cell.height));
+    };
+    const float single = ratioIn(gridLayout(1, 1280, 720)[0]);
+    const float grid4 = ratioIn(gridLayout(4, 1280, 720)[0]);
+    const float grid9 = ratioIn(gridLayout(9, 1280, 720)[0]);
+    EXPECT_EQ(single, 1.0f) << "one large head keeps every triangle";
+    EXPECT_EQ(ratioIn(gridLayout(2, 1280, 720)[0]), 1.0f) << "two heads side by side are as tall as one";
+    // A 640x360 cell: about a quarter (the triangle density on screen of the full 720p head).
+    EXPECT_GT(grid4, 0.18f);
+    EXPECT_LT(grid4, 0.33f);
+    EXPECT_LT(grid9, grid4);
+    EXPECT_GE(grid9, 0.1f);
+}
+
+TEST(RenderSpeed, ScreenRectHoldsEveryPosedVertex) {
+    const HeadModel m = loadHeadModel(ictHeadPath().empty() ? fallbackHeadPath() : ictHeadPath());
+    const Viewport cell = gridLayout(4, 1280, 720)[3];
+    const Camera cam = frameHead(m.bounds, float(cell.width) / float(cell.height));
+    const glm::vec3 poses[] = {{0, 0, 0}, {0, 0.6f, 0}, {0, -0.6f, 0}, {0.45f, 0, 0}, {-0.45f, 0.3f, 0.3f}, {0.2f, -0.4f, -0.35f}};
+    for (const glm::vec3& r : poses) {
+        const Viewport box = headScreenRect(m, cam, r, cell);
+        EXPECT_LT(double(box.width) * box.height, 0.8 * double(cell.width) * cell.height) << "the box is smaller than the cell";
+        const PoseMatrices pm = computePose(m, r);
+        int outside = 0;
+        for (std::size_t n = 0; n < m.nodes.size(); ++n) {
+            if (m.nodes[n].mesh < 0) continue;
+            const Mesh& mesh = m.meshes[m.nodes[n].mesh];
+            for (std::size_t p = 0; p < mesh.primitives.size(); ++p)
+                for (uint32_t v = 0; v < mesh.primitives[p].positions.size(); ++v) {
+                    const glm::vec2 px = projectToPixels(cam, posedVertex(m, pm, {r, 1.0f}, int(n), int(p), v), cell.width, cell.height) +
+                                         glm::vec2(cell.x, cell.y);
+                    outside += px.x < box.x || px.y < box.y || px.x > box.x + box.width || px.y > box.y + box.height;
+                }
+        }
+        EXPECT_EQ(outside, 0) << "rotation " << r.x << "," << r.y << "," << r.z;
+    }
+}
+
+TEST(RenderSpeed, CullingAndBoxResolveDrawTheSamePicture) {
+    OsMesaContext gl;
+    const HeadModel m = simplifyHead(loadHeadModel(ictHeadPath().empty() ? fallbackHeadPath() : ictHeadPath()), 0.25f);
+    HeadRenderer renderer(m, shaderDirectory());
+    const int w = 480, h = 270;
+    OffscreenTarget target(w, h, 4);
+    const std::vector<Viewport> cells = gridLayout(4, w, h);
+    const glm::vec3 poses[] = {{0, 0.35f, 0}, {0.26f, 0, 0}, {0, 0, 0.26f}, {-0.2f, -0.4f, 0.1f}};
+    std::vector<HeadInstance> heads(4);
+    std::vector<Viewport> boxes;
+    for (int i = 0; i < 4; ++i) {
+        heads[i].viewport = cells[i];
+        heads[i].camera = frameHead(m.bounds, float(cells[i].width) / float(cells[i].height));
+        heads[i].pose = {poses[i], i == 2 ? 0.7f : 0.0f};
+        heads[i].clear = false;
+        heads[i].cullBackFaces = false;
+        boxes.push_back(headScreenRect(m, heads[i].camera, poses[i], cells[i]));
+    }
+    target.begin(heads[0].background);
+    renderer.draw(heads, h);
+    const std::vector<uint8_t> reference = target.finish();
+    for (auto& head : heads) head.cullBackFaces = true;
+    target.begin(heads[0].background);
+    renderer.draw(heads, h);
+    std::vector<uint8_t> fast;
+    target.finish(fast, boxes);
+    for (int i = 0; i < 4; ++i) EXPECT_GT(foregroundFraction(fast, cells[i].x, cells[i].y, cells[i].width, cells[i].height, w), 0.08);
+    const ImageDifference d = compareImages(reference, fast, 8);
+    EXPECT_LT(d.meanAbs, 0.05);
+    EXPECT_LT(d.fractionOver, 0.0005);
+}
+
+TEST(RenderSpeed, MouthInteriorCanBeSimplifiedFurtherThanTheFace) {
+    const std::string ict = ictHeadPath();
+    if (ict.empty()) GTEST_SKIP() << "../shared/assets not here";
+    const HeadModel full = loadHeadModel(ict);
+    const HeadModel same = simplifyHead(full, 0.25f), lower = simplifyHead(full, 0.25f, 0.08f);
+    int interior = 0;
+    for (std::size_t p = 0; p < full.meshes[0].primitives.size(); ++p) {
+        const int material = full.meshes[0].primitives[p].material;
+        const std::size_t a = same.meshes[0].primitives[p].indices.size(), b = lower.meshes[0].primitives[p].indices.size();
+        if (isMouthInterior(full, material)) {
+            ++interior;
+            EXPECT_LT(double(b), 0.6 * double(a)) << full.materials[material].name;
+        } else {
+            EXPECT_EQ(a, b) << full.materials[material].name << " keeps the head's ratio";
+        }
+    }
+    EXPECT_EQ(interior, 2) << "the ICT head's teeth and gums/tongue";
 }
