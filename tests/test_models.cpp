@@ -15,18 +15,7 @@
 using namespace headmotion;
 using headmotion::test::TempDir;
 
-namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
-
-}  // namespace
+using headmotion::test::inputErrorOf;
 
 TEST(Config, DefaultsRoundTripThroughJson) {
     ExperimentConfig c;
@@ -61,21 +50,21 @@ TEST(Config, AssetIsTheDefaults) {
 }
 
 TEST(Config, UnknownKeyNamesKeyAndFile) {
-    const std::string e = errorOf([] { parseConfig(R"({"cccae": {"bottlenek": 30}})", "my.json"); });
+    const std::string e = inputErrorOf([] { parseConfig(R"({"cccae": {"bottlenek": 30}})", "my.json"); });
     EXPECT_NE(e.find("my.json"), std::string::npos) << e;
     EXPECT_NE(e.find("cccae.bottlenek"), std::string::npos) << e;
     EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
 }
 
 TEST(Config, WrongTypeNamesKey) {
-    const std::string e = errorOf([] { parseConfig(R"({"cccae": {"alpha": "one"}})", "my.json"); });
+    const std::string e = inputErrorOf([] { parseConfig(R"({"cccae": {"alpha": "one"}})", "my.json"); });
     EXPECT_NE(e.find("cccae.alpha"), std::string::npos) << e;
     EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
-    const std::string e2 = errorOf([] { parseConfig(R"({"regression": {"hidden": [512, "x"]}})", "my.json"); });
+    const std::string e2 = inputErrorOf([] { parseConfig(R"({"regression": {"hidden": [512, "x"]}})", "my.json"); });
     EXPECT_NE(e2.find("regression.hidden"), std::string::npos) << e2;
-    const std::string e3 = errorOf([] { parseConfig(R"({"metrics": {"shifts": 5}})", "my.json"); });
+    const std::string e3 = inputErrorOf([] { parseConfig(R"({"metrics": {"shifts": 5}})", "my.json"); });
     EXPECT_NE(e3.find("metrics.shifts"), std::string::npos) << e3;
-    const std::string e4 = errorOf([] { parseConfig("{\"seed\": 1,", "my.json"); });
+    const std::string e4 = inputErrorOf([] { parseConfig("{\"seed\": 1,", "my.json"); });
     EXPECT_NE(e4.find("my.json"), std::string::npos) << e4;
 }
 
@@ -262,11 +251,11 @@ TEST(Models, SaveLoadRoundTripAndCorruptFile) {
     // Truncate one file: a one-line error naming it.
     std::string bytes = test::readFile(dir.file("regression_cccae.hmm"));
     test::writeFile(dir.file("regression_cccae.hmm"), bytes.substr(0, bytes.size() / 2));
-    const std::string err = errorOf([&] { loadModels(dir.path()); });
+    const std::string err = inputErrorOf([&] { loadModels(dir.path()); });
     EXPECT_NE(err.find("regression_cccae.hmm"), std::string::npos) << err;
     EXPECT_EQ(err.find('\n'), std::string::npos);
     // A model of another kind under the name.
     test::writeFile(dir.file("regression_cccae.hmm"), test::readFile(dir.file("cccae.hmm")));
-    const std::string err2 = errorOf([&] { loadModels(dir.path()); });
+    const std::string err2 = inputErrorOf([&] { loadModels(dir.path()); });
     EXPECT_NE(err2.find("expected a regressor model"), std::string::npos) << err2;
 }
