@@ -97,7 +97,9 @@ void RetrainJob::run(std::string dir) {
             cancel_ = false;
             busy_ = true;
         }
-        const auto [alpha, epochs] = job;
+        // Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.
+        const double alpha = job.first;
+        const int epochs = job.second;
         RetrainHooks h;
         h.threads = threads_;
         h.cancel = &cancel_;
