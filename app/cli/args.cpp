@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -92,6 +93,18 @@ std::string usageText(const CommandSpec& spec) {
     }
     o << "  --help                      this text\n";
     return o.str();
+}
+
+void parseFrameSize(const std::string& command, const std::string& text, int minSide, bool even, int& width, int& height) {
+    char tail = 0;
+    int w = 0, h = 0;
+    const bool ok = std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) == 2 && w >= minSide && h >= minSide && w <= 8192 &&
+                    h <= 8192 && (!even || (w % 2 == 0 && h % 2 == 0));
+    if (!ok)
+        throw UsageError("headmotion " + command + ": --size needs WIDTHxHEIGHT, " + (even ? "even numbers" : "numbers") + " from " +
+                         std::to_string(minSide) + " to 8192, got '" + text + "'");
+    width = w;
+    height = h;
 }
 
 }  // namespace headmotion::cli

@@ -43,4 +43,8 @@ private:
 
 std::string usageText(const CommandSpec& spec);
 
+// --size "WIDTHxHEIGHT" of a picture or video: both sides in [minSide, 8192], even when a video
+// encoder needs it (yuv420p). UsageError "headmotion <command>: --size needs ..." otherwise.
+void parseFrameSize(const std::string& command, const std::string& text, int minSide, bool even, int& width, int& height);
+
 }  // namespace headmotion::cli

@@ -19,19 +19,6 @@ namespace headmotion::cli {
 
 namespace {
 
-void parseSize(const std::string& text, int& width, int& height) {
-    const auto x = text.find('x');
-    try {
-        if (x == std::string::npos) throw std::invalid_argument(text);
-        width = std::stoi(text.substr(0, x));
-        height = std::stoi(text.substr(x + 1));
-    } catch (const std::exception&) {
-        throw UsageError("--size: expected WxH (e.g. 1600x900), got '" + text + "'");
-    }
-    if (width < 320 || height < 240 || width > 8192 || height > 8192)
-        throw UsageError("--size: " + text + " is outside 320x240 .. 8192x8192");
-}
-
 // A plain colour + depth framebuffer the size of the picture (the OSMesa default one is tiny).
 struct OffscreenFramebuffer {
     unsigned fbo = 0, colour = 0, depth = 0;
@@ -56,7 +43,7 @@ struct OffscreenFramebuffer {
 
 int runScreenshot(const Args& args) {
     int width = 1600, height = 900;
-    parseSize(args.get("size", "1600x900"), width, height);
+    parseFrameSize("screenshot", args.get("size", "1600x900"), 240, false, width, height);
     const std::string out = args.get("out");
 
     gui::AppState app;

@@ -31,12 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace headmotion::render;
 
-void sizeOption(const std::string& s, int& w, int& h) {
-    char tail = 0;
-    if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) == 2 && w >= 16 && h >= 16 && w <= 8192 && h <= 8192 && w % 2 == 0 && h % 2 == 0) return;
-    throw UsageError("headmotion mushra: --size needs WIDTHxHEIGHT, even numbers from 16 to 8192, got '" + s + "'");
-}
-
 std::vector<std::string> splitList(const std::string& s) {
     std::vector<std::string> out;
     std::size_t start = 0;
@@ -77,7 +71,7 @@ int runMushra(const Args& args) {
         o.audioOverride[int(take)] = a.substr(eq + 1);
     }
     int width = 960, height = 720;
-    sizeOption(args.get("size", "960x720"), width, height);
+    parseFrameSize("mushra", args.get("size", "960x720"), 16, true, width, height);
     const long msaa = args.integer("msaa", 4);
     if (msaa < 0 || msaa > 16) throw UsageError("headmotion mushra: --msaa is 0..16 samples");
     const std::string out = args.get("out");

@@ -32,19 +32,6 @@ std::string lowerCase(std::string s) {
     return s;
 }
 
-void parseSize(const std::string& s, int& w, int& h) {
-    const std::size_t x = s.find('x');
-    char* end = nullptr;
-    if (x != std::string::npos) {
-        w = int(std::strtol(s.c_str(), &end, 10));
-        if (end == s.c_str() + x) {
-            h = int(std::strtol(s.c_str() + x + 1, &end, 10));
-            if (*end == '\0' && w >= 16 && h >= 16 && w <= 8192 && h <= 8192 && w % 2 == 0 && h % 2 == 0) return;
-        }
-    }
-    throw UsageError("headmotion render: --size needs WIDTHxHEIGHT, even numbers from 16 to 8192, got '" + s + "'");
-}
-
 glm::vec3 parsePivot(const std::string& s) {
     glm::vec3 p;
     if (std::sscanf(s.c_str(), "%f,%f,%f", &p.x, &p.y, &p.z) != 3 || !std::isfinite(p.x + p.y + p.z))
@@ -55,7 +42,7 @@ glm::vec3 parsePivot(const std::string& s) {
 int runRender(const Args& args) {
     // ---- options ----
     int width = 1280, height = 720;
-    parseSize(args.get("size", "1280x720"), width, height);
+    parseFrameSize("render", args.get("size", "1280x720"), 16, true, width, height);
     const long fps = args.integer("fps", 25);
     if (fps < 1 || fps > 240) throw UsageError("headmotion render: --fps must be 1..240");
     const double gain = args.number("gain", 1.0);
