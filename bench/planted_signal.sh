@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Planted signal, full size: a 20-minute synthetic corpus whose head pitch follows the speech's
-# smoothed log energy 200 ms later (headmotion synth, rule.txt), split by takes (70/15/15 of
+# smoothed log energy (no delay; headmotion synth, rule.txt), split by takes (70/15/15 of
 # the takes), the whole experiment, then the checks of issue 3:
 #   M_CCCAE test local CCA > chance 95th percentile and >= chance mean + 0.1, and > M_AE;
 #   W_CCCAE chance-corrected local CCA (test) > W_AE's and > the raw waveform's.

@@ -146,10 +146,10 @@ TEST(Experiment, CancelledOrFailedRunLeavesEarlierResultsUntouched) {
 // The CI form of the planted-signal check (the full 20-minute one is
 // bench/planted_signal.sh). At this size it asserts what the paper's Table 1 and 2 pattern needs
 // and the small corpus can show: W_CCCAE carries the planted motion once the dimension bias is
-// removed and W_AE and the raw waveform do not, and M_CCCAE beats M_AE. Measured: W_CCCAE 0.174,
-// W_AE -0.010, waveform -0.017; M_CCCAE 0.781, M_AE 0.299. The comparison with chance is printed
+// removed and W_AE and the raw waveform do not, and M_CCCAE beats M_AE. Measured: W_CCCAE 0.160,
+// W_AE -0.011, waveform -0.017; M_CCCAE 0.826, M_AE 0.449. The comparison with chance is printed
 // but not asserted here: one 45 s test take gives ~10 windows and a chance 95th percentile of
-// 0.91 (0.86 on the 20-minute corpus), which M_CCCAE does not reach yet at either size.
+// 0.91 (0.86 on the 20-minute corpus, where bench/planted_signal.sh checks M_CCCAE against it).
 TEST(Experiment, PlantedSignalSmall) {
     // The planted rule: head pitch = the smoothed log energy of the same frame (synth.h).
     Corpus& c = corpus();

@@ -109,6 +109,29 @@ TEST(Features, FramesAreSptkFrameColumnsAndCountIsCeil) {
     EXPECT_EQ(waveformFrames(signal4k({})).cols(), 0);
 }
 
+// The CCCAE's companded input against SPTK's `ulaw` (-v 1: samples in [-1, 1]).
+TEST(Features, MuLawMatchesSptkUlaw) {
+    ASSERT_TRUE(haveSptk()) << "sptk (Debian package sptk) is needed for the reference checks";
+    TempDir dir;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1, 1);
+    std::vector<float> x(400);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = i < 100 ? u(rng) * 1e-3f : u(rng);  // quiet and loud
+    x[0] = 0.0f;
+    x[1] = 1.0f;
+    x[2] = -1.0f;
+    writeRawFloats(dir.file("x.f32"), x);
+    runOrFail("sptk ulaw -v 1 -u 255 " + shellQuote(dir.file("x.f32")) + " > " + shellQuote(dir.file("y.f32")));
+    const Eigen::MatrixXf ref = asColumns(readRawFloats(dir.file("y.f32")), 100);
+    const Eigen::MatrixXf ours = muLaw(asColumns(x, 100), 255.0);
+    ASSERT_EQ(ours.cols(), ref.cols());
+    EXPECT_LT((ours - ref).cwiseAbs().maxCoeff(), 1e-6f);
+    const Eigen::MatrixXf same = asColumns(x, 100);
+    EXPECT_EQ(muLaw(same, 0.0), same);                                      // mu 0: linear
+    EXPECT_EQ(muLaw(Eigen::MatrixXf::Constant(1, 1, 3.0f), 255.0)(0, 0), 1.0f);  // clamped to [-1, 1]
+    EXPECT_THROW(muLaw(same, -1.0), std::invalid_argument);
+}
+
 TEST(Features, MfccMatchesSptkOnRealTake) {
     if (realTake().samples.empty()) GTEST_SKIP() << "../shared real take not present";
     ASSERT_TRUE(haveSptk()) << "sptk (Debian package sptk) is needed for the reference checks";

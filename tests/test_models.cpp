@@ -39,7 +39,9 @@ TEST(Config, PaperDefaults) {
     EXPECT_GE(c.cccae.train.batch, 500);
     EXPECT_EQ(c.regression.context, 25);
     EXPECT_EQ(c.postfilter.window, 50);
-    EXPECT_DOUBLE_EQ(c.cccae.train.learningRate, 2e-4);
+    EXPECT_DOUBLE_EQ(c.regression.train.learningRate, 2e-4);  // the paper's Adam rate
+    EXPECT_DOUBLE_EQ(c.postfilter.train.learningRate, 2e-4);
+    EXPECT_DOUBLE_EQ(c.cccae.train.learningRate, 1e-3);       // ours: the README says why
     EXPECT_EQ(c.metrics.window, 300);
     EXPECT_GE(c.metrics.shifts, 20);
 }
@@ -190,6 +192,22 @@ TEST(Models, RegressorLearnsALaggedRelation) {
     const Eigen::MatrixXf p = r.predict(fv);
     const double err0 = (p.row(0) - mv.row(0)).squaredNorm() / mv.row(0).squaredNorm();
     EXPECT_LT(err0, 0.2);
+
+    // Early stopping on local CCA: the kept net is the best epoch's, and the loss it reports is
+    // 1 - the validation local CCA of that net, with the metric options given.
+    MetricOptions metric;
+    metric.window = 200;
+    metric.hop = 100;
+    for (const char* stop : {"local_cca", "mse"}) {
+        c.stopOn = stop;
+        ContextRegressor q = makeRegressor(c, "x", d, 1);
+        const RegressorTraining t = trainRegressor(q, {{&ft, &mt, &a}}, {{&fv, &mv, &b}}, c, 1, {}, "M_x", metric);
+        const Eigen::MatrixXf pv = q.predict(fv);
+        const double lcca = localCcaSummary(pv.cast<double>(), mv.cast<double>(), b, metric).mean;
+        const double mse = (q.target.apply(pv) - q.target.apply(mv)).squaredNorm() / double(3 * pv.cols());
+        EXPECT_NEAR(t.fineTuning.bestValidLoss, std::string(stop) == "mse" ? mse : 1.0 - lcca, 1e-5) << stop;
+        EXPECT_GT(lcca, 0.8) << stop;
+    }
 }
 
 TEST(Models, PostFilterKeepsLengthAndSmooths) {
@@ -223,6 +241,7 @@ TEST(Models, SaveLoadRoundTripAndCorruptFile) {
     CccaeConfig cc;
     cc.encoderHidden = {8};
     cc.bottleneck = 4;
+    cc.muLaw = 255;
     WaveformEmbedder e = makeEmbedder(cc, "cccae", 1.0, 1);
     e.input.mean = Eigen::VectorXf::Zero(100);
     e.input.scale = Eigen::VectorXf::Ones(100);
@@ -247,6 +266,16 @@ TEST(Models, SaveLoadRoundTripAndCorruptFile) {
     const Eigen::MatrixXf feats = e.embed(w);
     EXPECT_EQ(back.regressors.at("cccae").predict(feats), r.predict(feats));
     EXPECT_TRUE(test::fileExists(dir.file("cccae.npz")));
+    EXPECT_EQ(back.embedders.at("cccae").muLaw, 255.0);
+    // The input is companded: the same net on linear samples gives other features.
+    WaveformEmbedder linear = e;
+    linear.muLaw = 0;
+    EXPECT_GT((linear.embed(w) - e.embed(w)).cwiseAbs().maxCoeff(), 1e-3f);
+    // A file from before companding existed (no mu_law entry) reads as linear samples.
+    ModelFile old = toModelFile(e);
+    old.texts.erase("mu_law");
+    saveModelFile(dir.file("old.hmm"), old);
+    EXPECT_EQ(embedderFromFile(loadModelFile(dir.file("old.hmm")), dir.file("old.hmm")).muLaw, 0.0);
 
     // Truncate one file: a one-line error naming it.
     std::string bytes = test::readFile(dir.file("regression_cccae.hmm"));

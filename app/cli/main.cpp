@@ -1,4 +1,5 @@
 // headmotion: one binary, subcommands. Exit codes: 0 ok, 1 usage error, 2 bad input.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <unistd.h>
@@ -37,9 +38,11 @@ static std::vector<Command> commands() {
 static void printOverview() {
     std::cout << "headmotion " HEADMOTION_VERSION " — speech-driven head motion (Lu & Shimodaira's CCCAE)\n\n"
                  "usage: headmotion <command> [options]    (headmotion <command> --help for its options)\n\ncommands:\n";
+    std::size_t width = 0;
+    for (const auto& c : commands()) width = std::max(width, c.spec.name.size());
     for (const auto& c : commands()) {
         std::string name = "  " + c.spec.name;
-        name.resize(14, ' ');
+        name.resize(width + 4, ' ');
         std::cout << name << c.spec.summary.substr(0, c.spec.summary.find('\n')) << "\n";
     }
 }

@@ -80,7 +80,8 @@ struct CccaeConfig {
     int ccaComponents = 3;                     // k: motion has 3 dims
     double ccaReg = 1e-4;                      // r1 = r2 (absolute ridge on the covariances)
     std::string ccaBatching = "random";        // "random" | "consecutive"
-    TrainingConfig train{40, 1024, 5, 3, 2e-4};  // batch = the CCA batch (≥ 500 frames)
+    double muLaw = 255;                        // input companding (0 = linear samples; README)
+    TrainingConfig train{40, 1024, 5, 3, 1e-3};  // batch = the CCA batch (≥ 500 frames); lr: README
 };
 
 struct RegressionConfig {
@@ -90,6 +91,9 @@ struct RegressionConfig {
     nn::Activation outputActivation = nn::Activation::Linear;
     int pretrainFrames = 16384;                // frames materialised for pre-training (memory cap)
     double inputDropout = 0.2;                 // fraction of input values zeroed per training batch (README)
+    // What early stopping watches on the validation split (README): "local_cca" (1 − the mean
+    // local CCA of prediction and ground truth, with the experiment's metric options) or "mse".
+    std::string stopOn = "local_cca";
     TrainingConfig train{20, 512, 4, 2, 2e-4};
 };
 

@@ -49,6 +49,11 @@ int frameCount(std::size_t samples);
 // below that takes a Signal).
 Eigen::MatrixXf waveformFrames(const Signal& mono4k);
 
+// G.711's mu-law curve applied to every sample: sign(x) ln(1 + mu |x|) / ln(1 + mu), x clamped to
+// [-1, 1]; mu = 0 returns x unchanged. The CCCAE's input (CccaeConfig::muLaw, README): it
+// compresses the 40 dB between quiet and loud speech so that a tanh layer sees quiet frames too.
+Eigen::MatrixXf muLaw(const Eigen::MatrixXf& samples, double mu);
+
 struct MfccConfig {
     int order = 12;             // sptk mfcc -m: cepstra c1..c<order>
     int channels = 20;          // -n: mel channels (fbank27 uses 26)

@@ -58,10 +58,13 @@ struct SequenceView {
 struct WaveformEmbedder {
     std::string name;       // "ae" or "cccae"
     double alpha = 0;
-    Normaliser input;       // waveform frame normaliser (training speaking frames)
+    double muLaw = 0;       // companding of the samples before `input` (0 = none; features.h)
+    Normaliser input;       // normaliser of the companded frames (training speaking frames)
     nn::Autoencoder net;    // encoder 100 → … → bottleneck, decoder back
     Normaliser motion;      // the motion normaliser used for the CCA term (recorded only)
 
+    // Raw waveform frames (100 × n) → the network's input: companded, then normalised.
+    Eigen::MatrixXf normalise(const Eigen::MatrixXf& waveform) const;
     // Raw waveform frames (100 × n) → bottleneck features W (bottleneck × n).
     Eigen::MatrixXf embed(const Eigen::MatrixXf& waveform, int threads = 1) const;
 };
@@ -110,9 +113,13 @@ struct RegressorTraining {
 };
 // Fits the normalisers on train's masked frames, pre-trains the hidden layers layer-wise as
 // autoencoders on up to config.pretrainFrames random training inputs, then trains on MSE.
+// Early stopping watches config.stopOn on `valid`; "local_cca" uses `metric`'s window, hop,
+// components and ridge over the valid sequences side by side (falling back to the MSE when the
+// split is shorter than one window).
 RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<SequenceView>& train,
                                  const std::vector<SequenceView>& valid, const RegressionConfig& config,
-                                 uint64_t seed, const TrainHooks& hooks, const std::string& modelName);
+                                 uint64_t seed, const TrainHooks& hooks, const std::string& modelName,
+                                 const MetricOptions& metric = {});
 
 // ---- (C) post-filter -----------------------------------------------------------------------------
 

@@ -173,6 +173,7 @@ void visit(Section& s, ExperimentConfig& c) {
         a.field("cca_components", c.cccae.ccaComponents, 1, 3);
         a.field("cca_reg", c.cccae.ccaReg, 0.0, 1e3);
         a.field("cca_batching", c.cccae.ccaBatching, {"random", "consecutive"});
+        a.field("mu_law", c.cccae.muLaw, 0.0, 1e6);
         a.section("train", [&](Section& t) { visitTraining(t, c.cccae.train); });
     });
     s.section("regression", [&](Section& r) {
@@ -182,6 +183,7 @@ void visit(Section& s, ExperimentConfig& c) {
         r.field("output_activation", c.regression.outputActivation);
         r.field("pretrain_frames", c.regression.pretrainFrames, 1, 1 << 24);
         r.field("input_dropout", c.regression.inputDropout, 0.0, 0.95);
+        r.field("stop_on", c.regression.stopOn, {"local_cca", "mse"});
         r.section("train", [&](Section& t) { visitTraining(t, c.regression.train); });
     });
     s.section("postfilter", [&](Section& p) {

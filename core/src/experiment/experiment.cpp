@@ -521,10 +521,11 @@ ExperimentResults Runner::run() {
             const auto tr = views(0, sys.feature), va = views(1, sys.feature);
             ContextRegressor m = makeRegressor(cfg_.regression, sys.name, int(tr.front().features->rows()), seedFor(cfg_.seed, uint64_t(tag)));
             const RegressorTraining t = trainRegressor(m, tr, va, cfg_.regression, seedFor(cfg_.seed, uint64_t(tag) + 1), h,
-                                                       "M_" + sys.name);
+                                                       "M_" + sys.name, cfg_.metrics);
             requireNotCancelled(t.fineTuning.cancelled);
+            const std::string watched = cfg_.regression.stopOn == "local_cca" ? "valid 1 - local CCA " : "valid MSE (normalised) ";
             const std::string line = "M_" + sys.name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " +
-                                     std::to_string(t.fineTuning.bestEpoch) + "), valid MSE (normalised) " +
+                                     std::to_string(t.fineTuning.bestEpoch) + "), " + watched +
                                      fmt(t.fineTuning.bestValidLoss, 4) + ", train MSE " + fmt(t.fineTuning.finalTrainLoss, 4);
             log(line);
             res_.training.push_back(line);

@@ -80,6 +80,17 @@ Eigen::MatrixXf waveformFrames(const Signal& mono4k) {
     return out;
 }
 
+Eigen::MatrixXf muLaw(const Eigen::MatrixXf& samples, double mu) {
+    if (!(mu >= 0.0) || !std::isfinite(mu)) throw std::invalid_argument("muLaw: mu must be finite and >= 0");
+    if (mu == 0.0) return samples;
+    const double norm = 1.0 / std::log1p(mu);
+    return samples.unaryExpr([mu, norm](float x) {
+        if (std::isnan(x)) return x;  // a NaN must still stop training, not become a full-scale sample
+        const double a = std::min(1.0, std::fabs(double(x)));
+        return float(std::copysign(std::log1p(mu * a) * norm, double(x)));
+    });
+}
+
 namespace detail {
 
 void deltasInto(const Eigen::Ref<const Eigen::MatrixXf>& statics, const std::vector<std::vector<double>>& windows,

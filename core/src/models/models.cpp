@@ -76,8 +76,12 @@ std::string number(double v) {
 
 // ---- (A) ----------------------------------------------------------------------------------------
 
+Eigen::MatrixXf WaveformEmbedder::normalise(const Eigen::MatrixXf& waveform) const {
+    return input.apply(headmotion::muLaw(waveform, muLaw));
+}
+
 Eigen::MatrixXf WaveformEmbedder::embed(const Eigen::MatrixXf& waveform, int threads) const {
-    return net.encode(input.apply(waveform), threads);
+    return net.encode(normalise(waveform), threads);
 }
 
 WaveformEmbedder makeEmbedder(const CccaeConfig& config, const std::string& name, double alpha, uint64_t seed) {
@@ -87,6 +91,7 @@ WaveformEmbedder makeEmbedder(const CccaeConfig& config, const std::string& name
     WaveformEmbedder m;
     m.name = name;
     m.alpha = alpha;
+    m.muLaw = config.muLaw;
     m.net = nn::makeAutoencoder(sizes, config.hiddenActivation, config.codeActivation, config.outputActivation, seed);
     return m;
 }
@@ -94,14 +99,15 @@ WaveformEmbedder makeEmbedder(const CccaeConfig& config, const std::string& name
 std::vector<nn::TrainResult> pretrainEmbedder(WaveformEmbedder& model, const std::vector<SequenceView>& train,
                                               const std::vector<SequenceView>& valid, const CccaeConfig& config,
                                               uint64_t seed, const TrainHooks& hooks) {
-    model.input = fitMasked(train, false);
-    model.motion = fitMasked(train, true);
-    if (config.train.pretrainEpochs <= 0) return {};
     Eigen::MatrixXf x, xv;
     gatherMasked(train, &x, nullptr);
+    if (x.cols() == 0) throw std::invalid_argument("no speaking frames in the training split");
+    model.input = Normaliser::fit(muLaw(x, model.muLaw), {});
+    model.motion = fitMasked(train, true);
+    if (config.train.pretrainEpochs <= 0) return {};
     gatherMasked(valid, &xv, nullptr);
-    x = model.input.apply(x);
-    if (xv.cols()) xv = model.input.apply(xv);
+    x = model.normalise(x);
+    if (xv.cols()) xv = model.normalise(xv);
     TrainingConfig t = config.train;
     t.epochs = t.pretrainEpochs;
     return nn::pretrainAutoencoder(model.net, x, xv.cols() ? &xv : nullptr,
@@ -129,10 +135,10 @@ EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<Sequen
     Eigen::MatrixXf x, y, xv, yv;
     gatherMasked(train, &x, &y);
     gatherMasked(valid, &xv, &yv);
-    x = model.input.apply(x);
+    x = model.normalise(x);
     y = model.motion.apply(y);
     if (xv.cols()) {
-        xv = model.input.apply(xv);
+        xv = model.normalise(xv);
         yv = model.motion.apply(yv);
     }
 
@@ -267,7 +273,7 @@ ContextRegressor makeRegressor(const RegressionConfig& config, const std::string
 
 RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<SequenceView>& train,
                                  const std::vector<SequenceView>& valid, const RegressionConfig& config, uint64_t seed,
-                                 const TrainHooks& hooks, const std::string& modelName) {
+                                 const TrainHooks& hooks, const std::string& modelName, const MetricOptions& metric) {
     RegressorTraining result;
     model.input = fitMasked(train, false);
     model.target = fitMasked(train, true);
@@ -357,7 +363,35 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
         pass.backward(dOut, grads[0]);
         return loss;
     };
-    if (!va.frames.empty())
+    // The validation split side by side, for the local-CCA criterion.
+    Eigen::MatrixXd validTruth;
+    FrameMask validMask;
+    if (config.stopOn == "local_cca") {
+        Eigen::Index n = 0;
+        for (const auto& v : valid) n += v.features->cols();
+        validTruth.resize(3, n);
+        n = 0;
+        for (const auto& v : valid) {
+            validTruth.middleCols(n, v.features->cols()) = v.motion->cast<double>();
+            validMask.insert(validMask.end(), v.mask->begin(), v.mask->end());
+            n += v.features->cols();
+        }
+    }
+    auto validationLocalCca = [&] {
+        Eigen::MatrixXd pred(3, validTruth.cols());
+        Eigen::Index j = 0;
+        for (const auto& v : valid) {
+            pred.middleCols(j, v.features->cols()) = model.predict(*v.features, threads).cast<double>();
+            j += v.features->cols();
+        }
+        return localCcaSummary(pred, validTruth, validMask, metric).mean;
+    };
+    if (!va.frames.empty() && config.stopOn == "local_cca" && validTruth.cols() >= metric.window)
+        problem.validationLoss = [&] {
+            const double c = validationLocalCca();
+            return std::isfinite(c) ? 1.0 - c : 1.0;  // no window with enough speech: no information
+        };
+    else if (!va.frames.empty())
         problem.validationLoss = [&] {
             const Eigen::Index chunk = 2048;
             Eigen::MatrixXf xc(d * span, chunk), yc(3, chunk);
@@ -540,6 +574,7 @@ ModelFile toModelFile(const WaveformEmbedder& m) {
     f.texts["kind"] = "embedder";
     f.texts["name"] = m.name;
     f.texts["alpha"] = number(m.alpha);
+    f.texts["mu_law"] = number(m.muLaw);
     f.nets["encoder"] = m.net.encoder;
     f.nets["decoder"] = m.net.decoder;
     putNormaliser(f, "input", m.input);
@@ -574,6 +609,9 @@ WaveformEmbedder embedderFromFile(const ModelFile& f, const std::string& file) {
     WaveformEmbedder m;
     m.name = text(f, file, "name");
     m.alpha = textNumber(f, file, "alpha");
+    // Files written before companding existed have no mu_law entry: linear samples.
+    m.muLaw = f.texts.count("mu_law") ? textNumber(f, file, "mu_law") : 0.0;
+    if (m.muLaw < 0 || m.muLaw > 1e6) failInput(file, "entry mu_law", "out of range [0, 1e6]");
     m.net.encoder = net(f, file, "encoder");
     m.net.decoder = net(f, file, "decoder");
     checkChain(file, "decoder", m.net.encoder.outputSize(), m.net.decoder.inputSize());

@@ -269,7 +269,7 @@ RetrainResult Retrainer::retrain(double alpha, int epochs, const RetrainHooks& h
         if (hooks.onSnapshot) report("regression", r, predict(embedder, regressor, threads));
     };
     const RegressorTraining rt = trainRegressor(regressor, views(0, &w), views(1, &w), rc, seedFor(config_.seed, key(alpha, epochs) + 1), h,
-                                                "M_cccae");
+                                                "M_cccae", config_.metrics);
     if (rt.fineTuning.cancelled) {
         result.cancelled = true;
         return result;
