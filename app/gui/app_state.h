@@ -45,6 +45,8 @@ struct AppState {
     AlphaControl alpha;
     int retrainThreads = 1;
     bool autoplay = false;            // a new session starts playing (--play, --frames, --benchmark)
+    int msaa = -1;                    // heads' samples: 0, 4, or -1 = auto (frame.h headSamples)
+    bool softwareGl = false;          // the window's OpenGL is llvmpipe/softpipe (set by main)
     double loopFrom = 0, loopTo = 0;  // the timeline's selection (seconds); empty when equal
     bool loop = false;                // loop the selection
     bool selecting = false;           // a drag on the timeline is under way

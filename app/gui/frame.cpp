@@ -38,6 +38,11 @@ void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
 
 }  // namespace
 
+int headSamples(const AppState& app, std::size_t heads) {
+    if (app.msaa >= 0) return app.msaa;
+    return app.softwareGl && heads > 1 && app.clock->playing() ? 0 : 4;
+}
+
 std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
                                         int fbHeight, float pixelScale, unsigned framebuffer) {
     const render::Viewport area{0, 0, fbWidth, int(fbHeight * 0.58f)};
@@ -48,9 +53,16 @@ std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* head
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     std::vector<LabelledViewport> drawn;
     if (heads && area.width > 0 && area.height > 0) {
-        target.begin(area.width, area.height);
-        drawn = heads->draw(app, t, render::Viewport{0, 0, area.width, area.height}, area.height);
-        target.finish(area, fbHeight, framebuffer);
+        HeadsView::Picture picture = heads->layout(app, t, render::Viewport{0, 0, area.width, area.height});
+        const int samples = headSamples(app, picture.heads.size());
+        picture.key.push_back(float(samples));
+        if (!target.holds(picture.key)) {  // paused or training: the same picture as last frame
+            target.begin(area.width, area.height, samples, picture.key, HeadsView::kBackground);
+            heads->draw(picture, area.height);
+            target.finish();
+        }
+        target.present(area, fbHeight, framebuffer);
+        drawn = std::move(picture.labels);
         for (LabelledViewport& h : drawn) h.viewport.x += area.x, h.viewport.y += area.y;
         glViewport(0, 0, fbWidth, fbHeight);
     }

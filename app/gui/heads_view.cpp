@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <glm/gtc/type_ptr.hpp>
 #include <imgui.h>
 
 #include "compose.h"
@@ -14,28 +15,41 @@ HeadsView::HeadsView(const std::string& headPath, double lod) {
     renderer_ = std::make_unique<render::HeadRenderer>(model_, render::shaderDirectory());
 }
 
-std::vector<LabelledViewport> HeadsView::draw(const AppState& app, double t, const render::Viewport& area, int fbHeight) {
+HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render::Viewport& area) const {
+    Picture p;
     std::vector<const SystemTrack*> shown;
     for (const SystemTrack& s : app.session.systems)
         if (s.visible) shown.push_back(&s);
-    std::vector<LabelledViewport> out;
-    if (shown.empty() || area.width < 8 || area.height < 8) return out;
+    if (shown.empty() || area.width < 8 || area.height < 8) return p;
     const std::vector<render::Viewport> cells = render::gridLayout(int(shown.size()), area.width, area.height);
-    std::vector<render::HeadInstance> heads(shown.size());
     const float jaw = app.session.jawAt(t);
+    p.key = {float(area.x), float(area.y), float(area.width), float(area.height), jaw};
     for (std::size_t i = 0; i < shown.size(); ++i) {
-        render::Viewport v = cells[i];
-        v.x += area.x;
-        v.y += area.y;
-        heads[i].viewport = v;
-        heads[i].camera = render::frameHead(model_.bounds, float(v.width) / float(v.height), app.camera.yaw, app.camera.pitch,
-                                            app.camera.zoom);
-        heads[i].pose.rotvec = shown[i]->clip.sample(t) * app.gain;
-        heads[i].pose.jawOpen = jaw;
-        out.push_back({shown[i]->clip.name, v});
+        render::HeadInstance h;
+        h.viewport = cells[i];
+        h.viewport.x += area.x;
+        h.viewport.y += area.y;
+        h.camera = render::frameHead(model_.bounds, float(h.viewport.width) / float(h.viewport.height), app.camera.yaw,
+                                     app.camera.pitch, app.camera.zoom);
+        h.pose.rotvec = shown[i]->clip.sample(t) * app.gain;
+        h.pose.jawOpen = jaw;
+        h.clear = false;  // the target is cleared whole: a scissored clear is drawn on llvmpipe
+        h.background = kBackground;
+        const render::Viewport& v = h.viewport;
+        p.key.insert(p.key.end(), {float(v.x), float(v.y), float(v.width), float(v.height), h.pose.rotvec.x, h.pose.rotvec.y,
+                                   h.pose.rotvec.z});
+        const float* view = glm::value_ptr(h.camera.view);
+        const float* projection = glm::value_ptr(h.camera.projection);
+        p.key.insert(p.key.end(), view, view + 16);
+        p.key.insert(p.key.end(), projection, projection + 16);
+        p.heads.push_back(h);
+        p.labels.push_back({shown[i]->clip.name, h.viewport});
     }
-    renderer_->draw(heads, fbHeight);
-    return out;
+    return p;
+}
+
+void HeadsView::draw(const Picture& picture, int fbHeight) {
+    if (!picture.heads.empty()) renderer_->draw(picture.heads, fbHeight);
 }
 
 void HeadsView::handleMouse(OrbitCamera& camera, const render::Viewport& area, float pixelScale) {

@@ -22,9 +22,16 @@ public:
     // Loads the head (InputError on a bad file) and uploads it; needs the GL context current.
     HeadsView(const std::string& headPath, double lod);
 
-    // Draws the visible heads at time t into region `area` of a framebuffer `fbHeight` tall;
-    // returns where each went.
-    std::vector<LabelledViewport> draw(const AppState& app, double t, const render::Viewport& area, int fbHeight);
+    // The visible heads at time t tiled into region `area`, and where each goes.
+    struct Picture {
+        std::vector<render::HeadInstance> heads;
+        std::vector<LabelledViewport> labels;
+        std::vector<float> key;  // every number the picture depends on: equal keys, equal pictures
+    };
+    Picture layout(const AppState& app, double t, const render::Viewport& area) const;
+    // Draws it into the bound framebuffer, `fbHeight` tall, already cleared to kBackground.
+    void draw(const Picture& picture, int fbHeight);
+    static constexpr glm::vec3 kBackground{0.16f, 0.17f, 0.19f};
     // Orbit/zoom from ImGui's mouse state when the pointer is over `area` (window coordinates).
     static void handleMouse(OrbitCamera& camera, const render::Viewport& area, float pixelScale);
     // The names over each head, in window coordinates (framebuffer pixels / pixelScale).

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <string>
 
 #include "gl.h"  // before GLFW, so it does not include an older GL header first
 #include <GLFW/glfw3.h>
@@ -81,6 +82,10 @@ int runGui(const Options& o) {
     ImGui_ImplOpenGL3_Init("#version 330 core");
 
     AppState app;
+    app.msaa = o.msaa;
+    const char* glRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string rendererName = glRenderer ? glRenderer : "";
+    app.softwareGl = rendererName.find("llvmpipe") != std::string::npos || rendererName.find("softpipe") != std::string::npos;
     glfwSetWindowUserPointer(window, &app);
     glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
         auto* a = static_cast<AppState*>(glfwGetWindowUserPointer(w));

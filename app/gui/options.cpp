@@ -9,12 +9,15 @@ namespace headmotion::gui {
 
 const char* const kUsage =
     "usage: headmotion-gui [--experiment DIR] [--audio A.wav] [--motion NAME=R.csv ...] [--head H.glb] [--lod R]\n"
+    "                      [--msaa auto|0|4]\n"
     "                      [--size WxH] [--play] [--frames N [--screenshot P.png]] [--seconds S] [--wait]\n"
     "                      [--take A.wav:M.bvh [--out DIR] [--split S] [--quick] [--config C.json]]\n"
     "                      [--alpha A [--epochs N]] [--threads N] [--benchmark SECONDS]\n"
     "  --experiment DIR   a finished `headmotion experiment` folder: ground truth and every prediction of the test split\n"
     "  --audio A.wav      the take's audio when DIR/config.json names none (the jaw follows its energy)\n"
     "  --motion NAME=R.csv  one more head (time,rx,ry,rz at 100 Hz); the first track is the reference\n"
+    "  --msaa M           the heads' multisampling: 4, 0, or auto (default: 4x, but none while playing\n"
+    "                     several heads on a software renderer such as llvmpipe; a paused picture is 4x)\n"
     "  --frames N         run N frames and exit 0; with --screenshot, save the last one as PNG\n"
     "  --seconds S        like --frames, but run S seconds of wall time (playback plays S seconds)\n"
     "  --wait             with --frames/--seconds: start counting once the experiment and any retraining are done\n"
@@ -78,7 +81,12 @@ Options parseOptions(int argc, char** argv, bool& help) {
             o.benchmark = number(i);
             if (!(o.benchmark > 0 && o.benchmark <= 86400)) throw UsageError("headmotion-gui: --benchmark needs seconds, more than 0");
         }
-        else if (a == "--lod") {
+        else if (a == "--msaa") {
+            const std::string m = value(i);
+            if (m == "auto") o.msaa = -1;
+            else if (m == "0" || m == "4") o.msaa = m == "4" ? 4 : 0;
+            else throw UsageError("headmotion-gui: --msaa is auto, 0 or 4, got '" + m + "'");
+        } else if (a == "--lod") {
             o.lod = number(i);
             if (!(o.lod > 0 && o.lod <= 1)) throw UsageError("headmotion-gui: --lod is a triangle ratio in (0, 1]");
         } else if (a == "--frames") {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -159,6 +160,26 @@ TEST(Gui, ScreenshotOfAnExperimentShowsEveryHead) {
     EXPECT_EQ(names, (std::set<std::string>{"groundtruth", "cccae", "mfcc"}));
 
     expectEveryHeadDrawn(png, heads, 1280, 720);
+}
+
+// --msaa 4 smooths the heads' edges (more distinct colours along them), --msaa 0 does not, and
+// auto, with several heads playing on llvmpipe (--frames plays), draws them single-sampled.
+TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhilePlaying) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    writeExperiment(dir);
+    std::map<std::string, Picture> pics;
+    for (const std::string m : {"0", "4", "auto"}) {
+        const std::string png = dir.file("msaa-" + m + ".png");
+        const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
+                                       " --size 640x360 --msaa " + m + " --frames 10 --screenshot " + shellQuote(png));
+        ASSERT_EQ(r.exitCode, 0) << m << r.out << r.err;
+        pics[m] = readPicture(png);
+    }
+    const double none = double(distinctColours(pics["0"])), four = double(distinctColours(pics["4"]));
+    const double automatic = double(distinctColours(pics["auto"]));
+    EXPECT_GT(four, none + 200) << "no smoother edges with --msaa 4";
+    EXPECT_LT(std::fabs(automatic - none), std::fabs(automatic - four)) << none << " / " << automatic << " / " << four;
 }
 
 // The same UI code drawn headless (OSMesa) by the CLI, no X server involved.
@@ -336,4 +357,7 @@ TEST(Gui, BadCommandLineExitsTwo) {
     EXPECT_NE(t.err.find("--take needs AUDIO:MOTION"), std::string::npos) << t.err;
     const CommandResult b = run(shellQuote(HEADMOTION_GUI) + " --benchmark 0");
     EXPECT_EQ(b.exitCode, 2);
+    const CommandResult m = run(shellQuote(HEADMOTION_GUI) + " --msaa 8");
+    EXPECT_EQ(m.exitCode, 2);
+    EXPECT_NE(m.err.find("--msaa is auto, 0 or 4, got '8'"), std::string::npos) << m.err;
 }
