@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
   --out "$tmp/exp" > "$tmp/exp.log" 2>&1
 
 xvfb-run -a -s "-screen 0 1600x900x24" "$build/headmotion-gui" --experiment "$tmp/exp" --audio "$take.wav" \
-  --size 1600x900 --frames 90 --screenshot "$here/screenshots/gui.png" > /dev/null
+  --size 1600x900 --msaa 4 --frames 90 --screenshot "$here/screenshots/gui.png" > /dev/null
 
 # The 4-up render of the test split: audio and motion cut to the split and started at 0 s.
 start=$(awk -F, 'NR == 2 {print $1}' "$tmp/exp/groundtruth_test.csv")
