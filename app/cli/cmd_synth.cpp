@@ -24,7 +24,7 @@ static int runSynth(const Args& args) {
 Command synthCommand() {
     return {{"synth",
              "A synthetic corpus (16 kHz WAV + 100 fps BVH + segments per take) whose head pitch follows the\n"
-             "speech's smoothed log energy 200 ms later, plus a seeded yaw sway and roll noise (rule.txt).",
+             "speech's smoothed log energy (no delay), plus a seeded yaw sway and roll noise (rule.txt).",
              {{"minutes", "N", "corpus length in minutes (default 2)"},
               {"seed", "S", "random seed (default 1); the same seed gives the same files"},
               {"voice", "V", "auto (espeak-ng when installed) | espeak | builtin"},

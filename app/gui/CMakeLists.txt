@@ -41,4 +41,13 @@ if(HEADMOTION_TESTS)
   add_dependencies(test_gui headmotion-gui)
   set_target_properties(test_gui PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_gui DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+  # The UI state without a window (drops, runs, Cancel); libGL only resolves the UI's GL calls.
+  add_executable(test_app_state ${CMAKE_SOURCE_DIR}/tests/gui/test_app_state.cpp ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+  target_include_directories(test_app_state PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_link_libraries(test_app_state PRIVATE headmotion_ui OpenGL::GL GTest::gtest_main)
+  target_compile_definitions(test_app_state PRIVATE HEADMOTION_CLI="$<TARGET_FILE:headmotion>")
+  add_dependencies(test_app_state headmotion)
+  set_target_properties(test_app_state PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  gtest_discover_tests(test_app_state DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endif()
