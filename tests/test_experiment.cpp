@@ -42,17 +42,20 @@ struct Corpus {
 };
 
 // One synthetic corpus for the whole file (espeak-ng when installed, else the builtin voice).
+// Made once per test process and removed at its exit (a static object, not a leaked pointer:
+// ctest runs every test in a process of its own, and each one left a corpus in /tmp).
 Corpus& corpus() {
-    static Corpus* c = [] {
-        auto* k = new Corpus;
+    static Corpus c;
+    static const bool made = [] {
         SynthOptions o;
         o.minTakeSeconds = 40;
         o.maxTakeSeconds = 50;
-        k->report = synthCorpus(3.5, 11, k->dir.path() + "/corpus", o);
-        for (const auto& t : k->report.takes) k->takes.push_back({t.wav, t.bvh, t.segments});
-        return k;
+        c.report = synthCorpus(3.5, 11, c.dir.path() + "/corpus", o);
+        for (const auto& t : c.report.takes) c.takes.push_back({t.wav, t.bvh, t.segments});
+        return true;
     }();
-    return *c;
+    (void)made;
+    return c;
 }
 
 SplitSpec takesSplit(int n) {
