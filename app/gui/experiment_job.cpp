@@ -68,6 +68,11 @@ ExperimentStatus ExperimentJob::status() const {
     return status_;
 }
 
+bool ExperimentJob::busy() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return status_.running || outcome_.has_value();
+}
+
 std::optional<ExperimentOutcome> ExperimentJob::takeOutcome() {
     std::lock_guard<std::mutex> lock(mutex_);
     std::optional<ExperimentOutcome> o;

@@ -38,6 +38,9 @@ public:
     ExperimentStatus status() const;
     // The outcome of a finished run, once.
     std::optional<ExperimentOutcome> takeOutcome();
+    // Running, or finished with an outcome takeOutcome() has not collected yet (the window has
+    // not opened the result).
+    bool busy() const;
 
 private:
     std::thread worker_;

@@ -128,7 +128,9 @@ int runGui(const Options& o) {
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // --wait: frames count once the background work is done (or after 15 minutes).
-        const bool working = app.experiment.status().running || (app.retrain && app.retrain->busy()) ||
+        // (busy() until the result is opened: counting from the moment the run ends would start the
+        // clock on the old session, a frame before the new one replaces it.)
+        const bool working = app.experiment.busy() || (app.retrain && app.retrain->busy()) ||
                              (!alphaAsked && app.retrain && !app.retrain->failed());
         const bool waitOver = std::chrono::steady_clock::now() - started > std::chrono::minutes(15);
         const bool counting = !(o.wait && working && !waitOver);
