@@ -9,8 +9,7 @@ in vec3 vViewNormal;
 in vec2 vUv;
 
 uniform vec4 uBaseColor;        // linear
-uniform bool uHasTexture;
-uniform sampler2D uBaseColorTexture;  // sRGB internal format: sampled as linear
+uniform sampler2D uBaseColorTexture;  // sRGB internal format: sampled as linear (BASE_COLOR_TEXTURE builds only)
 uniform float uMetallic;
 uniform float uRoughness;
 
@@ -21,7 +20,9 @@ void main() {
     vec3 V = normalize(-vViewPosition);
     if (dot(N, V) < 0.0) N = -N;  // double-sided and inside surfaces
     vec4 base = uBaseColor;
-    if (uHasTexture) base *= texture(uBaseColorTexture, vUv);
+#ifdef BASE_COLOR_TEXTURE
+    base *= texture(uBaseColorTexture, vUv);
+#endif
     vec3 albedo = base.rgb * (1.0 - uMetallic);
     vec3 f0 = mix(vec3(0.04), base.rgb, uMetallic);
     float r = clamp(uRoughness, 0.05, 1.0);

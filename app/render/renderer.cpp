@@ -48,9 +48,14 @@ GLuint compile(GLenum type, const std::string& source, const std::string& name) 
     return s;
 }
 
-GLuint program(const std::string& dir) {
+// textured: the fragment shader built with BASE_COLOR_TEXTURE. Untextured primitives use the
+// variant without it: llvmpipe runs both sides of a branch on a uniform, so a texture lookup
+// behind `if (uHasTexture)` cost every pixel (12 ms of CPU a frame for 4 heads at 4x MSAA).
+GLuint program(const std::string& dir, bool textured) {
     const GLuint vs = compile(GL_VERTEX_SHADER, readText(dir + "/head.vert"), dir + "/head.vert");
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, readText(dir + "/head.frag"), dir + "/head.frag");
+    std::string fragment = readText(dir + "/head.frag");
+    if (textured) fragment.insert(fragment.find('\n') + 1, "#define BASE_COLOR_TEXTURE\n");
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment, dir + "/head.frag");
     GLuint p = glCreateProgram();
     glAttachShader(p, vs);
     glAttachShader(p, fs);
@@ -93,26 +98,30 @@ struct HeadRenderer::Gpu {
         int node = -1, skin = -1, mesh = -1;
         std::vector<Prim> prims;
     };
-    GLuint program = 0;
+    struct Program {
+        GLuint id = 0;
+        GLint viewProjection, view, model, skinned, jointBase, morphCount, morphTarget, morphWeight, morphVertexCount,
+            baseColor, metallic, roughness, joints, morphs, texture;
+    };
+    Program programs[2];  // [0] untextured, [1] with a base-colour texture
     GLuint jointBuffer = 0, jointTexture = 0;
     GLuint whiteTexture = 0;
     std::vector<GLuint> textures;  // one per image
     std::vector<DrawNode> draws;
     HeadModel model;  // nodes, skins, materials, mesh morph info (geometry arrays dropped)
-    struct {
-        GLint viewProjection, view, model, skinned, jointBase, morphCount, morphTarget, morphWeight, morphVertexCount,
-            baseColor, hasTexture, metallic, roughness, joints, morphs, texture;
-    } u;
     std::vector<float> jointScratch;
 };
 
 HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir) : gpu_(std::make_unique<Gpu>()) {
     Gpu& g = *gpu_;
-    g.program = program(shaderDir);
-    auto loc = [&](const char* n) { return glGetUniformLocation(g.program, n); };
-    g.u = {loc("uViewProjection"), loc("uView"), loc("uModel"), loc("uSkinned"), loc("uJointBase"), loc("uMorphCount"),
-           loc("uMorphTarget"), loc("uMorphWeight"), loc("uMorphVertexCount"), loc("uBaseColor"), loc("uHasTexture"),
-           loc("uMetallic"), loc("uRoughness"), loc("uJointMatrices"), loc("uMorphDeltas"), loc("uBaseColorTexture")};
+    for (int textured = 0; textured < 2; ++textured) {
+        const GLuint id = program(shaderDir, textured == 1);
+        auto loc = [&](const char* n) { return glGetUniformLocation(id, n); };
+        g.programs[textured] = {id, loc("uViewProjection"), loc("uView"), loc("uModel"), loc("uSkinned"), loc("uJointBase"),
+                                loc("uMorphCount"), loc("uMorphTarget"), loc("uMorphWeight"), loc("uMorphVertexCount"),
+                                loc("uBaseColor"), loc("uMetallic"), loc("uRoughness"), loc("uJointMatrices"),
+                                loc("uMorphDeltas"), loc("uBaseColorTexture")};
+    }
 
     glGenBuffers(1, &g.jointBuffer);
     glBindBuffer(GL_TEXTURE_BUFFER, g.jointBuffer);
@@ -225,7 +234,7 @@ HeadRenderer::~HeadRenderer() {
     glDeleteTextures(1, &g.whiteTexture);
     glDeleteTextures(1, &g.jointTexture);
     glDeleteBuffers(1, &g.jointBuffer);
-    glDeleteProgram(g.program);
+    for (const Gpu::Program& p : g.programs) glDeleteProgram(p.id);
 }
 
 void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight) {
@@ -247,10 +256,12 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
     glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(g.jointScratch.size() * sizeof(float)), g.jointScratch.data(), GL_STREAM_DRAW);
     glBindBuffer(GL_TEXTURE_BUFFER, 0);
 
-    glUseProgram(g.program);
-    glUniform1i(g.u.joints, 0);
-    glUniform1i(g.u.morphs, 1);
-    glUniform1i(g.u.texture, 2);
+    for (const Gpu::Program& p : g.programs) {
+        glUseProgram(p.id);
+        glUniform1i(p.joints, 0);
+        glUniform1i(p.morphs, 1);
+        glUniform1i(p.texture, 2);
+    }
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_BUFFER, g.jointTexture);
     glEnable(GL_DEPTH_TEST);
@@ -271,8 +282,6 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
             glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         }
         const glm::mat4 viewProjection = head.camera.projection * head.camera.view;
-        glUniformMatrix4fv(g.u.viewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
-        glUniformMatrix4fv(g.u.view, 1, GL_FALSE, glm::value_ptr(head.camera.view));
         for (const auto& d : g.draws) {
             const Mesh& mesh = g.model.meshes[d.mesh];
             // Active morphs: the mesh's default weights, with jawOpen from the pose.
@@ -283,28 +292,31 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
                 const float w = int(t) == mesh.jawOpenTarget ? head.pose.jawOpen : mesh.defaultWeights[t];
                 if (w != 0.0f) { targets[active] = int(t); weights[active] = w; ++active; }
             }
-            glUniformMatrix4fv(g.u.model, 1, GL_FALSE, glm::value_ptr(poses[h].nodeGlobal[d.node]));
-            glUniform1i(g.u.jointBase, d.skin >= 0 ? jointBase[h][d.skin] : 0);
             for (const auto& p : d.prims) {
-                glUniform1i(g.u.skinned, p.skinned ? 1 : 0);
+                Material mat;
+                if (p.material >= 0) mat = g.model.materials[p.material];
+                const Gpu::Program& u = g.programs[mat.baseColorImage >= 0 ? 1 : 0];
+                glUseProgram(u.id);
+                glUniformMatrix4fv(u.viewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
+                glUniformMatrix4fv(u.view, 1, GL_FALSE, glm::value_ptr(head.camera.view));
+                glUniformMatrix4fv(u.model, 1, GL_FALSE, glm::value_ptr(poses[h].nodeGlobal[d.node]));
+                glUniform1i(u.jointBase, d.skin >= 0 ? jointBase[h][d.skin] : 0);
+                glUniform1i(u.skinned, p.skinned ? 1 : 0);
                 const int count = p.targetCount > 0 ? active : 0;
-                glUniform1i(g.u.morphCount, count);
+                glUniform1i(u.morphCount, count);
                 if (count > 0) {
-                    glUniform1iv(g.u.morphTarget, count, targets);
-                    glUniform1fv(g.u.morphWeight, count, weights);
-                    glUniform1i(g.u.morphVertexCount, p.vertexCount);
+                    glUniform1iv(u.morphTarget, count, targets);
+                    glUniform1fv(u.morphWeight, count, weights);
+                    glUniform1i(u.morphVertexCount, p.vertexCount);
                     glActiveTexture(GL_TEXTURE1);
                     glBindTexture(GL_TEXTURE_BUFFER, p.morphTexture);
                 }
-                Material mat;
-                if (p.material >= 0) mat = g.model.materials[p.material];
                 // glTF: a doubleSided material is never culled (the shader flips its back faces' normals).
                 if (head.cullBackFaces && !mat.doubleSided) glEnable(GL_CULL_FACE);
                 else glDisable(GL_CULL_FACE);
-                glUniform4fv(g.u.baseColor, 1, glm::value_ptr(mat.baseColor));
-                glUniform1f(g.u.metallic, mat.metallic);
-                glUniform1f(g.u.roughness, mat.roughness);
-                glUniform1i(g.u.hasTexture, mat.baseColorImage >= 0 ? 1 : 0);
+                glUniform4fv(u.baseColor, 1, glm::value_ptr(mat.baseColor));
+                glUniform1f(u.metallic, mat.metallic);
+                glUniform1f(u.roughness, mat.roughness);
                 glActiveTexture(GL_TEXTURE2);
                 glBindTexture(GL_TEXTURE_2D, mat.baseColorImage >= 0 ? g.textures[mat.baseColorImage] : g.whiteTexture);
                 glActiveTexture(GL_TEXTURE0);
@@ -331,7 +343,9 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples) : width_(wi
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaaColor_);
     glGenRenderbuffers(1, &msaaDepth_);
     glBindRenderbuffer(GL_RENDERBUFFER, msaaDepth_);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, width, height);
+    // 16-bit depth: the near and far planes hug the head (frameHead), so it resolves well under a
+    // millimetre, and llvmpipe's 4x clears and depth tests move half the bytes of 24-bit depth.
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT16, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaaDepth_);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("OpenGL: the " + std::to_string(width) + "x" + std::to_string(height) + " multisampled framebuffer is incomplete");
@@ -396,6 +410,11 @@ bool glRegion(const Viewport& r, int width, int height, int& x, int& y, int& w, 
 }  // namespace
 
 void OffscreenTarget::finish(std::vector<uint8_t>& rgba, const std::vector<Viewport>& regions) {
+    resolve(regions);
+    readBack(rgba);
+}
+
+void OffscreenTarget::resolve(const std::vector<Viewport>& regions) {
     // The single-sampled image: background everywhere (a cheap full clear), then each region
     // resolved from the multisampled one (same rectangle on both sides, as a resolve needs).
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo_);
@@ -408,7 +427,7 @@ void OffscreenTarget::finish(std::vector<uint8_t>& rgba, const std::vector<Viewp
         if (!glRegion(r, width_, height_, x, y, w, h)) continue;
         glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
-    readBack(rgba);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 void OffscreenTarget::readBack(std::vector<uint8_t>& rgba) {

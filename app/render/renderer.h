@@ -77,6 +77,10 @@ public:
     // most of the 4x MSAA resolve for a grid of small heads. Whatever is drawn outside is lost.
     // (Clearing only the regions, a scissored clear, measured no faster than the full clear.)
     void finish(std::vector<uint8_t>& rgba, const std::vector<Viewport>& regions);
+    // The same resolve without the read-back, for a picture that stays on the GPU: the result
+    // is in resolvedFramebuffer().
+    void resolve(const std::vector<Viewport>& regions);
+    unsigned resolvedFramebuffer() const { return resolveFbo_; }
     int width() const { return width_; }
     int height() const { return height_; }
     int samples() const { return samples_; }
