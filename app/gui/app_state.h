@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "experiment_job.h"
+#include "msaa_policy.h"
 #include "playback.h"
 #include "retrain_job.h"
 #include "session.h"
@@ -45,8 +46,7 @@ struct AppState {
     AlphaControl alpha;
     int retrainThreads = 1;
     bool autoplay = false;            // a new session starts playing (--play, --frames, --benchmark)
-    int msaa = -1;                    // heads' samples: 0, 4, or -1 = auto (frame.h headSamples)
-    bool softwareGl = false;          // the window's OpenGL is llvmpipe/softpipe (set by main)
+    MsaaPolicy msaa;                  // the heads' samples, frame by frame (--msaa, --min-fps)
     double loopFrom = 0, loopTo = 0;  // the timeline's selection (seconds); empty when equal
     bool loop = false;                // loop the selection
     bool selecting = false;           // a drag on the timeline is under way

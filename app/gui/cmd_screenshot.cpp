@@ -66,7 +66,7 @@ int runScreenshot(const Args& args) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
-    ImGui::StyleColorsDark();
+    gui::applyStyle();
     ImGui_ImplOpenGL3_Init("#version 330 core");
     bool saved = false;
     {

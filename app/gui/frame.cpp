@@ -38,9 +38,10 @@ void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
 
 }  // namespace
 
-int headSamples(const AppState& app, std::size_t heads) {
-    if (app.msaa >= 0) return app.msaa;
-    return app.softwareGl && heads > 1 && app.clock->playing() ? 0 : 4;
+void applyStyle() {
+    ImGui::StyleColorsDark();
+    // 0.94 of the dark style's 0.06 grey over the former 0.10 clear.
+    ImGui::GetStyle().Colors[ImGuiCol_WindowBg] = ImVec4(0.0624f, 0.0624f, 0.063f, 1.0f);
 }
 
 std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
@@ -49,17 +50,21 @@ std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* head
     HeadsView::handleMouse(app.camera, area, pixelScale);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     glViewport(0, 0, fbWidth, fbHeight);
-    glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    // The heads' picture and the opaque panel cover the window between them, so it is cleared
+    // only when there is no picture: the full clear was 3.6 ms of llvmpipe's CPU a frame at 1600x900.
+    if (!heads || area.width <= 0 || area.height <= 0) {
+        glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+    }
     std::vector<LabelledViewport> drawn;
     if (heads && area.width > 0 && area.height > 0) {
         HeadsView::Picture picture = heads->layout(app, t, render::Viewport{0, 0, area.width, area.height});
-        const int samples = headSamples(app, picture.heads.size());
+        const int samples = app.msaa.samples(app.clock->playing());
         picture.key.push_back(float(samples));
         if (!target.holds(picture.key)) {  // paused or training: the same picture as last frame
             target.begin(area.width, area.height, samples, picture.key, HeadsView::kBackground);
             heads->draw(picture, area.height);
-            target.finish();
+            target.finish(picture.boxes);
         }
         target.present(area, fbHeight, framebuffer);
         drawn = std::move(picture.labels);

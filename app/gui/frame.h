@@ -18,11 +18,10 @@ namespace headmotion::gui {
 std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
                                         int fbHeight, float pixelScale, unsigned framebuffer = 0);
 
-// The heads' multisampling: app.msaa when set (0 or 4), else ("auto") 4x MSAA except while
-// playing several heads on a software renderer (llvmpipe), where it costs ~30 ms of CPU a
-// frame (4 heads at 1600x900: 26 frames/s with it, 42 without) and motion hides the edges; the
-// moment playback stops the picture is redrawn with 4x MSAA.
-int headSamples(const AppState& app, std::size_t heads);
+// ImGui's dark style with an opaque panel background (the colour the translucent one showed
+// over the old window clear), so drawFrame need not clear what the panel covers. Call once
+// after ImGui::CreateContext().
+void applyStyle();
 
 // The head count the level of detail is chosen for (an experiment from --take has none yet).
 std::size_t headCount(const AppState& app);

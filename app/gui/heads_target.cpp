@@ -4,71 +4,29 @@
 
 namespace headmotion::gui {
 
-namespace {
-void makeTarget(int width, int height, int samples, unsigned& fbo, unsigned& colour, unsigned& depth, bool withDepth) {
-    glGenRenderbuffers(1, &colour);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
-    if (withDepth) {
-        glGenRenderbuffers(1, &depth);
-        glBindRenderbuffer(GL_RENDERBUFFER, depth);
-        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
-    }
-    glBindRenderbuffer(GL_RENDERBUFFER, 0);
-    glGenFramebuffers(1, &fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
-    if (withDepth) glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-}
-}  // namespace
-
-HeadsTarget::~HeadsTarget() { release(); }
-
-void HeadsTarget::release() {
-    for (unsigned* f : {&msaaFbo_, &fbo_})
-        if (*f) glDeleteFramebuffers(1, f);
-    for (unsigned* r : {&msaaColour_, &msaaDepth_, &colour_, &depth_})
-        if (*r) glDeleteRenderbuffers(1, r);
-    msaaFbo_ = msaaColour_ = msaaDepth_ = fbo_ = colour_ = depth_ = 0;
-    width_ = height_ = 0;
-    samples_ = -1;
-    valid_ = false;
-}
-
 void HeadsTarget::begin(int width, int height, int samples, std::vector<float> key, const glm::vec3& background) {
-    if (width != width_ || height != height_ || samples != samples_) {
-        release();
-        width_ = width;
-        height_ = height;
-        samples_ = samples;
-        // Single-sampled: the picture is drawn straight into the kept framebuffer, with depth.
-        makeTarget(width, height, 0, fbo_, colour_, depth_, samples == 0);
-        if (samples > 0) makeTarget(width, height, samples, msaaFbo_, msaaColour_, msaaDepth_, true);
+    if (!target_ || target_->width() != width || target_->height() != height || samples_ != samples) {
+        target_.reset();
+        samples_ = samples;  // the old buffers go before the new ones are made
+        target_ = std::make_unique<render::OffscreenTarget>(width, height, samples);
     }
     key_ = std::move(key);
     valid_ = false;
-    glBindFramebuffer(GL_FRAMEBUFFER, samples_ > 0 ? msaaFbo_ : fbo_);
-    glViewport(0, 0, width, height);
-    glClearColor(background.r, background.g, background.b, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    target_->begin(background);
 }
 
-void HeadsTarget::finish() {
-    if (samples_ > 0) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_);
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_);
-        glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    }
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+void HeadsTarget::finish(const std::vector<render::Viewport>& boxes) {
+    target_->resolve(boxes);
     valid_ = true;
 }
 
 void HeadsTarget::present(const render::Viewport& area, int fbHeight, unsigned destination) const {
     if (!valid_) return;
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, target_->resolvedFramebuffer());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination);
+    const int w = target_->width(), h = target_->height();
     const int y0 = fbHeight - area.y - area.height;
-    glBlitFramebuffer(0, 0, width_, height_, area.x, y0, area.x + width_, y0 + height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(0, 0, w, h, area.x, y0, area.x + w, y0 + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

@@ -42,6 +42,7 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         const float* projection = glm::value_ptr(h.camera.projection);
         p.key.insert(p.key.end(), view, view + 16);
         p.key.insert(p.key.end(), projection, projection + 16);
+        p.boxes.push_back(render::headScreenRect(model_, h.camera, h.pose.rotvec, h.viewport));
         p.heads.push_back(h);
         p.labels.push_back({shown[i]->clip.name, h.viewport});
     }

@@ -26,6 +26,7 @@ public:
     struct Picture {
         std::vector<render::HeadInstance> heads;
         std::vector<LabelledViewport> labels;
+        std::vector<render::Viewport> boxes;  // per head: where its pixels can be (headScreenRect)
         std::vector<float> key;  // every number the picture depends on: equal keys, equal pictures
     };
     Picture layout(const AppState& app, double t, const render::Viewport& area) const;

@@ -77,15 +77,12 @@ int runGui(const Options& o) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
-    ImGui::StyleColorsDark();
+    applyStyle();
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
 
     AppState app;
-    app.msaa = o.msaa;
-    const char* glRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    const std::string rendererName = glRenderer ? glRenderer : "";
-    app.softwareGl = rendererName.find("llvmpipe") != std::string::npos || rendererName.find("softpipe") != std::string::npos;
+    app.msaa = MsaaPolicy(o.msaa, o.minFps);
     glfwSetWindowUserPointer(window, &app);
     glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
         auto* a = static_cast<AppState*>(glfwGetWindowUserPointer(w));
@@ -99,6 +96,7 @@ int runGui(const Options& o) {
     bool alphaAsked = o.alpha < 0;
     std::optional<std::chrono::steady_clock::time_point> countingSince;
     const auto started = std::chrono::steady_clock::now();
+    auto lastFrame = started;
     int exitCode = 0;
     for (long frame = 1; !glfwWindowShouldClose(window);) {
         glfwPollEvents();
@@ -151,6 +149,9 @@ int runGui(const Options& o) {
             break;
         }
         glfwSwapBuffers(window);
+        const auto now = std::chrono::steady_clock::now();
+        app.msaa.frameDone(std::chrono::duration<double>(now - lastFrame).count(), app.clock->playing());
+        lastFrame = now;
     }
     heads.reset();  // GL objects go before the context
     headsTarget.reset();

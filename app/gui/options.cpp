@@ -9,15 +9,16 @@ namespace headmotion::gui {
 
 const char* const kUsage =
     "usage: headmotion-gui [--experiment DIR] [--audio A.wav] [--motion NAME=R.csv ...] [--head H.glb] [--lod R]\n"
-    "                      [--msaa auto|0|4]\n"
+    "                      [--msaa auto|0|4 [--min-fps F]]\n"
     "                      [--size WxH] [--play] [--frames N [--screenshot P.png]] [--seconds S] [--wait]\n"
     "                      [--take A.wav:M.bvh [--out DIR] [--split S] [--quick] [--config C.json]]\n"
     "                      [--alpha A [--epochs N]] [--threads N] [--benchmark SECONDS]\n"
     "  --experiment DIR   a finished `headmotion experiment` folder: ground truth and every prediction of the test split\n"
     "  --audio A.wav      the take's audio when DIR/config.json names none (the jaw follows its energy)\n"
     "  --motion NAME=R.csv  one more head (time,rx,ry,rz at 100 Hz); the first track is the reference\n"
-    "  --msaa M           the heads' multisampling: 4, 0, or auto (default: 4x, but none while playing\n"
-    "                     several heads on a software renderer such as llvmpipe; a paused picture is 4x)\n"
+    "  --msaa M           the heads' multisampling: 4, 0, or auto (default: 4x, but while playing none\n"
+    "                     once 4x falls under --min-fps frames/s, default 30, as on llvmpipe with several\n"
+    "                     heads; a paused picture is 4x)\n"
     "  --frames N         run N frames and exit 0; with --screenshot, save the last one as PNG\n"
     "  --seconds S        like --frames, but run S seconds of wall time (playback plays S seconds)\n"
     "  --wait             with --frames/--seconds: start counting once the experiment and any retraining are done\n"
@@ -86,6 +87,9 @@ Options parseOptions(int argc, char** argv, bool& help) {
             if (m == "auto") o.msaa = -1;
             else if (m == "0" || m == "4") o.msaa = m == "4" ? 4 : 0;
             else throw UsageError("headmotion-gui: --msaa is auto, 0 or 4, got '" + m + "'");
+        } else if (a == "--min-fps") {
+            o.minFps = number(i);
+            if (!(o.minFps > 0 && o.minFps <= 1e6)) throw UsageError("headmotion-gui: --min-fps needs frames per second, more than 0");
         } else if (a == "--lod") {
             o.lod = number(i);
             if (!(o.lod > 0 && o.lod <= 1)) throw UsageError("headmotion-gui: --lod is a triangle ratio in (0, 1]");

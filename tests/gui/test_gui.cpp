@@ -162,24 +162,27 @@ TEST(Gui, ScreenshotOfAnExperimentShowsEveryHead) {
     expectEveryHeadDrawn(png, heads, 1280, 720);
 }
 
-// --msaa 4 smooths the heads' edges (more distinct colours along them), --msaa 0 does not, and
-// auto, with several heads playing on llvmpipe (--frames plays), draws them single-sampled.
-TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhilePlaying) {
+// --msaa 4 smooths the heads' edges (more distinct colours along them), --msaa 0 does not;
+// auto drops 4x while playing when the frames fall under --min-fps (an unreachable 1e6 here)
+// and keeps it when they do not (0.01).
+TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhenPlaybackFallsBehind) {
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
     TempDir dir;
     writeExperiment(dir);
     std::map<std::string, Picture> pics;
-    for (const std::string m : {"0", "4", "auto"}) {
-        const std::string png = dir.file("msaa-" + m + ".png");
+    for (const std::string m : {"0", "4", "auto --min-fps 1e6", "auto --min-fps 0.01"}) {
+        const std::string png = dir.file("msaa-" + std::to_string(pics.size()) + ".png");
         const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
-                                       " --size 640x360 --msaa " + m + " --frames 10 --screenshot " + shellQuote(png));
+                                       " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
         ASSERT_EQ(r.exitCode, 0) << m << r.out << r.err;
         pics[m] = readPicture(png);
     }
     const double none = double(distinctColours(pics["0"])), four = double(distinctColours(pics["4"]));
-    const double automatic = double(distinctColours(pics["auto"]));
+    const double behind = double(distinctColours(pics["auto --min-fps 1e6"]));
+    const double keepingUp = double(distinctColours(pics["auto --min-fps 0.01"]));
     EXPECT_GT(four, none + 200) << "no smoother edges with --msaa 4";
-    EXPECT_LT(std::fabs(automatic - none), std::fabs(automatic - four)) << none << " / " << automatic << " / " << four;
+    EXPECT_LT(std::fabs(behind - none), std::fabs(behind - four)) << none << " / " << behind << " / " << four;
+    EXPECT_LT(std::fabs(keepingUp - four), std::fabs(keepingUp - none)) << none << " / " << keepingUp << " / " << four;
 }
 
 // The same UI code drawn headless (OSMesa) by the CLI, no X server involved.
@@ -360,4 +363,7 @@ TEST(Gui, BadCommandLineExitsTwo) {
     const CommandResult m = run(shellQuote(HEADMOTION_GUI) + " --msaa 8");
     EXPECT_EQ(m.exitCode, 2);
     EXPECT_NE(m.err.find("--msaa is auto, 0 or 4, got '8'"), std::string::npos) << m.err;
+    const CommandResult f = run(shellQuote(HEADMOTION_GUI) + " --min-fps 0");
+    EXPECT_EQ(f.exitCode, 2);
+    EXPECT_NE(f.err.find("--min-fps needs frames per second"), std::string::npos) << f.err;
 }
