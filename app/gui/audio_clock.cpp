@@ -1,6 +1,9 @@
 // The PortAudio clock: the take's audio on the default output device; time() is the time of the
 // sample leaving the DAC now (the last callback's first frame and its DAC time, advanced by the
 // stream clock), so the heads follow what is heard, not what was last handed to the device.
+// After a seek (and at play) it holds at the new position until that sample is heard.
+// (bench/av_sync.sh measures it against JACK: before the hold, the DAC time was clamped away and
+// the heads ran a device latency, 42 ms there, ahead of the sound.)
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -60,19 +63,23 @@ public:
         frame_ = f;
         pendingSeek_ = f;  // the callback may be running: it picks this up on its next buffer
         std::lock_guard<std::mutex> lock(timing_);
-        heardFrame_ = f;
+        heardFrame_ = holdFrame_ = f;
         heardAt_ = stream_ ? Pa_GetStreamTime(stream_) : 0;
+        holdUntil_ = kForever;  // until the callback says when frame f is heard
     }
     double time() const override {
         if (!playing_) return double(frame_.load()) / audio_.rate;
-        long f;
-        double at;
+        long f, hold;
+        double at, holdUntil;
         {
             std::lock_guard<std::mutex> lock(timing_);
             f = heardFrame_;
             at = heardAt_;
+            hold = holdFrame_;
+            holdUntil = holdUntil_;
         }
-        const double t = double(f) / audio_.rate + std::max(0.0, Pa_GetStreamTime(stream_) - at);
+        const double now = Pa_GetStreamTime(stream_);
+        const double t = now < holdUntil ? double(hold) / audio_.rate : double(f) / audio_.rate + (now - at);
         std::lock_guard<std::mutex> lock(loopMutex_);
         return loop_.wrap(t);
     }
@@ -101,11 +108,17 @@ private:
         }
         long f = frame_.load();
         const long sought = pendingSeek_.exchange(-1);
-        if (sought >= 0) f = sought;
+        if (sought >= 0) {
+            f = sought;
+            seekHeardAt_ = dacTime;
+            seekToReport_ = true;
+        }
         if (f >= loopTo_ || f < loopFrom_) f = loopFrom_;
         if (timing_.try_lock()) {  // never block the audio thread
             heardFrame_ = f;
             heardAt_ = dacTime;
+            if (seekToReport_) holdUntil_ = seekHeardAt_;
+            seekToReport_ = false;
             timing_.unlock();
         }
         const long total = long(audio_.frames());
@@ -127,8 +140,13 @@ private:
     std::atomic<long> frame_{0}, pendingSeek_{-1};
     std::atomic<long> loopFrom_{0}, loopTo_{0};
     mutable std::mutex timing_, loopMutex_;
-    long heardFrame_ = 0;
+    static constexpr double kForever = 1e300;
+    long heardFrame_ = 0;  // the first frame of the last buffer filled, heard at heardAt_ (stream time)
     double heardAt_ = 0;
+    long holdFrame_ = 0;   // the last seek: time() stays there until holdUntil_
+    double holdUntil_ = 0;
+    double seekHeardAt_ = 0;     // audio thread only: the sought frame's DAC time, not yet published
+    bool seekToReport_ = false;  // audio thread only
 };
 
 }  // namespace
