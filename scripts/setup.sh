@@ -16,6 +16,7 @@ packages=(
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
   libglfw3-dev libimgui-dev xvfb xauth
   portaudio19-dev
+  jackd2 libjack-jackd2-dev libasound2-plugins
   chromium chromium-driver
 )
 

@@ -50,4 +50,10 @@ if(HEADMOTION_TESTS)
   add_dependencies(test_app_state headmotion)
   set_target_properties(test_app_state PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_app_state DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+  # Sync with a sound server that plays in real time (JACK's dummy driver through ALSA, as a
+  # sound card would be reached): see the script.
+  add_test(NAME Gui.HeadsFollowTheSoundAJackServerPlays COMMAND bash ${CMAKE_SOURCE_DIR}/bench/av_sync.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(Gui.HeadsFollowTheSoundAJackServerPlays PROPERTIES
+    ENVIRONMENT BENCH_NO_INSTALL=1 SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
 endif()

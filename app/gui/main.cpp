@@ -6,6 +6,7 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gl.h"  // before GLFW, so it does not include an older GL header first
 #include <GLFW/glfw3.h>
@@ -16,6 +17,7 @@
 #include "app_state.h"
 #include "benchmark_meter.h"
 #include "headmotion/error.h"
+#include "headmotion/table.h"
 #include "frame.h"
 #include "options.h"
 #include "panels.h"
@@ -97,6 +99,11 @@ int runGui(const Options& o) {
     std::optional<std::chrono::steady_clock::time_point> countingSince;
     const auto started = std::chrono::steady_clock::now();
     auto lastFrame = started;
+    struct ClockSample {
+        long long sampledUs, swappedUs;  // when the playhead was read, when its picture was swapped in
+        double playhead;
+    };
+    std::vector<ClockSample> clockLog;  // --clock-log
     int exitCode = 0;
     for (long frame = 1; !glfwWindowShouldClose(window);) {
         glfwPollEvents();
@@ -121,6 +128,7 @@ int runGui(const Options& o) {
         const ImVec2 windowSize = ImGui::GetIO().DisplaySize;
         const float pixelScale = windowSize.x > 0 ? float(fbWidth) / windowSize.x : 1.0f;
         const double t = app.clock->time();
+        const auto sampledAt = std::chrono::steady_clock::now();
         const std::vector<LabelledViewport> drawn = drawFrame(app, t, heads.get(), *headsTarget, fbWidth, fbHeight, pixelScale);
 
         ImGui::Render();
@@ -150,8 +158,25 @@ int runGui(const Options& o) {
         }
         glfwSwapBuffers(window);
         const auto now = std::chrono::steady_clock::now();
+        if (!o.clockLog.empty() && counting) {
+            auto us = [](std::chrono::steady_clock::time_point p) {
+                return (long long)std::chrono::duration_cast<std::chrono::microseconds>(p.time_since_epoch()).count();
+            };
+            clockLog.push_back({us(sampledAt), us(now), t});
+        }
         app.msaa.frameDone(std::chrono::duration<double>(now - lastFrame).count(), app.clock->playing());
         lastFrame = now;
+    }
+    if (!o.clockLog.empty()) {
+        // steady_clock is CLOCK_MONOTONIC here, the clock JACK's frame times are in.
+        writeFileAtomically(o.clockLog, [&](std::ostream& out) {
+            out << "sampled_us,swapped_us,playhead\n";
+            char line[80];
+            for (const ClockSample& c : clockLog) {
+                std::snprintf(line, sizeof line, "%lld,%lld,%.6f\n", c.sampledUs, c.swappedUs, c.playhead);
+                out << line;
+            }
+        });
     }
     heads.reset();  // GL objects go before the context
     headsTarget.reset();

@@ -12,7 +12,7 @@ const char* const kUsage =
     "                      [--msaa auto|0|4 [--min-fps F]]\n"
     "                      [--size WxH] [--play] [--frames N [--screenshot P.png]] [--seconds S] [--wait]\n"
     "                      [--take A.wav:M.bvh [--out DIR] [--split S] [--quick] [--config C.json]]\n"
-    "                      [--alpha A [--epochs N]] [--threads N] [--benchmark SECONDS]\n"
+    "                      [--alpha A [--epochs N]] [--threads N] [--benchmark SECONDS] [--clock-log P.csv]\n"
     "  --experiment DIR   a finished `headmotion experiment` folder: ground truth and every prediction of the test split\n"
     "  --audio A.wav      the take's audio when DIR/config.json names none (the jaw follows its energy)\n"
     "  --motion NAME=R.csv  one more head (time,rx,ry,rz at 100 Hz); the first track is the reference\n"
@@ -27,6 +27,8 @@ const char* const kUsage =
     "  --alpha A          retrain the CCCAE and its regressor for alpha A (--epochs N, default 10) once loaded\n"
     "  --threads N        threads for retraining (default 1: the other core draws the window)\n"
     "  --benchmark S      loop playback for S seconds; print frames/s and resident memory every minute\n"
+    "  --clock-log P.csv  at exit, per frame: when the playhead was read and when the frame was swapped in\n"
+    "                     (monotonic clock, us) and the playhead (s), for bench/av_sync.sh\n"
     "keys: space play/pause, left/right seek 1 s (shift: 5 s), L loop the timeline selection; drag on the\n"
     "timeline selects, a click seeks; mouse drag on the heads orbits, wheel zooms; drop files on the window\n";
 
@@ -51,6 +53,7 @@ Options parseOptions(int argc, char** argv, bool& help) {
         else if (a == "--audio") o.audio = value(i);
         else if (a == "--head") o.head = value(i);
         else if (a == "--screenshot") o.screenshot = value(i);
+        else if (a == "--clock-log") o.clockLog = value(i);
         else if (a == "--play") o.play = true;
         else if (a == "--quick") o.quick = true;
         else if (a == "--wait") o.wait = true;

@@ -7,6 +7,7 @@ namespace headmotion::gui {
 
 struct Options {
     std::string experiment, audio, head, screenshot;
+    std::string clockLog;       // CSV per frame: when the playhead was read and swapped in (monotonic us), playhead
     std::vector<std::pair<std::string, std::string>> motions;  // name, file
     long frames = 0;            // > 0: run this many frames, then exit (with --screenshot: save it)
     int width = 1600, height = 900;
