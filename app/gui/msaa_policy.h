@@ -1,7 +1,7 @@
 // The heads' multisampling, frame by frame. Forced (--msaa 0 or 4) it is that. In auto it is
 // 4x MSAA unless, while playing, the frames drawn with it come slower than `minFps`: then the
 // heads are single-sampled until playback stops, and the paused picture is drawn with 4x again.
-// (llvmpipe, 4 heads at 1600x900 on 2 cores: about 28 frames/s with 4x, 45 without; a GPU
+// (llvmpipe, 4 heads at 1600x900 on 2 cores: 26 frames/s with 4x, 44 without; a GPU
 // keeps 4x.) GL-free.
 //
 //   MsaaPolicy msaa(-1, 30.0);
