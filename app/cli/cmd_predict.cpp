@@ -7,15 +7,17 @@
 #include "headmotion/error.h"
 #include "headmotion/features.h"
 #include "headmotion/models.h"
-#include "headmotion/table.h"
+#include "headmotion/motion_csv.h"
+#include "headmotion/systems.h"
 #include "headmotion/vad.h"
 
 namespace headmotion::cli {
 
 static int runPredict(const Args& args) {
     const std::string system = args.get("system");
-    if (system != "mfcc" && system != "ae" && system != "cccae")
-        throw UsageError("headmotion predict: --system must be mfcc, ae or cccae");
+    const SystemInfo* info = findSystem(system);
+    if (!info || info->postfiltered)
+        throw UsageError("headmotion predict: --system must be one of " + systemIdList(false) + " (--postfilter adds the post-filter)");
     const std::string dir = args.get("models"), audioPath = args.get("audio"), out = args.get("out");
     const long threads = args.integer("threads", 0);
     const ModelSet models = loadModels(dir);
@@ -30,17 +32,17 @@ static int runPredict(const Args& args) {
     const SpeechAudio audio = loadSpeech(audioPath);
     const Eigen::MatrixXf motion = predictMotion(models, system, audio.analysis, args.has("postfilter"), int(threads));
     const std::vector<uint8_t> speaking = voiceActivity(audio.analysis, vad);
-    Table t;
-    t.columns = {"time", "rx", "ry", "rz", "speaking"};
-    t.rows.resize(motion.cols(), 5);
+    MotionCsv t;
+    t.rotvec = motion.cast<double>();
+    t.hasSpeaking = true;
     for (Eigen::Index i = 0; i < motion.cols(); ++i) {
-        t.rows(i, 0) = double(i) / kFrameRate;
-        t.rows.block(i, 1, 1, 3) = motion.col(i).cast<double>().transpose();
-        t.rows(i, 4) = i < Eigen::Index(speaking.size()) && speaking[std::size_t(i)] ? 1 : 0;
+        t.time.push_back(double(i) / kFrameRate);
+        t.speaking.push_back(i < Eigen::Index(speaking.size()) && speaking[std::size_t(i)] ? 1 : 0);
     }
-    writeTable(out, t);
-    std::fprintf(stderr, "predict: %s, %lld frames (%.2f s) with M_%s%s -> %s\n", audioPath.c_str(), (long long)motion.cols(),
-                 double(motion.cols()) / kFrameRate, system.c_str(), args.has("postfilter") ? " + post-filter" : "", out.c_str());
+    t.take.assign(t.time.size(), 0);
+    writeMotionCsv(out, t);
+    std::fprintf(stderr, "predict: %s, %lld frames (%.2f s) with %s -> %s\n", audioPath.c_str(), (long long)motion.cols(),
+                 double(motion.cols()) / kFrameRate, systemLabel(systemId(system, args.has("postfilter"))).c_str(), out.c_str());
     return 0;
 }
 
@@ -49,7 +51,7 @@ Command predictCommand() {
              "Head motion (time,rx,ry,rz,speaking; radians, 100 Hz) for any audio, from the models an\n"
              "`experiment` saved in DIR/models. No motion capture needed.",
              {{"models", "DIR", "the models folder of an experiment (DIR/models)"},
-              {"system", "S", "mfcc | ae | cccae"},
+              {"system", "S", "mfcc | ae | cccae (systems.h)"},
               {"postfilter", "", "apply the post-filter (denoising autoencoder over 50-frame windows)"},
               {"audio", "A", "audio file (any format libsndfile reads)"},
               {"threads", "N", "threads (default 0 = all cores)"},

@@ -8,7 +8,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "headmotion/error.h"
-#include "headmotion/table.h"
+#include "headmotion/motion_csv.h"
 
 namespace headmotion::render {
 
@@ -64,30 +64,14 @@ glm::vec3 MotionClip::sample(double t) const {
 }
 
 MotionClip readMotionClip(const std::string& name, const std::string& path) {
-    const Table table = readCsv(path);
+    const MotionCsv m = readMotionCsv(path);
+    if (takesOf(m).size() > 1)
+        failInput(path, "", "holds rows of several takes; give one take's rows (headmotion render --experiment DIR --take K does)");
     MotionClip clip;
     clip.name = name;
     clip.path = path;
-    if (table.columns.size() < 4) failInput(path, "", "needs columns time,rx,ry,rz; has " + std::to_string(table.columns.size()));
-    auto column = [&](const std::string& want, int fallback) {
-        for (std::size_t c = 0; c < table.columns.size(); ++c)
-            if (table.columns[c] == want) return int(c);
-        return fallback;
-    };
-    const int ct = column("time", 0), cx = column("rx", 1), cy = column("ry", 2), cz = column("rz", 3);
-    const Eigen::Index rows = table.rows.rows();
-    if (rows == 0) failInput(path, "", "no motion rows");
-    for (Eigen::Index i = 0; i < rows; ++i) {
-        const double t = table.rows(i, ct);
-        const glm::dvec3 r(table.rows(i, cx), table.rows(i, cy), table.rows(i, cz));
-        const char* names[4] = {"time", "rx", "ry", "rz"};
-        const double vals[4] = {t, r.x, r.y, r.z};
-        for (int k = 0; k < 4; ++k)
-            if (!std::isfinite(vals[k])) failInput(path, atFrame(long(i)), std::string(names[k]) + " is " + (std::isnan(vals[k]) ? "NaN" : "infinite"));
-        if (!clip.times.empty() && t <= clip.times.back()) failInput(path, atFrame(long(i)), "time " + std::to_string(t) + " does not increase");
-        clip.times.push_back(t);
-        clip.rotvecs.push_back(glm::vec3(r));
-    }
+    clip.times = m.time;
+    for (Eigen::Index i = 0; i < m.rows(); ++i) clip.rotvecs.push_back(glm::vec3(glm::dvec3(m.rotvec(0, i), m.rotvec(1, i), m.rotvec(2, i))));
     return clip;
 }
 

@@ -31,9 +31,8 @@ struct MotionClip {
     glm::vec3 sample(double t) const;
 };
 
-// Reads a CSV with a header (time, then rx, ry, rz by name or as columns 2-4; more columns are
-// ignored). InputError naming the file and frame for NaN/Inf, too few columns, time not
-// increasing, an empty table.
+// Reads a head-motion CSV of one take (motion_csv.h: time, rx, ry, rz by name; other columns
+// ignored); its errors, and one for rows of several takes.
 MotionClip readMotionClip(const std::string& name, const std::string& path);
 
 }  // namespace headmotion::render

@@ -106,6 +106,18 @@ struct LocalCcaSummary {
 LocalCcaSummary localCcaSummary(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask,
                                 const MetricOptions& options = {});
 
+// Table 2's scores of one prediction against the ground truth over the masked frames: NMSE
+// (mean over the axes), local CCA with its bootstrap interval, and the global CCA (first
+// canonical correlation over all masked frames, ridge options.reg; NaN under 8 frames).
+// Every part that shows these numbers (report, viewer, alpha sweep) computes them here.
+struct PredictionScore {
+    double nmse = 0, localCca = 0, low = 0, high = 0, globalCca = 0;
+    int windows = 0;
+    LocalCcaSummary local;
+};
+PredictionScore scorePrediction(const Eigen::MatrixXd& prediction, const Eigen::MatrixXd& truth, const FrameMask& mask,
+                                const MetricOptions& options);
+
 // Column t of the result is column (t − shift) mod N of `track`.
 Eigen::MatrixXd circularShift(const Eigen::MatrixXd& track, long shift);
 

@@ -169,8 +169,6 @@ void saveModels(const std::string& dir, const ModelSet& models);
 // Loads what is there; InputError naming the file for anything missing, truncated or corrupt.
 ModelSet loadModels(const std::string& dir);
 
-// The systems, in report order, and their feature: mfcc → MFCC-39, ae → W_AE, cccae → W_CCCAE.
-const std::vector<std::string>& systemNames();
 // The input features of `system` for a take (mono 4 kHz): mfcc39, or the embedder's bottleneck.
 Eigen::MatrixXf systemFeatures(const ModelSet& models, const std::string& system, const Signal& mono4k, int threads = 1);
 // Features → regression → (optional) post-filter: 3 × frames radians at 100 Hz.

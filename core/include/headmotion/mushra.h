@@ -58,6 +58,8 @@
 #include <string>
 #include <vector>
 
+#include "headmotion/experiment_dir.h"
+
 namespace headmotion::mushra {
 
 // ---- the experiment folder --------------------------------------------------------------------
@@ -72,26 +74,19 @@ struct Track {
     std::size_t size() const { return time.size(); }
 };
 
-// What mushra needs from `headmotion experiment --out DIR`.
+// What mushra needs from `headmotion experiment --out DIR` (read through experiment_dir.h).
 struct ExperimentInfo {
     std::string dir;
-    std::map<int, std::string> audio;  // take -> audio file (config.json "takes", else log.txt)
+    ExperimentFolder folder;
+    std::map<int, std::string> audio;  // take -> audio file (as recorded, or the override)
     double alpha = 1.0;                // config.json cccae.alpha
-    // split -> take -> start second of that take's piece, for rows after a split's first
-    // take (config.json "pieces"; 0 for whole-take splits); see readTrack.
-    std::map<std::string, std::map<int, double>> pieceStarts;
     Track testTruth;                   // groundtruth_test.csv
-    std::vector<Track> allTruth;       // groundtruth_{train,valid,test}.csv that exist
+    std::vector<Track> allTruth;       // every split's ground truth
+    Track prediction(const std::string& system) const;  // predictions/<system>_test.csv
 };
 // Reads DIR; InputError naming the file for anything missing or malformed. `audioOverride`
 // (take -> path) wins over what the folder records.
 ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::string>& audioOverride = {});
-// Reads one track; rows of a take after the first block are placed with `pieceStarts`
-// (take -> start second of its piece) when given.
-// The experiment writes one time axis running on across a split's pieces, so the first take's
-// rows carry take-local times and later takes' rows are placed at pieceStarts[take] (InputError
-// naming the line when a later take has no entry).
-Track readTrack(const std::string& path, const std::map<int, double>& pieceStarts = {});
 // Rows of several tracks (e.g. every split's ground truth) sorted by take and time, duplicates
 // dropped; `path` lists the sources.
 Track mergeTracks(const std::vector<Track>& tracks);

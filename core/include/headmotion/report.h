@@ -27,8 +27,9 @@ struct Table1Row {
 
 // Table 2: a system's prediction against the ground truth.
 struct Table2Row {
-    std::string system;    // "mfcc", "ae", "cccae", "mfcc_pf", …
+    std::string system;    // an id of systems.h: "mfcc", "ae", "cccae", "mfcc_pf", …
     std::string split;
+    int take = -1;         // the take's index (config.json) for a per-take row; -1 pooled
     double nmse = 0;
     double localCca = 0, low = 0, high = 0;
     double globalCca = 0;  // first canonical correlation over all evaluated frames

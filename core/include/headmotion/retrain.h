@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "headmotion/config.h"
+#include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
 
@@ -53,16 +54,11 @@ struct RetrainData {
     std::vector<std::string> audio;  // per take
 };
 
-// The audio file of each take (index = take), resolved against `dir`; InputError naming
-// config.json and log.txt when neither names them.
-std::vector<std::string> experimentTakeAudio(const std::string& dir);
-// The pieces of every split; `audio` overrides experimentTakeAudio(dir) when not empty.
-// InputError naming the file for a missing/corrupt ground truth or audio, or audio too short
-// for the motion it should cover.
-RetrainData loadRetrainData(const std::string& dir, const std::vector<std::string>& audio = {});
-
-// "train" → 0, "valid" → 1, "test" → 2 (std::invalid_argument otherwise).
-int splitIndex(const std::string& split);
+// The pieces of every split from the folder, with each take's waveform frames;
+// `audio` (index = take, "" = as recorded) overrides the takes' recorded audio. InputError
+// naming the file for a missing/corrupt ground truth or audio, or audio too short for the
+// motion it should cover.
+RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<std::string>& audio = {});
 
 struct RetrainSnapshot {
     double alpha = 0;

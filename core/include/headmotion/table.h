@@ -14,6 +14,11 @@ namespace headmotion {
 struct Table {
     std::vector<std::string> columns;
     Eigen::MatrixXd rows;  // rows.cols() == columns.size()
+    std::vector<long> lines;  // readCsv/parseCsv: the file line of each row (for messages)
+    // The index of a named column, -1 when absent.
+    long column(const std::string& name) const;
+    // "<line N>" of row r for messages (row + 2 when the table did not come from a file).
+    long lineOf(Eigen::Index row) const { return std::size_t(row) < lines.size() ? lines[std::size_t(row)] : long(row) + 2; }
 };
 
 // Writes `table` to `path`: NumPy .npy (float64, shape rows×columns) when the path ends in
@@ -26,6 +31,17 @@ void writeTable(const std::string& path, const Table& table);
 Table readCsv(const std::string& path);
 // The same on text in memory; `name` stands for the file in error messages (and fuzzing).
 Table parseCsv(const std::string& text, const std::string& name);
+
+// A CSV whose fields are kept as text (tables with names in them: table2.csv, ...); the same
+// syntax and errors as readCsv, every row with the header's field count.
+struct TextTable {
+    std::vector<std::string> columns;
+    std::vector<std::vector<std::string>> rows;
+    std::vector<long> lines;  // the file line of each row
+    long column(const std::string& name) const;
+};
+TextTable readTextCsv(const std::string& path);
+TextTable parseTextCsv(const std::string& text, const std::string& name);
 
 // Reads a .npy file written by writeTable (float64 or float32, 1-D or 2-D, C order).
 Eigen::MatrixXd readNpy(const std::string& path);

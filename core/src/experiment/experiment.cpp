@@ -8,16 +8,21 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <unistd.h>
 
 #include "headmotion/audio.h"
 #include "headmotion/cca.h"
 #include "headmotion/error.h"
+#include "headmotion/experiment_dir.h"
+#include "headmotion/seed.h"
+#include "headmotion/systems.h"
 #include "headmotion/features.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
 #include "headmotion/motion.h"
+#include "headmotion/motion_csv.h"
 #include "headmotion/table.h"
 #include "headmotion/vad.h"
 
@@ -125,8 +130,6 @@ void validateSplit(const SplitSpec& split, int takes) {
 
 namespace {
 
-const char* kSplits[3] = {"train", "valid", "test"};
-
 struct Piece {
     int take = 0;
     int split = 0;  // 0 train, 1 valid, 2 test
@@ -136,13 +139,6 @@ struct Piece {
     FrameMask speaking;
     Eigen::Index frames() const { return motion.cols(); }
 };
-
-uint64_t seedFor(uint64_t base, uint64_t tag) {
-    uint64_t z = base * 0x9E3779B97F4A7C15ull + tag * 0xBF58476D1CE4E5B9ull + 0x94D049BB133111EBull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
 
 std::string fmt(double v, int digits = 3) {
     if (!std::isfinite(v)) return "nan";
@@ -254,66 +250,88 @@ private:
             if (p.split == split) m.insert(m.end(), p.speaking.begin(), p.speaking.end());
         return m;
     }
-    std::vector<double> times(int split) const {
-        std::vector<double> t;
-        double offset = -1;
+    // A split's track as the folder holds it: every piece's rows, take-local times.
+    void writeSplitCsv(const std::string& path, int split, const Eigen::MatrixXd& motion) const {
+        MotionCsv m;
+        m.rotvec = motion;
+        m.speaking = concatMask(split);
+        m.hasSpeaking = m.hasTake = true;
+        for (const auto& p : pieces_)
+            if (p.split == split)
+                for (Eigen::Index i = 0; i < p.frames(); ++i) {
+                    m.time.push_back(double(p.start + i) / kMotionRate);
+                    m.take.push_back(p.take);
+                }
+        writeMotionCsv(path, m);
+    }
+    ExperimentRecord record() const {
+        ExperimentRecord r;
+        r.config = cfg_;
+        r.commandLine = opt_.commandLine;
+        r.split = opt_.split.text;
+        for (const auto& t : opt_.takes)
+            r.takes.push_back({fs::absolute(t.audio).lexically_normal().string(), fs::absolute(t.motion).lexically_normal().string(),
+                               t.segments.empty() ? "" : fs::absolute(t.segments).lexically_normal().string()});
+        for (int split = 0; split < kSplitCount; ++split)
+            for (const auto& p : pieces_)
+                if (p.split == split) r.pieces.push_back({p.split, p.take, p.start, p.frames()});
+        return r;
+    }
+    // The columns of the split's concatenated frames that belong to `take`.
+    std::vector<Eigen::Index> columnsOfTake(int split, int take) const {
+        std::vector<Eigen::Index> cols;
+        Eigen::Index j = 0;
         for (const auto& p : pieces_)
             if (p.split == split) {
-                if (offset < 0) offset = double(p.start) / kMotionRate;
-                for (Eigen::Index i = 0; i < p.frames(); ++i) t.push_back(offset + double(i) / kMotionRate);
-                offset += double(p.frames()) / kMotionRate;
+                for (Eigen::Index i = 0; i < p.frames(); ++i, ++j)
+                    if (p.take == take) cols.push_back(j);
             }
-        return t;
+        return cols;
     }
-    std::vector<double> takeColumn(int split) const {
-        std::vector<double> t;
-        for (const auto& p : pieces_)
-            if (p.split == split) t.insert(t.end(), std::size_t(p.frames()), double(p.take));
-        return t;
-    }
-    void writeMotionCsv(const std::string& path, int split, const Eigen::MatrixXd& motion) const {
-        const auto t = times(split);
-        const auto take = takeColumn(split);
-        const FrameMask m = concatMask(split);
-        Table table;
-        table.columns = {"time", "rx", "ry", "rz", "speaking", "take"};
-        table.rows.resize(motion.cols(), 6);
-        for (Eigen::Index i = 0; i < motion.cols(); ++i) {
-            table.rows(i, 0) = t[std::size_t(i)];
-            table.rows.block(i, 1, 1, 3) = motion.col(i).transpose();
-            table.rows(i, 4) = m[std::size_t(i)] ? 1 : 0;
-            table.rows(i, 5) = take[std::size_t(i)];
+    // The chance distribution of a split (take -1) or of one take in it, computed once; nullptr
+    // (and a log line) when the stretch is too short for shifts that avoid the window.
+    std::map<std::pair<int, int>, ChanceDistribution> chance_;
+    const ChanceDistribution* chance(int split, int take, const Eigen::MatrixXd& truth, const FrameMask& mask) {
+        const auto key = std::make_pair(split, take);
+        if (auto it = chance_.find(key); it != chance_.end()) return &it->second;
+        const std::string what = std::string(splitName(split)) + (take >= 0 ? " take " + std::to_string(take) : "");
+        ChanceRow row;
+        row.split = splitName(split);
+        try {
+            const ChanceDistribution d = chanceDistribution(truth, mask, cfg_.metrics);
+            row.mean = d.mean;
+            row.p95 = d.p95;
+            row.shifts = d.shifts;
+            row.values = d.values;
+            if (take < 0) {
+                res_.chance.push_back(row);
+                log("chance " + what + ": mean " + fmt(d.mean) + ", 95th percentile " + fmt(d.p95) + " over " + std::to_string(d.values.size()) + " shifts");
+            }
+            return &chance_.emplace(key, d).first->second;
+        } catch (const InputError& e) {
+            if (take < 0) {
+                row.mean = row.p95 = std::numeric_limits<double>::quiet_NaN();
+                res_.chance.push_back(row);
+            }
+            log("chance distribution for " + what + ": " + e.what());
+            return nullptr;
         }
-        writeTable(path, table);
     }
-    // config.json: every setting, plus "data": the takes as given and where each split piece
-    // lies in its take (start/end in take seconds; first_time = the CSVs' time of its first row).
-    std::string recordedConfigJson() const {
-        nlohmann::ordered_json j = nlohmann::ordered_json::parse(configJson(cfg_));
-        nlohmann::ordered_json data;
-        data["command_line"] = opt_.commandLine;
-        data["split"] = opt_.split.text;
-        data["takes"] = nlohmann::ordered_json::array();
-        for (const auto& t : opt_.takes)
-            data["takes"].push_back({{"audio", fs::absolute(t.audio).lexically_normal().string()},
-                                     {"motion", fs::absolute(t.motion).lexically_normal().string()},
-                                     {"segments", t.segments.empty() ? "" : fs::absolute(t.segments).lexically_normal().string()}});
-        data["pieces"] = nlohmann::ordered_json::array();
-        for (int split = 0; split < 3; ++split) {
-            double offset = -1;
-            for (const auto& p : pieces_)
-                if (p.split == split) {
-                    if (offset < 0) offset = double(p.start) / kMotionRate;
-                    data["pieces"].push_back({{"split", kSplits[split]},
-                                              {"take", p.take},
-                                              {"start", double(p.start) / kMotionRate},
-                                              {"end", double(p.start + p.frames()) / kMotionRate},
-                                              {"first_time", offset}});
-                    offset += double(p.frames()) / kMotionRate;
-                }
-        }
-        j["data"] = data;
-        return j.dump(2) + "\n";
+    Table2Row table2Row(const std::string& system, int split, int take, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& truth,
+                        const FrameMask& mask, const ChanceDistribution* dist) const {
+        const PredictionScore sc = scorePrediction(pred, truth, mask, cfg_.metrics);
+        Table2Row r;
+        r.system = system;
+        r.split = splitName(split);
+        r.take = take;
+        r.nmse = sc.nmse;
+        r.localCca = sc.localCca;
+        r.low = sc.low;
+        r.high = sc.high;
+        r.windows = sc.windows;
+        r.globalCca = sc.globalCca;
+        r.pValue = dist ? pValue(*dist, r.localCca) : std::numeric_limits<double>::quiet_NaN();
+        return r;
     }
     bool hasSplit(int split) const {
         for (const auto& p : pieces_)
@@ -386,7 +404,7 @@ void Runner::load() {
     }
     for (int s = 0; s < 3; ++s) {
         SplitSummary sum;
-        sum.split = kSplits[s];
+        sum.split = splitName(s);
         std::ostringstream what;
         for (const auto& p : pieces_)
             if (p.split == s) {
@@ -399,7 +417,7 @@ void Runner::load() {
         sum.seconds = double(sum.frames) / kMotionRate;
         sum.what = what.str();
         res_.splits.push_back(sum);
-        log(std::string(kSplits[s]) + ": " + fmt(sum.seconds, 1) + " s, " + std::to_string(sum.speakingFrames) + " speaking frames (" +
+        log(std::string(splitName(s)) + ": " + fmt(sum.seconds, 1) + " s, " + std::to_string(sum.speakingFrames) + " speaking frames (" +
             sum.what + ")");
     }
     if (res_.splits[0].speakingFrames < 2 * cfg_.cccae.bottleneck + 2)
@@ -427,7 +445,7 @@ ExperimentResults Runner::run() {
     fs::remove_all(tmp_, ec);
     ensureDirectory(tmp_);
     try {
-        log_.open(tmp_ + "/log.txt");
+        log_.open(ExperimentPaths{tmp_}.log());
         log("headmotion experiment, " + std::to_string(cfg_.threads) + " threads, seed " + std::to_string(cfg_.seed) +
             (cfg_.quick ? ", --quick" : ""));
         if (!opt_.commandLine.empty()) log("command: " + opt_.commandLine);
@@ -477,7 +495,7 @@ ExperimentResults Runner::run() {
                 const auto [f, s] = jobs[std::size_t(j)];
                 Table1Row& r = rows[std::size_t(j)];
                 r.feature = feats[std::size_t(f)].first;
-                r.split = kSplits[s];
+                r.split = splitName(s);
                 try {
                     const Eigen::MatrixXd x = concat(s, feats[std::size_t(f)].second);
                     const Eigen::MatrixXd y = concat(s, &Piece::motion);
@@ -513,11 +531,13 @@ ExperimentResults Runner::run() {
             std::string name;
             Eigen::MatrixXf Piece::*feature;
         };
-        const std::vector<System> systems = {{"mfcc", &Piece::mfcc}, {"ae", &Piece::wAe}, {"cccae", &Piece::wCccae}};
+        // The registry's regressions, each on its input feature.
+        const std::map<std::string, Eigen::MatrixXf Piece::*> featureOf = {{"mfcc", &Piece::mfcc}, {"w_ae", &Piece::wAe}, {"w_cccae", &Piece::wCccae}};
+        std::vector<System> systems;
+        for (const std::string& id : regressionIds()) systems.push_back({id, featureOf.at(findSystem(id)->feature)});
         int tag = 20;
         for (const auto& sys : systems) {
-            stage("M_" + std::string(sys.name == "mfcc" ? "MFCC" : sys.name == "ae" ? "AE" : "CCCAE") + ": regression on ±" +
-                  std::to_string(cfg_.regression.context) + " frames");
+            stage(systemLabel(sys.name) + ": regression on ±" + std::to_string(cfg_.regression.context) + " frames");
             const auto tr = views(0, sys.feature), va = views(1, sys.feature);
             ContextRegressor m = makeRegressor(cfg_.regression, sys.name, int(tr.front().features->rows()), seedFor(cfg_.seed, uint64_t(tag)));
             const RegressorTraining t = trainRegressor(m, tr, va, cfg_.regression, seedFor(cfg_.seed, uint64_t(tag) + 1), h,
@@ -550,38 +570,27 @@ ExperimentResults Runner::run() {
 
         // ---- evaluation
         stage("evaluating: NMSE, local CCA, chance distribution, SD");
-        ensureDirectory(tmp_ + "/predictions");
-        for (int s = 0; s < 3; ++s) {
+        const ExperimentPaths files{tmp_};
+        ensureDirectory(files.predictionsDir());
+        for (int s = 0; s < kSplitCount; ++s) {
             checkCancel();
             if (!hasSplit(s)) continue;
             const Eigen::MatrixXd truth = concat(s, &Piece::motion);
             const FrameMask mask = concatMask(s);
-            writeMotionCsv(tmp_ + "/groundtruth_" + kSplits[s] + ".csv", s, truth);
-            ChanceRow chance;
-            chance.split = kSplits[s];
-            ChanceDistribution dist;
-            bool haveChance = true;
-            try {
-                dist = chanceDistribution(truth, mask, cfg_.metrics);
-                chance.mean = dist.mean;
-                chance.p95 = dist.p95;
-                chance.shifts = dist.shifts;
-                chance.values = dist.values;
-            } catch (const InputError& e) {
-                haveChance = false;
-                chance.mean = chance.p95 = std::numeric_limits<double>::quiet_NaN();
-                log(std::string("chance distribution for ") + kSplits[s] + ": " + e.what());
-            }
-            res_.chance.push_back(chance);
-            log(std::string("chance ") + kSplits[s] + ": mean " + fmt(chance.mean) + ", 95th percentile " + fmt(chance.p95) + " over " +
-                std::to_string(chance.values.size()) + " shifts");
-            if (s == 2) {
+            writeSplitCsv(files.truth(s), s, truth);
+            const ChanceDistribution* dist = chance(s, -1, truth, mask);
+            if (s == kTest) {
                 const MotionSd g = sd(truth, mask, cfg_.metrics.frameRate);
                 for (int a = 0; a < 3; ++a) res_.sd.push_back({"groundtruth", a, g.sd(a), g.sdVelocity(a)});
             }
+            // Per-take rows too when the split holds several takes (the pooled row is the take otherwise).
+            std::vector<int> takes;
+            for (const auto& p : pieces_)
+                if (p.split == s && std::find(takes.begin(), takes.end(), p.take) == takes.end()) takes.push_back(p.take);
+            if (takes.size() < 2) takes.clear();
             for (const auto& sys : systems)
                 for (int pf = 0; pf < 2; ++pf) {
-                    const std::string name = sys.name + (pf ? "_pf" : "");
+                    const std::string name = systemId(sys.name, pf == 1);
                     Eigen::MatrixXd pred(3, truth.cols());
                     Eigen::Index j = 0;
                     for (const auto& p : pieces_)
@@ -591,41 +600,30 @@ ExperimentResults Runner::run() {
                             pred.middleCols(j, p.frames()) = m.cast<double>();
                             j += p.frames();
                         }
-                    writeMotionCsv(tmp_ + "/predictions/" + name + "_" + kSplits[s] + ".csv", s, pred);
-                    Table2Row r;
-                    r.system = name;
-                    r.split = kSplits[s];
-                    r.nmse = nmse(pred, truth, mask).mean;
-                    const LocalCcaSummary l = localCcaSummary(pred, truth, mask, cfg_.metrics);
-                    r.localCca = l.mean;
-                    r.low = l.low;
-                    r.high = l.high;
-                    r.windows = int(l.windowScores.size());
-                    {
-                        long count = 0;
-                        for (uint8_t v : mask) count += v;
-                        Eigen::MatrixXd a(3, count), b(3, count);
-                        Eigen::Index c = 0;
-                        for (Eigen::Index t = 0; t < truth.cols(); ++t)
-                            if (mask[std::size_t(t)]) {
-                                a.col(c) = pred.col(t);
-                                b.col(c) = truth.col(t);
-                                ++c;
-                            }
-                        r.globalCca = count >= 8 ? cca(a, b, 1, cfg_.metrics.reg).correlations(0) : std::numeric_limits<double>::quiet_NaN();
-                    }
-                    r.pValue = haveChance ? pValue(dist, r.localCca) : std::numeric_limits<double>::quiet_NaN();
+                    writeSplitCsv(files.prediction(name, s), s, pred);
+                    const Table2Row r = table2Row(name, s, -1, pred, truth, mask, dist);
                     res_.table2.push_back(r);
-                    log("table2 " + name + " " + kSplits[s] + ": NMSE " + fmt(r.nmse) + ", local CCA " + fmt(r.localCca) + " [" + fmt(r.low) +
+                    log("table2 " + name + " " + splitName(s) + ": NMSE " + fmt(r.nmse) + ", local CCA " + fmt(r.localCca) + " [" + fmt(r.low) +
                         ", " + fmt(r.high) + "], global CCA " + fmt(r.globalCca) + ", p " + fmt(r.pValue, 4));
-                    if (s == 2) {
+                    for (int take : takes) {
+                        const std::vector<Eigen::Index> cols = columnsOfTake(s, take);
+                        Eigen::MatrixXd pt(3, Eigen::Index(cols.size())), tt(3, Eigen::Index(cols.size()));
+                        FrameMask mt(cols.size());
+                        for (std::size_t c = 0; c < cols.size(); ++c) {
+                            pt.col(Eigen::Index(c)) = pred.col(cols[c]);
+                            tt.col(Eigen::Index(c)) = truth.col(cols[c]);
+                            mt[c] = mask[std::size_t(cols[c])];
+                        }
+                        res_.table2.push_back(table2Row(name, s, take, pt, tt, mt, chance(s, take, tt, mt)));
+                    }
+                    if (s == kTest) {
                         const MotionSd v = sd(pred, mask, cfg_.metrics.frameRate);
                         for (int a = 0; a < 3; ++a) res_.sd.push_back({name, a, v.sd(a), v.sdVelocity(a)});
+                        const LocalCcaSummary l = localCcaSummary(pred, truth, mask, cfg_.metrics);
                         LocalCcaCurve curve;
                         curve.system = name;
-                        const double t0 = 0;
                         for (std::size_t w = 0; w < l.windowStarts.size(); ++w) {
-                            curve.seconds.push_back(t0 + (double(l.windowStarts[w]) + 0.5 * cfg_.metrics.window) / cfg_.metrics.frameRate);
+                            curve.seconds.push_back((double(l.windowStarts[w]) + 0.5 * cfg_.metrics.window) / cfg_.metrics.frameRate);
                             curve.scores.push_back(l.windowScores[w]);
                         }
                         res_.curves.push_back(curve);
@@ -635,12 +633,12 @@ ExperimentResults Runner::run() {
 
         // ---- files
         stage("writing tables, figures, report and models");
-        saveModels(tmp_ + "/models", models);
-        writeFileAtomically(tmp_ + "/config.json", [&](std::ostream& o) { o << recordedConfigJson(); });
+        saveModels(files.models(), models);
+        writeFileAtomically(files.config(), [&](std::ostream& o) { o << recordJson(record()); });
         res_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         writeResultTables(tmp_, res_);
-        writeFigures(tmp_ + "/figures", res_);
-        writeReportMarkdown(tmp_ + "/report.md", res_);
+        writeFigures(files.figuresDir(), res_);
+        writeReportMarkdown(files.report(), res_);
         checkCancel();
         log("done in " + duration(res_.seconds) + "; results in " + out.string());
         log_.close();

@@ -129,10 +129,19 @@ std::vector<std::string> splitFields(const std::string& line) {
 
 }  // namespace
 
-Table parseCsv(const std::string& text, const std::string& name) {
-    Table table;
-    std::vector<double> values;
-    size_t pos = 0;
+long Table::column(const std::string& name) const {
+    for (std::size_t c = 0; c < columns.size(); ++c)
+        if (columns[c] == name) return long(c);
+    return -1;
+}
+
+namespace {
+
+// Calls onHeader(fields, line) for the first record and onRow(fields, line) for the others
+// (blank and '#' lines skipped, every row with the header's field count).
+template <class Header, class Row>
+void forEachRecord(const std::string& text, const std::string& name, Header&& onHeader, Row&& onRow) {
+    size_t pos = 0, width = 0;
     long lineNo = 0;
     bool haveHeader = false;
     while (pos < text.size()) {
@@ -145,34 +154,61 @@ Table parseCsv(const std::string& text, const std::string& name) {
         if (t.empty() || t[0] == '#') continue;
         std::vector<std::string> fields = splitFields(t);
         if (!haveHeader) {
-            for (size_t f = 0; f < fields.size(); ++f)
-                if (fields[f].empty()) failInput(name, atField(lineNo, long(f + 1)), "empty column name in header");
-            table.columns = fields;
+            width = fields.size();
+            onHeader(fields, lineNo);
             haveHeader = true;
             continue;
         }
-        if (fields.size() != table.columns.size())
-            failInput(name, atLine(lineNo),
-                      "expected " + std::to_string(table.columns.size()) + " fields, got " + std::to_string(fields.size()));
-        for (size_t f = 0; f < fields.size(); ++f) {
-            const std::string& s = fields[f];
-            double v;
-            if (s.empty() || s == "nan" || s == "NaN" || s == "NAN") {
-                v = std::nan("");
-            } else {
-                char* end = nullptr;
-                errno = 0;
-                v = std::strtod(s.c_str(), &end);
-                if (end == s.c_str() || *end != '\0')
-                    failInput(name, atField(lineNo, long(f + 1)), "not a number: '" + s.substr(0, 40) + "'");
-            }
-            values.push_back(v);
-        }
+        if (fields.size() != width)
+            failInput(name, atLine(lineNo), "expected " + std::to_string(width) + " fields, got " + std::to_string(fields.size()));
+        onRow(fields, lineNo);
     }
     if (!haveHeader) failInput(name, "", "empty CSV file (no header row)");
+}
+
+}  // namespace
+
+Table parseCsv(const std::string& text, const std::string& name) {
+    Table table;
+    std::vector<double> values;
+    forEachRecord(
+        text, name,
+        [&](std::vector<std::string>& fields, long lineNo) {
+            for (size_t f = 0; f < fields.size(); ++f)
+                if (fields[f].empty()) failInput(name, atField(lineNo, long(f + 1)), "empty column name in header");
+            table.columns = fields;
+        },
+        [&](const std::vector<std::string>& fields, long lineNo) {
+            for (size_t f = 0; f < fields.size(); ++f) {
+                const std::string& s = fields[f];
+                double v;
+                if (s.empty() || s == "nan" || s == "NaN" || s == "NAN") {
+                    v = std::nan("");
+                } else {
+                    char* end = nullptr;
+                    errno = 0;
+                    v = std::strtod(s.c_str(), &end);
+                    if (end == s.c_str() || *end != '\0')
+                        failInput(name, atField(lineNo, long(f + 1)), "not a number: '" + s.substr(0, 40) + "'");
+                }
+                values.push_back(v);
+            }
+            table.lines.push_back(lineNo);
+        });
     const Eigen::Index cols = Eigen::Index(table.columns.size());
     const Eigen::Index rows = cols ? Eigen::Index(values.size()) / cols : 0;
     table.rows = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), rows, cols);
+    return table;
+}
+
+TextTable parseTextCsv(const std::string& text, const std::string& name) {
+    TextTable table;
+    forEachRecord(
+        text, name, [&](std::vector<std::string>& fields, long) { table.columns = std::move(fields); },
+        [&](const std::vector<std::string>& fields, long lineNo) {
+            table.rows.push_back(fields);
+            table.lines.push_back(lineNo);
+        });
     return table;
 }
 
@@ -190,6 +226,14 @@ std::string readWholeFile(const std::string& path) {
 }  // namespace
 
 Table readCsv(const std::string& path) { return parseCsv(readWholeFile(path), path); }
+
+long TextTable::column(const std::string& name) const {
+    for (std::size_t c = 0; c < columns.size(); ++c)
+        if (columns[c] == name) return long(c);
+    return -1;
+}
+
+TextTable readTextCsv(const std::string& path) { return parseTextCsv(readWholeFile(path), path); }
 
 Eigen::MatrixXd readNpy(const std::string& path) {
     const std::string data = readWholeFile(path);

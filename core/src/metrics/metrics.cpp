@@ -353,4 +353,27 @@ ChanceCorrected chanceCorrectedLocalCca(const Eigen::MatrixXf& feature, const Ei
     return chanceCorrectedLocalCca(Eigen::MatrixXd(feature.cast<double>()), motion, mask, options);
 }
 
+PredictionScore scorePrediction(const Eigen::MatrixXd& prediction, const Eigen::MatrixXd& truth, const FrameMask& mask,
+                                const MetricOptions& options) {
+    PredictionScore r;
+    r.nmse = nmse(prediction, truth, mask).mean;
+    r.local = localCcaSummary(prediction, truth, mask, options);
+    r.localCca = r.local.mean;
+    r.low = r.local.low;
+    r.high = r.local.high;
+    r.windows = int(r.local.windowScores.size());
+    long count = 0;
+    for (Eigen::Index t = 0; t < truth.cols(); ++t) count += mask.empty() || mask[std::size_t(t)] ? 1 : 0;
+    Eigen::MatrixXd a(prediction.rows(), count), b(truth.rows(), count);
+    Eigen::Index c = 0;
+    for (Eigen::Index t = 0; t < truth.cols(); ++t)
+        if (mask.empty() || mask[std::size_t(t)]) {
+            a.col(c) = prediction.col(t);
+            b.col(c) = truth.col(t);
+            ++c;
+        }
+    r.globalCca = count >= 8 ? cca(a, b, 1, options.reg).correlations(0) : std::numeric_limits<double>::quiet_NaN();
+    return r;
+}
+
 }  // namespace headmotion

@@ -1,4 +1,5 @@
 // The CCCAE / AE embedder, the context regression DNN and the post-filter DAE (models.h).
+#include "headmotion/systems.h"
 #include "headmotion/models.h"
 
 #include <algorithm>
@@ -688,7 +689,7 @@ ModelSet loadModels(const std::string& dir) {
             m.embedders[name] = embedderFromFile(*f, dir + "/" + name + ".hmm");
             m.configJson = f->texts.count("config") ? f->texts.at("config") : m.configJson;
         }
-    for (const std::string& name : systemNames())
+    for (const std::string& name : regressionIds())
         if (auto f = load("regression_" + name)) m.regressors[name] = regressorFromFile(*f, dir + "/regression_" + name + ".hmm");
     if (auto f = load("postfilter")) {
         m.postfilter = postFilterFromFile(*f, dir + "/postfilter.hmm");
@@ -698,10 +699,6 @@ ModelSet loadModels(const std::string& dir) {
     return m;
 }
 
-const std::vector<std::string>& systemNames() {
-    static const std::vector<std::string> names{"mfcc", "ae", "cccae"};
-    return names;
-}
 
 Eigen::MatrixXf systemFeatures(const ModelSet& models, const std::string& system, const Signal& mono4k, int threads) {
     if (system == "mfcc") return mfcc39(mono4k);

@@ -28,32 +28,6 @@ std::string readText(const std::string& path) {
     return ss.str();
 }
 
-// File line of each data row, skipping blank and '#' lines as parseCsv does (first kept line
-// is the header). Falls back to row + 2 if the counts disagree.
-std::vector<long> dataLineNumbers(const std::string& text, Eigen::Index rows) {
-    std::vector<long> lines;
-    std::size_t pos = 0;
-    long lineNo = 0;
-    bool header = false;
-    while (pos < text.size()) {
-        std::size_t nl = text.find('\n', pos);
-        if (nl == std::string::npos) nl = text.size();
-        ++lineNo;
-        std::size_t b = pos;
-        while (b < nl && (text[b] == ' ' || text[b] == '\t' || text[b] == '\r')) ++b;
-        const bool skip = b == nl || text[b] == '#';
-        if (!skip) {
-            if (header) lines.push_back(lineNo);
-            header = true;
-        }
-        pos = nl + 1;
-    }
-    if (Eigen::Index(lines.size()) != rows) {
-        lines.resize(std::size_t(rows));
-        for (Eigen::Index r = 0; r < rows; ++r) lines[std::size_t(r)] = long(r + 2);
-    }
-    return lines;
-}
 
 std::string lowerTrim(const std::string& s) {
     std::string out;
@@ -223,7 +197,7 @@ bool isRotationTable(const Table& table) {
 
 MotionTrack parseRotationCsv(const std::string& text, const std::string& name, double rate) {
     const Table table = parseCsv(text, name);
-    return rotationTrack(table, name, dataLineNumbers(text, table.rows.rows()), rate);
+    return rotationTrack(table, name, table.lines, rate);
 }
 
 MotionTrack readRotationCsv(const std::string& path, double rate) { return parseRotationCsv(readText(path), path, rate); }
@@ -247,7 +221,7 @@ std::string describe(const MarkerGap& gap) {
 MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name, double rate) {
     const Table table = parseCsv(text, name);
     const Eigen::Index rows = table.rows.rows();
-    const std::vector<long> lines = dataLineNumbers(text, rows);
+    const std::vector<long>& lines = table.lines;
     const int cols = int(table.columns.size());
     int ct = findColumn(table, "time");
     if (ct < 0) ct = 0;

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "headmotion/systems.h"
 #include "headmotion/error.h"
 #include "headmotion/mushra.h"
 #include "headmotion/plot.h"
@@ -49,11 +50,7 @@ std::string pText(double p) {
 std::string conditionLabel(const std::string& c) {
     if (c == "reference") return "Ground truth";
     if (c == "anchor") return "Anchor";
-    std::string base = c, suffix;
-    if (base.size() > 3 && base.compare(base.size() - 3, 3, "_pf") == 0) base.resize(base.size() - 3), suffix = "+PF";
-    std::string up;
-    for (char ch : base) up += char(std::toupper(static_cast<unsigned char>(ch)));
-    return "M_" + up + suffix;
+    return systemShortLabel(c);
 }
 
 Analysis analyse(const std::vector<Rating>& ratings, const Manifest& manifest) {

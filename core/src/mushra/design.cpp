@@ -157,54 +157,17 @@ std::string sha256File(const std::string& path) { return sha256(readText(path));
 
 // ---- tracks -----------------------------------------------------------------------------------
 
-Track readTrack(const std::string& path, const std::map<int, double>& pieceStarts) {
-    const Table t = readCsv(path);
-    auto col = [&](const std::string& name, bool required) -> long {
-        for (std::size_t c = 0; c < t.columns.size(); ++c)
-            if (t.columns[c] == name) return long(c);
-        if (required) failInput(path, atLine(1), "missing column '" + name + "'");
-        return -1;
-    };
-    const long ct = col("time", true), cx = col("rx", true), cy = col("ry", true), cz = col("rz", true);
-    const long cs = col("speaking", false), ck = col("take", false);
+static Track toTrack(const MotionCsv& m, const std::string& path) {
     Track track;
     track.path = path;
-    const Eigen::Index n = t.rows.rows();
-    if (n == 0) failInput(path, "", "no rows");
-    int blockTake = -1;
-    double blockFirst = 0, blockStart = 0;
-    bool firstBlock = true;
-    for (Eigen::Index i = 0; i < n; ++i) {
-        const long line = long(i) + 2;
-        for (long c : {ct, cx, cy, cz})
-            if (!std::isfinite(t.rows(i, c))) failInput(path, atField(line, c + 1), "not a finite number");
-        const double takeValue = ck >= 0 ? t.rows(i, ck) : 0.0;
-        if (!(takeValue >= 0 && takeValue < 1e6 && takeValue == std::floor(takeValue))) failInput(path, atField(line, ck + 1), "take is not a take index");
-        const int take = int(takeValue);
-        if (take != blockTake) {
-            if (blockTake >= 0) {
-                firstBlock = false;
-                const auto it = pieceStarts.find(take);
-                if (it == pieceStarts.end())
-                    failInput(path, atLine(line),
-                              "rows of take " + std::to_string(take) +
-                                  " follow another take's on one time axis and the experiment does not record where this take's piece "
-                                  "starts (config.json \"pieces\")");
-                blockStart = it->second;
-            }
-            blockTake = take;
-            blockFirst = t.rows(i, ct);
-        }
-        const double time = firstBlock ? t.rows(i, ct) : t.rows(i, ct) - blockFirst + blockStart;
-        if (!track.time.empty() && track.take.back() == take && time <= track.time.back())
-            failInput(path, atLine(line), "time does not increase");
-        track.take.push_back(take);
-        track.time.push_back(time);
-        track.rx.push_back(t.rows(i, cx));
-        track.ry.push_back(t.rows(i, cy));
-        track.rz.push_back(t.rows(i, cz));
-        track.speaking.push_back(cs >= 0 && t.rows(i, cs) > 0.5 ? 1 : 0);
+    track.take = m.take;
+    track.time = m.time;
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+        track.rx.push_back(m.rotvec(0, i));
+        track.ry.push_back(m.rotvec(1, i));
+        track.rz.push_back(m.rotvec(2, i));
     }
+    track.speaking = m.speaking;
     return track;
 }
 
@@ -239,72 +202,21 @@ Track mergeTracks(const std::vector<Track>& tracks) {
 ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::string>& audioOverride) {
     ExperimentInfo info;
     info.dir = dir;
-    const std::string configPath = dir + "/config.json";
-    if (!fs::exists(configPath)) failInput(configPath, "", "missing: not an experiment folder (headmotion experiment --out DIR writes it)");
-    nlohmann::json config;
-    try {
-        config = nlohmann::json::parse(readText(configPath));
-    } catch (const nlohmann::json::exception& e) {
-        failInput(configPath, "", std::string("not valid JSON: ") + e.what());
-    }
-    if (config.contains("cccae") && config["cccae"].is_object() && config["cccae"].contains("alpha") && config["cccae"]["alpha"].is_number())
-        info.alpha = config["cccae"]["alpha"].get<double>();
-    // What the experiment recorded about its inputs: config.json "data" (older folders: none).
-    const nlohmann::json rec = config.contains("data") && config["data"].is_object() ? config["data"] : config;
-    // Takes' audio: "takes" [{"audio": ..., "motion": ...}] when recorded ...
-    if (rec.contains("takes") && rec["takes"].is_array()) {
-        for (std::size_t k = 0; k < rec["takes"].size(); ++k) {
-            const auto& t = rec["takes"][k];
-            if (t.is_object() && t.contains("audio") && t["audio"].is_string()) info.audio[int(k)] = t["audio"].get<std::string>();
-            else if (t.is_string()) info.audio[int(k)] = t.get<std::string>().substr(0, t.get<std::string>().find(':'));
-        }
-    }
-    // ... and where each split's pieces start ("pieces": [{"split": "test", "take": 1, "start": 51.2}]).
-    if (rec.contains("pieces") && rec["pieces"].is_array())
-        for (const auto& p : rec["pieces"])
-            if (p.is_object() && p.contains("split") && p.contains("take") && p.contains("start") && p["split"].is_string() &&
-                p["take"].is_number_integer() && p["start"].is_number())
-                info.pieceStarts[p["split"].get<std::string>()][p["take"].get<int>()] = p["start"].get<double>();
-    // Else the log: "take 0: A.wav + M.bvh: audio ..." and the command's --split.
-    const std::string logPath = dir + "/log.txt";
-    if (fs::exists(logPath)) {
-        std::istringstream log(readText(logPath));
-        std::string line;
-        bool takesSplit = false;
-        std::set<int> takes;
-        while (std::getline(log, line)) {
-            if (line.rfind("command:", 0) == 0 && line.find("--split takes:") != std::string::npos) takesSplit = true;
-            if (line.rfind("take ", 0) != 0) continue;
-            char* end = nullptr;
-            const long k = std::strtol(line.c_str() + 5, &end, 10);
-            if (end == line.c_str() + 5 || end[0] != ':' || end[1] != ' ' || k < 0 || k > 100000) continue;
-            takes.insert(int(k));
-            const std::string rest(end + 2);
-            const std::size_t audioAt = rest.find(": audio ");
-            const std::size_t plus = rest.rfind(" + ", audioAt);
-            if (audioAt == std::string::npos || plus == std::string::npos) continue;
-            if (!info.audio.count(int(k))) info.audio[int(k)] = rest.substr(0, plus);
-        }
-        // Whole-take splits: every piece starts at 0 s of its take.
-        if (takesSplit)
-            for (const char* split : {"train", "valid", "test"})
-                for (int k : takes) info.pieceStarts[split].emplace(k, 0.0);
-    }
+    info.folder = openExperimentFolder(dir);
+    info.alpha = info.folder.config.cccae.alpha;
+    for (std::size_t k = 0; k < info.folder.takes.size(); ++k) info.audio[int(k)] = info.folder.takes[k].audio;
     for (const auto& [k, path] : audioOverride) info.audio[k] = path;
-
-    const std::string testPath = dir + "/groundtruth_test.csv";
-    if (!fs::exists(testPath)) failInput(testPath, "", "missing: the experiment has no test split");
-    info.testTruth = readTrack(testPath, info.pieceStarts["test"]);
-    for (const char* split : {"train", "valid", "test"}) {
-        const std::string p = dir + "/groundtruth_" + split + ".csv";
-        if (fs::exists(p)) info.allTruth.push_back(std::string(split) == "test" ? info.testTruth : readTrack(p, info.pieceStarts[split]));
+    if (!info.folder.hasSplit(kTest)) failInput(info.folder.paths.truth(kTest), "", "missing: the experiment has no test split");
+    for (int s = 0; s < kSplitCount; ++s) {
+        if (!info.folder.hasSplit(s)) continue;
+        info.allTruth.push_back(toTrack(info.folder.truth(s), info.folder.paths.truth(s)));
+        if (s == kTest) info.testTruth = info.allTruth.back();
     }
-    for (int take : std::set<int>(info.testTruth.take.begin(), info.testTruth.take.end()))
-        if (!info.audio.count(take))
-            failInput(configPath, "",
-                      "the audio of test take " + std::to_string(take) +
-                          " is not recorded (neither config.json \"takes\" nor log.txt names it); give --audio " + std::to_string(take) + "=FILE");
     return info;
+}
+
+Track ExperimentInfo::prediction(const std::string& system) const {
+    return toTrack(folder.prediction(system, kTest), folder.paths.prediction(system, kTest));
 }
 
 // ---- the design -------------------------------------------------------------------------------
@@ -329,7 +241,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     std::set<std::string> seen;
     for (const std::string& s : o.systems) {
         if (s == "reference" || s == "anchor" || !seen.insert(s).second) throw UsageError("mushra: system '" + s + "' given twice or reserved");
-        const std::string pred = ex.dir + "/predictions/" + s + "_test.csv";
+        const std::string pred = ex.folder.paths.prediction(s, kTest);
         if (!fs::exists(pred)) failInput(pred, "", "missing: the experiment has no test predictions of system '" + s + "'");
         d.conditions.push_back(s);
     }
@@ -447,7 +359,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
                     }
                     s.motionFile = files;
                 } else {
-                    s.motionFile = ex.dir + "/predictions/" + c + "_test.csv";
+                    s.motionFile = ex.folder.paths.prediction(c, kTest);
                     const std::string base = baseSystem(c);
                     s.alpha = base == "ae" ? 0.0 : base == "cccae" ? ex.alpha : -1.0;
                     std::tie(s.modelFiles, s.modelHash) = models(c);

@@ -1,4 +1,5 @@
 // Canvas, built-in bitmap font and PNG output for the report's figures.
+#include "headmotion/systems.h"
 #include "headmotion/plot.h"
 
 #include "headmotion/error.h"
@@ -291,6 +292,7 @@ void writePng(const std::string& path, const Canvas& canvas) {
 }
 
 Rgb seriesColour(const std::string& name) {
+    if (const SystemInfo* s = findSystem(name)) return {s->rgb[0], s->rgb[1], s->rgb[2]};  // systems.h: one colour per system
     std::string n;
     for (char ch : name) n += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     bool post = false;

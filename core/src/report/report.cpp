@@ -8,6 +8,7 @@
 
 #include "headmotion/metrics.h"
 #include "headmotion/plot.h"
+#include "headmotion/systems.h"
 #include "headmotion/table.h"
 
 namespace headmotion {
@@ -27,18 +28,6 @@ std::string num(double v, int digits = 6) {
 
 const char* kAxes[3] = {"rx", "ry", "rz"};
 
-std::string systemLabel(const std::string& s) {
-    std::string base = s, suffix;
-    if (s.size() > 3 && s.substr(s.size() - 3) == "_pf") {
-        base = s.substr(0, s.size() - 3);
-        suffix = " + post-filter";
-    }
-    if (base == "mfcc") return "M_MFCC" + suffix;
-    if (base == "ae") return "M_AE" + suffix;
-    if (base == "cccae") return "M_CCCAE" + suffix;
-    return s;
-}
-
 std::string featureLabel(const std::string& f) {
     static const std::map<std::string, std::string> names = {{"f0e", "F0+Energy"}, {"fbank", "FBank"}, {"mfcc", "MFCC"},
                                                              {"waveform", "waveform"}, {"w_ae", "W_AE"}, {"w_cccae", "W_CCCAE"}};
@@ -53,7 +42,7 @@ const Table1Row* find1(const ExperimentResults& r, const std::string& feature, c
 }
 const Table2Row* find2(const ExperimentResults& r, const std::string& system, const std::string& split) {
     for (const auto& x : r.table2)
-        if (x.system == system && x.split == split) return &x;
+        if (x.system == system && x.split == split && x.take < 0) return &x;
     return nullptr;
 }
 const ChanceRow* findChance(const ExperimentResults& r, const std::string& split) {
@@ -79,10 +68,12 @@ void writeResultTables(const std::string& dir, const ExperimentResults& r) {
               << num(x.high) << "," << num(x.shiftedMean) << "," << x.windows << "\n";
     });
     writeFileAtomically(dir + "/table2.csv", [&](std::ostream& o) {
-        o << "system,split,nmse,local_cca,global_cca,ci_low,ci_high,p_value,windows\n";
+        // 12 decimals: the viewer and the alpha sweep recompute these to 1e-9 (scorePrediction).
+        o << "system,split,take,nmse,local_cca,global_cca,ci_low,ci_high,p_value,windows\n";
         for (const auto& x : r.table2)
-            o << x.system << "," << x.split << "," << num(x.nmse) << "," << num(x.localCca) << "," << num(x.globalCca) << ","
-              << num(x.low) << "," << num(x.high) << "," << num(x.pValue) << "," << x.windows << "\n";
+            o << x.system << "," << x.split << "," << (x.take >= 0 ? std::to_string(x.take) : "") << "," << num(x.nmse, 12) << ","
+              << num(x.localCca, 12) << "," << num(x.globalCca, 12) << "," << num(x.low, 12) << "," << num(x.high, 12) << ","
+              << num(x.pValue, 12) << "," << x.windows << "\n";
     });
     writeFileAtomically(dir + "/sd.csv", [&](std::ostream& o) {
         o << "system,axis,sd,sd_velocity\n";

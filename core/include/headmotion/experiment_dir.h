@@ -1,0 +1,97 @@
+// The experiment folder that `headmotion experiment --out DIR` writes, and the only code that
+// knows its layout: every reader (the viewer, retraining and the alpha sweep, MUSHRA, render,
+// scripts through the CLI) opens it here.
+//
+//   DIR/config.json                  every setting, plus "data": command line, split, takes,
+//                                    and the pieces (where each split's stretch lies in a take)
+//   DIR/groundtruth_<split>.csv      time,rx,ry,rz,speaking,take (motion_csv.h; time in the take)
+//   DIR/predictions/<system>_<split>.csv   the same columns, one file per system (systems.h)
+//   DIR/table1.csv, table2.csv, sd.csv, chance.csv, report.md, figures/*.png, log.txt
+//   DIR/models/                      the trained models (models.h)
+//   DIR/alpha/<alpha>/               one alpha of the sweep (retrain.h); DIR/alpha_sweep.csv
+//
+//   ExperimentFolder e = openExperimentFolder("out/experiment");  // InputError naming what is missing
+//   for (int take : e.takesIn(kTest)) {
+//       MotionCsv truth = rowsOfTake(e.truth(kTest), take);         // take-local times
+//       std::string audio = e.takes[take].audio;
+//   }
+//
+// A split's CSV lists its pieces in the order config.json does; the rows of a piece are its
+// frames at 100 Hz from the piece's start in its take. The reader takes each row's time from
+// the pieces (so folders written before the time column was take-local open as well) and
+// checks the row count and takes against them. A folder without the "data" record gives an
+// InputError naming config.json and what is missing.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "headmotion/config.h"
+#include "headmotion/experiment.h"
+#include "headmotion/motion_csv.h"
+#include "headmotion/report.h"
+
+namespace headmotion {
+
+// The splits, one home for their numbers and names.
+inline constexpr int kTrain = 0, kValid = 1, kTest = 2, kSplitCount = 3;
+const char* splitName(int split);
+// "train" → 0, "valid" → 1, "test" → 2; UsageError naming the text otherwise.
+int splitIndex(const std::string& name);
+
+// One contiguous stretch of a take that belongs to a split.
+struct ExperimentPiece {
+    int split = 0, take = 0;
+    Eigen::Index start = 0, frames = 0;  // 100 Hz frames in the take
+    double startSeconds() const;
+    double endSeconds() const;
+};
+
+// The file names inside a folder (nothing is read).
+struct ExperimentPaths {
+    std::string dir;
+    std::string config() const;
+    std::string log() const;
+    std::string truth(int split) const;
+    std::string predictionsDir() const;
+    std::string prediction(const std::string& system, int split) const;
+    std::string table1() const;
+    std::string table2() const;
+    std::string sd() const;
+    std::string chance() const;
+    std::string report() const;
+    std::string figuresDir() const;
+    std::string models() const;
+    std::string alphaRoot() const;
+    std::string alphaDir(double alpha) const;  // alpha/<alpha, thousandths, trailing zeros dropped>
+    std::string alphaSweep() const;
+};
+// "0.25", "1", "0.125": an alpha as its folder is named.
+std::string alphaText(double alpha);
+
+// What config.json records about a run (its "data" object and the settings).
+struct ExperimentRecord {
+    ExperimentConfig config;
+    std::string commandLine, split;
+    std::vector<TakeSpec> takes;           // absolute paths
+    std::vector<ExperimentPiece> pieces;   // by split, then in the order the CSVs list them
+    std::vector<int> takesIn(int split) const;  // in order
+    bool hasSplit(int split) const;
+    Eigen::Index frames(int split) const;
+};
+// config.json: every setting, then "data" (command_line, split, takes, pieces).
+std::string recordJson(const ExperimentRecord& record);
+
+struct ExperimentFolder : ExperimentRecord {
+    ExperimentPaths paths;
+    // A split's ground truth / a system's predictions, every piece, take-local times.
+    MotionCsv truth(int split) const;
+    MotionCsv prediction(const std::string& system, int split) const;
+    // The systems with a predictions file for `split`, registry order first.
+    std::vector<std::string> predictedSystems(int split) const;
+    // table2.csv as written (take = -1 for the pooled rows).
+    std::vector<Table2Row> table2() const;
+};
+ExperimentFolder openExperimentFolder(const std::string& dir);
+
+}  // namespace headmotion

@@ -1,0 +1,107 @@
+// The head-motion CSV (motion_csv.h).
+#include "headmotion/motion_csv.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "headmotion/error.h"
+#include "headmotion/table.h"
+
+namespace headmotion {
+
+namespace {
+
+MotionCsv fromTable(const Table& t, const std::string& name) {
+    const long ct = t.column("time"), cx = t.column("rx"), cy = t.column("ry"), cz = t.column("rz");
+    const long cs = t.column("speaking"), ck = t.column("take");
+    for (const auto& [c, label] : {std::pair{ct, "time"}, {cx, "rx"}, {cy, "ry"}, {cz, "rz"}})
+        if (c < 0) {
+            std::string header;
+            for (const auto& h : t.columns) header += (header.empty() ? "" : ",") + h;
+            failInput(name, atLine(t.lines.empty() ? 1 : t.lines.front() - 1),
+                      std::string("no '") + label + "' column (a head-motion CSV has time,rx,ry,rz; header: " + header.substr(0, 80) + ")");
+        }
+    const Eigen::Index n = t.rows.rows();
+    if (n == 0) failInput(name, "", "no rows after the header");
+    MotionCsv m;
+    m.hasSpeaking = cs >= 0;
+    m.hasTake = ck >= 0;
+    m.time.resize(std::size_t(n));
+    m.rotvec.resize(3, n);
+    m.speaking.assign(std::size_t(n), 1);
+    m.take.assign(std::size_t(n), 0);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const long line = t.lineOf(i);
+        for (long c : {ct, cx, cy, cz})
+            if (!std::isfinite(t.rows(i, c)))
+                failInput(name, atField(line, c + 1), t.columns[std::size_t(c)] + " is " + (std::isnan(t.rows(i, c)) ? "NaN" : "infinite"));
+        if (ck >= 0) {
+            const double k = t.rows(i, ck);
+            if (!(k >= 0 && k < 1e6 && k == std::floor(k))) failInput(name, atField(line, ck + 1), "take is not a take index (0, 1, ...)");
+            m.take[std::size_t(i)] = int(k);
+        }
+        if (cs >= 0) {
+            const double s = t.rows(i, cs);
+            if (s != 0 && s != 1) failInput(name, atField(line, cs + 1), "speaking must be 0 or 1");
+            m.speaking[std::size_t(i)] = s != 0 ? 1 : 0;
+        }
+        m.time[std::size_t(i)] = t.rows(i, ct);
+        m.rotvec.col(i) << t.rows(i, cx), t.rows(i, cy), t.rows(i, cz);
+        if (i > 0 && m.take[std::size_t(i)] == m.take[std::size_t(i - 1)] && m.time[std::size_t(i)] <= m.time[std::size_t(i - 1)])
+            failInput(name, atField(line, ct + 1), "time does not increase");
+    }
+    return m;
+}
+
+}  // namespace
+
+MotionCsv parseMotionCsv(const std::string& text, const std::string& name) { return fromTable(parseCsv(text, name), name); }
+
+MotionCsv readMotionCsv(const std::string& path) {
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0)
+        failInput(path, "", "a head-motion track is read from CSV (.npy has no column names)");
+    return fromTable(readCsv(path), path);
+}
+
+void writeMotionCsv(const std::string& path, const MotionCsv& m) {
+    Table t;
+    t.columns = {"time", "rx", "ry", "rz"};
+    if (m.hasSpeaking) t.columns.push_back("speaking");
+    if (m.hasTake) t.columns.push_back("take");
+    const Eigen::Index n = m.rows();
+    t.rows.resize(n, Eigen::Index(t.columns.size()));
+    for (Eigen::Index i = 0; i < n; ++i) {
+        t.rows(i, 0) = m.time[std::size_t(i)];
+        t.rows.block(i, 1, 1, 3) = m.rotvec.col(i).transpose();
+        Eigen::Index c = 4;
+        if (m.hasSpeaking) t.rows(i, c++) = m.speaking[std::size_t(i)] ? 1 : 0;
+        if (m.hasTake) t.rows(i, c++) = m.take[std::size_t(i)];
+    }
+    writeTable(path, t);
+}
+
+MotionCsv rowsOfTake(const MotionCsv& m, int take) {
+    MotionCsv out;
+    out.hasSpeaking = m.hasSpeaking;
+    out.hasTake = m.hasTake;
+    std::vector<Eigen::Index> rows;
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+        if (m.take[std::size_t(i)] == take) rows.push_back(i);
+    out.rotvec.resize(3, Eigen::Index(rows.size()));
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+        out.time.push_back(m.time[std::size_t(rows[j])]);
+        out.rotvec.col(Eigen::Index(j)) = m.rotvec.col(rows[j]);
+        out.speaking.push_back(m.speaking[std::size_t(rows[j])]);
+        out.take.push_back(take);
+    }
+    return out;
+}
+
+std::vector<int> takesOf(const MotionCsv& m) {
+    std::vector<int> out;
+    for (int k : m.take)
+        if (out.empty() || (out.back() != k && std::find(out.begin(), out.end(), k) == out.end())) out.push_back(k);
+    return out;
+}
+
+}  // namespace headmotion
