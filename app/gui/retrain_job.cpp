@@ -2,15 +2,13 @@
 
 #include <cstdio>
 #include <exception>
-#include <filesystem>
 
-#include "headmotion/config.h"
-#include "headmotion/models.h"
+#include "headmotion/seed.h"
 
 namespace headmotion::gui {
 
-RetrainJob::RetrainJob(const std::string& dir, int threads) : threads_(threads) {
-    worker_ = std::thread([this, dir] { run(dir); });
+RetrainJob::RetrainJob(const std::string& dir, int threads, const std::vector<std::string>& audio) : threads_(threads) {
+    worker_ = std::thread([this, dir, audio] { run(dir, audio); });
 }
 
 RetrainJob::~RetrainJob() {
@@ -45,40 +43,116 @@ std::optional<RetrainUpdate> RetrainJob::poll() {
     return u;
 }
 
-void RetrainJob::request(double alpha, int epochs) {
+std::string RetrainJob::startsFrom() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return startsFrom_;
+}
+
+AlphaBudget RetrainJob::budget() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return budget_;
+}
+
+RetrainProgress RetrainJob::progress() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return progress_;
+}
+
+void RetrainJob::addKnown(const AlphaResult* r, const std::string& source) { known_[alphaKey(r->alpha)] = {r, source}; }
+
+std::optional<RetrainUpdate> RetrainJob::knownUpdate(long key) const {
+    auto it = known_.find(key);
+    if (it == known_.end() || !sweep_) return std::nullopt;
+    const AlphaResult& r = *it->second.first;
+    RetrainUpdate u;
+    u.alpha = r.alpha;
+    u.final = true;
+    u.split = split_;
+    u.take = take_;
+    const std::vector<Eigen::Index> rows = sweep_->rowsOf(split_, take_);
+    for (const auto& [system, m] : r.predictions[std::size_t(split_)]) {
+        Eigen::MatrixXf shown(3, Eigen::Index(rows.size()));
+        for (std::size_t c = 0; c < rows.size(); ++c) shown.col(Eigen::Index(c)) = m.col(rows[c]);
+        u.predictions[system] = std::move(shown);
+    }
+    return u;
+}
+
+void RetrainJob::show(int split, int take) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    split_ = split;
+    take_ = take;
+    if (!ready_) return;
+    const auto takes = sweep_->folder().takesIn(split);
+    if (take_ < 0 && !takes.empty()) take_ = takes.front();
+    if (current_) {
+        auto it = known_.find(*current_);
+        if (it != known_.end() && it->second.second != "experiment") update_ = knownUpdate(*current_);
+    }
+}
+
+std::vector<AlphaPoint> RetrainJob::points() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<AlphaPoint> out;
+    if (!ready_) return out;
+    const int take = sweep_->folder().takesIn(split_).size() > 1 ? take_ : -1;
+    for (const auto& [key, entry] : known_) {
+        AlphaPoint p;
+        p.alpha = entry.first->alpha;
+        p.source = entry.second;
+        if (const Table2Row* r = entry.first->score("cccae", split_, take)) p.cccae = *r;
+        if (const Table2Row* r = entry.first->score("cccae_pf", split_, take)) p.cccaePf = *r;
+        out.push_back(p);
+    }
+    return out;
+}
+
+void RetrainJob::request(double alpha) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const long key = alphaKey(alpha);
+    current_ = key;
     if (ready_) {
-        if (const RetrainResult* c = retrainer_->cached(alpha, epochs)) {
-            std::lock_guard<std::mutex> lock(mutex_);
+        if (auto u = knownUpdate(key)) {
             pending_.reset();
             cancel_ = true;  // a retrain for another alpha is no longer wanted
-            update_ = RetrainUpdate{alpha, true, c->predictions};
-            char text[96];
-            std::snprintf(text, sizeof text, "alpha %.2f: from the cache", alpha);
-            status_ = text;
+            update_ = std::move(u);
+            status_ = "alpha " + alphaText(alpha) + ": " + known_.at(key).second + " result";
             return;
         }
     }
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        pending_ = {alpha, epochs};
-        cancel_ = true;
-        busy_ = true;
-    }
+    pending_ = alpha;
+    cancel_ = true;
+    busy_ = true;
     wake_.notify_all();
 }
 
-void RetrainJob::run(std::string dir) {
-    namespace fs = std::filesystem;
+void RetrainJob::run(std::string dir, std::vector<std::string> audio) {
     try {
-        ModelSet models = loadModels((fs::path(dir) / "models").string());
-        const fs::path config = fs::path(dir) / "config.json";
-        ExperimentConfig c = fs::exists(config) ? loadConfig(config.string()) : ExperimentConfig{};
-        c.threads = threads_;  // config.json records the run's threads; here the window keeps a core
-        RetrainData data = loadRetrainData(dir);
-        retrainer_ = std::make_unique<Retrainer>(std::move(models), std::move(data), c);
-        loadedAlpha_ = retrainer_->loadedAlpha();
+        ExperimentFolder folder = openExperimentFolder(dir);
+        // The experiment's own alpha: its predictions and table2 rows, as a result like the others.
+        auto own = std::make_unique<AlphaResult>();
+        own->alpha = folder.config.cccae.alpha;
+        own->threads = folder.config.threads;
+        own->startedFrom = "the experiment";
+        for (int s = 0; s < kSplitCount; ++s)
+            if (folder.hasSplit(s))
+                for (const std::string& system : folder.predictedSystems(s))
+                    if (system == "cccae" || system == "cccae_pf") own->predictions[std::size_t(s)][system] = folder.prediction(system, s).rotvec.cast<float>();
+        for (const Table2Row& r : folder.table2())
+            if (r.system == "cccae" || r.system == "cccae_pf") own->scores.push_back(r);
+        auto sweep = std::make_unique<AlphaSweep>(std::move(folder), threads_, audio);
+        std::lock_guard<std::mutex> lock(mutex_);
+        sweep_ = std::move(sweep);
+        experimentEntry_ = std::move(own);
+        for (const AlphaResult* r : sweep_->results()) addKnown(r, "saved");
+        if (!known_.count(alphaKey(experimentEntry_->alpha))) addKnown(experimentEntry_.get(), "experiment");
+        startsFrom_ = sweep_->startsFrom();
+        budget_ = sweep_->budget();
+        loadedAlpha_ = sweep_->experimentAlpha();
+        const auto takes = sweep_->folder().takesIn(split_);
+        if (take_ < 0 && !takes.empty()) take_ = takes.front();
+        status_ = "ready: each alpha starts from " + startsFrom_;
         ready_ = true;
-        setStatus("ready");
     } catch (const std::exception& e) {
         failed_ = true;
         busy_ = false;
@@ -86,40 +160,68 @@ void RetrainJob::run(std::string dir) {
         return;
     }
     while (true) {
-        std::pair<double, int> job;
+        double alpha = 0;
         {
             std::unique_lock<std::mutex> lock(mutex_);
             busy_ = pending_.has_value();
             wake_.wait(lock, [&] { return quit_ || pending_.has_value(); });
             if (quit_) return;
-            job = *pending_;
+            alpha = *pending_;
             pending_.reset();
             cancel_ = false;
             busy_ = true;
+            if (auto u = knownUpdate(alphaKey(alpha))) {  // asked before the folder was open
+                update_ = std::move(u);
+                status_ = "alpha " + alphaText(alpha) + ": " + known_.at(alphaKey(alpha)).second + " result";
+                continue;
+            }
+            progress_ = RetrainProgress{};
+            progress_.active = true;
+            progress_.alpha = alpha;
+            status_ = "alpha " + alphaText(alpha) + ": starting from " + startsFrom_;
         }
-        // Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.
-        const double alpha = job.first;
-        const int epochs = job.second;
-        RetrainHooks h;
-        h.threads = threads_;
+        AlphaSweepHooks h;
         h.cancel = &cancel_;
-        h.onSnapshot = [&](const RetrainSnapshot& s) {
-            char text[160];
-            std::snprintf(text, sizeof text, "alpha %.2f: %s epoch %d/%d, loss %.4f", alpha, s.stage.c_str(), s.epoch, s.maxEpochs, s.trainLoss);
-            setStatus(text);
-            if (!s.predictions.empty()) post(RetrainUpdate{alpha, false, s.predictions});
+        h.onProgress = [&](const AlphaProgress& p) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            progress_.stage = p.stage;
+            progress_.epoch = p.epoch;
+            progress_.maxEpochs = p.maxEpochs;
+            progress_.fraction = p.fraction;
+            progress_.secondsLeft = p.secondsLeft;
+            status_ = p.line;
+        };
+        h.onEpoch = [&](const nn::EpochReport& report, const AlphaState& state) {
+            if (state.stage != "regression" || report.modelName.rfind("pretrain", 0) == 0) return;
+            int split = kTest, take = -1;
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                split = split_;
+                take = take_;
+            }
+            RetrainUpdate u;
+            u.alpha = alpha;
+            u.split = split;
+            u.take = take;
+            u.predictions = sweep_->predict(state, split, take);
+            post(std::move(u));
         };
         try {
-            setStatus("alpha " + std::to_string(alpha).substr(0, 4) + ": starting");
-            RetrainResult r = retrainer_->retrain(alpha, epochs, h);
-            if (!r.cancelled) {
-                post(RetrainUpdate{alpha, true, std::move(r.predictions)});
-                char text[96];
-                std::snprintf(text, sizeof text, "alpha %.2f: done (%zu alpha values cached)", alpha, retrainer_->cacheSize());
-                setStatus(text);
+            const AlphaResult* r = sweep_->result(alpha, h);
+            std::lock_guard<std::mutex> lock(mutex_);
+            progress_.active = false;
+            if (r) {
+                addKnown(r, r->saved ? "saved" : "trained");
+                if (current_ == alphaKey(alpha)) update_ = knownUpdate(alphaKey(alpha));
+                char text[160];
+                std::snprintf(text, sizeof text, "alpha %s: done in %.0f s, saved (%zu alpha values so far)", alphaText(alpha).c_str(), r->seconds,
+                              known_.size());
+                status_ = text;
             }
         } catch (const std::exception& e) {
-            setStatus(std::string("retraining failed: ") + e.what());
+            std::lock_guard<std::mutex> lock(mutex_);
+            progress_.active = false;
+            status_ = std::string("retraining failed: ") + e.what();
         }
     }
 }

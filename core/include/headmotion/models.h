@@ -147,12 +147,16 @@ std::vector<nn::TrainResult> trainPostFilter(PostFilter& model, const std::vecto
 //   ae.hmm, cccae.hmm                      WaveformEmbedder
 //   regression_mfcc.hmm, regression_ae.hmm, regression_cccae.hmm   ContextRegressor
 //   postfilter.hmm                         PostFilter
+//   pretrained.hmm                         WaveformEmbedder: the layer-wise pre-trained autoencoder
+//                                          every CCCAE starts from (retrain.h; absent in older folders)
 //   config.json                            the experiment's config
 struct ModelSet {
     std::map<std::string, WaveformEmbedder> embedders;    // "ae", "cccae"
     std::map<std::string, ContextRegressor> regressors;   // by system: "mfcc", "ae", "cccae"
     PostFilter postfilter;
     bool hasPostfilter = false;
+    WaveformEmbedder pretrained;
+    bool hasPretrained = false;
     std::string configJson;
 };
 

@@ -1,35 +1,55 @@
-// Retraining the CCCAE and its regressor for another alpha, warm-started from the last weights,
-// with every finished alpha kept in memory (the GUI's alpha slider; no GL, no threads here: the
-// caller runs retrain() in its own worker).
+// Alpha tuning as a reproducible, saved sweep (issue 11): the CCCAE and its regressor trained
+// again for another alpha, every alpha from the same starting point, each result kept under
+// DIR/alpha/<alpha>/. No GL and no threads of its own: the CLI (`headmotion alpha-sweep`) calls
+// it directly, the GUI's alpha slider from its worker (app/gui/retrain_job.h).
 //
-//   RetrainData data = loadRetrainData("out/experiment");          // take audio + groundtruth_*.csv
-//   Retrainer r(loadModels("out/experiment/models"), std::move(data), loadConfig(".../config.json"));
-//   RetrainHooks h;  h.cancel = &flag;  h.onSnapshot = [](const RetrainSnapshot& s) { ... };
-//   RetrainResult res = r.retrain(0.5, 10, h);      // cached per (alpha, epochs)
-//   res.predictions.at("cccae"), .at("cccae_pf")    // 3 × n radians of the shown split
+//   AlphaSweep sweep(openExperimentFolder("out/experiment"));  // models, take audio, saved alphas
+//   const AlphaResult* r = sweep.result(0.5, hooks);           // saved: loaded; else trained + saved
+//   r->predictions[kTest].at("cccae")                          // 3 × n radians, the CSV's rows
+//   r->score("cccae_pf", kTest)                                // Table 2's numbers for that split
+//   sweep.writeSweep();                                        // alpha_sweep.csv + figures/alpha_sweep.png
 //
-// What a retrain does: the CCCAE is fine-tuned on the new alpha starting from the current
-// embedder's weights (no pre-training: trainEmbedder with `pretrained` = the current one), the
-// cccae regressor is re-fitted on the new W_CCCAE starting from its current weights (no
-// layer-wise pre-training), each for `epochs` epochs at most (early stopping as configured).
-// After every regressor epoch a snapshot with the predictions of the current weights is
-// reported, so a display can follow. Predictions are made per piece of the shown split exactly
-// as the experiment does (regression on each piece, then the post-filter), so the loaded
-// models reproduce predictions/cccae_<split>.csv.
+// WHAT AN ALPHA IS. The experiment makes its own CCCAE with the same function (trainAlpha), so:
+//   start    the pre-trained autoencoder: the alpha-independent greedy layer-wise pre-training of
+//            the waveform autoencoder with its input and motion normalisers
+//            (pretrainWaveformAutoencoder, seeds seedFor(seed, 1) and seedFor(seed, 2)). The
+//            experiment saves it as models/pretrained.hmm. A folder without that file (written
+//            before it was saved) gets it RECOMPUTED, deterministically from config.json's seed and
+//            settings at the sweep's thread count, in memory (nothing is written to models/); the
+//            CCCAE of such a folder was trained with the earlier seeds, so its own alpha is not
+//            reproduced there.
+//   CCCAE    fine-tuned at alpha from that start with config.json's cccae.train budget and early
+//            stopping (--quick's when the experiment was quick), seed seedFor(seed, 14, alpha);
+//   W        its bottleneck on every piece of every split;
+//   M_CCCAE  the regression net on ±context frames of W, initialised with seedFor(seed, 24, alpha),
+//            layer-wise pre-trained and trained (config.json's regression budget, early stopping
+//            on regression.stop_on) with seedFor(seed, 25, alpha);
+//   predictions of every piece, raw (cccae) and through the experiment's post-filter (cccae_pf;
+//            the post-filter is trained on motion alone, so it does not depend on alpha).
+// Nothing carries over from one alpha to the next: the result at an alpha is the same, bit for
+// bit at a given thread count, whatever was trained before it. At the experiment's own alpha and
+// thread count it is the experiment's cccae / cccae_pf: its predictions and its table2 rows.
+// An alpha counts to the thousandth (alphaKey): 0.2501 is 0.25, trained at 0.25 (the
+// experiment's own alpha keeps its exact value).
 //
-// The data come from the experiment folder itself: groundtruth_{train,valid,test}.csv give each
-// piece's motion (radians, 100 Hz), speaking mask and take; the piece's first frame in its take
-// is the sum of the lengths of the same take's pieces in the earlier splits (true for both
-// time and takes splits). The audio of each take (waveform frames) is the one file the folder
-// does not hold: experimentTakeAudio() reads config.json "data": {"takes": [{"audio": ...}]} (as
-// runExperiment records it) or a top-level "takes" ([{"audio": ...}] or ["a.wav", ...]), else the
-// "take K: AUDIO + MOTION: ..." lines of log.txt (experiments from before that record).
+// DIR/alpha/<alphaText>/ ("0.25", "1"), complete or absent (built as DIR/alpha/.tmp-<alpha>-<pid>
+// and renamed; names starting with '.' are not results):
+//   models/cccae.hmm, models/regression_cccae.hmm (+ .npz, config.json)    models.h saveModels
+//   predictions/{cccae,cccae_pf}_{train,valid,test}.csv   motion_csv.h, the experiment's rows
+//   table2.csv    table2.csv's columns and rows for cccae and cccae_pf (scorePrediction with
+//                 config.json's metric options; every digit, %.17g; p_value nan): pooled rows
+//                 with an empty take, and a row per take for a split of several takes
+//   alpha.json    alpha, seed, threads, seconds, what it started from, the training lines
+// A folder there is loaded, never trained again. One that cannot be read (or a folder in alpha/
+// whose name is not an alpha) is an InputError naming it when the sweep opens, before anything
+// is trained or written.
 #pragma once
 #include <Eigen/Core>
+#include <array>
 #include <atomic>
 #include <functional>
 #include <map>
-#include <mutex>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,8 +57,11 @@
 #include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
+#include "headmotion/report.h"
 
 namespace headmotion {
+
+// ---- the data -----------------------------------------------------------------------------------
 
 struct RetrainPiece {
     int take = 0;
@@ -50,69 +73,194 @@ struct RetrainPiece {
 };
 
 struct RetrainData {
-    std::vector<RetrainPiece> pieces;
-    std::vector<std::string> audio;  // per take
+    std::vector<RetrainPiece> pieces;  // by split, each split's pieces in its CSV's order
+    std::vector<std::string> audio;    // per take
 };
 
-// The pieces of every split from the folder, with each take's waveform frames;
-// `audio` (index = take, "" = as recorded) overrides the takes' recorded audio. InputError
-// naming the file for a missing/corrupt ground truth or audio, or audio too short for the
-// motion it should cover.
+// The pieces of every split from the folder, with each take's waveform frames; `audio` (index =
+// take, "" = as recorded) overrides the takes' recorded audio. InputError naming the file for a
+// missing/corrupt ground truth or audio, or audio too short for the motion it should cover.
 RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<std::string>& audio = {});
 
-struct RetrainSnapshot {
-    double alpha = 0;
-    int epochs = 0;                // asked for
-    std::string stage;             // "CCCAE" or "regression"
-    int epoch = 0, maxEpochs = 0;  // within the stage
-    double trainLoss = 0, cca = 0; // cca: the CCCAE's batch deep-CCA (NaN in the regression stage)
-    std::map<std::string, Eigen::MatrixXf> predictions;  // only in the regression stage
+// ---- the starting point ---------------------------------------------------------------------------
+
+// The seed tags of the alpha-dependent training (seed.h seedFor(seed, tag, alpha)).
+inline constexpr uint64_t kAlphaCccaeTag = 14, kAlphaRegressorInitTag = 24, kAlphaRegressorTrainTag = 25;
+
+struct PretrainedAutoencoder {
+    WaveformEmbedder model;                 // name "autoencoder", alpha 0
+    std::vector<nn::TrainResult> layers;    // one per layer
+    bool cancelled = false;
+};
+// A fresh autoencoder with the config's sizes (seedFor(seed, 1)), its normalisers fitted on the
+// training speaking frames and pre-trained layer-wise (seedFor(seed, 2)): what the AE and every
+// CCCAE start from.
+PretrainedAutoencoder pretrainWaveformAutoencoder(const ExperimentConfig& config, const std::vector<SequenceView>& train,
+                                                  const std::vector<SequenceView>& valid, const TrainHooks& hooks);
+
+// ---- one alpha ------------------------------------------------------------------------------------
+
+// One piece of a split: its raw waveform frames (100 × n), motion and speaking mask.
+struct AlphaPiece {
+    int split = 0;
+    SequenceView waveform;
 };
 
-struct RetrainHooks {
-    int threads = 1;                                   // keep a core free for the window
-    const std::atomic<bool>* cancel = nullptr;         // checked between batches
-    std::function<void(const RetrainSnapshot&)> onSnapshot;  // after every epoch of either stage
+// The weights as they are at an epoch (valid during the callback only).
+struct AlphaState {
+    double alpha = 0;
+    std::string stage;                                     // "CCCAE" or "regression"
+    const WaveformEmbedder* cccae = nullptr;
+    const ContextRegressor* regressor = nullptr;           // regression stage only
+    const std::vector<Eigen::MatrixXf>* features = nullptr;  // W per piece; regression stage only
 };
 
-struct RetrainResult {
+struct AlphaHooks {
+    int threads = 0;                                       // ≤ 0: all cores
+    const std::atomic<bool>* cancel = nullptr;             // checked between batches
+    std::function<void(const std::string&)> onStage;       // before the CCCAE and before the regression
+    std::function<void(const nn::EpochReport&, const AlphaState&)> onEpoch;  // every epoch (pre-training too)
+};
+
+struct AlphaTraining {
     double alpha = 0;
-    int epochs = 0;
-    bool cancelled = false;        // stopped at the flag: not cached, the warm start is unchanged
-    bool fromCache = false;
-    WaveformEmbedder embedder;
+    bool cancelled = false;
+    WaveformEmbedder cccae;                                // name "cccae"
+    ContextRegressor regressor;                            // feature "cccae"
+    EmbedderTraining embedder;
+    RegressorTraining regression;
+    std::vector<Eigen::MatrixXf> features;                 // W_CCCAE per piece
+    std::vector<Eigen::MatrixXf> predictions, postfiltered;  // per piece (postfiltered empty without one)
+    std::vector<std::string> training;                     // "cccae: …", "M_cccae: …" as the log says
+};
+
+// Fine-tunes the CCCAE at `alpha` from `pretrained`, embeds every piece, trains the M_CCCAE
+// regressor and predicts every piece (+ `postfilter` when given): the experiment's budget and
+// stopping rule from `config`, seeded by (config.seed, alpha) alone (see above).
+AlphaTraining trainAlpha(const WaveformEmbedder& pretrained, double alpha, const std::vector<AlphaPiece>& pieces,
+                         const ExperimentConfig& config, const PostFilter* postfilter, const AlphaHooks& hooks);
+
+// The one-line summaries the experiment logs: "cccae: 12 epochs (best 9), valid reconstruction
+// MSE …" and "M_cccae: 7 epochs (best 5), valid 1 - local CCA …".
+std::string trainingLine(const std::string& name, const EmbedderTraining& t, const CccaeConfig& config);
+std::string trainingLine(const std::string& name, const RegressorTraining& t, const RegressionConfig& config);
+
+// What one alpha costs at most, in epochs, from config.json.
+struct AlphaBudget {
+    int cccaeEpochs = 0, cccaePatience = 0;
+    int regressionLayers = 0, regressionPretrainEpochs = 0;  // pre-training: epochs per hidden layer
+    int regressionEpochs = 0, regressionPatience = 0;
+    std::string stopOn;                                      // "local_cca" or "mse"
+    int totalEpochs() const;
+    // "CCCAE fine-tuning <= 40 epochs (patience 5), M_CCCAE layer-wise pre-training 2 epochs x 3
+    // layers, then <= 20 epochs (early stopping on the validation local CCA, patience 4)"
+    std::string describe() const;
+};
+AlphaBudget alphaBudget(const ExperimentConfig& config);
+
+// ---- the sweep ------------------------------------------------------------------------------------
+
+// Table 2's row of a prediction's scores (pValue NaN: the caller adds it against its chance).
+Table2Row scoreRow(const std::string& system, int split, int take, const PredictionScore& score);
+
+struct AlphaResult {
+    double alpha = 0;
+    bool saved = false;            // loaded from DIR/alpha/<alpha>/ (not trained by this object)
+    int threads = 0;               // what it was trained with
+    double seconds = 0;            // its training time
+    std::string startedFrom;       // "models/pretrained.hmm" or "pre-training recomputed from seed S"
+    std::vector<std::string> training;
+    WaveformEmbedder cccae;
     ContextRegressor regressor;
-    std::map<std::string, Eigen::MatrixXf> predictions;  // "cccae", "cccae_pf" (with a post-filter)
+    // [split]["cccae" | "cccae_pf"]: 3 × frames(split), the rows of the split's CSV.
+    std::array<std::map<std::string, Eigen::MatrixXf>, kSplitCount> predictions;
+    std::vector<Table2Row> scores;  // split → system → pooled then per take (pValue NaN)
+    // A row of `scores`, nullptr when absent; take -1 is the pooled row.
+    const Table2Row* score(const std::string& system, int split, int take = -1) const;
 };
 
-class Retrainer {
+// Where a sweep is (one line each time an epoch ends or a stage starts).
+struct AlphaProgress {
+    double alpha = 0;
+    int index = 0, count = 1;      // this alpha among the ones asked for (0-based)
+    std::string stage;             // "pre-training", "CCCAE", "regression", "saving"
+    std::string model;             // the epoch report's model name
+    int epoch = 0, maxEpochs = 0;  // within the model
+    double loss = 0;               // the epoch's training loss
+    double fraction = 0;           // of this alpha's epoch budget (early stopping ends it sooner)
+    double secondsLeft = -1;       // for every alpha still to train (an upper bound); < 0 unknown
+    std::string line;              // all of it, for a log or a status line
+};
+
+struct AlphaSweepHooks {
+    const std::atomic<bool>* cancel = nullptr;
+    std::function<void(const AlphaProgress&)> onProgress;
+    std::function<void(const std::string&)> onLog;          // what is loaded, trained, saved
+    // After every epoch with the state of the weights (the GUI's snapshots).
+    std::function<void(const nn::EpochReport&, const AlphaState&)> onEpoch;
+};
+
+class AlphaSweep {
 public:
-    // `models` needs the "cccae" embedder and regressor; `split` is the split shown.
-    // The loaded models are the first cache entry (their alpha, any epochs).
-    Retrainer(ModelSet models, RetrainData data, ExperimentConfig config, const std::string& split = "test");
+    // Opens the sweep of an experiment folder: its models (InputError naming DIR/models when
+    // there are none), models/pretrained.hmm when there (else recomputed at the first training),
+    // the takes' audio (`audio` as loadRetrainData) and every saved DIR/alpha/<alpha>/
+    // (InputError naming the first that cannot be read). `threads` ≤ 0: config.json's (the
+    // experiment's own thread count, so its alpha reproduces).
+    explicit AlphaSweep(ExperimentFolder folder, int threads = 0, const std::vector<std::string>& audio = {});
+    ~AlphaSweep();
+    AlphaSweep(const AlphaSweep&) = delete;
+    AlphaSweep& operator=(const AlphaSweep&) = delete;
 
-    // A cached result for (alpha, epochs), or nullptr; safe to call while retrain() runs.
-    const RetrainResult* cached(double alpha, int epochs) const;
-    // From the cache, or trained from the last finished weights (blocking; call from a worker).
-    RetrainResult retrain(double alpha, int epochs, const RetrainHooks& hooks = {});
-    // The weights the next retrain starts from (the last finished, initially the loaded).
-    const RetrainResult& warmStart() const { return *last_; }
-    double loadedAlpha() const { return loadedAlpha_; }
-    std::size_t cacheSize() const;
+    const ExperimentFolder& folder() const { return folder_; }
+    double experimentAlpha() const { return folder_.config.cccae.alpha; }
+    int threads() const { return threads_; }
+    AlphaBudget budget() const { return alphaBudget(folder_.config); }
+    // "the pre-trained autoencoder (models/pretrained.hmm)" or "... (recomputed from seed S: the
+    // folder predates models/pretrained.hmm)".
+    std::string startsFrom() const;
+    // The data each alpha trains on (the shown split's rows, the truth).
+    const RetrainData& data() const { return data_; }
+    const PostFilter* postfilter() const { return models_.hasPostfilter ? &models_.postfilter : nullptr; }
 
-    // The cccae predictions (and post-filtered) of the shown split for these weights.
-    std::map<std::string, Eigen::MatrixXf> predict(const WaveformEmbedder& e, const ContextRegressor& r, int threads) const;
+    // The result at `alpha` if it is saved or was trained by this object, else nullptr.
+    const AlphaResult* find(double alpha) const;
+    // Every result there is, by alpha.
+    std::vector<const AlphaResult*> results() const;
+    // The result at `alpha`: found, or trained and saved to DIR/alpha/<alpha>/ (blocking).
+    // nullptr when cancelled (nothing saved). InputError for an alpha outside [0, 100].
+    const AlphaResult* result(double alpha, const AlphaSweepHooks& hooks = {});
+    // result() for each alpha in order, progress counted over the list; stops at a cancel.
+    std::vector<const AlphaResult*> run(const std::vector<double>& alphas, const AlphaSweepHooks& hooks = {});
+
+    // DIR/alpha_sweep.csv (alpha,system,split,take,nmse,local_cca,ci_low,ci_high for every result,
+    // by alpha, 12 decimals) and DIR/figures/alpha_sweep.png (test local CCA with its interval and
+    // NMSE against alpha, the test split's chance mean and 95th percentile as a band).
+    void writeSweep() const;
+
+    // The predictions of one split (rows of `take` only; -1: all rows) for these weights: what
+    // the regression stage's snapshots show.
+    std::map<std::string, Eigen::MatrixXf> predict(const AlphaState& state, int split, int take = -1) const;
+    // The rows of a split's CSV that belong to `take` (-1: all).
+    std::vector<Eigen::Index> rowsOf(int split, int take) const;
 
 private:
-    static long key(double alpha, int epochs);
+    const WaveformEmbedder& pretrained(const AlphaSweepHooks& hooks, int index, int count);
+    const AlphaResult* train(double alpha, const AlphaSweepHooks& hooks, int index, int count, double secondsPerAlpha);
+    void loadSaved();
+
+    ExperimentFolder folder_;
+    int threads_ = 1;
     ModelSet models_;
     RetrainData data_;
-    ExperimentConfig config_;
-    int split_ = 2;
-    double loadedAlpha_ = 0;
-    mutable std::mutex mutex_;
-    std::map<long, RetrainResult> cache_;  // node-based: pointers stay valid
-    const RetrainResult* last_ = nullptr;
+    std::array<MotionCsv, kSplitCount> truth_;  // each split's ground truth, as the experiment held it
+    std::unique_ptr<WaveformEmbedder> pretrained_;
+    bool pretrainedSaved_ = false;
+    std::map<long, std::unique_ptr<AlphaResult>> results_;  // by alphaKey
 };
+
+// Parses "0,0.25,0.5,1": every item a number in [0, 100]; InputError naming the item otherwise
+// ("--alpha:item 2: 'x' is not a number"). Duplicates (to the thousandth) are dropped.
+std::vector<double> parseAlphaList(const std::string& text, const std::string& what = "--alpha");
 
 }  // namespace headmotion

@@ -23,6 +23,7 @@
 #include "headmotion/models.h"
 #include "headmotion/motion.h"
 #include "headmotion/motion_csv.h"
+#include "headmotion/retrain.h"
 #include "headmotion/table.h"
 #include "headmotion/vad.h"
 
@@ -319,17 +320,7 @@ private:
     }
     Table2Row table2Row(const std::string& system, int split, int take, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& truth,
                         const FrameMask& mask, const ChanceDistribution* dist) const {
-        const PredictionScore sc = scorePrediction(pred, truth, mask, cfg_.metrics);
-        Table2Row r;
-        r.system = system;
-        r.split = splitName(split);
-        r.take = take;
-        r.nmse = sc.nmse;
-        r.localCca = sc.localCca;
-        r.low = sc.low;
-        r.high = sc.high;
-        r.windows = sc.windows;
-        r.globalCca = sc.globalCca;
+        Table2Row r = scoreRow(system, split, take, scorePrediction(pred, truth, mask, cfg_.metrics));
         r.pValue = dist ? pValue(*dist, r.localCca) : std::numeric_limits<double>::quiet_NaN();
         return r;
     }
@@ -451,31 +442,59 @@ ExperimentResults Runner::run() {
         if (!opt_.commandLine.empty()) log("command: " + opt_.commandLine);
         load();
 
-        // ---- (A) waveform embedding: AE and CCCAE from one pre-trained autoencoder
+        // ---- (A) waveform embedding: AE and CCCAE from one pre-trained autoencoder (saved as
+        // models/pretrained.hmm: what every alpha of the sweep starts from, retrain.h)
         const TrainHooks h = hooks();
         const auto trainWave = views(0, &Piece::waveform), validWave = views(1, &Piece::waveform);
         stage("pre-training the waveform autoencoder (layer-wise)");
-        WaveformEmbedder pre = makeEmbedder(cfg_.cccae, "autoencoder", 0.0, seedFor(cfg_.seed, 1));
-        for (const auto& r : pretrainEmbedder(pre, trainWave, validWave, cfg_.cccae, seedFor(cfg_.seed, 2), h))
-            requireNotCancelled(r.cancelled);
+        PretrainedAutoencoder pre = pretrainWaveformAutoencoder(cfg_, trainWave, validWave, h);
+        requireNotCancelled(pre.cancelled);
         ModelSet models;
         models.configJson = configJson(cfg_);
-        for (const auto& [name, alpha, tag] : {std::tuple<std::string, double, int>{"ae", 0.0, 3}, {"cccae", cfg_.cccae.alpha, 4}}) {
-            stage(std::string(name == "ae" ? "AE (alpha = 0)" : "CCCAE (alpha = " + fmt(alpha, 2) + ")") + ": fine-tuning");
-            WaveformEmbedder m = makeEmbedder(cfg_.cccae, name, alpha, seedFor(cfg_.seed, uint64_t(tag)));
-            const EmbedderTraining t = trainEmbedder(m, trainWave, validWave, cfg_.cccae, seedFor(cfg_.seed, uint64_t(tag) + 10), h, &pre);
+        models.pretrained = pre.model;
+        models.hasPretrained = true;
+        std::vector<std::string> training;  // logged as trained, reported in the paper's order
+        {
+            stage("AE (alpha = 0): fine-tuning");
+            WaveformEmbedder m = makeEmbedder(cfg_.cccae, "ae", 0.0, seedFor(cfg_.seed, 3));
+            const EmbedderTraining t = trainEmbedder(m, trainWave, validWave, cfg_.cccae, seedFor(cfg_.seed, 13), h, &pre.model);
             requireNotCancelled(t.fineTuning.cancelled);
-            const std::string line = name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " +
-                                     std::to_string(t.fineTuning.bestEpoch) + "), valid reconstruction MSE " +
-                                     fmt(t.validReconstruction, 4) + ", valid deep-CCA (sum of top " +
-                                     std::to_string(cfg_.cccae.ccaComponents) + ") " + fmt(t.validCca, 3);
-            log(line);
-            res_.training.push_back(line);
-            models.embedders[name] = std::move(m);
+            training.push_back(trainingLine("ae", t, cfg_.cccae));
+            log(training.back());
+            models.embedders["ae"] = std::move(m);
         }
-        for (auto& p : pieces_) {
-            p.wAe = models.embedders["ae"].embed(p.waveform, cfg_.threads);
-            p.wCccae = models.embedders["cccae"].embed(p.waveform, cfg_.threads);
+
+        // ---- (C) post-filter (on motion alone; before the CCCAE, whose predictions it filters)
+        stage("post-filter: denoising autoencoder on clean training motion");
+        {
+            models.postfilter = makePostFilter(cfg_.postfilter, seedFor(cfg_.seed, 40));
+            const auto tr = views(0, &Piece::motion), va = views(1, &Piece::motion);
+            const auto r = trainPostFilter(models.postfilter, tr, va, cfg_.postfilter, seedFor(cfg_.seed, 41), h);
+            for (const auto& x : r) requireNotCancelled(x.cancelled);
+            models.hasPostfilter = true;
+            training.push_back("postfilter: " + std::to_string(r.back().epochs) + " epochs (best " + std::to_string(r.back().bestEpoch) +
+                               "), valid reconstruction MSE " + fmt(r.back().bestValidLoss, 4) + " (corruption " +
+                               cfg_.postfilter.corruption + ")");
+            log(training.back());
+        }
+
+        // ---- the CCCAE at alpha and M_CCCAE: the alpha sweep's own function (retrain.h)
+        std::vector<AlphaPiece> alphaPieces;
+        for (const auto& p : pieces_) alphaPieces.push_back({p.split, {&p.waveform, &p.motion, &p.speaking}});
+        AlphaHooks ah;
+        ah.threads = cfg_.threads;
+        ah.cancel = opt_.cancel;
+        ah.onStage = [this](const std::string& name) { stage(name); };
+        ah.onEpoch = [&h](const nn::EpochReport& r, const AlphaState&) { h.onEpoch(r); };
+        AlphaTraining cccae = trainAlpha(pre.model, cfg_.cccae.alpha, alphaPieces, cfg_, &models.postfilter, ah);
+        requireNotCancelled(cccae.cancelled);
+        for (const auto& line : cccae.training) log(line);
+        training.insert(training.begin() + 1, cccae.training.front());
+        models.embedders["cccae"] = cccae.cccae;
+        models.regressors["cccae"] = cccae.regressor;
+        for (std::size_t i = 0; i < pieces_.size(); ++i) {
+            pieces_[i].wAe = models.embedders["ae"].embed(pieces_[i].waveform, cfg_.threads);
+            pieces_[i].wCccae = std::move(cccae.features[i]);
         }
 
         // ---- Table 1
@@ -537,36 +556,20 @@ ExperimentResults Runner::run() {
         for (const std::string& id : regressionIds()) systems.push_back({id, featureOf.at(findSystem(id)->feature)});
         int tag = 20;
         for (const auto& sys : systems) {
+            if (sys.name == "cccae") continue;  // trained above
             stage(systemLabel(sys.name) + ": regression on ±" + std::to_string(cfg_.regression.context) + " frames");
             const auto tr = views(0, sys.feature), va = views(1, sys.feature);
             ContextRegressor m = makeRegressor(cfg_.regression, sys.name, int(tr.front().features->rows()), seedFor(cfg_.seed, uint64_t(tag)));
             const RegressorTraining t = trainRegressor(m, tr, va, cfg_.regression, seedFor(cfg_.seed, uint64_t(tag) + 1), h,
                                                        "M_" + sys.name, cfg_.metrics);
             requireNotCancelled(t.fineTuning.cancelled);
-            const std::string watched = cfg_.regression.stopOn == "local_cca" ? "valid 1 - local CCA " : "valid MSE (normalised) ";
-            const std::string line = "M_" + sys.name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " +
-                                     std::to_string(t.fineTuning.bestEpoch) + "), " + watched +
-                                     fmt(t.fineTuning.bestValidLoss, 4) + ", train MSE " + fmt(t.fineTuning.finalTrainLoss, 4);
-            log(line);
-            res_.training.push_back(line);
+            training.insert(training.end() - 1, trainingLine("M_" + sys.name, t, cfg_.regression));
+            log(*(training.end() - 2));
             models.regressors[sys.name] = std::move(m);
             tag += 2;
         }
-
-        // ---- (C) post-filter
-        stage("post-filter: denoising autoencoder on clean training motion");
-        {
-            models.postfilter = makePostFilter(cfg_.postfilter, seedFor(cfg_.seed, 40));
-            const auto tr = views(0, &Piece::motion), va = views(1, &Piece::motion);
-            const auto r = trainPostFilter(models.postfilter, tr, va, cfg_.postfilter, seedFor(cfg_.seed, 41), h);
-            for (const auto& x : r) requireNotCancelled(x.cancelled);
-            models.hasPostfilter = true;
-            const std::string line = "postfilter: " + std::to_string(r.back().epochs) + " epochs (best " + std::to_string(r.back().bestEpoch) +
-                                     "), valid reconstruction MSE " + fmt(r.back().bestValidLoss, 4) + " (corruption " +
-                                     cfg_.postfilter.corruption + ")";
-            log(line);
-            res_.training.push_back(line);
-        }
+        training.insert(training.end() - 1, cccae.training.back());
+        res_.training = training;
 
         // ---- evaluation
         stage("evaluating: NMSE, local CCA, chance distribution, SD");
@@ -593,13 +596,19 @@ ExperimentResults Runner::run() {
                     const std::string name = systemId(sys.name, pf == 1);
                     Eigen::MatrixXd pred(3, truth.cols());
                     Eigen::Index j = 0;
-                    for (const auto& p : pieces_)
-                        if (p.split == s) {
-                            Eigen::MatrixXf m = models.regressors[sys.name].predict(p.*(sys.feature), cfg_.threads);
+                    for (std::size_t i = 0; i < pieces_.size(); ++i) {
+                        const Piece& p = pieces_[i];
+                        if (p.split != s) continue;
+                        Eigen::MatrixXf m;
+                        if (sys.name == "cccae") {
+                            m = pf ? cccae.postfiltered[i] : cccae.predictions[i];
+                        } else {
+                            m = models.regressors[sys.name].predict(p.*(sys.feature), cfg_.threads);
                             if (pf) m = models.postfilter.apply(m, cfg_.threads);
-                            pred.middleCols(j, p.frames()) = m.cast<double>();
-                            j += p.frames();
                         }
+                        pred.middleCols(j, p.frames()) = m.cast<double>();
+                        j += p.frames();
+                    }
                     writeSplitCsv(files.prediction(name, s), s, pred);
                     const Table2Row r = table2Row(name, s, -1, pred, truth, mask, dist);
                     res_.table2.push_back(r);

@@ -671,6 +671,7 @@ void saveModels(const std::string& dir, const ModelSet& models) {
     for (const auto& [name, m] : models.embedders) save(name, toModelFile(m));
     for (const auto& [name, m] : models.regressors) save("regression_" + name, toModelFile(m));
     if (models.hasPostfilter) save("postfilter", toModelFile(models.postfilter));
+    if (models.hasPretrained) save("pretrained", toModelFile(models.pretrained));
     writeFileAtomically(dir + "/config.json", [&](std::ostream& o) { o << models.configJson; });
 }
 
@@ -694,6 +695,10 @@ ModelSet loadModels(const std::string& dir) {
     if (auto f = load("postfilter")) {
         m.postfilter = postFilterFromFile(*f, dir + "/postfilter.hmm");
         m.hasPostfilter = true;
+    }
+    if (auto f = load("pretrained")) {
+        m.pretrained = embedderFromFile(*f, dir + "/pretrained.hmm");
+        m.hasPretrained = true;
     }
     if (m.regressors.empty()) failInput(dir, "", "no regression model (regression_*.hmm) in this folder");
     return m;

@@ -1,18 +1,24 @@
-// Retrainer: warm-started CCCAE + regressor retraining per alpha, cached (retrain.h).
+// Alpha tuning as a reproducible, saved sweep (retrain.h).
 #include "headmotion/retrain.h"
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "headmotion/audio.h"
 #include "headmotion/error.h"
 #include "headmotion/features.h"
+#include "headmotion/plot.h"
 #include "headmotion/seed.h"
+#include "headmotion/systems.h"
 #include "headmotion/table.h"
 
 namespace headmotion {
@@ -21,13 +27,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double metric(const nn::EpochReport& r, const std::string& name) {
-    for (const auto& [k, v] : r.metrics)
-        if (k == name) return v;
-    return std::numeric_limits<double>::quiet_NaN();
+std::string fixed(double v, int digits) {
+    if (!std::isfinite(v)) return "nan";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
 }
 
+std::string exact(double v) {
+    if (!std::isfinite(v)) return "nan";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+std::string duration(double seconds) {
+    if (!std::isfinite(seconds) || seconds < 0) return "?";
+    const long s = long(seconds + 0.5);
+    std::string out;
+    if (s >= 3600) out += std::to_string(s / 3600) + "h";
+    if (s >= 60) out += std::to_string((s / 60) % 60) + "m";
+    return out + std::to_string(s % 60) + "s";
+}
+
+const char* const kAlphaSystems[] = {"cccae", "cccae_pf"};
+
 }  // namespace
+
+// ---- the data -----------------------------------------------------------------------------------
 
 RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<std::string>& audioOverride) {
     RetrainData data;
@@ -67,129 +94,613 @@ RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<st
     return data;
 }
 
-long Retrainer::key(double alpha, int epochs) { return long(std::llround(alpha * 1000.0)) * 100000 + epochs; }
+// ---- the starting point ---------------------------------------------------------------------------
 
-Retrainer::Retrainer(ModelSet models, RetrainData data, ExperimentConfig config, const std::string& split)
-    : models_(std::move(models)), data_(std::move(data)), config_(std::move(config)), split_(splitIndex(split)) {
-    if (!models_.embedders.count("cccae") || !models_.regressors.count("cccae"))
-        throw std::invalid_argument("retrain: the models need cccae.hmm and regression_cccae.hmm");
-    RetrainResult loaded;
-    loaded.embedder = models_.embedders.at("cccae");
-    loaded.regressor = models_.regressors.at("cccae");
-    loaded.alpha = loadedAlpha_ = loaded.embedder.alpha;
-    loaded.epochs = 0;
-    loaded.predictions = predict(loaded.embedder, loaded.regressor, nn::resolveThreads(config_.threads));
-    auto [it, inserted] = cache_.emplace(key(loadedAlpha_, 0), std::move(loaded));
-    last_ = &it->second;
+PretrainedAutoencoder pretrainWaveformAutoencoder(const ExperimentConfig& config, const std::vector<SequenceView>& train,
+                                                  const std::vector<SequenceView>& valid, const TrainHooks& hooks) {
+    PretrainedAutoencoder p;
+    p.model = makeEmbedder(config.cccae, "autoencoder", 0.0, seedFor(config.seed, 1));
+    p.layers = pretrainEmbedder(p.model, train, valid, config.cccae, seedFor(config.seed, 2), hooks);
+    for (const auto& r : p.layers) p.cancelled |= r.cancelled;
+    return p;
 }
 
-std::size_t Retrainer::cacheSize() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return cache_.size();
+// ---- one alpha ------------------------------------------------------------------------------------
+
+std::string trainingLine(const std::string& name, const EmbedderTraining& t, const CccaeConfig& config) {
+    return name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " + std::to_string(t.fineTuning.bestEpoch) +
+           "), valid reconstruction MSE " + fixed(t.validReconstruction, 4) + ", valid deep-CCA (sum of top " +
+           std::to_string(config.ccaComponents) + ") " + fixed(t.validCca, 3);
 }
 
-const RetrainResult* Retrainer::cached(double alpha, int epochs) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = cache_.find(key(alpha, epochs));
-    if (it == cache_.end() && key(alpha, 0) == key(loadedAlpha_, 0)) it = cache_.find(key(loadedAlpha_, 0));
-    return it == cache_.end() ? nullptr : &it->second;
+std::string trainingLine(const std::string& name, const RegressorTraining& t, const RegressionConfig& config) {
+    const std::string watched = config.stopOn == "local_cca" ? "valid 1 - local CCA " : "valid MSE (normalised) ";
+    return name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " + std::to_string(t.fineTuning.bestEpoch) + "), " +
+           watched + fixed(t.fineTuning.bestValidLoss, 4) + ", train MSE " + fixed(t.fineTuning.finalTrainLoss, 4);
 }
 
-std::map<std::string, Eigen::MatrixXf> Retrainer::predict(const WaveformEmbedder& e, const ContextRegressor& r, int threads) const {
-    Eigen::Index n = 0;
-    for (const auto& p : data_.pieces)
-        if (p.split == split_) n += p.motion.cols();
-    Eigen::MatrixXf raw(3, n), filtered(3, n);
-    Eigen::Index j = 0;
-    for (const auto& p : data_.pieces) {
-        if (p.split != split_) continue;
-        const Eigen::MatrixXf m = r.predict(e.embed(p.waveform, threads), threads);
-        raw.middleCols(j, m.cols()) = m;
-        if (models_.hasPostfilter) filtered.middleCols(j, m.cols()) = models_.postfilter.apply(m, threads);
-        j += m.cols();
-    }
-    std::map<std::string, Eigen::MatrixXf> out{{"cccae", raw}};
-    if (models_.hasPostfilter) out["cccae_pf"] = filtered;
-    return out;
-}
-
-RetrainResult Retrainer::retrain(double alpha, int epochs, const RetrainHooks& hooks) {
-    if (!(alpha >= 0) || !std::isfinite(alpha)) throw std::invalid_argument("retrain: alpha must be a number >= 0");
-    if (epochs < 1 || epochs > 10000) throw std::invalid_argument("retrain: epochs must be 1..10000");
-    if (const RetrainResult* c = cached(alpha, epochs)) {
-        RetrainResult r = *c;
-        r.fromCache = true;
-        return r;
-    }
-    const RetrainResult& from = *last_;
-    RetrainResult result;
-    result.alpha = alpha;
-    result.epochs = epochs;
+AlphaTraining trainAlpha(const WaveformEmbedder& pretrained, double alpha, const std::vector<AlphaPiece>& pieces,
+                         const ExperimentConfig& config, const PostFilter* postfilter, const AlphaHooks& hooks) {
+    AlphaTraining out;
+    out.alpha = alpha;
     const int threads = nn::resolveThreads(hooks.threads);
     auto views = [&](int split, const std::vector<Eigen::MatrixXf>* features) {
         std::vector<SequenceView> v;
-        for (std::size_t i = 0; i < data_.pieces.size(); ++i) {
-            const RetrainPiece& p = data_.pieces[i];
-            if (p.split == split) v.push_back({features ? &(*features)[i] : &p.waveform, &p.motion, &p.speaking});
-        }
+        for (std::size_t i = 0; i < pieces.size(); ++i)
+            if (pieces[i].split == split) {
+                SequenceView s = pieces[i].waveform;
+                if (features) s.features = &(*features)[i];
+                v.push_back(s);
+            }
         return v;
     };
-    auto report = [&](const std::string& stage, const nn::EpochReport& r, std::map<std::string, Eigen::MatrixXf> predictions) {
-        if (!hooks.onSnapshot) return;
-        RetrainSnapshot s;
-        s.alpha = alpha;
-        s.epochs = epochs;
-        s.stage = stage;
-        s.epoch = r.epoch;
-        s.maxEpochs = r.maxEpochs;
-        s.trainLoss = r.trainLoss;
-        s.cca = metric(r, "cca");
-        s.predictions = std::move(predictions);
-        hooks.onSnapshot(s);
-    };
-
-    // (A) the CCCAE, fine-tuned from the current weights on the new objective.
-    CccaeConfig cc = config_.cccae;
-    cc.alpha = alpha;
-    cc.train.epochs = epochs;
-    cc.train.pretrainEpochs = 0;
-    WaveformEmbedder embedder;
-    embedder.name = "cccae";
-    embedder.alpha = alpha;
+    AlphaState state;
+    state.alpha = alpha;
+    state.stage = "CCCAE";
+    state.cccae = &out.cccae;
     TrainHooks h;
     h.threads = threads;
     h.cancel = hooks.cancel;
-    h.onEpoch = [&](const nn::EpochReport& r) { report("CCCAE", r, {}); };
-    const EmbedderTraining et = trainEmbedder(embedder, views(0, nullptr), views(1, nullptr), cc, seedFor(config_.seed, uint64_t(key(alpha, epochs))), h,
-                                              &from.embedder);
-    if (et.fineTuning.cancelled) {
-        result.cancelled = true;
-        return result;
-    }
-
-    // (B) the regressor on the new W_CCCAE, from its current weights.
-    std::vector<Eigen::MatrixXf> w(data_.pieces.size());
-    for (std::size_t i = 0; i < w.size(); ++i) w[i] = embedder.embed(data_.pieces[i].waveform, threads);
-    RegressionConfig rc = config_.regression;
-    rc.train.epochs = epochs;
-    rc.train.pretrainEpochs = 0;
-    ContextRegressor regressor = from.regressor;
     h.onEpoch = [&](const nn::EpochReport& r) {
-        if (hooks.onSnapshot) report("regression", r, predict(embedder, regressor, threads));
+        if (hooks.onEpoch) hooks.onEpoch(r, state);
     };
-    const RegressorTraining rt = trainRegressor(regressor, views(0, &w), views(1, &w), rc, seedFor(config_.seed, uint64_t(key(alpha, epochs) + 1)), h,
-                                                "M_cccae", config_.metrics);
-    if (rt.fineTuning.cancelled) {
-        result.cancelled = true;
-        return result;
+
+    // The CCCAE, fine-tuned at alpha from the pre-trained autoencoder (its weights and normalisers).
+    if (hooks.onStage) hooks.onStage("CCCAE (alpha = " + fixed(alpha, 2) + "): fine-tuning");
+    out.cccae.name = "cccae";
+    out.cccae.alpha = alpha;
+    out.embedder = trainEmbedder(out.cccae, views(kTrain, nullptr), views(kValid, nullptr), config.cccae,
+                                 seedFor(config.seed, kAlphaCccaeTag, alpha), h, &pretrained);
+    if (out.embedder.fineTuning.cancelled) {
+        out.cancelled = true;
+        return out;
     }
-    result.predictions = predict(embedder, regressor, threads);
-    result.embedder = std::move(embedder);
-    result.regressor = std::move(regressor);
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = cache_.insert_or_assign(key(alpha, epochs), result).first;
-    last_ = &it->second;
-    return result;
+    out.training.push_back(trainingLine("cccae", out.embedder, config.cccae));
+    out.features.resize(pieces.size());
+    for (std::size_t i = 0; i < pieces.size(); ++i) out.features[i] = out.cccae.embed(*pieces[i].waveform.features, threads);
+
+    // M_CCCAE on the new W_CCCAE, layer-wise pre-trained as the experiment's regressions are.
+    if (hooks.onStage) hooks.onStage(systemLabel("cccae") + ": regression on ±" + std::to_string(config.regression.context) + " frames");
+    const auto tr = views(kTrain, &out.features), va = views(kValid, &out.features);
+    out.regressor = makeRegressor(config.regression, "cccae", int(out.features.front().rows()), seedFor(config.seed, kAlphaRegressorInitTag, alpha));
+    state.stage = "regression";
+    state.regressor = &out.regressor;
+    state.features = &out.features;
+    out.regression = trainRegressor(out.regressor, tr, va, config.regression, seedFor(config.seed, kAlphaRegressorTrainTag, alpha), h,
+                                    "M_cccae", config.metrics);
+    if (out.regression.fineTuning.cancelled) {
+        out.cancelled = true;
+        return out;
+    }
+    out.training.push_back(trainingLine("M_cccae", out.regression, config.regression));
+
+    // Every piece predicted, as the experiment evaluates them.
+    out.predictions.resize(pieces.size());
+    if (postfilter) out.postfiltered.resize(pieces.size());
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+        out.predictions[i] = out.regressor.predict(out.features[i], threads);
+        if (postfilter) out.postfiltered[i] = postfilter->apply(out.predictions[i], threads);
+    }
+    return out;
+}
+
+// ---- the budget -----------------------------------------------------------------------------------
+
+AlphaBudget alphaBudget(const ExperimentConfig& c) {
+    AlphaBudget b;
+    b.cccaeEpochs = c.cccae.train.epochs;
+    b.cccaePatience = c.cccae.train.patience;
+    b.regressionLayers = int(c.regression.hidden.size());
+    b.regressionPretrainEpochs = c.regression.train.pretrainEpochs;
+    b.regressionEpochs = c.regression.train.epochs;
+    b.regressionPatience = c.regression.train.patience;
+    b.stopOn = c.regression.stopOn;
+    return b;
+}
+
+int AlphaBudget::totalEpochs() const { return cccaeEpochs + regressionLayers * std::max(0, regressionPretrainEpochs) + regressionEpochs; }
+
+std::string AlphaBudget::describe() const {
+    std::string s = "CCCAE fine-tuning <= " + std::to_string(cccaeEpochs) + " epochs (patience " + std::to_string(cccaePatience) + "), M_CCCAE ";
+    if (regressionPretrainEpochs > 0)
+        s += "layer-wise pre-training " + std::to_string(regressionPretrainEpochs) + " epoch" + (regressionPretrainEpochs == 1 ? "" : "s") +
+             " x " + std::to_string(regressionLayers) + " layers, then ";
+    return s + "<= " + std::to_string(regressionEpochs) + " epochs (early stopping on the validation " +
+           (stopOn == "local_cca" ? "local CCA" : "MSE") + ", patience " + std::to_string(regressionPatience) + ")";
+}
+
+// ---- results --------------------------------------------------------------------------------------
+
+Table2Row scoreRow(const std::string& system, int split, int take, const PredictionScore& score) {
+    Table2Row r;
+    r.system = system;
+    r.split = splitName(split);
+    r.take = take;
+    r.nmse = score.nmse;
+    r.localCca = score.localCca;
+    r.low = score.low;
+    r.high = score.high;
+    r.windows = score.windows;
+    r.globalCca = score.globalCca;
+    r.pValue = std::numeric_limits<double>::quiet_NaN();
+    return r;
+}
+
+const Table2Row* AlphaResult::score(const std::string& system, int split, int take) const {
+    for (const auto& r : scores)
+        if (r.system == system && r.split == splitName(split) && r.take == take) return &r;
+    return nullptr;
+}
+
+namespace {
+
+// alpha_sweep.csv: alpha,system,split,take,nmse,local_cca,ci_low,ci_high (12 decimals, as table2.csv).
+void writeSweepRows(const std::string& path, const std::vector<const AlphaResult*>& results) {
+    writeFileAtomically(path, [&](std::ostream& o) {
+        o << "alpha,system,split,take,nmse,local_cca,ci_low,ci_high\n";
+        for (const AlphaResult* r : results)
+            for (const Table2Row& x : r->scores)
+                o << alphaText(r->alpha) << "," << x.system << "," << x.split << "," << (x.take >= 0 ? std::to_string(x.take) : "") << ","
+                  << fixed(x.nmse, 12) << "," << fixed(x.localCca, 12) << "," << fixed(x.low, 12) << "," << fixed(x.high, 12) << "\n";
+    });
+}
+
+// An alpha's own table2.csv: table2.csv's columns (ExperimentFolder::table2 reads it back), every
+// digit (%.17g), so a loaded result scores exactly as it did when trained.
+void writeAlphaTable2(const std::string& path, const std::vector<Table2Row>& rows) {
+    writeFileAtomically(path, [&](std::ostream& o) {
+        o << "system,split,take,nmse,local_cca,global_cca,ci_low,ci_high,p_value,windows\n";
+        for (const Table2Row& x : rows)
+            o << x.system << "," << x.split << "," << (x.take >= 0 ? std::to_string(x.take) : "") << "," << exact(x.nmse) << ","
+              << exact(x.localCca) << "," << exact(x.globalCca) << "," << exact(x.low) << "," << exact(x.high) << "," << exact(x.pValue) << ","
+              << x.windows << "\n";
+    });
+}
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) failInput(path, "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+}  // namespace
+
+// ---- the sweep ------------------------------------------------------------------------------------
+
+std::vector<double> parseAlphaList(const std::string& text, const std::string& what) {
+    std::vector<double> out;
+    std::vector<long> keys;
+    std::size_t start = 0;
+    for (int item = 1;; ++item) {
+        const std::size_t comma = text.find(',', start);
+        std::string s = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        s.erase(0, s.find_first_not_of(" \t"));
+        s.erase(s.find_last_not_of(" \t") + 1);
+        char* end = nullptr;
+        const double v = s.empty() ? std::nan("") : std::strtod(s.c_str(), &end);
+        const std::string place = "item " + std::to_string(item);
+        if (s.empty() || *end != '\0' || !std::isfinite(v)) failInput(what, place, "'" + s + "' is not a number (e.g. --alpha 0,0.5,1,2)");
+        if (v < 0 || v > 100) failInput(what, place, "alpha " + s + " is outside 0-100");
+        if (std::find(keys.begin(), keys.end(), alphaKey(v)) == keys.end()) {
+            keys.push_back(alphaKey(v));
+            out.push_back(v);
+        }
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
+}
+
+AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<std::string>& audio) : folder_(std::move(folder)) {
+    threads_ = nn::resolveThreads(threads > 0 ? threads : folder_.config.threads);
+    models_ = loadModels(folder_.paths.models());
+    if (models_.hasPretrained) {
+        pretrained_ = std::make_unique<WaveformEmbedder>(models_.pretrained);
+        pretrainedSaved_ = true;
+    }
+    for (int s = 0; s < kSplitCount; ++s)
+        if (folder_.hasSplit(s)) {
+            truth_[s] = folder_.truth(s);
+            // The experiment held the motion as float32: the same values, to the bit.
+            truth_[s].rotvec = truth_[s].rotvec.cast<float>().cast<double>();
+        }
+    loadSaved();
+    data_ = loadRetrainData(folder_, audio);
+}
+
+AlphaSweep::~AlphaSweep() = default;
+
+std::string AlphaSweep::startsFrom() const {
+    if (pretrainedSaved_) return "the pre-trained autoencoder (models/pretrained.hmm)";
+    return "the pre-trained autoencoder (recomputed from seed " + std::to_string(folder_.config.seed) +
+           ": the folder predates models/pretrained.hmm)";
+}
+
+std::vector<Eigen::Index> AlphaSweep::rowsOf(int split, int take) const {
+    std::vector<Eigen::Index> rows;
+    const MotionCsv& t = truth_[std::size_t(split)];
+    for (Eigen::Index i = 0; i < t.rows(); ++i)
+        if (take < 0 || t.take[std::size_t(i)] == take) rows.push_back(i);
+    return rows;
+}
+
+void AlphaSweep::loadSaved() {
+    const std::string root = folder_.paths.alphaRoot();
+    std::error_code ec;
+    if (!fs::exists(root, ec)) return;
+    if (!fs::is_directory(root, ec)) failInput(root, "", "not a folder (DIR/alpha holds the alpha sweep's results)");
+    std::vector<fs::path> dirs;
+    for (const auto& e : fs::directory_iterator(root, ec))
+        if (e.path().filename().string().rfind('.', 0) != 0 && e.is_directory(ec)) dirs.push_back(e.path());
+    if (ec) failInput(root, "", "cannot be listed: " + ec.message());
+    std::sort(dirs.begin(), dirs.end());
+    for (const fs::path& path : dirs) {
+        const std::string dir = path.string(), name = path.filename().string();
+        char* end = nullptr;
+        const double alpha = std::strtod(name.c_str(), &end);
+        if (name.empty() || *end != '\0' || !std::isfinite(alpha) || alpha < 0 || alpha > 100 || alphaText(alpha) != name)
+            failInput(dir, "", "not an alpha result (DIR/alpha/<alpha>, e.g. alpha/0.5): remove or rename it");
+        auto r = std::make_unique<AlphaResult>();
+        r->alpha = alpha;
+        r->saved = true;
+        const std::string infoPath = dir + "/alpha.json";
+        try {
+            const nlohmann::json j = nlohmann::json::parse(readText(infoPath));
+            if (!j.is_object() || !j.contains("alpha") || !j["alpha"].is_number()) failInput(infoPath, "key alpha", "missing");
+            if (alphaKey(j["alpha"].get<double>()) != alphaKey(alpha)) failInput(infoPath, "key alpha", "does not match the folder's name");
+            r->alpha = j["alpha"].get<double>();
+            if (j.contains("threads") && j["threads"].is_number_integer()) r->threads = j["threads"];
+            if (j.contains("seconds") && j["seconds"].is_number()) r->seconds = j["seconds"];
+            if (j.contains("started_from") && j["started_from"].is_string()) r->startedFrom = j["started_from"];
+            if (j.contains("training") && j["training"].is_array())
+                for (const auto& line : j["training"])
+                    if (line.is_string()) r->training.push_back(line);
+        } catch (const nlohmann::json::exception& e) {
+            failInput(infoPath, "", std::string("not JSON: ") + e.what());
+        }
+        const ModelSet m = loadModels(ExperimentPaths{dir}.models());
+        if (!m.embedders.count("cccae") || !m.regressors.count("cccae"))
+            failInput(ExperimentPaths{dir}.models(), "", "needs cccae.hmm and regression_cccae.hmm");
+        r->cccae = m.embedders.at("cccae");
+        r->regressor = m.regressors.at("cccae");
+        ExperimentFolder inside = folder_;  // the alpha folder holds predictions/ as the experiment does
+        inside.paths.dir = dir;
+        for (int s = 0; s < kSplitCount; ++s)
+            if (folder_.hasSplit(s))
+                for (const char* system : kAlphaSystems)
+                    if (std::string(system) == "cccae" || models_.hasPostfilter)
+                        r->predictions[s][system] = inside.prediction(system, s).rotvec.cast<float>();
+        if (!fs::exists(inside.paths.table2(), ec)) failInput(inside.paths.table2(), "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
+        r->scores = inside.table2();
+        results_[alphaKey(alpha)] = std::move(r);
+    }
+}
+
+const AlphaResult* AlphaSweep::find(double alpha) const {
+    auto it = results_.find(alphaKey(alpha));
+    return it == results_.end() ? nullptr : it->second.get();
+}
+
+std::vector<const AlphaResult*> AlphaSweep::results() const {
+    std::vector<const AlphaResult*> out;
+    for (const auto& [key, r] : results_) out.push_back(r.get());
+    return out;
+}
+
+const AlphaResult* AlphaSweep::result(double alpha, const AlphaSweepHooks& hooks) {
+    const auto r = run({alpha}, hooks);
+    return r.empty() ? nullptr : r.front();
+}
+
+std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alphas, const AlphaSweepHooks& hooks) {
+    for (double a : alphas)
+        if (!(a >= 0 && a <= 100)) failInput("alpha", "", fixed(a, 3) + " is outside 0-100");
+    std::vector<const AlphaResult*> out;
+    double trainedSeconds = 0;
+    int trained = 0;
+    for (std::size_t i = 0; i < alphas.size(); ++i) {
+        // The experiment's own alpha keeps its exact value; any other counts to the thousandth.
+        const double alpha = alphaKey(alphas[i]) == alphaKey(experimentAlpha()) ? experimentAlpha() : double(alphaKey(alphas[i])) / 1000.0;
+        if (const AlphaResult* r = find(alpha)) {
+            if (hooks.onLog) hooks.onLog("alpha " + alphaText(alpha) + ": saved in " + folder_.paths.alphaDir(alpha) + " (not trained again)");
+            out.push_back(r);
+            continue;
+        }
+        const AlphaResult* r = train(alpha, hooks, int(i), int(alphas.size()), trained ? trainedSeconds / trained : -1);
+        if (!r) break;  // cancelled
+        trainedSeconds += r->seconds;
+        ++trained;
+        out.push_back(r);
+    }
+    return out;
+}
+
+const WaveformEmbedder& AlphaSweep::pretrained(const AlphaSweepHooks& hooks, int index, int count) {
+    static const WaveformEmbedder none;
+    if (pretrained_) return *pretrained_;
+    if (hooks.onLog) hooks.onLog(folder_.paths.models() + "/pretrained.hmm missing: recomputing the layer-wise pre-training from seed " +
+                                 std::to_string(folder_.config.seed));
+    std::vector<SequenceView> train, valid;
+    for (const auto& p : data_.pieces)
+        if (p.split == kTrain || p.split == kValid) (p.split == kTrain ? train : valid).push_back({&p.waveform, &p.motion, &p.speaking});
+    TrainHooks h;
+    h.threads = threads_;
+    h.cancel = hooks.cancel;
+    h.onEpoch = [&](const nn::EpochReport& r) {
+        if (!hooks.onProgress) return;
+        AlphaProgress p;
+        p.index = index;
+        p.count = count;
+        p.stage = "pre-training";
+        p.model = r.modelName;
+        p.epoch = r.epoch;
+        p.maxEpochs = r.maxEpochs;
+        p.loss = r.trainLoss;
+        p.line = "pre-training the waveform autoencoder (" + r.modelName + " epoch " + std::to_string(r.epoch) + "/" +
+                 std::to_string(r.maxEpochs) + ")";
+        hooks.onProgress(p);
+    };
+    PretrainedAutoencoder p = pretrainWaveformAutoencoder(folder_.config, train, valid, h);
+    if (p.cancelled) return none;
+    pretrained_ = std::make_unique<WaveformEmbedder>(std::move(p.model));
+    return *pretrained_;
+}
+
+const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks, int index, int count, double secondsPerAlpha) {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    const WaveformEmbedder& start = pretrained(hooks, index, count);
+    if (hooks.cancel && hooks.cancel->load()) return nullptr;
+    const auto tTrain = Clock::now();
+    const AlphaBudget budget = alphaBudget(folder_.config);
+    const int total = std::max(1, budget.totalEpochs());
+    // Epochs done of this alpha's budget: each part counts from where the budget puts it (early
+    // stopping ends a part sooner).
+    std::string part;
+    int partStart = 0, partDone = 0, remainingAfter = 0;
+    for (int j = index + 1; j < count; ++j) ++remainingAfter;
+    AlphaHooks ah;
+    ah.threads = threads_;
+    ah.cancel = hooks.cancel;
+    ah.onStage = [&](const std::string& stage) {
+        if (hooks.onLog) hooks.onLog("alpha " + alphaText(alpha) + ": " + stage);
+    };
+    ah.onEpoch = [&](const nn::EpochReport& r, const AlphaState& state) {
+        const bool pretraining = r.modelName.rfind("pretrain", 0) == 0;
+        const std::string now = state.stage + (pretraining ? " pre-training" : "");
+        if (now != part) {
+            part = now;
+            partDone = 0;
+            partStart = state.stage == "CCCAE" ? 0 : budget.cccaeEpochs + (pretraining ? 0 : budget.regressionLayers * std::max(0, budget.regressionPretrainEpochs));
+        }
+        ++partDone;
+        if (hooks.onEpoch) hooks.onEpoch(r, state);
+        if (!hooks.onProgress) return;
+        const int limit = state.stage == "CCCAE" ? budget.cccaeEpochs
+                          : pretraining          ? budget.regressionLayers * std::max(0, budget.regressionPretrainEpochs)
+                                                 : budget.regressionEpochs;
+        const int done = std::min(total, partStart + std::min(partDone, std::max(1, limit)));
+        const double elapsed = std::chrono::duration<double>(Clock::now() - tTrain).count();
+        AlphaProgress p;
+        p.alpha = alpha;
+        p.index = index;
+        p.count = count;
+        p.stage = state.stage;
+        p.model = r.modelName;
+        p.epoch = r.epoch;
+        p.maxEpochs = r.maxEpochs;
+        p.loss = r.trainLoss;
+        p.fraction = double(done) / double(total);
+        const double perAlpha = elapsed / p.fraction;
+        p.secondsLeft = perAlpha - elapsed + remainingAfter * (secondsPerAlpha > 0 ? secondsPerAlpha : perAlpha);
+        std::ostringstream line;
+        line << "[alpha " << (index + 1) << "/" << count << "] alpha " << alphaText(alpha) << ": " << r.modelName << " epoch " << r.epoch
+             << "/" << r.maxEpochs << ", loss " << fixed(r.trainLoss, 4) << " | " << int(100 * p.fraction) << " % of this alpha's budget, <= "
+             << duration(p.secondsLeft) << " left";
+        p.line = line.str();
+        hooks.onProgress(p);
+    };
+    std::vector<AlphaPiece> pieces;
+    for (const auto& p : data_.pieces) pieces.push_back({p.split, {&p.waveform, &p.motion, &p.speaking}});
+    AlphaTraining t = trainAlpha(start, alpha, pieces, folder_.config, postfilter(), ah);
+    if (t.cancelled) return nullptr;
+
+    auto r = std::make_unique<AlphaResult>();
+    r->alpha = alpha;
+    r->threads = threads_;
+    r->startedFrom = pretrainedSaved_ ? "models/pretrained.hmm" : "pre-training recomputed from seed " + std::to_string(folder_.config.seed);
+    r->training = t.training;
+    r->cccae = std::move(t.cccae);
+    r->regressor = std::move(t.regressor);
+    // Each split's rows: its pieces in the CSV's order (data_ is ordered so).
+    for (int s = 0; s < kSplitCount; ++s) {
+        if (!folder_.hasSplit(s)) continue;
+        for (const char* system : kAlphaSystems) {
+            const std::vector<Eigen::MatrixXf>& per = std::string(system) == "cccae" ? t.predictions : t.postfiltered;
+            if (per.empty()) continue;
+            Eigen::MatrixXf m(3, folder_.frames(s));
+            Eigen::Index j = 0;
+            for (std::size_t i = 0; i < data_.pieces.size(); ++i)
+                if (data_.pieces[i].split == s) {
+                    m.middleCols(j, per[i].cols()) = per[i];
+                    j += per[i].cols();
+                }
+            r->predictions[s][system] = std::move(m);
+        }
+    }
+    // Table 2's scores: pooled, and per take for a split of several takes.
+    for (int s = 0; s < kSplitCount; ++s) {
+        if (!folder_.hasSplit(s)) continue;
+        std::vector<int> takes = folder_.takesIn(s);
+        if (takes.size() < 2) takes.clear();
+        takes.insert(takes.begin(), -1);
+        for (const char* system : kAlphaSystems) {
+            auto it = r->predictions[s].find(system);
+            if (it == r->predictions[s].end()) continue;
+            const Eigen::MatrixXd pred = it->second.cast<double>();
+            for (int take : takes) {
+                MotionCsv track = truth_[s];
+                track.rotvec = pred;
+                const MotionCsv p = take < 0 ? track : rowsOfTake(track, take), truth = take < 0 ? truth_[s] : rowsOfTake(truth_[s], take);
+                r->scores.push_back(scoreRow(system, s, take, scorePrediction(p.rotvec, truth.rotvec, truth.speaking, folder_.config.metrics)));
+            }
+        }
+    }
+    r->seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    // Saved complete or not at all: built beside, then renamed.
+    const std::string root = folder_.paths.alphaRoot(), final = folder_.paths.alphaDir(alpha);
+    ensureDirectory(root);
+    const std::string tmp = root + "/.tmp-" + alphaText(alpha) + "-" + std::to_string(::getpid());
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    try {
+        const ExperimentPaths files{tmp};
+        ensureDirectory(files.predictionsDir());
+        ExperimentConfig c = folder_.config;
+        c.cccae.alpha = alpha;
+        c.threads = threads_;
+        ModelSet m;
+        m.configJson = configJson(c);
+        m.embedders["cccae"] = r->cccae;
+        m.regressors["cccae"] = r->regressor;
+        saveModels(files.models(), m);
+        for (int s = 0; s < kSplitCount; ++s)
+            if (folder_.hasSplit(s)) {
+                MotionCsv track = truth_[s];  // the ground truth's time, speaking and take columns
+                for (const auto& [system, pred] : r->predictions[s]) {
+                    track.rotvec = pred.cast<double>();
+                    writeMotionCsv(files.prediction(system, s), track);
+                }
+            }
+        writeAlphaTable2(files.table2(), r->scores);
+        nlohmann::ordered_json j;
+        j["alpha"] = alpha;
+        j["seed"] = folder_.config.seed;
+        j["threads"] = threads_;
+        j["seconds"] = r->seconds;
+        j["started_from"] = r->startedFrom;
+        j["budget"] = budget.describe();
+        j["training"] = r->training;
+        writeFileAtomically(tmp + "/alpha.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+        fs::rename(tmp, final, ec);
+        if (ec) {
+            // Another process saved this alpha meanwhile (the same result at the same threads): keep it.
+            if (!fs::is_directory(final)) failInput(final, "", "cannot move the result into place: " + ec.message());
+            fs::remove_all(tmp, ec);
+        }
+    } catch (...) {
+        fs::remove_all(tmp, ec);
+        throw;
+    }
+    if (hooks.onLog) {
+        for (const auto& line : r->training) hooks.onLog("alpha " + alphaText(alpha) + ": " + line);
+        hooks.onLog("alpha " + alphaText(alpha) + ": trained in " + duration(r->seconds) + ", saved in " + final);
+    }
+    const AlphaResult* out = r.get();
+    results_[alphaKey(alpha)] = std::move(r);
+    return out;
+}
+
+std::map<std::string, Eigen::MatrixXf> AlphaSweep::predict(const AlphaState& state, int split, int take) const {
+    std::map<std::string, Eigen::MatrixXf> out;
+    if (!state.regressor || !state.features) return out;
+    const int threads = threads_;
+    Eigen::MatrixXf raw(3, folder_.frames(split));
+    Eigen::Index j = 0;
+    for (std::size_t i = 0; i < data_.pieces.size(); ++i)
+        if (data_.pieces[i].split == split) {
+            const Eigen::MatrixXf m = state.regressor->predict((*state.features)[i], threads);
+            raw.middleCols(j, m.cols()) = m;
+            j += m.cols();
+        }
+    const std::vector<Eigen::Index> rows = rowsOf(split, take);
+    Eigen::MatrixXf shown(3, Eigen::Index(rows.size()));
+    for (std::size_t c = 0; c < rows.size(); ++c) shown.col(Eigen::Index(c)) = raw.col(rows[c]);
+    out["cccae"] = shown;
+    if (models_.hasPostfilter) {
+        // The post-filter runs over each piece, as the experiment applies it.
+        Eigen::MatrixXf filtered(3, raw.cols());
+        j = 0;
+        for (const auto& p : data_.pieces)
+            if (p.split == split) {
+                filtered.middleCols(j, p.motion.cols()) = models_.postfilter.apply(raw.middleCols(j, p.motion.cols()), threads);
+                j += p.motion.cols();
+            }
+        for (std::size_t c = 0; c < rows.size(); ++c) shown.col(Eigen::Index(c)) = filtered.col(rows[c]);
+        out["cccae_pf"] = shown;
+    }
+    return out;
+}
+
+void AlphaSweep::writeSweep() const {
+    const std::vector<const AlphaResult*> all = results();
+    writeSweepRows(folder_.paths.alphaSweep(), all);
+
+    // The figure: test local CCA with its interval, and NMSE, against alpha.
+    LineChart cca, err;
+    cca.title = "M_CCCAE: test local CCA against alpha";
+    cca.xLabel = err.xLabel = "alpha";
+    cca.yLabel = "local CCA (95 % interval)";
+    err.title = "M_CCCAE: test NMSE against alpha";
+    err.yLabel = "NMSE";
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const char* system : kAlphaSystems) {
+        LineSeries c, e;
+        c.name = e.name = systemLabel(system);
+        for (const AlphaResult* r : all)
+            if (const Table2Row* row = r->score(system, kTest)) {
+                c.x.push_back(r->alpha);
+                c.y.push_back(row->localCca);
+                c.bandLow.push_back(row->low);
+                c.bandHigh.push_back(row->high);
+                e.x.push_back(r->alpha);
+                e.y.push_back(row->nmse);
+                lo = std::min(lo, r->alpha);
+                hi = std::max(hi, r->alpha);
+            }
+        if (c.x.empty()) continue;
+        if (const SystemInfo* info = findSystem(system)) {
+            const Rgb colour{info->rgb[0], info->rgb[1], info->rgb[2]};
+            cca.colours[c.name] = err.colours[e.name] = colour;
+        }
+        cca.series.push_back(c);
+        err.series.push_back(e);
+    }
+    if (std::isfinite(lo)) {
+        if (hi <= lo) {
+            lo -= 0.5;
+            hi += 0.5;
+        }
+        cca.xMin = err.xMin = lo;
+        cca.xMax = err.xMax = hi;
+        if (folder_.hasSplit(kTest)) {
+            try {
+                const ChanceDistribution d = chanceDistribution(truth_[kTest].rotvec, truth_[kTest].speaking, folder_.config.metrics);
+                LineSeries band;
+                band.name = "chance (mean .. 95th percentile)";
+                band.x = {lo, hi};
+                band.y = {d.mean, d.mean};
+                band.bandLow = {d.mean, d.mean};
+                band.bandHigh = {d.p95, d.p95};
+                band.dashed = true;
+                cca.colours[band.name] = seriesColour("chance");
+                cca.series.push_back(band);
+                cca.horizontalLines.push_back({d.p95, "chance p95 " + fixed(d.p95, 3)});
+            } catch (const InputError&) {
+                // The test split is too short for shifts that avoid the window: no band.
+            }
+        }
+        const double own = experimentAlpha();
+        if (own >= lo && own <= hi) {
+            cca.verticalMarkers.push_back({own, "experiment"});
+            err.verticalMarkers.push_back({own, "experiment"});
+        }
+    }
+    ensureDirectory(folder_.paths.figuresDir());
+    writePng(folder_.paths.figuresDir() + "/alpha_sweep.png", sideBySide({drawLineChart(cca, 720, 480), drawLineChart(err, 720, 480)}, 16));
 }
 
 }  // namespace headmotion
