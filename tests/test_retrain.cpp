@@ -1,259 +1,295 @@
-// Retrainer (retrain.h): the alpha slider's engine. Small synthetic models and data: a cache hit
-// gives the identical predictions, a retrain starts from the last weights (not a fresh net),
-// cancel stops it without touching the cache, snapshots follow the epochs, and the data are
-// cut from an experiment folder the way the experiment cut them.
+// The alpha sweep (retrain.h) on a real tiny experiment: retraining at the experiment's own alpha
+// reproduces its predictions and table2 rows, an alpha's result does not depend on the order of
+// the alphas visited, saved results are loaded and not trained again, a folder without
+// models/pretrained.hmm recomputes it, cancel leaves nothing behind, and `headmotion
+// alpha-sweep` writes its CSV and figure and rejects bad input with one line and exit 2.
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cmath>
-#include <random>
+#include <atomic>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
-#include "headmotion/audio.h"
 #include "headmotion/error.h"
-#include "headmotion/features.h"
+#include "headmotion/experiment.h"
+#include "headmotion/experiment_dir.h"
 #include "headmotion/retrain.h"
+#include "headmotion/synth.h"
+#include "headmotion/table.h"
 #include "test_support.h"
 
 using namespace headmotion;
 using namespace headmotion::test;
+namespace fs = std::filesystem;
 
 namespace {
 
-ExperimentConfig smallConfig() {
+// The experiment's shapes scaled down, --quick's budget: a few seconds per alpha.
+ExperimentConfig tinyConfig() {
     ExperimentConfig c;
-    c.threads = 1;
-    c.cccae.encoderHidden = {24, 12};
-    c.cccae.bottleneck = 6;
-    c.cccae.train = {3, 256, 0, 0, 1e-3};
-    c.regression.context = 3;
-    c.regression.hidden = {16};
-    c.regression.train = {3, 256, 0, 0, 1e-3};
-    c.postfilter.window = 10;
-    c.postfilter.hidden = {16, 8};
-    return c;
+    c.threads = 2;
+    c.cccae.encoderHidden = {64, 32};
+    c.cccae.bottleneck = 12;
+    c.cccae.train = {2, 512, 2, 1, 1e-3};
+    c.regression.context = 10;
+    c.regression.hidden = {64, 64};
+    c.regression.train = {2, 256, 2, 1, 5e-4};
+    c.regression.pretrainFrames = 1024;
+    c.postfilter.hidden = {32, 16};
+    c.postfilter.train = {2, 256, 2, 1, 1e-3};
+    c.metrics.bootstrap = 100;
+    return quickConfig(c);
 }
 
-// Waveform frames whose energy drives the motion, so the CCA term has something to find.
-RetrainData syntheticData() {
-    RetrainData d;
-    std::mt19937 rng(7);
-    std::normal_distribution<float> noise(0.0f, 1.0f);
-    const Eigen::Index lengths[3] = {1500, 400, 400};
-    Eigen::Index start = 0;
-    for (int s = 0; s < 3; ++s) {
-        RetrainPiece p;
-        p.split = s;
-        p.start = start;
-        const Eigen::Index n = lengths[s];
-        p.waveform.resize(kFrameLength, n);
-        p.motion.resize(3, n);
-        for (Eigen::Index t = 0; t < n; ++t) {
-            const double time = double(start + t) / 100.0;
-            const float energy = float(0.2 + 0.15 * std::sin(1.7 * time) + 0.1 * std::sin(0.6 * time));
-            for (int i = 0; i < kFrameLength; ++i) p.waveform(i, t) = energy * noise(rng);
-            p.motion.col(t) << energy * 0.5f, float(0.1 * std::sin(0.9 * time)), float(0.05 * std::cos(1.3 * time));
-        }
-        p.speaking.assign(std::size_t(n), 1);
-        start += n;
-        d.pieces.push_back(std::move(p));
-    }
-    return d;
+// One experiment per test process on a 70-second synthetic corpus of two takes, each cut in
+// time, so every split holds two takes (per-take rows); removed at exit.
+struct Tiny {
+    TempDir dir;
+    std::string experiment;
+};
+
+const Tiny& tiny() {
+    static Tiny t;
+    static const bool made = [] {
+        SynthOptions so;
+        so.minTakeSeconds = 34;
+        so.maxTakeSeconds = 36;
+        const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, t.dir.file("corpus"), so);
+        ExperimentOptions o;
+        for (const auto& take : corpus.takes) o.takes.push_back({take.wav, take.bvh, take.segments});
+        o.split = parseSplit("time:0.6,0.2,0.2");
+        o.config = tinyConfig();
+        o.outDir = t.dir.file("experiment");
+        runExperiment(o);
+        t.experiment = o.outDir;
+        return true;
+    }();
+    (void)made;
+    return t;
 }
 
-ModelSet syntheticModels(const ExperimentConfig& c) {
-    ModelSet m;
-    WaveformEmbedder e = makeEmbedder(c.cccae, "cccae", 1.0, 11);
-    RetrainData data = syntheticData();
-    std::vector<SequenceView> tr{{&data.pieces[0].waveform, &data.pieces[0].motion, &data.pieces[0].speaking}};
-    pretrainEmbedder(e, tr, {}, c.cccae, 3, {});  // fits the normalisers
-    ContextRegressor r = makeRegressor(c.regression, "cccae", c.cccae.bottleneck, 12);
-    const Eigen::MatrixXf w = e.embed(data.pieces[0].waveform);
-    std::vector<SequenceView> trw{{&w, &data.pieces[0].motion, &data.pieces[0].speaking}};
-    RegressionConfig rc = c.regression;
-    rc.train.epochs = 1;
-    trainRegressor(r, trw, {}, rc, 4, {}, "M_cccae");
-    m.embedders["cccae"] = e;
-    m.regressors["cccae"] = r;
-    m.postfilter = makePostFilter(c.postfilter, 13);
-    m.postfilter.motion = Normaliser::fit(data.pieces[0].motion, {});
-    m.hasPostfilter = true;
-    return m;
+// A copy of the tiny experiment to work on (each test changes its own).
+std::string copyOfTiny(const TempDir& into, const std::string& name = "exp") {
+    const std::string to = into.file(name);
+    fs::copy(tiny().experiment, to, fs::copy_options::recursive);
+    return to;
 }
 
-double distance(const nn::Mlp& a, const nn::Mlp& b) {
-    double d = 0;
-    for (std::size_t i = 0; i < a.layers.size(); ++i) d += (a.layers[i].weight - b.layers[i].weight).squaredNorm();
-    return std::sqrt(d);
+// Every file below `dir` with its bytes and modification time.
+std::map<std::string, std::pair<std::string, fs::file_time_type>> snapshot(const std::string& dir) {
+    std::map<std::string, std::pair<std::string, fs::file_time_type>> s;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.is_regular_file()) s[fs::relative(e.path(), dir).string()] = {readFile(e.path().string()), e.last_write_time()};
+        else s[fs::relative(e.path(), dir).string() + "/"] = {};
+    return s;
 }
+
+bool oneLine(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
 
 }  // namespace
 
-TEST(Retrain, LoadedModelsAreTheFirstCacheEntryAndPredictTheShownSplit) {
-    const ExperimentConfig c = smallConfig();
-    const ModelSet models = syntheticModels(c);
-    Retrainer r(models, syntheticData(), c, "test");
-    EXPECT_DOUBLE_EQ(r.loadedAlpha(), 1.0);
-    const RetrainResult* loaded = r.cached(1.0, 17);  // the loaded alpha matches any epochs
-    ASSERT_NE(loaded, nullptr);
-    ASSERT_EQ(loaded->predictions.at("cccae").cols(), 400);
-    ASSERT_EQ(loaded->predictions.at("cccae_pf").cols(), 400);
-    // The same path as predictMotion per piece: regression on W_CCCAE of the test piece.
-    const RetrainData data = syntheticData();
-    const Eigen::MatrixXf expected = models.regressors.at("cccae").predict(models.embedders.at("cccae").embed(data.pieces[2].waveform));
-    EXPECT_LT((loaded->predictions.at("cccae") - expected).cwiseAbs().maxCoeff(), 1e-5f);
-    EXPECT_EQ(r.cached(0.5, 3), nullptr);
-}
-
-TEST(Retrain, CacheHitReturnsIdenticalPredictionsAtOnce) {
-    const ExperimentConfig c = smallConfig();
-    Retrainer r(syntheticModels(c), syntheticData(), c);
-    const RetrainResult first = r.retrain(0.25, 2);
-    ASSERT_FALSE(first.cancelled);
-    EXPECT_FALSE(first.fromCache);
-    EXPECT_EQ(r.cacheSize(), 2u);
-    r.retrain(2.0, 2);  // another alpha in between
-    const auto t0 = std::chrono::steady_clock::now();
-    const RetrainResult again = r.retrain(0.25, 2);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_TRUE(again.fromCache);
-    EXPECT_LT(seconds, 0.05);
-    ASSERT_EQ(again.predictions.at("cccae").cols(), first.predictions.at("cccae").cols());
-    EXPECT_TRUE(again.predictions.at("cccae") == first.predictions.at("cccae"));
-    EXPECT_TRUE(again.predictions.at("cccae_pf") == first.predictions.at("cccae_pf"));
-    // Moving back to the loaded alpha is a hit too, with the loaded predictions.
-    const RetrainResult back = r.retrain(1.0, 2);
-    EXPECT_TRUE(back.fromCache);
-    EXPECT_TRUE(back.predictions.at("cccae") == r.cached(1.0, 0)->predictions.at("cccae"));
-}
-
-TEST(Retrain, WarmStartMovesTheLoadedWeightsNotAFreshNet) {
-    const ExperimentConfig c = smallConfig();
-    const ModelSet models = syntheticModels(c);
-    Retrainer r(models, syntheticData(), c);
-    const RetrainResult res = r.retrain(0.0, 1);
-    ASSERT_FALSE(res.cancelled);
-    EXPECT_DOUBLE_EQ(res.embedder.alpha, 0.0);
-    const nn::Mlp& loaded = models.embedders.at("cccae").net.encoder;
-    const nn::Mlp fresh = makeEmbedder(c.cccae, "cccae", 0.0, 99).net.encoder;
-    const double moved = distance(res.embedder.net.encoder, loaded);
-    EXPECT_GT(moved, 0.0) << "training did not change the weights";
-    EXPECT_LT(moved, 0.5 * distance(res.embedder.net.encoder, fresh)) << "not warm-started from the loaded weights";
-    EXPECT_GT(distance(res.regressor.net, models.regressors.at("cccae").net), 0.0);
-    // The next retrain starts from this result.
-    EXPECT_TRUE(r.warmStart().embedder.net.encoder.layers[0].weight == res.embedder.net.encoder.layers[0].weight);
-    // And the predictions changed with the weights.
-    EXPECT_FALSE(res.predictions.at("cccae") == r.cached(1.0, 0)->predictions.at("cccae"));
-}
-
-TEST(Retrain, CancelStopsBetweenBatchesAndLeavesCacheAndWarmStart) {
-    ExperimentConfig c = smallConfig();
-    c.cccae.train.epochs = 50;
-    Retrainer r(syntheticModels(c), syntheticData(), c);
-    std::atomic<bool> cancel{false};
-    int snapshots = 0;
-    RetrainHooks h;
-    h.cancel = &cancel;
-    h.onSnapshot = [&](const RetrainSnapshot& s) {
-        ++snapshots;
-        if (s.stage == "CCCAE" && s.epoch == 1) cancel = true;
-    };
-    const auto before = r.warmStart().embedder.net.encoder.layers[0].weight;
-    const RetrainResult res = r.retrain(0.5, 50, h);
-    EXPECT_TRUE(res.cancelled);
-    EXPECT_EQ(snapshots, 1) << "training went on after the cancel flag";
-    EXPECT_TRUE(res.predictions.empty());
-    EXPECT_EQ(r.cached(0.5, 50), nullptr);
-    EXPECT_EQ(r.cacheSize(), 1u);
-    EXPECT_TRUE(r.warmStart().embedder.net.encoder.layers[0].weight == before);
-}
-
-TEST(Retrain, SnapshotsFollowEveryEpochWithPredictionsInTheRegressionStage) {
-    const ExperimentConfig c = smallConfig();
-    Retrainer r(syntheticModels(c), syntheticData(), c);
-    std::vector<RetrainSnapshot> seen;
-    RetrainHooks h;
-    h.onSnapshot = [&](const RetrainSnapshot& s) { seen.push_back(s); };
-    r.retrain(0.5, 2, h);
-    int cccae = 0, regression = 0;
-    for (const auto& s : seen) {
-        EXPECT_DOUBLE_EQ(s.alpha, 0.5);
-        if (s.stage == "CCCAE") {
-            ++cccae;
-            EXPECT_TRUE(s.predictions.empty());
-            EXPECT_TRUE(std::isfinite(s.cca));
-        } else {
-            ++regression;
-            ASSERT_EQ(s.predictions.at("cccae").cols(), 400);
-            EXPECT_TRUE(s.predictions.at("cccae").allFinite());
+TEST(AlphaSweep, RetrainingAtTheExperimentsAlphaReproducesItsPredictionsAndTable2) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    ASSERT_TRUE(fileExists(dir + "/models/pretrained.hmm")) << "the experiment saves the pre-trained autoencoder";
+    const ExperimentFolder folder = openExperimentFolder(dir);
+    AlphaSweep sweep(folder);
+    EXPECT_EQ(sweep.threads(), 2) << "the experiment's own thread count by default";
+    EXPECT_NE(sweep.startsFrom().find("models/pretrained.hmm"), std::string::npos) << sweep.startsFrom();
+    const AlphaResult* r = sweep.result(1.0);
+    ASSERT_NE(r, nullptr);
+    EXPECT_FALSE(r->saved);
+    for (int s = 0; s < kSplitCount; ++s)
+        for (const std::string system : {"cccae", "cccae_pf"}) {
+            const Eigen::MatrixXf saved = folder.prediction(system, s).rotvec.cast<float>();
+            ASSERT_EQ(r->predictions[s].at(system).cols(), saved.cols()) << system << " " << splitName(s);
+            EXPECT_TRUE(r->predictions[s].at(system) == saved) << system << " " << splitName(s) << ": not bit for bit";
+            const std::string file = "/predictions/" + system + "_" + splitName(s) + ".csv";
+            EXPECT_EQ(readFile(dir + "/alpha/1" + file), readFile(dir + file)) << file;
         }
+    int rows = 0;
+    for (const Table2Row& t : folder.table2()) {
+        if (t.system != "cccae" && t.system != "cccae_pf") continue;
+        const Table2Row* m = r->score(t.system, splitIndex(t.split), t.take);
+        ASSERT_NE(m, nullptr) << t.system << " " << t.split << " take " << t.take;
+        EXPECT_NEAR(m->nmse, t.nmse, 1e-9);
+        EXPECT_NEAR(m->localCca, t.localCca, 1e-9);
+        EXPECT_NEAR(m->low, t.low, 1e-9);
+        EXPECT_NEAR(m->high, t.high, 1e-9);
+        EXPECT_NEAR(m->globalCca, t.globalCca, 1e-9);
+        EXPECT_EQ(m->windows, t.windows);
+        ++rows;
     }
-    EXPECT_GE(cccae, 1);
-    EXPECT_LE(cccae, 2);
-    EXPECT_GE(regression, 1);
-    EXPECT_LE(regression, 2);
+    EXPECT_EQ(rows, 2 * 3 * 3) << "two systems, three splits, pooled and two takes each";
+    EXPECT_EQ(r->scores.size(), std::size_t(rows));
 }
 
-TEST(Retrain, DataAreCutFromTheExperimentFolderLikeTheExperiment) {
-    TempDir dir;
-    Signal wav;
-    wav.rate = 16000;
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> u(-0.5f, 0.5f);
-    for (int i = 0; i < 3 * 16000; ++i) wav.samples.push_back(u(rng));
-    writeWav(dir.file("take.wav"), wav);
-    // 3 s of audio → 300 frames; the experiment used 280: train 200, valid 40, test 40.
-    auto csv = [&](const std::string& name, int from, int n) {
-        std::ostringstream s;
-        s << "time,rx,ry,rz,speaking,take\n";
-        for (int i = 0; i < n; ++i) s << (from + i) / 100.0 << "," << 0.01 * i << ",0.02,-0.01," << (i % 3 ? 1 : 0) << ",0\n";
-        writeFile(dir.file(name), s.str());
+TEST(AlphaSweep, TheResultAtAnAlphaDoesNotDependOnTheAlphasVisitedBefore) {
+    TempDir work;
+    const std::string a = copyOfTiny(work, "a"), b = copyOfTiny(work, "b");
+    AlphaSweep first(openExperimentFolder(a)), second(openExperimentFolder(b));
+    const auto both = first.run({2.0, 0.5});
+    ASSERT_EQ(both.size(), 2u);
+    const AlphaResult* alone = second.result(0.5);
+    ASSERT_NE(alone, nullptr);
+    for (int s = 0; s < kSplitCount; ++s)
+        for (const std::string system : {"cccae", "cccae_pf"}) {
+            EXPECT_TRUE(both[1]->predictions[s].at(system) == alone->predictions[s].at(system)) << system << " " << splitName(s);
+            EXPECT_FALSE(both[0]->predictions[s].at(system) == alone->predictions[s].at(system)) << "alpha 2 and 0.5 gave the same";
+        }
+    for (const std::string f : {"models/cccae.hmm", "models/regression_cccae.hmm", "predictions/cccae_test.csv", "predictions/cccae_pf_valid.csv",
+                                "table2.csv"})
+        EXPECT_EQ(readFile(a + "/alpha/0.5/" + f), readFile(b + "/alpha/0.5/" + f)) << f;
+    // 0.5004 is 0.5 (to the thousandth): the same result, found, not trained.
+    EXPECT_EQ(second.result(0.5004), alone);
+}
+
+TEST(AlphaSweep, SavedResultsAreLoadedWhenOpenedAgainNotTrained) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    int snapshots = 0;
+    Eigen::Index shownColumns = -1;
+    const AlphaResult* trained = nullptr;
+    std::map<std::string, Eigen::MatrixXf> test;
+    {
+        AlphaSweep sweep(openExperimentFolder(dir));
+        AlphaSweepHooks h;
+        h.onEpoch = [&](const nn::EpochReport& r, const AlphaState& state) {
+            if (state.stage != "regression" || r.modelName != "M_cccae") return;
+            ++snapshots;
+            shownColumns = sweep.predict(state, kTest, 1).at("cccae_pf").cols();
+        };
+        trained = sweep.result(0.25, h);
+        ASSERT_NE(trained, nullptr);
+        test = trained->predictions[kTest];
+        EXPECT_GE(snapshots, 1) << "no snapshot in the regression stage";
+        EXPECT_EQ(shownColumns, Eigen::Index(sweep.rowsOf(kTest, 1).size())) << "a snapshot shows the rows of the take asked for";
+    }
+    const auto before = snapshot(dir + "/alpha/0.25");
+    EXPECT_TRUE(before.count("alpha.json") && before.count("table2.csv") && before.count("models/cccae.hmm") &&
+                before.count("predictions/cccae_test.csv"));
+    AlphaSweep again(openExperimentFolder(dir));
+    const AlphaResult* found = again.find(0.25);
+    ASSERT_NE(found, nullptr);
+    EXPECT_TRUE(found->saved);
+    int epochs = 0;
+    AlphaSweepHooks count;
+    count.onEpoch = [&](const nn::EpochReport&, const AlphaState&) { ++epochs; };
+    EXPECT_EQ(again.result(0.25, count), found);
+    EXPECT_EQ(epochs, 0) << "a saved alpha was trained again";
+    EXPECT_TRUE(found->predictions[kTest].at("cccae") == test.at("cccae"));
+    EXPECT_TRUE(found->predictions[kTest].at("cccae_pf") == test.at("cccae_pf"));
+    EXPECT_EQ(snapshot(dir + "/alpha/0.25"), before) << "the saved folder changed";
+    // The sweep's table: a row per system, split and take (pooled: empty take).
+    again.writeSweep();
+    const std::string csv = readFile(dir + "/alpha_sweep.csv");
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), "alpha,system,split,take,nmse,local_cca,ci_low,ci_high");
+    EXPECT_NE(csv.find("\n0.25,cccae_pf,test,,"), std::string::npos) << csv;
+    EXPECT_NE(csv.find("\n0.25,cccae,train,1,"), std::string::npos) << csv;
+    EXPECT_TRUE(fileExists(dir + "/figures/alpha_sweep.png"));
+}
+
+TEST(AlphaSweep, AFolderWithoutThePretrainedAutoencoderRecomputesItTheSame) {
+    TempDir work;
+    const std::string with = copyOfTiny(work, "with"), without = copyOfTiny(work, "without");
+    fs::remove(without + "/models/pretrained.hmm");
+    fs::remove(without + "/models/pretrained.npz");
+    AlphaSweep a(openExperimentFolder(with)), b(openExperimentFolder(without));
+    EXPECT_NE(b.startsFrom().find("recomputed from seed"), std::string::npos) << b.startsFrom();
+    const AlphaResult *ra = a.result(0.5), *rb = b.result(0.5);
+    ASSERT_TRUE(ra && rb);
+    EXPECT_TRUE(ra->predictions[kTest].at("cccae") == rb->predictions[kTest].at("cccae"));
+    EXPECT_FALSE(fileExists(without + "/models/pretrained.hmm")) << "models/ was changed";
+}
+
+TEST(AlphaSweep, CancelLeavesNoAlphaFolderBehind) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    AlphaSweep sweep(openExperimentFolder(dir));
+    std::atomic<bool> cancel{false};
+    AlphaSweepHooks h;
+    h.cancel = &cancel;
+    h.onEpoch = [&](const nn::EpochReport&, const AlphaState&) { cancel = true; };
+    EXPECT_EQ(sweep.result(3.0, h), nullptr);
+    EXPECT_EQ(sweep.find(3.0), nullptr);
+    EXPECT_FALSE(fs::exists(dir + "/alpha/3"));
+    if (fs::exists(dir + "/alpha")) EXPECT_TRUE(fs::is_empty(dir + "/alpha")) << "a temporary folder was left";
+}
+
+TEST(AlphaSweep, AlphaListsAreNumbersFrom0To100) {
+    EXPECT_EQ(parseAlphaList("0, 0.25,1,1.0004,4"), (std::vector<double>{0, 0.25, 1, 4}));
+    EXPECT_NE(inputErrorOf([] { parseAlphaList("0.5,abc"); }).find("--alpha:item 2: 'abc' is not a number"), std::string::npos);
+    EXPECT_NE(inputErrorOf([] { parseAlphaList("101"); }).find("outside 0-100"), std::string::npos);
+    EXPECT_NE(inputErrorOf([] { parseAlphaList("-1"); }).find("outside 0-100"), std::string::npos);
+    EXPECT_NE(inputErrorOf([] { parseAlphaList("1,,2"); }).find("item 2"), std::string::npos);
+    EXPECT_NE(inputErrorOf([] { parseAlphaList("nan"); }).find("not a number"), std::string::npos);
+}
+
+TEST(AlphaSweepCli, WritesTheSweepTableAndFigureWithProgress) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    const auto r = runCli("alpha-sweep --experiment " + shellQuote(dir) + " --alpha 1,0.5");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("left"), std::string::npos) << "no time left in the progress: " << r.err;
+    EXPECT_NE(r.out.find("alpha 0.5"), std::string::npos) << r.out;
+    const TextTable t = readTextCsv(dir + "/alpha_sweep.csv");
+    EXPECT_EQ(t.columns, (std::vector<std::string>{"alpha", "system", "split", "take", "nmse", "local_cca", "ci_low", "ci_high"}));
+    EXPECT_EQ(t.rows.size(), 2u * 2 * 3 * 3) << "alphas × systems × splits × (pooled + 2 takes)";
+    ASSERT_FALSE(t.rows.empty());
+    EXPECT_EQ(t.rows.front()[0], "0.5") << "by alpha";
+    const ExperimentFolder folder = openExperimentFolder(dir);
+    for (const Table2Row& x : folder.table2())
+        if (x.system == "cccae" && x.split == "test" && x.take < 0)
+            for (const auto& row : t.rows)
+                if (row[0] == "1" && row[1] == "cccae" && row[2] == "test" && row[3].empty()) {
+                    EXPECT_NEAR(std::stod(row[5]), x.localCca, 1e-9);
+                    EXPECT_NEAR(std::stod(row[4]), x.nmse, 1e-9);
+                }
+    EXPECT_EQ(readFile(dir + "/figures/alpha_sweep.png").substr(1, 3), "PNG");
+    // Again: both are saved, nothing is trained, the table is the same.
+    const std::string before = readFile(dir + "/alpha_sweep.csv");
+    const auto again = runCli("alpha-sweep --experiment " + shellQuote(dir) + " --alpha 0.5,1");
+    ASSERT_EQ(again.exitCode, 0) << again.err;
+    EXPECT_EQ(again.err.find(" epoch 1/"), std::string::npos) << "trained again: " << again.err;
+    EXPECT_EQ(readFile(dir + "/alpha_sweep.csv"), before);
+}
+
+TEST(AlphaSweepCli, BadInputIsOneLineExit2AndChangesNothing) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    const std::string q = shellQuote(dir);
+    const auto untouched = snapshot(dir);
+    auto expectBad = [&](const std::string& args, const std::string& named, int code) {
+        const auto r = runCli("alpha-sweep " + args);
+        EXPECT_EQ(r.exitCode, code) << args << "\n" << r.err;
+        EXPECT_TRUE(oneLine(r.err)) << args << ": not one line:\n" << r.err;
+        EXPECT_NE(r.err.find(named), std::string::npos) << args << ": does not name " << named << ":\n" << r.err;
     };
-    csv("groundtruth_train.csv", 0, 200);
-    csv("groundtruth_valid.csv", 200, 40);
-    csv("groundtruth_test.csv", 240, 40);
-    writeFile(dir.file("config.json"), "{\"seed\": 1}\n");
+    expectBad("--experiment " + q + " --alpha 101", "101", 2);
+    expectBad("--experiment " + q + " --alpha 0.5,abc", "'abc' is not a number", 2);
+    expectBad("--experiment " + q + " --alpha -1", "outside 0-100", 2);
+    expectBad("--experiment " + q, "--alpha", 1);
+    expectBad("--experiment " + q + " --alpha 1 --threads x", "--threads", 1);
+    EXPECT_EQ(snapshot(dir), untouched);
 
-    // Without take audio anywhere: the message says where it looked.
-    try {
-        loadRetrainData(dir.path());
-        FAIL() << "no error without take audio";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("config.json"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("log.txt"), std::string::npos) << e.what();
-    }
-    // The experiment's log names it.
-    writeFile(dir.file("log.txt"), "headmotion experiment\ntake 0: " + dir.file("take.wav") + " + x.bvh: audio 3.00 s, motion 2.80 s\n"
-                                   "take 0: 280 frames (2.8 s), 66.0 % speaking (VAD)\n");
-    const RetrainData d = loadRetrainData(dir.path());
-    ASSERT_EQ(d.pieces.size(), 3u);
-    const Eigen::MatrixXf wave = waveformFrames(loadSpeech(dir.file("take.wav")).analysis);
-    const Eigen::Index starts[3] = {0, 200, 240}, lengths[3] = {200, 40, 40};
-    for (int s = 0; s < 3; ++s) {
-        EXPECT_EQ(d.pieces[std::size_t(s)].split, s);
-        EXPECT_EQ(d.pieces[std::size_t(s)].start, starts[s]);
-        ASSERT_EQ(d.pieces[std::size_t(s)].waveform.cols(), lengths[s]);
-        EXPECT_TRUE(d.pieces[std::size_t(s)].waveform == wave.middleCols(starts[s], lengths[s]));
-    }
-    EXPECT_EQ(d.pieces[0].speaking[0], 0);
-    EXPECT_EQ(d.pieces[0].speaking[1], 1);
-    EXPECT_NEAR(d.pieces[0].motion(0, 10), 0.1f, 1e-6f);
+    // A folder without models.
+    const std::string bare = copyOfTiny(work, "bare");
+    fs::remove_all(bare + "/models");
+    const auto bareBefore = snapshot(bare);
+    expectBad("--experiment " + shellQuote(bare) + " --alpha 0.5", bare + "/models", 2);
+    EXPECT_EQ(snapshot(bare), bareBefore);
 
-    // config.json "takes" wins over the log; audio too short for the motion is named.
-    Signal shortWav = wav;
-    shortWav.samples.resize(16000);
-    writeWav(dir.file("short.wav"), shortWav);
-    writeFile(dir.file("config.json"), "{\"takes\": [{\"audio\": \"short.wav\", \"motion\": \"x.bvh\"}]}\n");
-    try {
-        loadRetrainData(dir.path());
-        FAIL() << "no error for audio shorter than the motion";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("short.wav"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("not the take's audio"), std::string::npos) << e.what();
-    }
-    // The experiment's own record: "data": {"takes": [...]}.
-    writeFile(dir.file("config.json"), "{\"seed\": 1, \"data\": {\"split\": \"time:0.7,0.15,0.15\", \"takes\": [{\"audio\": \"" +
-                                           dir.file("take.wav") + "\", \"motion\": \"x.bvh\", \"segments\": \"\"}]}}\n");
-    EXPECT_EQ(experimentTakeAudio(dir.path()), std::vector<std::string>{dir.file("take.wav")});
-    EXPECT_EQ(loadRetrainData(dir.path()).pieces.size(), 3u);
+    // An alpha folder that cannot be read, or one that is not an alpha: named, nothing trained.
+    fs::create_directories(dir + "/alpha/0.25/models");
+    writeFile(dir + "/alpha/0.25/alpha.json", "{\"alpha\": 0.25, ");
+    const auto withBroken = snapshot(dir);
+    expectBad("--experiment " + q + " --alpha 0.5", dir + "/alpha/0.25/alpha.json", 2);
+    EXPECT_EQ(snapshot(dir), withBroken);
+    fs::remove_all(dir + "/alpha/0.25");
+    fs::create_directories(dir + "/alpha/notes");
+    const auto withOther = snapshot(dir);
+    expectBad("--experiment " + q + " --alpha 0.5", dir + "/alpha/notes", 2);
+    EXPECT_EQ(snapshot(dir), withOther);
+    EXPECT_FALSE(fs::exists(dir + "/alpha/0.5"));
+    EXPECT_FALSE(fs::exists(dir + "/alpha_sweep.csv"));
 }

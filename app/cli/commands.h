@@ -17,6 +17,7 @@ Command featuresCommand();
 Command motionCommand();
 Command synthCommand();
 Command experimentCommand();
+Command alphaSweepCommand();
 Command predictCommand();
 Command exportCommand();
 Command mushraAnalyzeCommand();

@@ -23,7 +23,7 @@ void progress(const std::string& message) {
 
 static std::vector<Command> commands() {
     std::vector<Command> all = {infoCommand(), featuresCommand(), motionCommand(), synthCommand(),
-                                experimentCommand(), predictCommand(), exportCommand()};
+                                experimentCommand(), alphaSweepCommand(), predictCommand(), exportCommand()};
     all.push_back(mushraAnalyzeCommand());
 #ifdef HEADMOTION_HAVE_RENDER
     all.push_back(renderCommand());

@@ -1,0 +1,78 @@
+// headmotion alpha-sweep: the CCCAE and M_CCCAE trained again for several alphas, each from the
+// experiment's pre-trained autoencoder with its own budget, saved under DIR/alpha/<alpha>/
+// (core/retrain.h).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "commands.h"
+#include "headmotion/error.h"
+#include "headmotion/experiment_dir.h"
+#include "headmotion/retrain.h"
+
+namespace headmotion::cli {
+
+namespace {
+std::atomic<bool>& sweepCancelFlag() {
+    static std::atomic<bool> flag{false};
+    return flag;
+}
+extern "C" void onSweepInterrupt(int) { sweepCancelFlag().store(true); }
+}  // namespace
+
+static int runAlphaSweepCommand(const Args& args) {
+    const std::string dir = args.get("experiment");
+    const std::vector<double> alphas = parseAlphaList(args.get("alpha"));
+    int threads = 0;
+    if (args.has("threads")) {
+        const long t = args.integer("threads", 0);
+        if (t < 0 || t > 1024) throw UsageError("headmotion alpha-sweep: --threads must be in [0, 1024]");
+        threads = int(t);
+    }
+    // Everything is read (models, audio, every saved alpha) before anything is trained or written.
+    AlphaSweep sweep(openExperimentFolder(dir), threads);
+    progress("alpha-sweep: " + std::to_string(alphas.size()) + " alpha value(s), " + std::to_string(sweep.threads()) +
+             " threads; each starts from " + sweep.startsFrom() + ": " + sweep.budget().describe());
+    AlphaSweepHooks h;
+    h.cancel = &sweepCancelFlag();
+    h.onProgress = [](const AlphaProgress& p) { progress(p.line); };
+    h.onLog = [](const std::string& line) { progress(line); };
+    auto previous = std::signal(SIGINT, onSweepInterrupt);
+    std::vector<const AlphaResult*> done;
+    try {
+        done = sweep.run(alphas, h);
+    } catch (...) {
+        std::signal(SIGINT, previous);
+        std::fprintf(stderr, "\n");
+        throw;
+    }
+    std::signal(SIGINT, previous);
+    std::fprintf(stderr, "\n");
+    if (done.size() < alphas.size()) {
+        std::fprintf(stderr, "alpha-sweep: cancelled; the %zu alpha value(s) finished are saved in %s, nothing else was written\n",
+                     done.size(), sweep.folder().paths.alphaRoot().c_str());
+        return 130;
+    }
+    sweep.writeSweep();
+    for (const AlphaResult* r : done)
+        for (const char* system : {"cccae", "cccae_pf"})
+            if (const Table2Row* row = r->score(system, kTest))
+                std::printf("alpha %-6s test %-9s NMSE %.3f  local CCA %.3f [%.3f, %.3f]  %s\n", alphaText(r->alpha).c_str(), system, row->nmse,
+                            row->localCca, row->low, row->high, r->saved ? "(saved)" : ("(trained in " + std::to_string(long(r->seconds + 0.5)) + " s)").c_str());
+    std::printf("alpha-sweep: %s and %s/alpha_sweep.png\n", sweep.folder().paths.alphaSweep().c_str(), sweep.folder().paths.figuresDir().c_str());
+    return 0;
+}
+
+Command alphaSweepCommand() {
+    return {{"alpha-sweep",
+             "Trains the CCCAE and M_CCCAE again for each alpha, every one from the experiment's pre-trained\n"
+             "autoencoder with the experiment's epoch budget and seeded by (seed, alpha) alone, so a result does not\n"
+             "depend on the order; saves each under DIR/alpha/<alpha>/ (reused when there) and writes DIR/alpha_sweep.csv\n"
+             "and DIR/figures/alpha_sweep.png.",
+             {{"experiment", "DIR", "an experiment folder (headmotion experiment --out DIR)"},
+              {"alpha", "A,B,...", "alpha values in 0-100, e.g. 0,0.25,0.5,1,2,4 (to the thousandth)"},
+              {"threads", "N", "threads (default: the experiment's, so its own alpha is reproduced bit for bit)"}}},
+            runAlphaSweepCommand};
+}
+
+}  // namespace headmotion::cli
