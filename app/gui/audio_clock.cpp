@@ -1,26 +1,41 @@
-// The PortAudio clock: the take's audio on the default output device; time() is the time of the
-// sample leaving the DAC now (the last callback's first frame and its DAC time, advanced by the
-// stream clock), so the heads follow what is heard, not what was last handed to the device.
-// After a seek (and at play) it holds at the new position until that sample is heard.
+// The PortAudio clock: the take's audio on the default output device; time() is the sample
+// leaving the device now, as StreamClock (stream_clock.h) works it out from the callback's
+// reports: the DAC time when the device's are believable, else the callback's moment plus the
+// stream's output latency. After a seek (and at play) it holds at the new position until that
+// sample is heard, for a bounded time.
 // (bench/av_sync.sh measures it against JACK: before the hold, the DAC time was clamped away and
 // the heads ran a device latency, 42 ms there, ahead of the sound.)
+//
+// Threads: everything the callback and the window share is under timing_, which the callback
+// only try_locks (the audio thread never waits). A seek is published with its number under that
+// lock, and each report carries the number of the seek it plays after, so a report cannot be
+// lost against a seek. (It could before: seek() published the new position, then set "hold
+// until heard" under the lock; a callback that ran in between had already reported the sample's
+// DAC time, and the clock held forever. ALSA's null device calls back ~500,000 times a second,
+// so under load it happened: Gui.AudioClockFallsBack... saw the playhead never move.)
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 
 #include <portaudio.h>
 
 #include "playback.h"
+#include "stream_clock.h"
 
 namespace headmotion::gui {
 
 namespace {
 
+double steadySeconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
 class PortAudioClock : public PlaybackClock {
 public:
-    PortAudioClock(const Signal& audio, double start, double end) : audio_(audio), loop_(start, end) {
+    PortAudioClock(const Signal& audio, double start, double end)
+        : audio_(audio), loop_(start, end), clock_(audio_.rate, 0.0) {
         channels_ = std::clamp(audio_.channels, 1, 2);
+        paused_ = start;
         frame_ = long(start * audio_.rate);
         loopFrom_ = long(start * audio_.rate);
         loopTo_ = long(end * audio_.rate);
@@ -43,45 +58,41 @@ public:
             stream_ = nullptr;
             return e;
         }
-        e = Pa_StartStream(stream_);
-        return e;
+        const PaStreamInfo* info = Pa_GetStreamInfo(stream_);
+        clock_ = StreamClock(audio_.rate, info ? info->outputLatency : 0.0);  // before the callback runs
+        return Pa_StartStream(stream_);
     }
 
     void play() override {
         if (playing_) return;
-        seek(double(frame_.load()) / audio_.rate);  // time() counts from now until the first buffer is heard
+        std::lock_guard<std::mutex> lock(timing_);
+        startSeek(long(paused_ * audio_.rate));  // time() holds from now until the first buffer is heard
         playing_ = true;
     }
     void pause() override {
-        const double t = time();
+        if (!playing_) return;
+        paused_ = time();
         playing_ = false;
-        seek(t);
     }
     bool playing() const override { return playing_; }
     void seek(double seconds) override {
-        const long f = long(std::clamp(seconds, loop_.spanStart, loop_.spanEnd) * audio_.rate);
-        frame_ = f;
-        pendingSeek_ = f;  // the callback may be running: it picks this up on its next buffer
+        seconds = std::clamp(seconds, loop_.spanStart, loop_.spanEnd);
+        if (!playing_) {
+            paused_ = seconds;
+            return;
+        }
         std::lock_guard<std::mutex> lock(timing_);
-        heardFrame_ = holdFrame_ = f;
-        heardAt_ = stream_ ? Pa_GetStreamTime(stream_) : 0;
-        holdUntil_ = kForever;  // until the callback says when frame f is heard
+        startSeek(long(seconds * audio_.rate));
     }
     double time() const override {
-        if (!playing_) return double(frame_.load()) / audio_.rate;
-        long f, hold;
-        double at, holdUntil;
+        if (!playing_) return paused_;
+        double f;
         {
             std::lock_guard<std::mutex> lock(timing_);
-            f = heardFrame_;
-            at = heardAt_;
-            hold = holdFrame_;
-            holdUntil = holdUntil_;
+            f = clock_.frameAt(steadySeconds());
         }
-        const double now = Pa_GetStreamTime(stream_);
-        const double t = now < holdUntil ? double(hold) / audio_.rate : double(f) / audio_.rate + (now - at);
         std::lock_guard<std::mutex> lock(loopMutex_);
-        return loop_.wrap(t);
+        return loop_.wrap(f / audio_.rate);
     }
     void setLoop(double from, double to) override {
         const double t = time();
@@ -94,31 +105,51 @@ public:
         if (t < loop_.from || t >= loop_.to) seek(loop_.from);
     }
     bool audible() const override { return true; }
+    long long framesPlayed() const override { return played_; }
 
 private:
+    // Under timing_.
+    void startSeek(long frame) {
+        pendingSeek_ = clock_.seek(frame, steadySeconds());
+        pendingFrame_ = frame;
+        seekPending_ = true;
+    }
+
     static int callback(const void*, void* output, unsigned long frames, const PaStreamCallbackTimeInfo* info, PaStreamCallbackFlags,
                         void* self) {
         static_cast<PortAudioClock*>(self)->fill(static_cast<float*>(output), long(frames), info->outputBufferDacTime);
         return paContinue;
     }
     void fill(float* out, long frames, double dacTime) {
-        if (!playing_) {
+        const bool locked = playing_ && timing_.try_lock();
+        if (!locked && (!playing_ || seekPending_)) {  // paused, or a seek not picked up yet: silence
             std::fill(out, out + frames * channels_, 0.0f);
+            handed_ += frames;
             return;
         }
-        long f = frame_.load();
-        const long sought = pendingSeek_.exchange(-1);
-        if (sought >= 0) {
-            f = sought;
-            seekHeardAt_ = dacTime;
-            seekToReport_ = true;
+        long f = frame_;
+        const bool sought = locked && seekPending_;
+        if (sought) {
+            f = pendingFrame_;
+            seek_ = pendingSeek_;
+            seekPending_ = false;
         }
         if (f >= loopTo_ || f < loopFrom_) f = loopFrom_;
-        if (timing_.try_lock()) {  // never block the audio thread
-            heardFrame_ = f;
-            heardAt_ = dacTime;
-            if (seekToReport_) holdUntil_ = seekHeardAt_;
-            seekToReport_ = false;
+        if (sought) {
+            seekHanded_ = handed_;
+            seekFrame_ = f;
+        }
+        if (locked) {
+            BufferReport r;
+            r.frame = f;
+            r.handed = handed_;
+            r.at = steadySeconds();
+            r.dacTime = dacTime;
+            r.streamTime = Pa_GetStreamTime(stream_);  // the time base the DAC time is documented in
+            r.seek = seek_;
+            r.seekHanded = seekHanded_;
+            r.seekFrame = seekFrame_;
+            clock_.report(r);
             timing_.unlock();
         }
         const long total = long(audio_.frames());
@@ -130,6 +161,8 @@ private:
             }
         }
         frame_ = f;
+        handed_ += frames;
+        played_ += frames;
     }
 
     Signal audio_;  // a copy: the session may be replaced while the stream runs
@@ -137,16 +170,21 @@ private:
     int channels_ = 1;
     PaStream* stream_ = nullptr;
     std::atomic<bool> playing_{false};
-    std::atomic<long> frame_{0}, pendingSeek_{-1};
+    double paused_ = 0;  // window thread: the position while paused
     std::atomic<long> loopFrom_{0}, loopTo_{0};
+    std::atomic<long long> played_{0};
     mutable std::mutex timing_, loopMutex_;
-    static constexpr double kForever = 1e300;
-    long heardFrame_ = 0;  // the first frame of the last buffer filled, heard at heardAt_ (stream time)
-    double heardAt_ = 0;
-    long holdFrame_ = 0;   // the last seek: time() stays there until holdUntil_
-    double holdUntil_ = 0;
-    double seekHeardAt_ = 0;     // audio thread only: the sought frame's DAC time, not yet published
-    bool seekToReport_ = false;  // audio thread only
+    // Under timing_.
+    StreamClock clock_;
+    std::uint64_t pendingSeek_ = 0;
+    long pendingFrame_ = 0;
+    std::atomic<bool> seekPending_{false};  // also read without the lock, to keep silent until the seek is taken
+    // Audio thread only.
+    long frame_ = 0;             // the next frame to hand over
+    long long handed_ = 0;       // frames handed to the device so far
+    std::uint64_t seek_ = 0;     // the seek being played, its first buffer's device frame and take frame
+    long long seekHanded_ = 0;
+    long seekFrame_ = 0;
 };
 
 }  // namespace

@@ -152,8 +152,8 @@ int runGui(const Options& o) {
                             std::chrono::duration<double>(std::chrono::steady_clock::now() - *countingSince).count() >= o.seconds;
         if ((o.frames > 0 && frame > o.frames) || timeUp) {
             if (!o.screenshot.empty()) exitCode = saveScreenshot(o.screenshot, fbWidth, fbHeight, drawn) ? 0 : 1;
-            std::printf("playhead %.3f s (span %.3f to %.3f s), %ld frames, %s clock\n", t, app.session.start, app.session.end, frame - 1,
-                        app.clock->audible() ? "portaudio" : "silent");
+            std::printf("playhead %.3f s (span %.3f to %.3f s), %ld frames, %s clock, %lld audio frames played\n", t, app.session.start,
+                        app.session.end, frame - 1, app.clock->audible() ? "portaudio" : "silent", app.clock->framesPlayed());
             break;
         }
         glfwSwapBuffers(window);

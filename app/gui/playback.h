@@ -21,6 +21,8 @@ public:
     // Loops over [from, to) (inside the span) instead of the whole span; from >= to: the span.
     virtual void setLoop(double from, double to) = 0;
     virtual bool audible() const { return false; }
+    // Frames of the take handed to the sound device so far (0 for the silent clock).
+    virtual long long framesPlayed() const { return 0; }
 };
 
 // The loop range both clocks share: [start, end) of the span, or a selection inside it.

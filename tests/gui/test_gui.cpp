@@ -279,7 +279,10 @@ TEST(Gui, RealTakeExperimentRunsInTheWindowThenPlaysFiveSeconds) {
 
 // There is no sound card here: the silent clock, and the window says so. With ALSA's null device
 // as the default (a HOME whose .asoundrc says so), PortAudio opens and drives the clock. The null
-// device takes samples faster than real time, so only "it plays and moves forward" is checked.
+// device takes samples far faster than real time (it calls back ~500,000 times a second) and the
+// playhead loops, so what is checked is free of timing: the device took audio and the playhead
+// read in the frames (--clock-log) was not always the same. (It once stayed at the seek of
+// --seconds for the whole run: a DAC-time report lost against the seek, audio_clock.cpp.)
 TEST(Gui, AudioClockFallsBackToSilentAndUsesPortAudioWhenADeviceOpens) {
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
     TempDir dir;
@@ -287,18 +290,32 @@ TEST(Gui, AudioClockFallsBackToSilentAndUsesPortAudioWhenADeviceOpens) {
     const std::string args = "--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) + " --seconds 2";
     const CommandResult silent = runGui(args + " --screenshot " + shellQuote(dir.file("silent.png")));
     ASSERT_EQ(silent.exitCode, 0) << silent.err;
-    EXPECT_NE(silent.out.find("silent clock"), std::string::npos) << silent.out;
+    EXPECT_NE(silent.out.find("silent clock, 0 audio frames played"), std::string::npos) << silent.out;
     double start = 0, end = 0;
     EXPECT_NEAR(playhead(silent.out, start, end) - start, 2.0, 0.5) << silent.out;
 
     writeFile(dir.file(".asoundrc"), "pcm.!default { type null }\n");
     const CommandResult audio = run("HOME=" + shellQuote(dir.path()) + " xvfb-run -a -s '-screen 0 1600x900x24' " + shellQuote(HEADMOTION_GUI) +
-                                    " --head " + shellQuote(HEADMOTION_FALLBACK_HEAD) + " " + args);
+                                    " --head " + shellQuote(HEADMOTION_FALLBACK_HEAD) + " " + args + " --clock-log " +
+                                    shellQuote(dir.file("clock.csv")));
     ASSERT_EQ(audio.exitCode, 0) << audio.err;
     if (audio.out.find("portaudio clock") == std::string::npos) GTEST_SKIP() << "ALSA's null device did not open here: " << audio.out;
+    long long played = 0;
+    const std::size_t at = audio.out.find("portaudio clock, ");
+    ASSERT_NE(at, std::string::npos) << audio.out;
+    std::sscanf(audio.out.c_str() + at, "portaudio clock, %lld audio frames played", &played);
+    EXPECT_GT(played, 0) << audio.out;
     const double t = playhead(audio.out, start, end);
-    EXPECT_GT(t, start + 0.01) << audio.out;  // it moved (it may have looped: the null device is fast)
+    EXPECT_GE(t, start) << audio.out;
     EXPECT_LE(t, end) << audio.out;
+    std::istringstream log(readFile(dir.file("clock.csv")));
+    std::string line;
+    std::getline(log, line);  // header
+    std::set<std::string> playheads;
+    std::size_t frames = 0;
+    for (; std::getline(log, line); ++frames) playheads.insert(line.substr(line.rfind(',') + 1));
+    EXPECT_GE(frames, 2u) << audio.out;
+    EXPECT_GE(playheads.size(), 2u) << "the playhead never moved in " << frames << " frames: " << audio.out;
 }
 
 TEST(Gui, TruncatedHeadShowsTheErrorInTheWindow) {
