@@ -1,7 +1,8 @@
 # Rendering: glTF heads (headmotion_render, GL entry points called directly, no GL library
 # linked), the OSMesa context (headmotion_headless: only for executables that do not link
-# libGL), the FFmpeg encoder (headmotion_video), the fallback-head tool, and the `render`
-# subcommand of build/headmotion.
+# libGL), the FFmpeg encoder (headmotion_video), the frame loop of a rendered clip
+# (headmotion_clip), the fallback-head tool, and what build/headmotion's `render` and `mushra`
+# (app/cli) link.
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
@@ -30,6 +31,11 @@ add_library(headmotion_video STATIC ${HM_RENDER_DIR}/video_writer.cpp)
 target_include_directories(headmotion_video PUBLIC ${HM_RENDER_DIR})
 target_link_libraries(headmotion_video PUBLIC headmotion_core Threads::Threads PRIVATE PkgConfig::FFMPEG PkgConfig::STB)
 
+# The frame loop of `render` and `mushra`: heads posed, drawn, read back, labelled, encoded.
+add_library(headmotion_clip STATIC ${HM_RENDER_DIR}/clip_renderer.cpp)
+target_include_directories(headmotion_clip PUBLIC ${HM_RENDER_DIR})
+target_link_libraries(headmotion_clip PUBLIC headmotion_render headmotion_video)
+
 # The fallback head: committed as assets/fallback_head.glb; `cmake --build B --target
 # fallback_head_asset` regenerates it.
 add_executable(make_fallback_head ${HM_RENDER_DIR}/make_fallback_head.cpp)
@@ -38,16 +44,14 @@ add_custom_target(fallback_head_asset
   COMMAND make_fallback_head ${CMAKE_SOURCE_DIR}/assets/fallback_head.glb
   COMMENT "Writing assets/fallback_head.glb")
 
-target_sources(headmotion PRIVATE ${HM_RENDER_DIR}/cmd_render.cpp)
-target_sources(headmotion PRIVATE ${HM_RENDER_DIR}/cmd_mushra.cpp)
-target_link_libraries(headmotion PRIVATE headmotion_render headmotion_video headmotion_headless)
+target_link_libraries(headmotion PRIVATE headmotion_clip headmotion_headless)
 target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_RENDER=1)
 
 if(HEADMOTION_TESTS)
-  foreach(name test_render test_render_cli)
+  foreach(name test_render test_render_cli test_clip_renderer)
     add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
     target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-    target_link_libraries(${name} PRIVATE headmotion_render headmotion_video headmotion_headless GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE headmotion_clip headmotion_headless GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
       HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
       HEADMOTION_MAKE_FALLBACK_HEAD="$<TARGET_FILE:make_fallback_head>"

@@ -1,0 +1,42 @@
+#include "clip_args.h"
+
+#include "headmotion/error.h"
+
+namespace headmotion::cli {
+
+std::vector<OptionSpec> headOptions() {
+    return {
+        {"head", "H.glb", "the head (.glb/.gltf); default: the ICT head from the assets, else the fallback head"},
+        {"assets", "DIR", "asset folder searched first for the head (also $HEADMOTION_ASSETS)"},
+        {"head-node", "NAME", "the node the rotation applies to (default: Head, else Neck)"},
+    };
+}
+
+std::vector<OptionSpec> videoOptions(const std::string& defaultSize) {
+    return {
+        {"size", "WxH", "video frame size in pixels (default " + defaultSize + ")"},
+        {"fps", "N", "video frame rate (default 25)"},
+        {"msaa", "N", "multisampling samples (default 4)"},
+        {"preset", "NAME", "x264 preset (default superfast)"},
+    };
+}
+
+render::HeadModel loadHead(const Args& args, render::LoadOptions load) {
+    load.headNodeName = args.get("head-node", "");
+    return render::loadHeadModel(args.has("head") ? args.get("head") : render::defaultHeadPath(args.get("assets", "")), load);
+}
+
+render::ClipSettings videoSettings(const std::string& command, const Args& args, const std::string& defaultSize, long maxFps) {
+    render::ClipSettings s;
+    parseFrameSize(command, args.get("size", defaultSize), 16, true, s.width, s.height);
+    const long fps = args.integer("fps", 25);
+    if (fps < 1 || fps > maxFps) throw UsageError("headmotion " + command + ": --fps must be 1.." + std::to_string(maxFps));
+    s.fps = int(fps);
+    const long msaa = args.integer("msaa", 4);
+    if (msaa < 0 || msaa > 16) throw UsageError("headmotion " + command + ": --msaa is 0..16 samples");
+    s.msaa = int(msaa);
+    s.preset = args.get("preset", "superfast");
+    return s;
+}
+
+}  // namespace headmotion::cli

@@ -1,0 +1,31 @@
+// What `headmotion render` and `headmotion mushra` share on their command lines: the head
+// (--head, --assets, --head-node) and the video (--size, --fps, --msaa, --preset).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "args.h"
+#include "clip_renderer.h"
+#include "head_model.h"
+
+namespace headmotion::cli {
+
+std::vector<OptionSpec> headOptions();
+std::vector<OptionSpec> videoOptions(const std::string& defaultSize);
+
+// The options of `first` followed by those of each of `more`, for a CommandSpec.
+template <class... More>
+std::vector<OptionSpec> joinOptions(std::vector<OptionSpec> first, const More&... more) {
+    (first.insert(first.end(), more.begin(), more.end()), ...);
+    return first;
+}
+
+// The head of --head, else the default head along --assets (assetSearchPath), with the
+// rotation on --head-node; InputError from loadHeadModel.
+render::HeadModel loadHead(const Args& args, render::LoadOptions load = {});
+
+// --size (even sides, default `defaultSize`), --fps (1..maxFps, default 25), --msaa (0..16,
+// default 4) and --preset; UsageError "headmotion <command>: ..." otherwise.
+render::ClipSettings videoSettings(const std::string& command, const Args& args, const std::string& defaultSize, long maxFps);
+
+}  // namespace headmotion::cli

@@ -1,0 +1,173 @@
+// ClipRenderer, the frame loop of `headmotion render` and `headmotion mushra`: how many frames
+// a stretch gives, that frame k shows each head's pose at t0 + k / fps and the jaw of the
+// take's frame round(t0 * fps) + k (against heads drawn directly with HeadRenderer), the grid
+// and its labels, the MP4 with the stretch's audio, and cutting that audio.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "clip_renderer.h"
+#include "compose.h"
+#include "osmesa_context.h"
+#include "render_test_util.h"
+#include "renderer.h"
+#include "video_writer.h"
+
+using namespace headmotion;
+using namespace headmotion::render;
+using namespace headmotion::test;
+
+namespace {
+
+constexpr int kSize = 96;
+
+// 3 s at 100 Hz; the head yaws and pitches steadily, so every 0.1 s looks different.
+MotionClip sweepingMotion(const std::string& name, float rate) {
+    MotionClip m;
+    m.name = name;
+    for (int i = 0; i <= 300; ++i) {
+        const double t = i / 100.0;
+        m.times.push_back(t);
+        m.rotvecs.emplace_back(0.2f * rate * float(t - 1.5), rate * float(t - 1.5), 0.0f);
+    }
+    return m;
+}
+
+// One head filling a kSize square, drawn the plain way.
+std::vector<uint8_t> drawDirectly(HeadRenderer& renderer, const HeadModel& model, const HeadPose& pose) {
+    OffscreenTarget target(kSize, kSize, 4);
+    HeadInstance head;
+    head.viewport = {0, 0, kSize, kSize};
+    head.camera = frameHead(model.bounds, 1.0f);
+    head.pose = pose;
+    head.clear = false;
+    target.begin(head.background);
+    renderer.draw({head}, kSize);
+    return target.finish();
+}
+
+std::string frameFile(const std::string& dir, long k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%05ld.png", k);
+    return dir + name;
+}
+
+}  // namespace
+
+TEST(ClipRenderer, FrameCountOfAStretch) {
+    EXPECT_EQ(clipFrames(1.2, 1.6, 10), 4);
+    EXPECT_EQ(clipFrames(0.0, 68.83, 25), 1721);  // rounded, not cut
+    EXPECT_EQ(clipFrames(2.0, 2.001, 25), 1);     // never none
+    EXPECT_TRUE(isVideoFile("a/B.MP4"));
+    EXPECT_FALSE(isVideoFile("a/frames"));
+}
+
+TEST(ClipRenderer, FrameKShowsThePoseAtT0PlusKOverFpsAndItsJawFrame) {
+    OsMesaContext gl;
+    const HeadModel model = loadHeadModel(fallbackHeadPath());
+    ClipSettings settings;
+    settings.width = settings.height = kSize;
+    settings.fps = 10;
+    settings.labels = false;
+    settings.progressEvery = 3;
+    ClipRenderer clips(model, settings);
+
+    std::vector<float> jaw(30);
+    for (std::size_t j = 0; j < jaw.size(); ++j) jaw[j] = 0.03f * float(j);  // the take's frames 12..15: 0.36..0.45
+    Clip clip;
+    clip.heads = {sweepingMotion("gt", 0.8f)};
+    clip.jaw = &jaw;
+    clip.t0 = 1.2;
+    clip.t1 = 1.6;
+    TempDir dir;
+    const std::string out = dir.file("frames");
+    std::vector<long> calls;
+    const ClipStats stats = clips.render(clip, out, [&](const ClipProgress& p) {
+        EXPECT_EQ(p.frames, 4);
+        calls.push_back(p.frame);
+    });
+    EXPECT_EQ(stats.frames, 4);
+    EXPECT_FALSE(stats.video);
+    EXPECT_EQ(calls, (std::vector<long>{3, 4}));
+    EXPECT_FALSE(fileExists(frameFile(out, 4)));
+
+    HeadRenderer direct(model, shaderDirectory());
+    for (long k = 0; k < 4; ++k) {
+        int w = 0, h = 0;
+        ASSERT_TRUE(fileExists(frameFile(out, k))) << k;
+        const std::vector<uint8_t> frame = readPng(frameFile(out, k), w, h);
+        ASSERT_EQ(w, kSize);
+        const double t = clip.t0 + double(k) / 10.0;
+        const std::vector<uint8_t> expected = drawDirectly(direct, model, {clip.heads[0].sample(t), jaw[std::size_t(12 + k)]});
+        EXPECT_TRUE(frame == expected) << "frame " << k << " is not the pose at " << t << " s: mean difference "
+                                       << compareImages(frame, expected, 0).meanAbs;
+        // The test can tell: the pose at k / fps (t0 forgotten), or the jaw of frame k, look different.
+        EXPECT_GT(compareImages(frame, drawDirectly(direct, model, {clip.heads[0].sample(double(k) / 10.0), jaw[std::size_t(12 + k)]}), 0).meanAbs, 1.0);
+        EXPECT_GT(compareImages(frame, drawDirectly(direct, model, {clip.heads[0].sample(t), jaw[std::size_t(k)]}), 0).fractionOver, 0.0);
+    }
+}
+
+TEST(ClipRenderer, GridOfLabelledHeadsAndAnMp4WithTheStretchsAudio) {
+    OsMesaContext gl;
+    ClipSettings settings;
+    settings.width = 192;
+    settings.height = 96;
+    settings.fps = 25;
+    settings.resolveBoxes = true;
+    ClipRenderer clips(loadHeadModel(fallbackHeadPath()), settings);
+    Signal audio;
+    audio.rate = 16000;
+    audio.channels = 1;
+    audio.samples.assign(3 * 16000, 0.0f);
+    Clip clip;
+    clip.heads = {sweepingMotion("gt", 0.5f), sweepingMotion("cccae", -0.5f)};
+    clip.audio = &audio;
+    clip.t0 = 0.4;
+    clip.t1 = 0.8;
+    TempDir dir;
+
+    // The two cells, each labelled: the label's white pixels sit in its top-left corner.
+    clips.render(clip, dir.file("frames"));
+    int w = 0, h = 0;
+    const std::vector<uint8_t> rgba = readPng(frameFile(dir.file("frames"), 0), w, h);
+    const std::vector<Viewport> cells = gridLayout(2, w, h);
+    ASSERT_EQ(cells.size(), 2u);
+    for (const Viewport& c : cells) {
+        int white = 0;
+        for (int y = c.y; y < c.y + 20; ++y)
+            for (int x = c.x; x < c.x + 40; ++x) {
+                const uint8_t* p = &rgba[(std::size_t(y) * w + x) * 4];
+                white += p[0] == 245 && p[1] == 245 && p[2] == 245;
+            }
+        EXPECT_GT(white, 10) << "no label in the cell at x " << c.x;
+    }
+
+    const ClipStats s = clips.render(clip, dir.file("clip.mp4"));
+    EXPECT_TRUE(s.video);
+    EXPECT_EQ(s.frames, 10);
+    EXPECT_EQ(s.encoder.frames, 10);
+    EXPECT_TRUE(fileExists(dir.file("clip.mp4")));
+    for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(ClipRenderer, AudioPartIsTheStretchZeroPaddedPastTheEnd) {
+    Signal s;
+    s.rate = 100;
+    s.channels = 2;
+    for (int i = 0; i < 150; ++i) s.samples.insert(s.samples.end(), {float(i), -float(i)});
+    const Signal mid = audioPart(s, 0.5, 1.0);
+    EXPECT_EQ(mid.rate, 100);
+    EXPECT_EQ(mid.channels, 2);
+    ASSERT_EQ(mid.frames(), 50u);
+    EXPECT_EQ(mid.samples[0], 50.0f);
+    EXPECT_EQ(mid.samples[1], -50.0f);
+    EXPECT_EQ(mid.samples[98], 99.0f);
+    const Signal tail = audioPart(s, 1.2, 1.8);
+    ASSERT_EQ(tail.frames(), 60u);
+    EXPECT_EQ(tail.samples[2 * 29], 149.0f);
+    EXPECT_EQ(tail.samples[2 * 30], 0.0f);
+    EXPECT_EQ(tail.samples.back(), 0.0f);
+}
