@@ -7,11 +7,12 @@ pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)  # Debian: portaudio19-dev
 
 set(HM_GUI_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-# The UI (everything but the two entry points) is compiled once and linked twice: into the
-# windowed GUI (GLFW, libGL) and into build/headmotion for the headless `screenshot` (OSMesa).
-# Its GL calls resolve against whichever GL library the executable links.
+# The UI (everything but the GUI's entry point) is compiled once and linked twice: into the
+# windowed GUI (GLFW, libGL) and into build/headmotion for the headless `screenshot` (OSMesa,
+# app/cli/cmd_screenshot.cpp). Its GL calls resolve against whichever GL library the
+# executable links.
 file(GLOB HM_GUI_SOURCES CONFIGURE_DEPENDS ${HM_GUI_DIR}/*.cpp)
-list(REMOVE_ITEM HM_GUI_SOURCES ${HM_GUI_DIR}/main.cpp ${HM_GUI_DIR}/cmd_screenshot.cpp)
+list(REMOVE_ITEM HM_GUI_SOURCES ${HM_GUI_DIR}/main.cpp)
 add_library(headmotion_ui OBJECT ${HM_GUI_SOURCES})
 target_include_directories(headmotion_ui PUBLIC ${HM_GUI_DIR} /usr/include/imgui/backends)
 target_link_libraries(headmotion_ui PUBLIC headmotion_render headmotion_video headmotion_core PkgConfig::IMGUI PkgConfig::PORTAUDIO)
@@ -23,10 +24,9 @@ set_target_properties(headmotion-gui PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 # Headless: Dear ImGui's OpenGL3 backend compiled here with no loader of its own (the GL entry
 # points come from libOSMesa), so libimgui.a's copy, which dlopens libGL, is never linked.
 set(HM_IMGUI_GL3 /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_opengl3.cpp)
-target_sources(headmotion PRIVATE ${HM_GUI_DIR}/cmd_screenshot.cpp ${HM_IMGUI_GL3})
+target_sources(headmotion PRIVATE ${HM_IMGUI_GL3})
 set_source_files_properties(${HM_IMGUI_GL3} TARGET_DIRECTORY headmotion PROPERTIES COMPILE_OPTIONS
   "-DIMGUI_IMPL_OPENGL_LOADER_CUSTOM;-include;${CMAKE_SOURCE_DIR}/app/render/gl.h;-w")
-target_include_directories(headmotion PRIVATE ${CMAKE_SOURCE_DIR}/app/cli)
 target_link_libraries(headmotion PRIVATE headmotion_ui)
 target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_UI=1)
 

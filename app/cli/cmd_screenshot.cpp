@@ -1,0 +1,76 @@
+// `headmotion screenshot`: the GUI's own picture (frame.h, the same UI code as headmotion-gui)
+// rendered headless through OSMesa into an offscreen framebuffer and saved as PNG.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "app_state.h"
+#include "commands.h"
+#include "headmotion/error.h"
+#include "headmotion/experiment_dir.h"
+#include "offscreen_frame.h"
+#include "osmesa_context.h"
+
+namespace headmotion::cli {
+
+namespace {
+
+int runScreenshot(const Args& args) {
+    int width = 1600, height = 900;
+    parseFrameSize("screenshot", args.get("size", "1600x900"), 240, false, width, height);
+    const bool print = args.has("print-metrics");
+    if (!print && !args.has("out")) throw UsageError("headmotion screenshot: --out P.png is needed (or --print-metrics)");
+    const int split = splitIndex(args.get("split", "test"));
+    const long take = args.integer("take", -1);
+
+    gui::AppState app;
+    // Errors in the folder are the command's errors (exit 2), not messages in a picture.
+    app.session = gui::loadExperiment(args.get("experiment"), args.get("audio", ""), split, int(take));
+    app.folderBox = args.get("experiment");
+    // Exactly the numbers the window shows beside the heads (session.h), as CSV on stdout.
+    if (print) {
+        std::fputs(gui::metricsCsv(app.session).c_str(), stdout);
+        if (!args.has("out")) return 0;
+    }
+    const std::string out = args.get("out");
+    const double t = args.number("time", std::min(app.session.start + 2.0, app.session.end));
+    if (t < app.session.start || t > app.session.end) {
+        char span[96];
+        std::snprintf(span, sizeof span, "%.2f s .. %.2f s", app.session.start, app.session.end);
+        throw UsageError("--time " + args.get("time") + " is outside the experiment's timeline (" + span + ")");
+    }
+    app.clock = std::make_unique<gui::SilentClock>(app.session.start, app.session.end);
+    app.clock->seek(t);
+    app.loopFrom = app.loopTo = app.session.start;
+    app.gain = float(args.number("gain", 1.0));
+
+    render::OsMesaContext gl;
+    const bool saved = gui::saveOffscreenFrame(app, t, args.get("head", ""), args.number("lod", -1), width, height, out);
+    for (const std::string& e : app.errors) std::fprintf(stderr, "warning: %s\n", e.c_str());
+    if (!saved) throw InputError(out + ": cannot write the screenshot");
+    return 0;
+}
+
+}  // namespace
+
+Command screenshotCommand() {
+    return {{"screenshot",
+             "the GUI's picture of a finished experiment at one time, rendered headless (OSMesa) to PNG",
+             {
+                 {"experiment", "DIR", "a folder written by `headmotion experiment`"},
+                 {"split", "S", "train | valid | test (default test)"},
+                 {"take", "K", "the take of the split to show (default its first; config.json's index)"},
+                 {"print-metrics", "", "print system,split,take,nmse,local_cca,ci_low,ci_high as the window shows them (CSV on stdout)"},
+                 {"time", "T", "seconds in the take (default: 2 s after the shown stretch starts)"},
+                 {"audio", "A.wav", "the audio, when the take's recorded audio file is gone"},
+                 {"head", "H.glb", "the head (default: the ICT head from the assets, else the fallback head)"},
+                 {"lod", "RATIO", "triangle ratio of the head mesh (default: chosen for the number of heads)"},
+                 {"gain", "G", "motion gain (default 1)"},
+                 {"size", "WxH", "picture size in pixels (default 1600x900)"},
+                 {"out", "P.png", "the PNG to write"},
+             }},
+            runScreenshot};
+}
+
+}  // namespace headmotion::cli
