@@ -51,8 +51,8 @@ if(HEADMOTION_TESTS)
   set_target_properties(test_app_state PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_app_state DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
-  # The audio clock's arithmetic fed hostile devices (no window, no sound).
-  add_executable(test_gui_input ${CMAKE_SOURCE_DIR}/tests/gui/test_stream_clock.cpp)
+  # The audio clock's arithmetic fed hostile devices, and the keys as events (no window, no sound).
+  add_executable(test_gui_input ${CMAKE_SOURCE_DIR}/tests/gui/test_stream_clock.cpp ${CMAKE_SOURCE_DIR}/tests/gui/test_key_events.cpp)
   target_link_libraries(test_gui_input PRIVATE headmotion_ui OpenGL::GL GTest::gtest_main)
   set_target_properties(test_gui_input PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_gui_input DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

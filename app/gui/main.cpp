@@ -19,6 +19,7 @@
 #include "headmotion/error.h"
 #include "headmotion/table.h"
 #include "frame.h"
+#include "key_events.h"
 #include "options.h"
 #include "panels.h"
 #include "screenshot.h"
@@ -27,6 +28,23 @@ using namespace headmotion;
 using namespace headmotion::gui;
 
 namespace {
+
+// What the window's callbacks reach through glfwGetWindowUserPointer.
+struct WindowInputs {
+    AppState* app;
+    KeyEvents keys;
+    GLFWkeyfun imguiKey;  // ImGui's backend's key callback, which ours calls first
+};
+
+std::optional<Key> playbackKey(int glfwKey) {
+    switch (glfwKey) {
+    case GLFW_KEY_SPACE: return Key::Space;
+    case GLFW_KEY_LEFT: return Key::Left;
+    case GLFW_KEY_RIGHT: return Key::Right;
+    case GLFW_KEY_L: return Key::L;
+    default: return std::nullopt;
+    }
+}
 
 // Loads what the command line names; failures go to the window's messages.
 void openInputs(AppState& app, const Options& o) {
@@ -85,10 +103,20 @@ int runGui(const Options& o) {
 
     AppState app;
     app.msaa = MsaaPolicy(o.msaa, o.minFps);
-    glfwSetWindowUserPointer(window, &app);
+    WindowInputs inputs{&app, {}, nullptr};
+    glfwSetWindowUserPointer(window, &inputs);
     glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
-        auto* a = static_cast<AppState*>(glfwGetWindowUserPointer(w));
-        for (int i = 0; i < count; ++i) a->dropped(paths[i]);
+        auto* in = static_cast<WindowInputs*>(glfwGetWindowUserPointer(w));
+        for (int i = 0; i < count; ++i) in->app->dropped(paths[i]);
+    });
+    // Keys as events, so a tap inside one frame still counts: ours replaces the key callback
+    // ImGui's backend installed above and calls it first (its Shutdown puts back the one before it).
+    inputs.imguiKey = glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
+        auto* in = static_cast<WindowInputs*>(glfwGetWindowUserPointer(w));
+        if (in->imguiKey) in->imguiKey(w, key, scancode, action, mods);
+        if (const std::optional<Key> k = playbackKey(key))
+            in->keys.push({*k, action == GLFW_PRESS ? KeyAction::Press : action == GLFW_REPEAT ? KeyAction::Repeat : KeyAction::Release,
+                           (mods & GLFW_MOD_SHIFT) != 0});
     });
     openInputs(app, o);
     std::unique_ptr<HeadsView> heads = openHeads(app, o.head, o.lod);
@@ -121,7 +149,7 @@ int runGui(const Options& o) {
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
-        handleKeys(app);
+        handleKeys(app, inputs.keys);
 
         int fbWidth = 0, fbHeight = 0;
         glfwGetFramebufferSize(window, &fbWidth, &fbHeight);

@@ -4,6 +4,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "key_events.h"
 #include "panels.h"
 
 namespace headmotion::gui {
@@ -15,16 +16,10 @@ unsigned systemColour(std::size_t index) {
     return palette[index % (sizeof palette / sizeof palette[0])];
 }
 
-void handleKeys(AppState& app) {
+void handleKeys(AppState& app, KeyEvents& keys) {
+    const std::vector<KeyEvent> events = keys.take();  // dropped while typing: those keys went into the text field
     if (ImGui::GetIO().WantTextInput) return;
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) app.clock->playing() ? app.clock->pause() : app.clock->play();
-    const double step = ImGui::GetIO().KeyShift ? 5.0 : 1.0;
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) app.clock->seek(app.clock->time() - step);
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) app.clock->seek(app.clock->time() + step);
-    if (ImGui::IsKeyPressed('L', false)) {
-        app.loop = !app.loop;
-        app.applyLoop();
-    }
+    applyKeys(app, events);
 }
 
 void drawControls(AppState& app) {

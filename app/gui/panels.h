@@ -6,13 +6,15 @@
 
 namespace headmotion::gui {
 
+class KeyEvents;
+
 // A colour per system index, the same in every plot.
 unsigned systemColour(std::size_t index);
 
 void drawControls(AppState& app);                 // play, loop, gain, camera reset, systems, open, messages
 void drawExperimentBox(AppState& app);            // take paths, run, progress bar, stage, time left, cancel
 void drawAlphaBox(AppState& app);                 // alpha slider + epochs, retraining status
-void handleKeys(AppState& app);                   // space: play/pause; arrows: seek ±1 s (shift ±5 s); L: loop
+void handleKeys(AppState& app, KeyEvents& keys);  // this frame's key presses (key_events.h), unless typing
 void drawTimeline(AppState& app, double t);       // speaking mask, waveform, selection, playhead; click seeks, drag selects
 void drawSdPlot(const Session& session);          // SD and velocity SD per axis, grouped by system
 void drawCcaPlot(const Session& session, double t);  // local CCA against ground truth over time

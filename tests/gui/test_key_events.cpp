@@ -1,0 +1,124 @@
+// The playback keys as events (app/gui/key_events.h), without a window: what the GLFW key
+// callback queues between two frames is all acted on in the next, so a tap shorter than a frame
+// counts, and keys typed into a text field (ImGui's WantTextInput) do nothing.
+#include <gtest/gtest.h>
+
+#include <imgui.h>
+
+#include "app_state.h"
+#include "key_events.h"
+#include "panels.h"
+
+using namespace headmotion::gui;
+
+namespace {
+
+KeyEvent press(Key k, bool shift = false) { return {k, KeyAction::Press, shift}; }
+KeyEvent release(Key k, bool shift = false) { return {k, KeyAction::Release, shift}; }
+
+// A paused 20 s span at 2 s: the silent clock does not move while paused, so seeks are exact.
+void pauseAt2(AppState& app) {
+    app.clock = std::make_unique<SilentClock>(0.0, 20.0);
+    app.clock->seek(2.0);
+}
+
+// One frame of the UI with an ImGui context but no window: handleKeys as main.cpp calls it.
+struct ImGuiFrame {
+    ImGuiFrame() { ImGui::CreateContext(); }
+    ~ImGuiFrame() { ImGui::DestroyContext(); }
+};
+
+}  // namespace
+
+TEST(KeyEvents, APressAndReleaseOfSpaceInsideOneFrameTogglesPlay) {
+    ImGuiFrame imgui;
+    AppState app;
+    pauseAt2(app);
+    KeyEvents keys;
+    keys.push(press(Key::Space));
+    keys.push(release(Key::Space));
+    handleKeys(app, keys);
+    EXPECT_TRUE(app.clock->playing());
+    EXPECT_TRUE(keys.take().empty()) << "the frame drains the queue";
+    // Two taps inside one frame: play, then pause again.
+    keys.push(press(Key::Space));
+    keys.push(release(Key::Space));
+    keys.push(press(Key::Space));
+    keys.push(release(Key::Space));
+    handleKeys(app, keys);
+    EXPECT_TRUE(app.clock->playing());
+    handleKeys(app, keys);  // nothing queued: nothing changes
+    EXPECT_TRUE(app.clock->playing());
+    // Held down, Space does not repeat.
+    keys.push(press(Key::Space));
+    keys.push({Key::Space, KeyAction::Repeat, false});
+    keys.push({Key::Space, KeyAction::Repeat, false});
+    handleKeys(app, keys);
+    EXPECT_FALSE(app.clock->playing());
+}
+
+TEST(KeyEvents, FiveRightTapsInOneFrameSeekFiveSeconds) {
+    ImGuiFrame imgui;
+    AppState app;
+    pauseAt2(app);
+    KeyEvents keys;
+    for (int i = 0; i < 5; ++i) {
+        keys.push(press(Key::Right));
+        keys.push(release(Key::Right));
+    }
+    handleKeys(app, keys);
+    EXPECT_DOUBLE_EQ(app.clock->time(), 7.0);
+    // Shift: 5 s; Left goes back; a held arrow repeats.
+    keys.push(press(Key::Left, true));
+    keys.push(press(Key::Left));
+    keys.push({Key::Left, KeyAction::Repeat, false});
+    handleKeys(app, keys);
+    EXPECT_DOUBLE_EQ(app.clock->time(), 0.0);
+    keys.push(press(Key::Left));  // clamped to the span
+    handleKeys(app, keys);
+    EXPECT_DOUBLE_EQ(app.clock->time(), 0.0);
+}
+
+TEST(KeyEvents, LTogglesTheLoopOncePerPress) {
+    ImGuiFrame imgui;
+    AppState app;
+    pauseAt2(app);
+    app.loopFrom = 4.0, app.loopTo = 6.0;
+    KeyEvents keys;
+    keys.push(press(Key::L));
+    keys.push({Key::L, KeyAction::Repeat, false});
+    keys.push(release(Key::L));
+    handleKeys(app, keys);
+    EXPECT_TRUE(app.loop);
+    EXPECT_DOUBLE_EQ(app.clock->time(), 4.0);  // outside the selection: it starts at the loop's start
+    keys.push(press(Key::L));
+    keys.push(release(Key::L));
+    handleKeys(app, keys);
+    EXPECT_FALSE(app.loop);
+}
+
+TEST(KeyEvents, KeysTypedIntoATextFieldDoNotSeekAndAreNotReplayedLater) {
+    ImGuiFrame imgui;
+    AppState app;
+    pauseAt2(app);
+    KeyEvents keys;
+    ImGui::GetIO().WantTextInput = true;  // what NewFrame sets while a text field is active
+    keys.push(press(Key::Right));
+    keys.push(press(Key::Space));
+    keys.push(press(Key::L));
+    handleKeys(app, keys);
+    EXPECT_DOUBLE_EQ(app.clock->time(), 2.0);
+    EXPECT_FALSE(app.clock->playing());
+    EXPECT_FALSE(app.loop);
+    ImGui::GetIO().WantTextInput = false;
+    handleKeys(app, keys);
+    EXPECT_DOUBLE_EQ(app.clock->time(), 2.0);
+}
+
+TEST(KeyEvents, AStalledUiKeepsTheNewestEvents) {
+    KeyEvents keys;
+    for (std::size_t i = 0; i < KeyEvents::kMax + 10; ++i) keys.push(press(i < 10 ? Key::Left : Key::Right));
+    const std::vector<KeyEvent> events = keys.take();
+    ASSERT_EQ(events.size(), KeyEvents::kMax);
+    for (const KeyEvent& e : events) EXPECT_EQ(e.key, Key::Right);
+}
