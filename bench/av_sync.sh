@@ -9,7 +9,10 @@
 #   clock   = the playhead the GUI's clock gave at that moment (interpolated between frames)
 #   picture = the playhead of the frame on screen then (drawn a little earlier) Exit 2 unless every click's clock offset is within
 # 30 ms (the device latency the clock must take off is ~40 ms here) and the picture's within 80 ms
-# (two frames at 25 fps: an ASan build draws slowly). Also a ctest (Gui.HeadsFollowTheSound...),
+# (two frames at 25 fps: an ASan build draws slowly). A click in the second after a JACK xrun is
+# not judged: there the sound itself was cut or late (on a loaded machine JACK's --no-realtime
+# dummy driver misses cycles: 127 xruns in one 10 s run at load 11, clicks 0.95 and 1.16 s apart);
+# with fewer than 3 clicks left it exits 77 (skipped) and says so. Also a ctest (Gui.HeadsFollow...),
 # which sets BENCH_NO_INSTALL=1: without jackd it then exits 77 (skipped) instead of installing.
 # Installs jackd2, libjack-jackd2-dev and libasound2-plugins otherwise (apt-get, once; setup.sh
 # has them too).
@@ -79,11 +82,16 @@ python3 - "$work" <<'PY'
 import sys
 work = sys.argv[1]
 clicks = [int(l.split()[1]) for l in open(f"{work}/probe.log") if l.startswith("click ")]
+xruns = [int(l.split()[1]) for l in open(f"{work}/probe.log") if l.startswith("xrun ")]
 frames = [tuple(float(v) for v in l.split(",")) for l in open(f"{work}/clock.csv").readlines()[1:]]
 if not clicks or len(frames) < 2:
     sys.exit(f"av_sync: {len(clicks)} clicks heard, {len(frames)} frames logged: nothing to compare")
-clock, shown = [], []
+clock, shown, cut = [], [], 0
 for c in clicks:
+    # JACK tells of an xrun a little after it: up to 50 ms after the click counts too.
+    if any(c - 1_000_000 <= x <= c + 50_000 for x in xruns):
+        cut += 1
+        continue
     # The clock: the playhead read just before and just after the click was played, interpolated.
     before = [f for f in frames if f[0] <= c]
     after = [f for f in frames if f[0] > c]
@@ -98,6 +106,11 @@ for c in clicks:
     shown.append(onScreen[-1][2] - second)
     print(f"av_sync: click at {second} s: the clock read {t:.4f} s ({1000 * (t - second):+.1f} ms), "
           f"the picture on screen showed {onScreen[-1][2]:.4f} s ({1000 * (onScreen[-1][2] - second):+.1f} ms)")
+if cut:
+    print(f"av_sync: {cut} of {len(clicks)} clicks not judged: JACK had an xrun in the second before ({len(xruns)} xruns in the run)")
+if len(clock) < 3 and cut:
+    print("av_sync: fewer than 3 clicks played cleanly (the machine is too busy for a real-time check): skipped")
+    sys.exit(77)
 if not clock:
     sys.exit("av_sync: no click fell inside the logged frames")
 mean = lambda v: sum(v) / len(v)

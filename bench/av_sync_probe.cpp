@@ -2,7 +2,9 @@
 // name contains argv[1] (the GUI's sound, through PortAudio), printing for each click (a sample
 // above 0.3 after at least 0.2 s below it) the monotonic time in microseconds at which JACK will
 // have played it (CLOCK_MONOTONIC, as std::chrono::steady_clock): the cycle's first frame, plus the click's offset in the cycle, plus the
-// port's playback latency. Runs until killed.
+// port's playback latency. It also prints each xrun JACK reports ("xrun US", the monotonic time
+// it was told): there the sound itself was cut or late, so the script does not judge the clock by
+// the clicks right after one. Runs until killed.
 //   av_sync_probe CLIENT_SUBSTRING
 #include <jack/jack.h>
 
@@ -22,6 +24,7 @@ jack_port_t* input = nullptr;
 std::atomic<jack_port_t*> source{nullptr};  // the port listened to: its latency to the speakers
 std::atomic<bool> stop{false};
 std::atomic<long long> clickUs{-1};
+std::atomic<int> xruns{0};
 long quietFrames = 1 << 30;
 
 int process(jack_nframes_t frames, void*) {
@@ -58,6 +61,7 @@ int main(int argc, char** argv) {
     }
     input = jack_port_register(client, "in", JACK_DEFAULT_AUDIO_TYPE, JackPortIsInput, 0);
     jack_set_process_callback(client, process, nullptr);
+    jack_set_xrun_callback(client, [](void*) { ++xruns; return 0; }, nullptr);
     jack_activate(client);
     std::printf("probe ready, rate %u, jack time %lld us, monotonic %lld us\n", jack_get_sample_rate(client),
                 (long long)jack_get_time(),
@@ -79,6 +83,12 @@ int main(int argc, char** argv) {
                 jack_free(ports);
                 std::fflush(stdout);
             }
+        }
+        if (const int x = xruns.exchange(0); x > 0) {
+            const long long monoNow =
+                std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+            for (int i = 0; i < x; ++i) std::printf("xrun %lld\n", monoNow);
+            std::fflush(stdout);
         }
         const long long c = clickUs.exchange(-1);
         if (c >= 0) {

@@ -168,12 +168,16 @@ TEST(Gui, ScreenshotOfAnExperimentShowsEveryHead) {
 TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhenPlaybackFallsBehind) {
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
     TempDir dir;
-    writeExperiment(dir);
+    // Three still heads and no audio (a closed jaw): the 30th frame's picture is the same whatever
+    // the playhead is then, which depends on how fast the machine draws. (With moving heads the
+    // pose alone changed the colour count by 166 in a loaded run and the test failed.)
+    writeTrack(dir.file("still.csv"), 0.0, 10.0, 0.0, 0.0);
+    std::string heads;
+    for (const char* name : {"a", "b", "c"}) heads += std::string(" --motion ") + name + "=" + shellQuote(dir.file("still.csv"));
     std::map<std::string, Picture> pics;
     for (const std::string m : {"0", "4", "auto --min-fps 1e6", "auto --min-fps 0.01"}) {
         const std::string png = dir.file("msaa-" + std::to_string(pics.size()) + ".png");
-        const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
-                                       " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
+        const CommandResult r = runGui(heads + " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
         ASSERT_EQ(r.exitCode, 0) << m << r.out << r.err;
         pics[m] = readPicture(png);
     }
