@@ -204,8 +204,9 @@ class AlphaSweep {
 public:
     // Opens the sweep of an experiment folder: its models (InputError naming DIR/models when
     // there are none), models/pretrained.hmm when there (else recomputed at the first training),
-    // the takes' audio (`audio` as loadRetrainData) and every saved DIR/alpha/<alpha>/
-    // (InputError naming the first that cannot be read). `threads` ≤ 0: config.json's (the
+    // the ground truth and every saved DIR/alpha/<alpha>/ (InputError naming the first that
+    // cannot be read). The takes' audio (`audio` as loadRetrainData) is read at the first
+    // training. `threads` ≤ 0: config.json's (the
     // experiment's own thread count, so its alpha reproduces).
     explicit AlphaSweep(ExperimentFolder folder, int threads = 0, const std::vector<std::string>& audio = {});
     ~AlphaSweep();
@@ -219,8 +220,6 @@ public:
     // "the pre-trained autoencoder (models/pretrained.hmm)" or "... (recomputed from seed S: the
     // folder predates models/pretrained.hmm)".
     std::string startsFrom() const;
-    // The data each alpha trains on (the shown split's rows, the truth).
-    const RetrainData& data() const { return data_; }
     const PostFilter* postfilter() const { return models_.hasPostfilter ? &models_.postfilter : nullptr; }
 
     // The result at `alpha` if it is saved or was trained by this object, else nullptr.
@@ -245,14 +244,17 @@ public:
     std::vector<Eigen::Index> rowsOf(int split, int take) const;
 
 private:
-    const WaveformEmbedder& pretrained(const AlphaSweepHooks& hooks, int index, int count);
-    const AlphaResult* train(double alpha, const AlphaSweepHooks& hooks, int index, int count, double secondsPerAlpha);
+    const WaveformEmbedder& pretrained(double alpha, const AlphaSweepHooks& hooks, int index, int count);
+    const AlphaResult* train(double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter, double secondsPerAlpha);
     void loadSaved();
+    void ensureData();  // the takes' audio, read at the first training
 
     ExperimentFolder folder_;
     int threads_ = 1;
     ModelSet models_;
+    std::vector<std::string> audio_;
     RetrainData data_;
+    bool dataLoaded_ = false;
     std::array<MotionCsv, kSplitCount> truth_;  // each split's ground truth, as the experiment held it
     std::unique_ptr<WaveformEmbedder> pretrained_;
     bool pretrainedSaved_ = false;

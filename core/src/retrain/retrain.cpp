@@ -257,12 +257,18 @@ void writeAlphaTable2(const std::string& path, const std::vector<Table2Row>& row
     });
 }
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+// The start of a progress report from an epoch's report.
+AlphaProgress progressOf(const nn::EpochReport& r, double alpha, int index, int count, const std::string& stage) {
+    AlphaProgress p;
+    p.alpha = alpha;
+    p.index = index;
+    p.count = count;
+    p.stage = stage;
+    p.model = r.modelName;
+    p.epoch = r.epoch;
+    p.maxEpochs = r.maxEpochs;
+    p.loss = r.trainLoss;
+    return p;
 }
 
 }  // namespace
@@ -293,7 +299,8 @@ std::vector<double> parseAlphaList(const std::string& text, const std::string& w
     return out;
 }
 
-AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<std::string>& audio) : folder_(std::move(folder)) {
+AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<std::string>& audio)
+    : folder_(std::move(folder)), audio_(audio) {
     threads_ = nn::resolveThreads(threads > 0 ? threads : folder_.config.threads);
     models_ = loadModels(folder_.paths.models());
     if (models_.hasPretrained) {
@@ -307,7 +314,11 @@ AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<s
             truth_[s].rotvec = truth_[s].rotvec.cast<float>().cast<double>();
         }
     loadSaved();
-    data_ = loadRetrainData(folder_, audio);
+}
+
+void AlphaSweep::ensureData() {
+    if (!dataLoaded_) data_ = loadRetrainData(folder_, audio_);
+    dataLoaded_ = true;
 }
 
 AlphaSweep::~AlphaSweep() = default;
@@ -346,8 +357,10 @@ void AlphaSweep::loadSaved() {
         r->alpha = alpha;
         r->saved = true;
         const std::string infoPath = dir + "/alpha.json";
+        std::ifstream info(infoPath, std::ios::binary);
+        if (!info) failInput(infoPath, "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
         try {
-            const nlohmann::json j = nlohmann::json::parse(readText(infoPath));
+            const nlohmann::json j = nlohmann::json::parse(info);
             if (!j.is_object() || !j.contains("alpha") || !j["alpha"].is_number()) failInput(infoPath, "key alpha", "missing");
             if (alphaKey(j["alpha"].get<double>()) != alphaKey(alpha)) failInput(infoPath, "key alpha", "does not match the folder's name");
             r->alpha = j["alpha"].get<double>();
@@ -399,7 +412,8 @@ std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alpha
         if (!(a >= 0 && a <= 100)) failInput("alpha", "", fixed(a, 3) + " is outside 0-100");
     std::vector<const AlphaResult*> out;
     double trainedSeconds = 0;
-    int trained = 0;
+    int trained = 0, toTrain = 0;
+    for (double a : alphas) toTrain += find(a) ? 0 : 1;
     for (std::size_t i = 0; i < alphas.size(); ++i) {
         // The experiment's own alpha keeps its exact value; any other counts to the thousandth.
         const double alpha = alphaKey(alphas[i]) == alphaKey(experimentAlpha()) ? experimentAlpha() : double(alphaKey(alphas[i])) / 1000.0;
@@ -408,7 +422,7 @@ std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alpha
             out.push_back(r);
             continue;
         }
-        const AlphaResult* r = train(alpha, hooks, int(i), int(alphas.size()), trained ? trainedSeconds / trained : -1);
+        const AlphaResult* r = train(alpha, hooks, int(i), int(alphas.size()), toTrain - trained - 1, trained ? trainedSeconds / trained : -1);
         if (!r) break;  // cancelled
         trainedSeconds += r->seconds;
         ++trained;
@@ -417,9 +431,10 @@ std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alpha
     return out;
 }
 
-const WaveformEmbedder& AlphaSweep::pretrained(const AlphaSweepHooks& hooks, int index, int count) {
+const WaveformEmbedder& AlphaSweep::pretrained(double alpha, const AlphaSweepHooks& hooks, int index, int count) {
     static const WaveformEmbedder none;
     if (pretrained_) return *pretrained_;
+    ensureData();
     if (hooks.onLog) hooks.onLog(folder_.paths.models() + "/pretrained.hmm missing: recomputing the layer-wise pre-training from seed " +
                                  std::to_string(folder_.config.seed));
     std::vector<SequenceView> train, valid;
@@ -430,14 +445,7 @@ const WaveformEmbedder& AlphaSweep::pretrained(const AlphaSweepHooks& hooks, int
     h.cancel = hooks.cancel;
     h.onEpoch = [&](const nn::EpochReport& r) {
         if (!hooks.onProgress) return;
-        AlphaProgress p;
-        p.index = index;
-        p.count = count;
-        p.stage = "pre-training";
-        p.model = r.modelName;
-        p.epoch = r.epoch;
-        p.maxEpochs = r.maxEpochs;
-        p.loss = r.trainLoss;
+        AlphaProgress p = progressOf(r, alpha, index, count, "pre-training");
         p.line = "pre-training the waveform autoencoder (" + r.modelName + " epoch " + std::to_string(r.epoch) + "/" +
                  std::to_string(r.maxEpochs) + ")";
         hooks.onProgress(p);
@@ -448,10 +456,12 @@ const WaveformEmbedder& AlphaSweep::pretrained(const AlphaSweepHooks& hooks, int
     return *pretrained_;
 }
 
-const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks, int index, int count, double secondsPerAlpha) {
+const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter,
+                                     double secondsPerAlpha) {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
-    const WaveformEmbedder& start = pretrained(hooks, index, count);
+    ensureData();
+    const WaveformEmbedder& start = pretrained(alpha, hooks, index, count);
     if (hooks.cancel && hooks.cancel->load()) return nullptr;
     const auto tTrain = Clock::now();
     const AlphaBudget budget = alphaBudget(folder_.config);
@@ -459,8 +469,7 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
     // Epochs done of this alpha's budget: each part counts from where the budget puts it (early
     // stopping ends a part sooner).
     std::string part;
-    int partStart = 0, partDone = 0, remainingAfter = 0;
-    for (int j = index + 1; j < count; ++j) ++remainingAfter;
+    int partStart = 0, partDone = 0;
     AlphaHooks ah;
     ah.threads = threads_;
     ah.cancel = hooks.cancel;
@@ -483,15 +492,7 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
                                                  : budget.regressionEpochs;
         const int done = std::min(total, partStart + std::min(partDone, std::max(1, limit)));
         const double elapsed = std::chrono::duration<double>(Clock::now() - tTrain).count();
-        AlphaProgress p;
-        p.alpha = alpha;
-        p.index = index;
-        p.count = count;
-        p.stage = state.stage;
-        p.model = r.modelName;
-        p.epoch = r.epoch;
-        p.maxEpochs = r.maxEpochs;
-        p.loss = r.trainLoss;
+        AlphaProgress p = progressOf(r, alpha, index, count, state.stage);
         p.fraction = double(done) / double(total);
         const double perAlpha = elapsed / p.fraction;
         p.secondsLeft = perAlpha - elapsed + remainingAfter * (secondsPerAlpha > 0 ? secondsPerAlpha : perAlpha);
