@@ -43,18 +43,9 @@ if [ -n "${DISPLAY:-}" ] && [ -z "${HEADMOTION_NO_GUI:-}" ]; then
   echo "== opening the GUI on $exp"
   build/headmotion-gui --experiment "$exp"
 else
-  start=$(awk -F, 'NR == 2 { print $1 }' "$exp/groundtruth_test.csv")
-  "$hm" screenshot --experiment "$exp" --time "$(awk -v s="$start" 'BEGIN { print s + 2 }')" --out "$out/gui.png" >/dev/null
-  # The test take is the last one named in config.json (time split: the only one).
-  test_audio=$(grep -o '"audio": "[^"]*"' "$exp/config.json" | tail -1 | cut -d'"' -f4)
-  # The test split's stretch of the take, as its own WAV, so the video's sound matches.
-  sox "$test_audio" "$out/test_audio.wav" trim "$start" 10
-  motions=()
-  for s in groundtruth mfcc ae cccae; do
-    f="$exp/predictions/${s}_test.csv"; [ "$s" = groundtruth ] && f="$exp/groundtruth_test.csv"
-    awk -F, -v s="$start" 'NR == 1 { print; next } { $1 = $1 - s; print }' OFS=, "$f" > "$out/${s}_from0.csv"
-    motions+=(--motion "$s=$out/${s}_from0.csv")
-  done
-  "$hm" render --audio "$out/test_audio.wav" "${motions[@]}" --duration 10 --out "$out/heads_4up.mp4" >/dev/null
+  # The experiment folder is read by headmotion itself (experiment_dir.h): the test split's
+  # first take, its own audio and its stretch of it.
+  "$hm" screenshot --experiment "$exp" --split test --out "$out/gui.png" >/dev/null
+  "$hm" render --experiment "$exp" --split test --systems groundtruth,mfcc,ae,cccae --duration 10 --out "$out/heads_4up.mp4" >/dev/null
   echo "== no display: the GUI's picture is $out/gui.png and a 10 s 4-up video of the test split is $out/heads_4up.mp4"
 fi

@@ -9,6 +9,8 @@
 #include "headmotion/audio.h"
 #include "headmotion/error.h"
 #include "headmotion/experiment.h"
+#include "headmotion/experiment_dir.h"
+#include "headmotion/metrics.h"
 #include "headmotion/models.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
@@ -124,6 +126,64 @@ TEST(Experiment, SameSeedSameTable2AndEveryOutput) {
         EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
+// A test split of two takes: table2.csv has the pooled rows and a row per take; the folder
+// model places each take's rows at its own times; Table 2's numbers recomputed from the folder
+// (what the viewer shows) equal the file's to 1e-9; the same folder in the previous version's
+// record (pieces in seconds only) opens to the same pieces.
+TEST(Experiment, SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
+    Corpus& c = corpus();
+    const int n = int(c.takes.size());
+    ASSERT_GE(n, 4);
+    TempDir out;
+    ExperimentOptions o;
+    o.takes = c.takes;
+    std::string train;
+    for (int i = 0; i < n - 3; ++i) train += (i ? "," : "") + std::to_string(i);
+    o.split = parseSplit("takes:" + train + "/" + std::to_string(n - 3) + "/" + std::to_string(n - 2) + "," + std::to_string(n - 1));
+    o.config = quickConfig(smallConfig(1));
+    o.outDir = out.file("e");
+    runExperiment(o);
+    const ExperimentFolder f = openExperimentFolder(out.file("e"));
+    EXPECT_EQ(f.takesIn(kTest), (std::vector<int>{n - 2, n - 1}));
+    const std::vector<Table2Row> rows = f.table2();
+    int perTake = 0;
+    for (const Table2Row& r : rows) {
+        if (r.split != "test" || r.take < 0) continue;
+        ++perTake;
+        const MotionCsv truth = rowsOfTake(f.truth(kTest), r.take), pred = rowsOfTake(f.prediction(r.system, kTest), r.take);
+        EXPECT_DOUBLE_EQ(truth.time.front(), 0.0) << "a whole-take piece starts at 0 s of its take";
+        const PredictionScore sc = scorePrediction(pred.rotvec, truth.rotvec, truth.speaking, f.config.metrics);
+        EXPECT_NEAR(sc.nmse, r.nmse, 1e-9) << r.system << " take " << r.take;
+        EXPECT_NEAR(sc.localCca, r.localCca, 1e-9) << r.system << " take " << r.take;
+        EXPECT_NEAR(sc.low, r.low, 1e-9);
+        EXPECT_NEAR(sc.high, r.high, 1e-9);
+        EXPECT_EQ(sc.windows, r.windows);
+    }
+    EXPECT_EQ(perTake, 2 * 6) << "a row per test take and system";
+    // The pooled test row is over the three takes' windows together.
+    for (const Table2Row& r : rows)
+        if (r.split == "test" && r.take < 0 && r.system == "cccae") {
+            const PredictionScore sc = scorePrediction(f.prediction("cccae", kTest).rotvec, f.truth(kTest).rotvec, f.truth(kTest).speaking, f.config.metrics);
+            EXPECT_NEAR(sc.localCca, r.localCca, 1e-9);
+        }
+    // The previous version's record: pieces with start/end seconds only.
+    std::string json = test::readFile(out.file("e/config.json"));
+    for (const std::string key : {"start_frame", "frames"}) {
+        for (std::size_t at; (at = json.find("\"" + key + "\": ")) != std::string::npos;) json.erase(at, json.find('\n', at) - at + 1);
+    }
+    test::writeFile(out.file("e/config.json"), json);
+    const ExperimentFolder old = openExperimentFolder(out.file("e"));
+    ASSERT_EQ(old.pieces.size(), f.pieces.size());
+    for (std::size_t i = 0; i < f.pieces.size(); ++i) {
+        EXPECT_EQ(old.pieces[i].start, f.pieces[i].start);
+        EXPECT_EQ(old.pieces[i].frames, f.pieces[i].frames);
+    }
+    // Without the record: one line naming config.json and the key.
+    test::writeFile(out.file("e/config.json"), "{\"seed\": 1}");
+    const std::string e = test::inputErrorOf([&] { openExperimentFolder(out.file("e")); });
+    EXPECT_NE(e.find("config.json:key data: missing"), std::string::npos) << e;
+}
+
 TEST(Experiment, CancelledOrFailedRunLeavesEarlierResultsUntouched) {
     Corpus& c = corpus();
     TempDir out;
@@ -142,6 +202,10 @@ TEST(Experiment, CancelledOrFailedRunLeavesEarlierResultsUntouched) {
     o.takes.back().motion = out.file("missing.bvh");
     EXPECT_THROW(runExperiment(o), InputError);
     EXPECT_EQ(test::readFile(out.file("res/table2.csv")), "earlier\n");
+    // A failed run into a folder that did not exist leaves no parent folder behind either.
+    o.outDir = out.file("new/deeper/res");
+    EXPECT_THROW(runExperiment(o), InputError);
+    EXPECT_FALSE(fs::exists(out.file("new"))) << "the failed run left the folders it created";
     for (const auto& e : fs::directory_iterator(out.path()))
         EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
@@ -202,7 +266,7 @@ TEST(Experiment, RealTakeQuickWritesEverything) {
                                 "predictions/mfcc_test.csv", "predictions/cccae_pf_train.csv", "models/ae.hmm"})
         EXPECT_TRUE(test::fileExists(out.file("real/" + f))) << f;
     const Table gt = readCsv(out.file("real/groundtruth_test.csv"));
-    EXPECT_EQ(gt.columns[0], "time");
+    EXPECT_EQ(gt.columns, (std::vector<std::string>{"time", "rx", "ry", "rz", "speaking", "take"}));
     EXPECT_NEAR(gt.rows(0, 0), 0.85 * 68.83, 0.05);  // the test split starts at 85 % of the take
 }
 

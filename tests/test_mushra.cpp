@@ -22,22 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // A tiny experiment-like folder: a 40 s take (tone bursts and pauses), ground truth for
-// train 0-20 s, valid 20-26 s, test 26-40 s, three systems' test predictions.
-void writeTrack(const std::string& path, double from, double to, double f) {
-    Table t;
-    t.columns = {"time", "rx", "ry", "rz", "speaking", "take"};
-    const long a = std::lround(from * 100), b = std::lround(to * 100);
-    t.rows.resize(b - a, 6);
-    for (long k = a; k < b; ++k) {
-        const double s = double(k) / 100.0;
-        t.rows.row(k - a) << s, 0.1 * std::sin(f * s), 0.15 * std::sin(0.7 * f * s), 0.05 * std::cos(f * s),
-            std::sin(2 * M_PI * 0.4 * s) > -0.3 ? 1.0 : 0.0, 0.0;
-    }
-    writeTable(path, t);
-}
-
+// train 0-20 s, valid 20-26 s, test 26-40 s, three systems' predictions.
 void makeExperiment(const std::string& dir) {
-    fs::create_directories(dir + "/predictions");
     fs::create_directories(dir + "/models");
     Signal s;
     s.rate = 16000;
@@ -50,15 +36,13 @@ void makeExperiment(const std::string& dir) {
         s.samples[i] = on ? float(0.3 * std::sin(2 * M_PI * 170 * t)) + noise(rng) : 0.0f;
     }
     writeWav(dir + "/take.wav", s);
-    writeTrack(dir + "/groundtruth_train.csv", 0, 20, 1.3);
-    writeTrack(dir + "/groundtruth_valid.csv", 20, 26, 1.3);
-    writeTrack(dir + "/groundtruth_test.csv", 26, 40, 1.3);
-    writeTrack(dir + "/predictions/ae_test.csv", 26, 40, 0.5);
-    writeTrack(dir + "/predictions/cccae_test.csv", 26, 40, 2.1);
-    writeTrack(dir + "/predictions/mfcc_test.csv", 26, 40, 3.3);
+    FakeExperiment spec;
+    spec.audio = {dir + "/take.wav"};
+    spec.pieces = {{kTrain, 0, 0, 2000}, {kValid, 0, 2000, 600}, {kTest, 0, 2600, 1400}};
+    spec.alpha = 0.5;
+    writeFakeExperiment(dir, spec);
     writeFile(dir + "/models/cccae.hmm", "cccae model bytes");
     writeFile(dir + "/models/regression_cccae.hmm", "regression bytes");
-    writeFile(dir + "/config.json", "{\"cccae\": {\"alpha\": 0.5}, \"takes\": [{\"audio\": \"" + dir + "/take.wav\", \"motion\": \"m.bvh\"}]}");
 }
 
 bool haveScipy() { return run("/usr/bin/python3 -c 'import scipy.stats' 2>/dev/null").exitCode == 0; }
@@ -239,21 +223,17 @@ TEST(MushraDesign, KnownSha256AndClearErrors) {
     }
 }
 
-TEST(MushraDesign, AudioFromTheLogWhenConfigDoesNotRecordTakes) {
+TEST(MushraDesign, AFolderWithoutItsRecordOfTakesIsAOneLineErrorNamingConfigJson) {
     TempDir dir;
     const std::string exp = dir.file("exp");
     makeExperiment(exp);
-    writeFile(exp + "/config.json", "{\"cccae\": {\"alpha\": 1.0}}");
-    try {
-        mushra::readExperiment(exp);
-        FAIL() << "no record of the audio";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("give --audio 0=FILE"), std::string::npos) << e.what();
-    }
+    writeFile(exp + "/config.json", "{\"cccae\": {\"alpha\": 1.0}}");  // as folders before the record
+    const std::string e = inputErrorOf([&] { mushra::readExperiment(exp); });
+    EXPECT_NE(e.find(exp + "/config.json:key data: missing"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    // An override of a take's audio wins over the recorded one.
+    makeExperiment(exp);
     EXPECT_EQ(mushra::readExperiment(exp, {{0, "/x/given.wav"}}).audio.at(0), "/x/given.wav");
-    // What `headmotion experiment` writes to log.txt today.
-    writeFile(exp + "/log.txt", "command: headmotion experiment --take a --split time:0.7,0.15,0.15\ntake 0: " + exp +
-                                    "/take.wav + /data/m.bvh: audio 40.00 s, motion 40.00 s: using 40.00 s\n");
     EXPECT_EQ(mushra::readExperiment(exp).audio.at(0), exp + "/take.wav");
 }
 

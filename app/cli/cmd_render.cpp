@@ -13,6 +13,8 @@
 #include "compose.h"
 #include "headmotion/audio.h"
 #include "headmotion/error.h"
+#include "headmotion/experiment_dir.h"
+#include "headmotion/systems.h"
 #include "osmesa_context.h"
 #include "renderer.h"
 
@@ -44,20 +46,27 @@ bool onOff(const Args& args, const char* name) {
 // The audio, with only the rendered part (plus half a second, past the resampler's filter, so
 // the jaw is the same) resampled to the analysis rate: a short render of a long take does not
 // pay for converting all of it. `duration` becomes the rendered length.
+void analyseUpTo(SpeechAudio& speech, double until) {
+    Signal part = speech.original;
+    const std::size_t keep = std::size_t(std::ceil((until + 0.5) * part.rate)) * std::size_t(std::max(1, part.channels));
+    if (keep < part.samples.size()) part.samples.resize(keep);
+    speech.analysis = resample(mixToMono(part), kAnalysisRate);
+}
+
+// --duration, capped at `longest`.
+double renderedDuration(const Args& args, double longest) {
+    if (!args.has("duration")) return longest;
+    const double d = args.number("duration", longest);
+    if (d <= 0) throw UsageError("headmotion render: --duration must be positive");
+    return std::min(longest, d);
+}
+
 SpeechAudio readRenderedSpeech(const Args& args, double& duration) {
     SpeechAudio speech;
     speech.path = args.get("audio");
     speech.original = readAudio(speech.path);
-    duration = speech.original.duration();
-    if (args.has("duration")) {
-        const double d = args.number("duration", duration);
-        if (d <= 0) throw UsageError("headmotion render: --duration must be positive");
-        duration = std::min(duration, d);
-    }
-    Signal part = speech.original;
-    const std::size_t keep = std::size_t(std::ceil((duration + 0.5) * part.rate)) * std::size_t(std::max(1, part.channels));
-    if (keep < part.samples.size()) part.samples.resize(keep);
-    speech.analysis = resample(mixToMono(part), kAnalysisRate);
+    duration = renderedDuration(args, speech.original.duration());
+    analyseUpTo(speech, duration);
     return speech;
 }
 
@@ -79,6 +88,54 @@ MotionClip readHeadMotion(const std::string& arg, double duration, int fps) {
     return clip;
 }
 
+// --experiment DIR [--split S] [--take K] [--systems a,b] [--start S] [--duration D]: the heads
+// of one take of a split, read through the experiment folder model, with that take's own audio,
+// over the split's stretch of it (times in the take, so no trimming of audio or CSVs is needed).
+struct ExperimentClip {
+    SpeechAudio speech;
+    std::vector<MotionClip> heads;
+    double t0 = 0, t1 = 0;
+};
+
+ExperimentClip readExperimentClip(const Args& args) {
+    const ExperimentFolder f = openExperimentFolder(args.get("experiment"));
+    const int split = splitIndex(args.get("split", "test"));
+    if (!f.hasSplit(split)) failInput(f.paths.truth(split), "", std::string("the experiment has no ") + splitName(split) + " split");
+    const std::vector<int> takes = f.takesIn(split);
+    const int take = int(args.integer("take", takes.front()));
+    if (std::find(takes.begin(), takes.end(), take) == takes.end())
+        throw UsageError("headmotion render: --take " + std::to_string(take) + " is not in the " + splitName(split) + " split");
+    std::vector<std::string> systems;
+    for (std::string rest = args.get("systems", ""), item; !rest.empty();) {
+        const std::size_t comma = rest.find(',');
+        item = rest.substr(0, comma);
+        rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+        if (!item.empty()) systems.push_back(item);
+    }
+    if (systems.empty()) {
+        systems.push_back("groundtruth");
+        for (const std::string& s : f.predictedSystems(split)) systems.push_back(s);
+    }
+    ExperimentClip c;
+    for (const std::string& s : systems) {
+        const MotionCsv m = rowsOfTake(isGroundTruthName(s) ? f.truth(split) : f.prediction(s, split), take);
+        MotionClip clip;
+        clip.name = isGroundTruthName(s) ? "ground truth" : systemShortLabel(s);
+        clip.path = isGroundTruthName(s) ? f.paths.truth(split) : f.paths.prediction(s, split);
+        clip.times = m.time;
+        for (Eigen::Index i = 0; i < m.rows(); ++i) clip.rotvecs.push_back(glm::vec3(glm::dvec3(m.rotvec(0, i), m.rotvec(1, i), m.rotvec(2, i))));
+        c.heads.push_back(std::move(clip));
+    }
+    const MotionClip& first = c.heads.front();
+    c.t0 = first.times.front() + args.number("start", 0.0);
+    c.t1 = c.t0 + renderedDuration(args, first.end() - c.t0);
+    if (!(c.t0 < c.t1)) throw UsageError("headmotion render: --start " + args.get("start") + " is past the end of the take's stretch");
+    c.speech.path = args.get("audio", f.takes[std::size_t(take)].audio);
+    c.speech.original = readAudio(c.speech.path);
+    analyseUpTo(c.speech, c.t1);
+    return c;
+}
+
 int runRender(const Args& args) {
     // ---- options ----
     ClipSettings settings = videoSettings("render", args, "1280x720", 240);
@@ -87,20 +144,31 @@ int runRender(const Args& args) {
     settings.resolveBoxes = onOff(args, "boxes");  // resolve only a box around each head
     const std::string out = args.get("out");
     const std::vector<std::string> motionArgs = args.all("motion");
-    if (motionArgs.empty()) throw UsageError("headmotion render: give at least one --motion NAME=FILE.csv");
-    const std::string layout = args.get("layout", motionArgs.size() == 1 ? "single" : "grid");
-    if (layout != "grid" && layout != "single") throw UsageError("headmotion render: --layout is grid or single");
-    if (layout == "single" && motionArgs.size() != 1) throw UsageError("headmotion render: --layout single takes exactly one --motion");
+    const bool fromExperiment = args.has("experiment");
+    if (fromExperiment == !motionArgs.empty())
+        throw UsageError("headmotion render: give --experiment DIR, or --audio A and at least one --motion NAME=FILE.csv");
     if (!isVideoFile(out) && fs::path(out).has_extension() && !fs::is_directory(out))
         throw UsageError("headmotion render: --out must end in .mp4 or name a folder for PNG frames, got '" + out + "'");
 
     // ---- inputs (all checked before any output is made) ----
-    double duration = 0;
-    const SpeechAudio speech = readRenderedSpeech(args, duration);
+    SpeechAudio speech;
     Clip clip;
-    clip.t1 = duration;
+    if (fromExperiment) {
+        ExperimentClip e = readExperimentClip(args);
+        speech = std::move(e.speech);
+        clip.heads = std::move(e.heads);
+        clip.t0 = e.t0;
+        clip.t1 = e.t1;
+    } else {
+        double duration = 0;
+        speech = readRenderedSpeech(args, duration);
+        clip.t1 = duration;
+        for (const std::string& m : motionArgs) clip.heads.push_back(readHeadMotion(m, duration, settings.fps));
+    }
     clip.audio = &speech.original;
-    for (const std::string& m : motionArgs) clip.heads.push_back(readHeadMotion(m, duration, settings.fps));
+    const std::string layout = args.get("layout", clip.heads.size() == 1 ? "single" : "grid");
+    if (layout != "grid" && layout != "single") throw UsageError("headmotion render: --layout is grid or single");
+    if (layout == "single" && clip.heads.size() != 1) throw UsageError("headmotion render: --layout single takes exactly one head");
     LoadOptions load;
     if (args.has("pivot")) {
         load.hasPivot = true;
@@ -117,7 +185,7 @@ int runRender(const Args& args) {
     // A third of it saves ~18% of the CPU of a 2x2 grid, but an open mouth then loses the
     // outline of the teeth (visible when zoomed), so it is an opt-in trade.
     const double mouthLod = args.has("lod-mouth") ? ratio(args, "lod-mouth", "a triangle ratio in (0, 1]") : lod;
-    const std::vector<float> jaw = jawFromAudio(speech.analysis, double(settings.fps), clipFrames(0.0, duration, settings.fps));
+    const std::vector<float> jaw = jawFromAudio(speech.analysis, double(settings.fps), clipFrames(0.0, clip.t1, settings.fps));
     clip.jaw = &jaw;
 
     // ---- render ----
@@ -154,6 +222,11 @@ Command renderCommand() {
              joinOptions(
                  headOptions(),
                  std::vector<OptionSpec>{
+                     {"experiment", "DIR", "render one take of an experiment's split: its ground truth and predictions with the take's own audio"},
+                     {"split", "S", "with --experiment: train | valid | test (default test)"},
+                     {"take", "K", "with --experiment: the take (default the split's first)"},
+                     {"systems", "LIST", "with --experiment: groundtruth,mfcc,cccae_pf,... (default the ground truth and every system)"},
+                     {"start", "S", "with --experiment: seconds after the split's stretch of the take begins (default 0)"},
                      {"audio", "A.wav", "the take's audio: muxed into the video, and the jaw follows its energy"},
                      {"motion", "NAME=R.csv", "a system's head motion (time,rx,ry,rz at 100 Hz), labelled NAME; repeat for more heads", true},
                      {"layout", "grid|single", "heads side by side (default for several) or one head filling the frame"},
@@ -161,7 +234,7 @@ Command renderCommand() {
                  videoOptions("1280x720"),
                  std::vector<OptionSpec>{
                      {"gain", "G", "multiply every rotation angle by G (default 1)"},
-                     {"duration", "S", "render only the first S seconds"},
+                     {"duration", "S", "render only S seconds"},
                      {"pivot", "X,Y,Z", "rotation centre for a mesh without a head node, in model units"},
                      {"lod", "auto|RATIO", "triangle ratio of the simplified mesh (auto: full for one head, fewer for a grid)"},
                      {"lod-mouth", "RATIO", "triangle ratio of the teeth and gums (default: as --lod; lower is faster, the open mouth coarser)"},

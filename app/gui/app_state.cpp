@@ -33,10 +33,27 @@ void AppState::applyLoop() {
     else clock->setLoop(session.start, session.end);
 }
 
+void AppState::showSplit(int split, int take) {
+    if (session.folder.empty()) return;
+    try {
+        Session next = loadExperiment(session.folder, audioOption, split, take);
+        for (SystemTrack& sys : next.systems)  // keep what the user hid
+            for (const SystemTrack& old : session.systems)
+                if (old.id == sys.id) sys.visible = old.visible;
+        session = std::move(next);
+        warnings = session.warnings;
+        resetClock();
+        if (retrain) retrain->show(session.split, session.take);
+    } catch (const std::exception& e) {
+        report(e.what());
+    }
+}
+
 void AppState::openExperiment(const std::string& dir) {
     try {
         session = loadExperiment(dir, audioOption);
         folderBox = dir;
+        warnings = session.warnings;
         resetClock();
     } catch (const std::exception& e) {
         report(e.what());
@@ -46,6 +63,7 @@ void AppState::openExperiment(const std::string& dir) {
     alpha.requested = -1;
     if (fs::is_directory(fs::path(dir) / "models")) {
         retrain = std::make_unique<RetrainJob>(dir, retrainThreads);
+        retrain->show(session.split, session.take);
         try {
             const fs::path config = fs::path(dir) / "config.json";
             if (fs::exists(config)) alpha.alpha = float(loadConfig(config.string()).cccae.alpha);
@@ -69,6 +87,9 @@ void AppState::runExperiment() {
         o.config = c;
         o.outDir = take.outDir;
         o.commandLine = "headmotion-gui --take " + take.audio + ":" + take.motion + " --out " + take.outDir + (take.quick ? " --quick" : "");
+        if (experiment.busy()) throw UsageError("an experiment is already running");
+        errors.clear();
+        warnings.clear();
         if (!experiment.start(std::move(o))) report("an experiment is already running");
     } catch (const std::exception& e) {
         report(e.what());
@@ -96,25 +117,27 @@ void AppState::dropped(const std::string& path) {
 
 void AppState::requestAlpha() {
     if (!retrain || retrain->failed()) return;
-    if (alpha.alpha == alpha.requested && alpha.epochs == alpha.requestedEpochs) return;
+    if (alpha.alpha == alpha.requested) return;
     alpha.requested = alpha.alpha;
-    alpha.requestedEpochs = alpha.epochs;
-    retrain->request(alpha.alpha, alpha.epochs);
+    retrain->request(alpha.alpha);  // every alpha gets the experiment's own budget
 }
 
 void AppState::update() {
     if (auto done = experiment.takeOutcome()) {
         if (done->ok) openExperiment(done->folder);
         else report(done->message);
+        warnings.insert(warnings.end(), done->warnings.begin(), done->warnings.end());
     }
     if (!retrain) return;
     if (auto u = retrain->poll()) {
         bool changed = false;
         for (SystemTrack& sys : session.systems) {
-            auto it = u->predictions.find(sys.clip.name);
+            auto it = u->predictions.find(sys.id);
             if (it == u->predictions.end()) continue;
+            // The update is of the shown take's rows (RetrainJob::show); an older view's is dropped.
             const Eigen::MatrixXf& m = it->second;
-            const std::size_t n = std::min<std::size_t>(sys.clip.rotvecs.size(), std::size_t(m.cols()));
+            if (u->split != session.split || u->take != session.take) continue;
+            const std::size_t n = std::min(sys.clip.rotvecs.size(), std::size_t(m.cols()));
             for (std::size_t i = 0; i < n; ++i) sys.clip.rotvecs[i] = glm::vec3(m(0, Eigen::Index(i)), m(1, Eigen::Index(i)), m(2, Eigen::Index(i)));
             changed = true;
         }

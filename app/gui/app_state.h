@@ -26,9 +26,7 @@ struct TakeInputs {
 
 struct AlphaControl {
     float alpha = 1.0f;
-    int epochs = 10;
     float requested = -1.0f;  // the last alpha sent to the worker
-    int requestedEpochs = 0;
 };
 
 struct AppState {
@@ -37,7 +35,8 @@ struct AppState {
     std::string clockNotice;          // e.g. "no sound device (...): silent clock", shown once per change
     OrbitCamera camera;
     float gain = 1.0f;
-    std::vector<std::string> errors;  // shown in the window, newest last
+    std::vector<std::string> errors;    // shown in red on the status line, newest last
+    std::vector<std::string> warnings;  // shown in yellow: the session's and the last run's
     std::string folderBox;            // the "open experiment" path box
     std::string audioOption;          // --audio, used when the folder names no audio
     TakeInputs take;
@@ -54,7 +53,10 @@ struct AppState {
     // Replaces the session (the old one stays on error, which goes to `errors`) and starts the
     // alpha worker on the folder's models.
     void openExperiment(const std::string& dir);
-    // Starts the experiment on take.audio + take.motion (errors go to `errors`).
+    // Shows another split or take of the open experiment (its own audio, jaw, mask, metrics).
+    void showSplit(int split, int take);
+    // Starts the experiment on take.audio + take.motion (errors go to `errors`); clears the
+    // earlier messages.
     void runExperiment();
     // A file or folder dropped on the window: audio/BVH fill the take box, a folder opens.
     void dropped(const std::string& path);

@@ -34,7 +34,12 @@ bool ExperimentJob::start(ExperimentOptions options) {
         status_.running = true;
         status_.stage = "starting";
         outcome_.reset();
+        warnings_.clear();
     }
+    options.warning = [this](const std::string& w) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        warnings_.push_back(w);
+    };
     options.cancel = &cancel_;
     options.progress = [this](const std::string& line) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -56,6 +61,7 @@ bool ExperimentJob::start(ExperimentOptions options) {
             o.message = std::string("experiment: ") + e.what();
         }
         std::lock_guard<std::mutex> lock(mutex_);
+        o.warnings = warnings_;
         outcome_ = o;
         status_.running = false;
         running_ = false;

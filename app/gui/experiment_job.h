@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "headmotion/experiment.h"
 
@@ -24,6 +25,7 @@ struct ExperimentOutcome {
     bool ok = false;
     std::string folder;   // the finished experiment (ok)
     std::string message;  // the error or "cancelled ..." (not ok)
+    std::vector<std::string> warnings;  // the run's warnings (audio and motion lengths differ, ...)
 };
 
 // Where a progress line puts the run: "[k/n] ... epoch e/m ..." → ((k − 1) + e/m) / n.
@@ -49,6 +51,7 @@ private:
     ExperimentStatus status_;
     std::optional<ExperimentOutcome> outcome_;
     std::chrono::steady_clock::time_point started_;
+    std::vector<std::string> warnings_;  // of the running run (guarded by mutex_)
 };
 
 }  // namespace headmotion::gui

@@ -15,8 +15,14 @@ namespace {
 
 // The panel under the heads: controls on the left, timeline and plots on the right.
 void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
+    const float status = statusLineHeight();
+    ImGui::SetNextWindowPos(ImVec2(0, window.y - status));
+    ImGui::SetNextWindowSize(ImVec2(window.x, status));
+    ImGui::Begin("status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
+    drawStatusLine(app);
+    ImGui::End();
     ImGui::SetNextWindowPos(ImVec2(0, top));
-    ImGui::SetNextWindowSize(ImVec2(window.x, window.y - top));
+    ImGui::SetNextWindowSize(ImVec2(window.x, window.y - top - status));
     ImGui::Begin("panel", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
     ImGui::BeginChild("controls", ImVec2(std::min(420.0f, window.x * 0.3f), 0), false);
     drawControls(app);

@@ -1,11 +1,13 @@
 #include "heads_view.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include <glm/gtc/type_ptr.hpp>
 #include <imgui.h>
 
 #include "compose.h"
+#include "panels.h"
 
 namespace headmotion::gui {
 
@@ -44,7 +46,14 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         p.key.insert(p.key.end(), projection, projection + 16);
         p.boxes.push_back(render::headScreenRect(model_, h.camera, h.pose.rotvec, h.viewport));
         p.heads.push_back(h);
-        p.labels.push_back({shown[i]->clip.name, h.viewport});
+        std::string detail;
+        if (shown[i]->scored) {
+            char text[160];
+            const PredictionScore& sc = shown[i]->score;
+            std::snprintf(text, sizeof text, "NMSE %.3f   local CCA %.3f [%.3f, %.3f]", sc.nmse, sc.localCca, sc.low, sc.high);
+            detail = text;
+        }
+        p.labels.push_back({shown[i]->id, shown[i]->label, detail, systemColour(*shown[i]), h.viewport});
     }
     return p;
 }
@@ -70,8 +79,13 @@ void HeadsView::drawLabels(const std::vector<LabelledViewport>& heads, float pix
     ImDrawList* draw = ImGui::GetBackgroundDrawList();
     for (const LabelledViewport& h : heads) {
         const ImVec2 p(float(h.viewport.x) / pixelScale + 8, float(h.viewport.y) / pixelScale + 6);
-        draw->AddText(ImVec2(p.x + 1, p.y + 1), IM_COL32(0, 0, 0, 220), h.name.c_str());
-        draw->AddText(p, IM_COL32(255, 255, 255, 255), h.name.c_str());
+        draw->AddRectFilled(ImVec2(p.x, p.y + 3), ImVec2(p.x + 9, p.y + 12), h.colour);
+        draw->AddText(ImVec2(p.x + 15, p.y + 1), IM_COL32(0, 0, 0, 220), h.name.c_str());
+        draw->AddText(ImVec2(p.x + 14, p.y), IM_COL32(255, 255, 255, 255), h.name.c_str());
+        if (h.detail.empty()) continue;
+        const float line = ImGui::GetTextLineHeight();
+        draw->AddText(ImVec2(p.x + 1, p.y + line + 2), IM_COL32(0, 0, 0, 220), h.detail.c_str());
+        draw->AddText(ImVec2(p.x, p.y + line + 1), IM_COL32(225, 225, 225, 255), h.detail.c_str());
     }
 }
 

@@ -13,7 +13,10 @@
 namespace headmotion::gui {
 
 struct LabelledViewport {
-    std::string name;
+    std::string id;             // the system's id (systems.h)
+    std::string name;           // its paper name
+    std::string detail;         // Table 2's numbers for the shown split and take, or ""
+    unsigned colour = 0xffffffff;  // the system's colour (ImGui packed)
     render::Viewport viewport;  // pixels, y from the top of the framebuffer
 };
 
@@ -35,7 +38,7 @@ public:
     static constexpr glm::vec3 kBackground{0.16f, 0.17f, 0.19f};
     // Orbit/zoom from ImGui's mouse state when the pointer is over `area` (window coordinates).
     static void handleMouse(OrbitCamera& camera, const render::Viewport& area, float pixelScale);
-    // The names over each head, in window coordinates (framebuffer pixels / pixelScale).
+    // The names (and numbers) over each head, in window coordinates (framebuffer pixels / pixelScale).
     static void drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale);
 
 private:

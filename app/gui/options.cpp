@@ -12,7 +12,7 @@ const char* const kUsage =
     "                      [--msaa auto|0|4 [--min-fps F]]\n"
     "                      [--size WxH] [--play] [--frames N [--screenshot P.png]] [--seconds S] [--wait]\n"
     "                      [--take A.wav:M.bvh [--out DIR] [--split S] [--quick] [--config C.json]]\n"
-    "                      [--alpha A [--epochs N]] [--threads N] [--benchmark SECONDS] [--clock-log P.csv]\n"
+    "                      [--alpha A] [--threads N] [--benchmark SECONDS] [--clock-log P.csv]\n"
     "  --experiment DIR   a finished `headmotion experiment` folder: ground truth and every prediction of the test split\n"
     "  --audio A.wav      the take's audio when DIR/config.json names none (the jaw follows its energy)\n"
     "  --motion NAME=R.csv  one more head (time,rx,ry,rz at 100 Hz); the first track is the reference\n"
@@ -24,7 +24,7 @@ const char* const kUsage =
     "  --wait             with --frames/--seconds: start counting once the experiment and any retraining are done\n"
     "  --take A.wav:M.bvh run the experiment on this take in the background (into --out, default\n"
     "                     ./headmotion-experiment), then show it; --quick for few epochs\n"
-    "  --alpha A          retrain the CCCAE and its regressor for alpha A (--epochs N, default 10) once loaded\n"
+    "  --alpha A          retrain the CCCAE and its regressor for alpha A once loaded (from the pre-trained autoencoder, the experiment's epochs; saved in DIR/alpha/A)\n"
     "  --threads N        threads for retraining (default 1: the other core draws the window)\n"
     "  --benchmark S      loop playback for S seconds; print frames/s and resident memory every minute\n"
     "  --clock-log P.csv  at exit, per frame: when the playhead was read and when the frame was swapped in\n"
@@ -70,10 +70,6 @@ Options parseOptions(int argc, char** argv, bool& help) {
         } else if (a == "--alpha") {
             o.alpha = number(i);
             if (!(o.alpha >= 0 && o.alpha <= 100)) throw UsageError("headmotion-gui: --alpha needs a number from 0 to 100");
-        } else if (a == "--epochs") {
-            const double e = number(i);
-            if (e < 1 || e > 10000 || e != long(e)) throw UsageError("headmotion-gui: --epochs needs a whole number from 1");
-            o.epochs = int(e);
         } else if (a == "--threads") {
             const double e = number(i);
             if (e < 1 || e > 256 || e != long(e)) throw UsageError("headmotion-gui: --threads needs a whole number from 1");

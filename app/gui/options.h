@@ -19,7 +19,6 @@ struct Options {
     std::string out = "headmotion-experiment", split = "time:0.7,0.15,0.15", config;
     bool quick = false;
     double alpha = -1;          // >= 0: retrain the CCCAE for this alpha once the models are loaded
-    int epochs = 10;
     bool wait = false;          // with --frames: count frames only once the experiment/retraining finished
     double seconds = 0;         // > 0: run this long (wall time) like --frames, then exit
     double benchmark = 0;       // > 0: loop playback this many seconds, print frames/s and memory, exit

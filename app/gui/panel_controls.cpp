@@ -4,16 +4,17 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "headmotion/plot.h"
+#include "headmotion/systems.h"
 #include "key_events.h"
 #include "panels.h"
 
 namespace headmotion::gui {
 
-unsigned systemColour(std::size_t index) {
-    static const unsigned palette[] = {IM_COL32(230, 230, 230, 255), IM_COL32(86, 180, 233, 255), IM_COL32(230, 159, 0, 255),
-                                       IM_COL32(0, 158, 115, 255),   IM_COL32(204, 121, 167, 255), IM_COL32(240, 228, 66, 255),
-                                       IM_COL32(213, 94, 0, 255),    IM_COL32(0, 114, 178, 255)};
-    return palette[index % (sizeof palette / sizeof palette[0])];
+unsigned systemColour(const SystemTrack& system) {
+    if (isGroundTruthName(system.id)) return IM_COL32(230, 230, 230, 255);
+    const Rgb c = seriesColour(system.id);
+    return IM_COL32(c.r, c.g, c.b, 255);
 }
 
 void handleKeys(AppState& app, KeyEvents& keys) {
@@ -39,15 +40,16 @@ void drawControls(AppState& app) {
     else ImGui::TextDisabled("audio: %s", s.audio.path.c_str());
     if (!app.clockNotice.empty() && s.hasAudio()) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", app.clockNotice.c_str());
 
+    drawViewSelector(app);
     ImGui::Separator();
     for (std::size_t i = 0; i < s.systems.size(); ++i) {
         SystemTrack& sys = s.systems[i];
-        ImGui::PushStyleColor(ImGuiCol_Text, systemColour(i));
-        ImGui::Checkbox(sys.clip.name.c_str(), &sys.visible);
+        ImGui::PushStyleColor(ImGuiCol_Text, systemColour(sys));
+        ImGui::Checkbox((sys.label + "##" + sys.id).c_str(), &sys.visible);
         ImGui::PopStyleColor();
-        if (i > 0) {
+        if (sys.scored) {
             ImGui::SameLine();
-            ImGui::TextDisabled("local CCA %.3f", sys.ccaMean);
+            ImGui::TextDisabled("NMSE %.3f, local CCA %.3f [%.3f, %.3f]", sys.score.nmse, sys.score.localCca, sys.score.low, sys.score.high);
         }
     }
 
@@ -60,12 +62,6 @@ void drawControls(AppState& app) {
     const bool enter = ImGui::InputText("##folder", &app.folderBox, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if (ImGui::Button("open experiment") || enter) app.openExperiment(app.folderBox);
-    if (!app.errors.empty()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 100, 255));
-        for (const std::string& e : app.errors) ImGui::TextWrapped("%s", e.c_str());
-        ImGui::PopStyleColor();
-        if (ImGui::SmallButton("clear messages")) app.errors.clear();
-    }
 }
 
 }  // namespace headmotion::gui

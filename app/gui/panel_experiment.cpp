@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <imgui.h>
@@ -8,18 +9,31 @@
 
 namespace headmotion::gui {
 
-namespace {
-
-std::string clockText(double seconds) {
-    if (seconds < 0) return "estimating";
-    char text[32];
-    const long s = long(seconds + 0.5);
-    if (s >= 60) std::snprintf(text, sizeof text, "%ldm%02lds left", s / 60, s % 60);
-    else std::snprintf(text, sizeof text, "%lds left", s);
-    return text;
+void drawViewSelector(AppState& app) {
+    const Session& s = app.session;
+    if (!s.experiment) return;
+    int split = s.split, take = s.take;
+    ImGui::TextDisabled("show");
+    for (int k = 0; k < kSplitCount; ++k) {
+        if (!s.experiment->hasSplit(k)) continue;
+        ImGui::SameLine();
+        if (ImGui::RadioButton(splitName(k), split == k)) split = k, take = -1;
+    }
+    if (s.takes.size() > 1) {
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(110);
+        const std::string current = "take " + std::to_string(s.take);
+        if (ImGui::BeginCombo("##take", current.c_str())) {
+            for (int k : s.takes)
+                if (ImGui::Selectable(("take " + std::to_string(k)).c_str(), k == s.take)) take = k;
+            ImGui::EndCombo();
+        }
+    } else {
+        ImGui::SameLine();
+        ImGui::TextDisabled("take %d", s.take);
+    }
+    if (split != s.split || take != s.take) app.showSplit(split, take);
 }
-
-}  // namespace
 
 void drawExperimentBox(AppState& app) {
     const ExperimentStatus st = app.experiment.status();
@@ -31,17 +45,62 @@ void drawExperimentBox(AppState& app) {
     ImGui::SetNextItemWidth(-70);
     ImGui::InputText("out##take", &app.take.outDir);
     if (st.running) {
-        ImGui::ProgressBar(float(st.fraction), ImVec2(-70, 0));
-        ImGui::SameLine();
-        if (ImGui::Button("Cancel")) app.experiment.cancel();
-        ImGui::TextWrapped("%s", st.stage.c_str());
-        ImGui::TextDisabled("%s", clockText(st.secondsLeft).c_str());
+        ImGui::TextDisabled("running: progress and Cancel on the status line below");
     } else {
         if (ImGui::Button("run experiment")) app.runExperiment();
         ImGui::SameLine();
         ImGui::Checkbox("quick", &app.take.quick);
     }
 }
+
+namespace {
+
+// Local CCA of M_CCCAE (and + post-filter) against alpha for every alpha trained so far, with
+// their 95 % intervals as whiskers: the sweep so far, on the shown split and take.
+void drawAlphaCurve(const std::vector<AlphaPoint>& points, const Session& s) {
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    const ImVec2 size(std::max(120.0f, ImGui::GetContentRegionAvail().x), 90.0f);
+    ImGui::Dummy(size);
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y), IM_COL32(30, 32, 36, 255));
+    draw->AddText(ImVec2(origin.x + 4, origin.y + 2), IM_COL32(220, 220, 220, 255), "local CCA [95 % CI] against alpha");
+    if (points.empty()) return;
+    double lo = 1, hi = 0, aMax = 0;
+    for (const AlphaPoint& p : points) {
+        aMax = std::max(aMax, p.alpha);
+        for (const auto* r : {&p.cccae, &p.cccaePf})
+            if (*r && std::isfinite((*r)->low) && std::isfinite((*r)->high)) lo = std::min(lo, (*r)->low), hi = std::max(hi, (*r)->high);
+    }
+    if (!(hi > lo)) lo = 0, hi = 1;
+    aMax = std::max(aMax, 1.0);
+    const float left = origin.x + 30, right = origin.x + size.x - 8, top = origin.y + 18, bottom = origin.y + size.y - 14;
+    auto at = [&](double a, double v) { return ImVec2(left + float(a / aMax) * (right - left), bottom - float((v - lo) / (hi - lo)) * (bottom - top)); };
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f", hi);
+    draw->AddText(ImVec2(origin.x + 2, top - 6), IM_COL32(170, 170, 170, 255), text);
+    std::snprintf(text, sizeof text, "%.2f", lo);
+    draw->AddText(ImVec2(origin.x + 2, bottom - 8), IM_COL32(170, 170, 170, 255), text);
+    std::snprintf(text, sizeof text, "alpha 0 .. %.2g", aMax);
+    draw->AddText(ImVec2(right - 80, bottom), IM_COL32(170, 170, 170, 255), text);
+    for (const auto& [member, id] : {std::pair{&AlphaPoint::cccae, "cccae"}, {&AlphaPoint::cccaePf, "cccae_pf"}}) {
+        SystemTrack look;
+        look.id = id;
+        const unsigned colour = systemColour(look);
+        ImVec2 previous(-1, -1);
+        for (const AlphaPoint& p : points) {
+            const auto& r = p.*member;
+            if (!r || !std::isfinite(r->localCca)) continue;
+            const ImVec2 c = at(p.alpha, r->localCca);
+            draw->AddLine(at(p.alpha, r->low), at(p.alpha, r->high), colour, 1.0f);
+            draw->AddCircleFilled(c, 3.0f, colour);
+            if (previous.x >= 0) draw->AddLine(previous, c, colour, 1.5f);
+            previous = c;
+        }
+    }
+    (void)s;
+}
+
+}  // namespace
 
 void drawAlphaBox(AppState& app) {
     if (!app.retrain) {
@@ -53,17 +112,18 @@ void drawAlphaBox(AppState& app) {
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("alpha", &app.alpha.alpha, 0.0f, 4.0f, "%.2f");
     const bool released = ImGui::IsItemDeactivatedAfterEdit();
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(80);
-    ImGui::InputInt("epochs", &app.alpha.epochs);
-    app.alpha.epochs = std::clamp(app.alpha.epochs, 1, 200);
-    const bool epochsDone = ImGui::IsItemDeactivatedAfterEdit();
     if (!usable) ImGui::EndDisabled();
     // Retrain when the slider is let go (not on every pixel of a drag).
-    if (usable && (released || epochsDone)) app.requestAlpha();
+    if (usable && released) app.requestAlpha();
+    if (usable) ImGui::TextDisabled("each alpha: from %s, %s", app.retrain->startsFrom().c_str(), app.retrain->budget().describe().c_str());
+    const RetrainProgress p = app.retrain->progress();
+    if (p.active) {
+        ImGui::ProgressBar(float(p.fraction), ImVec2(-1, 0));
+    }
     const std::string status = app.retrain->status();
     if (app.retrain->failed()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status.c_str());
-    else ImGui::TextDisabled("%s%s", app.retrain->busy() ? "retraining in the background: " : "", status.c_str());
+    else ImGui::TextDisabled("%s", status.c_str());
+    drawAlphaCurve(app.retrain->points(), app.session);
 }
 
 }  // namespace headmotion::gui

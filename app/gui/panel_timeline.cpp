@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <imgui.h>
 
@@ -45,6 +46,22 @@ void drawTimeline(AppState& app, double t) {
     if (app.loopTo > app.loopFrom)
         draw->AddRectFilled(ImVec2(xAt(app.loopFrom), origin.y), ImVec2(xAt(app.loopTo), origin.y + size.y),
                             app.loop ? IM_COL32(240, 200, 80, 70) : IM_COL32(200, 200, 200, 40));
+    // Time ticks: the largest of 1, 2, 5, 10, 20, 30, 60 s that keeps labels ~80 px apart.
+    {
+        double step = 60;
+        for (double c : {1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 60.0})
+            if (size.x * c / span >= 80) {
+                step = c;
+                break;
+            }
+        for (double tick = std::ceil(s.start / step) * step; tick <= s.end; tick += step) {
+            const float px = xAt(tick);
+            draw->AddLine(ImVec2(px, origin.y), ImVec2(px, origin.y + 5), IM_COL32(200, 200, 200, 160));
+            char label[24];
+            std::snprintf(label, sizeof label, "%.0f s", tick);
+            draw->AddText(ImVec2(px + 2, origin.y), IM_COL32(190, 190, 190, 200), label);
+        }
+    }
     // Playhead.
     const float x = xAt(t);
     draw->AddLine(ImVec2(x, origin.y), ImVec2(x, origin.y + size.y), IM_COL32(255, 80, 60, 255), 2.0f);

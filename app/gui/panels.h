@@ -8,15 +8,18 @@ namespace headmotion::gui {
 
 class KeyEvents;
 
-// A colour per system index, the same in every plot.
-unsigned systemColour(std::size_t index);
+// The system's colour (systems.h, as in the report's figures; the ground truth light grey).
+unsigned systemColour(const SystemTrack& system);
 
-void drawControls(AppState& app);                 // play, loop, gain, camera reset, systems, open, messages
+void drawControls(AppState& app);                 // play, loop, gain, camera reset, split/take, systems, open
+void drawStatusLine(AppState& app);               // errors, warnings, progress, time left, retrain state: always visible
+float statusLineHeight();                          // its height in window units
+void drawViewSelector(AppState& app);             // the split and take shown (an experiment's)
 void drawExperimentBox(AppState& app);            // take paths, run, progress bar, stage, time left, cancel
 void drawAlphaBox(AppState& app);                 // alpha slider + epochs, retraining status
 void handleKeys(AppState& app, KeyEvents& keys);  // this frame's key presses (key_events.h), unless typing
 void drawTimeline(AppState& app, double t);       // speaking mask, waveform, selection, playhead; click seeks, drag selects
-void drawSdPlot(const Session& session);          // SD and velocity SD per axis, grouped by system
-void drawCcaPlot(const Session& session, double t);  // local CCA against ground truth over time
+void drawSdPlot(const Session& session);          // SD and velocity SD per axis, grouped by visible system
+void drawCcaPlot(const Session& session, double t);  // sliding local CCA against ground truth over time, legend
 
 }  // namespace headmotion::gui

@@ -26,7 +26,7 @@ bool saveScreenshot(const std::string& path, int width, int height, const std::v
         return false;
     }
     for (const LabelledViewport& h : heads)
-        std::printf("viewport %s %d %d %d %d\n", h.name.c_str(), h.viewport.x, h.viewport.y, h.viewport.width, h.viewport.height);
+        std::printf("viewport %s %d %d %d %d\n", h.id.c_str(), h.viewport.x, h.viewport.y, h.viewport.width, h.viewport.height);
     std::printf("%s: %dx%d\n", path.c_str(), width, height);
     return true;
 }

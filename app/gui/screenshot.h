@@ -9,7 +9,7 @@ namespace headmotion::gui {
 
 // Reads the finished frame (the window's back buffer before the swap, or colour attachment 0 of
 // `framebuffer` when it is not 0), writes `path`, and prints one line per head,
-// "viewport NAME X Y W H" (pixels, y from the top), so tests can check each head drew. false
+// "viewport ID X Y W H" (the system id) (pixels, y from the top), so tests can check each head drew. false
 // (with a message on stderr) when the file cannot be written.
 bool saveScreenshot(const std::string& path, int width, int height, const std::vector<LabelledViewport>& heads,
                     unsigned framebuffer = 0);

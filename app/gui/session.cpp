@@ -2,23 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "compose.h"
 #include "headmotion/error.h"
-#include "headmotion/retrain.h"
-#include "headmotion/table.h"
+#include "headmotion/systems.h"
 
 namespace headmotion::gui {
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kMetricRate = 100.0;  // the tracks' frame rate
 constexpr double kJawRate = 100.0;
 
 Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) {
@@ -28,21 +23,22 @@ Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) {
     return m;
 }
 
-// The audio file config.json names, resolved against the folder; "" when it names none.
-std::string audioFromConfig(const std::string& dir) {
-    const fs::path config = fs::path(dir) / "config.json";
-    if (!fs::exists(config)) return "";
-    std::ifstream in(config);
-    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) failInput(config.string(), "", "not valid JSON");
-    std::string audio;
-    if (j.contains("audio") && j["audio"].is_string()) audio = j["audio"].get<std::string>();
-    else if (j.contains("takes") && j["takes"].is_array() && !j["takes"].empty() && j["takes"][0].is_object() &&
-             j["takes"][0].contains("audio") && j["takes"][0]["audio"].is_string())
-        audio = j["takes"][0]["audio"].get<std::string>();
-    if (audio.empty()) return "";
-    const fs::path p(audio);
-    return p.is_absolute() ? audio : (fs::path(dir) / p).string();
+render::MotionClip clipOf(const std::string& id, const std::string& path, const MotionCsv& m) {
+    render::MotionClip clip;
+    clip.name = id;
+    clip.path = path;
+    clip.times = m.time;
+    for (Eigen::Index i = 0; i < m.rows(); ++i) clip.rotvecs.push_back(glm::vec3(glm::dvec3(m.rotvec(0, i), m.rotvec(1, i), m.rotvec(2, i))));
+    return clip;
+}
+
+void addTrack(Session& s, SystemTrack track) {
+    track.label = systemLabel(track.id);
+    if (s.systems.empty()) {
+        s.start = track.clip.times.front();
+        s.end = track.clip.end();
+    }
+    s.systems.push_back(std::move(track));
 }
 
 }  // namespace
@@ -53,22 +49,17 @@ float Session::jawAt(double t) const {
     return jaw[std::size_t(i)];
 }
 
+int Session::metricsTake() const { return takes.size() > 1 ? take : -1; }
+
 void addMotion(Session& session, const std::string& name, const std::string& path) {
     SystemTrack track;
+    track.id = name;
     track.clip = render::readMotionClip(name, path);
     if (session.systems.empty()) {
-        const Table table = readCsv(path);
-        const auto col = std::find(table.columns.begin(), table.columns.end(), "speaking");
-        session.speaking.assign(track.clip.times.size(), 1);
-        if (col != table.columns.end()) {
-            const long c = long(col - table.columns.begin());
-            for (Eigen::Index i = 0; i < table.rows.rows() && std::size_t(i) < session.speaking.size(); ++i)
-                session.speaking[std::size_t(i)] = table.rows(i, c) != 0 ? 1 : 0;
-        }
-        session.start = track.clip.times.front();
-        session.end = track.clip.end();
+        const MotionCsv m = readMotionCsv(path);
+        session.speaking = m.speaking;
     }
-    session.systems.push_back(std::move(track));
+    addTrack(session, std::move(track));
 }
 
 void setAudio(Session& session, const std::string& path) {
@@ -78,43 +69,42 @@ void setAudio(Session& session, const std::string& path) {
     if (session.systems.empty()) {
         session.start = 0;
         session.end = session.audio.original.duration();
+    } else if (session.audio.original.duration() + 0.1 < session.end) {
+        char text[200];
+        std::snprintf(text, sizeof text, "%s ends at %.2f s, before the motion (%.2f s): the heads go on in silence", path.c_str(),
+                      session.audio.original.duration(), session.end);
+        session.warnings.push_back(text);
     }
 }
 
-Session loadExperiment(const std::string& dir, const std::string& audioPath, const std::string& split) {
+Session loadExperiment(const std::string& dir, const std::string& audioPath, int split, int take) {
     Session s;
     s.folder = dir;
-    const fs::path truth = fs::path(dir) / ("groundtruth_" + split + ".csv");
-    if (!fs::exists(truth)) failInput(truth.string(), "", "missing: not a finished experiment folder");
-    addMotion(s, "groundtruth", truth.string());
-    std::vector<fs::path> predictions;
-    const fs::path predDir = fs::path(dir) / "predictions";
-    const std::string suffix = "_" + split + ".csv";
-    if (fs::is_directory(predDir))
-        for (const auto& e : fs::directory_iterator(predDir)) {
-            const std::string n = e.path().filename().string();
-            if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) predictions.push_back(e.path());
-        }
-    std::sort(predictions.begin(), predictions.end());
-    for (const fs::path& p : predictions) {
-        const std::string n = p.filename().string();
-        addMotion(s, n.substr(0, n.size() - suffix.size()), p.string());
-    }
-    std::string audio = audioFromConfig(dir);
-    if (audio.empty()) {
-        // The take the shown split starts in, as config.json "takes" or log.txt name it.
-        try {
-            const std::vector<std::string> takes = experimentTakeAudio(dir);
-            const Table t = readCsv(truth.string());
-            const auto col = std::find(t.columns.begin(), t.columns.end(), "take");
-            const double k = col != t.columns.end() && t.rows.rows() > 0 ? t.rows(0, long(col - t.columns.begin())) : 0.0;
-            if (k >= 0 && k < double(takes.size()) && fs::exists(takes[std::size_t(k)])) audio = takes[std::size_t(k)];
-        } catch (const InputError&) {
-            // Neither names the audio: --audio, or none.
-        }
-    }
-    if (audio.empty()) audio = audioPath;
-    if (!audio.empty()) setAudio(s, audio);
+    s.experiment = openExperimentFolder(dir);
+    const ExperimentFolder& e = *s.experiment;
+    if (!e.hasSplit(split)) failInput(e.paths.truth(split), "", std::string("the experiment has no ") + splitName(split) + " split");
+    s.split = split;
+    s.takes = e.takesIn(split);
+    if (take < 0) take = s.takes.front();
+    if (std::find(s.takes.begin(), s.takes.end(), take) == s.takes.end())
+        failInput(e.paths.config(), "", "take " + std::to_string(take) + " is not in the " + splitName(split) + " split (takes " +
+                                            [&] {
+                                                std::string t;
+                                                for (int k : s.takes) t += (t.empty() ? "" : ", ") + std::to_string(k);
+                                                return t;
+                                            }() + ")");
+    s.take = take;
+    s.metrics = e.config.metrics;
+    const MotionCsv truth = rowsOfTake(e.truth(split), take);
+    s.speaking = truth.speaking;
+    addTrack(s, {"groundtruth", "", clipOf("groundtruth", e.paths.truth(split), truth)});
+    for (const std::string& id : e.predictedSystems(split))
+        addTrack(s, {id, "", clipOf(id, e.paths.prediction(id, split), rowsOfTake(e.prediction(id, split), take))});
+    std::error_code ec;
+    const std::string recorded = e.takes[std::size_t(take)].audio;
+    const std::string audio = fs::exists(recorded, ec) ? recorded : audioPath;
+    if (audio.empty()) s.warnings.push_back(recorded + ": the take's audio is gone; give --audio to hear it");
+    else setAudio(s, audio);
     computeMetrics(s);
     return s;
 }
@@ -122,30 +112,46 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, con
 void computeMetrics(Session& session) {
     if (session.systems.empty()) return;
     const SystemTrack& ref = session.systems.front();
-    for (SystemTrack& sys : session.systems) {
+    for (std::size_t k = 0; k < session.systems.size(); ++k) {
+        SystemTrack& sys = session.systems[k];
         const long frames = long(std::min({sys.clip.rotvecs.size(), ref.clip.rotvecs.size(), session.speaking.size()}));
         sys.ccaTimes.clear();
         sys.ccaScores.clear();
-        sys.ccaMean = std::nan("");
+        sys.scored = false;
         if (frames < 2) continue;
         const FrameMask mask(session.speaking.begin(), session.speaking.begin() + frames);
         const Eigen::MatrixXd x = asMatrix(sys.clip, frames), y = asMatrix(ref.clip, frames);
-        sys.sd = sd(x, mask, kMetricRate);
-        MetricOptions o;
-        o.window = int(std::min<long>(300, frames));
-        o.hop = 50;
-        o.bootstrap = 1;
+        sys.sd = sd(x, mask, session.metrics.frameRate);
+        if (k == 0) continue;
         try {
-            const LocalCcaSummary l = localCcaSummary(x, y, mask, o);
-            sys.ccaMean = l.mean;
+            sys.score = scorePrediction(x, y, mask, session.metrics);
+            sys.scored = true;
+            MetricOptions sliding = session.metrics;
+            sliding.window = int(std::min<long>(session.metrics.window, frames));
+            sliding.hop = kCurveHop;
+            sliding.bootstrap = 1;
+            const LocalCcaSummary l = localCcaSummary(x, y, mask, sliding);
             for (std::size_t w = 0; w < l.windowScores.size(); ++w) {
-                sys.ccaTimes.push_back(sys.clip.times[std::size_t(l.windowStarts[w])] + 0.5 * o.window / kMetricRate);
+                sys.ccaTimes.push_back(sys.clip.times[std::size_t(l.windowStarts[w])] + 0.5 * sliding.window / session.metrics.frameRate);
                 sys.ccaScores.push_back(l.windowScores[w]);
             }
         } catch (const InputError&) {
-            // Too few speaking frames for a window: no curve for this system.
+            // Too few speaking frames for a window: no numbers for this system.
         }
     }
+}
+
+std::string metricsCsv(const Session& s) {
+    std::string out = "system,split,take,nmse,local_cca,ci_low,ci_high\n";
+    const std::string take = s.metricsTake() >= 0 ? std::to_string(s.metricsTake()) : "";
+    for (const SystemTrack& sys : s.systems) {
+        if (!sys.scored) continue;
+        char line[256];
+        std::snprintf(line, sizeof line, "%s,%s,%s,%.12f,%.12f,%.12f,%.12f\n", sys.id.c_str(), splitName(s.split), take.c_str(), sys.score.nmse,
+                      sys.score.localCca, sys.score.low, sys.score.high);
+        out += line;
+    }
+    return out;
 }
 
 }  // namespace headmotion::gui

@@ -1,48 +1,72 @@
-// What the GUI shows, without any GL: the systems' motion tracks (ground truth first), the
-// speaking mask, the take's audio and the metrics derived from them (SD per axis, local CCA
-// over time against the ground truth).
+// What the GUI shows, without any GL: one take of one split of an experiment (or tracks given
+// on the command line), the systems' motion (ground truth first), the take's own audio, jaw and
+// speaking mask, and the metrics.
 //
-//   Session s = loadExperiment("out/experiment", "");   // InputError naming the file on bad input
-//   addMotion(s, "cccae", "cccae.csv");                 // one more head
-//   computeMetrics(s);                                   // after the tracks change
+//   Session s = loadExperiment("out/experiment", "", kTest, -1);  // the first test take
+//   s = loadExperiment("out/experiment", "", kValid, 2);          // take 2 of the validation split
+//   addMotion(s, "mine", "mine.csv");                              // one more head
+//   computeMetrics(s);                                             // after the tracks change
+//
+// The numbers beside each head (NMSE, local CCA and its 95 % interval) are Table 2's: the same
+// code (metrics.h scorePrediction) on the same frames with the experiment's metric options, so
+// for the shown split and take they equal table2.csv's row (the per-take row when the split
+// holds several takes, else the pooled one). The curve over time uses sliding windows of the
+// same length every kCurveHop frames, labelled as such.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "assets.h"
 #include "headmotion/audio.h"
+#include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
 
 namespace headmotion::gui {
 
+inline constexpr int kCurveHop = 50;  // frames between the sliding curve's windows (0.5 s)
+
 struct SystemTrack {
-    render::MotionClip clip;   // name, times, rotvecs
+    std::string id;            // the system id (systems.h) or the name given with --motion
+    std::string label;         // the registry's paper name ("M_CCCAE + post-filter"), else id
+    render::MotionClip clip;   // times, rotvecs
     bool visible = true;
     MotionSd sd;               // of the speaking frames
-    std::vector<double> ccaTimes, ccaScores;  // local CCA per window against the ground truth
-    double ccaMean = 0;
+    bool scored = false;       // score holds Table 2's numbers (not for the ground truth itself)
+    PredictionScore score;
+    std::vector<double> ccaTimes, ccaScores;  // sliding local CCA against the ground truth
 };
 
 struct Session {
     std::string folder;                   // the experiment folder, if one was opened
+    std::optional<ExperimentFolder> experiment;
+    int split = kTest;                    // shown split and take (experiment only)
+    int take = -1;
+    std::vector<int> takes;               // the takes of the shown split
+    MetricOptions metrics;                // the experiment's options (defaults otherwise)
     std::vector<SystemTrack> systems;     // systems[0] is the reference (ground truth)
     std::vector<uint8_t> speaking;        // per ground-truth row
     SpeechAudio audio;                    // empty when there is none
     std::vector<float> jaw;               // jawOpen at 100 Hz from the audio's start
-    double start = 0, end = 0;            // the span the timeline covers, seconds
+    double start = 0, end = 0;            // the span the timeline covers, seconds in the take
+    std::vector<std::string> warnings;    // e.g. audio shorter than the motion
     bool hasAudio() const { return audio.analysis.rate > 0; }
     float jawAt(double t) const;
+    // The row of table2.csv the shown numbers equal: the take's index for a split of several
+    // takes, -1 (pooled) otherwise.
+    int metricsTake() const;
 };
 
-// DIR/groundtruth_<split>.csv and every DIR/predictions/*_<split>.csv; the audio named by
-// DIR/config.json (keys "audio" or takes[0].audio), else the take retrain.h's experimentTakeAudio names
-// (config.json "takes" or log.txt), else `audioPath` ("" for none).
-Session loadExperiment(const std::string& dir, const std::string& audioPath, const std::string& split = "test");
-// A track from a CSV (time,rx,ry,rz[,speaking]); the first one added becomes the reference and
-// gives the speaking mask when it has that column.
+// `split`'s take `take` (-1: the split's first take) of DIR; the take's recorded audio, else
+// `audioPath` when the recorded file is gone ("" for none). InputError naming the file.
+Session loadExperiment(const std::string& dir, const std::string& audioPath, int split = kTest, int take = -1);
+// A track from a head-motion CSV; the first one added becomes the reference and gives the
+// speaking mask when it has that column.
 void addMotion(Session& session, const std::string& name, const std::string& path);
 void setAudio(Session& session, const std::string& path);
-// SD and local CCA (3 s windows every 0.5 s) of each system over the speaking frames.
+// SD, Table 2's scores and the sliding local CCA of each system over the speaking frames.
 void computeMetrics(Session& session);
+// "system,split,take,nmse,local_cca,ci_low,ci_high" and a row per scored system, as shown.
+std::string metricsCsv(const Session& session);
 
 }  // namespace headmotion::gui

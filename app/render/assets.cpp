@@ -9,6 +9,7 @@
 
 #include "headmotion/error.h"
 #include "headmotion/motion_csv.h"
+#include "headmotion/table.h"
 
 namespace headmotion::render {
 

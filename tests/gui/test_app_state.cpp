@@ -7,6 +7,9 @@
 #include <thread>
 
 #include "app_state.h"
+#include "headmotion/audio.h"
+#include "headmotion/synth.h"
+#include "headmotion/table.h"
 #include "test_support.h"
 
 using namespace headmotion;
@@ -127,4 +130,89 @@ TEST(MsaaPolicy, AutoDropsFourTimesOnlyForAPlaybackThatFallsBehind) {
     EXPECT_EQ(later.samples(true), 4);
     for (int i = 0; i < MsaaPolicy::kWindowFrames; ++i) later.frameDone(1.0 / 25, true);
     EXPECT_EQ(later.samples(true), 0);
+}
+
+// A test split of three takes: each take shown gets its own audio (the samples the clock plays
+// are that take's file's), its own span and mask, and each head's numbers equal table2.csv's
+// per-take row to 1e-9; a one-take split shows the pooled row. showSplit switches the view.
+TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
+    TempDir dir;
+    SynthOptions so;
+    so.voice = "builtin";
+    so.minTakeSeconds = 14;
+    so.maxTakeSeconds = 16;
+    const SynthReport corpus = synthCorpus(1.25, 5, dir.file("c"), so);
+    ASSERT_GE(corpus.takes.size(), 5u);
+    ExperimentOptions o;
+    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
+    o.split = parseSplit("takes:0/1/2,3,4");
+    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
+                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
+                                     "small");
+    o.config = quickConfig(c);
+    o.outDir = dir.file("exp");
+    runExperiment(o);
+    const std::vector<Table2Row> table2 = openExperimentFolder(dir.file("exp")).table2();
+
+    AppState app;
+    app.openExperiment(dir.file("exp"));
+    ASSERT_TRUE(app.errors.empty()) << app.errors.back();
+    EXPECT_EQ(app.session.takes, (std::vector<int>{2, 3, 4}));
+    for (int take : {4, 2, 3}) {
+        app.showSplit(kTest, take);
+        ASSERT_TRUE(app.errors.empty()) << app.errors.back();
+        const Session& s = app.session;
+        EXPECT_EQ(s.take, take);
+        EXPECT_EQ(s.audio.path, corpus.takes[std::size_t(take)].wav);
+        const SpeechAudio own = loadSpeech(corpus.takes[std::size_t(take)].wav);
+        EXPECT_EQ(s.audio.original.samples, own.original.samples) << "take " << take << " plays another take's audio";
+        EXPECT_DOUBLE_EQ(s.start, 0.0);
+        EXPECT_NEAR(s.end, corpus.takes[std::size_t(take)].seconds, 0.02);
+        int matched = 0;
+        for (const SystemTrack& sys : s.systems) {
+            if (!sys.scored) continue;
+            for (const Table2Row& r : table2)
+                if (r.system == sys.id && r.split == "test" && r.take == take) {
+                    EXPECT_NEAR(sys.score.nmse, r.nmse, 1e-9) << sys.id;
+                    EXPECT_NEAR(sys.score.localCca, r.localCca, 1e-9) << sys.id;
+                    EXPECT_NEAR(sys.score.low, r.low, 1e-9) << sys.id;
+                    EXPECT_NEAR(sys.score.high, r.high, 1e-9) << sys.id;
+                    ++matched;
+                }
+        }
+        EXPECT_EQ(matched, 6) << "take " << take;
+        EXPECT_NE(metricsCsv(s).find("\ncccae_pf,test," + std::to_string(take) + ","), std::string::npos) << metricsCsv(s);
+    }
+    // The validation split holds one take: its numbers are the pooled row's (take empty).
+    app.showSplit(kValid, -1);
+    EXPECT_EQ(app.session.take, 1);
+    EXPECT_EQ(app.session.metricsTake(), -1);
+    for (const Table2Row& r : table2)
+        if (r.system == "mfcc" && r.split == "valid") {
+            EXPECT_EQ(r.take, -1);
+            EXPECT_NEAR(app.session.systems[1].score.localCca, r.localCca, 1e-9);
+        }
+    EXPECT_NE(metricsCsv(app.session).find("\nmfcc,valid,,"), std::string::npos) << metricsCsv(app.session);
+
+    // The command prints exactly those numbers; each row equals table2.csv's to 1e-9.
+    const CommandResult r = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 3 --print-metrics");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const TextTable printed = parseTextCsv(r.out, "stdout");
+    ASSERT_EQ(printed.columns, (std::vector<std::string>{"system", "split", "take", "nmse", "local_cca", "ci_low", "ci_high"}));
+    ASSERT_EQ(printed.rows.size(), 6u) << r.out;
+    for (const auto& row : printed.rows) {
+        bool found = false;
+        for (const Table2Row& t : table2)
+            if (t.system == row[0] && t.split == "test" && t.take == 3) {
+                found = true;
+                EXPECT_NEAR(std::stod(row[3]), t.nmse, 1e-9) << row[0];
+                EXPECT_NEAR(std::stod(row[4]), t.localCca, 1e-9) << row[0];
+                EXPECT_NEAR(std::stod(row[5]), t.low, 1e-9) << row[0];
+                EXPECT_NEAR(std::stod(row[6]), t.high, 1e-9) << row[0];
+            }
+        EXPECT_TRUE(found) << row[0];
+    }
+    const CommandResult bad = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 0 --print-metrics");
+    EXPECT_EQ(bad.exitCode, 2) << bad.err;
+    EXPECT_NE(bad.err.find("take 0 is not in the test split (takes 2, 3, 4)"), std::string::npos) << bad.err;
 }

@@ -36,12 +36,8 @@ void writeTrack(const std::string& path, double start, double seconds, double am
     writeFile(path, s.str());
 }
 
+// A 10 s take; the experiment's test split is 1-9 s, its validation split 0-1 s.
 void writeExperiment(const TempDir& dir) {
-    std::filesystem::create_directories(dir.file("exp/predictions"));
-    writeTrack(dir.file("exp/groundtruth_test.csv"), 1.0, 8.0, 0.25, 0.0);
-    writeTrack(dir.file("exp/predictions/cccae_test.csv"), 1.0, 8.0, 0.2, 0.3);
-    writeTrack(dir.file("exp/predictions/mfcc_test.csv"), 1.0, 8.0, 0.1, 1.5);
-    writeTrack(dir.file("exp/predictions/mfcc_valid.csv"), 1.0, 8.0, 0.1, 1.5);  // another split: not shown
     Signal wav;
     wav.rate = 16000;
     for (int i = 0; i < 10 * wav.rate; ++i) {
@@ -49,6 +45,11 @@ void writeExperiment(const TempDir& dir) {
         wav.samples.push_back(float(0.4 * std::sin(2 * M_PI * 180 * t) * (0.5 + 0.5 * std::sin(2 * M_PI * 1.5 * t))));
     }
     writeWav(dir.file("take.wav"), wav);
+    FakeExperiment spec;
+    spec.audio = {dir.file("take.wav")};
+    spec.pieces = {{kValid, 0, 0, 100}, {kTest, 0, 100, 800}};
+    spec.systems = {{"cccae", 2.1}, {"mfcc", 3.3}};
+    writeFakeExperiment(dir.file("exp"), spec);
 }
 
 CommandResult runGui(const std::string& args) {
@@ -168,16 +169,12 @@ TEST(Gui, ScreenshotOfAnExperimentShowsEveryHead) {
 TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhenPlaybackFallsBehind) {
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
     TempDir dir;
-    // Three still heads and no audio (a closed jaw): the 30th frame's picture is the same whatever
-    // the playhead is then, which depends on how fast the machine draws. (With moving heads the
-    // pose alone changed the colour count by 166 in a loaded run and the test failed.)
-    writeTrack(dir.file("still.csv"), 0.0, 10.0, 0.0, 0.0);
-    std::string heads;
-    for (const char* name : {"a", "b", "c"}) heads += std::string(" --motion ") + name + "=" + shellQuote(dir.file("still.csv"));
+    writeExperiment(dir);
     std::map<std::string, Picture> pics;
     for (const std::string m : {"0", "4", "auto --min-fps 1e6", "auto --min-fps 0.01"}) {
         const std::string png = dir.file("msaa-" + std::to_string(pics.size()) + ".png");
-        const CommandResult r = runGui(heads + " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
+        const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
+                                       " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
         ASSERT_EQ(r.exitCode, 0) << m << r.out << r.err;
         pics[m] = readPicture(png);
     }
@@ -225,8 +222,8 @@ TEST(Gui, BadExperimentShowsAMessageAndKeepsRunning) {
     const std::string png = dir.file("shot.png");
     const CommandResult r = runGui("--experiment " + shellQuote(dir.file("empty")) + " --frames 3 --screenshot " + shellQuote(png));
     EXPECT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.err.find("groundtruth_test.csv"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("not a finished experiment folder"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("config.json"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("not an experiment folder"), std::string::npos) << r.err;
     EXPECT_TRUE(fileExists(png));
     EXPECT_TRUE(viewports(r.out).empty()) << r.out;
 }

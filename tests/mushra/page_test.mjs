@@ -81,7 +81,11 @@ track(path.join(exp, "groundtruth_test.csv"), 26, 40, 1.3);
 track(path.join(exp, "predictions/ae_test.csv"), 26, 40, 0.5);
 track(path.join(exp, "predictions/cccae_test.csv"), 26, 40, 2.1);
 track(path.join(exp, "predictions/mfcc_test.csv"), 26, 40, 3.3);
-fs.writeFileSync(path.join(exp, "config.json"), JSON.stringify({ cccae: { alpha: 1 }, takes: [{ audio: path.join(exp, "take.wav"), motion: "none" }] }));
+// The experiment's record of its take and pieces (experiment_dir.h), at 100 Hz frames.
+const piece = (split, from, to) => ({ split, take: 0, start_frame: Math.round(from * 100), frames: Math.round((to - from) * 100) });
+fs.writeFileSync(path.join(exp, "config.json"), JSON.stringify({ cccae: { alpha: 1 }, data: {
+  takes: [{ audio: path.join(exp, "take.wav"), motion: "none" }],
+  pieces: [piece("train", 0, 20), piece("valid", 20, 26), piece("test", 26, 40)] } }));
 
 const stim = path.join(work, "stim");
 run(cli, ["mushra", "--experiment", exp, "--groups", "2", "--samples", "2", "--min", "2", "--max", "3", "--size", "160x120",

@@ -194,7 +194,7 @@ TEST(RenderCli, BadInputsAreOneLineErrors) {
 
     const std::string nanMotion = writeMotion(dir, "nan.csv", 1.0, -1, true);
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "NaN");
-    expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "frame 17");
+    expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "line 19, field 4");
 
     EXPECT_FALSE(fileExists(dir.file("v.mp4"))) << "no output after an error";
     for (auto& e : std::filesystem::directory_iterator(dir.path())) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();

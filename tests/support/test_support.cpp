@@ -90,3 +90,47 @@ std::string shellQuote(const std::string& s) {
 }
 
 }  // namespace headmotion::test
+
+#include <cmath>
+#include <filesystem>
+
+#include "headmotion/motion_csv.h"
+#include "headmotion/table.h"
+
+namespace headmotion::test {
+
+void writeFakeExperiment(const std::string& dir, const FakeExperiment& spec) {
+    std::filesystem::create_directories(dir + "/predictions");
+    ExperimentRecord r;
+    r.config.cccae.alpha = spec.alpha;
+    r.split = "fake";
+    for (const std::string& a : spec.audio) r.takes.push_back({a, a + ".bvh", ""});
+    r.pieces = spec.pieces;
+    const ExperimentPaths paths{dir};
+    writeFileAtomically(paths.config(), [&](std::ostream& o) { o << recordJson(r); });
+    auto track = [&](int split, double f) {
+        MotionCsv m;
+        m.hasSpeaking = m.hasTake = true;
+        for (const ExperimentPiece& p : r.pieces)
+            if (p.split == split)
+                for (Eigen::Index i = 0; i < p.frames; ++i) {
+                    const double t = double(p.start + i) / 100.0;
+                    m.time.push_back(t);
+                    m.take.push_back(p.take);
+                    m.speaking.push_back(std::sin(2 * M_PI * 0.4 * t) > -0.3 ? 1 : 0);
+                }
+        m.rotvec.resize(3, Eigen::Index(m.time.size()));
+        for (std::size_t i = 0; i < m.time.size(); ++i) {
+            const double t = m.time[i];
+            m.rotvec.col(Eigen::Index(i)) << 0.1 * std::sin(f * t + m.take[i]), 0.15 * std::sin(0.7 * f * t), 0.05 * std::cos(f * t);
+        }
+        return m;
+    };
+    for (int s = 0; s < kSplitCount; ++s) {
+        if (!r.hasSplit(s)) continue;
+        writeMotionCsv(paths.truth(s), track(s, 1.3));
+        for (const auto& [id, f] : spec.systems) writeMotionCsv(paths.prediction(id, s), track(s, f));
+    }
+}
+
+}  // namespace headmotion::test

@@ -48,3 +48,22 @@ std::string inputErrorOf(const std::function<void()>& f);
 std::string shellQuote(const std::string& s);
 
 }  // namespace headmotion::test
+
+#include "headmotion/experiment_dir.h"
+
+namespace headmotion::test {
+
+// A finished-looking experiment folder, no training: config.json (the default settings with
+// `alpha`, and the data record of the takes and pieces) and every piece's ground truth and
+// predictions, written by core's own writers (experiment_dir.h, motion_csv.h). Track values:
+// rx = 0.1 sin(f t + take), ry = 0.15 sin(0.7 f t), rz = 0.05 cos(f t); speaking where
+// sin(2π 0.4 t) > −0.3; f = 1.3 for the ground truth, `systems` gives each system's f.
+struct FakeExperiment {
+    std::vector<std::string> audio;          // per take (the motion is recorded as "<audio>.bvh")
+    std::vector<ExperimentPiece> pieces;
+    std::vector<std::pair<std::string, double>> systems = {{"ae", 0.5}, {"cccae", 2.1}, {"mfcc", 3.3}};
+    double alpha = 1.0;
+};
+void writeFakeExperiment(const std::string& dir, const FakeExperiment& spec);
+
+}  // namespace headmotion::test

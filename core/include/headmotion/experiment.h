@@ -17,7 +17,7 @@
 //
 // Outputs go to "<outDir>.tmp-<pid>" and the folder is renamed to outDir only when everything
 // is written; an existing outDir is replaced only then (kept until that moment), so a failed or
-// cancelled run leaves it untouched. Metrics use only the speaking frames of each split. For
+// cancelled run leaves it untouched, and parent folders the run created are removed again. Metrics use only the speaking frames of each split. For
 // a split holding several sequences (takes, or one piece per take), the sequences are
 // concatenated in order for the metrics (windows may straddle a boundary).
 #pragma once
@@ -64,6 +64,7 @@ struct ExperimentOptions {
     const std::atomic<bool>* cancel = nullptr;      // checked between batches and stages
     std::function<void(const std::string&)> progress;  // one-line status (stage, epoch, loss, CCA, time left)
     std::function<void(const std::string&)> log;       // every log line (also written to log.txt)
+    std::function<void(const std::string&)> warning;   // what the user should see (e.g. audio and motion lengths differ)
 };
 
 ExperimentResults runExperiment(const ExperimentOptions& options);

@@ -78,6 +78,8 @@ struct ExperimentRecord {
     std::vector<int> takesIn(int split) const;  // in order
     bool hasSplit(int split) const;
     Eigen::Index frames(int split) const;
+    // The rows of a split's CSV (its pieces in order) that belong to `take`.
+    std::vector<Eigen::Index> rowsOf(int split, int take) const;
 };
 // config.json: every setting, then "data" (command_line, split, takes, pieces).
 std::string recordJson(const ExperimentRecord& record);

@@ -278,17 +278,6 @@ private:
                 if (p.split == split) r.pieces.push_back({p.split, p.take, p.start, p.frames()});
         return r;
     }
-    // The columns of the split's concatenated frames that belong to `take`.
-    std::vector<Eigen::Index> columnsOfTake(int split, int take) const {
-        std::vector<Eigen::Index> cols;
-        Eigen::Index j = 0;
-        for (const auto& p : pieces_)
-            if (p.split == split) {
-                for (Eigen::Index i = 0; i < p.frames(); ++i, ++j)
-                    if (p.take == take) cols.push_back(j);
-            }
-        return cols;
-    }
     // The chance distribution of a split (take -1) or of one take in it, computed once; nullptr
     // (and a log line) when the stretch is too short for shifts that avoid the window.
     std::map<std::pair<int, int>, ChanceDistribution> chance_;
@@ -342,6 +331,8 @@ void Runner::load() {
         const Alignment a = alignDurations(analysis.duration(), motion.duration());
         log("take " + std::to_string(k) + ": " + spec.audio + " + " + spec.motion + ": " + describe(a) +
             (a.mismatchReported ? "  (durations differ: the shorter is used)" : ""));
+        if (a.mismatchReported && opt_.warning)
+            opt_.warning("take " + std::to_string(k) + ": " + describe(a) + "; the shorter is used (" + spec.audio + ", " + spec.motion + ")");
         Eigen::MatrixXf wave = waveformFrames(analysis);
         const Eigen::Index n = std::min<Eigen::Index>(wave.cols(), motion.frames());
         if (n < 2 * cfg_.regression.context + 2)
@@ -430,6 +421,12 @@ ExperimentResults Runner::run() {
 
     // The temporary output folder beside the target.
     const fs::path out = fs::absolute(opt_.outDir).lexically_normal();
+    // The outermost parent this run creates, removed again if the run fails.
+    fs::path created;
+    for (fs::path p = out.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
+        created = p;
+        if (p == p.parent_path()) break;
+    }
     if (out.has_parent_path()) ensureDirectory(out.parent_path().string());
     tmp_ = out.string() + ".tmp-" + std::to_string(::getpid());
     std::error_code ec;
@@ -574,6 +571,7 @@ ExperimentResults Runner::run() {
         // ---- evaluation
         stage("evaluating: NMSE, local CCA, chance distribution, SD");
         const ExperimentPaths files{tmp_};
+        const ExperimentRecord rec = record();
         ensureDirectory(files.predictionsDir());
         for (int s = 0; s < kSplitCount; ++s) {
             checkCancel();
@@ -615,7 +613,7 @@ ExperimentResults Runner::run() {
                     log("table2 " + name + " " + splitName(s) + ": NMSE " + fmt(r.nmse) + ", local CCA " + fmt(r.localCca) + " [" + fmt(r.low) +
                         ", " + fmt(r.high) + "], global CCA " + fmt(r.globalCca) + ", p " + fmt(r.pValue, 4));
                     for (int take : takes) {
-                        const std::vector<Eigen::Index> cols = columnsOfTake(s, take);
+                        const std::vector<Eigen::Index> cols = rec.rowsOf(s, take);
                         Eigen::MatrixXd pt(3, Eigen::Index(cols.size())), tt(3, Eigen::Index(cols.size()));
                         FrameMask mt(cols.size());
                         for (std::size_t c = 0; c < cols.size(); ++c) {
@@ -643,7 +641,7 @@ ExperimentResults Runner::run() {
         // ---- files
         stage("writing tables, figures, report and models");
         saveModels(files.models(), models);
-        writeFileAtomically(files.config(), [&](std::ostream& o) { o << recordJson(record()); });
+        writeFileAtomically(files.config(), [&](std::ostream& o) { o << recordJson(rec); });
         res_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         writeResultTables(tmp_, res_);
         writeFigures(files.figuresDir(), res_);
@@ -655,6 +653,7 @@ ExperimentResults Runner::run() {
     } catch (...) {
         log_.close();
         fs::remove_all(tmp_, ec);
+        if (!created.empty()) fs::remove_all(created, ec);
         throw;
     }
     return res_;

@@ -83,6 +83,16 @@ Eigen::Index ExperimentRecord::frames(int split) const {
     return n;
 }
 
+std::vector<Eigen::Index> ExperimentRecord::rowsOf(int split, int take) const {
+    std::vector<Eigen::Index> rows;
+    Eigen::Index j = 0;
+    for (const auto& p : pieces)
+        if (p.split == split)
+            for (Eigen::Index i = 0; i < p.frames; ++i, ++j)
+                if (p.take == take) rows.push_back(j);
+    return rows;
+}
+
 std::string recordJson(const ExperimentRecord& r) {
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(configJson(r.config));
     nlohmann::ordered_json data;

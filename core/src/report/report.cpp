@@ -259,6 +259,17 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
         o << " | " << (tr ? num(tr->nmse, 3) : "–") << " | " << ci(tr) << " | " << (te ? num(te->nmse, 3) : "–") << " | " << ci(te)
           << " | " << (te ? num(te->globalCca, 3) : "–") << " | " << (te ? num(te->pValue, 3) : "–") << " |\n";
     }
+    // Per take, where a split holds several.
+    bool perTake = false;
+    for (const auto& x : r.table2) perTake |= x.take >= 0;
+    if (perTake) {
+        o << "\nPer take (the split's takes scored on their own frames; `take` as in config.json):\n\n"
+             "| system | split | take | NMSE | local CCA [CI] | windows | p |\n|---|---|---|---|---|---|---|\n";
+        for (const auto& x : r.table2)
+            if (x.take >= 0)
+                o << "| " << systemLabel(x.system) << " | " << x.split << " | " << x.take << " | " << num(x.nmse, 3) << " | " << num(x.localCca, 3)
+                  << " [" << num(x.low, 3) << ", " << num(x.high, 3) << "] | " << x.windows << " | " << num(x.pValue, 3) << " |\n";
+    }
     o << "\nChance (local CCA of the ground truth with its own circular shifts): paper ρA = 0.16, ρB = 0.11 "
          "(another speaker's motion). Ours:\n\n| split | mean | 95th percentile | shifts |\n|---|---|---|---|\n";
     for (const auto& c : r.chance)
