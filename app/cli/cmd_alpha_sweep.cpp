@@ -1,8 +1,6 @@
 // headmotion alpha-sweep: the CCCAE and M_CCCAE trained again for several alphas, each from the
 // experiment's pre-trained autoencoder with its own budget, saved under DIR/alpha/<alpha>/
 // (core/retrain.h).
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 
 #include "commands.h"
@@ -11,14 +9,6 @@
 #include "headmotion/retrain.h"
 
 namespace headmotion::cli {
-
-namespace {
-std::atomic<bool>& sweepCancelFlag() {
-    static std::atomic<bool> flag{false};
-    return flag;
-}
-extern "C" void onSweepInterrupt(int) { sweepCancelFlag().store(true); }
-}  // namespace
 
 static int runAlphaSweepCommand(const Args& args) {
     const std::string dir = args.get("experiment");
@@ -34,19 +24,17 @@ static int runAlphaSweepCommand(const Args& args) {
     progress("alpha-sweep: " + std::to_string(alphas.size()) + " alpha value(s), " + std::to_string(sweep.threads()) +
              " threads; each starts from " + sweep.startsFrom() + ": " + sweep.budget().describe());
     AlphaSweepHooks h;
-    h.cancel = &sweepCancelFlag();
+    h.cancel = InterruptGuard::flag();
     h.onProgress = [](const AlphaProgress& p) { progress(p.line); };
     h.onLog = [](const std::string& line) { progress(line); };
-    auto previous = std::signal(SIGINT, onSweepInterrupt);
     std::vector<const AlphaResult*> done;
     try {
+        InterruptGuard interrupt;
         done = sweep.run(alphas, h);
     } catch (...) {
-        std::signal(SIGINT, previous);
         std::fprintf(stderr, "\n");
         throw;
     }
-    std::signal(SIGINT, previous);
     std::fprintf(stderr, "\n");
     if (done.size() < alphas.size()) {
         std::fprintf(stderr, "alpha-sweep: cancelled; the %zu alpha value(s) finished are saved in %s, nothing else was written\n",

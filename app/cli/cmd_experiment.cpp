@@ -1,6 +1,4 @@
 // headmotion experiment: the paper's whole evaluation (core/experiment.h).
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 
 #include "commands.h"
@@ -9,15 +7,6 @@
 #include "headmotion/experiment.h"
 
 namespace headmotion::cli {
-
-namespace {
-// The one piece of process state a SIGINT handler can touch.
-std::atomic<bool>& cancelFlag() {
-    static std::atomic<bool> flag{false};
-    return flag;
-}
-extern "C" void onInterrupt(int) { cancelFlag().store(true); }
-}  // namespace
 
 static int runExperimentCommand(const Args& args) {
     ExperimentOptions o;
@@ -52,12 +41,11 @@ static int runExperimentCommand(const Args& args) {
     if (args.has("threads")) o.commandLine += " --threads " + args.get("threads");
     if (args.has("quick")) o.commandLine += " --quick";
     o.commandLine += " --out " + o.outDir;
-    o.cancel = &cancelFlag();
+    o.cancel = InterruptGuard::flag();
     o.progress = progress;
-    auto previous = std::signal(SIGINT, onInterrupt);
+    InterruptGuard interrupt;
     try {
         const ExperimentResults r = runExperiment(o);
-        std::signal(SIGINT, previous);
         std::fprintf(stderr, "\n");
         for (const auto& row : r.table2)
             if (row.split == "test")
@@ -68,11 +56,9 @@ static int runExperimentCommand(const Args& args) {
         std::printf("experiment: done in %.0f s; report in %s/report.md\n", r.seconds, o.outDir.c_str());
         return 0;
     } catch (const Cancelled& e) {
-        std::signal(SIGINT, previous);
         std::fprintf(stderr, "\nexperiment: %s; nothing was written to %s\n", e.what(), o.outDir.c_str());
         return 130;
     } catch (...) {
-        std::signal(SIGINT, previous);
         std::fprintf(stderr, "\n");
         throw;
     }

@@ -1,6 +1,7 @@
 // The headmotion subcommands. Each lives in its own cmd_<name>.cpp and returns its spec and
 // entry point; main.cpp only dispatches and turns exceptions into exit codes.
 #pragma once
+#include <atomic>
 #include <vector>
 
 #include "args.h"
@@ -31,5 +32,19 @@ Command screenshotCommand();
 
 // Writes a one-line progress message to stderr (overwritten in place on a terminal).
 void progress(const std::string& message);
+
+// Ctrl-C during a long command: while a guard lives, SIGINT sets flag() instead of ending the
+// process, so the command stops at its next check and leaves earlier results as they were.
+class InterruptGuard {
+public:
+    InterruptGuard();
+    ~InterruptGuard();
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
+    static const std::atomic<bool>* flag();
+
+private:
+    void (*previous_)(int);
+};
 
 }  // namespace headmotion::cli

@@ -1,5 +1,7 @@
 // headmotion: one binary, subcommands. Exit codes: 0 ok, 1 usage error, 2 bad input.
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <unistd.h>
@@ -11,6 +13,16 @@ using namespace headmotion;
 using namespace headmotion::cli;
 
 namespace headmotion::cli {
+namespace {
+// The one piece of process state a SIGINT handler can touch.
+std::atomic<bool> interrupted{false};
+extern "C" void onInterrupt(int) { interrupted.store(true); }
+}  // namespace
+
+InterruptGuard::InterruptGuard() : previous_(std::signal(SIGINT, onInterrupt)) {}
+InterruptGuard::~InterruptGuard() { std::signal(SIGINT, previous_); }
+const std::atomic<bool>* InterruptGuard::flag() { return &interrupted; }
+
 void progress(const std::string& message) {
     static const bool tty = ::isatty(2);
     if (tty)
