@@ -114,14 +114,6 @@ std::string recordJson(const ExperimentRecord& r) {
 
 namespace {
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // A path as recorded: absolute, or relative to the folder (a folder moved with its inputs).
 std::string resolve(const std::string& dir, const std::string& path) {
     if (path.empty() || fs::path(path).is_absolute()) return path;
@@ -130,7 +122,7 @@ std::string resolve(const std::string& dir, const std::string& path) {
 }
 
 ExperimentRecord parseRecord(const std::string& dir, const std::string& file) {
-    const std::string text = readText(file);
+    const std::string text = readTextFile(file);
     ExperimentRecord r;
     r.config = parseConfig(text, file);
     const nlohmann::json j = nlohmann::json::parse(text);  // parseConfig has checked it

@@ -227,6 +227,8 @@ std::string readWholeFile(const std::string& path) {
 
 Table readCsv(const std::string& path) { return parseCsv(readWholeFile(path), path); }
 
+std::string readTextFile(const std::string& path) { return readWholeFile(path); }
+
 long TextTable::column(const std::string& name) const {
     for (std::size_t c = 0; c < columns.size(); ++c)
         if (columns[c] == name) return long(c);

@@ -17,17 +17,6 @@ namespace headmotion {
 
 namespace {
 
-std::string readText(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) failInput(path, "", "no such file");
-    if (std::filesystem::is_directory(path, ec)) failInput(path, "", "is a folder, not a file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 
 std::string lowerTrim(const std::string& s) {
     std::string out;
@@ -200,7 +189,7 @@ MotionTrack parseRotationCsv(const std::string& text, const std::string& name, d
     return rotationTrack(table, name, table.lines, rate);
 }
 
-MotionTrack readRotationCsv(const std::string& path, double rate) { return parseRotationCsv(readText(path), path, rate); }
+MotionTrack readRotationCsv(const std::string& path, double rate) { return parseRotationCsv(readTextFile(path), path, rate); }
 
 Eigen::Matrix3d kabschRotation(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
     const Eigen::Matrix3d h = to * from.transpose();
@@ -357,7 +346,7 @@ MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name,
     return result;
 }
 
-MarkerMotion readMarkerMotion(const std::string& path, double rate) { return parseMarkerMotion(readText(path), path, rate); }
+MarkerMotion readMarkerMotion(const std::string& path, double rate) { return parseMarkerMotion(readTextFile(path), path, rate); }
 
 MotionTrack readMarkerCsv(const std::string& path, double rate) { return readMarkerMotion(path, rate).track; }
 

@@ -21,14 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // splitmix64: a fixed, portable generator (std:: distributions differ between libraries).
 class Rng {
 public:
@@ -153,7 +145,7 @@ std::string sha256(const std::string& bytes) {
     return std::string(out, 64);
 }
 
-std::string sha256File(const std::string& path) { return sha256(readText(path)); }
+std::string sha256File(const std::string& path) { return sha256(readTextFile(path)); }
 
 // ---- tracks -----------------------------------------------------------------------------------
 

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "headmotion/table.h"
 #include "headmotion/error.h"
 #include "headmotion/mushra.h"
 
@@ -87,18 +88,6 @@ std::vector<Record> parseRecords(const std::string& text, const std::string& nam
     return out;
 }
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open");
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    if (size < 0 || std::size_t(size) > kMaxBytes) failInput(path, "", "larger than 256 MiB: not a ratings or manifest file");
-    in.seekg(0);
-    std::string s(std::size_t(size), '\0');
-    in.read(s.data(), size);
-    return s;
-}
-
 std::string trim(const std::string& s) {
     const std::size_t a = s.find_first_not_of(" \t");
     if (a == std::string::npos) return "";
@@ -122,7 +111,7 @@ bool parseNumber(const std::string& text, double& value) {
 }  // namespace
 
 Manifest readManifest(const std::string& path) {
-    const std::vector<Record> records = parseRecords(readText(path), path);
+    const std::vector<Record> records = parseRecords(readTextFile(path), path);
     if (records.empty()) failInput(path, "", "empty: not a manifest");
     const auto index = headerIndex(records[0]);
     for (const char* need : {"id", "file", "group", "trial", "trial_id", "condition"})
@@ -199,7 +188,7 @@ std::vector<Rating> readRatings(const std::vector<std::string>& files, const Man
     std::vector<Rating> all;
     std::map<std::pair<std::string, std::string>, const Rating*> seen;
     std::vector<std::vector<Rating>> perFile;
-    for (const std::string& f : files) perFile.push_back(parseRatings(readText(f), f, manifest));
+    for (const std::string& f : files) perFile.push_back(parseRatings(readTextFile(f), f, manifest));
     for (auto& v : perFile)
         for (Rating& r : v) all.push_back(std::move(r));
     for (const Rating& r : all) {
