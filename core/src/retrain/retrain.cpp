@@ -642,10 +642,10 @@ void AlphaSweep::writeSweep() const {
 
     // The figure: test local CCA with its interval, and NMSE, against alpha.
     LineChart cca, err;
-    cca.title = "M_CCCAE: test local CCA against alpha";
+    cca.title = "test local CCA vs alpha";
     cca.xLabel = err.xLabel = "alpha";
     cca.yLabel = "local CCA (95 % interval)";
-    err.title = "M_CCCAE: test NMSE against alpha";
+    err.title = "test NMSE vs alpha";
     err.yLabel = "NMSE";
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const char* system : kAlphaSystems) {
@@ -681,7 +681,7 @@ void AlphaSweep::writeSweep() const {
             try {
                 const ChanceDistribution d = chanceDistribution(truth_[kTest].rotvec, truth_[kTest].speaking, folder_.config.metrics);
                 LineSeries band;
-                band.name = "chance (mean .. 95th percentile)";
+                band.name = "chance (mean, p95)";
                 band.x = {lo, hi};
                 band.y = {d.mean, d.mean};
                 band.bandLow = {d.mean, d.mean};
@@ -689,7 +689,6 @@ void AlphaSweep::writeSweep() const {
                 band.dashed = true;
                 cca.colours[band.name] = seriesColour("chance");
                 cca.series.push_back(band);
-                cca.horizontalLines.push_back({d.p95, "chance p95 " + fixed(d.p95, 3)});
             } catch (const InputError&) {
                 // The test split is too short for shifts that avoid the window: no band.
             }
@@ -701,7 +700,7 @@ void AlphaSweep::writeSweep() const {
         }
     }
     ensureDirectory(folder_.paths.figuresDir());
-    writePng(folder_.paths.figuresDir() + "/alpha_sweep.png", sideBySide({drawLineChart(cca, 720, 480), drawLineChart(err, 720, 480)}, 16));
+    writePng(folder_.paths.figuresDir() + "/alpha_sweep.png", sideBySide({drawLineChart(cca, 900, 520), drawLineChart(err, 900, 520)}, 16));
 }
 
 }  // namespace headmotion
