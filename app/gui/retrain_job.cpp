@@ -100,6 +100,7 @@ std::vector<AlphaPoint> RetrainJob::points() const {
         AlphaPoint p;
         p.alpha = entry.first->alpha;
         p.source = entry.second;
+        p.threads = entry.first->threads;
         if (const Table2Row* r = entry.first->score("cccae", split_, take)) p.cccae = *r;
         if (const Table2Row* r = entry.first->score("cccae_pf", split_, take)) p.cccaePf = *r;
         out.push_back(p);
