@@ -54,7 +54,6 @@ void openInputs(AppState& app, const Options& o) {
     app.take.split = o.split;
     app.take.quick = o.quick;
     app.take.configPath = o.config;
-    app.alpha.epochs = o.epochs;
     app.autoplay = o.play || o.frames > 0 || o.seconds > 0 || o.benchmark > 0;
     if (!o.takeAudio.empty()) {
         app.take.audio = o.takeAudio;
