@@ -187,7 +187,7 @@ struct AlphaProgress {
     std::string model;             // the epoch report's model name
     int epoch = 0, maxEpochs = 0;  // within the model
     double loss = 0;               // the epoch's training loss
-    double fraction = 0;           // of this alpha's epoch budget (early stopping ends it sooner)
+    double fraction = 0;           // of this alpha's budget, epochs weighted by their cost (early stopping ends it sooner)
     double secondsLeft = -1;       // for every alpha still to train (an upper bound); < 0 unknown
     std::string line;              // all of it, for a log or a status line
 };

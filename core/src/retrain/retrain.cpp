@@ -271,6 +271,31 @@ AlphaProgress progressOf(const nn::EpochReport& r, double alpha, int index, int 
     return p;
 }
 
+// The cost of every epoch of an alpha's budget in order (CCCAE, M_CCCAE's layer-wise pre-training
+// layer by layer, M_CCCAE) in multiply-adds: 3 forward passes per training frame (forward and
+// backward) and one over the validation frames. It weighs the progress, so the time left is not
+// counted in CCCAE epochs while most of the time goes to the regression.
+std::vector<double> epochCosts(const ExperimentConfig& c, double trainFrames, double validFrames) {
+    auto macs = [](const std::vector<int>& s) {
+        double m = 0;
+        for (std::size_t i = 0; i + 1 < s.size(); ++i) m += double(s[i]) * double(s[i + 1]);
+        return m;
+    };
+    std::vector<int> ae{kFrameLength}, reg{(2 * c.regression.context + 1) * c.cccae.bottleneck};
+    ae.insert(ae.end(), c.cccae.encoderHidden.begin(), c.cccae.encoderHidden.end());
+    ae.push_back(c.cccae.bottleneck);
+    ae.insert(ae.end(), c.cccae.encoderHidden.rbegin(), c.cccae.encoderHidden.rend());
+    ae.push_back(kFrameLength);
+    reg.insert(reg.end(), c.regression.hidden.begin(), c.regression.hidden.end());
+    reg.push_back(3);
+    std::vector<double> out(std::size_t(std::max(0, c.cccae.train.epochs)), macs(ae) * (3 * trainFrames + validFrames));
+    const double pretrainFrames = std::min(trainFrames, double(c.regression.pretrainFrames));
+    for (std::size_t l = 0; l < c.regression.hidden.size(); ++l)
+        for (int e = 0; e < c.regression.train.pretrainEpochs; ++e) out.push_back(3 * pretrainFrames * 2 * double(reg[l]) * double(reg[l + 1]));
+    for (int e = 0; e < c.regression.train.epochs; ++e) out.push_back(macs(reg) * (3 * trainFrames + validFrames));
+    return out;
+}
+
 }  // namespace
 
 // ---- the sweep ------------------------------------------------------------------------------------
@@ -467,7 +492,13 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
     const AlphaBudget budget = alphaBudget(folder_.config);
     const int total = std::max(1, budget.totalEpochs());
     // Epochs done of this alpha's budget: each part counts from where the budget puts it (early
-    // stopping ends a part sooner).
+    // stopping ends a part sooner), each epoch weighted by its cost.
+    double trainFrames = 0, validFrames = 0;
+    for (const auto& p : data_.pieces)
+        if (p.split == kTrain) trainFrames += double(std::count_if(p.speaking.begin(), p.speaking.end(), [](uint8_t m) { return m != 0; }));
+        else if (p.split == kValid) validFrames += double(p.motion.cols());
+    std::vector<double> costDone{0};
+    for (double c : epochCosts(folder_.config, trainFrames, validFrames)) costDone.push_back(costDone.back() + c);
     std::string part;
     int partStart = 0, partDone = 0;
     AlphaHooks ah;
@@ -493,7 +524,8 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
         const int done = std::min(total, partStart + std::min(partDone, std::max(1, limit)));
         const double elapsed = std::chrono::duration<double>(Clock::now() - tTrain).count();
         AlphaProgress p = progressOf(r, alpha, index, count, state.stage);
-        p.fraction = double(done) / double(total);
+        p.fraction = costDone.size() == std::size_t(total) + 1 && costDone.back() > 0 ? costDone[std::size_t(done)] / costDone.back()
+                                                                                    : double(done) / double(total);
         const double perAlpha = elapsed / p.fraction;
         p.secondsLeft = perAlpha - elapsed + remainingAfter * (secondsPerAlpha > 0 ? secondsPerAlpha : perAlpha);
         std::ostringstream line;
