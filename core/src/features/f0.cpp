@@ -216,9 +216,9 @@ Eigen::MatrixXf f0e6(const Signal& mono4k, const F0Config& config) {
         statics(0, t) = float(pitch[std::size_t(t)]);
         statics(1, t) = float(energy[std::size_t(t)]);
     }
-    const Eigen::MatrixXf dyn = deltas(statics, MfccConfig{}.deltaWindows);
     Eigen::MatrixXf out(6, frames);
-    out << statics, dyn;
+    if (frames == 0) return out;  // the comma initialiser offsets an empty matrix's null pointer
+    out << statics, deltas(statics, MfccConfig{}.deltaWindows);
     return out;
 }
 

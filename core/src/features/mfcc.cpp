@@ -145,6 +145,7 @@ void forEachBlock(const Signal& mono4k, const MelAnalysis& a, Emit emit) {
 // Writes the (order + 1) static rows into the top of `out` (frames columns, allocated by the
 // caller so mfcc39 fills one matrix instead of concatenating copies).
 static void mfccStaticInto(const Signal& mono4k, const MfccConfig& config, Eigen::MatrixXf& out) {
+    if (out.cols() == 0) return;  // row() of an empty matrix offsets a null pointer
     const MelAnalysis a = buildAnalysis(config, config.channels, true);
     forEachBlock(mono4k, a, [&](Eigen::Index first, const auto& logfb) {
         out.block(0, first, config.order, logfb.cols()).noalias() = (a.cepstrum * logfb).template cast<float>();
@@ -165,6 +166,7 @@ Eigen::MatrixXf mfcc39(const Signal& mono4k, const MfccConfig& config) {
     const Eigen::Index statics = config.order + 1;
     Eigen::MatrixXf out(statics * Eigen::Index(1 + config.deltaWindows.size()), frameCount(mono4k.samples.size()));
     mfccStaticInto(mono4k, config, out);
+    if (out.cols() == 0) return out;
     detail::deltasInto(out.topRows(statics), config.deltaWindows, out.bottomRows(out.rows() - statics));
     return out;
 }
@@ -175,6 +177,7 @@ Eigen::MatrixXf fbank27(const Signal& mono4k, const MfccConfig& config) {
     const MelAnalysis a = buildAnalysis(config, kChannels, false);
     const int frames = frameCount(mono4k.samples.size());
     Eigen::MatrixXf out(kChannels + 1, frames);
+    if (frames == 0) return out;  // row() of an empty matrix offsets a null pointer
     forEachBlock(mono4k, a, [&](Eigen::Index first, const auto& logfb) {
         out.block(0, first, kChannels, logfb.cols()) = logfb.template cast<float>();
     });
