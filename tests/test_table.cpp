@@ -79,3 +79,17 @@ TEST(Table, TruncatedNpyIsAnError) {
         EXPECT_NE(std::string(e.what()).find("cut.npy:byte 128: truncated"), std::string::npos) << e.what();
     }
 }
+
+TEST(Table, AFileLargerThanTheLimitIsRefusedBeforeItIsRead) {
+    TempDir dir;
+    const std::string path = dir.file("huge.csv");
+    // A sparse 3 GiB file: no disk used, and the reader must not try to hold it.
+    ASSERT_EQ(run("truncate -s 3G " + shellQuote(path)).exitCode, 0);
+    const std::string e = inputErrorOf([&] { readCsv(path); });
+    EXPECT_EQ(e, path + ": larger than 1024 MiB: not a text file");
+    EXPECT_EQ(inputErrorOf([&] { readTextFile(path, std::size_t(256) << 20, "ratings"); }),
+              path + ": larger than 256 MiB: not a ratings file");
+    writeFile(dir.file("small.csv"), "a\n1\n");
+    EXPECT_EQ(readTextFile(dir.file("small.csv"), 4, "tiny"), "a\n1\n");
+    EXPECT_FALSE(inputErrorOf([&] { readTextFile(dir.file("small.csv"), 3, "tiny"); }).empty());
+}

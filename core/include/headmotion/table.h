@@ -43,8 +43,10 @@ struct TextTable {
 TextTable readTextCsv(const std::string& path);
 TextTable parseTextCsv(const std::string& text, const std::string& name);
 
-// A whole file as bytes; InputError "<path>: no such file" / "is a folder" / "cannot open".
-std::string readTextFile(const std::string& path);
+// A whole file as bytes; InputError "<path>: no such file" / "is a folder" / "cannot open" /
+// "larger than <limit>: not a <what> file" when it holds more than maxBytes.
+std::string readTextFile(const std::string& path, std::size_t maxBytes = std::size_t(1) << 30,
+                         const std::string& what = "text");
 
 // Reads a .npy file written by writeTable (float64 or float32, 1-D or 2-D, C order).
 Eigen::MatrixXd readNpy(const std::string& path);

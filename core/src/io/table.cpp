@@ -212,22 +212,24 @@ TextTable parseTextCsv(const std::string& text, const std::string& name) {
     return table;
 }
 
-namespace {
-std::string readWholeFile(const std::string& path) {
+std::string readTextFile(const std::string& path, std::size_t maxBytes, const std::string& what) {
     std::error_code ec;
     if (!fs::exists(path, ec)) failInput(path, "", "no such file");
     if (fs::is_directory(path, ec)) failInput(path, "", "is a folder, not a file");
     std::ifstream in(path, std::ios::binary);
     if (!in) failInput(path, "", std::string("cannot open: ") + std::strerror(errno));
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    // Checked before reading, so a hostile size costs no memory.
+    if (size >= 0 && std::size_t(size) > maxBytes)
+        failInput(path, "", "larger than " + std::to_string(maxBytes >> 20) + " MiB: not a " + what + " file");
+    in.seekg(0);
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
 }
-}  // namespace
 
-Table readCsv(const std::string& path) { return parseCsv(readWholeFile(path), path); }
-
-std::string readTextFile(const std::string& path) { return readWholeFile(path); }
+Table readCsv(const std::string& path) { return parseCsv(readTextFile(path), path); }
 
 long TextTable::column(const std::string& name) const {
     for (std::size_t c = 0; c < columns.size(); ++c)
@@ -235,10 +237,10 @@ long TextTable::column(const std::string& name) const {
     return -1;
 }
 
-TextTable readTextCsv(const std::string& path) { return parseTextCsv(readWholeFile(path), path); }
+TextTable readTextCsv(const std::string& path) { return parseTextCsv(readTextFile(path), path); }
 
 Eigen::MatrixXd readNpy(const std::string& path) {
-    const std::string data = readWholeFile(path);
+    const std::string data = readTextFile(path);
     if (data.size() < 10 || data.compare(0, 6, "\x93NUMPY") != 0) failInput(path, "byte 0", "not a NumPy .npy file");
     const int major = (unsigned char)data[6];
     size_t headerLen, headerStart;

@@ -111,7 +111,7 @@ bool parseNumber(const std::string& text, double& value) {
 }  // namespace
 
 Manifest readManifest(const std::string& path) {
-    const std::vector<Record> records = parseRecords(readTextFile(path), path);
+    const std::vector<Record> records = parseRecords(readTextFile(path, kMaxBytes, "ratings or manifest"), path);
     if (records.empty()) failInput(path, "", "empty: not a manifest");
     const auto index = headerIndex(records[0]);
     for (const char* need : {"id", "file", "group", "trial", "trial_id", "condition"})
@@ -188,7 +188,7 @@ std::vector<Rating> readRatings(const std::vector<std::string>& files, const Man
     std::vector<Rating> all;
     std::map<std::pair<std::string, std::string>, const Rating*> seen;
     std::vector<std::vector<Rating>> perFile;
-    for (const std::string& f : files) perFile.push_back(parseRatings(readTextFile(f), f, manifest));
+    for (const std::string& f : files) perFile.push_back(parseRatings(readTextFile(f, kMaxBytes, "ratings or manifest"), f, manifest));
     for (auto& v : perFile)
         for (Rating& r : v) all.push_back(std::move(r));
     for (const Rating& r : all) {
