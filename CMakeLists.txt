@@ -64,6 +64,14 @@ file(GLOB HEADMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*
 add_executable(headmotion ${HEADMOTION_CLI_SOURCES})
 target_link_libraries(headmotion PRIVATE headmotion_core)
 
+# ---- the tests' helpers, compiled once for every test folder -------------------------------
+if(HEADMOTION_TESTS)
+  add_library(headmotion_test_support STATIC ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+  target_include_directories(headmotion_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
+  target_link_libraries(headmotion_test_support PUBLIC headmotion_core)
+  target_compile_definitions(headmotion_test_support PRIVATE HEADMOTION_CLI="$<TARGET_FILE:headmotion>")
+endif()
+
 # ---- rendering (OpenGL through OSMesa for the CLI, GLFW for the GUI): app/render owns it ------
 if(EXISTS ${CMAKE_SOURCE_DIR}/app/render/CMakeLists.txt)
   add_subdirectory(app/render)
@@ -77,14 +85,25 @@ if(HEADMOTION_TESTS)
   file(GLOB HEADMOTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
   foreach(src ${HEADMOTION_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src} ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
-    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-    target_link_libraries(${name} PRIVATE headmotion_core GTest::gtest_main)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE headmotion_test_support headmotion_core GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
       HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
       HEADMOTION_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
     add_dependencies(${name} headmotion)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endforeach()
+endif()
+
+# ---- test labels -----------------------------------------------------------------------------
+# tests/slow_tests.cmake labels `slow` the tests that train networks or run whole experiments;
+# scripts/test.sh runs them in the Release stage only (it says why). ctest reads the file in each
+# folder after that folder's discovered tests exist, so it can name them.
+if(HEADMOTION_TESTS)
+  foreach(dir ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/app/render ${CMAKE_SOURCE_DIR}/app/gui)
+    if(EXISTS ${dir}/CMakeLists.txt)
+      set_property(DIRECTORY ${dir} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_SOURCE_DIR}/tests/slow_tests.cmake)
+    endif()
   endforeach()
 endif()
 

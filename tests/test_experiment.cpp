@@ -277,8 +277,10 @@ TEST(Experiment, CliPredictOnAnotherWav) {
     TempDir out;
     std::string takes;
     for (const auto& t : c.takes) takes += " --take " + test::shellQuote(t.audio + ":" + t.motion);
+    // The file's small shapes, through --config as a user would pass them.
+    test::writeFile(out.file("small.json"), configJson(smallConfig(2)));
     auto r = test::runCli("experiment" + takes + " --split " + takesSplit(int(c.takes.size())).text +
-                          " --quick --threads 2 --out " + out.file("e"));
+                          " --config " + out.file("small.json") + " --quick --threads 2 --out " + out.file("e"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     r = test::runCli("predict --models " + out.file("e/models") + " --system cccae --postfilter --audio " +
                      test::shellQuote(c.takes.front().audio) + " --out " + out.file("p.csv"));

@@ -213,7 +213,9 @@ TEST(AlphaSweep, CancelLeavesNoAlphaFolderBehind) {
     EXPECT_EQ(sweep.result(3.0, h), nullptr);
     EXPECT_EQ(sweep.find(3.0), nullptr);
     EXPECT_FALSE(fs::exists(dir + "/alpha/3"));
-    if (fs::exists(dir + "/alpha")) EXPECT_TRUE(fs::is_empty(dir + "/alpha")) << "a temporary folder was left";
+    if (fs::exists(dir + "/alpha")) {
+        EXPECT_TRUE(fs::is_empty(dir + "/alpha")) << "a temporary folder was left";
+    }
 }
 
 TEST(AlphaSweep, AlphaListsAreNumbersFrom0To100) {

@@ -49,9 +49,8 @@ target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_RENDER=1)
 
 if(HEADMOTION_TESTS)
   foreach(name test_render test_render_cli test_clip_renderer)
-    add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
-    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-    target_link_libraries(${name} PRIVATE headmotion_clip headmotion_headless GTest::gtest_main)
+    add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp)
+    target_link_libraries(${name} PRIVATE headmotion_test_support headmotion_clip headmotion_headless GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
       HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
       HEADMOTION_MAKE_FALLBACK_HEAD="$<TARGET_FILE:make_fallback_head>"

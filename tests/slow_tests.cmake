@@ -1,0 +1,12 @@
+# Read by ctest (CMakeLists.txt adds it to each test folder): the tests labelled `slow`, whole
+# experiments on a 3.5-minute corpus that took 90–200 s each under ASan+UBSan. scripts/test.sh
+# runs them in the Release stage and leaves them out of the sanitizer stage; the code they run is
+# run there too, by Experiment.RealTakeQuickWritesEverything, Experiment.CancelledOrFailedRun…,
+# AppState.EachTestTakeShowsItsOwnAudioAndTable2sNumbers (several test takes) and the AlphaSweep
+# tests. A name that is not in the folder ctest is reading is ignored.
+set_tests_properties(
+  Experiment.SameSeedSameTable2AndEveryOutput
+  Experiment.CliPredictOnAnotherWav
+  Experiment.PlantedSignalSmall
+  Experiment.SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces
+  PROPERTIES LABELS slow)
