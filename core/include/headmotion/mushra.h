@@ -1,13 +1,14 @@
 // The MUSHRA viewing test of the paper (section 3.4), without GL: choosing the stimuli from a
-// finished experiment, the participants' page, and the analysis of their ratings.
+// finished experiment, the participants' page, HEMVIP configs, and the analysis of the ratings.
 //
 //   mushra::DesignOptions o;  o.groups = 5;  o.samples = 3;  o.seed = 7;
 //   mushra::Design d = mushra::planDesign("out/experiment", o);   // segments, hidden ids
-//   mushra::writeManifest("stim/manifest.csv", d);                 // id -> group, condition, ...
-//   mushra::writeTestPage("stim", d);                              // index.html + hemvip.json
+//   mushra::writeManifest("stim/manifest.csv", d);                 // + stim/manifest.json
+//   mushra::writeTestPage("stim", d);                              // index.html
+//   mushra::writeHemvipConfigs("stim", d, mushra::videoUrlsFromBase(d, "https://host/videos"));
 //   ... render d.stimuli[i] to stim/<d.stimuli[i].file> (app/cli/cmd_mushra.cpp) ...
 //   auto manifest = mushra::readManifest("stim/manifest.csv");
-//   auto ratings = mushra::readRatings({"p1.csv", "p2.csv"}, manifest);  // validated
+//   auto ratings = mushra::readRatings({"p1.csv", "output.json"}, manifest);  // validated
 //   mushra::Analysis a = mushra::analyse(ratings, manifest);
 //   mushra::writeAnalysis("results", a);                           // report.md, boxplot.png, CSVs
 //
@@ -15,22 +16,31 @@
 // drawn from the test split's ground truth with the seed; each segment is 8-12 s (uniform,
 // snapped to whole video frames) and, where the test split allows, holds both speaking and
 // listening frames and does not overlap the segments chosen before it (a test split shorter
-// than groups x samples segments forces overlaps: said on the terminal and in manifest.csv).
+// than groups x samples segments forces overlaps: said on the terminal and in manifest.json).
 // Conditions per segment: "reference" (the ground truth: the hidden reference), one per system
-// (default ae, cccae, mfcc: the raw predictions; mfcc_pf etc. select the post-filtered ones),
-// and "anchor": natural head motion not in sync with the audio. Anchor "shifted" (default): the
+// (default: the registry's post-filtered systems mfcc_pf, ae_pf, cccae_pf, as the paper's
+// system ends with the post-filter; the raw regressions mfcc, ae, cccae on request), and
+// "anchor": natural head motion not in sync with the audio. Anchor "shifted" (default): the
 // same take's ground truth (any split) from a stretch of the same length that does not overlap
 // the segment; "other-take" (needs at least two test takes): another test take's ground truth.
 // Every condition of a segment plays the segment's own audio. Hidden ids ("s" + 10 hex digits)
 // come from the same seeded generator (our own: splitmix64 + integer arithmetic, so the same
 // seed gives the same manifest on every platform and compiler).
 //
-// Ratings: webMUSHRA's CSV columns session_test_id (the participant), trial_id,
-// rating_stimulus (a hidden id), rating_score (0-100), rating_time (ms on the page),
-// rating_comment; other columns are ignored. Every problem is an InputError "<file>:line N:
-// ..." and nothing is written: a missing column, a score that is not a number in 0-100, an
-// unknown stimulus id, a trial_id that is not the stimulus's trial, the same participant
-// rating the same stimulus twice (in one file or across files).
+// Ratings, three formats, told apart by content (every other column or key is ignored):
+// - our page's CSV: session_test_id (the participant), trial_id, rating_stimulus (a hidden id),
+//   rating_score (0-100), rating_time (ms on the page), rating_comment;
+// - webMUSHRA's results/<testId>/mushra.csv: the same columns plus session_uuid, which is then
+//   the participant (webMUSHRA's session_test_id is the test); rating_stimulus "reference" is
+//   the trial's hidden reference;
+// - HEMVIP's export (tools/export_data.py: a JSON array of the sessions its page posted to
+//   /save; one session object is read too): userId (the participant), trials[] of type "video"
+//   with id (the trial id) and responses[] {stimulus, score (a number or a numeric string),
+//   time (ms)}; trials of other types are ignored.
+// Every problem is an InputError "<file>:line N: ..." and nothing is written: a missing column
+// or key, a score that is not a number in 0-100, an unknown stimulus id, a trial_id that is
+// not the stimulus's trial, the same participant rating the same stimulus twice (in one file
+// or across files).
 //
 // Statistics (exact definitions):
 // - Post-screening (ITU-R BS.1534-3, 4.1.2): a participant who rated the hidden reference below
@@ -93,13 +103,17 @@ Track mergeTracks(const std::vector<Track>& tracks);
 
 // ---- the design -------------------------------------------------------------------------------
 
+// The systems a test shows unless told otherwise: every post-filtered system of the registry
+// (systems.h), in its order: mfcc_pf, ae_pf, cccae_pf.
+std::vector<std::string> defaultSystems();
+
 struct DesignOptions {
     int groups = 5, samples = 3;
     double minSeconds = 8.0, maxSeconds = 12.0;
     std::string anchor = "shifted";  // or "other-take"
     std::uint64_t seed = 1;
     double frameStep = 0.04;         // starts and lengths are whole multiples (1 / video fps)
-    std::vector<std::string> systems = {"ae", "cccae", "mfcc"};
+    std::vector<std::string> systems = defaultSystems();
     std::map<int, std::string> audioOverride;
 };
 
@@ -150,10 +164,18 @@ std::string sha256(const std::string& bytes);
 
 // ---- manifest, page ---------------------------------------------------------------------------
 
-// manifest.csv: '#' comment lines (the design, warnings), then id,file,group,trial,trial_id,condition,take,start,end,source_take,source_start,
-// source_end,audio,motion_file,alpha,model_files,model_sha256.
+// manifest.csv: a plain CSV (header + one row per stimulus, no comment lines) with the columns
+// id,file,group,trial,trial_id,condition,label,take,start,end,source_take,source_start,
+// source_end,audio,motion_file,alpha,model_files,model_sha256; times in seconds of the take.
+// Beside it (manifest.csv -> manifest.json) the notes: experiment, seed, groups, samples,
+// segment lengths, anchor, time unit, systems, warnings, and the condition -> label map.
+// Both atomically.
 void writeManifest(const std::string& path, const Design& design);
 std::string manifestText(const Design& design);
+std::string manifestJson(const Design& design);
+// The label column: the registry's paper name for a system ("M_CCCAE + post-filter"),
+// "hidden reference (ground truth)" and "anchor (<anchor kind>)", e.g. "anchor (shifted)".
+std::string manifestLabel(const std::string& condition, const std::string& anchor);
 
 struct ManifestEntry {
     std::string id, file, trialId, condition;
@@ -163,16 +185,36 @@ struct Manifest {
     std::string path;
     std::vector<ManifestEntry> entries;
     std::map<std::string, std::size_t> byId;
+    std::map<std::string, std::string> referenceOf;  // trial_id -> its hidden reference's id
     std::vector<std::string> conditions;  // in manifest order of first appearance
 };
+// Reads manifest.csv; '#' lines (the notes of manifests written before manifest.json) are
+// skipped, so old manifests still read.
 Manifest readManifest(const std::string& path);
 
-// STIM/index.html (the test, self-contained: works from file:// and behind any static server;
-// videos by relative path) and STIM/hemvip.json (the same test as a webMUSHRA/HEMVIP page
-// config; JSON is valid YAML, so webMUSHRA reads it).
+// STIM/index.html: the test, self-contained (works from file:// and behind any static server;
+// videos by relative path). A hemvip.json of older versions in STIM is removed: it ran in
+// neither webMUSHRA nor HEMVIP.
 void writeTestPage(const std::string& stimDir, const Design& design);
 std::string testPageHtml(const Design& design);
-std::string hemvipJson(const Design& design);
+
+// ---- HEMVIP (github.com/jonepatr/hemvip, docs/mushra.md) ---------------------------------------
+
+// Hidden id -> the URL HEMVIP's page plays the stimulus from.
+using VideoUrls = std::map<std::string, std::string>;
+// BASE + "/" + id + ".mp4" for every stimulus (the videos uploaded under their hidden names);
+// UsageError unless BASE is an http(s) URL.
+VideoUrls videoUrlsFromBase(const Design& design, const std::string& baseUrl);
+// A CSV with the columns id,url ('#' lines skipped); InputError "<file>:line N: ..." for a row
+// that is not a stimulus of the design, an id given twice, a URL that is not http(s), and
+// "<file>: no row for stimulus ..." for a stimulus the map lacks.
+VideoUrls readVideoUrls(const std::string& path, const Design& design);
+// One group's test as HEMVIP's config (top level: testname, stopOnErrors, showButtonPreviousPage,
+// remoteService "/save", pages: a generic instructions page, ["random", one "video" page per
+// trial with id = trial_id, question and stimuli [[hidden id, url], ...]], a finish page).
+std::string hemvipConfig(const Design& design, int group, const VideoUrls& urls);
+// STIM/hemvip/g<group>.json for every group, atomically.
+void writeHemvipConfigs(const std::string& stimDir, const Design& design, const VideoUrls& urls);
 
 // ---- ratings and statistics -------------------------------------------------------------------
 
@@ -181,9 +223,12 @@ struct Rating {
     double score = 0, timeMs = 0;
     long line = 0;
 };
-// Parses a CSV with a header (RFC 4180 quoting). Every rating is checked against `manifest`.
+// Reads each file in the format its content shows (see the top of this header: a JSON text is a
+// HEMVIP export, anything else a CSV with a header, RFC 4180 quoting). Every rating is checked
+// against `manifest`.
 std::vector<Rating> readRatings(const std::vector<std::string>& files, const Manifest& manifest);
 std::vector<Rating> parseRatings(const std::string& text, const std::string& name, const Manifest& manifest);
+std::vector<Rating> parseHemvipExport(const std::string& text, const std::string& name, const Manifest& manifest);
 
 struct Interval {
     double low = 0, high = 0;

@@ -14,6 +14,7 @@
 
 #include "headmotion/error.h"
 #include "headmotion/mushra.h"
+#include "headmotion/systems.h"
 #include "headmotion/table.h"
 
 namespace headmotion::mushra {
@@ -85,10 +86,8 @@ std::vector<Stretch> candidates(const std::vector<Run>& runs, double length, dou
     return out;
 }
 
-std::string baseSystem(const std::string& s) {
-    const std::size_t pf = s.rfind("_pf");
-    return pf != std::string::npos && pf + 3 == s.size() ? s.substr(0, pf) : s;
-}
+// planDesign accepts only registry ids, so the lookup cannot fail here.
+const SystemInfo& systemOf(const std::string& id) { return *findSystem(id); }
 
 std::string csvField(const std::string& s) {
     if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -232,7 +231,8 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     d.conditions.push_back("reference");
     std::set<std::string> seen;
     for (const std::string& s : o.systems) {
-        if (s == "reference" || s == "anchor" || !seen.insert(s).second) throw UsageError("mushra: system '" + s + "' given twice or reserved");
+        if (!findSystem(s)) throw UsageError("mushra: unknown system '" + s + "' (systems: " + systemIdList() + ")");
+        if (!seen.insert(s).second) throw UsageError("mushra: system '" + s + "' given twice");
         const std::string pred = ex.folder.paths.prediction(s, kTest);
         if (!fs::exists(pred)) failInput(pred, "", "missing: the experiment has no test predictions of system '" + s + "'");
         d.conditions.push_back(s);
@@ -271,11 +271,12 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     std::map<std::string, std::pair<std::string, std::string>> modelCache;
     auto models = [&](const std::string& system) {
         if (auto it = modelCache.find(system); it != modelCache.end()) return it->second;
-        const std::string base = baseSystem(system);
+        const SystemInfo& info = systemOf(system);
+        const std::string& base = info.regressor;
         std::vector<std::string> files;
         if (base == "ae" || base == "cccae") files.push_back("models/" + base + ".hmm");
         files.push_back("models/regression_" + base + ".hmm");
-        if (base != system) files.push_back("models/postfilter.hmm");
+        if (info.postfiltered) files.push_back("models/postfilter.hmm");
         std::string names, hashes;
         for (const std::string& f : files) {
             const std::string full = ex.dir + "/" + f;
@@ -352,7 +353,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
                     s.motionFile = files;
                 } else {
                     s.motionFile = ex.folder.paths.prediction(c, kTest);
-                    const std::string base = baseSystem(c);
+                    const std::string& base = systemOf(c).regressor;
                     s.alpha = base == "ae" ? 0.0 : base == "cccae" ? ex.alpha : -1.0;
                     std::tie(s.modelFiles, s.modelHash) = models(c);
                 }
@@ -385,24 +386,66 @@ StimulusMotion stimulusMotion(const Stimulus& s, const Track& track) {
 
 // ---- manifest ---------------------------------------------------------------------------------
 
+std::vector<std::string> defaultSystems() {
+    std::vector<std::string> ids;
+    for (const SystemInfo& s : systemRegistry())
+        if (s.postfiltered) ids.push_back(s.id);
+    return ids;
+}
+
+std::string manifestLabel(const std::string& condition, const std::string& anchor) {
+    if (condition == "reference") return "hidden reference (ground truth)";
+    if (condition == "anchor") return "anchor (" + anchor + ")";
+    return systemLabel(condition);
+}
+
+// No comment lines: pandas.read_csv and spreadsheet imports read it with their defaults; the
+// notes are in manifest.json.
 std::string manifestText(const Design& d) {
     std::ostringstream o;
-    o << "# headmotion mushra manifest: experiment " << d.experimentDir << ", seed " << d.options.seed << ", " << d.options.groups << " group(s) x "
-      << d.options.samples << " segment(s), anchor " << d.options.anchor << "; times in seconds of the take\n";
-    for (const std::string& w : d.warnings) o << "# warning: " << w << "\n";
-    o << "id,file,group,trial,trial_id,condition,take,start,end,source_take,source_start,source_end,audio,motion_file,alpha,model_files,model_sha256\n";
+    o << "id,file,group,trial,trial_id,condition,label,take,start,end,source_take,source_start,source_end,audio,motion_file,alpha,model_files,"
+         "model_sha256\n";
     for (const Stimulus& s : d.stimuli) {
-        o << s.id << ',' << s.file << ',' << s.group << ',' << s.trial << ',' << s.trialId << ',' << s.condition << ',' << s.segment.take << ','
-          << fixed(s.segment.start) << ',' << fixed(s.segment.end) << ',' << s.source.take << ',' << fixed(s.source.start) << ','
-          << fixed(s.source.end) << ',' << csvField(s.audioFile) << ',' << csvField(s.motionFile) << ',' << (s.alpha >= 0 ? fixed(s.alpha, 4) : "")
-          << ',' << csvField(s.modelFiles) << ',' << s.modelHash << '\n';
+        o << s.id << ',' << s.file << ',' << s.group << ',' << s.trial << ',' << s.trialId << ',' << s.condition << ','
+          << csvField(manifestLabel(s.condition, d.options.anchor)) << ',' << s.segment.take << ',' << fixed(s.segment.start) << ','
+          << fixed(s.segment.end) << ',' << s.source.take << ',' << fixed(s.source.start) << ',' << fixed(s.source.end) << ','
+          << csvField(s.audioFile) << ',' << csvField(s.motionFile) << ',' << (s.alpha >= 0 ? fixed(s.alpha, 4) : "") << ','
+          << csvField(s.modelFiles) << ',' << s.modelHash << '\n';
     }
     return o.str();
 }
 
+std::string manifestJson(const Design& d) {
+    const DesignOptions& o = d.options;
+    nlohmann::ordered_json labels = nlohmann::ordered_json::object();
+    for (const std::string& c : d.conditions) labels[c] = manifestLabel(c, o.anchor);
+    nlohmann::ordered_json j = {
+        {"format", "headmotion mushra manifest notes; the stimuli are in manifest.csv"},
+        {"experiment", d.experimentDir},
+        {"seed", o.seed},
+        {"groups", o.groups},
+        {"samples", o.samples},
+        {"stimuli", d.stimuli.size()},
+        {"segment_seconds", {{"min", o.minSeconds}, {"max", o.maxSeconds}, {"frame_step", o.frameStep}}},
+        {"anchor", o.anchor},
+        {"time_unit", "seconds of the take's audio (start, end, source_start, source_end)"},
+        {"systems", o.systems},
+        {"conditions", labels},
+        {"warnings", d.warnings},
+    };
+    return j.dump(2) + "\n";
+}
+
+// manifest.json sits beside the CSV: "<dir>/manifest.csv" -> "<dir>/manifest.json".
+static std::string notesPath(const std::string& csvPath) {
+    fs::path p(csvPath);
+    return p.replace_extension(".json").string();
+}
+
 void writeManifest(const std::string& path, const Design& d) {
-    const std::string text = manifestText(d);
+    const std::string text = manifestText(d), json = manifestJson(d);
     writeFileAtomically(path, [&](std::ostream& o) { o << text; });
+    writeFileAtomically(notesPath(path), [&](std::ostream& o) { o << json; });
 }
 
 }  // namespace headmotion::mushra
