@@ -1,8 +1,9 @@
-// The participants' page (one self-contained index.html: works from file:// and behind any
-// static server, videos by relative path) and the HEMVIP/webMUSHRA-style JSON of the same test.
+// The participants' page: one self-contained index.html (works from file:// and behind any
+// static server, videos by relative path). HEMVIP's configs are in hemvip.cpp.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 
 #include "headmotion/mushra.h"
@@ -253,57 +254,14 @@ std::string testPageHtml(const Design& d) {
     return page;
 }
 
-std::string hemvipJson(const Design& d) {
-    nlohmann::json tests = nlohmann::json::array();
-    const nlohmann::json trials = trialsJson(d);
-    for (int g = 1; g <= d.options.groups; ++g) {
-        nlohmann::json pages = nlohmann::json::array();
-        pages.push_back({{"type", "generic"}, {"id", "instructions"}, {"name", "Instructions"}, {"content", kInstructions}});
-        nlohmann::json random = nlohmann::json::array({"random"});
-        for (const auto& t : trials) {
-            if (t["group"].get<int>() != g) continue;
-            nlohmann::json stimuli = nlohmann::json::object();
-            for (const auto& s : t["stimuli"]) stimuli[s["id"].get<std::string>()] = s["file"];
-            random.push_back({{"type", "mushra"},
-                              {"id", t["trialId"]},
-                              {"name", "Naturalness"},
-                              {"content", "Rate how natural the head motion of each video is with the speech."},
-                              {"media", "video"},
-                              {"enableLooping", false},
-                              {"reference", nullptr},
-                              {"createAnchor35", false},
-                              {"createAnchor70", false},
-                              {"randomize", true},
-                              {"mustPlayAll", true},
-                              {"mustRateAll", true},
-                              {"scale", {{"min", 0}, {"max", 100}, {"labels", {"Bad", "Poor", "Fair", "Good", "Excellent"}}}},
-                              {"stimuli", stimuli}});
-        }
-        pages.push_back(random);
-        pages.push_back({{"type", "finish"},
-                         {"name", "Thank you"},
-                         {"content", "Thank you for taking part."},
-                         {"showResults", false},
-                         {"writeResults", true}});
-        tests.push_back({{"testname", "Head-motion naturalness (MUSHRA), group " + std::to_string(g)},
-                         {"testId", "headmotion_mushra_g" + std::to_string(g)},
-                         {"bufferSize", 2048},
-                         {"stopOnErrors", true},
-                         {"showButtonPreviousPage", false},
-                         {"remoteService", "service/write.php"},
-                         {"pages", pages}});
-    }
-    nlohmann::json root = {{"format", "HEMVIP/webMUSHRA-style test configs, one per test group (JSON is valid YAML)"},
-                           {"resultColumns", {"session_test_id", "trial_id", "rating_stimulus", "rating_score", "rating_time", "rating_comment"}},
-                           {"tests", tests}};
-    return root.dump(2) + "\n";
-}
-
 void writeTestPage(const std::string& stimDir, const Design& d) {
     ensureDirectory(stimDir);
-    const std::string html = testPageHtml(d), json = hemvipJson(d);
+    const std::string html = testPageHtml(d);
     writeFileAtomically(stimDir + "/index.html", [&](std::ostream& o) { o << html; });
-    writeFileAtomically(stimDir + "/hemvip.json", [&](std::ostream& o) { o << json; });
+    // Older versions wrote STIM/hemvip.json, which neither webMUSHRA nor HEMVIP could run; left
+    // beside the new outputs it would be mistaken for a config that works.
+    std::error_code ec;
+    std::filesystem::remove(stimDir + "/hemvip.json", ec);
 }
 
 }  // namespace headmotion::mushra

@@ -1,4 +1,6 @@
-// Text CSV (RFC 4180 quoting) for the manifest and the participants' ratings, with checks.
+// Text CSV (RFC 4180 quoting) for the manifest and the participants' ratings (our page's and
+// webMUSHRA's), with the checks every rating passes; HEMVIP's JSON export is in hemvip.cpp.
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -8,6 +10,7 @@
 #include "headmotion/table.h"
 #include "headmotion/error.h"
 #include "headmotion/mushra.h"
+#include "internal.h"
 
 namespace headmotion::mushra {
 namespace {
@@ -100,6 +103,10 @@ std::map<std::string, long> headerIndex(const Record& header) {
     return index;
 }
 
+}  // namespace
+
+namespace detail {
+
 bool parseNumber(const std::string& text, double& value) {
     const std::string t = trim(text);
     if (t.empty()) return false;
@@ -108,7 +115,30 @@ bool parseNumber(const std::string& text, double& value) {
     return end == t.c_str() + t.size() && std::isfinite(value);
 }
 
-}  // namespace
+double checkedScore(const std::string& text, const std::string& file, const std::string& place, const std::string& field) {
+    double score = 0;
+    if (!parseNumber(text, score)) failInput(file, place, field + " '" + text + "' is not a number");
+    if (score < 0 || score > 100) failInput(file, place, field + " " + trim(text) + " is outside 0-100");
+    return score;
+}
+
+void checkStimulus(Rating& x, const Manifest& manifest, const std::string& stimulusPlace, const std::string& trialPlace) {
+    if (x.stimulus == "reference") {
+        const auto ref = manifest.referenceOf.find(x.trialId);
+        if (ref == manifest.referenceOf.end())
+            failInput(x.file, trialPlace, "stimulus 'reference' (webMUSHRA's hidden reference) but trial '" + x.trialId + "' has none in " + manifest.path);
+        x.stimulus = ref->second;
+    }
+    const auto it = manifest.byId.find(x.stimulus);
+    if (it == manifest.byId.end()) failInput(x.file, stimulusPlace, "unknown stimulus '" + x.stimulus + "' (not in " + manifest.path + ")");
+    const ManifestEntry& e = manifest.entries[it->second];
+    if (e.trialId != x.trialId)
+        failInput(x.file, trialPlace, "trial_id '" + x.trialId + "' but stimulus " + x.stimulus + " belongs to trial '" + e.trialId + "'");
+}
+
+}  // namespace detail
+
+using detail::parseNumber;
 
 Manifest readManifest(const std::string& path) {
     const std::vector<Record> records = parseRecords(readTextFile(path, kMaxBytes, "ratings or manifest"), path);
@@ -139,18 +169,30 @@ Manifest readManifest(const std::string& path) {
         if (m.byId.count(e.id)) failInput(path, atLine(rec.line), "stimulus id '" + e.id + "' appears twice");
         m.byId[e.id] = m.entries.size();
         if (conditions.insert(e.condition).second) m.conditions.push_back(e.condition);
+        if (e.condition == "reference") m.referenceOf[e.trialId] = e.id;
         m.entries.push_back(std::move(e));
     }
     if (m.entries.empty()) failInput(path, "", "no stimuli");
     return m;
 }
 
+// A JSON text (after blanks and a BOM) is a HEMVIP export; CSV never starts with '[' or '{'.
+static bool looksLikeJson(const std::string& text) {
+    std::size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+    while (i < text.size() && std::isspace((unsigned char)text[i])) ++i;
+    return i < text.size() && (text[i] == '[' || text[i] == '{');
+}
+
 std::vector<Rating> parseRatings(const std::string& text, const std::string& name, const Manifest& manifest) {
+    if (looksLikeJson(text)) return parseHemvipExport(text, name, manifest);
     const std::vector<Record> records = parseRecords(text, name);
     if (records.empty()) failInput(name, "", "empty: no header row");
     const auto index = headerIndex(records[0]);
     for (const char* need : {"session_test_id", "trial_id", "rating_stimulus", "rating_score", "rating_time", "rating_comment"})
         if (!index.count(need)) failInput(name, atLine(records[0].line), std::string("missing column '") + need + "'");
+    // webMUSHRA's service/write.php adds session_uuid, one per participant's session, and puts
+    // the test's id in session_test_id; our page has no uuid and puts the participant there.
+    const char* participantColumn = index.count("session_uuid") ? "session_uuid" : "session_test_id";
     std::vector<Rating> out;
     for (std::size_t r = 1; r < records.size(); ++r) {
         const Record& rec = records[r];
@@ -162,21 +204,15 @@ std::vector<Rating> parseRatings(const std::string& text, const std::string& nam
         Rating x;
         x.file = name;
         x.line = rec.line;
-        x.participant = trim(get("session_test_id"));
+        x.participant = trim(get(participantColumn));
         x.trialId = trim(get("trial_id"));
         x.stimulus = trim(get("rating_stimulus"));
         x.comment = get("rating_comment");
-        if (x.participant.empty()) failInput(name, place("session_test_id"), "empty session_test_id (the participant)");
-        if (!parseNumber(get("rating_score"), x.score)) failInput(name, place("rating_score"), "rating_score '" + get("rating_score") + "' is not a number");
-        if (x.score < 0 || x.score > 100) failInput(name, place("rating_score"), "rating_score " + trim(get("rating_score")) + " is outside 0-100");
+        if (x.participant.empty()) failInput(name, place(participantColumn), std::string("empty ") + participantColumn + " (the participant)");
+        x.score = detail::checkedScore(get("rating_score"), name, place("rating_score"));
         const std::string time = trim(get("rating_time"));
         if (!time.empty() && (!parseNumber(time, x.timeMs) || x.timeMs < 0)) failInput(name, place("rating_time"), "rating_time '" + time + "' is not a duration");
-        const auto it = manifest.byId.find(x.stimulus);
-        if (it == manifest.byId.end())
-            failInput(name, place("rating_stimulus"), "unknown stimulus '" + x.stimulus + "' (not in " + manifest.path + ")");
-        const ManifestEntry& e = manifest.entries[it->second];
-        if (e.trialId != x.trialId)
-            failInput(name, place("trial_id"), "trial_id '" + x.trialId + "' but stimulus " + x.stimulus + " belongs to trial '" + e.trialId + "'");
+        detail::checkStimulus(x, manifest, place("rating_stimulus"), place("trial_id"));
         out.push_back(std::move(x));
     }
     if (out.empty()) failInput(name, "", "no ratings");
