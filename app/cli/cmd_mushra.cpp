@@ -1,7 +1,8 @@
 // headmotion mushra: the MUSHRA stimuli of a finished experiment (paper 3.4): test groups of
 // seeded test-set segments, each rendered headless with one head per video for the hidden
 // reference, every system and the anchor, all with the segment's own audio; names carry only
-// hidden ids (manifest.csv maps them), plus the participants' page (index.html, hemvip.json).
+// hidden ids (manifest.csv maps them, manifest.json holds the notes), plus the participants' page
+// (index.html) and, given the videos' URLs, HEMVIP's configs (hemvip/g<group>.json).
 // Each MP4 appears under its name only when complete (VideoWriter: temporary name, rename), so
 // a re-run renders only the missing ones. The frames are ClipRenderer's.
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include "headmotion/audio.h"
 #include "headmotion/error.h"
 #include "headmotion/mushra.h"
+#include "headmotion/systems.h"
 #include "headmotion/table.h"
 #include "osmesa_context.h"
 
@@ -59,6 +61,25 @@ MotionClip stimulusClip(const mushra::Stimulus& s, const mushra::Track& track) {
     return clip;
 }
 
+std::string joined(const std::vector<std::string>& list) {
+    std::string s;
+    for (const std::string& x : list) s += (s.empty() ? "" : ",") + x;
+    return s;
+}
+
+// HEMVIP plays every stimulus from a URL, so its configs are written only when the URLs are known.
+void reportHemvip(const std::string& out, const mushra::Design& design, const mushra::VideoUrls& urls, bool fromBase) {
+    if (urls.empty()) {
+        std::printf("%s: no HEMVIP configs (give --video-base-url or --video-urls once the videos are uploaded; docs/mushra.md)\n", out.c_str());
+        return;
+    }
+    mushra::writeHemvipConfigs(out, design, urls);
+    std::printf("%s/hemvip/g1.json .. g%d.json: HEMVIP configs, one per test group\n", out.c_str(), design.options.groups);
+    if (fromBase && urls.begin()->second.find("vimeo.com") == std::string::npos)
+        std::printf("note: HEMVIP's master branch plays stimuli through the Vimeo player; plain MP4 URLs need a HEMVIP with an HTML5 "
+                    "<video> player, or give the Vimeo URLs with --video-urls (docs/mushra.md)\n");
+}
+
 int runMushra(const Args& args) {
     // ---- options ----
     mushra::DesignOptions o;
@@ -75,7 +96,7 @@ int runMushra(const Args& args) {
     settings.progressEvery = 25;
     const int fps = settings.fps;
     o.frameStep = 1.0 / double(fps);
-    o.systems = splitList(args.get("systems", "ae,cccae,mfcc"));
+    if (args.has("systems")) o.systems = splitList(args.get("systems"));  // else the library's default
     for (const std::string& a : args.all("audio")) {
         const std::size_t eq = a.find('=');
         char* end = nullptr;
@@ -87,9 +108,15 @@ int runMushra(const Args& args) {
     const std::string out = args.get("out");
     const std::string experiment = args.get("experiment");
 
+    if (args.has("video-base-url") && args.has("video-urls"))
+        throw UsageError("headmotion mushra: give --video-base-url or --video-urls, not both");
+
     // ---- the design and every input, before any output ----
     const mushra::ExperimentInfo ex = mushra::readExperiment(experiment, o.audioOverride);
     const mushra::Design design = mushra::planDesign(ex, o);
+    const mushra::VideoUrls urls = args.has("video-base-url") ? mushra::videoUrlsFromBase(design, args.get("video-base-url"))
+                                   : args.has("video-urls")   ? mushra::readVideoUrls(args.get("video-urls"), design)
+                                                              : mushra::VideoUrls{};
     for (const std::string& w : design.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     std::map<std::string, mushra::Track> tracks;  // condition -> its motion
     tracks["reference"] = ex.testTruth;
@@ -120,6 +147,7 @@ int runMushra(const Args& args) {
     ensureDirectory(out + "/videos");
     mushra::writeManifest(out + "/manifest.csv", design);
     mushra::writeTestPage(out, design);
+    reportHemvip(out, design, urls, args.has("video-base-url"));
     // Leftovers of a killed run (VideoWriter's temporary names) go; finished videos stay.
     for (const auto& e : fs::directory_iterator(out + "/videos"))
         if (e.path().filename().string().find(".mp4.tmp-") != std::string::npos) fs::remove(e.path());
@@ -177,14 +205,18 @@ Command mushraCommand() {
                      {"min", "S", "shortest segment in seconds (default 8)"},
                      {"max", "S", "longest segment in seconds (default 12)"},
                      {"anchor", "shifted|other-take", "anchor motion: the same take's ground truth elsewhere (default), or another test take's"},
-                     {"systems", "LIST", "systems to show, comma separated (default ae,cccae,mfcc; mfcc_pf etc. for post-filtered)"},
+                     {"systems", "LIST",
+                      "systems to show, comma separated (default " + joined(mushra::DesignOptions{}.systems) +
+                          ", the paper's post-filtered systems; the raw regressions: " + systemIdList(false) + ")"},
                      {"seed", "S", "random seed (default 1); the same seed gives the same stimuli and ids"},
                      {"audio", "TAKE=FILE", "the audio of take TAKE when the experiment folder does not record it (repeatable)", true},
+                     {"video-base-url", "URL", "HEMVIP configs: the videos uploaded under their names to URL (URL/<id>.mp4)"},
+                     {"video-urls", "MAP.csv", "HEMVIP configs: each video's URL from a CSV with the columns id,url (e.g. Vimeo links)"},
                  },
                  videoOptions("960x720"), headOptions(),
                  std::vector<OptionSpec>{
                      {"lod", "RATIO", "triangle ratio of a simplified head (default 1: every triangle)"},
-                     {"out", "STIM", "output folder: videos/, manifest.csv, index.html, hemvip.json"},
+                     {"out", "STIM", "output folder: videos/, manifest.csv, manifest.json, index.html, hemvip/g<N>.json"},
                  })},
             runMushra};
 }

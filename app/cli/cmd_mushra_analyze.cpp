@@ -1,4 +1,5 @@
-// headmotion mushra-analyze: participants' ratings (webMUSHRA CSV) + the stimulus manifest ->
+// headmotion mushra-analyze: participants' ratings (our page's CSV, webMUSHRA's mushra.csv or
+// HEMVIP's JSON export, told apart by content) + the stimulus manifest ->
 // post-screening, summaries, pairwise Wilcoxon tests with Holm's correction, the boxplot and
 // report.md. Everything is read and checked before anything is written.
 #include <cstdio>
@@ -12,7 +13,7 @@ namespace {
 
 int runMushraAnalyze(const Args& args) {
     const std::vector<std::string> files = args.all("ratings");
-    if (files.empty()) throw UsageError("headmotion mushra-analyze: give at least one --ratings R.csv");
+    if (files.empty()) throw UsageError("headmotion mushra-analyze: give at least one --ratings FILE");
     const std::string out = args.get("out");
     const mushra::Manifest manifest = mushra::readManifest(args.get("manifest"));
     const std::vector<mushra::Rating> ratings = mushra::readRatings(files, manifest);
@@ -34,7 +35,8 @@ Command mushraAnalyzeCommand() {
     return {{"mushra-analyze",
              "MUSHRA ratings -> boxplot, medians/means with 95% intervals, Wilcoxon + Holm, post-screening, report.md",
              {
-                 {"ratings", "R.csv", "a ratings CSV from the test page (webMUSHRA columns); repeat for more", true},
+                 {"ratings", "FILE",
+                  "ratings: the test page's CSV, webMUSHRA's mushra.csv or HEMVIP's export (output.json); repeat for more", true},
                  {"manifest", "STIM/manifest.csv", "the manifest written by headmotion mushra"},
                  {"out", "DIR", "output folder (report.md, boxplot.png, summary.csv, wilcoxon.csv, screening.csv)"},
              }},
