@@ -1,6 +1,9 @@
-// MUSHRA: statistics against scipy, ratings validation, the design's determinism, the rendered
-// stimuli (ffprobe), and the test page in headless chromium (tests/mushra/page_test.mjs).
+// MUSHRA: statistics against scipy, ratings validation (our CSV, webMUSHRA's mushra.csv, HEMVIP's
+// export), the design's determinism and default systems, the plain manifest (pandas), HEMVIP's
+// configs against what its page code reads, the rendered stimuli (ffprobe), and the test page in
+// headless chromium (tests/mushra/page_test.mjs).
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +15,7 @@
 #include "headmotion/audio.h"
 #include "headmotion/error.h"
 #include "headmotion/mushra.h"
+#include "headmotion/systems.h"
 #include "headmotion/table.h"
 #include "test_support.h"
 
@@ -22,7 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // A tiny experiment-like folder: a 40 s take (tone bursts and pauses), ground truth for
-// train 0-20 s, valid 20-26 s, test 26-40 s, three systems' predictions.
+// train 0-20 s, valid 20-26 s, test 26-40 s, the six systems' predictions (raw and post-filtered).
 void makeExperiment(const std::string& dir) {
     fs::create_directories(dir + "/models");
     Signal s;
@@ -40,9 +44,11 @@ void makeExperiment(const std::string& dir) {
     spec.audio = {dir + "/take.wav"};
     spec.pieces = {{kTrain, 0, 0, 2000}, {kValid, 0, 2000, 600}, {kTest, 0, 2600, 1400}};
     spec.alpha = 0.5;
+    spec.systems = {{"mfcc", 3.3}, {"ae", 0.5}, {"cccae", 2.1}, {"mfcc_pf", 3.0}, {"ae_pf", 0.6}, {"cccae_pf", 1.9}};
     writeFakeExperiment(dir, spec);
     writeFile(dir + "/models/cccae.hmm", "cccae model bytes");
     writeFile(dir + "/models/regression_cccae.hmm", "regression bytes");
+    writeFile(dir + "/models/postfilter.hmm", "post-filter bytes");
 }
 
 bool haveScipy() { return run("/usr/bin/python3 -c 'import scipy.stats' 2>/dev/null").exitCode == 0; }
@@ -155,14 +161,17 @@ TEST(MushraDesign, SameSeedSameManifestAndThePapersDesign) {
     o.seed = 43;
     EXPECT_NE(mushra::manifestText(a), mushra::manifestText(mushra::planDesign(dir.file("exp"), o)));
 
-    // 6 segments of 8-12 s cannot fit apart in a 14 s test split: said, in the manifest too.
+    // 6 segments of 8-12 s cannot fit apart in a 14 s test split: said, in manifest.json.
     ASSERT_EQ(a.warnings.size(), 1u);
-    EXPECT_NE(mushra::manifestText(a).find("# warning: the test split holds 14.0 s"), std::string::npos);
+    const nlohmann::json notes = nlohmann::json::parse(mushra::manifestJson(a));
+    ASSERT_EQ(notes.at("warnings").size(), 1u);
+    EXPECT_EQ(notes["warnings"][0].get<std::string>().rfind("the test split holds 14.0 s", 0), 0u) << notes["warnings"][0];
+    EXPECT_EQ(mushra::manifestText(a).find('#'), std::string::npos) << "no comment lines in manifest.csv";
     mushra::DesignOptions one;
     one.groups = one.samples = 1;
     EXPECT_TRUE(mushra::planDesign(dir.file("exp"), one).warnings.empty());
     ASSERT_EQ(a.stimuli.size(), 3u * 2u * 5u);
-    EXPECT_EQ(a.conditions, (std::vector<std::string>{"reference", "ae", "cccae", "mfcc", "anchor"}));
+    EXPECT_EQ(a.conditions, (std::vector<std::string>{"reference", "mfcc_pf", "ae_pf", "cccae_pf", "anchor"}));
     std::set<std::string> ids;
     const std::regex idPattern("s[0-9a-f]{10}");
     for (const mushra::Stimulus& s : a.stimuli) {
@@ -182,9 +191,11 @@ TEST(MushraDesign, SameSeedSameManifestAndThePapersDesign) {
         } else {
             EXPECT_EQ(s.source.start, s.segment.start);
         }
-        if (s.condition == "cccae") {
+        if (s.condition == "cccae_pf") {
             EXPECT_EQ(s.alpha, 0.5);
-            EXPECT_EQ(s.modelHash, mushra::sha256("cccae model bytes") + " " + mushra::sha256("regression bytes"));
+            EXPECT_EQ(s.modelFiles, "models/cccae.hmm models/regression_cccae.hmm models/postfilter.hmm");
+            EXPECT_EQ(s.modelHash, mushra::sha256("cccae model bytes") + " " + mushra::sha256("regression bytes") + " " +
+                                       mushra::sha256("post-filter bytes"));
         }
     }
     // Every condition of a trial plays the same stretch of audio.
@@ -235,6 +246,285 @@ TEST(MushraDesign, AFolderWithoutItsRecordOfTakesIsAOneLineErrorNamingConfigJson
     makeExperiment(exp);
     EXPECT_EQ(mushra::readExperiment(exp, {{0, "/x/given.wav"}}).audio.at(0), "/x/given.wav");
     EXPECT_EQ(mushra::readExperiment(exp).audio.at(0), exp + "/take.wav");
+}
+
+TEST(MushraDesign, ThePostFilteredSystemsByDefaultTheRawOnRequest) {
+    // The paper's system ends with the post-filter (its section 2, module 3): the default.
+    const std::vector<std::string> defaults = mushra::DesignOptions{}.systems;
+    EXPECT_EQ(defaults, (std::vector<std::string>{"mfcc_pf", "ae_pf", "cccae_pf"}));
+    for (const std::string& id : defaults) {
+        ASSERT_NE(findSystem(id), nullptr) << id;
+        EXPECT_TRUE(findSystem(id)->postfiltered) << id;
+    }
+    TempDir dir;
+    makeExperiment(dir.file("exp"));
+    mushra::DesignOptions o;
+    o.groups = o.samples = 1;
+    o.systems = {"cccae", "mfcc"};
+    const mushra::Design raw = mushra::planDesign(dir.file("exp"), o);
+    EXPECT_EQ(raw.conditions, (std::vector<std::string>{"reference", "cccae", "mfcc", "anchor"}));
+    for (const mushra::Stimulus& s : raw.stimuli) {
+        if (s.condition == "cccae") {
+            EXPECT_EQ(s.modelFiles, "models/cccae.hmm models/regression_cccae.hmm") << "no post-filter";
+        }
+    }
+    o.systems = {"cccae_pf2"};
+    try {
+        mushra::planDesign(dir.file("exp"), o);
+        FAIL() << "an id outside the registry";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown system 'cccae_pf2'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(systemIdList()), std::string::npos) << e.what();
+    }
+    // The command line takes the library's default, and says so.
+    const CommandResult help = runCli("mushra --help");
+    if (help.exitCode != 0) GTEST_SKIP() << "headmotion was built without rendering";
+    EXPECT_NE((help.out + help.err).find("default mfcc_pf,ae_pf,cccae_pf"), std::string::npos) << help.out << help.err;
+}
+
+// ---- manifest ---------------------------------------------------------------------------------
+
+namespace {
+
+const std::vector<std::string> kManifestColumns = {"id",         "file",         "group",      "trial", "trial_id",    "condition",
+                                                   "label",      "take",         "start",      "end",   "source_take", "source_start",
+                                                   "source_end", "audio",        "motion_file", "alpha", "model_files", "model_sha256"};
+
+// 3 groups x 2 segments in a 14 s test split: 30 stimuli and a warning (forced overlaps).
+mushra::Design writtenManifest(const TempDir& dir) {
+    makeExperiment(dir.file("exp"));
+    mushra::DesignOptions o;
+    o.groups = 3;
+    o.samples = 2;
+    o.seed = 42;
+    const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
+    fs::create_directories(dir.file("stim"));
+    mushra::writeManifest(dir.file("stim/manifest.csv"), d);
+    return d;
+}
+
+}  // namespace
+
+TEST(MushraManifest, PandasReadsManifestCsvWithItsDefaults) {
+    if (run("/usr/bin/python3 -c 'import pandas' 2>/dev/null").exitCode != 0)
+        GTEST_SKIP() << "/usr/bin/python3 has no pandas (apt-get install python3-pandas)";
+    TempDir dir;
+    const mushra::Design d = writtenManifest(dir);
+    writeFile(dir.file("read.py"),
+              "import sys, pandas\n"
+              "m = pandas.read_csv(sys.argv[1])\n"
+              "print(len(m))\n"
+              "print('|'.join(m.columns))\n"
+              "print(m['group'].dtype, m['start'].dtype, m['end'].dtype)\n"
+              "for c, l in sorted(set(zip(m['condition'], m['label']))):\n"
+              "    print(c + '=' + l)\n");
+    const CommandResult r = run("/usr/bin/python3 " + shellQuote(dir.file("read.py")) + " " + shellQuote(dir.file("stim/manifest.csv")));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::istringstream in(r.out);
+    std::string rows, columns, types;
+    std::getline(in, rows);
+    std::getline(in, columns);
+    std::getline(in, types);
+    EXPECT_EQ(rows, std::to_string(d.stimuli.size()));
+    std::string expected;
+    for (const std::string& c : kManifestColumns) expected += (expected.empty() ? "" : "|") + c;
+    EXPECT_EQ(columns, expected);
+    EXPECT_EQ(types, "int64 float64 float64") << "numbers read as numbers: every row has the header's fields";
+    std::set<std::string> labels;
+    for (std::string l; std::getline(in, l);) labels.insert(l);
+    EXPECT_EQ(labels, (std::set<std::string>{"reference=hidden reference (ground truth)", "anchor=anchor (shifted)",
+                                             "mfcc_pf=" + systemLabel("mfcc_pf"), "ae_pf=" + systemLabel("ae_pf"),
+                                             "cccae_pf=" + systemLabel("cccae_pf")}));
+    EXPECT_EQ(systemLabel("cccae_pf"), "M_CCCAE + post-filter") << "the registry's paper name";
+}
+
+TEST(MushraManifest, NotesInManifestJsonAndOldManifestsWithCommentLinesStillRead) {
+    TempDir dir;
+    const mushra::Design d = writtenManifest(dir);
+    const nlohmann::json notes = nlohmann::json::parse(readFile(dir.file("stim/manifest.json")));
+    EXPECT_EQ(notes.at("experiment"), dir.file("exp"));
+    EXPECT_EQ(notes.at("seed"), 42);
+    EXPECT_EQ(notes.at("groups"), 3);
+    EXPECT_EQ(notes.at("samples"), 2);
+    EXPECT_EQ(notes.at("stimuli"), d.stimuli.size());
+    EXPECT_EQ(notes.at("anchor"), "shifted");
+    EXPECT_EQ(notes.at("segment_seconds").at("min"), 8.0);
+    EXPECT_EQ(notes.at("segment_seconds").at("max"), 12.0);
+    EXPECT_NE(notes.at("time_unit").get<std::string>().find("seconds"), std::string::npos);
+    EXPECT_EQ(notes.at("systems"), nlohmann::json(mushra::DesignOptions{}.systems));
+    ASSERT_EQ(notes.at("warnings").size(), 1u);
+    const nlohmann::json& labels = notes.at("conditions");
+    ASSERT_EQ(labels.size(), d.conditions.size());
+    for (const std::string& c : d.conditions) EXPECT_EQ(labels.at(c), mushra::manifestLabel(c, "shifted")) << c;
+    EXPECT_EQ(labels.at("anchor"), "anchor (shifted)");
+    EXPECT_EQ(mushra::manifestLabel("anchor", "other-take"), "anchor (other-take)");
+
+    const mushra::Manifest m = mushra::readManifest(dir.file("stim/manifest.csv"));
+    ASSERT_EQ(m.entries.size(), d.stimuli.size());
+    ASSERT_EQ(m.referenceOf.size(), 6u) << "one hidden reference per trial";
+    for (const auto& [trial, id] : m.referenceOf) {
+        EXPECT_EQ(m.entries[m.byId.at(id)].condition, "reference");
+        EXPECT_EQ(m.entries[m.byId.at(id)].trialId, trial);
+    }
+    // Manifests written before manifest.json carried the notes as '#' lines: still read.
+    writeFile(dir.file("old.csv"), "# headmotion mushra manifest: experiment x, seed 42\n# warning: some segments overlap\n" + mushra::manifestText(d));
+    const mushra::Manifest old = mushra::readManifest(dir.file("old.csv"));
+    ASSERT_EQ(old.entries.size(), m.entries.size());
+    EXPECT_EQ(old.conditions, m.conditions);
+    for (std::size_t i = 0; i < m.entries.size(); ++i) EXPECT_EQ(old.entries[i].id, m.entries[i].id);
+}
+
+// ---- HEMVIP configs ---------------------------------------------------------------------------
+
+namespace {
+
+// The pages in the order HEMVIP's startup.js (addPagesToPageManager) adds them: nested arrays
+// are walked, a leading "random" is dropped (it only shuffles the rest).
+void flattenPages(const nlohmann::json& pages, std::vector<nlohmann::json>& out) {
+    for (std::size_t i = 0; i < pages.size(); ++i) {
+        if (!pages[i].is_array()) {
+            out.push_back(pages[i]);
+            continue;
+        }
+        nlohmann::json inner = pages[i];
+        if (!inner.empty() && inner[0] == "random") inner.erase(inner.begin());
+        flattenPages(inner, out);
+    }
+}
+
+}  // namespace
+
+TEST(MushraHemvip, ConfigsHoldWhatHemvipsPageCodeReads) {
+    TempDir dir;
+    makeExperiment(dir.file("exp"));
+    mushra::DesignOptions o;
+    o.groups = 2;
+    o.samples = 2;
+    const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
+    mushra::writeHemvipConfigs(dir.file("stim"), d, mushra::videoUrlsFromBase(d, "https://example.org/study/videos/"));
+    std::map<std::string, const mushra::Stimulus*> byId;
+    for (const mushra::Stimulus& s : d.stimuli) byId[s.id] = &s;
+    const std::set<std::string> conditions(d.conditions.begin(), d.conditions.end());
+    std::set<std::string> seen;
+    for (int g = 1; g <= 2; ++g) {
+        const std::string path = dir.file("stim/hemvip/g" + std::to_string(g) + ".json");
+        ASSERT_TRUE(fs::exists(path)) << path;
+        const nlohmann::json c = nlohmann::json::parse(readFile(path));
+        // startup.js uses the file as the config itself: no wrapper around it.
+        ASSERT_TRUE(c.is_object());
+        EXPECT_FALSE(c.contains("tests"));
+        EXPECT_TRUE(c.at("testname").is_string());
+        EXPECT_EQ(c.at("remoteService"), "/save") << "DataSender.js posts the session there; main.py stores it";
+        EXPECT_EQ(c.at("stopOnErrors"), true);
+        EXPECT_EQ(c.at("showButtonPreviousPage"), false);
+        ASSERT_TRUE(c.at("pages").is_array());
+        ASSERT_TRUE(c["pages"].size() >= 2 && c["pages"][1].is_array() && c["pages"][1][0] == "random") << "trials shuffled per participant";
+        std::vector<nlohmann::json> pages;
+        flattenPages(c["pages"], pages);
+        // Any other type stops HEMVIP with "Type not specified."
+        for (const nlohmann::json& p : pages) {
+            ASSERT_TRUE(p.is_object() && p.contains("type") && p["type"].is_string()) << p;
+            EXPECT_TRUE((std::set<std::string>{"generic", "volume", "video", "finish"}).count(p["type"].get<std::string>())) << p["type"];
+            EXPECT_TRUE(p.at("name").is_string()) << "the page header";
+            EXPECT_TRUE(p.at("content").is_string());
+        }
+        EXPECT_EQ(pages.front()["type"], "generic");
+        // PageManager stores the trials' responses when it reaches the finish page: it comes last.
+        EXPECT_EQ(pages.back()["type"], "finish");
+        EXPECT_EQ(pages.back().at("writeResults"), true);
+        int videoPages = 0;
+        for (const nlohmann::json& p : pages) {
+            if (p["type"] != "video") continue;
+            ++videoPages;
+            EXPECT_TRUE(p.at("question").is_string());
+            const std::string trial = p.at("id").get<std::string>();  // becomes the trial's id in HEMVIP's results
+            const nlohmann::json& stimuli = p.at("stimuli");
+            ASSERT_TRUE(stimuli.is_array());
+            EXPECT_LE(stimuli.size(), 8u) << "VideoPage.checkNumConditions";
+            std::set<std::string> shown;
+            for (const nlohmann::json& pair : stimuli) {
+                ASSERT_TRUE(pair.is_array() && pair.size() == 2 && pair[0].is_string() && pair[1].is_string()) << pair;
+                const std::string id = pair[0].get<std::string>(), url = pair[1].get<std::string>();
+                EXPECT_NE(id, "at") << "\"at\" marks HEMVIP's attention checks";
+                ASSERT_TRUE(byId.count(id)) << id;
+                EXPECT_EQ(byId[id]->group, g);
+                EXPECT_EQ(byId[id]->trialId, trial);
+                EXPECT_EQ(url, "https://example.org/study/videos/" + id + ".mp4");
+                EXPECT_TRUE(seen.insert(id).second) << id << " in two pages";
+                shown.insert(byId[id]->condition);
+            }
+            EXPECT_EQ(shown, conditions) << trial << ": every condition once";
+        }
+        EXPECT_EQ(videoPages, 2);
+        // Names carry hidden ids only.
+        const std::string text = readFile(path);
+        for (const char* word : {"reference", "anchor", "cccae", "mfcc", "groundtruth"}) EXPECT_EQ(text.find(word), std::string::npos) << word;
+    }
+    EXPECT_EQ(seen.size(), d.stimuli.size()) << "every stimulus in its group's config";
+}
+
+TEST(MushraHemvip, AVideoUrlMapGivesEachVideoItsUrlAndABadMapIsAOneLineError) {
+    TempDir dir;
+    makeExperiment(dir.file("exp"));
+    mushra::DesignOptions o;
+    o.groups = o.samples = 1;
+    const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
+    ASSERT_EQ(d.stimuli.size(), 5u);
+    std::vector<std::string> rows;  // file lines 2..6
+    for (std::size_t k = 0; k < d.stimuli.size(); ++k) rows.push_back(d.stimuli[k].id + ",https://vimeo.com/" + std::to_string(900100 + k));
+    auto mapText = [&](const std::vector<std::string>& r, const std::string& header = "id,url") {
+        std::string t = header + "\n";
+        for (const std::string& l : r) t += l + "\n";
+        return t;
+    };
+    writeFile(dir.file("map.csv"), mapText(rows));
+    const mushra::VideoUrls urls = mushra::readVideoUrls(dir.file("map.csv"), d);
+    for (std::size_t k = 0; k < d.stimuli.size(); ++k) EXPECT_EQ(urls.at(d.stimuli[k].id), "https://vimeo.com/" + std::to_string(900100 + k));
+    const nlohmann::json config = nlohmann::json::parse(mushra::hemvipConfig(d, 1, urls));
+    std::vector<nlohmann::json> pages;
+    flattenPages(config["pages"], pages);
+    for (const nlohmann::json& pair : pages[1].at("stimuli")) EXPECT_EQ(pair[1], urls.at(pair[0].get<std::string>()));
+
+    const std::string bad = dir.file("bad.csv");
+    auto expectBad = [&](const std::string& text, const std::string& place, const std::string& what) {
+        writeFile(bad, text);
+        const std::string e = inputErrorOf([&] { mushra::readVideoUrls(bad, d); });
+        EXPECT_NE(e.find(bad + ":" + place), std::string::npos) << e;
+        EXPECT_NE(e.find(what), std::string::npos) << e;
+        EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    };
+    std::vector<std::string> r = rows;
+    r.pop_back();
+    expectBad(mapText(r), " no row for stimulus " + d.stimuli.back().id, d.stimuli.back().file);
+    r = rows;
+    r[1] = "s0000000000,https://vimeo.com/1";
+    expectBad(mapText(r), "line 3, field 1", "id 's0000000000' is not a stimulus of this design");
+    r = rows;
+    r[2] = d.stimuli[0].id + ",https://vimeo.com/2";
+    expectBad(mapText(r), "line 4, field 1", "given twice (first on line 2)");
+    r = rows;
+    r[0] = d.stimuli[0].id + ",ftp://host/x.mp4";
+    expectBad(mapText(r), "line 2, field 2", "is not an http:// or https:// URL");
+    expectBad("# uploaded 2026-12-15\n" + mapText(rows, "id,link"), "line 2", "missing column 'url'");
+    r = rows;
+    r[3] += ",extra";
+    expectBad(mapText(r), "line 5", "fields");
+
+    // Through the command line: exit 2 and nothing written, before anything is rendered.
+    if (runCli("mushra --help").exitCode != 0) GTEST_SKIP() << "headmotion was built without rendering";
+    r = rows;
+    r[1] = "s0000000000,https://vimeo.com/1";
+    writeFile(bad, mapText(r));
+    const std::string stim = dir.file("stim");
+    const std::string base = "mushra --experiment " + shellQuote(dir.file("exp")) + " --groups 1 --samples 1 --out " + shellQuote(stim);
+    const CommandResult cli = runCli(base + " --video-urls " + shellQuote(bad));
+    EXPECT_EQ(cli.exitCode, 2) << cli.err;
+    EXPECT_NE(cli.err.find(bad + ":line 3, field 1"), std::string::npos) << cli.err;
+    EXPECT_EQ(std::count(cli.err.begin(), cli.err.end(), '\n'), 1) << cli.err;
+    EXPECT_FALSE(fs::exists(stim)) << "nothing may be written";
+    EXPECT_EQ(runCli(base + " --video-urls " + shellQuote(dir.file("map.csv")) + " --video-base-url https://x.org").exitCode, 1);
+    EXPECT_EQ(runCli(base + " --video-base-url ftp://x.org/videos").exitCode, 1);
+    EXPECT_FALSE(fs::exists(stim));
 }
 
 // ---- ratings validation ---------------------------------------------------------------------
@@ -322,6 +612,160 @@ TEST_F(MushraRatings, PostScreeningExcludesWhoRatesTheReferenceBelow90) {
     EXPECT_EQ(std::count(wilcoxon.begin(), wilcoxon.end(), '\n'), 1 + 10) << "header + C(5, 2) pairs";
 }
 
+// ---- the ratings of webMUSHRA and HEMVIP ------------------------------------------------------
+
+namespace {
+
+struct GivenRating {
+    std::string participant;
+    const mushra::Stimulus* stimulus;
+    int score;
+};
+
+// Three participants (uuids, as webMUSHRA and Prolific give them); the third rates the hidden
+// reference 70 in both trials, so post-screening drops them.
+std::vector<GivenRating> givenRatings(const mushra::Design& d) {
+    const std::vector<std::string> people = {"3f1c2a9e-0d4b-4c61-9a57-1e0f4b2c7d11", "7b20d4c1-5e2f-4a8b-b3c9-6d7e8f901a22",
+                                             "c9e5f003-1a2b-4c3d-8e9f-0a1b2c3d4e33"};
+    std::vector<GivenRating> out;
+    for (std::size_t p = 0; p < people.size(); ++p)
+        for (std::size_t k = 0; k < d.stimuli.size(); ++k) {
+            const mushra::Stimulus& s = d.stimuli[k];
+            const int score = s.condition == "reference" ? (p == 2 ? 70 : 95) : s.condition == "anchor" ? int(10 + 5 * p) : int(30 + (k * 13 + p * 7) % 50);
+            out.push_back({people[p], &s, score});
+        }
+    return out;
+}
+
+std::string ourCsv(const std::vector<GivenRating>& given) {
+    std::string csv = "session_test_id,trial_id,rating_stimulus,rating_score,rating_time,rating_comment\n";
+    for (const GivenRating& g : given)
+        csv += g.participant + "," + g.stimulus->trialId + "," + g.stimulus->id + "," + std::to_string(g.score) + ",1200,\n";
+    return csv;
+}
+
+// As webMUSHRA's service/write.php appends them to results/<testId>/mushra.csv: the test id in
+// session_test_id, the questionnaire's answers, session_uuid, and the hidden reference's
+// stimulus named "reference".
+std::string webMushraCsv(const std::vector<GivenRating>& given) {
+    std::string csv = "session_test_id,age,gender,session_uuid,trial_id,rating_stimulus,rating_score,rating_time,rating_comment\n";
+    for (const GivenRating& g : given)
+        csv += "headmotion_mushra,34,female," + g.participant + "," + g.stimulus->trialId + "," +
+               (g.stimulus->condition == "reference" ? std::string("reference") : g.stimulus->id) + "," + std::to_string(g.score) + ",1200,\n";
+    return csv;
+}
+
+// As HEMVIP's tools/export_data.py writes them (json.dump(indent=4) of the sessions its /save
+// stored): the slider values as strings ("73"), except for the second participant's, given as
+// numbers, so both forms are read.
+std::string hemvipExport(const std::vector<GivenRating>& given) {
+    nlohmann::json sessions = nlohmann::json::array();
+    std::map<std::string, std::size_t> sessionOf;
+    std::map<std::pair<std::string, std::string>, std::size_t> trialOf;
+    for (const GivenRating& g : given) {
+        if (!sessionOf.count(g.participant)) {
+            sessionOf[g.participant] = sessions.size();
+            sessions.push_back({{"_id", "65a1f0c2e4b0" + std::to_string(sessions.size())},
+                                {"testId", "headmotion"},
+                                {"userId", g.participant},
+                                {"config", "/configs/headmotion/" + g.participant},
+                                {"navigator", "Mozilla/5.0 (X11 - Linux x86_64)"},
+                                {"participant", {{"name", nlohmann::json::array()}, {"response", nlohmann::json::array()}}},
+                                {"trials", nlohmann::json::array()}});
+        }
+        nlohmann::json& session = sessions[sessionOf[g.participant]];
+        const auto key = std::make_pair(g.participant, g.stimulus->trialId);
+        if (!trialOf.count(key)) {
+            trialOf[key] = session["trials"].size();
+            session["trials"].push_back({{"id", g.stimulus->trialId},
+                                         {"type", "video"},
+                                         {"interaction", {{"0", {"play_video", "video_0", 1734280000.5, 0.0}}}},
+                                         {"responses", nlohmann::json::array()}});
+        }
+        const bool numeric = sessionOf[g.participant] == 1;
+        session["trials"][trialOf[key]]["responses"].push_back({{"stimulus", g.stimulus->id},
+                                                                {"score", numeric ? nlohmann::json(g.score) : nlohmann::json(std::to_string(g.score))},
+                                                                {"comment", nullptr},
+                                                                {"time", 1200}});
+    }
+    return sessions.dump(4) + "\n";
+}
+
+long lineOfText(const std::string& text, const std::string& what) {
+    const std::size_t at = text.find(what);
+    return at == std::string::npos ? -1 : 1 + long(std::count(text.begin(), text.begin() + long(at), '\n'));
+}
+
+}  // namespace
+
+TEST_F(MushraRatings, WebMushraCsvAndHemvipExportGiveTheSameAnalysisAsOurCsv) {
+    const std::vector<GivenRating> given = givenRatings(design);
+    writeFile(dir.file("ours.csv"), ourCsv(given));
+    writeFile(dir.file("mushra.csv"), webMushraCsv(given));
+    writeFile(dir.file("output.json"), hemvipExport(given));
+    std::map<std::string, std::string> outputs[3];
+    const char* files[3] = {"ours.csv", "mushra.csv", "output.json"};
+    for (int f = 0; f < 3; ++f) {
+        const std::string out = dir.file(std::string("out") + std::to_string(f));
+        const CommandResult r = runCli("mushra-analyze --manifest " + shellQuote(dir.file("manifest.csv")) + " --out " + shellQuote(out) +
+                                       " --ratings " + shellQuote(dir.file(files[f])));
+        ASSERT_EQ(r.exitCode, 0) << files[f] << ": " << r.err;
+        EXPECT_NE(r.out.find("30 rating(s) from 3 participant(s)"), std::string::npos) << files[f] << ": " << r.out;
+        for (const char* csv : {"summary.csv", "wilcoxon.csv", "screening.csv"}) outputs[f][csv] = readFile(out + "/" + csv);
+    }
+    EXPECT_NE(outputs[0]["screening.csv"].find("c9e5f003-1a2b-4c3d-8e9f-0a1b2c3d4e33,2,2,1"), std::string::npos) << outputs[0]["screening.csv"];
+    EXPECT_NE(outputs[0]["summary.csv"].find("reference,4,95,"), std::string::npos) << "the kept two participants' references"
+                                                                                    << outputs[0]["summary.csv"];
+    for (int f = 1; f < 3; ++f)
+        for (const auto& [name, text] : outputs[0]) EXPECT_EQ(outputs[f][name], text) << files[f] << " " << name;
+}
+
+TEST_F(MushraRatings, ABadHemvipExportIsOneLineNamingTheLineAndWritesNothing) {
+    std::vector<GivenRating> one;
+    for (const GivenRating& g : givenRatings(design))
+        if (one.empty() || g.participant == one.front().participant) one.push_back(g);
+    const std::string good = hemvipExport(one);
+    auto replaced = [&](const std::string& from, const std::string& to, std::size_t nth = 0) {
+        std::string t = good;
+        std::size_t at = t.find(from);
+        for (std::size_t k = 0; k < nth && at != std::string::npos; ++k) at = t.find(from, at + 1);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) t.replace(at, from.size(), to);
+        return t;
+    };
+    auto line = [](const std::string& text, const std::string& what) { return "line " + std::to_string(lineOfText(text, what)) + ":"; };
+    const std::string score3 = "\"score\": \"" + std::to_string(one[2].score) + "\"";
+    std::string t = replaced(score3, "\"score\": \"abc\"");
+    expectRejected(t, line(t, "\"abc\""), "score 'abc' is not a number");
+    t = replaced(score3, "\"score\": \"150\"");
+    expectRejected(t, line(t, "\"150\""), "score 150 is outside 0-100");
+    t = replaced(score3, "\"score\": true");
+    expectRejected(t, line(t, "true"), "score 'true' is not a number");
+    // A number at the end of its line: the parser has read the newline after it by then.
+    t = replaced("\"time\": 1200", "\"time\": -5", 3);
+    expectRejected(t, line(t, "\"time\": -5"), "time '-5' is not a duration");
+    t = replaced("\"stimulus\": \"" + one[1].stimulus->id + "\"", "\"stimulus\": \"s0000000000\"");
+    expectRejected(t, line(t, "s0000000000"), "unknown stimulus 's0000000000'");
+    const mushra::Stimulus& other = design.stimuli.back();  // of the second trial
+    ASSERT_NE(other.trialId, one[0].stimulus->trialId);
+    t = replaced("\"stimulus\": \"" + one[1].stimulus->id + "\"", "\"stimulus\": \"" + other.id + "\"");
+    expectRejected(t, line(t, "\"id\": \"" + one[0].stimulus->trialId + "\""), "belongs to trial '" + other.trialId + "'");
+    t = replaced("\"userId\"", "\"user\"");
+    expectRejected(t, "line 2:", "without a userId");
+    expectRejected(good.substr(0, good.size() / 2), "line ", "not valid JSON");
+    expectRejected("{\"trials\": 3, \"userId\": \"p\"}", "line 1:", "no \"trials\" array");
+
+    // The same rating in two files: the second file and line are named, and the first place.
+    writeFile(dir.file("ours.csv"), ourCsv(one));
+    writeFile(dir.file("output.json"), good);
+    const CommandResult r = analyze({dir.file("ours.csv"), dir.file("output.json")});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find(dir.file("output.json") + ":line " + std::to_string(lineOfText(good, "\"comment\"") - 1) + ": duplicate"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(dir.file("ours.csv") + " line 2"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("out")));
+}
+
 // ---- rendered stimuli -------------------------------------------------------------------------
 
 TEST(MushraStimuli, DurationsStreamsAndIdenticalAudio) {
@@ -353,7 +797,10 @@ TEST(MushraStimuli, DurationsStreamsAndIdenticalAudio) {
     }
     EXPECT_EQ(audioHashes.size(), 1u) << "every condition of a segment must have the same decoded audio";
     EXPECT_TRUE(fs::exists(dir.file("stim/index.html")));
-    EXPECT_TRUE(fs::exists(dir.file("stim/hemvip.json")));
+    EXPECT_TRUE(fs::exists(dir.file("stim/manifest.json")));
+    EXPECT_FALSE(fs::exists(dir.file("stim/hemvip.json"))) << "the old config that ran nowhere is gone";
+    EXPECT_FALSE(fs::exists(dir.file("stim/hemvip"))) << "no HEMVIP configs without the videos' URLs";
+    EXPECT_NE(r.out.find("no HEMVIP configs"), std::string::npos) << r.out;
 
     // A re-run renders only what is missing.
     const std::string first = dir.file("stim/" + m.entries[0].file);

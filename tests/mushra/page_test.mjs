@@ -2,7 +2,9 @@
 // browser): a tiny experiment-like folder -> `headmotion mushra` -> STIM/index.html from
 // file:// -> a video plays, the move-on rule blocks an unplayed/unrated page, sliders are set,
 // the CSV downloads with webMUSHRA's columns -> `headmotion mushra-analyze` accepts it. The page
-// is also loaded behind `python3 -m http.server` and a video's metadata loads there.
+// is also loaded behind `python3 -m http.server` and a video's metadata loads there; a re-run with
+// --video-base-url pointing at that server writes HEMVIP configs whose every URL serves its MP4.
+// manifest.csv is a plain CSV (no '#' lines; a label column), its notes in manifest.json.
 //
 //   node tests/mushra/page_test.mjs --cli build/headmotion [--keep DIR]
 // Exit 0: passed; 77: skipped (chromium or node_modules missing); 1: failed.
@@ -81,6 +83,10 @@ track(path.join(exp, "groundtruth_test.csv"), 26, 40, 1.3);
 track(path.join(exp, "predictions/ae_test.csv"), 26, 40, 0.5);
 track(path.join(exp, "predictions/cccae_test.csv"), 26, 40, 2.1);
 track(path.join(exp, "predictions/mfcc_test.csv"), 26, 40, 3.3);
+// The post-filtered systems, which `mushra` shows by default.
+track(path.join(exp, "predictions/ae_pf_test.csv"), 26, 40, 0.6);
+track(path.join(exp, "predictions/cccae_pf_test.csv"), 26, 40, 1.9);
+track(path.join(exp, "predictions/mfcc_pf_test.csv"), 26, 40, 3.0);
 // The experiment's record of its take and pieces (experiment_dir.h), at 100 Hz frames.
 const piece = (split, from, to) => ({ split, take: 0, start_frame: Math.round(from * 100), frames: Math.round((to - from) * 100) });
 fs.writeFileSync(path.join(exp, "config.json"), JSON.stringify({ cccae: { alpha: 1 }, data: {
@@ -88,15 +94,25 @@ fs.writeFileSync(path.join(exp, "config.json"), JSON.stringify({ cccae: { alpha:
   pieces: [piece("train", 0, 20), piece("valid", 20, 26), piece("test", 26, 40)] } }));
 
 const stim = path.join(work, "stim");
-run(cli, ["mushra", "--experiment", exp, "--groups", "2", "--samples", "2", "--min", "2", "--max", "3", "--size", "160x120",
-  "--lod", "0.2", "--msaa", "0", "--seed", "5", "--out", stim]);
-const manifestLines = fs.readFileSync(path.join(stim, "manifest.csv"), "utf8").split("\n").filter((l) => l && !l.startsWith("#"));
+const mushraArgs = ["mushra", "--experiment", exp, "--groups", "2", "--samples", "2", "--min", "2", "--max", "3", "--size", "160x120",
+  "--lod", "0.2", "--msaa", "0", "--seed", "5", "--out", stim];
+const first = run(cli, mushraArgs);
+check(/no HEMVIP configs/.test(first.stdout) && !fs.existsSync(path.join(stim, "hemvip")), "no video URLs given: no HEMVIP configs, and it says so");
+check(!fs.existsSync(path.join(stim, "hemvip.json")), "no hemvip.json (it ran in neither webMUSHRA nor HEMVIP)");
+const manifestLines = fs.readFileSync(path.join(stim, "manifest.csv"), "utf8").split("\n").filter((l) => l);
+check(manifestLines.every((l) => !l.startsWith("#")), "manifest.csv has no comment lines");
 const header = manifestLines[0].split(",");
+check(header[0] === "id" && header.includes("label"), "manifest.csv starts with its header, which has a label column");
 const condition = {};
 for (const l of manifestLines.slice(1)) {
   const f = l.split(",");
   condition[f[header.indexOf("id")]] = f[header.indexOf("condition")];
 }
+const notes = JSON.parse(fs.readFileSync(path.join(stim, "manifest.json"), "utf8"));
+check(notes.seed === 5 && notes.groups === 2 && notes.conditions.cccae_pf === "M_CCCAE + post-filter" &&
+  notes.conditions.reference === "hidden reference (ground truth)", "manifest.json: the design's notes and the paper's labels");
+check(Object.values(condition).sort().join() === Array(4).fill(["ae_pf", "anchor", "cccae_pf", "mfcc_pf", "reference"]).flat().sort().join(),
+  "the post-filtered systems by default, with the hidden reference and the anchor");
 
 // ---- the page from file:// ----
 const browser = await chromium.launch({
@@ -185,6 +201,25 @@ try {
       return { duration: v.duration, group: state.group };
     });
     check(meta.group === 2 && meta.duration > 1.9, `behind http.server: group from the URL, a video loads (${meta.duration.toFixed(2)} s)`);
+
+    // HEMVIP's configs with the videos "uploaded" to this server: every URL serves its MP4.
+    const again = run(cli, [...mushraArgs, "--video-base-url", `http://127.0.0.1:${port}/videos`]);
+    check(/0 to render/.test(again.stdout), "a re-run with --video-base-url renders nothing");
+    const served = [];
+    for (const g of [1, 2]) {
+      const config = JSON.parse(fs.readFileSync(path.join(stim, "hemvip", `g${g}.json`), "utf8"));
+      for (const trial of config.pages[1].slice(1)) for (const [id, url] of trial.stimuli) served.push([id, url]);
+    }
+    check(served.length === Object.keys(condition).length && served.every(([id]) => id in condition),
+      `hemvip/g1.json and g2.json hold every stimulus once (${served.length})`);
+    let good = 0;
+    for (const [id, url] of served) {
+      const response = await fetch(url);
+      const bytes = Buffer.from(await response.arrayBuffer());
+      if (response.ok && /video\/mp4/.test(response.headers.get("content-type") || "") &&
+          bytes.equals(fs.readFileSync(path.join(stim, "videos", id + ".mp4")))) good++;
+    }
+    check(good === served.length, `every HEMVIP URL serves its stimulus's MP4 (${good}/${served.length})`);
   } finally {
     server.kill();
   }
