@@ -53,48 +53,64 @@ void analyseUpTo(SpeechAudio& speech, double until) {
     speech.analysis = resample(mixToMono(part), kAnalysisRate);
 }
 
-// --duration, capped at `longest`.
-double renderedDuration(const Args& args, double longest) {
-    if (!args.has("duration")) return longest;
-    const double d = args.number("duration", longest);
-    if (d <= 0) throw UsageError("headmotion render: --duration must be positive");
-    return std::min(longest, d);
-}
-
-SpeechAudio readRenderedSpeech(const Args& args, double& duration) {
-    SpeechAudio speech;
-    speech.path = args.get("audio");
-    speech.original = readAudio(speech.path);
-    duration = renderedDuration(args, speech.original.duration());
-    analyseUpTo(speech, duration);
-    return speech;
-}
-
-// NAME=FILE.csv, covering the whole rendered time (up to one video frame short at either end).
-MotionClip readHeadMotion(const std::string& arg, double duration, int fps) {
+// NAME=FILE.csv.
+MotionClip readHeadMotion(const std::string& arg) {
     const std::size_t eq = arg.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
         throw UsageError("headmotion render: --motion needs NAME=FILE.csv, got '" + arg + "'");
-    MotionClip clip = readMotionClip(arg.substr(0, eq), arg.substr(eq + 1));
-    char buf[160];
-    if (clip.end() + 1.0 / double(fps) < duration - 1e-9) {
-        std::snprintf(buf, sizeof buf, "motion ends at %.3f s, shorter than the audio (%.3f s)", clip.end(), duration);
-        failInput(clip.path, "", buf);
-    }
-    if (clip.times.front() > 1.0 / double(fps) + 1e-9) {
-        std::snprintf(buf, sizeof buf, "motion starts at %.3f s, after the audio starts (0 s)", clip.times.front());
-        failInput(clip.path, atFrame(0), buf);
-    }
-    return clip;
+    return readMotionClip(arg.substr(0, eq), arg.substr(eq + 1));
 }
 
-// --experiment DIR [--split S] [--take K] [--systems a,b] [--start S] [--duration D]: the heads
-// of one take of a split, read through the experiment folder model, with that take's own audio,
-// over the split's stretch of it (times in the take, so no trimming of audio or CSVs is needed).
+std::string seconds3(double t) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f s", t);
+    return buf;
+}
+
+// The stretch rendered, in the motions' time (a take's seconds, as the CSVs hold it): --start
+// and --end (or --duration, capped where the motions end), by default what every head's motion
+// and the audio cover. A bound that a motion or the audio does not reach by more than one video
+// frame is an InputError naming that file.
+struct Stretch {
+    double t0 = 0, t1 = 0;
+};
+
+Stretch renderedStretch(const Args& args, const std::vector<MotionClip>& heads, const SpeechAudio& audio, int fps) {
+    const double slack = 1.0 / double(fps) + 1e-9;
+    double lo = 0, hi = audio.original.duration();  // what every head and the audio cover
+    std::string loFile, hiFile = audio.path, hiWhat = "audio";
+    for (const MotionClip& h : heads) {
+        if (h.times.front() > lo) lo = h.times.front(), loFile = h.path;
+        if (h.end() < hi) hi = h.end(), hiFile = h.path, hiWhat = "motion";
+    }
+    if (args.has("end") && args.has("duration")) throw UsageError("headmotion render: give --end or --duration, not both");
+    Stretch s{args.has("start") ? args.number("start", 0.0) : lo, hi};
+    if (args.has("end")) s.t1 = args.number("end", 0.0);
+    if (args.has("duration")) {
+        const double d = args.number("duration", 0.0);
+        if (!(d > 0)) throw UsageError("headmotion render: --duration must be positive");
+        s.t1 = std::min(hi, s.t0 + d);
+    }
+    if (!std::isfinite(s.t0) || !std::isfinite(s.t1)) throw UsageError("headmotion render: --start and --end must be numbers");
+    if (args.has("start") && args.has("end") && !(s.t0 < s.t1))
+        throw InputError("headmotion render: --start " + seconds3(s.t0) + " is not before --end " + seconds3(s.t1));
+    if (s.t0 < lo - slack) {
+        if (loFile.empty()) throw InputError("headmotion render: --start " + seconds3(s.t0) + " is before the audio starts (0 s)");
+        failInput(loFile, "", "motion starts at " + seconds3(lo) + ", after --start " + seconds3(s.t0));
+    }
+    if (s.t1 > hi + slack) failInput(hiFile, "", hiWhat + " ends at " + seconds3(hi) + ", before --end " + seconds3(s.t1));
+    if (!(s.t0 < s.t1))
+        failInput(hiFile, "", hiWhat + " ends at " + seconds3(hi) + ", not after the start " + seconds3(s.t0) +
+                                  (loFile.empty() ? "" : " (" + loFile + " starts at " + seconds3(lo) + ")"));
+    return s;
+}
+
+// --experiment DIR [--split S] [--take K] [--systems a,b]: the heads of one take of a split,
+// read through the experiment folder model, with that take's own audio (the tracks hold the
+// take's times, so no trimming of audio or CSVs is needed).
 struct ExperimentClip {
     SpeechAudio speech;
     std::vector<MotionClip> heads;
-    double t0 = 0, t1 = 0;
 };
 
 ExperimentClip readExperimentClip(const Args& args) {
@@ -103,8 +119,11 @@ ExperimentClip readExperimentClip(const Args& args) {
     if (!f.hasSplit(split)) failInput(f.paths.truth(split), "", std::string("the experiment has no ") + splitName(split) + " split");
     const std::vector<int> takes = f.takesIn(split);
     const int take = int(args.integer("take", takes.front()));
-    if (std::find(takes.begin(), takes.end(), take) == takes.end())
-        throw UsageError("headmotion render: --take " + std::to_string(take) + " is not in the " + splitName(split) + " split");
+    if (std::find(takes.begin(), takes.end(), take) == takes.end()) {
+        std::string list;
+        for (int k : takes) list += (list.empty() ? "" : ", ") + std::to_string(k);
+        failInput(f.paths.config(), "", "take " + std::to_string(take) + " is not in the " + splitName(split) + " split (takes " + list + ")");
+    }
     std::vector<std::string> systems;
     for (std::string rest = args.get("systems", ""), item; !rest.empty();) {
         const std::size_t comma = rest.find(',');
@@ -126,13 +145,8 @@ ExperimentClip readExperimentClip(const Args& args) {
         for (Eigen::Index i = 0; i < m.rows(); ++i) clip.rotvecs.push_back(glm::vec3(glm::dvec3(m.rotvec(0, i), m.rotvec(1, i), m.rotvec(2, i))));
         c.heads.push_back(std::move(clip));
     }
-    const MotionClip& first = c.heads.front();
-    c.t0 = first.times.front() + args.number("start", 0.0);
-    c.t1 = c.t0 + renderedDuration(args, first.end() - c.t0);
-    if (!(c.t0 < c.t1)) throw UsageError("headmotion render: --start " + args.get("start") + " is past the end of the take's stretch");
     c.speech.path = args.get("audio", f.takes[std::size_t(take)].audio);
     c.speech.original = readAudio(c.speech.path);
-    analyseUpTo(c.speech, c.t1);
     return c;
 }
 
@@ -157,14 +171,15 @@ int runRender(const Args& args) {
         ExperimentClip e = readExperimentClip(args);
         speech = std::move(e.speech);
         clip.heads = std::move(e.heads);
-        clip.t0 = e.t0;
-        clip.t1 = e.t1;
     } else {
-        double duration = 0;
-        speech = readRenderedSpeech(args, duration);
-        clip.t1 = duration;
-        for (const std::string& m : motionArgs) clip.heads.push_back(readHeadMotion(m, duration, settings.fps));
+        speech.path = args.get("audio");
+        speech.original = readAudio(speech.path);
+        for (const std::string& m : motionArgs) clip.heads.push_back(readHeadMotion(m));
     }
+    const Stretch stretch = renderedStretch(args, clip.heads, speech, settings.fps);
+    clip.t0 = stretch.t0;
+    clip.t1 = stretch.t1;
+    analyseUpTo(speech, clip.t1);
     clip.audio = &speech.original;
     const std::string layout = args.get("layout", clip.heads.size() == 1 ? "single" : "grid");
     if (layout != "grid" && layout != "single") throw UsageError("headmotion render: --layout is grid or single");
@@ -226,7 +241,8 @@ Command renderCommand() {
                      {"split", "S", "with --experiment: train | valid | test (default test)"},
                      {"take", "K", "with --experiment: the take (default the split's first)"},
                      {"systems", "LIST", "with --experiment: groundtruth,mfcc,cccae_pf,... (default the ground truth and every system)"},
-                     {"start", "S", "with --experiment: seconds after the split's stretch of the take begins (default 0)"},
+                     {"start", "S", "first second rendered, in the motions' time (the take's seconds; default: where every motion and the audio begin)"},
+                     {"end", "E", "second the render ends, in the same time (default: where the first motion or the audio ends)"},
                      {"audio", "A.wav", "the take's audio: muxed into the video, and the jaw follows its energy"},
                      {"motion", "NAME=R.csv", "a system's head motion (time,rx,ry,rz at 100 Hz), labelled NAME; repeat for more heads", true},
                      {"layout", "grid|single", "heads side by side (default for several) or one head filling the frame"},
@@ -234,7 +250,7 @@ Command renderCommand() {
                  videoOptions("1280x720"),
                  std::vector<OptionSpec>{
                      {"gain", "G", "multiply every rotation angle by G (default 1)"},
-                     {"duration", "S", "render only S seconds"},
+                     {"duration", "D", "render D seconds from the start, or fewer where the motions end (instead of --end)"},
                      {"pivot", "X,Y,Z", "rotation centre for a mesh without a head node, in model units"},
                      {"lod", "auto|RATIO", "triangle ratio of the simplified mesh (auto: full for one head, fewer for a grid)"},
                      {"lod-mouth", "RATIO", "triangle ratio of the teeth and gums (default: as --lod; lower is faster, the open mouth coarser)"},

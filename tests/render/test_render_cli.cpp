@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "headmotion/audio.h"
+#include "headmotion/experiment_dir.h"
 #include "render_test_util.h"
 #include "video_writer.h"
 
@@ -190,7 +191,12 @@ TEST(RenderCli, BadInputsAreOneLineErrors) {
     expectBadInput(" --head " + shellQuote(extDir.file("quad.gltf")) + base, extDir.file("quad.gltf"), "KHR_draco_mesh_compression");
 
     const std::string shortMotion = writeMotion(dir, "short.csv", 0.5);
-    expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(shortMotion) + out, shortMotion, "shorter than the audio");
+    const std::string shortArgs = fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(shortMotion) + out;
+    expectBadInput(shortArgs + " --end 0.9", shortMotion, "motion ends at 0.510 s, before --end 0.900 s");
+    expectBadInput(shortArgs + " --start 0.2 --end 0.1", "--start 0.200 s", "is not before --end 0.100 s");
+    expectBadInput(shortArgs + " --start -1", "--start -1.000 s", "before the audio starts");
+    expectBadInput(shortArgs + " --start 0.8", shortMotion, "not after the start 0.800 s");
+    expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) + out + " --end 1.5", wav, "audio ends at 1.000 s, before --end 1.500 s");
 
     const std::string nanMotion = writeMotion(dir, "nan.csv", 1.0, -1, true);
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "NaN");
@@ -198,6 +204,65 @@ TEST(RenderCli, BadInputsAreOneLineErrors) {
 
     EXPECT_FALSE(fileExists(dir.file("v.mp4"))) << "no output after an error";
     for (auto& e : std::filesystem::directory_iterator(dir.path())) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// A stretch of a take, given in the take's seconds: from an experiment folder (whose test split
+// starts 14 s into the take) and from CSVs holding that stretch only. The MP4 lasts E - S and its
+// sound is the take's audio from S (the cross-correlation peaks at lag 0).
+TEST(RenderCli, AStretchOfATakeHasItsLengthAndTheTakesAudioFromItsStart) {
+    TempDir dir;
+    Signal noise;  // seeded white noise: a sharp correlation peak
+    noise.rate = 16000;
+    noise.channels = 1;
+    uint64_t x = 7;
+    for (int i = 0; i < 20 * 16000; ++i) {
+        x = x * 6364136223846793005ull + 1442695040888963407ull;
+        noise.samples.push_back(0.3f * (float(x >> 40) / float(1 << 24) * 2.0f - 1.0f));
+    }
+    const std::string wav = dir.file("take.wav");
+    writeWav(wav, noise);
+    test::FakeExperiment spec;
+    spec.audio = {wav};
+    spec.pieces = {{kTrain, 0, 0, 1200}, {kValid, 0, 1200, 200}, {kTest, 0, 1400, 500}};
+    test::writeFakeExperiment(dir.file("exp"), spec);
+    const std::string video = " --size 64x64 --fps 25 --msaa 0 --out ";
+    const std::string exp = fallbackArgs() + " --experiment " + shellQuote(dir.file("exp"));
+
+    auto expectStretch = [&](const std::string& args, const std::string& mp4, double s, double e) {
+        const CommandResult r = runCli("render" + args + video + shellQuote(mp4));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_NEAR(probeNumber(mp4, "v:0", "duration"), e - s, 0.04 + 1e-6) << args;
+        const CommandResult pcm = run("ffmpeg -v error -i " + shellQuote(mp4) + " -f f32le -ac 1 -ar 16000 - | od -An -v -tf4");
+        std::istringstream in(pcm.out);
+        std::vector<double> heard;
+        for (double v; in >> v;) heard.push_back(v);
+        ASSERT_GT(heard.size(), std::size_t(8000)) << pcm.err;
+        // Cross-correlation over +-20 ms of lag, on 0.4 s from 0.1 s into the video.
+        const long first = long(std::lround(s * 16000)), from = 1600, n = 6400;
+        long best = 9999;
+        double bestValue = -1;
+        for (long lag = -320; lag <= 320; ++lag) {
+            double c = 0;
+            for (long i = from; i < from + n; ++i) c += heard[std::size_t(i)] * noise.samples[std::size_t(first + i + lag)];
+            if (c > bestValue) bestValue = c, best = lag;
+        }
+        EXPECT_EQ(best, 0) << args;
+    };
+    expectStretch(exp + " --split test --start 15 --end 17.5", dir.file("a.mp4"), 15, 17.5);
+    expectStretch(exp + " --split train --start 3.2 --duration 2", dir.file("b.mp4"), 3.2, 5.2);
+    // The test split's CSV (times 14-19 s of the take) with the whole take's audio: by default
+    // the stretch that both cover; --start and --end in the CSV's time.
+    const std::string csv = " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(dir.file("exp/groundtruth_test.csv"));
+    expectStretch(fallbackArgs() + csv + " --start 16 --end 18", dir.file("c.mp4"), 16, 18);
+    const CommandResult all = runCli("render" + fallbackArgs() + csv + video + shellQuote(dir.file("d.mp4")));
+    ASSERT_EQ(all.exitCode, 0) << all.err;
+    EXPECT_NEAR(probeNumber(dir.file("d.mp4"), "v:0", "duration"), 5.0, 0.04 + 1e-6);
+
+    // Bad stretches and takes: one line, exit 2, nothing written.
+    expectBadInput(exp + " --split test --start 13 --end 15" + video + shellQuote(dir.file("x.mp4")), "groundtruth_test.csv", "motion starts at 14.000 s, after --start 13.000 s");
+    expectBadInput(exp + " --split test --start 15 --end 21" + video + shellQuote(dir.file("x.mp4")), "groundtruth_test.csv", "motion ends at 19.000 s, before --end 21.000 s");
+    expectBadInput(exp + " --split test --take 3" + video + shellQuote(dir.file("x.mp4")), "config.json", "take 3 is not in the test split (takes 0)");
+    EXPECT_FALSE(fileExists(dir.file("x.mp4")));
 }
 
 TEST(RenderCli, UsageErrors) {
