@@ -11,7 +11,7 @@ packages=(
   sptk espeak-ng sox bc
   clang libclang-rt-14-dev
   nlohmann-json3-dev libstb-dev
-  python3-numpy python3-scipy
+  python3-numpy python3-scipy python3-pandas
   libtinygltf-dev libglm-dev libosmesa6-dev libmeshoptimizer-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
   libglfw3-dev libimgui-dev xvfb xauth
