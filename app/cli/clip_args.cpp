@@ -1,5 +1,7 @@
 #include "clip_args.h"
 
+#include <cstdio>
+
 #include "headmotion/error.h"
 
 namespace headmotion::cli {
@@ -9,6 +11,7 @@ std::vector<OptionSpec> headOptions() {
         {"head", "H.glb", "the head (.glb/.gltf); default: the ICT head from the assets, else the fallback head"},
         {"assets", "DIR", "asset folder searched first for the head (also $HEADMOTION_ASSETS)"},
         {"head-node", "NAME", "the node the rotation applies to (default: Head, else Neck)"},
+        {"jaw-morph", "NAME", "the morph target that opens the mouth (default: jawOpen, mouthOpen, viseme_aa or MouthOpen; none: no jaw)"},
     };
 }
 
@@ -23,7 +26,10 @@ std::vector<OptionSpec> videoOptions(const std::string& defaultSize) {
 
 render::HeadModel loadHead(const Args& args, render::LoadOptions load) {
     load.headNodeName = args.get("head-node", "");
-    return render::loadHeadModel(args.has("head") ? args.get("head") : render::defaultHeadPath(args.get("assets", "")), load);
+    load.jawMorph = args.get("jaw-morph", "");
+    render::HeadModel model = render::loadHeadModel(args.has("head") ? args.get("head") : render::defaultHeadPath(args.get("assets", "")), load);
+    std::fprintf(stderr, "%s\n", render::jawDescription(model).c_str());  // a head without a jaw is said, not hidden
+    return model;
 }
 
 render::ClipSettings videoSettings(const std::string& command, const Args& args, const std::string& defaultSize, long maxFps) {

@@ -21,7 +21,8 @@ std::vector<OptionSpec> joinOptions(std::vector<OptionSpec> first, const More&..
 }
 
 // The head of --head, else the default head along --assets (assetSearchPath), with the
-// rotation on --head-node; InputError from loadHeadModel.
+// rotation on --head-node and the jaw on --jaw-morph; InputError from loadHeadModel. Says on
+// stderr how the jaw moves (jawDescription).
 render::HeadModel loadHead(const Args& args, render::LoadOptions load = {});
 
 // --size (even sides, default `defaultSize`), --fps (1..maxFps, default 25), --msaa (0..16,

@@ -373,6 +373,45 @@ glm::vec3 posedVertex(const HeadModel& model, const PoseMatrices& m, const HeadP
     return glm::vec3(m.nodeGlobal[node] * glm::vec4(pos, 1.0f));
 }
 
+const char* const kJawMorphNames[4] = {"jawOpen", "mouthOpen", "viseme_aa", "MouthOpen"};
+
+namespace {
+
+// Sets each mesh's jawOpenTarget to its target of the wanted name: `wanted`, or the first name
+// of kJawMorphNames that any mesh has, so all meshes of a head open by the same target.
+void chooseJawMorph(HeadModel& model, const std::string& wanted) {
+    auto find = [&](const std::string& name) {
+        bool any = false;
+        for (Mesh& mesh : model.meshes)
+            for (std::size_t t = 0; t < mesh.targetNames.size() && t < mesh.defaultWeights.size(); ++t)
+                if (lower(mesh.targetNames[t]) == lower(name)) {
+                    mesh.jawOpenTarget = int(t);
+                    if (!any) model.jawMorph = mesh.targetNames[t];
+                    any = true;
+                }
+        return any;
+    };
+    if (!wanted.empty()) {
+        if (find(wanted)) return;
+        std::string names;
+        for (const Mesh& mesh : model.meshes)
+            for (const std::string& n : mesh.targetNames) names += (names.empty() ? "" : ", ") + n;
+        failInput(model.path, "", "no morph target named '" + wanted + "' (--jaw-morph); the targets are: " + (names.empty() ? "none" : names));
+    }
+    for (const char* name : kJawMorphNames)
+        if (find(name)) return;
+}
+
+}  // namespace
+
+std::string jawDescription(const HeadModel& model) {
+    if (!model.jawMorph.empty()) return "jaw: morph target '" + model.jawMorph + "'";
+    std::string names;
+    for (std::size_t i = 0; i < std::size(kJawMorphNames); ++i)
+        names += std::string(i == 0 ? "" : i + 1 == std::size(kJawMorphNames) ? " or " : ", ") + kJawMorphNames[i];
+    return "jaw: none (no morph target " + names + "; --jaw-morph NAME picks another): the mouth stays closed";
+}
+
 HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
     const std::string bytes = readWhole(path);
     if (bytes.empty()) failInput(path, "", "empty file");
@@ -514,10 +553,9 @@ HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
             for (std::size_t t = 0; t < names.ArrayLen(); ++t)
                 mesh.targetNames.push_back(names.Get(int(t)).IsString() ? names.Get(int(t)).Get<std::string>() : std::string());
         }
-        for (std::size_t t = 0; t < mesh.targetNames.size() && t < targets; ++t)
-            if (lower(mesh.targetNames[t]) == "jawopen") mesh.jawOpenTarget = int(t);
         model.meshes.push_back(std::move(mesh));
     }
+    chooseJawMorph(model, options.jawMorph);
     // A skinned node's primitives without joints would draw unskinned; give them joint 0 so
     // mixing is harmless (the spec requires skinned meshes to carry JOINTS_0 anyway).
 

@@ -47,7 +47,7 @@ struct Mesh {
     std::vector<Primitive> primitives;
     std::vector<std::string> targetNames;  // from extras.targetNames, may be empty
     std::vector<float> defaultWeights;     // one per target
-    int jawOpenTarget = -1;                // index of the target named jawOpen (case-insensitive)
+    int jawOpenTarget = -1;                // the target that opens the mouth (LoadOptions::jawMorph), -1: none
 };
 
 struct Image {
@@ -94,11 +94,22 @@ struct HeadModel {
     int headNode = -1;
     glm::vec3 pivot{0.0f};                // model space, rest pose
     Bounds bounds;                        // of every posed vertex at rest, model space
+    std::string jawMorph;                 // the jaw's morph target as named in the file; empty: no jaw
     std::size_t triangleCount() const;
 };
 
+// The morph target names that open a mouth, tried in this order (case-insensitive): ARKit's,
+// common viseme and character-creator names.
+extern const char* const kJawMorphNames[4];
+
+// One line on how the jaw moves, for a command's log: "jaw: morph target 'jawOpen'" or "jaw:
+// none (no morph target jawOpen, mouthOpen, viseme_aa or MouthOpen): the mouth stays closed".
+std::string jawDescription(const HeadModel& model);
+
 struct LoadOptions {
     std::string headNodeName;       // empty: the first node named Head, else Neck (case-insensitive)
+    std::string jawMorph;           // empty: the first of kJawMorphNames any mesh has; else this
+                                    // name (case-insensitive), an InputError when no mesh has it
     bool hasPivot = false;          // for a model without a head node: rotate about this point
     glm::vec3 pivot{0.0f};
 };

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "head_model.h"
@@ -375,4 +376,56 @@ TEST(RenderSpeed, MouthInteriorCanBeSimplifiedFurtherThanTheFace) {
         }
     }
     EXPECT_EQ(interior, 2) << "the ICT head's teeth and gums/tongue";
+}
+
+namespace {
+// The fallback head with its one morph target renamed: its GLB's JSON chunk rewritten (padded
+// with spaces to 4 bytes, as the format wants) and the binary chunk kept.
+std::string fallbackHeadWithMorphNamed(const TempDir& dir, const std::string& name) {
+    const std::string glb = readFile(fallbackHeadPath());
+    auto u32 = [&](std::size_t at) { uint32_t v; std::memcpy(&v, glb.data() + at, 4); return v; };
+    const uint32_t jsonLength = u32(12);
+    std::string json = glb.substr(20, jsonLength);
+    const std::size_t at = json.find("\"targetNames\":[\"jawOpen\"]");
+    EXPECT_NE(at, std::string::npos);
+    json.replace(at, 25, "\"targetNames\":[\"" + name + "\"]");
+    while (json.size() % 4) json += ' ';
+    const std::string rest = glb.substr(20 + jsonLength);
+    std::string out = glb.substr(0, 12);
+    auto put = [&](std::size_t at, uint32_t v) { std::memcpy(out.data() + at, &v, 4); };
+    const uint32_t lengths[2] = {uint32_t(json.size()), 0x4E4F534Au};  // chunk length, "JSON"
+    out += std::string(reinterpret_cast<const char*>(lengths), 8) + json + rest;
+    put(8, uint32_t(out.size()));
+    const std::string path = dir.file(name + ".glb");
+    writeFile(path, out);
+    return path;
+}
+}  // namespace
+
+// The jaw opens through a morph target found by name (jawOpen, mouthOpen, viseme_aa, MouthOpen,
+// any case) or the one --jaw-morph names; a head with none keeps its mouth closed and says so.
+TEST(HeadModel, TheJawIsAMorphTargetFoundByNameOrNone) {
+    TempDir dir;
+    const HeadModel mouth = loadHeadModel(fallbackHeadWithMorphNamed(dir, "MOUTHOPEN"));
+    EXPECT_EQ(mouth.meshes[0].jawOpenTarget, 0);
+    EXPECT_EQ(jawDescription(mouth), "jaw: morph target 'MOUTHOPEN'");
+    EXPECT_EQ(loadHeadModel(fallbackHeadWithMorphNamed(dir, "viseme_aa")).jawMorph, "viseme_aa");
+
+    const std::string smile = fallbackHeadWithMorphNamed(dir, "smile");
+    const HeadModel none = loadHeadModel(smile);
+    EXPECT_EQ(none.meshes[0].jawOpenTarget, -1);
+    EXPECT_EQ(none.jawMorph, "");
+    EXPECT_NE(jawDescription(none).find("jaw: none"), std::string::npos) << jawDescription(none);
+    // A jaw-less head is drawn as it is, whatever the pose's jawOpen: no geometry moves.
+    const PoseMatrices rest = computePose(none, glm::vec3(0.0f));
+    const Primitive& p = none.meshes[0].primitives[0];
+    for (uint32_t v = 0; v < p.positions.size(); v += 17)
+        ASSERT_EQ(posedVertex(none, rest, {{}, 0.0f}, 0, 0, v), posedVertex(none, rest, {{}, 1.0f}, 0, 0, v)) << v;
+
+    LoadOptions pick;
+    pick.jawMorph = "Smile";
+    EXPECT_EQ(loadHeadModel(smile, pick).meshes[0].jawOpenTarget, 0);
+    pick.jawMorph = "frown";
+    EXPECT_EQ(inputErrorOf([&] { loadHeadModel(smile, pick); }),
+              smile + ": no morph target named 'frown' (--jaw-morph); the targets are: smile");
 }

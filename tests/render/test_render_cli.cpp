@@ -198,6 +198,8 @@ TEST(RenderCli, BadInputsAreOneLineErrors) {
     expectBadInput(shortArgs + " --start 0.8", shortMotion, "not after the start 0.800 s");
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) + out + " --end 1.5", wav, "audio ends at 1.000 s, before --end 1.500 s");
 
+    expectBadInput(fallbackArgs() + " --jaw-morph frown" + base, fallbackHeadPath(), "no morph target named 'frown'");
+
     const std::string nanMotion = writeMotion(dir, "nan.csv", 1.0, -1, true);
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "NaN");
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "line 19, field 4");
@@ -256,6 +258,7 @@ TEST(RenderCli, AStretchOfATakeHasItsLengthAndTheTakesAudioFromItsStart) {
     expectStretch(fallbackArgs() + csv + " --start 16 --end 18", dir.file("c.mp4"), 16, 18);
     const CommandResult all = runCli("render" + fallbackArgs() + csv + video + shellQuote(dir.file("d.mp4")));
     ASSERT_EQ(all.exitCode, 0) << all.err;
+    EXPECT_NE(all.err.find("jaw: morph target 'jawOpen'\n"), std::string::npos) << all.err;
     EXPECT_NEAR(probeNumber(dir.file("d.mp4"), "v:0", "duration"), 5.0, 0.04 + 1e-6);
 
     // Bad stretches and takes: one line, exit 2, nothing written.
