@@ -138,12 +138,8 @@ ExperimentClip readExperimentClip(const Args& args) {
     ExperimentClip c;
     for (const std::string& s : systems) {
         const MotionCsv m = rowsOfTake(isGroundTruthName(s) ? f.truth(split) : f.prediction(s, split), take);
-        MotionClip clip;
-        clip.name = isGroundTruthName(s) ? "ground truth" : systemShortLabel(s);
-        clip.path = isGroundTruthName(s) ? f.paths.truth(split) : f.paths.prediction(s, split);
-        clip.times = m.time;
-        for (Eigen::Index i = 0; i < m.rows(); ++i) clip.rotvecs.push_back(glm::vec3(glm::dvec3(m.rotvec(0, i), m.rotvec(1, i), m.rotvec(2, i))));
-        c.heads.push_back(std::move(clip));
+        c.heads.push_back(motionClip(isGroundTruthName(s) ? "ground truth" : systemShortLabel(s),
+                                     isGroundTruthName(s) ? f.paths.truth(split) : f.paths.prediction(s, split), m));
     }
     c.speech.path = args.get("audio", f.takes[std::size_t(take)].audio);
     c.speech.original = readAudio(c.speech.path);

@@ -23,13 +23,11 @@ Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) {
     return m;
 }
 
-render::MotionClip clipOf(const std::string& id, const std::string& path, const MotionCsv& m) {
-    render::MotionClip clip;
-    clip.name = id;
-    clip.path = path;
-    clip.times = m.time;
-    for (Eigen::Index i = 0; i < m.rows(); ++i) clip.rotvecs.push_back(glm::vec3(glm::dvec3(m.rotvec(0, i), m.rotvec(1, i), m.rotvec(2, i))));
-    return clip;
+SystemTrack trackOf(const std::string& id, render::MotionClip clip) {
+    SystemTrack t;
+    t.id = id;
+    t.clip = std::move(clip);
+    return t;
 }
 
 void addTrack(Session& s, SystemTrack track) {
@@ -97,9 +95,9 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, int
     s.metrics = e.config.metrics;
     const MotionCsv truth = rowsOfTake(e.truth(split), take);
     s.speaking = truth.speaking;
-    addTrack(s, {"groundtruth", "", clipOf("groundtruth", e.paths.truth(split), truth)});
+    addTrack(s, trackOf("groundtruth", render::motionClip("groundtruth", e.paths.truth(split), truth)));
     for (const std::string& id : e.predictedSystems(split))
-        addTrack(s, {id, "", clipOf(id, e.paths.prediction(id, split), rowsOfTake(e.prediction(id, split), take))});
+        addTrack(s, trackOf(id, render::motionClip(id, e.paths.prediction(id, split), rowsOfTake(e.prediction(id, split), take))));
     std::error_code ec;
     const std::string recorded = e.takes[std::size_t(take)].audio;
     const std::string audio = fs::exists(recorded, ec) ? recorded : audioPath;

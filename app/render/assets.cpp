@@ -68,11 +68,16 @@ MotionClip readMotionClip(const std::string& name, const std::string& path) {
     const MotionCsv m = readMotionCsv(path);
     if (takesOf(m).size() > 1)
         failInput(path, "", "holds rows of several takes; give one take's rows (headmotion render --experiment DIR --take K does)");
+    return motionClip(name, path, m);
+}
+
+MotionClip motionClip(const std::string& name, const std::string& path, const MotionCsv& rows) {
     MotionClip clip;
     clip.name = name;
     clip.path = path;
-    clip.times = m.time;
-    for (Eigen::Index i = 0; i < m.rows(); ++i) clip.rotvecs.push_back(glm::vec3(glm::dvec3(m.rotvec(0, i), m.rotvec(1, i), m.rotvec(2, i))));
+    clip.times = rows.time;
+    for (Eigen::Index i = 0; i < rows.rows(); ++i)
+        clip.rotvecs.push_back(glm::vec3(glm::dvec3(rows.rotvec(0, i), rows.rotvec(1, i), rows.rotvec(2, i))));
     return clip;
 }
 

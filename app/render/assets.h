@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "headmotion/motion_csv.h"
+
 namespace headmotion::render {
 
 // The asset folders searched, in order: `option` (--assets) if given, $HEADMOTION_ASSETS if
@@ -34,5 +36,9 @@ struct MotionClip {
 // Reads a head-motion CSV of one take (motion_csv.h: time, rx, ry, rz by name; other columns
 // ignored); its errors, and one for rows of several takes.
 MotionClip readMotionClip(const std::string& name, const std::string& path);
+
+// The clip of rows already read (e.g. one take's rows of an experiment track), named `name`,
+// with `path` for messages.
+MotionClip motionClip(const std::string& name, const std::string& path, const MotionCsv& rows);
 
 }  // namespace headmotion::render
