@@ -252,7 +252,8 @@ int main(int argc, char** argv) {
         std::vector<float> weights;
         for (const V3& p : part.p) {
             const double w = headWeight(p);
-            joints.insert(joints.end(), {0, 1, 0, 0});
+            // A slot of zero weight names joint 0 (the glTF validator's ACCESSOR_JOINTS_USED_ZERO_WEIGHT).
+            joints.insert(joints.end(), {0, uint8_t(w > 0.0 ? 1 : 0), 0, 0});
             weights.insert(weights.end(), {float(1.0 - w), float(w), 0.0f, 0.0f});
         }
         const int pos = glb.addFloats(part.p, true);

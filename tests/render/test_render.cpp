@@ -123,6 +123,19 @@ TEST(HeadModel, FallbackToolWritesAHeadThatLoads) {
     EXPECT_EQ(m.triangleCount(), loadHeadModel(fallbackHeadPath()).triangleCount()) << "assets/fallback_head.glb is stale: rebuild target fallback_head_asset";
 }
 
+// The glTF validator warns (ACCESSOR_JOINTS_USED_ZERO_WEIGHT) for a slot that names a joint
+// other than 0 with weight 0; the committed fallback head has none.
+TEST(HeadModel, FallbackHeadNamesNoJointWithZeroWeight) {
+    const HeadModel m = loadHeadModel(fallbackHeadPath());
+    long slots = 0;
+    for (const Mesh& mesh : m.meshes)
+        for (const Primitive& p : mesh.primitives)
+            for (std::size_t v = 0; v < p.joints.size(); ++v)
+                for (int k = 0; k < 4; ++k, ++slots)
+                    ASSERT_FALSE(p.weights[v][k] == 0.0f && p.joints[v][k] != 0) << "vertex " << v << " slot " << k;
+    EXPECT_GT(slots, 1000);
+}
+
 TEST(HeadModel, JawOpenMovesTheChinDownAndNotTheForehead) {
     const HeadModel m = loadHeadModel(fallbackHeadPath());
     const PoseMatrices rest = computePose(m, glm::vec3(0.0f));
