@@ -35,8 +35,9 @@ fi
 work=$(mktemp -d)
 pids=()
 cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
+  # Clients first, the server last, each waited for: a jackd that ends with its clients gone
+  # leaves the shared-memory registry (below) clean.
+  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill "${pids[i]}" 2>/dev/null || true; wait "${pids[i]}" 2>/dev/null || true; done
   if [ -n "${BENCH_KEEP:-}" ]; then echo "av_sync: files kept in $work"; else rm -rf "$work"; fi
 }
 trap cleanup EXIT
@@ -63,12 +64,27 @@ pcm.!default { type plug slave.pcm "jackout" }
 pcm.jackout { type jack playback_ports { 0 system:playback_1 1 system:playback_2 } }
 ALSA
 
-# A server of our own name, so that two runs (or a user's JACK) do not meet.
-export JACK_DEFAULT_SERVER=headmotion-av-sync-$$
-jackd --no-realtime -n "$JACK_DEFAULT_SERVER" -d dummy -r "$rate" -p 256 > "$work/jackd.log" 2>&1 &
-pids+=($!)
-for _ in $(seq 50); do jack_lsp > /dev/null 2>&1 && break; sleep 0.1; done
-jack_lsp > /dev/null 2>&1 || { echo "av_sync: jackd did not start"; cat "$work/jackd.log"; exit 1; }
+# A server of our own name, so that two runs (or a user's JACK) do not meet. JACK registers servers
+# in shared memory, 8 slots for the whole machine, and a server that died without unregistering
+# keeps its slot until one of the same name starts: so the names are a fixed few per user (a
+# run reuses an old run's slot), and a registry full of dead servers, with no jackd running at
+# all, is cleared (before, a name per process filled it after 8 killed runs: "Too many servers").
+start_jackd() {
+  local k log=$work/jackd.log
+  for k in 0 1 2 3; do
+    export JACK_DEFAULT_SERVER=headmotion-av-sync-$(id -u)-$k
+    jackd --no-realtime -n "$JACK_DEFAULT_SERVER" -d dummy -r "$rate" -p 256 > "$log" 2>&1 &
+    local pid=$!
+    for _ in $(seq 50); do jack_lsp > /dev/null 2>&1 && { pids+=("$pid"); return 0; }; kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true
+    if grep -q "Too many servers" "$log" && ! pgrep -x jackd > /dev/null && ! pgrep -x jackdbus > /dev/null; then
+      echo "av_sync: JACK's server registry is full of servers that are gone; clearing it"
+      rm -f /dev/shm/jack-shm-registry /dev/shm/jack_sem.*_headmotion-av-sync-* /dev/shm/jack_db-* /dev/shm/jack-[0-9]*-[0-9]*
+    fi
+  done
+  echo "av_sync: jackd did not start"; cat "$log"; return 1
+}
+start_jackd || exit 1
 "$work/probe" headmotion-gui > "$work/probe.log" 2>&1 &
 pids+=($!)
 sleep 0.5
