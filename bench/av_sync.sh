@@ -64,23 +64,29 @@ pcm.!default { type plug slave.pcm "jackout" }
 pcm.jackout { type jack playback_ports { 0 system:playback_1 1 system:playback_2 } }
 ALSA
 
-# A server of our own name, so that two runs (or a user's JACK) do not meet. JACK registers servers
-# in shared memory, 8 slots for the whole machine, and a server that died without unregistering
-# keeps its slot until one of the same name starts: so the names are a fixed few per user (a
-# run reuses an old run's slot), and a registry full of dead servers, with no jackd running at
-# all, is cleared (before, a name per process filled it after 8 killed runs: "Too many servers").
+# A server of our own name, so that a user's own JACK is not touched, and one run at a time (a
+# lock: two runs at once would meet in the same server). JACK registers servers in shared memory,
+# 8 slots for the whole machine, and a server that died without unregistering keeps its slot
+# until one of the same name starts: so the name is fixed per user, and a registry full of dead
+# servers (no jackd running at all) is cleared. (A name per process filled the registry after 8
+# killed runs: "Too many servers already active".)
+exec 9> "${TMPDIR:-/tmp}/headmotion-av-sync-$(id -u).lock"
+flock -w 150 9 || { echo "av_sync: another run held the lock for 150 s"; exit 1; }
+export JACK_DEFAULT_SERVER=headmotion-av-sync-$(id -u)
 start_jackd() {
-  local k log=$work/jackd.log
-  for k in 0 1 2 3; do
-    export JACK_DEFAULT_SERVER=headmotion-av-sync-$(id -u)-$k
+  local attempt log=$work/jackd.log
+  for attempt in 1 2; do
     jackd --no-realtime -n "$JACK_DEFAULT_SERVER" -d dummy -r "$rate" -p 256 > "$log" 2>&1 &
     local pid=$!
-    for _ in $(seq 50); do jack_lsp > /dev/null 2>&1 && { pids+=("$pid"); return 0; }; kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    for _ in $(seq 50); do
+      jack_lsp > /dev/null 2>&1 && { pids+=("$pid"); return 0; }
+      kill -0 "$pid" 2>/dev/null || break
+      sleep 0.1
+    done
     kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true
-    if grep -q "Too many servers" "$log" && ! pgrep -x jackd > /dev/null && ! pgrep -x jackdbus > /dev/null; then
-      echo "av_sync: JACK's server registry is full of servers that are gone; clearing it"
-      rm -f /dev/shm/jack-shm-registry /dev/shm/jack_sem.*_headmotion-av-sync-* /dev/shm/jack_db-* /dev/shm/jack-[0-9]*-[0-9]*
-    fi
+    grep -q "Too many servers" "$log" && ! pgrep -x jackd > /dev/null && ! pgrep -x jackdbus > /dev/null || break
+    echo "av_sync: JACK's server registry is full of servers that are gone; clearing it"
+    rm -f /dev/shm/jack-shm-registry /dev/shm/jack_sem.*_headmotion-av-sync-* /dev/shm/jack_db-* /dev/shm/jack-[0-9]*-[0-9]*
   done
   echo "av_sync: jackd did not start"; cat "$log"; return 1
 }
