@@ -93,6 +93,19 @@ std::size_t distinctColours(const Picture& p) {
     return colours.size();
 }
 
+// The distinct colours inside the heads' viewports only: the panel's text, plots and playhead
+// move with the real-time clock, so counted with them the heads' edges drown in their noise.
+std::size_t distinctHeadColours(const Picture& p, const std::vector<ViewportLine>& heads) {
+    std::set<uint32_t> colours;
+    for (const ViewportLine& h : heads)
+        for (int y = std::max(0, h.y); y < std::min(p.height, h.y + h.h); ++y)
+            for (int x = std::max(0, h.x); x < std::min(p.width, h.x + h.w); ++x) {
+                const uint8_t* c = p.at(x, y);
+                colours.insert(uint32_t(c[0]) << 16 | uint32_t(c[1]) << 8 | c[2]);
+            }
+    return colours.size();
+}
+
 // The fraction of a head's viewport that differs from its background (the bottom-right corner).
 double drawnFraction(const Picture& pic, const ViewportLine& h) {
     const uint8_t* corner = pic.at(h.x + h.w - 3, h.y + h.h - 3);
@@ -170,17 +183,20 @@ TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhenPlaybackFallsBehin
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
     TempDir dir;
     writeExperiment(dir);
-    std::map<std::string, Picture> pics;
+    std::map<std::string, double> colours;
     for (const std::string m : {"0", "4", "auto --min-fps 1e6", "auto --min-fps 0.01"}) {
-        const std::string png = dir.file("msaa-" + std::to_string(pics.size()) + ".png");
+        const std::string png = dir.file("msaa-" + std::to_string(colours.size()) + ".png");
         const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
                                        " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
         ASSERT_EQ(r.exitCode, 0) << m << r.out << r.err;
-        pics[m] = readPicture(png);
+        const Picture pic = readPicture(png);
+        const std::vector<ViewportLine> heads = viewports(r.out);
+        ASSERT_EQ(heads.size(), 3u) << m << r.out;
+        for (const auto& h : heads) ASSERT_GT(drawnFraction(pic, h), 0.05) << m << ": " << h.name << " not drawn";
+        colours[m] = double(distinctHeadColours(pic, heads));
     }
-    const double none = double(distinctColours(pics["0"])), four = double(distinctColours(pics["4"]));
-    const double behind = double(distinctColours(pics["auto --min-fps 1e6"]));
-    const double keepingUp = double(distinctColours(pics["auto --min-fps 0.01"]));
+    const double none = colours["0"], four = colours["4"];
+    const double behind = colours["auto --min-fps 1e6"], keepingUp = colours["auto --min-fps 0.01"];
     EXPECT_GT(four, none + 200) << "no smoother edges with --msaa 4";
     EXPECT_LT(std::fabs(behind - none), std::fabs(behind - four)) << none << " / " << behind << " / " << four;
     EXPECT_LT(std::fabs(keepingUp - four), std::fabs(keepingUp - none)) << none << " / " << keepingUp << " / " << four;
