@@ -61,6 +61,15 @@ std::string pyList(const std::vector<double>& v) {
     return o.str() + "]";
 }
 
+
+// 3 groups x 2 segments of seed 42: more than the 14 s test split holds without overlaps.
+mushra::DesignOptions threeGroupsOfTwo() {
+    mushra::DesignOptions o;
+    o.groups = 3;
+    o.samples = 2;
+    o.seed = 42;
+    return o;
+}
 }  // namespace
 
 // ---- statistics against scipy 1.10 ----------------------------------------------------------
@@ -151,10 +160,7 @@ TEST(MushraStats, WilcoxonHolmAndIntervalsMatchScipy) {
 TEST(MushraDesign, SameSeedSameManifestAndThePapersDesign) {
     TempDir dir;
     makeExperiment(dir.file("exp"));
-    mushra::DesignOptions o;
-    o.groups = 3;
-    o.samples = 2;
-    o.seed = 42;
+    mushra::DesignOptions o = threeGroupsOfTwo();
     const mushra::Design a = mushra::planDesign(dir.file("exp"), o);
     const mushra::Design b = mushra::planDesign(dir.file("exp"), o);
     EXPECT_EQ(mushra::manifestText(a), mushra::manifestText(b));
@@ -293,11 +299,7 @@ const std::vector<std::string> kManifestColumns = {"id",         "file",        
 // 3 groups x 2 segments in a 14 s test split: 30 stimuli and a warning (forced overlaps).
 mushra::Design writtenManifest(const TempDir& dir) {
     makeExperiment(dir.file("exp"));
-    mushra::DesignOptions o;
-    o.groups = 3;
-    o.samples = 2;
-    o.seed = 42;
-    const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
+    const mushra::Design d = mushra::planDesign(dir.file("exp"), threeGroupsOfTwo());
     fs::create_directories(dir.file("stim"));
     mushra::writeManifest(dir.file("stim/manifest.csv"), d);
     return d;

@@ -1,5 +1,6 @@
 #include "args.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -105,6 +106,23 @@ void parseFrameSize(const std::string& command, const std::string& text, int min
                          std::to_string(minSide) + " to 8192, got '" + text + "'");
     width = w;
     height = h;
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        const std::size_t comma = std::min(text.find(',', start), text.size());
+        if (comma > start) out.push_back(text.substr(start, comma - start));
+        start = comma + 1;
+    }
+    return out;
+}
+
+std::string joinList(const std::vector<std::string>& items, const std::string& separator) {
+    std::string s;
+    for (const std::string& x : items) s += (s.empty() ? "" : separator) + x;
+    return s;
 }
 
 }  // namespace headmotion::cli

@@ -47,4 +47,8 @@ std::string usageText(const CommandSpec& spec);
 // encoder needs it (yuv420p). UsageError "headmotion <command>: --size needs ..." otherwise.
 void parseFrameSize(const std::string& command, const std::string& text, int minSide, bool even, int& width, int& height);
 
+// A comma-separated option value ("mfcc,cccae_pf") as its items, empty items dropped; and back.
+std::vector<std::string> splitList(const std::string& text);
+std::string joinList(const std::vector<std::string>& items, const std::string& separator = ",");
+
 }  // namespace headmotion::cli

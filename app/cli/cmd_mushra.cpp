@@ -32,17 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace headmotion::render;
 
-std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> out;
-    std::size_t start = 0;
-    while (start <= s.size()) {
-        const std::size_t comma = std::min(s.find(',', start), s.size());
-        if (comma > start) out.push_back(s.substr(start, comma - start));
-        start = comma + 1;
-    }
-    return out;
-}
-
 struct TakeAudio {
     SpeechAudio speech;
     std::vector<float> jaw;  // per video frame of the whole take, so every segment opens it alike
@@ -59,12 +48,6 @@ MotionClip stimulusClip(const mushra::Stimulus& s, const mushra::Track& track) {
         clip.rotvecs.emplace_back(float(m.rx[k]), float(m.ry[k]), float(m.rz[k]));
     }
     return clip;
-}
-
-std::string joined(const std::vector<std::string>& list) {
-    std::string s;
-    for (const std::string& x : list) s += (s.empty() ? "" : ",") + x;
-    return s;
 }
 
 // HEMVIP plays every stimulus from a URL, so its configs are written only when the URLs are known.
@@ -206,7 +189,7 @@ Command mushraCommand() {
                      {"max", "S", "longest segment in seconds (default 12)"},
                      {"anchor", "shifted|other-take", "anchor motion: the same take's ground truth elsewhere (default), or another test take's"},
                      {"systems", "LIST",
-                      "systems to show, comma separated (default " + joined(mushra::DesignOptions{}.systems) +
+                      "systems to show, comma separated (default " + joinList(mushra::DesignOptions{}.systems) +
                           ", the paper's post-filtered systems; the raw regressions: " + systemIdList(false) + ")"},
                      {"seed", "S", "random seed (default 1); the same seed gives the same stimuli and ids"},
                      {"audio", "TAKE=FILE", "the audio of take TAKE when the experiment folder does not record it (repeatable)", true},

@@ -120,17 +120,11 @@ ExperimentClip readExperimentClip(const Args& args) {
     const std::vector<int> takes = f.takesIn(split);
     const int take = int(args.integer("take", takes.front()));
     if (std::find(takes.begin(), takes.end(), take) == takes.end()) {
-        std::string list;
-        for (int k : takes) list += (list.empty() ? "" : ", ") + std::to_string(k);
-        failInput(f.paths.config(), "", "take " + std::to_string(take) + " is not in the " + splitName(split) + " split (takes " + list + ")");
+        std::vector<std::string> names;
+        for (int k : takes) names.push_back(std::to_string(k));
+        failInput(f.paths.config(), "", "take " + std::to_string(take) + " is not in the " + splitName(split) + " split (takes " + joinList(names, ", ") + ")");
     }
-    std::vector<std::string> systems;
-    for (std::string rest = args.get("systems", ""), item; !rest.empty();) {
-        const std::size_t comma = rest.find(',');
-        item = rest.substr(0, comma);
-        rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-        if (!item.empty()) systems.push_back(item);
-    }
+    std::vector<std::string> systems = splitList(args.get("systems", ""));
     if (systems.empty()) {
         systems.push_back("groundtruth");
         for (const std::string& s : f.predictedSystems(split)) systems.push_back(s);

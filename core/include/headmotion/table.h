@@ -38,6 +38,7 @@ struct TextTable {
     std::vector<std::string> columns;
     std::vector<std::vector<std::string>> rows;
     std::vector<long> lines;  // the file line of each row
+    long headerLine = 0;      // the file line of the header (blank and '#' lines come before it)
     long column(const std::string& name) const;
 };
 TextTable readTextCsv(const std::string& path);

@@ -204,7 +204,11 @@ Table parseCsv(const std::string& text, const std::string& name) {
 TextTable parseTextCsv(const std::string& text, const std::string& name) {
     TextTable table;
     forEachRecord(
-        text, name, [&](std::vector<std::string>& fields, long) { table.columns = std::move(fields); },
+        text, name,
+        [&](std::vector<std::string>& fields, long lineNo) {
+            table.columns = std::move(fields);
+            table.headerLine = lineNo;
+        },
         [&](const std::vector<std::string>& fields, long lineNo) {
             table.rows.push_back(fields);
             table.lines.push_back(lineNo);

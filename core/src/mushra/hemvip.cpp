@@ -42,18 +42,6 @@ bool isHttpUrl(const std::string& s) {
     return scheme > 0 && s.size() > scheme && std::none_of(s.begin(), s.end(), [](unsigned char c) { return c <= ' ' || c == 0x7f; });
 }
 
-// The file line of a CSV's header: its first line that is neither blank nor a '#' comment.
-long headerLine(const std::string& text) {
-    long line = 1;
-    for (std::size_t pos = 0; pos < text.size(); ++line) {
-        const std::size_t nl = std::min(text.find('\n', pos), text.size());
-        const std::size_t first = text.find_first_not_of(" \t\r", pos);
-        if (first < nl && text[first] != '#') return line;
-        pos = nl + 1;
-    }
-    return 1;
-}
-
 // HEMVIP shows a page's stimuli in the order given (VideoPage.js does not shuffle them): by hidden
 // id, which says nothing of the condition.
 ordered_json videoPage(const std::string& trialId, std::vector<const Stimulus*> stimuli, const VideoUrls& urls) {
@@ -318,7 +306,7 @@ VideoUrls readVideoUrls(const std::string& path, const Design& d) {
     const TextTable table = parseTextCsv(text, path);
     const long idColumn = table.column("id"), urlColumn = table.column("url");
     if (idColumn < 0 || urlColumn < 0)
-        failInput(path, atLine(headerLine(text)), std::string("missing column '") + (idColumn < 0 ? "id" : "url") + "' (a video URL map is a CSV with the columns id,url)");
+        failInput(path, atLine(table.headerLine), std::string("missing column '") + (idColumn < 0 ? "id" : "url") + "' (a video URL map is a CSV with the columns id,url)");
     std::map<std::string, const Stimulus*> stimuli;
     for (const Stimulus& s : d.stimuli) stimuli[s.id] = &s;
     VideoUrls urls;
