@@ -66,7 +66,8 @@ target_link_libraries(headmotion PRIVATE headmotion_core)
 
 # ---- the tests' helpers, compiled once for every test folder -------------------------------
 if(HEADMOTION_TESTS)
-  add_library(headmotion_test_support STATIC ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+  add_library(headmotion_test_support STATIC ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp
+    ${CMAKE_SOURCE_DIR}/tests/support/test_avatar.cpp)
   target_include_directories(headmotion_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
   target_link_libraries(headmotion_test_support PUBLIC headmotion_core)
   target_compile_definitions(headmotion_test_support PRIVATE HEADMOTION_CLI="$<TARGET_FILE:headmotion>")

@@ -48,7 +48,7 @@ target_link_libraries(headmotion PRIVATE headmotion_clip headmotion_headless)
 target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_RENDER=1)
 
 if(HEADMOTION_TESTS)
-  foreach(name test_render test_render_cli test_clip_renderer)
+  foreach(name test_render test_render_cli test_clip_renderer test_framing)
     add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp)
     target_link_libraries(${name} PRIVATE headmotion_test_support headmotion_clip headmotion_headless GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE

@@ -38,7 +38,7 @@ Signal audioPart(const Signal& audio, double t0, double t1) {
 
 double gridLodRatio(const HeadModel& model, int heads, int width, int height) {
     const Viewport cell = gridLayout(std::max(1, heads), width, height).front();
-    return lodRatioForHeight(headPixelHeight(model, frameHead(model.bounds, float(cell.width) / float(cell.height)), cell.height));
+    return lodRatioForHeight(headPixelHeight(model, frameHead(model.headBounds, float(cell.width) / float(cell.height)), cell.height));
 }
 
 struct ClipRenderer::Gl {
@@ -59,7 +59,7 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
     std::vector<HeadInstance> heads(clip.heads.size());
     for (std::size_t h = 0; h < heads.size(); ++h) {
         heads[h].viewport = cells[h];
-        heads[h].camera = frameHead(model_.bounds, float(cells[h].width) / float(cells[h].height));
+        heads[h].camera = frameHead(model_.headBounds, float(cells[h].width) / float(cells[h].height));
         heads[h].clear = false;  // the target is cleared whole
         heads[h].cullBackFaces = settings_.cullBackFaces;
     }

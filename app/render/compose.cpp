@@ -64,7 +64,7 @@ Viewport headScreenRect(const HeadModel& model, const Camera& camera, const glm:
 
 float headPixelHeight(const HeadModel& model, const Camera& camera, int height) {
     float y0 = 1e30f, y1 = -1e30f;
-    for (const glm::vec3& c : corners(model.bounds)) {
+    for (const glm::vec3& c : corners(model.headBounds)) {
         const float y = projectToPixels(camera, c, height, height).y;
         y0 = std::min(y0, y), y1 = std::max(y1, y);
     }

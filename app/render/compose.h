@@ -25,8 +25,9 @@ std::vector<Viewport> gridLayout(int n, int width, int height, int gap = 2);
 Viewport headScreenRect(const HeadModel& model, const Camera& camera, const glm::vec3& rotvec, const Viewport& viewport,
                         int margin = 3);
 
-// The projected height in pixels of the head's rest bounds in a viewport `height` pixels
-// tall, the measure a level of detail is chosen by (lodRatioForHeight in head_model.h).
+// The projected height in pixels of the head's rest bounds (HeadModel::headBounds) in a
+// viewport `height` pixels tall, the measure a level of detail is chosen by (lodRatioForHeight
+// in head_model.h).
 float headPixelHeight(const HeadModel& model, const Camera& camera, int height);
 
 // The jawOpen weight (0..maxOpen) per video frame from the short-time energy of `audio`

@@ -610,9 +610,12 @@ HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
     }
     if (!any || model.triangleCount() == 0) failInput(path, "", "the scene has no triangles to draw");
     model.bounds = b;
+    model.headBounds = computeHeadBounds(model);
     if (model.headNode < 0 && model.nodes.size() > 0 && !options.hasPivot) {
-        // A bare head mesh: turn about a point low in the middle, where a neck would be.
-        model.pivot = glm::vec3(b.centre().x, b.min.y + 0.2f * b.size().y, b.centre().z - 0.1f * b.size().z);
+        // A bare head mesh: turn about a point low in the middle of the head (the top of a
+        // bust, computeHeadBounds), where a neck would be.
+        const Bounds& h = model.headBounds;
+        model.pivot = glm::vec3(h.centre().x, h.min.y + 0.2f * h.size().y, h.centre().z - 0.1f * h.size().z);
     }
     return model;
 }
@@ -673,14 +676,73 @@ float lodRatioForHeight(float pixelHeight, float fullDetailPixels, float minRati
     return std::clamp(r, std::clamp(minRatio, 0.01f, 1.0f), 1.0f);
 }
 
-Camera frameHead(const Bounds& bounds, float aspect, float orbitYaw, float orbitPitch, float zoom) {
+Bounds computeHeadBounds(const HeadModel& model) {
+    // The head's nodes: the head node, everything under it, and its parent if that is a neck.
+    std::vector<char> head(model.nodes.size(), 0);
+    if (model.headNode >= 0) {
+        std::vector<int> stack{model.headNode};
+        while (!stack.empty()) {
+            const int n = stack.back();
+            stack.pop_back();
+            head[n] = 1;
+            stack.insert(stack.end(), model.nodes[n].children.begin(), model.nodes[n].children.end());
+        }
+        const int parent = model.nodes[model.headNode].parent;
+        if (parent >= 0 && lower(model.nodes[parent].name).find("neck") != std::string::npos) head[parent] = 1;
+    }
+    const PoseMatrices rest = computePose(model, glm::vec3(0.0f));
+    auto grow = [](Bounds& b, const glm::vec3& q) { b.min = glm::min(b.min, q), b.max = glm::max(b.max, q); };
+    const Bounds none{glm::vec3(std::numeric_limits<float>::max()), glm::vec3(-std::numeric_limits<float>::max())};
+    Bounds all = none, picked = none;
+    bool any = false;
+    std::vector<glm::vec3> points;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+        const Node& n = model.nodes[i];
+        if (n.mesh < 0) continue;
+        for (std::size_t p = 0; p < model.meshes[n.mesh].primitives.size(); ++p) {
+            const Primitive& prim = model.meshes[n.mesh].primitives[p];
+            const bool skinned = n.skin >= 0 && !prim.joints.empty();
+            for (uint32_t v = 0; v < prim.positions.size(); ++v) {
+                const glm::vec3 q = posedVertex(model, rest, HeadPose{}, int(i), int(p), v);
+                points.push_back(q);
+                grow(all, q);
+                float onHead = head[i] ? 1.0f : 0.0f;
+                if (skinned) {
+                    onHead = 0.0f;
+                    for (int c = 0; c < 4; ++c)
+                        if (head[model.skins[n.skin].joints[prim.joints[v][c]]]) onHead += prim.weights[v][c];
+                }
+                if (onHead >= 0.5f) grow(picked, q), any = true;
+            }
+        }
+    }
+    if (points.empty()) return Bounds{};
+    if (any) return picked;
+    // No head found: take the top. A head is about as tall as it is deep and a body below it
+    // is taller than deep, so a band of 1.25 depths from the top holds the head and some neck
+    // of a bust or a statue in any unit and at any scale.
+    const float band = 1.25f * all.size().z;
+    if (band >= all.size().y || band < 0.1f * all.size().y) return all;
+    Bounds top = none;
+    for (const glm::vec3& q : points)
+        if (q.y >= all.max.y - band) grow(top, q);
+    return top;
+}
+
+Camera frameHead(const Bounds& bounds, float aspect, float orbitYaw, float orbitPitch, float zoom, glm::vec2 pan) {
     const float fovY = glm::radians(28.0f);
     const float tanY = std::tan(fovY * 0.5f), tanX = tanY * std::max(aspect, 1e-3f);
     const glm::vec3 size = glm::max(bounds.size(), glm::vec3(1e-6f));
     const float margin = 1.22f;  // room for the head to turn and nod
     const float distance = (std::max(0.5f * size.y / tanY, 0.5f * size.x / tanX) * margin + 0.5f * size.z) / std::max(zoom, 1e-3f);
-    const glm::vec3 centre = bounds.centre();
     const glm::vec3 dir(std::sin(orbitYaw) * std::cos(orbitPitch), std::sin(orbitPitch), std::cos(orbitYaw) * std::cos(orbitPitch));
+    // Panning moves the camera across its own image plane, by image heights at the centre's
+    // distance, so the bounds' centre lands `pan` image heights from the middle.
+    glm::vec3 centre = bounds.centre();
+    if (pan != glm::vec2(0.0f)) {
+        const glm::vec3 right = glm::normalize(glm::cross(-dir, glm::vec3(0, 1, 0))), up = glm::cross(right, -dir);
+        centre -= (right * pan.x + up * pan.y) * (2.0f * distance * tanY);
+    }
     Camera c;
     c.eye = centre + dir * distance;
     c.view = glm::lookAt(c.eye, centre, glm::vec3(0, 1, 0));

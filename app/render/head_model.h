@@ -7,7 +7,7 @@
 //   HeadPose pose{.rotvec = {0, 0.35, 0}, .jawOpen = 0.4f};          // 20 degrees of yaw
 //   PoseMatrices m = computePose(head, pose.rotvec);                 // node and joint matrices
 //   glm::vec3 p = posedVertex(head, m, pose, mesh, primitive, vertex);  // the GPU's answer, on CPU
-//   Camera cam = frameHead(head.bounds, 16.0f / 9.0f);               // front view that fits it
+//   Camera cam = frameHead(head.headBounds, 16.0f / 9.0f);           // front view of the head
 //
 // The head-motion convention (the project's rotation vectors, axis * angle in radians): the
 // vector is expressed in the model's own frame, which glTF fixes as +Y up, +Z out of the face,
@@ -94,6 +94,7 @@ struct HeadModel {
     int headNode = -1;
     glm::vec3 pivot{0.0f};                // model space, rest pose
     Bounds bounds;                        // of every posed vertex at rest, model space
+    Bounds headBounds;                    // what the camera frames: computeHeadBounds at load
     std::string jawMorph;                 // the jaw's morph target as named in the file; empty: no jaw
     std::size_t triangleCount() const;
 };
@@ -166,9 +167,22 @@ struct Camera {
 
 // A perspective camera in front of the head (+Z), looking at the centre of `bounds`, far
 // enough that the box (plus a margin for the motion) fits an image of this aspect (w / h).
-// orbitYaw/orbitPitch (radians) turn the camera about the centre, zoom > 1 moves it closer.
+// orbitYaw/orbitPitch (radians) turn the camera about the centre, zoom > 1 moves it closer,
+// `pan` moves the picture (x right, y up) in image heights: (0.1, 0) puts the centre a tenth
+// of the image's height right of the middle, at any zoom.
 Camera frameHead(const Bounds& bounds, float aspect, float orbitYaw = 0.0f, float orbitPitch = 0.0f,
-                 float zoom = 1.0f);
+                 float zoom = 1.0f, glm::vec2 pan = glm::vec2(0.0f));
+
+// The head's part of the model at rest, what every camera frames (HeadModel::headBounds), so a
+// full-body avatar shows its head as large as a bare head does:
+//   skinned: the vertices whose joint weights lie mostly (>= 0.5) on the head node, the joints
+//     under it, and its parent when that is a neck (by name), i.e. the head and neck;
+//   a node hierarchy without skin: the meshes of those nodes;
+//   neither (a rigid bust, or nothing found): the vertices within 1.25 x the mesh's depth
+//     (its z extent) of its top; the whole mesh when that band is taller than it, or shorter
+//     than a tenth of its height (a flat card has no head shape to find).
+// A model that is all head and neck (the ICT and fallback heads) gives its whole bounds.
+Bounds computeHeadBounds(const HeadModel& model);
 
 // Where the model-space point lands in pixels (x right, y down) in a w x h image.
 glm::vec2 projectToPixels(const Camera& camera, const glm::vec3& point, int width, int height);

@@ -47,6 +47,20 @@ std::string inputErrorOf(const std::function<void()>& f);
 // Single-quotes a string for the shell.
 std::string shellQuote(const std::string& s);
 
+// A full-body test avatar written as a .glb (test_avatar.cpp), in metres, facing +Z, in T-pose:
+// joints Hips -> Spine -> Neck -> Head, Spine -> LeftArm and RightArm along +X and -X, Hips ->
+// LeftUpLeg and RightUpLeg. Each part is a box skinned to its joint (the top of the neck half
+// to Head); the head, an ellipsoid kAvatarHeadHeight tall about y = kAvatarHeadCentreY, is
+// primitive 0 in skin colour, everything else primitive 1 in blue; a morph target `jawOpen`
+// lowers the chin. skinned = false: one rigid mesh and no other node (a scanned statue);
+// jawMorph = false: no morph target.
+struct TestAvatarOptions {
+    bool skinned = true;
+    bool jawMorph = true;
+};
+constexpr float kAvatarHeadHeight = 0.23f, kAvatarHeadCentreY = 1.66f;
+void writeTestAvatar(const std::string& path, const TestAvatarOptions& options = {});
+
 }  // namespace headmotion::test
 
 #include "headmotion/experiment_dir.h"
