@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
+
 #include "experiment_job.h"
 #include "msaa_policy.h"
 #include "playback.h"
@@ -12,9 +14,11 @@
 
 namespace headmotion::gui {
 
+// The heads' shared view, each head framed by render::frameHead from its headBounds.
 struct OrbitCamera {
     float yaw = 0.0f, pitch = 0.0f, zoom = 1.0f;  // radians, radians, > 1 closer
-    void reset() { *this = OrbitCamera{}; }
+    glm::vec2 pan{0.0f};                          // the picture's shift in cell heights (x right, y up)
+    void reset() { *this = OrbitCamera{}; }       // "frame head": the head framed from the front
 };
 
 // The take box and the experiment run from the window.

@@ -53,7 +53,8 @@ void applyStyle() {
 std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
                                         int fbHeight, float pixelScale, unsigned framebuffer) {
     const render::Viewport area{0, 0, fbWidth, int(fbHeight * 0.58f)};
-    HeadsView::handleMouse(app.camera, area, pixelScale);
+    const std::vector<render::Viewport> cells = HeadsView::cells(app, area);
+    HeadsView::handleMouse(app.camera, area, cells.empty() ? 0 : cells.front().height, pixelScale);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     glViewport(0, 0, fbWidth, fbHeight);
     // The heads' picture and the opaque panel cover the window between them, so it is cleared

@@ -22,8 +22,8 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
     std::vector<const SystemTrack*> shown;
     for (const SystemTrack& s : app.session.systems)
         if (s.visible) shown.push_back(&s);
-    if (shown.empty() || area.width < 8 || area.height < 8) return p;
-    const std::vector<render::Viewport> cells = render::gridLayout(int(shown.size()), area.width, area.height);
+    const std::vector<render::Viewport> cells = HeadsView::cells(app, area);
+    if (shown.empty() || cells.empty()) return p;
     const float jaw = app.session.jawAt(t);
     p.key = {float(area.x), float(area.y), float(area.width), float(area.height), jaw};
     for (std::size_t i = 0; i < shown.size(); ++i) {
@@ -31,8 +31,7 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         h.viewport = cells[i];
         h.viewport.x += area.x;
         h.viewport.y += area.y;
-        h.camera = render::frameHead(model_.bounds, float(h.viewport.width) / float(h.viewport.height), app.camera.yaw,
-                                     app.camera.pitch, app.camera.zoom);
+        h.camera = camera(model_.headBounds, app.camera, h.viewport);
         h.pose.rotvec = shown[i]->clip.sample(t) * app.gain;
         h.pose.jawOpen = jaw;
         h.clear = false;  // the target is cleared whole: a scissored clear is drawn on llvmpipe
@@ -62,13 +61,29 @@ void HeadsView::draw(const Picture& picture, int fbHeight) {
     if (!picture.heads.empty()) renderer_->draw(picture.heads, fbHeight);
 }
 
-void HeadsView::handleMouse(OrbitCamera& camera, const render::Viewport& area, float pixelScale) {
+std::vector<render::Viewport> HeadsView::cells(const AppState& app, const render::Viewport& area) {
+    const auto shown = std::count_if(app.session.systems.begin(), app.session.systems.end(), [](const SystemTrack& s) { return s.visible; });
+    if (shown == 0 || area.width < 8 || area.height < 8) return {};
+    return render::gridLayout(int(shown), area.width, area.height);
+}
+
+render::Camera HeadsView::camera(const render::Bounds& head, const OrbitCamera& orbit, const render::Viewport& cell) {
+    return render::frameHead(head, float(cell.width) / float(cell.height), orbit.yaw, orbit.pitch, orbit.zoom, orbit.pan);
+}
+
+void HeadsView::handleMouse(OrbitCamera& camera, const render::Viewport& area, int cellHeight, float pixelScale) {
     ImGuiIO& io = ImGui::GetIO();
     if (io.WantCaptureMouse) return;
     const ImVec2 m(io.MousePos.x * pixelScale, io.MousePos.y * pixelScale);
     const bool over = m.x >= area.x && m.x < area.x + area.width && m.y >= area.y && m.y < area.y + area.height;
     if (!over) return;
-    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f)) {
+    // Pan as 3-D viewers do: the right or middle button, or shift with the left (a one-button
+    // touchpad); the head moves as far as the pointer.
+    const bool pan = ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.0f) ||
+                     (io.KeyShift && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f));
+    if (pan && cellHeight > 0) {
+        camera.pan += glm::vec2(io.MouseDelta.x, -io.MouseDelta.y) * (pixelScale / float(cellHeight));
+    } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f)) {
         camera.yaw -= io.MouseDelta.x * 0.01f;
         camera.pitch = std::clamp(camera.pitch + io.MouseDelta.y * 0.01f, -1.4f, 1.4f);
     }

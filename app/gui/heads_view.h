@@ -1,6 +1,7 @@
 // The heads, one per visible system, tiled with gridLayout into a region of the window and
 // drawn straight into the window's framebuffer, labelled with ImGui text. Mouse drag over the
-// region orbits the shared camera, the wheel zooms.
+// region orbits the shared camera, right-drag pans, the wheel zooms; each head is framed by its
+// headBounds (a full-body avatar shows its head).
 #pragma once
 #include <memory>
 #include <string>
@@ -36,13 +37,19 @@ public:
     // Draws it into the bound framebuffer, `fbHeight` tall, already cleared to kBackground.
     void draw(const Picture& picture, int fbHeight);
     static constexpr glm::vec3 kBackground{0.16f, 0.17f, 0.19f};
-    // Orbit/zoom from ImGui's mouse state when the pointer is over `area` (window coordinates).
-    static void handleMouse(OrbitCamera& camera, const render::Viewport& area, float pixelScale);
+    // The cells the visible heads are tiled into inside `area`.
+    static std::vector<render::Viewport> cells(const AppState& app, const render::Viewport& area);
+    // The camera of a head in `cell`: frameHead on the head's bounds with the orbit, zoom and pan.
+    static render::Camera camera(const render::Bounds& head, const OrbitCamera& orbit, const render::Viewport& cell);
+    // Orbit (drag), pan (right- or middle-drag, or shift+drag; the head follows the pointer in
+    // cells `cellHeight` framebuffer pixels tall) and zoom (wheel) from ImGui's mouse state when
+    // the pointer is over `area` (framebuffer pixels; ImGui's are divided by pixelScale).
+    static void handleMouse(OrbitCamera& camera, const render::Viewport& area, int cellHeight, float pixelScale);
     // The names (and numbers) over each head, in window coordinates (framebuffer pixels / pixelScale).
     static void drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale);
 
 private:
-    render::HeadModel model_;
+    render::HeadModel model_;  // simplified for speed; its headBounds are the full model's
     std::unique_ptr<render::HeadRenderer> renderer_;
 };
 

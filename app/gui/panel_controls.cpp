@@ -23,6 +23,12 @@ void handleKeys(AppState& app, KeyEvents& keys) {
     applyKeys(app, events);
 }
 
+void drawCameraControls(OrbitCamera& camera) {
+    if (ImGui::Button("frame head")) camera.reset();
+    ImGui::SameLine();
+    ImGui::TextDisabled("drag: orbit, right-drag: pan, wheel: zoom");
+}
+
 void drawControls(AppState& app) {
     Session& s = app.session;
     if (ImGui::Button(app.clock->playing() ? "Pause" : "Play ")) app.clock->playing() ? app.clock->pause() : app.clock->play();
@@ -32,9 +38,7 @@ void drawControls(AppState& app) {
     if (ImGui::Checkbox("loop selection (L)", &app.loop)) app.applyLoop();
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("motion gain", &app.gain, 0.0f, 3.0f, "%.2f");
-    if (ImGui::Button("reset camera")) app.camera.reset();
-    ImGui::SameLine();
-    ImGui::TextDisabled("drag: orbit, wheel: zoom");
+    drawCameraControls(app.camera);
     if (!s.hasAudio()) ImGui::TextDisabled("audio: none (jaw closed)");
     else if (app.clock->audible()) ImGui::TextDisabled("audio: %s (playing through PortAudio)", s.audio.path.c_str());
     else ImGui::TextDisabled("audio: %s", s.audio.path.c_str());

@@ -11,7 +11,8 @@ class KeyEvents;
 // The system's colour (systems.h, as in the report's figures; the ground truth light grey).
 unsigned systemColour(const SystemTrack& system);
 
-void drawControls(AppState& app);                 // play, loop, gain, camera reset, split/take, systems, open
+void drawControls(AppState& app);                 // play, loop, gain, camera, split/take, systems, open
+void drawCameraControls(OrbitCamera& camera);     // "frame head" (orbit, zoom and pan reset) and the mouse's help
 void drawStatusLine(AppState& app);               // errors, warnings, progress, time left, retrain state: always visible
 float statusLineHeight();                          // its height in window units
 void drawViewSelector(AppState& app);             // the split and take shown (an experiment's)
