@@ -3,15 +3,21 @@
 // fill low on the right, a rim light from behind, and a little sky/ground ambient. Lights are
 // fixed to the camera so an orbiting view keeps the same modelling. Metallic-roughness base
 // colour (factor x sRGB texture), Blinn-Phong specular with the shininess from roughness.
-// Key direction etc. are in view space.
+// Key direction etc. are in view space. Built with EYE_WHITE for the white of an eye: an iris
+// and a pupil painted on it by the angle from the eye's forward axis, and a wet, glossy surface.
 in vec3 vViewPosition;
 in vec3 vViewNormal;
 in vec2 vUv;
+in vec3 vLocalPosition;
 
 uniform vec4 uBaseColor;        // linear
 uniform sampler2D uBaseColorTexture;  // sRGB internal format: sampled as linear (BASE_COLOR_TEXTURE builds only)
 uniform float uMetallic;
 uniform float uRoughness;
+#ifdef EYE_WHITE
+uniform vec3 uEyeCentre[2];     // the primitive's own space (render::eyeShape); the nearer one
+uniform vec3 uIrisColour;       // linear
+#endif
 
 out vec4 fragColor;
 
@@ -23,9 +29,25 @@ void main() {
 #ifdef BASE_COLOR_TEXTURE
     base *= texture(uBaseColorTexture, vUv);
 #endif
+    float r = clamp(uRoughness, 0.05, 1.0);
+#ifdef EYE_WHITE
+    // A human iris is 11-12 mm across on a 24 mm eyeball: 0.45 rad from the front; the pupil a
+    // third of that. Radial fibres and a dark limbal ring keep it from looking painted flat.
+    vec3 centre = distance(vLocalPosition, uEyeCentre[0]) < distance(vLocalPosition, uEyeCentre[1]) ? uEyeCentre[0] : uEyeCentre[1];
+    vec3 d = normalize(vLocalPosition - centre);
+    float angle = acos(clamp(d.z, -1.0, 1.0));
+    float aa = max(fwidth(angle), 1e-4);
+    float iris = 1.0 - smoothstep(0.45 - aa, 0.45 + aa, angle);
+    float pupil = 1.0 - smoothstep(0.16 - aa, 0.16 + aa, angle);
+    float phi = atan(d.y, d.x);
+    float fibres = 0.8 + 0.2 * sin(phi * 37.0 + 2.0 * sin(phi * 5.0));
+    float limbus = smoothstep(0.30, 0.45, angle);
+    vec3 irisColour = uIrisColour * fibres * mix(1.35, 0.45, limbus);
+    base.rgb = mix(mix(base.rgb, irisColour, iris), vec3(0.015), pupil);
+    r = min(r, 0.12);  // wet: a sharp glint of the key light
+#endif
     vec3 albedo = base.rgb * (1.0 - uMetallic);
     vec3 f0 = mix(vec3(0.04), base.rgb, uMetallic);
-    float r = clamp(uRoughness, 0.05, 1.0);
     float shininess = clamp(2.0 / (r * r * r * r) - 2.0, 1.0, 512.0);
 
     // llvmpipe shades every pixel on the CPU: one specular highlight (the key's), diffuse fill

@@ -23,6 +23,7 @@ uniform float uMorphWeight[8];
 out vec3 vViewPosition;
 out vec3 vViewNormal;
 out vec2 vUv;
+out vec3 vLocalPosition;        // morphed, before skinning: where on an eyeball (head.frag's iris)
 
 mat4 jointMatrix(uint j) {
     int b = (uJointBase + int(j)) * 4;
@@ -48,5 +49,6 @@ void main() {
     // Rigid joints and uniform scale: the upper 3x3 transforms normals well enough.
     vViewNormal = mat3(uView) * (mat3(m) * n);
     vUv = aUv;
+    vLocalPosition = p;
     gl_Position = uViewProjection * world;
 }

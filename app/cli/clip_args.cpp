@@ -21,6 +21,7 @@ std::vector<OptionSpec> videoOptions(const std::string& defaultSize) {
         {"fps", "N", "video frame rate (default 25)"},
         {"msaa", "N", "multisampling samples (default 4)"},
         {"preset", "NAME", "x264 preset (default superfast)"},
+        {"blink", "on|off", "seeded eye blinks, the same frames in every clip of a take (default on)"},
     };
 }
 
@@ -28,7 +29,8 @@ render::HeadModel loadHead(const Args& args, render::LoadOptions load) {
     load.headNodeName = args.get("head-node", "");
     load.jawMorph = args.get("jaw-morph", "");
     render::HeadModel model = render::loadHeadModel(args.has("head") ? args.get("head") : render::defaultHeadPath(args.get("assets", "")), load);
-    std::fprintf(stderr, "%s\n", render::jawDescription(model).c_str());  // a head without a jaw is said, not hidden
+    // A head without a jaw or eyelids is said, not hidden.
+    std::fprintf(stderr, "%s\n%s\n", render::jawDescription(model).c_str(), render::blinkDescription(model).c_str());
     return model;
 }
 
@@ -42,6 +44,9 @@ render::ClipSettings videoSettings(const std::string& command, const Args& args,
     if (msaa < 0 || msaa > 16) throw UsageError("headmotion " + command + ": --msaa is 0..16 samples");
     s.msaa = int(msaa);
     s.preset = args.get("preset", "superfast");
+    const std::string blink = args.get("blink", "on");
+    if (blink != "on" && blink != "off") throw UsageError("headmotion " + command + ": --blink is on or off, not '" + blink + "'");
+    s.blinks.enabled = blink == "on";
     return s;
 }
 

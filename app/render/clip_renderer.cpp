@@ -86,14 +86,18 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
     const int labelScale = cells.empty() ? 2 : std::max(2, std::min(4, cells.front().height / 110));
     std::vector<uint8_t> rgba;
     std::vector<Viewport> regions(heads.size());
+    const BlinkSchedule blinks(settings_.blinks, clip.t1 + 1.0);
     for (long k = 0; k < frames; ++k) {
         const double t = clip.t0 + double(k) / double(fps);
         float jaw = 0.0f;
         if (clip.jaw && !clip.jaw->empty())
             jaw = (*clip.jaw)[std::size_t(std::clamp(firstJawFrame + k, 0L, long(clip.jaw->size()) - 1))];
+        // On the take's frame grid, like the jaw: clips of one segment blink at the same frames.
+        const float blink = blinks.closure(double(firstJawFrame + k) / double(fps));
         for (std::size_t h = 0; h < heads.size(); ++h) {
             heads[h].pose.rotvec = clip.heads[h].sample(t) * settings_.gain;
             heads[h].pose.jawOpen = jaw;
+            heads[h].pose.blink = blink;
             regions[h] = settings_.resolveBoxes ? headScreenRect(model_, heads[h].camera, heads[h].pose.rotvec, cells[h]) : cells[h];
         }
         const auto t0 = Clock::now();

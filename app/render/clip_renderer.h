@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "assets.h"
+#include "blinks.h"
 #include "head_model.h"
 #include "headmotion/audio.h"
 #include "video_writer.h"
@@ -33,6 +34,7 @@ struct ClipSettings {
     bool cullBackFaces = true;         // as HeadInstance::cullBackFaces
     bool resolveBoxes = false;         // resolve only a box around each head (headScreenRect)
     long progressEvery = 50;           // frames between progress calls (the last frame calls too)
+    BlinkOptions blinks;               // on the take's time axis: the same in every clip of a take
 };
 
 struct Clip {

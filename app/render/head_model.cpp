@@ -360,17 +360,19 @@ glm::vec3 posedVertex(const HeadModel& model, const PoseMatrices& m, const HeadP
     const Mesh& mesh = model.meshes.at(n.mesh);
     const Primitive& p = mesh.primitives.at(primitive);
     glm::vec3 pos = p.positions.at(vertex);
-    for (std::size_t t = 0; t < p.targets.size(); ++t) {
-        float w = t < mesh.defaultWeights.size() ? mesh.defaultWeights[t] : 0.0f;
-        if (int(t) == mesh.jawOpenTarget) w = pose.jawOpen;
-        pos += w * p.targets[t].positionDelta[vertex];
-    }
+    for (std::size_t t = 0; t < p.targets.size(); ++t) pos += morphWeight(mesh, int(t), pose) * p.targets[t].positionDelta[vertex];
     if (n.skin >= 0 && !p.joints.empty()) {
         glm::mat4 skinMatrix(0.0f);
         for (int c = 0; c < 4; ++c) skinMatrix += p.weights[vertex][c] * m.joints[n.skin][p.joints[vertex][c]];
         return glm::vec3(skinMatrix * glm::vec4(pos, 1.0f));
     }
     return glm::vec3(m.nodeGlobal[node] * glm::vec4(pos, 1.0f));
+}
+
+float morphWeight(const Mesh& mesh, int target, const HeadPose& pose) {
+    if (target == mesh.jawOpenTarget) return pose.jawOpen;
+    if (std::find(mesh.blinkTargets.begin(), mesh.blinkTargets.end(), target) != mesh.blinkTargets.end()) return pose.blink;
+    return target >= 0 && target < int(mesh.defaultWeights.size()) ? mesh.defaultWeights[std::size_t(target)] : 0.0f;
 }
 
 const char* const kJawMorphNames[4] = {"jawOpen", "mouthOpen", "viseme_aa", "MouthOpen"};
@@ -402,7 +404,24 @@ void chooseJawMorph(HeadModel& model, const std::string& wanted) {
         if (find(name)) return;
 }
 
+void chooseBlinkMorphs(HeadModel& model) {
+    for (Mesh& mesh : model.meshes)
+        for (std::size_t t = 0; t < mesh.targetNames.size() && t < mesh.defaultWeights.size(); ++t)
+            if (lower(mesh.targetNames[t]).find("blink") != std::string::npos && int(t) != mesh.jawOpenTarget) {
+                mesh.blinkTargets.push_back(int(t));
+                if (std::find(model.blinkMorphs.begin(), model.blinkMorphs.end(), mesh.targetNames[t]) == model.blinkMorphs.end())
+                    model.blinkMorphs.push_back(mesh.targetNames[t]);
+            }
+}
+
 }  // namespace
+
+std::string blinkDescription(const HeadModel& model) {
+    if (model.blinkMorphs.empty()) return "blink: none (no morph target named *blink*): the eyes stay open";
+    std::string names;
+    for (const std::string& n : model.blinkMorphs) names += (names.empty() ? "'" : ", '") + n + "'";
+    return "blink: morph target" + std::string(model.blinkMorphs.size() > 1 ? "s " : " ") + names;
+}
 
 std::string jawDescription(const HeadModel& model) {
     if (!model.jawMorph.empty()) return "jaw: morph target '" + model.jawMorph + "'";
@@ -556,6 +575,7 @@ HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
         model.meshes.push_back(std::move(mesh));
     }
     chooseJawMorph(model, options.jawMorph);
+    chooseBlinkMorphs(model);
     // A skinned node's primitives without joints would draw unskinned; give them joint 0 so
     // mixing is harmless (the spec requires skinned meshes to carry JOINTS_0 anyway).
 
@@ -626,6 +646,34 @@ bool isMouthInterior(const HeadModel& model, int material) {
     for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
     return n.find("teeth") != std::string::npos || n.find("tooth") != std::string::npos || n.find("gum") != std::string::npos ||
            n.find("tongue") != std::string::npos;
+}
+
+bool isEyeWhite(const HeadModel& model, int material) {
+    if (material < 0 || material >= int(model.materials.size())) return false;
+    const std::string n = lower(model.materials[material].name);
+    if (n.find("sclera") != std::string::npos) return true;
+    if (n.find("eye") == std::string::npos) return false;
+    for (const char* part : {"lash", "brow", "lid", "iris", "pupil", "cornea", "socket"})
+        if (n.find(part) != std::string::npos) return false;
+    return true;
+}
+
+EyeShape eyeShape(const Primitive& primitive) {
+    EyeShape eye;
+    if (primitive.positions.empty()) return eye;
+    Bounds b{primitive.positions[0], primitive.positions[0]};
+    for (const glm::vec3& p : primitive.positions) {
+        b.min = glm::min(b.min, p);
+        b.max = glm::max(b.max, p);
+    }
+    const glm::vec3 size = b.size();
+    eye.centre[0] = eye.centre[1] = b.centre();
+    eye.radius = 0.5f * size.y;
+    if (size.x > 1.6f * size.y) {  // both eyes: each is a ball as wide as the box is tall
+        eye.centre[0].x = b.min.x + eye.radius;
+        eye.centre[1].x = b.max.x - eye.radius;
+    }
+    return eye;
 }
 
 HeadModel simplifyHead(const HeadModel& model, float headRatio, float mouthInteriorRatio) {

@@ -48,6 +48,7 @@ struct Mesh {
     std::vector<std::string> targetNames;  // from extras.targetNames, may be empty
     std::vector<float> defaultWeights;     // one per target
     int jawOpenTarget = -1;                // the target that opens the mouth (LoadOptions::jawMorph), -1: none
+    std::vector<int> blinkTargets;         // the targets that close the eyelids (names with "blink")
 };
 
 struct Image {
@@ -96,6 +97,7 @@ struct HeadModel {
     Bounds bounds;                        // of every posed vertex at rest, model space
     Bounds headBounds;                    // what the camera frames: computeHeadBounds at load
     std::string jawMorph;                 // the jaw's morph target as named in the file; empty: no jaw
+    std::vector<std::string> blinkMorphs; // the eyelids' morph targets as named; empty: no blinks
     std::size_t triangleCount() const;
 };
 
@@ -106,6 +108,11 @@ extern const char* const kJawMorphNames[4];
 // One line on how the jaw moves, for a command's log: "jaw: morph target 'jawOpen'" or "jaw:
 // none (no morph target jawOpen, mouthOpen, viseme_aa or MouthOpen): the mouth stays closed".
 std::string jawDescription(const HeadModel& model);
+
+// The same for the eyelids: "blink: morph targets 'eyeBlink_L', 'eyeBlink_R'" or "blink: none
+// (no morph target named *blink*): the eyes stay open". Every target whose name contains
+// "blink" (any case) closes the lids: ARKit's eyeBlink_L/R, eyeBlinkLeft, Blink, ...
+std::string blinkDescription(const HeadModel& model);
 
 struct LoadOptions {
     std::string headNodeName;       // empty: the first node named Head, else Neck (case-insensitive)
@@ -130,6 +137,21 @@ HeadModel simplifyHead(const HeadModel& model, float triangleRatio, float mouthI
 // Whether `material` (an index into model.materials) is teeth, gums or tongue, by its name.
 bool isMouthInterior(const HeadModel& model, int material);
 
+// Whether `material` is the white of an eye, by its name ("sclera", or "eye" without "lash",
+// "brow", "lid", "iris", "pupil", "cornea" or "socket"): the renderer paints an iris and a
+// pupil on it (eyeShape), so a head whose eyes are bare white balls still looks at the camera.
+bool isEyeWhite(const HeadModel& model, int material);
+
+// Where the eye of an eye-white primitive is, in the primitive's own (unskinned) space: its
+// centre(s) and radius from the rest positions' bounds. One primitive may hold both eyes (a box
+// more than 1.6 times as wide as tall): then `centre[0]` is the one at lower x, and the shader
+// uses the nearer centre. The iris looks along +Z, the glTF front.
+struct EyeShape {
+    glm::vec3 centre[2]{glm::vec3(0.0f), glm::vec3(0.0f)};
+    float radius = 0.0f;
+};
+EyeShape eyeShape(const Primitive& primitive);
+
 // The triangle ratio for a head whose rest bounds project `pixelHeight` pixels tall (see
 // headPixelHeight in compose.h): the full mesh from `fullDetailPixels` up, below that in
 // proportion to the head's pixel area (about 4 px^2 a triangle for the 49k-triangle ICT head,
@@ -140,7 +162,12 @@ float lodRatioForHeight(float pixelHeight, float fullDetailPixels = 580.0f, floa
 struct HeadPose {
     glm::vec3 rotvec{0.0f};   // the head rotation (already multiplied by any gain)
     float jawOpen = 0.0f;     // weight of the jawOpen morph target, 0..1
+    float blink = 0.0f;       // weight of the blink targets, 0 open .. 1 closed (BlinkSchedule)
 };
+
+// The weight of morph target `target` of `mesh` under `pose`: jawOpen and blink from the pose,
+// the mesh's default weights for the others. The renderer and posedVertex both use it.
+float morphWeight(const Mesh& mesh, int target, const HeadPose& pose);
 
 struct PoseMatrices {
     std::vector<glm::mat4> nodeGlobal;             // per node

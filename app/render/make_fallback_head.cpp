@@ -1,6 +1,7 @@
 // make_fallback_head OUT.glb — writes the project's own head: a modelled head and neck (cm,
 // +Y up, facing +Z like the ICT head) skinned to two joints, NeckBase -> Head (the neck pivot),
-// with a jawOpen morph target that opens a mouth slit onto a dark mouth cavity, and eyes.
+// with a jawOpen morph target that opens a mouth slit onto a dark mouth cavity, and eyes whose
+// upper lids close by the morph targets eyeBlink_L and eyeBlink_R (ARKit's names).
 // Deterministic; its output is committed as assets/fallback_head.glb (regenerate with the
 // `fallback_head_asset` build target), so the app runs without ../shared.
 #include <cmath>
@@ -39,6 +40,8 @@ constexpr double kMouthY = -4.6;
 
 struct Part {
     std::vector<V3> p, n, morphP, morphN;
+    std::vector<V3> blinkP, blinkN;  // the lid's closing, for a lid part (else empty: no motion)
+    int blinkSide = -1;              // 0: the head's left eye (+X), 1: its right; -1: not a lid
     std::vector<double> jaw;  // jaw weight per vertex
     std::vector<uint32_t> idx;
     int material = 0;
@@ -216,6 +219,22 @@ struct Glb {
         accessors << "}";
         return accessorCount++;
     }
+    // A VEC3 accessor of zeros that all such accessors share one buffer view for (sized for
+    // the first, the largest part: the head), so absent morphs cost no space.
+    int zeroView = -1;
+    std::size_t zeroCount = 0;
+    int addZeros(std::size_t count, bool minMax) {
+        if (zeroView < 0 || count > zeroCount) {
+            const std::vector<float> zeros(count * 3, 0.0f);
+            zeroView = addView(zeros.data(), zeros.size() * 4, 34962);
+            zeroCount = count;
+        }
+        if (accessorCount) accessors << ",";
+        accessors << "{\"bufferView\":" << zeroView << ",\"componentType\":5126,\"count\":" << count << ",\"type\":\"VEC3\"";
+        if (minMax) accessors << ",\"min\":[0,0,0],\"max\":[0,0,0]";
+        accessors << "}";
+        return accessorCount++;
+    }
     int addRaw(const void* data, std::size_t bytes, std::size_t count, int componentType, const char* type, int target, bool normalized = false) {
         const int view = addView(data, bytes, target);
         if (accessorCount) accessors << ",";
@@ -230,6 +249,38 @@ double headWeight(V3 p) { return smoothstep(-11.0, -5.5, p.y); }
 
 }  // namespace
 
+// An upper eyelid: a skin-coloured spherical cap over the eyeball, open from the top (polar
+// angle 0 about +Y) down to kLidOpen; its blink morph stretches it down to kLidShut, past the
+// iris. The lid's radius leaves room for the morph's straight-line path at half weight
+// (a chord of the 71-degree sweep comes within cos(35.5 deg) = 0.81 of the radius).
+constexpr double kLidOpen = 0.95, kLidShut = 2.19, kLidRadius = 1.25 * 1.26;
+
+Part makeLid(V3 eye, int side) {
+    Part lid;
+    lid.blinkSide = side;
+    constexpr int rings = 8, segs = 14;
+    auto at = [&](double theta, double phi) {
+        return V3{eye.x + kLidRadius * std::sin(theta) * std::sin(phi), eye.y + kLidRadius * std::cos(theta),
+                  eye.z + kLidRadius * std::sin(theta) * std::cos(phi)};
+    };
+    for (int i = 0; i <= rings; ++i)
+        for (int j = 0; j <= segs; ++j) {
+            const double f = double(i) / rings, phi = -1.45 + 2.9 * j / segs;
+            const V3 open = at(f * kLidOpen, phi), shut = at(f * kLidShut, phi);
+            lid.add(open, 0.0);
+            lid.blinkP.push_back(shut - open);
+            lid.blinkN.push_back((shut - eye) * (1.0 / kLidRadius) - (open - eye) * (1.0 / kLidRadius));
+        }
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segs; ++j) {
+            const uint32_t a = i * (segs + 1) + j, b = a + 1, c = a + segs + 1, d = c + 1;
+            lid.tri(a, c, d);
+            lid.tri(a, d, b);
+        }
+    lid.material = 0;
+    return lid;
+}
+
 int main(int argc, char** argv) {
     if (argc != 2) {
         std::cerr << "usage: make_fallback_head OUT.glb\n";
@@ -240,6 +291,8 @@ int main(int argc, char** argv) {
     parts.push_back(makeEllipsoid({0, kMouthY - 0.4, 4.6}, {2.0, 1.1, 2.0}, 10, 16, 1, 0.0));  // mouth cavity
     for (double side : {-1.0, 1.0}) parts.push_back(makeEllipsoid({side * 3.0, 2.3, 6.9}, {1.25, 1.25, 1.25}, 12, 16, 2, 0.0));  // eyeballs
     for (double side : {-1.0, 1.0}) parts.push_back(makeEllipsoid({side * 3.0, 2.3, 7.82}, {0.55, 0.55, 0.42}, 8, 12, 3, 0.0));  // irises
+    parts.push_back(makeLid({3.0, 2.3, 6.9}, 0));    // the head's left eye is at +X
+    parts.push_back(makeLid({-3.0, 2.3, 6.9}, 1));
     // The cavity's floor follows the jaw a little so the opening is dark all the way down.
     for (std::size_t i = 0; i < parts[1].p.size(); ++i) parts[1].jaw[i] = parts[1].p[i].y < kMouthY - 0.4 ? 0.8 : 0.0;
 
@@ -263,9 +316,18 @@ int main(int argc, char** argv) {
         const int idx = glb.addRaw(part.idx.data(), part.idx.size() * 4, part.idx.size(), 5125, "SCALAR", 34963);
         const int mp = glb.addFloats(part.morphP, true);
         const int mn = glb.addFloats(part.morphN, false);
+        // glTF: every primitive of a mesh has the same targets; a part's blink deltas are zero
+        // unless it is that eye's lid.
+        int blink[2][2];
+        for (int side = 0; side < 2; ++side) {
+            blink[side][0] = part.blinkSide == side ? glb.addFloats(part.blinkP, true) : glb.addZeros(part.p.size(), true);
+            blink[side][1] = part.blinkSide == side ? glb.addFloats(part.blinkN, false) : glb.addZeros(part.p.size(), false);
+        }
         if (k) prims << ",";
         prims << "{\"attributes\":{\"POSITION\":" << pos << ",\"NORMAL\":" << nrm << ",\"JOINTS_0\":" << jnt << ",\"WEIGHTS_0\":" << wgt
-              << "},\"indices\":" << idx << ",\"material\":" << part.material << ",\"targets\":[{\"POSITION\":" << mp << ",\"NORMAL\":" << mn << "}]}";
+              << "},\"indices\":" << idx << ",\"material\":" << part.material << ",\"targets\":[{\"POSITION\":" << mp << ",\"NORMAL\":" << mn << "}";
+        for (int side = 0; side < 2; ++side) prims << ",{\"POSITION\":" << blink[side][0] << ",\"NORMAL\":" << blink[side][1] << "}";
+        prims << "]}";
     }
     // Inverse bind matrices: the joints are pure translations at rest.
     const float ibm[32] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float(-kNeckBase.x), float(-kNeckBase.y), float(-kNeckBase.z), 1,
@@ -279,7 +341,7 @@ int main(int argc, char** argv) {
          << "{\"name\":\"NeckBase\",\"translation\":[" << kNeckBase.x << "," << kNeckBase.y << "," << kNeckBase.z << "],\"children\":[2]},"
          << "{\"name\":\"Head\",\"translation\":[" << kHeadJoint.x - kNeckBase.x << "," << kHeadJoint.y - kNeckBase.y << "," << kHeadJoint.z - kNeckBase.z << "]}],"
          << "\"skins\":[{\"name\":\"NeckHead\",\"joints\":[1,2],\"skeleton\":1,\"inverseBindMatrices\":" << ibmAccessor << "}],"
-         << "\"meshes\":[{\"name\":\"FallbackHead\",\"weights\":[0],\"extras\":{\"targetNames\":[\"jawOpen\"]},\"primitives\":[" << prims.str() << "]}],"
+         << "\"meshes\":[{\"name\":\"FallbackHead\",\"weights\":[0,0,0],\"extras\":{\"targetNames\":[\"jawOpen\",\"eyeBlink_L\",\"eyeBlink_R\"]},\"primitives\":[" << prims.str() << "]}],"
          << "\"materials\":["
          << "{\"name\":\"Skin\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.72,0.52,0.42,1],\"metallicFactor\":0,\"roughnessFactor\":0.6}},"
          << "{\"name\":\"MouthInside\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.18,0.04,0.04,1],\"metallicFactor\":0,\"roughnessFactor\":0.8}},"

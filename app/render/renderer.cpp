@@ -48,13 +48,16 @@ GLuint compile(GLenum type, const std::string& source, const std::string& name) 
     return s;
 }
 
-// textured: the fragment shader built with BASE_COLOR_TEXTURE. Untextured primitives use the
-// variant without it: llvmpipe runs both sides of a branch on a uniform, so a texture lookup
-// behind `if (uHasTexture)` cost every pixel (12 ms of CPU a frame for 4 heads at 4x MSAA).
-GLuint program(const std::string& dir, bool textured) {
+// The fragment shader's variants, each built with its #define: llvmpipe runs both sides of a
+// branch on a uniform, so a texture lookup behind `if (uHasTexture)` cost every pixel (12 ms
+// of CPU a frame for 4 heads at 4x MSAA), and so would the iris of the eyes.
+enum Variant { kPlain, kTextured, kEyeWhite, kVariants };
+const char* const kVariantDefine[kVariants] = {nullptr, "BASE_COLOR_TEXTURE", "EYE_WHITE"};
+
+GLuint program(const std::string& dir, Variant variant) {
     const GLuint vs = compile(GL_VERTEX_SHADER, readText(dir + "/head.vert"), dir + "/head.vert");
     std::string fragment = readText(dir + "/head.frag");
-    if (textured) fragment.insert(fragment.find('\n') + 1, "#define BASE_COLOR_TEXTURE\n");
+    if (kVariantDefine[variant]) fragment.insert(fragment.find('\n') + 1, std::string("#define ") + kVariantDefine[variant] + "\n");
     const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment, dir + "/head.frag");
     GLuint p = glCreateProgram();
     glAttachShader(p, vs);
@@ -93,6 +96,8 @@ struct HeadRenderer::Gpu {
         int vertexCount = 0, targetCount = 0;
         int material = -1;
         bool skinned = false;
+        bool eyeWhite = false;  // an untextured eye white: the EYE_WHITE variant paints its iris
+        EyeShape eye;
     };
     struct DrawNode {
         int node = -1, skin = -1, mesh = -1;
@@ -101,9 +106,10 @@ struct HeadRenderer::Gpu {
     struct Program {
         GLuint id = 0;
         GLint viewProjection, view, model, skinned, jointBase, morphCount, morphTarget, morphWeight, morphVertexCount,
-            baseColor, metallic, roughness, joints, morphs, texture;
+            baseColor, metallic, roughness, joints, morphs, texture, eyeCentre, irisColour;
     };
-    Program programs[2];  // [0] untextured, [1] with a base-colour texture
+    Program programs[kVariants];
+    glm::vec3 irisColour{0.22f, 0.13f, 0.07f};  // the model's iris material's, else a brown
     GLuint jointBuffer = 0, jointTexture = 0;
     GLuint whiteTexture = 0;
     std::vector<GLuint> textures;  // one per image
@@ -114,13 +120,18 @@ struct HeadRenderer::Gpu {
 
 HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir) : gpu_(std::make_unique<Gpu>()) {
     Gpu& g = *gpu_;
-    for (int textured = 0; textured < 2; ++textured) {
-        const GLuint id = program(shaderDir, textured == 1);
+    for (int v = 0; v < kVariants; ++v) {
+        const GLuint id = program(shaderDir, Variant(v));
         auto loc = [&](const char* n) { return glGetUniformLocation(id, n); };
-        g.programs[textured] = {id, loc("uViewProjection"), loc("uView"), loc("uModel"), loc("uSkinned"), loc("uJointBase"),
+        g.programs[v] = {id, loc("uViewProjection"), loc("uView"), loc("uModel"), loc("uSkinned"), loc("uJointBase"),
                                 loc("uMorphCount"), loc("uMorphTarget"), loc("uMorphWeight"), loc("uMorphVertexCount"),
                                 loc("uBaseColor"), loc("uMetallic"), loc("uRoughness"), loc("uJointMatrices"),
-                                loc("uMorphDeltas"), loc("uBaseColorTexture")};
+                                loc("uMorphDeltas"), loc("uBaseColorTexture"), loc("uEyeCentre"), loc("uIrisColour")};
+    }
+    for (const Material& m : model.materials) {
+        std::string name = m.name;
+        for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (name.find("iris") != std::string::npos) g.irisColour = glm::vec3(m.baseColor);
     }
 
     glGenBuffers(1, &g.jointBuffer);
@@ -161,6 +172,8 @@ HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir)
             gp.vertexCount = int(p.positions.size());
             gp.material = p.material;
             gp.skinned = node.skin >= 0 && !p.joints.empty();
+            gp.eyeWhite = isEyeWhite(model, p.material) && model.materials[p.material].baseColorImage < 0;
+            if (gp.eyeWhite) gp.eye = eyeShape(p);
             glGenVertexArrays(1, &gp.vao);
             glBindVertexArray(gp.vao);
             glGenBuffers(6, gp.buffers);
@@ -214,6 +227,7 @@ HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir)
         Mesh light;
         light.defaultWeights = m.defaultWeights;
         light.jawOpenTarget = m.jawOpenTarget;
+        light.blinkTargets = m.blinkTargets;
         g.model.meshes.push_back(std::move(light));
     }
     glBindBuffer(GL_TEXTURE_BUFFER, 0);
@@ -284,19 +298,23 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
         const glm::mat4 viewProjection = head.camera.projection * head.camera.view;
         for (const auto& d : g.draws) {
             const Mesh& mesh = g.model.meshes[d.mesh];
-            // Active morphs: the mesh's default weights, with jawOpen from the pose.
+            // Active morphs: the mesh's default weights, with jawOpen and blink from the pose.
             int targets[kMaxActiveMorphs];
             float weights[kMaxActiveMorphs];
             int active = 0;
             for (std::size_t t = 0; t < mesh.defaultWeights.size() && active < kMaxActiveMorphs; ++t) {
-                const float w = int(t) == mesh.jawOpenTarget ? head.pose.jawOpen : mesh.defaultWeights[t];
+                const float w = morphWeight(mesh, int(t), head.pose);
                 if (w != 0.0f) { targets[active] = int(t); weights[active] = w; ++active; }
             }
             for (const auto& p : d.prims) {
                 Material mat;
                 if (p.material >= 0) mat = g.model.materials[p.material];
-                const Gpu::Program& u = g.programs[mat.baseColorImage >= 0 ? 1 : 0];
+                const Gpu::Program& u = g.programs[p.eyeWhite ? kEyeWhite : mat.baseColorImage >= 0 ? kTextured : kPlain];
                 glUseProgram(u.id);
+                if (p.eyeWhite) {
+                    glUniform3fv(u.eyeCentre, 2, glm::value_ptr(p.eye.centre[0]));
+                    glUniform3fv(u.irisColour, 1, glm::value_ptr(g.irisColour));
+                }
                 glUniformMatrix4fv(u.viewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
                 glUniformMatrix4fv(u.view, 1, GL_FALSE, glm::value_ptr(head.camera.view));
                 glUniformMatrix4fv(u.model, 1, GL_FALSE, glm::value_ptr(poses[h].nodeGlobal[d.node]));

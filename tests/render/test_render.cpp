@@ -392,16 +392,16 @@ TEST(RenderSpeed, MouthInteriorCanBeSimplifiedFurtherThanTheFace) {
 }
 
 namespace {
-// The fallback head with its one morph target renamed: its GLB's JSON chunk rewritten (padded
-// with spaces to 4 bytes, as the format wants) and the binary chunk kept.
+// The fallback head with its jaw's morph target (the first) renamed: its GLB's JSON chunk
+// rewritten (padded with spaces to 4 bytes, as the format wants) and the binary chunk kept.
 std::string fallbackHeadWithMorphNamed(const TempDir& dir, const std::string& name) {
     const std::string glb = readFile(fallbackHeadPath());
     auto u32 = [&](std::size_t at) { uint32_t v; std::memcpy(&v, glb.data() + at, 4); return v; };
     const uint32_t jsonLength = u32(12);
     std::string json = glb.substr(20, jsonLength);
-    const std::size_t at = json.find("\"targetNames\":[\"jawOpen\"]");
+    const std::size_t at = json.find("\"targetNames\":[\"jawOpen\"");
     EXPECT_NE(at, std::string::npos);
-    json.replace(at, 25, "\"targetNames\":[\"" + name + "\"]");
+    json.replace(at, 24, "\"targetNames\":[\"" + name + "\"");
     while (json.size() % 4) json += ' ';
     const std::string rest = glb.substr(20 + jsonLength);
     std::string out = glb.substr(0, 12);
@@ -440,5 +440,5 @@ TEST(HeadModel, TheJawIsAMorphTargetFoundByNameOrNone) {
     EXPECT_EQ(loadHeadModel(smile, pick).meshes[0].jawOpenTarget, 0);
     pick.jawMorph = "frown";
     EXPECT_EQ(inputErrorOf([&] { loadHeadModel(smile, pick); }),
-              smile + ": no morph target named 'frown' (--jaw-morph); the targets are: smile");
+              smile + ": no morph target named 'frown' (--jaw-morph); the targets are: smile, eyeBlink_L, eyeBlink_R");
 }
