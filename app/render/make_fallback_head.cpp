@@ -188,10 +188,11 @@ struct Glb {
     std::ostringstream views, accessors;
     int viewCount = 0, accessorCount = 0;
 
-    int addView(const void* data, std::size_t bytes, int target) {
+    int addView(const void* data, std::size_t bytes, int target, int stride = 0) {
         while (bin.size() % 4) bin.push_back('\0');
         if (viewCount) views << ",";
         views << "{\"buffer\":0,\"byteOffset\":" << bin.size() << ",\"byteLength\":" << bytes;
+        if (stride) views << ",\"byteStride\":" << stride;  // glTF: needed when accessors share the view
         if (target) views << ",\"target\":" << target;
         views << "}";
         bin.append(static_cast<const char*>(data), bytes);
@@ -226,7 +227,7 @@ struct Glb {
     int addZeros(std::size_t count, bool minMax) {
         if (zeroView < 0 || count > zeroCount) {
             const std::vector<float> zeros(count * 3, 0.0f);
-            zeroView = addView(zeros.data(), zeros.size() * 4, 34962);
+            zeroView = addView(zeros.data(), zeros.size() * 4, 34962, 12);
             zeroCount = count;
         }
         if (accessorCount) accessors << ",";
