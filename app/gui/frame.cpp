@@ -85,13 +85,12 @@ std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* head
 
 std::size_t headCount(const AppState& app) { return std::max<std::size_t>(1, app.session.systems.size()); }
 
-std::unique_ptr<HeadsView> openHeads(AppState& app, const std::string& path, double lod) {
+std::unique_ptr<HeadsView> openHeads(AppState& app, const HeadLook& look) {
     try {
-        const std::string head = path.empty() ? render::defaultHeadPath("") : path;
         // llvmpipe's geometry stage is the cost: several small heads use a simplified mesh.
         const double n = double(headCount(app));
-        const double detail = lod > 0 ? lod : (n <= 1 ? 1.0 : std::clamp(0.6 / n, 0.08, 0.5));
-        return std::make_unique<HeadsView>(head, detail);
+        const double detail = look.lod > 0 ? look.lod : (n <= 1 ? 1.0 : std::clamp(0.6 / n, 0.08, 0.5));
+        return std::make_unique<HeadsView>(look, detail);
     } catch (const std::exception& e) {
         app.report(std::string("head: ") + e.what());
         return nullptr;

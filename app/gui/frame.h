@@ -25,8 +25,8 @@ void applyStyle();
 
 // The head count the level of detail is chosen for (an experiment from --take has none yet).
 std::size_t headCount(const AppState& app);
-// Loads the head (`path`, or the default head when empty) with a level of detail for the
-// session's head count (`lod` > 0 forces one); an error goes to the window's messages.
-std::unique_ptr<HeadsView> openHeads(AppState& app, const std::string& path, double lod);
+// Loads the head of `look` with a level of detail for the session's head count (look.lod > 0
+// forces one); an error goes to the window's messages.
+std::unique_ptr<HeadsView> openHeads(AppState& app, const HeadLook& look);
 
 }  // namespace headmotion::gui

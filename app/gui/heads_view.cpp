@@ -11,9 +11,14 @@
 
 namespace headmotion::gui {
 
-HeadsView::HeadsView(const std::string& headPath, double lod) {
-    const render::HeadModel full = render::loadHeadModel(headPath);
-    model_ = lod < 1.0 ? render::simplifyHead(full, float(lod)) : full;
+// Blinks are drawn up to here; a longer take keeps its eyes open past it.
+constexpr double kBlinkHorizonSeconds = 6 * 3600.0;
+
+HeadsView::HeadsView(const HeadLook& look, double detail) : blinks_(look.blinks, kBlinkHorizonSeconds) {
+    render::LoadOptions load;
+    load.jawMorph = look.jawMorph;
+    const render::HeadModel full = render::loadHeadModel(look.path.empty() ? render::defaultHeadPath("") : look.path, load);
+    model_ = detail < 1.0 ? render::simplifyHead(full, float(detail)) : full;
     renderer_ = std::make_unique<render::HeadRenderer>(model_, render::shaderDirectory());
 }
 
@@ -24,8 +29,8 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         if (s.visible) shown.push_back(&s);
     const std::vector<render::Viewport> cells = HeadsView::cells(app, area);
     if (shown.empty() || cells.empty()) return p;
-    const float jaw = app.session.jawAt(t);
-    p.key = {float(area.x), float(area.y), float(area.width), float(area.height), jaw};
+    const float jaw = app.session.jawAt(t), blink = blinks_.closure(t);
+    p.key = {float(area.x), float(area.y), float(area.width), float(area.height), jaw, blink};
     for (std::size_t i = 0; i < shown.size(); ++i) {
         render::HeadInstance h;
         h.viewport = cells[i];
@@ -34,6 +39,7 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         h.camera = camera(model_.headBounds, app.camera, h.viewport);
         h.pose.rotvec = shown[i]->clip.sample(t) * app.gain;
         h.pose.jawOpen = jaw;
+        h.pose.blink = blink;
         h.clear = false;  // the target is cleared whole: a scissored clear is drawn on llvmpipe
         h.background = kBackground;
         const render::Viewport& v = h.viewport;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app_state.h"
+#include "blinks.h"
 #include "head_model.h"
 #include "renderer.h"
 
@@ -21,10 +22,19 @@ struct LabelledViewport {
     render::Viewport viewport;  // pixels, y from the top of the framebuffer
 };
 
+// What the heads are drawn as: the model, its detail, the jaw's morph target and the blinks.
+struct HeadLook {
+    std::string path;             // empty: the default head (render::defaultHeadPath)
+    double lod = -1;              // triangle ratio; < 0: chosen from the number of heads (openHeads)
+    std::string jawMorph;         // empty: found by name (render::LoadOptions::jawMorph)
+    render::BlinkOptions blinks;  // on the take's time axis, as in `render` and `mushra`
+};
+
 class HeadsView {
 public:
-    // Loads the head (InputError on a bad file) and uploads it; needs the GL context current.
-    HeadsView(const std::string& headPath, double lod);
+    // Loads look.path (InputError on a bad file) simplified to `detail` and uploads it; needs the
+    // GL context current.
+    HeadsView(const HeadLook& look, double detail);
 
     // The visible heads at time t tiled into region `area`, and where each goes.
     struct Picture {
@@ -50,6 +60,7 @@ public:
 
 private:
     render::HeadModel model_;  // simplified for speed; its headBounds are the full model's
+    render::BlinkSchedule blinks_;
     std::unique_ptr<render::HeadRenderer> renderer_;
 };
 

@@ -118,7 +118,8 @@ int runGui(const Options& o) {
                            (mods & GLFW_MOD_SHIFT) != 0});
     });
     openInputs(app, o);
-    std::unique_ptr<HeadsView> heads = openHeads(app, o.head, o.lod);
+    const HeadLook look{.path = o.head, .lod = o.lod, .jawMorph = o.jawMorph, .blinks = {.enabled = o.blink}};
+    std::unique_ptr<HeadsView> heads = openHeads(app, look);
     auto headsTarget = std::make_unique<HeadsTarget>();
     std::size_t lodHeads = headCount(app);
     std::unique_ptr<BenchmarkMeter> meter = o.benchmark > 0 ? std::make_unique<BenchmarkMeter>(o.benchmark) : nullptr;
@@ -142,7 +143,7 @@ int runGui(const Options& o) {
         }
         if (o.lod < 0 && headCount(app) != lodHeads) {  // a new session: the mesh detail for its head count
             lodHeads = headCount(app);
-            heads = openHeads(app, o.head, o.lod);
+            heads = openHeads(app, look);
         }
         if (o.benchmark > 0 && !app.clock->playing()) app.clock->play();
         ImGui_ImplOpenGL3_NewFrame();

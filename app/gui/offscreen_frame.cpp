@@ -46,7 +46,7 @@ bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double
     bool saved = false;
     {
         OffscreenFramebuffer target(width, height);
-        std::unique_ptr<HeadsView> heads = openHeads(app, head, lod);
+        std::unique_ptr<HeadsView> heads = openHeads(app, HeadLook{.path = head, .lod = lod});
         HeadsTarget headsTarget;
         std::vector<LabelledViewport> drawn;
         // ImGui lays windows out over a couple of frames (sizes are known after the first).

@@ -9,6 +9,7 @@ namespace headmotion::gui {
 
 const char* const kUsage =
     "usage: headmotion-gui [--experiment DIR] [--audio A.wav] [--motion NAME=R.csv ...] [--head H.glb] [--lod R]\n"
+    "                      [--jaw-morph NAME] [--blink on|off]\n"
     "                      [--msaa auto|0|4 [--min-fps F]]\n"
     "                      [--size WxH] [--play] [--frames N [--screenshot P.png]] [--seconds S] [--wait]\n"
     "                      [--take A.wav:M.bvh [--out DIR] [--split S] [--quick] [--config C.json]]\n"
@@ -16,6 +17,8 @@ const char* const kUsage =
     "  --experiment DIR   a finished `headmotion experiment` folder: ground truth and every prediction of the test split\n"
     "  --audio A.wav      the take's audio when DIR/config.json names none (the jaw follows its energy)\n"
     "  --motion NAME=R.csv  one more head (time,rx,ry,rz at 100 Hz); the first track is the reference\n"
+    "  --jaw-morph NAME   the morph target that opens the mouth (default: jawOpen, mouthOpen, viseme_aa or MouthOpen)\n"
+    "  --blink on|off     seeded eye blinks, the same in every head and in `render` and `mushra` (default on)\n"
     "  --msaa M           the heads' multisampling: 4, 0, or auto (default: 4x, but while playing none\n"
     "                     once 4x falls under --min-fps frames/s, default 30, as on llvmpipe with several\n"
     "                     heads; a paused picture is 4x)\n"
@@ -81,7 +84,12 @@ Options parseOptions(int argc, char** argv, bool& help) {
             o.benchmark = number(i);
             if (!(o.benchmark > 0 && o.benchmark <= 86400)) throw UsageError("headmotion-gui: --benchmark needs seconds, more than 0");
         }
-        else if (a == "--msaa") {
+        else if (a == "--jaw-morph") o.jawMorph = value(i);
+        else if (a == "--blink") {
+            const std::string b = value(i);
+            if (b != "on" && b != "off") throw UsageError("headmotion-gui: --blink is on or off, got '" + b + "'");
+            o.blink = b == "on";
+        } else if (a == "--msaa") {
             const std::string m = value(i);
             if (m == "auto") o.msaa = -1;
             else if (m == "0" || m == "4") o.msaa = m == "4" ? 4 : 0;

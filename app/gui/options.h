@@ -13,6 +13,8 @@ struct Options {
     int width = 1600, height = 900;
     double lod = -1;            // < 0: chosen from the number of heads
     int msaa = -1;              // heads' samples 0 or 4; -1 = auto (msaa_policy.h)
+    std::string jawMorph;       // the morph target that opens the mouth; empty: found by name
+    bool blink = true;          // seeded eye blinks (render/blinks.h)
     double minFps = 30;         // auto: the frame rate 4x MSAA must keep while playing
     bool play = false;
     std::string takeAudio, takeMotion;  // --take A.wav:M.bvh: run the experiment on it at start

@@ -400,4 +400,19 @@ TEST(Gui, BadCommandLineExitsTwo) {
     const CommandResult f = run(shellQuote(HEADMOTION_GUI) + " --min-fps 0");
     EXPECT_EQ(f.exitCode, 2);
     EXPECT_NE(f.err.find("--min-fps needs frames per second"), std::string::npos) << f.err;
+    const CommandResult e = run(shellQuote(HEADMOTION_GUI) + " --blink sometimes");
+    EXPECT_EQ(e.exitCode, 2);
+    EXPECT_NE(e.err.find("--blink is on or off, got 'sometimes'"), std::string::npos) << e.err;
+}
+
+TEST(Gui, JawMorphNamingNoTargetShowsTheErrorInTheWindow) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    writeTrack(dir.file("good.csv"), 0.0, 2.0, 0.2, 0.0);
+    const CommandResult r = run("xvfb-run -a -s '-screen 0 1280x720x24' " + shellQuote(HEADMOTION_GUI) + " --head " +
+                                shellQuote(HEADMOTION_FALLBACK_HEAD) + " --jaw-morph frown --motion gt=" + shellQuote(dir.file("good.csv")) +
+                                " --size 1280x720 --frames 3");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("no morph target named 'frown' (--jaw-morph); the targets are: jawOpen, eyeBlink_L, eyeBlink_R"), std::string::npos)
+        << r.err;
 }
