@@ -11,7 +11,8 @@ std::vector<OptionSpec> headOptions() {
         {"head", "H.glb", "the head (.glb/.gltf); default: the ICT head from the assets, else the fallback head"},
         {"assets", "DIR", "asset folder searched first for the head (also $HEADMOTION_ASSETS)"},
         {"head-node", "NAME", "the node the rotation applies to (default: Head, else Neck)"},
-        {"jaw-morph", "NAME", "the morph target that opens the mouth (default: jawOpen, mouthOpen, viseme_aa or MouthOpen; none: no jaw)"},
+        {"jaw-morph", "NAME", "the morph target that opens the mouth (default: jawOpen, mouthOpen, viseme_aa or MouthOpen, else a joint Jaw)"},
+        {"jaw-joint", "NAME", "a jaw bone that opens the mouth by turning, instead of a morph target"},
     };
 }
 
@@ -28,6 +29,8 @@ std::vector<OptionSpec> videoOptions(const std::string& defaultSize) {
 render::HeadModel loadHead(const Args& args, render::LoadOptions load) {
     load.headNodeName = args.get("head-node", "");
     load.jawMorph = args.get("jaw-morph", "");
+    load.jawJoint = args.get("jaw-joint", "");
+    if (!load.jawMorph.empty() && !load.jawJoint.empty()) throw UsageError("--jaw-morph and --jaw-joint are two ways to open the mouth: give one");
     render::HeadModel model = render::loadHeadModel(args.has("head") ? args.get("head") : render::defaultHeadPath(args.get("assets", "")), load);
     // A head without a jaw or eyelids is said, not hidden.
     std::fprintf(stderr, "%s\n%s\n", render::jawDescription(model).c_str(), render::blinkDescription(model).c_str());

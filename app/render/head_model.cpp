@@ -330,7 +330,7 @@ glm::mat4 rotationFromRotvec(const glm::vec3& rotvec) {
     return glm::rotate(glm::mat4(1.0f), angle, rotvec / angle);
 }
 
-PoseMatrices computePose(const HeadModel& model, const glm::vec3& rotvec) {
+PoseMatrices computePose(const HeadModel& model, const glm::vec3& rotvec, float jawOpen) {
     PoseMatrices out;
     out.nodeGlobal.assign(model.nodes.size(), glm::mat4(1.0f));
     const glm::mat4 turn = glm::translate(glm::mat4(1.0f), model.pivot) * rotationFromRotvec(rotvec) *
@@ -343,6 +343,7 @@ PoseMatrices computePose(const HeadModel& model, const glm::vec3& rotvec) {
         stack.pop_back();
         glm::mat4 g = parent * model.nodes[node].local;
         if (node == model.headNode) g = turn * g;
+        if (node == model.jawNode && jawOpen != 0.0f) g = g * glm::rotate(glm::mat4(1.0f), jawOpen * kJawJointRadians, model.jawAxis);
         out.nodeGlobal[node] = g;
         for (int c : model.nodes[node].children) stack.push_back({c, g});
     }
@@ -425,10 +426,11 @@ std::string blinkDescription(const HeadModel& model) {
 
 std::string jawDescription(const HeadModel& model) {
     if (!model.jawMorph.empty()) return "jaw: morph target '" + model.jawMorph + "'";
+    if (model.jawNode >= 0) return "jaw: joint '" + model.nodes[std::size_t(model.jawNode)].name + "'";
     std::string names;
     for (std::size_t i = 0; i < std::size(kJawMorphNames); ++i)
         names += std::string(i == 0 ? "" : i + 1 == std::size(kJawMorphNames) ? " or " : ", ") + kJawMorphNames[i];
-    return "jaw: none (no morph target " + names + "; --jaw-morph NAME picks another): the mouth stays closed";
+    return "jaw: none (no morph target " + names + ", no joint Jaw; --jaw-morph or --jaw-joint NAME picks one): the mouth stays closed";
 }
 
 HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
@@ -592,7 +594,22 @@ HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
         model.headNode = findNode("head");
         if (model.headNode < 0) model.headNode = findNode("neck");
     }
+    // The jaw bone: the one named, else a node named Jaw when no morph target opens the mouth.
+    // A named bone wins over a morph target, so the mouth never opens twice.
+    if (!options.jawJoint.empty()) {
+        model.jawNode = findNode(lower(options.jawJoint));
+        if (model.jawNode < 0) {
+            std::string names;
+            for (const Node& n : model.nodes) names += (names.empty() ? "" : ", ") + n.name;
+            failInput(path, "", "no node named '" + options.jawJoint + "' for the jaw (--jaw-joint); the nodes are: " + names);
+        }
+        model.jawMorph.clear();
+        for (Mesh& mesh : model.meshes) mesh.jawOpenTarget = -1;
+    } else if (model.jawMorph.empty()) {
+        model.jawNode = findNode("jaw");
+    }
     PoseMatrices rest = computePose(model, glm::vec3(0.0f));
+    if (model.jawNode >= 0) model.jawAxis = glm::normalize(glm::inverse(glm::mat3(rest.nodeGlobal[std::size_t(model.jawNode)])) * glm::vec3(1, 0, 0));
     if (model.headNode >= 0) {
         // Does rotating this node move anything? Only if a mesh node or a skin joint lies under it.
         std::vector<char> under(model.nodes.size(), 0);

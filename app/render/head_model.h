@@ -96,7 +96,9 @@ struct HeadModel {
     glm::vec3 pivot{0.0f};                // model space, rest pose
     Bounds bounds;                        // of every posed vertex at rest, model space
     Bounds headBounds;                    // what the camera frames: computeHeadBounds at load
-    std::string jawMorph;                 // the jaw's morph target as named in the file; empty: no jaw
+    std::string jawMorph;                 // the jaw's morph target as named in the file; empty: none
+    int jawNode = -1;                     // a jaw bone (LoadOptions::jawJoint), -1: none
+    glm::vec3 jawAxis{1.0f, 0.0f, 0.0f};  // the model's left-right axis in jawNode's own frame at rest
     std::vector<std::string> blinkMorphs; // the eyelids' morph targets as named; empty: no blinks
     std::size_t triangleCount() const;
 };
@@ -105,8 +107,13 @@ struct HeadModel {
 // common viseme and character-creator names.
 extern const char* const kJawMorphNames[4];
 
-// One line on how the jaw moves, for a command's log: "jaw: morph target 'jawOpen'" or "jaw:
-// none (no morph target jawOpen, mouthOpen, viseme_aa or MouthOpen): the mouth stays closed".
+// How far a jaw bone turns at jawOpen = 1: 0.3 rad (17 degrees) about the model's left-right
+// axis through the bone, chin down; about what a wide-open "aa" takes.
+constexpr float kJawJointRadians = 0.3f;
+
+// One line on how the jaw moves, for a command's log: "jaw: morph target 'jawOpen'", "jaw: joint
+// 'Jaw'" or "jaw: none (no morph target jawOpen, mouthOpen, viseme_aa or MouthOpen ...): the
+// mouth stays closed".
 std::string jawDescription(const HeadModel& model);
 
 // The same for the eyelids: "blink: morph targets 'eyeBlink_L', 'eyeBlink_R'" or "blink: none
@@ -118,6 +125,9 @@ struct LoadOptions {
     std::string headNodeName;       // empty: the first node named Head, else Neck (case-insensitive)
     std::string jawMorph;           // empty: the first of kJawMorphNames any mesh has; else this
                                     // name (case-insensitive), an InputError when no mesh has it
+    std::string jawJoint;           // a node that opens the mouth by turning (kJawJointRadians);
+                                    // InputError when there is none. Empty: a node named Jaw
+                                    // (or "rig:Jaw") opens it when no morph target does.
     bool hasPivot = false;          // for a model without a head node: rotate about this point
     glm::vec3 pivot{0.0f};
 };
@@ -174,8 +184,9 @@ struct PoseMatrices {
     std::vector<std::vector<glm::mat4>> joints;    // per skin: global(joint) * inverseBind
 };
 
-// Model-space transforms with the head rotated by `rotvec` (see the convention above).
-PoseMatrices computePose(const HeadModel& model, const glm::vec3& rotvec);
+// Model-space transforms with the head rotated by `rotvec` (see the convention above) and a
+// jaw bone, if the model has one, opened by `jawOpen` (0..1).
+PoseMatrices computePose(const HeadModel& model, const glm::vec3& rotvec, float jawOpen = 0.0f);
 
 // The model-space position of one vertex of the mesh drawn by node `node` under `pose`, with
 // the morph weights (jawOpen from the pose, the mesh's defaults otherwise) and skinning the

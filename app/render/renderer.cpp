@@ -223,6 +223,8 @@ HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir)
     g.model.materials = model.materials;
     g.model.headNode = model.headNode;
     g.model.pivot = model.pivot;
+    g.model.jawNode = model.jawNode;
+    g.model.jawAxis = model.jawAxis;
     for (const Mesh& m : model.meshes) {
         Mesh light;
         light.defaultWeights = m.defaultWeights;
@@ -259,7 +261,7 @@ void HeadRenderer::draw(const std::vector<HeadInstance>& heads, int targetHeight
     std::vector<PoseMatrices> poses;
     poses.reserve(heads.size());
     for (std::size_t h = 0; h < heads.size(); ++h) {
-        poses.push_back(computePose(g.model, heads[h].pose.rotvec));
+        poses.push_back(computePose(g.model, heads[h].pose.rotvec, heads[h].pose.jawOpen));
         for (std::size_t s = 0; s < g.model.skins.size(); ++s) {
             jointBase[h][s] = int(g.jointScratch.size() / 16);
             for (const glm::mat4& m : poses.back().joints[s]) g.jointScratch.insert(g.jointScratch.end(), glm::value_ptr(m), glm::value_ptr(m) + 16);

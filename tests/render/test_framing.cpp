@@ -222,3 +222,36 @@ TEST(HeadFraming, PanMovesTheHeadAcrossTheImage) {
     const Camera plain = frameHead(m.headBounds, 1.5f), zero = frameHead(m.headBounds, 1.5f, 0, 0, 1, glm::vec2(0.0f));
     EXPECT_TRUE(plain.view == zero.view && plain.projection == zero.projection);
 }
+
+// A jaw bone: found by the name Jaw when no morph target opens the mouth, or named with
+// jawJoint (which wins over a morph target); it turns the chin down and leaves the skull.
+TEST(HeadFraming, AJawBoneOpensTheMouthByTurning) {
+    TempDir dir;
+    const HeadModel bone = loadHeadModel(avatarPath(dir, {.jawMorph = false, .jawBone = true}));
+    EXPECT_EQ(jawDescription(bone), "jaw: joint 'Jaw'");
+    const Primitive& head = bone.meshes[0].primitives[0];
+    uint32_t chin = 0, crown = 0;
+    for (uint32_t v = 0; v < head.positions.size(); ++v) {
+        if (head.positions[v].z > 0.05f && head.positions[v].y < head.positions[chin].y) chin = v;
+        if (head.positions[v].y > head.positions[crown].y) crown = v;
+    }
+    for (const glm::vec3 turn : {glm::vec3(0.0f), glm::vec3(0.1f, 0.4f, 0.0f)}) {
+        const PoseMatrices shut = computePose(bone, turn), open = computePose(bone, turn, 1.0f);
+        const glm::vec3 closedChin = posedVertex(bone, shut, {}, 0, 0, chin), openChin = posedVertex(bone, open, {}, 0, 0, chin);
+        // Down in the head's own frame: the chin drops by more than a centimetre.
+        const glm::vec3 drop = glm::inverse(glm::mat3(rotationFromRotvec(turn))) * (openChin - closedChin);
+        EXPECT_LT(drop.y, -0.01f) << "turn " << turn.y;
+        EXPECT_LT(glm::length(posedVertex(bone, open, {}, 0, 0, crown) - posedVertex(bone, shut, {}, 0, 0, crown)), 1e-6f);
+    }
+
+    const std::string both = avatarPath(dir, {.jawMorph = true, .jawBone = true});
+    EXPECT_EQ(jawDescription(loadHeadModel(both)), "jaw: morph target 'jawOpen'");  // a morph target first
+    LoadOptions joint;
+    joint.jawJoint = "JAW";
+    const HeadModel chosen = loadHeadModel(both, joint);
+    EXPECT_EQ(jawDescription(chosen), "jaw: joint 'Jaw'");
+    EXPECT_EQ(chosen.meshes[0].jawOpenTarget, -1) << "the mouth would open twice";
+    joint.jawJoint = "chin";
+    EXPECT_NE(inputErrorOf([&] { loadHeadModel(both, joint); }).find("no node named 'chin' for the jaw (--jaw-joint); the nodes are: Avatar, Hips"),
+              std::string::npos);
+}

@@ -199,6 +199,7 @@ TEST(RenderCli, BadInputsAreOneLineErrors) {
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) + out + " --end 1.5", wav, "audio ends at 1.000 s, before --end 1.500 s");
 
     expectBadInput(fallbackArgs() + " --jaw-morph frown" + base, fallbackHeadPath(), "no morph target named 'frown'");
+    expectBadInput(fallbackArgs() + " --jaw-joint chin" + base, fallbackHeadPath(), "no node named 'chin' for the jaw (--jaw-joint)");
 
     const std::string nanMotion = writeMotion(dir, "nan.csv", 1.0, -1, true);
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(nanMotion) + out, nanMotion, "NaN");
@@ -277,4 +278,8 @@ TEST(RenderCli, UsageErrors) {
     EXPECT_EQ(runCli("render" + base + " --layout single --motion b=" + shellQuote(gt) + " --out " + shellQuote(dir.file("v.mp4"))).exitCode, 1);
     EXPECT_EQ(runCli("render" + base + " --out " + shellQuote(dir.file("v.avi"))).exitCode, 1);
     EXPECT_EQ(runCli("render --audio " + shellQuote(wav) + " --motion gt" + " --out " + shellQuote(dir.file("v.mp4"))).exitCode, 1);
+    const CommandResult jaw = runCli("render" + base + " --jaw-morph jawOpen --jaw-joint Jaw --out " + shellQuote(dir.file("v.mp4")));
+    EXPECT_EQ(jaw.exitCode, 1);
+    EXPECT_NE(jaw.err.find("--jaw-morph and --jaw-joint are two ways to open the mouth: give one"), std::string::npos) << jaw.err;
+    EXPECT_FALSE(fileExists(dir.file("v.mp4")));
 }

@@ -136,9 +136,9 @@ struct Joint {
 const Joint kJoints[] = {
     {"Hips", -1, {0, 1.0f, 0}},          {"Spine", 0, {0, 1.1f, 0}},         {"Neck", 1, {0, 1.45f, 0}},
     {"Head", 2, {0, 1.55f, 0}},           {"LeftArm", 1, {0.18f, 1.4f, 0}},   {"RightArm", 1, {-0.18f, 1.4f, 0}},
-    {"LeftUpLeg", 0, {0.1f, 0.92f, 0}},  {"RightUpLeg", 0, {-0.1f, 0.92f, 0}},
+    {"LeftUpLeg", 0, {0.1f, 0.92f, 0}},  {"RightUpLeg", 0, {-0.1f, 0.92f, 0}}, {"Jaw", 3, {0, 1.65f, -0.03f}},
 };
-constexpr int kHips = 0, kSpine = 1, kNeck = 2, kHead = 3, kLeftArm = 4, kRightArm = 5, kLeftLeg = 6, kRightLeg = 7;
+constexpr int kHips = 0, kSpine = 1, kNeck = 2, kHead = 3, kLeftArm = 4, kRightArm = 5, kLeftLeg = 6, kRightLeg = 7, kJaw = 8;
 
 }  // namespace
 
@@ -150,7 +150,16 @@ void writeTestAvatar(const std::string& path, const TestAvatarOptions& options) 
     for (std::size_t v = 0; v < head.positions.size(); ++v) {
         const V3& p = head.positions[v];
         const float below = (centre.y - 0.02f - p.y) / 0.05f;
-        if (p.z > 0.0f && below > 0.0f) head.jawDelta[v] = {0, -0.035f * std::min(below, 1.0f), 0.0f};
+        if (p.z > 0.0f && below > 0.0f) {
+            head.jawDelta[v] = {0, -0.035f * std::min(below, 1.0f), 0.0f};
+            if (options.jawBone) {  // the same region, skinned to the jaw in proportion
+                const float w = std::min(below, 1.0f);
+                head.joints[v * 4] = kJaw;
+                head.joints[v * 4 + 1] = kHead;
+                head.weights[v * 4] = w;
+                head.weights[v * 4 + 1] = 1.0f - w;
+            }
+        }
     }
     // The rest: blue clothes, neck included, so the head's pixels are the skin-coloured ones.
     Part body;
@@ -164,6 +173,7 @@ void writeTestAvatar(const std::string& path, const TestAvatarOptions& options) 
 
     Writer w;
     const bool skinned = options.skinned, morph = options.jawMorph;
+    const std::size_t joints = options.jawBone && skinned ? std::size(kJoints) : std::size(kJoints) - 1;
     const std::string prims = w.primitive(head, 0, skinned, morph) + "," + w.primitive(body, 1, skinned, morph);
     std::ostringstream json;
     json.precision(9);
@@ -171,21 +181,24 @@ void writeTestAvatar(const std::string& path, const TestAvatarOptions& options) 
     if (skinned) {
         // Inverse bind matrices: the joints are translations only, so each is the opposite one.
         std::vector<float> ibm;
-        for (const Joint& j : kJoints) ibm.insert(ibm.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -j.at.x, -j.at.y, -j.at.z, 1});
-        const int ibmAccessor = w.add(ibm.data(), ibm.size() * sizeof(float), 5126, int(std::size(kJoints)), "MAT4", 0);
+        for (std::size_t j = 0; j < joints; ++j)
+            ibm.insert(ibm.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -kJoints[j].at.x, -kJoints[j].at.y, -kJoints[j].at.z, 1});
+        const int ibmAccessor = w.add(ibm.data(), ibm.size() * sizeof(float), 5126, int(joints), "MAT4", 0);
         json << "\"scenes\":[{\"nodes\":[0,1]}],\"nodes\":[{\"name\":\"Avatar\",\"mesh\":0,\"skin\":0}";
-        for (std::size_t j = 0; j < std::size(kJoints); ++j) {
+        for (std::size_t j = 0; j < joints; ++j) {
             const Joint& joint = kJoints[j];
             const V3 from = joint.parent < 0 ? V3{0, 0, 0} : kJoints[joint.parent].at;
             json << ",{\"name\":\"" << joint.name << "\",\"translation\":[" << joint.at.x - from.x << "," << joint.at.y - from.y << ","
                  << joint.at.z - from.z << "]";
             std::string children;
-            for (std::size_t c = 0; c < std::size(kJoints); ++c)
+            for (std::size_t c = 0; c < joints; ++c)
                 if (kJoints[c].parent == int(j)) children += (children.empty() ? "" : ",") + std::to_string(c + 1);
             if (!children.empty()) json << ",\"children\":[" << children << "]";
             json << "}";
         }
-        json << "],\"skins\":[{\"joints\":[1,2,3,4,5,6,7,8],\"skeleton\":1,\"inverseBindMatrices\":" << ibmAccessor << "}],";
+        std::string list;
+        for (std::size_t j = 0; j < joints; ++j) list += (j ? "," : "") + std::to_string(j + 1);
+        json << "],\"skins\":[{\"joints\":[" << list << "],\"skeleton\":1,\"inverseBindMatrices\":" << ibmAccessor << "}],";
     } else {
         json << "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"name\":\"Statue\",\"mesh\":0}],";
     }

@@ -53,10 +53,12 @@ std::string shellQuote(const std::string& s);
 // to Head); the head, an ellipsoid kAvatarHeadHeight tall about y = kAvatarHeadCentreY, is
 // primitive 0 in skin colour, everything else primitive 1 in blue; a morph target `jawOpen`
 // lowers the chin. skinned = false: one rigid mesh and no other node (a scanned statue);
-// jawMorph = false: no morph target.
+// jawMorph = false: no morph target. jawBone (skinned only): a joint Jaw under Head at the
+// jaw's hinge, which the chin's vertices are skinned to (with or without the morph target).
 struct TestAvatarOptions {
     bool skinned = true;
     bool jawMorph = true;
+    bool jawBone = false;
 };
 constexpr float kAvatarHeadHeight = 0.23f, kAvatarHeadCentreY = 1.66f;
 void writeTestAvatar(const std::string& path, const TestAvatarOptions& options = {});
