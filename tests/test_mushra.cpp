@@ -403,7 +403,12 @@ TEST(MushraHemvip, ConfigsHoldWhatHemvipsPageCodeReads) {
     o.groups = 2;
     o.samples = 2;
     const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
+    // An earlier run's test of 3 groups, and a file of the user's.
+    fs::create_directories(dir.file("stim/hemvip"));
+    for (const char* name : {"g1.json", "g3.json", "notes.txt"}) writeFile(dir.file("stim/hemvip/") + name, "old");
     mushra::writeHemvipConfigs(dir.file("stim"), d, mushra::videoUrlsFromBase(d, "https://example.org/study/videos/"));
+    EXPECT_FALSE(fs::exists(dir.file("stim/hemvip/g3.json"))) << "a group the design no longer has";
+    EXPECT_EQ(readFile(dir.file("stim/hemvip/notes.txt")), "old");
     std::map<std::string, const mushra::Stimulus*> byId;
     for (const mushra::Stimulus& s : d.stimuli) byId[s.id] = &s;
     const std::set<std::string> conditions(d.conditions.begin(), d.conditions.end());
@@ -776,6 +781,8 @@ TEST(MushraStimuli, DurationsStreamsAndIdenticalAudio) {
     TempDir dir;
     makeExperiment(dir.file("exp"));
     const std::string cmd = "mushra --experiment " + shellQuote(dir.file("exp")) + " --groups 1 --samples 1 --size 320x180 --lod 0.15 --msaa 0 --out " + shellQuote(dir.file("stim"));
+    fs::create_directories(dir.file("stim/hemvip"));
+    writeFile(dir.file("stim/hemvip/g2.json"), "{}");  // an earlier run's, naming videos no longer there
     const CommandResult r = runCli(cmd);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const mushra::Manifest m = mushra::readManifest(dir.file("stim/manifest.csv"));

@@ -53,6 +53,7 @@ MotionClip stimulusClip(const mushra::Stimulus& s, const mushra::Track& track) {
 // HEMVIP plays every stimulus from a URL, so its configs are written only when the URLs are known.
 void reportHemvip(const std::string& out, const mushra::Design& design, const mushra::VideoUrls& urls, bool fromBase) {
     if (urls.empty()) {
+        mushra::removeHemvipConfigs(out);  // an earlier run's would name videos no longer there
         std::printf("%s: no HEMVIP configs (give --video-base-url or --video-urls once the videos are uploaded; docs/mushra.md)\n", out.c_str());
         return;
     }

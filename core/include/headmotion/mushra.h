@@ -213,8 +213,12 @@ VideoUrls readVideoUrls(const std::string& path, const Design& design);
 // remoteService "/save", pages: a generic instructions page, ["random", one "video" page per
 // trial with id = trial_id, question and stimuli [[hidden id, url], ...]], a finish page).
 std::string hemvipConfig(const Design& design, int group, const VideoUrls& urls);
-// STIM/hemvip/g<group>.json for every group, atomically.
+// STIM/hemvip/g<group>.json for every group, atomically; the g<N>.json of groups the design
+// no longer has are removed (removeHemvipConfigs), so the folder holds this test only.
 void writeHemvipConfigs(const std::string& stimDir, const Design& design, const VideoUrls& urls);
+// Removes STIM/hemvip/g<N>.json for every N > keepGroups (0: all of them, and the folder when
+// that leaves it empty): an earlier run's configs name videos that are no longer there.
+void removeHemvipConfigs(const std::string& stimDir, int keepGroups = 0);
 
 // ---- ratings and statistics -------------------------------------------------------------------
 

@@ -365,6 +365,22 @@ void writeHemvipConfigs(const std::string& stimDir, const Design& d, const Video
     ensureDirectory(stimDir + "/hemvip");
     for (int g = 1; g <= d.options.groups; ++g)
         writeFileAtomically(stimDir + "/hemvip/g" + std::to_string(g) + ".json", [&](std::ostream& o) { o << configs[std::size_t(g - 1)]; });
+    removeHemvipConfigs(stimDir, d.options.groups);
+}
+
+void removeHemvipConfigs(const std::string& stimDir, int keepGroups) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(stimDir) / "hemvip";
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.size() < 7 || name[0] != 'g' || name.substr(name.size() - 5) != ".json") continue;
+        const std::string number = name.substr(1, name.size() - 6);
+        if (number.empty() || !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+        if (number.size() > 6 || std::stoi(number) > keepGroups) fs::remove(entry.path(), ec);
+    }
+    if (fs::is_empty(dir, ec)) fs::remove(dir, ec);
 }
 
 std::vector<Rating> parseHemvipExport(const std::string& text, const std::string& name, const Manifest& manifest) {
