@@ -140,3 +140,33 @@ TEST(Synth, BadArgumentsAreRejected) {
     headmotion::test::writeFile(dir.file("file"), "x");
     EXPECT_THROW(synthCorpus(0.1, 1, dir.file("file")), InputError);
 }
+
+// --lag-ms: the planted pitch is the undelayed one L ms later (up to the mean, which each take
+// removes over its own frames), the BVH carries it, and rule.txt says so.
+TEST(Synth, ALagDelaysThePlantedPitchByWholeFrames) {
+    TempDir dir;
+    SynthOptions o;
+    o.voice = "builtin";
+    o.minTakeSeconds = o.maxTakeSeconds = 12;
+    o.lagMs = 200;
+    const SynthReport r = synthCorpus(0.2, 5, dir.path(), o);
+    ASSERT_EQ(r.takes.size(), 1u);
+    const Signal audio = mixToMono(readAudio(r.takes[0].wav));
+    const Eigen::VectorXd now = synthPitch(audio.samples, audio.rate), later = synthPitch(audio.samples, audio.rate, 200);
+    ASSERT_EQ(now.size(), later.size());
+    const double offset = later[100] - now[80];
+    double worst = 0;
+    for (Eigen::Index k = 20; k < now.size(); ++k) worst = std::max(worst, std::abs(later[k] - now[k - 20] - offset));
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_GT((later - now).cwiseAbs().maxCoeff(), 1e-3) << "the lag changed nothing";
+    const Bvh bvh = readBvh(r.takes[0].bvh);
+    const auto q = globalOrientations(bvh, findJoint(bvh, "Head"));
+    double bvhWorst = 0;
+    for (Eigen::Index k = 0; k < later.size(); ++k) bvhWorst = std::max(bvhWorst, std::abs(rotvecFromQuat(q[std::size_t(k)]).x() - later[k]));
+    EXPECT_LT(bvhWorst, 1e-6);
+    EXPECT_NE(readFile(r.ruleFile).find("d[k]     = s[max(0, k - 20)]"), std::string::npos) << readFile(r.ruleFile);
+    EXPECT_NE(readFile(r.ruleFile).find("lag 200 ms"), std::string::npos);
+    const headmotion::test::CommandResult bad = headmotion::test::runCli("synth --lag-ms 2500 --out " + headmotion::test::shellQuote(dir.file("x")));
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_NE(bad.err.find("--lag-ms must be in [0, 2000]"), std::string::npos) << bad.err;
+}

@@ -11,7 +11,8 @@
 //   e[k]     = ln(1e-6 + mean of x^2 over frame k)                  log-energy, nepers
 //   s[k]     = s[k-1] + a * (e[k] - s[k-1]), s[0] = e[0],
 //              a = 1 - exp(-1 / (100 * 0.1))                         1st-order low-pass, tau 100 ms
-//   d[k]     = s[max(0, k - lag)], lag = 0 (kSynthLagSeconds; see below why no delay)
+//   d[k]     = s[max(0, k - lag)], lag = SynthOptions::lagMs / 10 frames (default 0, below);
+//              the motion follows the speech by the lag
 //   pitch[k] = 0.01 rad * (d[k] - mean over the take of d)           (nod; rotation about x)
 //   yaw[k]   = sum_{i=1..3} A_i sin(2 pi f_i k / 100 + phi_i),        (about y)
 //              A_i ~ U(0.02, 0.05) rad, f_i ~ U(0.05, 0.4) Hz, phi_i ~ U(0, 2 pi), per take
@@ -45,6 +46,13 @@ struct SynthOptions {
     int sampleRate = 16000;
     std::string voice = "auto";   // "auto" (espeak-ng if found, else builtin), "espeak", "builtin"
     std::string espeakProgram = "espeak-ng";
+    // How long the planted motion follows the speech (ms, 0..2000, rounded to 10 ms frames).
+    // Default no delay: the CCCAE's CCA term relates each speech frame to the motion of the same
+    // frame, so the paper's method needs the coupling visible frame by frame. Measured on a
+    // 20-minute corpus, the frame log energy correlates 0.54 with the undelayed smoothed energy
+    // over speaking frames but 0.04 at a 50 ms and -0.05..-0.10 at a 200 ms delay. A lag is for
+    // testing lag-aware analysis and models (`headmotion lag`).
+    double lagMs = 0.0;
 };
 
 struct SynthTake {
@@ -76,22 +84,16 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
 constexpr double kSynthMotionRate = 100.0;
 constexpr double kSynthPitchGain = 0.01;        // rad per neper
 constexpr double kSynthSmoothingSeconds = 0.1;  // low-pass time constant
-// No delay: the CCCAE's CCA term relates each speech frame to the motion of the same frame,
-// so the planted coupling must be visible frame by frame. Measured on a 20-minute corpus, the
-// frame log energy correlates 0.54 with the undelayed smoothed energy over speaking frames but
-// 0.04 at a 50 ms and -0.05..-0.10 at a 200 ms delay: with a delay no per-frame feature carries
-// the motion, and Table 1 could not separate W_CCCAE from W_AE whatever the models did.
-constexpr double kSynthLagSeconds = 0.0;
 constexpr double kSynthRollScale = 0.01;        // rad
 
 // Motion frames for a take of `samples` samples at `rate` Hz: floor(samples * 100 / rate).
 Eigen::Index synthFrameCount(std::size_t samples, int rate);
 // e[k] of the rule (nepers), one per motion frame.
 Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate);
-// pitch[k] of the rule (radians) from the mono samples of a take.
-Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate);
+// pitch[k] of the rule (radians) from the mono samples of a take, following the speech by lagMs.
+Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate, double lagMs = 0.0);
 
-// The rule text written to rule.txt.
-std::string synthRuleText();
+// The rule text written to rule.txt, with the lag.
+std::string synthRuleText(double lagMs = 0.0);
 
 }  // namespace headmotion

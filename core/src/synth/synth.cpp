@@ -221,25 +221,29 @@ Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate) {
     return e;
 }
 
-Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate) {
+Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate, double lagMs) {
     const Eigen::VectorXd e = synthLogEnergy(samples, rate);
     const Eigen::Index n = e.size();
     Eigen::VectorXd s(n), d(n);
     const double a = 1.0 - std::exp(-1.0 / (kSynthMotionRate * kSynthSmoothingSeconds));
     for (Eigen::Index k = 0; k < n; ++k) s[k] = k == 0 ? e[0] : s[k - 1] + a * (e[k] - s[k - 1]);
-    const Eigen::Index lag = Eigen::Index(std::lround(kSynthLagSeconds * kSynthMotionRate));
+    const Eigen::Index lag = Eigen::Index(std::lround(lagMs / 1000.0 * kSynthMotionRate));
     for (Eigen::Index k = 0; k < n; ++k) d[k] = s[std::max<Eigen::Index>(0, k - lag)];
     if (n > 0) d.array() -= d.mean();
     return kSynthPitchGain * d;
 }
 
-std::string synthRuleText() {
+std::string synthRuleText(double lagMs) {
+    const long lag = std::lround(lagMs / 1000.0 * kSynthMotionRate);
+    const std::string lagLine = lag == 0 ? "  d[k]     = s[k]                                                       (no lag)\n"
+                                         : "  d[k]     = s[max(0, k - " + std::to_string(lag) + ")]                                 (lag " +
+                                               std::to_string(lag * 10) + " ms: the motion follows the speech)\n";
     return "headmotion synthetic corpus: head motion made from the speech by a known rule.\n"
            "Motion at 100 frames/s; frame k covers samples [k*160, k*160+400) of the 16 kHz WAV as\n"
            "written (16-bit), shortened at the end of the take. Rotation vectors in radians.\n"
            "  e[k]     = ln(1e-6 + mean(x^2) over frame k)\n"
            "  s[k]     = s[k-1] + a*(e[k] - s[k-1]), s[0] = e[0], a = 1 - exp(-1/(100*0.1))  (low-pass, tau 100 ms)\n"
-           "  d[k]     = s[k]                                                       (no lag)\n"
+           + lagLine +
            "  pitch[k] = 0.01 * (d[k] - mean_k d[k])                                (about x: nod)\n"
            "  yaw[k]   = sum_{i=1..3} A_i*sin(2*pi*f_i*k/100 + phi_i),\n"
            "             A_i ~ U(0.02,0.05), f_i ~ U(0.05,0.4) Hz, phi_i ~ U(0,2*pi), per take   (about y)\n"
@@ -356,7 +360,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         writeWav(take.wav, signal);
         // The rule runs on the audio as stored (16-bit), so it can be recomputed from the WAV.
         const Signal stored = mixToMono(readAudio(take.wav));
-        const Eigen::VectorXd pitch = synthPitch(stored.samples, stored.rate);
+        const Eigen::VectorXd pitch = synthPitch(stored.samples, stored.rate, options.lagMs);
         const Eigen::Index frames = pitch.size();
 
         MotionTrack head;
@@ -402,7 +406,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
     }
 
     report.ruleFile = outDir + "/rule.txt";
-    const std::string text = synthRuleText();
+    const std::string text = synthRuleText(options.lagMs);
     writeFileAtomically(report.ruleFile, [&](std::ostream& os) { os << text; });
     return report;
 }
