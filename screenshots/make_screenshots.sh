@@ -16,14 +16,9 @@ trap 'rm -rf "$tmp"' EXIT
 xvfb-run -a -s "-screen 0 1600x900x24" "$build/headmotion-gui" --experiment "$tmp/exp" --audio "$take.wav" \
   --size 1600x900 --msaa 4 --frames 90 --screenshot "$here/screenshots/gui.png" > /dev/null
 
-# The 4-up render of the test split: audio and motion cut to the split and started at 0 s.
-start=$(awk -F, 'NR == 2 {print $1}' "$tmp/exp/groundtruth_test.csv")
-sox "$take.wav" "$tmp/test.wav" trim "$start"
-shift_time() { awk -F, -v OFS=, -v s="$start" 'NR == 1 {print; next} {$1 = sprintf("%.2f", $1 - s); print}' "$1" > "$2"; }
-shift_time "$tmp/exp/groundtruth_test.csv" "$tmp/gt.csv"
-for sys in mfcc ae cccae; do shift_time "$tmp/exp/predictions/${sys}_pf_test.csv" "$tmp/$sys.csv"; done
+# The 4-up render of the test split's first 2 s, from the experiment folder (its own audio).
 mkdir -p "$tmp/frames"
-"$build/headmotion" render --audio "$tmp/test.wav" --motion "ground truth=$tmp/gt.csv" --motion "M_MFCC=$tmp/mfcc.csv" \
-  --motion "M_AE=$tmp/ae.csv" --motion "M_CCCAE=$tmp/cccae.csv" --duration 2 --out "$tmp/frames" > /dev/null
+"$build/headmotion" render --experiment "$tmp/exp" --split test --systems groundtruth,mfcc_pf,ae_pf,cccae_pf \
+  --duration 2 --out "$tmp/frames" > /dev/null 2>&1
 cp "$tmp/frames/$(ls "$tmp/frames" | tail -n 1)" "$here/screenshots/render_4up.png"
 echo "screenshots: $here/screenshots/gui.png, $here/screenshots/render_4up.png"
