@@ -17,7 +17,6 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -37,7 +36,41 @@ void check(int code, const std::string& what) {
     if (code < 0) throw std::runtime_error("FFmpeg: " + what + ": " + averr(code));
 }
 
+// A rectangle grown to even bounds (one chroma sample covers 2x2 pixels), clipped to the frame.
+PixelRect evenRect(const PixelRect& r, int width, int height) {
+    const int x0 = std::clamp(r.x & ~1, 0, width), y0 = std::clamp(r.y & ~1, 0, height);
+    const int x1 = std::clamp((r.x + r.width + 1) & ~1, 0, width), y1 = std::clamp((r.y + r.height + 1) & ~1, 0, height);
+    return {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
+}
+
 }  // namespace
+
+void rgbaToYuv420(const uint8_t* rgba, int width, int x0, int y0, int x1, int y1, uint8_t* yPlane, int yStride, uint8_t* uPlane,
+                  uint8_t* vPlane, int uvStride) {
+    // 8-bit fixed point BT.601 (219/224 levels): simple loops the compiler vectorises; swscale's
+    // generic path took 4-5 ms a 720p frame here, this well under 1.
+    const int n = x1 - x0;
+    for (int y = y0; y < y1; y += 2) {
+        const uint8_t* a = rgba + (std::size_t(y) * width + x0) * 4;
+        const uint8_t* b = a + std::size_t(width) * 4;
+        uint8_t* ya = yPlane + std::size_t(y) * yStride + x0;
+        uint8_t* yb = ya + yStride;
+        for (int i = 0; i < n; ++i) {
+            ya[i] = uint8_t(((66 * a[4 * i] + 129 * a[4 * i + 1] + 25 * a[4 * i + 2] + 128) >> 8) + 16);
+            yb[i] = uint8_t(((66 * b[4 * i] + 129 * b[4 * i + 1] + 25 * b[4 * i + 2] + 128) >> 8) + 16);
+        }
+        uint8_t* u = uPlane + std::size_t(y / 2) * uvStride + x0 / 2;
+        uint8_t* v = vPlane + std::size_t(y / 2) * uvStride + x0 / 2;
+        for (int i = 0; i < n / 2; ++i) {
+            const int r = a[8 * i] + a[8 * i + 4] + b[8 * i] + b[8 * i + 4];
+            const int g = a[8 * i + 1] + a[8 * i + 5] + b[8 * i + 1] + b[8 * i + 5];
+            const int bl = a[8 * i + 2] + a[8 * i + 6] + b[8 * i + 2] + b[8 * i + 6];
+            // The sums are 4x the mean: shift by 2 more, rounding.
+            u[i] = uint8_t(((-38 * r - 74 * g + 112 * bl + 512) >> 10) + 128);
+            v[i] = uint8_t(((112 * r - 94 * g - 18 * bl + 512) >> 10) + 128);
+        }
+    }
+}
 
 struct VideoWriter::Impl {
     std::string path, tempPath;
@@ -51,7 +84,8 @@ struct VideoWriter::Impl {
     AVFrame* yuv = nullptr;
     AVFrame* audioFrame = nullptr;
     AVPacket* packet = nullptr;
-    SwsContext* sws = nullptr;
+    std::vector<PixelRect> previousChanged;  // converted last frame: converted again this one
+    bool anyConverted = false;
     std::size_t audioPosition = 0;  // next sample frame to encode
     std::atomic<long> frames{0};
     std::atomic<double> convertSeconds{0.0}, encodeSeconds{0.0};
@@ -59,7 +93,12 @@ struct VideoWriter::Impl {
 
     std::mutex mutex;
     std::condition_variable changed;
-    std::deque<std::vector<uint8_t>> queue;
+    struct Frame {
+        std::vector<uint8_t> rgba;
+        std::vector<PixelRect> changed;
+        bool whole = true;
+    };
+    std::deque<Frame> queue;
     std::vector<std::vector<uint8_t>> spare;  // recycled frame buffers
     bool closing = false;
     std::exception_ptr failure;
@@ -101,13 +140,27 @@ struct VideoWriter::Impl {
         }
     }
 
-    void encodeVideo(const std::vector<uint8_t>& rgba) {
+    void encodeVideo(const Frame& frame) {
         using Clock = std::chrono::steady_clock;
         const auto t0 = Clock::now();
+        // Keeps the planes' content (copies them if x264 still held the buffer): what is not
+        // converted again is the previous frame's, equal there.
         check(av_frame_make_writable(yuv), "video frame");
-        const uint8_t* src[1] = {rgba.data()};
-        const int stride[1] = {settings.width * 4};
-        sws_scale(sws, src, stride, 0, settings.height, yuv->data, yuv->linesize);
+        const int w = settings.width, h = settings.height;
+        auto convert = [&](const PixelRect& r) {
+            const PixelRect e = evenRect(r, w, h);
+            if (e.width > 0 && e.height > 0)
+                rgbaToYuv420(frame.rgba.data(), w, e.x, e.y, e.x + e.width, e.y + e.height, yuv->data[0], yuv->linesize[0], yuv->data[1],
+                             yuv->data[2], yuv->linesize[1]);
+        };
+        if (frame.whole || !anyConverted) {
+            convert({0, 0, w, h});
+        } else {
+            for (const PixelRect& r : previousChanged) convert(r);  // what they showed last frame is gone
+            for (const PixelRect& r : frame.changed) convert(r);
+        }
+        anyConverted = true;
+        previousChanged = frame.changed;
         const auto t1 = Clock::now();
         yuv->pts = frames;
         check(avcodec_send_frame(videoCodec, yuv), "encoding video");
@@ -123,7 +176,7 @@ struct VideoWriter::Impl {
     void run() {
         try {
             while (true) {
-                std::vector<uint8_t> frame;
+                Frame frame;
                 {
                     std::unique_lock lock(mutex);
                     changed.wait(lock, [&] { return closing || !queue.empty(); });
@@ -134,7 +187,7 @@ struct VideoWriter::Impl {
                 changed.notify_all();
                 encodeVideo(frame);
                 std::lock_guard lock(mutex);
-                spare.push_back(std::move(frame));
+                spare.push_back(std::move(frame.rgba));
             }
         } catch (...) {
             std::lock_guard lock(mutex);
@@ -144,13 +197,14 @@ struct VideoWriter::Impl {
         }
     }
 
+    void push(const std::vector<uint8_t>& rgba, const std::vector<PixelRect>& changed, bool whole);
+
     void rethrow() {
         std::lock_guard lock(mutex);
         if (failure) std::rethrow_exception(failure);
     }
 
     void release() {
-        if (sws) sws_freeContext(sws);
         av_frame_free(&yuv);
         av_frame_free(&audioFrame);
         av_packet_free(&packet);
@@ -161,7 +215,6 @@ struct VideoWriter::Impl {
             avformat_free_context(format);
             format = nullptr;
         }
-        sws = nullptr;
     }
 };
 
@@ -185,11 +238,12 @@ VideoWriter::VideoWriter(const std::string& path, const VideoSettings& settings,
         v->framerate = AVRational{settings.fps, 1};
         v->pix_fmt = AV_PIX_FMT_YUV420P;
         v->gop_size = settings.fps * 2;
-        v->colorspace = AVCOL_SPC_SMPTE170M;  // what swscale's default RGB->YUV matrix is
+        v->colorspace = AVCOL_SPC_SMPTE170M;  // BT.601, as rgbaToYuv420 converts
         v->color_range = AVCOL_RANGE_MPEG;
         av_opt_set(v->priv_data, "preset", settings.preset.c_str(), 0);
         av_opt_set(v->priv_data, "crf", std::to_string(settings.crf).c_str(), 0);
         av_opt_set(v->priv_data, "profile", "high", 0);
+        v->thread_count = settings.threads;
         if (m.format->oformat->flags & AVFMT_GLOBALHEADER) v->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
         check(avcodec_open2(v, h264, nullptr), "opening libx264");
         check(avcodec_parameters_from_context(m.videoStream->codecpar, v), "video parameters");
@@ -229,9 +283,6 @@ VideoWriter::VideoWriter(const std::string& path, const VideoSettings& settings,
         m.yuv->height = settings.height;
         check(av_frame_get_buffer(m.yuv, 0), "video frame");
         m.packet = av_packet_alloc();
-        m.sws = sws_getContext(settings.width, settings.height, AV_PIX_FMT_RGBA, settings.width, settings.height, AV_PIX_FMT_YUV420P,
-                               SWS_BILINEAR, nullptr, nullptr, nullptr);
-        if (!m.sws) throw std::runtime_error("FFmpeg: no RGBA to yuv420p converter");
         check(avio_open(&m.format->pb, m.tempPath.c_str(), AVIO_FLAG_WRITE), "creating " + m.tempPath);
         AVDictionary* options = nullptr;
         av_dict_set(&options, "movflags", "+faststart", 0);
@@ -264,8 +315,12 @@ VideoWriter::~VideoWriter() {
     }
 }
 
-void VideoWriter::addFrame(const std::vector<uint8_t>& rgba) {
-    Impl& m = *impl_;
+void VideoWriter::addFrame(const std::vector<uint8_t>& rgba) { impl_->push(rgba, {}, true); }
+
+void VideoWriter::addFrame(const std::vector<uint8_t>& rgba, const std::vector<PixelRect>& changed) { impl_->push(rgba, changed, false); }
+
+void VideoWriter::Impl::push(const std::vector<uint8_t>& rgba, const std::vector<PixelRect>& changed, bool whole) {
+    Impl& m = *this;
     if (rgba.size() != std::size_t(m.settings.width) * m.settings.height * 4)
         throw std::runtime_error("VideoWriter: frame of " + std::to_string(rgba.size()) + " bytes, expected " +
                                  std::to_string(std::size_t(m.settings.width) * m.settings.height * 4));
@@ -282,7 +337,7 @@ void VideoWriter::addFrame(const std::vector<uint8_t>& rgba) {
     copy.assign(rgba.begin(), rgba.end());
     {
         std::lock_guard lock(m.mutex);
-        m.queue.push_back(std::move(copy));
+        m.queue.push_back({std::move(copy), changed, whole});
     }
     m.changed.notify_all();
 }
