@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include <glm/gtc/type_ptr.hpp>
+#include <meshoptimizer.h>
 
 #include "gl.h"
 
@@ -192,8 +193,14 @@ HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir)
                 attribute(3, gp.buffers[3], p.joints.data(), p.joints.size() * sizeof(glm::u16vec4), 4, GL_UNSIGNED_SHORT, true);
                 attribute(4, gp.buffers[4], p.weights.data(), p.weights.size() * sizeof(glm::vec4), 4, GL_FLOAT, false);
             }
+            // The same triangles in an order that reuses llvmpipe's vertex cache and draws the
+            // outer surface first, so that fewer hidden fragments are shaded (the depth test
+            // keeps the picture; only exact depth ties could differ).
+            std::vector<uint32_t> order(p.indices.size());
+            meshopt_optimizeVertexCache(order.data(), p.indices.data(), p.indices.size(), p.positions.size());
+            meshopt_optimizeOverdraw(order.data(), order.data(), order.size(), &p.positions[0].x, p.positions.size(), sizeof(glm::vec3), 1.05f);
             glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.buffers[5]);
-            glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(p.indices.size() * sizeof(uint32_t)), p.indices.data(), GL_STATIC_DRAW);
+            glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(order.size() * sizeof(uint32_t)), order.data(), GL_STATIC_DRAW);
             glBindVertexArray(0);
             if (!p.targets.empty()) {
                 // [target][vertex] -> (position delta, normal delta), two RGBA32F texels.
@@ -448,6 +455,31 @@ void OffscreenTarget::resolve(const std::vector<Viewport>& regions) {
         glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void OffscreenTarget::finishRegions(std::vector<uint8_t>& rgba, const std::vector<Viewport>& regions) {
+    rgba.resize(std::size_t(width_) * height_ * 4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo_);
+    glDisable(GL_SCISSOR_TEST);
+    for (const Viewport& r : regions) {
+        int x, y, w, h;
+        if (glRegion(r, width_, height_, x, y, w, h)) glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolveFbo_);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    for (const Viewport& r : regions) {
+        int x, y, w, h;
+        if (!glRegion(r, width_, height_, x, y, w, h)) continue;
+        const std::size_t row = std::size_t(w) * 4;
+        bottomUp_.resize(row * h);
+        glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp_.data());
+        // GL's row 0 is the bottom: region row j lands on image row height - 1 - (y + j).
+        for (int j = 0; j < h; ++j) std::memcpy(&rgba[(std::size_t(height_ - 1 - (y + j)) * width_ + x) * 4], &bottomUp_[row * j], row);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    const GLenum err = glGetError();
+    if (err != GL_NO_ERROR) throw std::runtime_error("OpenGL error " + std::to_string(err) + " while rendering");
 }
 
 void OffscreenTarget::readBack(std::vector<uint8_t>& rgba) {

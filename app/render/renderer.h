@@ -77,6 +77,11 @@ public:
     // most of the 4x MSAA resolve for a grid of small heads. Whatever is drawn outside is lost.
     // (Clearing only the regions, a scissored clear, measured no faster than the full clear.)
     void finish(std::vector<uint8_t>& rgba, const std::vector<Viewport>& regions);
+    // Resolves and reads back only `regions` into `rgba` (width*height*4, top row first),
+    // leaving its other pixels as they are: for a frame loop that keeps the picture around the
+    // heads (background, separators, labels) from frame to frame and restores the previous
+    // frame's regions itself. Skips the clear and the full-frame read-back and flip.
+    void finishRegions(std::vector<uint8_t>& rgba, const std::vector<Viewport>& regions);
     // The same resolve without the read-back, for a picture that stays on the GPU: the result
     // is in resolvedFramebuffer().
     void resolve(const std::vector<Viewport>& regions);
