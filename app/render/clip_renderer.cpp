@@ -85,8 +85,27 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
     const long firstJawFrame = std::llround(clip.t0 * double(fps));
     const int labelScale = cells.empty() ? 2 : std::max(2, std::min(4, cells.front().height / 110));
     std::vector<uint8_t> rgba;
-    std::vector<Viewport> regions(heads.size());
+    std::vector<Viewport> regions(heads.size()), previousRegions;
     const BlinkSchedule blinks(settings_.blinks, clip.t1 + 1.0);
+    auto drawLabels = [&](std::vector<uint8_t>& image) {
+        if (settings_.labels)
+            for (std::size_t h = 0; h < heads.size(); ++h)
+                drawLabel(image, width, height, cells[h].x + 4 * labelScale, cells[h].y + 4 * labelScale, clip.heads[h].name, labelScale);
+    };
+    // With resolveBoxes everything outside the heads' boxes is the same in every frame: the
+    // background with its separators and labels, made once. Each frame puts it back where the
+    // previous frame's boxes were, reads back only this frame's boxes and draws the labels again
+    // (they may overlap a box); the encoder converts only those boxes to yuv420p. That saves
+    // the full clear, read-back, flip and conversion of a mostly unchanged 720p frame.
+    std::vector<uint8_t> background;
+    if (settings_.resolveBoxes) {
+        gl_->target.begin(heads.empty() ? HeadInstance{}.background : heads.front().background);
+        gl_->target.finish(background, {});
+        drawSeparators(background, width, height, cells);
+        drawLabels(background);
+        rgba = background;
+    }
+    std::vector<PixelRect> changed;
     for (long k = 0; k < frames; ++k) {
         const double t = clip.t0 + double(k) / double(fps);
         float jaw = 0.0f;
@@ -105,22 +124,37 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
         gl_->renderer.draw(heads, height);
         glFinish();
         const auto t1 = Clock::now();
-        if (settings_.resolveBoxes) gl_->target.finish(rgba, regions);
-        else gl_->target.finish(rgba);
+        if (settings_.resolveBoxes) {
+            for (const Viewport& r : previousRegions)
+                for (int y = std::max(0, r.y); y < std::min(height, r.y + r.height); ++y) {
+                    const std::size_t at = (std::size_t(y) * width + std::size_t(std::max(0, r.x))) * 4;
+                    const int w = std::min(width, r.x + r.width) - std::max(0, r.x);
+                    if (w > 0) std::copy_n(&background[at], std::size_t(w) * 4, &rgba[at]);
+                }
+            gl_->target.finishRegions(rgba, regions);
+        } else {
+            gl_->target.finish(rgba);
+        }
         const auto t2 = Clock::now();
-        drawSeparators(rgba, width, height, cells);
-        if (settings_.labels)
-            for (std::size_t h = 0; h < heads.size(); ++h)
-                drawLabel(rgba, width, height, cells[h].x + 4 * labelScale, cells[h].y + 4 * labelScale, clip.heads[h].name, labelScale);
+        if (!settings_.resolveBoxes) drawSeparators(rgba, width, height, cells);
+        drawLabels(rgba);
         const auto t3 = Clock::now();
         if (video) {
-            video->addFrame(rgba);
+            if (settings_.resolveBoxes) {
+                // This frame's boxes; the encoder adds the previous frame's itself.
+                changed.clear();
+                for (const Viewport& r : regions) changed.push_back({r.x, r.y, r.width, r.height});
+                video->addFrame(rgba, changed);
+            } else {
+                video->addFrame(rgba);
+            }
         } else {
             char name[32];
             std::snprintf(name, sizeof name, "/frame_%05ld.png", k);
             writePng(out + name, width, height, rgba);
         }
         const auto t4 = Clock::now();
+        previousRegions = regions;
         stats.drawSeconds += seconds(t0, t1);
         stats.readSeconds += seconds(t1, t2);
         stats.labelSeconds += seconds(t2, t3);

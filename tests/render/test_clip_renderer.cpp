@@ -1,7 +1,8 @@
 // ClipRenderer, the frame loop of `headmotion render` and `headmotion mushra`: how many frames
 // a stretch gives, that frame k shows each head's pose at t0 + k / fps and the jaw of the
 // take's frame round(t0 * fps) + k (against heads drawn directly with HeadRenderer), the grid
-// and its labels, the MP4 with the stretch's audio, and cutting that audio.
+// and its labels, the MP4 with the stretch's audio, cutting that audio, the box-only loop
+// against the whole-frame one, and the yuv420p conversion.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -151,6 +152,66 @@ TEST(ClipRenderer, GridOfLabelledHeadsAndAnMp4WithTheStretchsAudio) {
     EXPECT_TRUE(fileExists(dir.file("clip.mp4")));
     for (const auto& e : std::filesystem::directory_iterator(dir.path()))
         EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// resolveBoxes reads back and converts only the heads' boxes and keeps the rest from frame to
+// frame: its PNG frames and its MP4 must be exactly those of the whole-frame loop.
+TEST(ClipRenderer, BoxesGiveTheSameFramesAndVideoAsTheWholeFrame) {
+    OsMesaContext gl;
+    Signal audio;
+    audio.rate = 16000;
+    audio.channels = 1;
+    audio.samples.assign(3 * 16000, 0.0f);
+    for (std::size_t i = 0; i < audio.samples.size(); ++i) audio.samples[i] = 0.3f * float(std::sin(0.05 * double(i)));
+    Clip clip;
+    clip.heads = {sweepingMotion("gt", 0.8f), sweepingMotion("mfcc", -0.6f), sweepingMotion("ae", 0.3f), sweepingMotion("cccae", -1.0f)};
+    clip.audio = &audio;
+    clip.t0 = 0.2;
+    clip.t1 = 1.0;
+    TempDir dir;
+    for (const bool boxes : {false, true}) {
+        ClipSettings settings;
+        settings.width = 320;
+        settings.height = 180;
+        settings.resolveBoxes = boxes;
+        ClipRenderer clips(loadHeadModel(fallbackHeadPath()), settings);
+        const std::string name = boxes ? "boxes" : "whole";
+        clips.render(clip, dir.file(name));
+        clips.render(clip, dir.file(name + ".mp4"));
+    }
+    for (long k = 0; k < clipFrames(clip.t0, clip.t1, 25); ++k) {
+        int w = 0, h = 0;
+        EXPECT_EQ(readPng(frameFile(dir.file("boxes"), k), w, h), readPng(frameFile(dir.file("whole"), k), w, h)) << "frame " << k;
+    }
+    EXPECT_EQ(readFile(dir.file("boxes.mp4")), readFile(dir.file("whole.mp4")));
+}
+
+// The yuv420p conversion: BT.601's limited range, and a frame converted in pieces equals it
+// converted whole.
+TEST(VideoWriter, Yuv420IsBt601LimitedRangeAndPiecesAddUp) {
+    const int w = 8, h = 4;
+    std::vector<uint8_t> rgba(std::size_t(w) * h * 4, 255);
+    for (int x = 0; x < w; ++x)
+        for (int y = 0; y < h; ++y) {
+            uint8_t* p = &rgba[(std::size_t(y) * w + x) * 4];
+            p[0] = p[1] = p[2] = x < 2 ? 0 : x < 4 ? 255 : uint8_t(37 * x + 11 * y);
+            if (x >= 6) p[0] = 255, p[1] = 0, p[2] = 0;  // red
+        }
+    std::vector<uint8_t> y0(w * h), u0(w * h / 4), v0(w * h / 4), y1(w * h), u1(w * h / 4), v1(w * h / 4);
+    rgbaToYuv420(rgba.data(), w, 0, 0, w, h, y0.data(), w, u0.data(), v0.data(), w / 2);
+    EXPECT_EQ(y0[0], 16);
+    EXPECT_EQ(y0[2], 235);
+    EXPECT_EQ(u0[0], 128);
+    EXPECT_EQ(v0[1], 128);
+    EXPECT_NEAR(y0[6], 82, 1);   // red: Y 81.5, Cb 90, Cr 240
+    EXPECT_NEAR(u0[3], 90, 1);
+    EXPECT_NEAR(v0[3], 240, 1);
+    rgbaToYuv420(rgba.data(), w, 0, 0, 4, 2, y1.data(), w, u1.data(), v1.data(), w / 2);
+    rgbaToYuv420(rgba.data(), w, 4, 0, 8, 2, y1.data(), w, u1.data(), v1.data(), w / 2);
+    rgbaToYuv420(rgba.data(), w, 0, 2, 8, 4, y1.data(), w, u1.data(), v1.data(), w / 2);
+    EXPECT_EQ(y0, y1);
+    EXPECT_EQ(u0, u1);
+    EXPECT_EQ(v0, v1);
 }
 
 TEST(ClipRenderer, AudioPartIsTheStretchZeroPaddedPastTheEnd) {
