@@ -145,7 +145,7 @@ int runRender(const Args& args) {
     ClipSettings settings = videoSettings("render", args, "1280x720", 240);
     settings.gain = float(args.number("gain", 1.0));
     settings.cullBackFaces = onOff(args, "cull");
-    settings.resolveBoxes = onOff(args, "boxes");  // resolve only a box around each head
+    settings.resolveBoxes = onOff(args, "boxes");  // resolve, read back and encode only a box around each head
     const std::string out = args.get("out");
     const std::vector<std::string> motionArgs = args.all("motion");
     const bool fromExperiment = args.has("experiment");
@@ -245,7 +245,7 @@ Command renderCommand() {
                      {"lod", "auto|RATIO", "triangle ratio of the simplified mesh (auto: full for one head, fewer for a grid)"},
                      {"lod-mouth", "RATIO", "triangle ratio of the teeth and gums (default: as --lod; lower is faster, the open mouth coarser)"},
                      {"cull", "on|off", "skip back faces (default on; off for a mesh whose inside shows)"},
-                     {"boxes", "on|off", "resolve only a box around each head (default on)"},
+                     {"boxes", "on|off", "resolve, read back and encode only a box around each head (default on: the same picture, less CPU)"},
                      {"out", "V.mp4|DIR", "the MP4 to write, or a folder for frame_NNNNN.png"},
                  })},
             runRender};

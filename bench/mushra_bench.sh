@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Times a whole MUSHRA set as `headmotion mushra` makes it by default: 5 groups x 3 segments x
+# 5 conditions (the hidden reference, the three post-filtered systems, the anchor) = 75 MP4s of
+# 8-12 s, 960x720, 25 fps, 4x MSAA, H.264 + AAC. On an experiment of the real take when
+# ../shared is there (`experiment --quick`: the set's speed does not depend on how well the
+# models are trained; a 0.5/0.1/0.4 time split so the test split holds 12 s segments), else on
+# a 5-minute synthetic corpus. Prints the wall and CPU time against the total video duration,
+# with the load average before and after (the machine may be shared).
+#   bench/mushra_bench.sh [BUILD_DIR]        MUSHRA_ARGS adds options to `mushra`
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$here/build}
+cli=$build/headmotion
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+shared=${HEADMOTION_SHARED:-$here/../shared}
+take=$shared/data/zeggs-067-speech2/067_Speech_2_x_1_0
+if [ -f "$take.wav" ]; then
+  corpus="the real take (ZEGGS 067_Speech_2)"
+  "$cli" experiment --take "$take.wav:$take.bvh" --split time:0.5,0.1,0.4 --quick --seed 1 --out "$work/exp" > "$work/exp.log" 2>&1 ||
+    { cat "$work/exp.log"; exit 1; }
+else
+  corpus="a 5-minute synthetic corpus"
+  "$cli" synth --minutes 5 --seed 1 --out "$work/synth" > /dev/null
+  takes=(); n=0
+  for wav in "$work"/synth/take_*.wav; do b=${wav%.wav}; takes+=(--take "$b.wav:$b.bvh:${b}_segments.csv"); n=$((n + 1)); done
+  "$cli" experiment "${takes[@]}" --split "takes:$(seq -s, 0 $((n - 3)))/$((n - 2))/$((n - 1))" --quick --seed 1 --out "$work/exp" > "$work/exp.log" 2>&1 ||
+    { cat "$work/exp.log"; exit 1; }
+fi
+
+load0=$(cut -d' ' -f1-3 /proc/loadavg)
+start=$(date +%s.%N)
+/usr/bin/time -f "%U %S" -o "$work/cpu" "$cli" mushra --experiment "$work/exp" ${MUSHRA_ARGS:-} --out "$work/stim" > "$work/log" 2>&1 ||
+  { tr '\r' '\n' < "$work/log" | tail -5; exit 1; }
+end=$(date +%s.%N)
+load1=$(cut -d' ' -f1-3 /proc/loadavg)
+videos=$(find "$work/stim" -name '*.mp4' | wc -l)
+total=0
+for f in "$work"/stim/videos/*.mp4; do
+  d=$(ffprobe -v error -show_entries format=duration -of csv=p=0 "$f")
+  total=$(awk -v a="$total" -v b="$d" 'BEGIN { print a + b }')
+done
+awk -v n="$videos" -v v="$total" -v a="$start" -v b="$end" -v cpu="$(cat "$work/cpu")" -v l0="$load0" -v l1="$load1" -v c="$corpus" 'BEGIN {
+  split(cpu, u, " "); w = b - a; cpus = u[1] + u[2]
+  printf "mushra set on %s: %d videos, %.0f s of video (%.1f min) in %.0f s wall (%.1f min) = %.2fx real time; CPU %.0f s (%.2fx real time if both cores were ours); load %s before, %s after\n",
+    c, n, v, v / 60, w, w / 60, v / w, cpus, v / (cpus / 2), l0, l1 }'
+tr '\r' '\n' < "$work/log" | grep -m1 "stimuli (" | sed 's/^/  /' || true
