@@ -17,6 +17,7 @@ Command infoCommand();
 Command featuresCommand();
 Command motionCommand();
 Command synthCommand();
+Command lagCommand();
 Command experimentCommand();
 Command alphaSweepCommand();
 Command predictCommand();

@@ -34,7 +34,7 @@ void progress(const std::string& message) {
 }  // namespace headmotion::cli
 
 static std::vector<Command> commands() {
-    std::vector<Command> all = {infoCommand(), featuresCommand(), motionCommand(), synthCommand(),
+    std::vector<Command> all = {infoCommand(), featuresCommand(), motionCommand(), synthCommand(), lagCommand(),
                                 experimentCommand(), alphaSweepCommand(), predictCommand(), exportCommand()};
     all.push_back(mushraAnalyzeCommand());
 #ifdef HEADMOTION_HAVE_RENDER

@@ -1,0 +1,103 @@
+// headmotion lag: how far the head motion lags the speech (headmotion/lag.h), as a CSV, a
+// summary line per feature and axis, and lag.png beside the CSV.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+
+#include "args.h"
+#include "commands.h"
+#include "headmotion/error.h"
+#include "headmotion/features.h"
+#include "headmotion/lag.h"
+#include "headmotion/motion.h"
+#include "headmotion/plot.h"
+#include "headmotion/table.h"
+#include "headmotion/vad.h"
+
+namespace headmotion::cli {
+namespace {
+
+void writeLagPlot(const std::string& path, const std::vector<LagCurve>& curves) {
+    std::vector<Canvas> panels;
+    for (std::size_t i = 0; i < curves.size(); i += 3) {
+        LineChart chart;
+        chart.title = curves[i].feature + (curves[i].feature == "mfcc" ? ": first canonical correlation" : ": correlation");
+        chart.xLabel = "lag (ms; > 0: the motion follows the speech)";
+        chart.yLabel = "r";
+        for (std::size_t a = i; a < i + 3 && a < curves.size(); ++a) {
+            LineSeries s;
+            s.name = curves[a].axis;
+            for (std::size_t k = 0; k < curves[a].r.size(); ++k)
+                if (std::isfinite(curves[a].r[k])) {
+                    s.x.push_back(10.0 * curves[a].lagFrames[k]);
+                    s.y.push_back(curves[a].r[k]);
+                }
+            chart.series.push_back(std::move(s));
+            chart.horizontalLines.push_back({curves[a].chanceHigh, curves[a].axis + " chance 97.5%"});
+        }
+        chart.verticalMarkers.push_back({0.0, "0"});
+        panels.push_back(drawLineChart(chart, 640, 420));
+    }
+    writePng(path, sideBySide(panels, 8));
+}
+
+int runLag(const Args& args) {
+    const std::string audioPath = args.get("audio"), mocap = args.get("mocap"), out = args.get("out");
+    const double maxLag = args.number("max-lag", 1.0);
+    if (!(maxLag >= 0.01 && maxLag <= 10.0)) throw UsageError("headmotion lag: --max-lag must be in [0.01, 10] seconds");
+    const std::vector<std::string> features = splitList(args.get("features", "energy,f0,mfcc"));
+    for (const std::string& f : features)
+        if (f != "energy" && f != "f0" && f != "mfcc") throw UsageError("headmotion lag: --features takes energy, f0 and mfcc, not '" + f + "'");
+    const SpeechAudio speech = loadSpeech(audioPath);
+    const MotionTrack head = loadMotion(mocap, args.get("joint", "Head"));
+    const int frames = frameCount(speech.analysis.samples.size());
+    const std::vector<uint8_t> speaking =
+        args.has("segments") ? readSegments(args.get("segments"), frames) : voiceActivity(speech.analysis);
+    const LagInput input = lagInput(speech.analysis, head.rotvec, head.valid, speaking, features);
+    if (input.motion.cols() < 2 * long(std::lround(maxLag * 100)) + 100)
+        failInput(mocap, "", "only " + std::to_string(input.motion.cols()) + " frames pair with the audio: too short for lags of ±" +
+                                 std::to_string(maxLag) + " s");
+    LagOptions options;
+    options.maxLagSeconds = maxLag;
+    const std::string prewhiten = args.get("prewhiten", "diff");
+    if (prewhiten != "diff" && prewhiten != "none") throw UsageError("headmotion lag: --prewhiten is diff or none, not '" + prewhiten + "'");
+    options.prewhiten = prewhiten == "diff";
+    const std::vector<LagCurve> curves = lagAnalysis(input, options);
+
+    writeFileAtomically(out, [&](std::ostream& o) {
+        o << "feature,axis,lag_ms,r,chance_low,chance_high\n" << std::setprecision(6);
+        for (const LagCurve& c : curves)
+            for (std::size_t k = 0; k < c.r.size(); ++k)
+                o << c.feature << ',' << c.axis << ',' << 10 * c.lagFrames[k] << ',' << c.r[k] << ',' << c.chanceLow << ',' << c.chanceHigh << '\n';
+    });
+    for (const LagCurve& c : curves)
+        std::printf("%-6s %s: peak r = %+.3f at %+5.0f ms (chance 95%%: %+.3f .. %+.3f)\n", c.feature.c_str(), c.axis.c_str(), c.peakR(),
+                    c.peakLagMs(), c.chanceLow, c.chanceHigh);
+    const std::string png = (std::filesystem::path(out).parent_path() / "lag.png").string();
+    writeLagPlot(png.empty() ? "lag.png" : png, curves);
+    std::fprintf(stderr, "lag: %lld frames (%lld speaking) -> %s, %s\n", (long long)input.motion.cols(),
+                 (long long)std::count(speaking.begin(), speaking.begin() + input.motion.cols(), 1), out.c_str(), png.c_str());
+    return 0;
+}
+
+}  // namespace
+
+Command lagCommand() {
+    return {{"lag",
+             "How far the head motion lags the speech: for lags of -max..+max s in 10 ms steps, the correlation\n"
+             "between each speech feature and each rotation axis over speaking frames, with a chance band from\n"
+             "circular shifts. Positive lag: the motion follows the speech.",
+             {{"audio", "A.wav", "the take's audio"},
+              {"mocap", "M", "its motion capture: .bvh, rotation CSV or marker CSV"},
+              {"joint", "J", "BVH joint (default Head)"},
+              {"features", "LIST", "energy,f0,mfcc (default all three)"},
+              {"max-lag", "S", "largest lag in seconds (default 1)"},
+              {"segments", "S.csv", "speaking stretches (start,end seconds) instead of the energy VAD"},
+              {"prewhiten", "diff|none", "correlate frame-to-frame changes (default: diff; the peak is not smeared by each signal's smoothness) or levels"},
+              {"out", "L.csv", "feature,axis,lag_ms,r,chance_low,chance_high per lag; lag.png beside it"}}},
+            runLag};
+}
+
+}  // namespace headmotion::cli
