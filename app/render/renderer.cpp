@@ -12,7 +12,6 @@
 #include <stdexcept>
 
 #include <glm/gtc/type_ptr.hpp>
-#include <meshoptimizer.h>
 
 #include "gl.h"
 
@@ -193,14 +192,8 @@ HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir)
                 attribute(3, gp.buffers[3], p.joints.data(), p.joints.size() * sizeof(glm::u16vec4), 4, GL_UNSIGNED_SHORT, true);
                 attribute(4, gp.buffers[4], p.weights.data(), p.weights.size() * sizeof(glm::vec4), 4, GL_FLOAT, false);
             }
-            // The same triangles in an order that reuses llvmpipe's vertex cache and draws the
-            // outer surface first, so that fewer hidden fragments are shaded (the depth test
-            // keeps the picture; only exact depth ties could differ).
-            std::vector<uint32_t> order(p.indices.size());
-            meshopt_optimizeVertexCache(order.data(), p.indices.data(), p.indices.size(), p.positions.size());
-            meshopt_optimizeOverdraw(order.data(), order.data(), order.size(), &p.positions[0].x, p.positions.size(), sizeof(glm::vec3), 1.05f);
             glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.buffers[5]);
-            glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(order.size() * sizeof(uint32_t)), order.data(), GL_STATIC_DRAW);
+            glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(p.indices.size() * sizeof(uint32_t)), p.indices.data(), GL_STATIC_DRAW);
             glBindVertexArray(0);
             if (!p.targets.empty()) {
                 // [target][vertex] -> (position delta, normal delta), two RGBA32F texels.

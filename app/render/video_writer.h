@@ -23,10 +23,10 @@ struct VideoSettings {
     int fps = 25;
     int crf = 20;                    // x264 quality (lower is better)
     std::string preset = "superfast";
-    // x264's threads. One: render and encode already overlap on the 2 cores, and x264's frame
-    // threads only add their own CPU (about 1 ms a 720p frame) on a machine llvmpipe fills.
-    // 0 lets x264 choose.
-    int threads = 1;
+    // x264's threads, 0: x264 chooses (frame threads). One thread measured ~1 ms less CPU a frame
+    // in ffmpeg alone, but in the render loop it was no faster overall and became the slowest
+    // stage on a shared machine.
+    int threads = 0;
 };
 
 // Pixels x..x+width, y..y+height, y from the top.
