@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iomanip>
 
 #include "args.h"
 #include "commands.h"
@@ -12,36 +11,10 @@
 #include "headmotion/features.h"
 #include "headmotion/lag.h"
 #include "headmotion/motion.h"
-#include "headmotion/plot.h"
-#include "headmotion/table.h"
 #include "headmotion/vad.h"
 
 namespace headmotion::cli {
 namespace {
-
-void writeLagPlot(const std::string& path, const std::vector<LagCurve>& curves) {
-    std::vector<Canvas> panels;
-    for (std::size_t i = 0; i < curves.size(); i += 3) {
-        LineChart chart;
-        chart.title = curves[i].feature + (curves[i].feature == "mfcc" ? ": first canonical correlation" : ": correlation");
-        chart.xLabel = "lag (ms; > 0: the motion follows the speech)";
-        chart.yLabel = "r";
-        for (std::size_t a = i; a < i + 3 && a < curves.size(); ++a) {
-            LineSeries s;
-            s.name = curves[a].axis;
-            for (std::size_t k = 0; k < curves[a].r.size(); ++k)
-                if (std::isfinite(curves[a].r[k])) {
-                    s.x.push_back(10.0 * curves[a].lagFrames[k]);
-                    s.y.push_back(curves[a].r[k]);
-                }
-            chart.series.push_back(std::move(s));
-            chart.horizontalLines.push_back({curves[a].chanceHigh, curves[a].axis + " chance 97.5%"});
-        }
-        chart.verticalMarkers.push_back({0.0, "0"});
-        panels.push_back(drawLineChart(chart, 640, 420));
-    }
-    writePng(path, sideBySide(panels, 8));
-}
 
 int runLag(const Args& args) {
     const std::string audioPath = args.get("audio"), mocap = args.get("mocap"), out = args.get("out");
@@ -66,17 +39,11 @@ int runLag(const Args& args) {
     options.prewhiten = prewhiten == "diff";
     const std::vector<LagCurve> curves = lagAnalysis(input, options);
 
-    writeFileAtomically(out, [&](std::ostream& o) {
-        o << "feature,axis,lag_ms,r,chance_low,chance_high\n" << std::setprecision(6);
-        for (const LagCurve& c : curves)
-            for (std::size_t k = 0; k < c.r.size(); ++k)
-                o << c.feature << ',' << c.axis << ',' << 10 * c.lagFrames[k] << ',' << c.r[k] << ',' << c.chanceLow << ',' << c.chanceHigh << '\n';
-    });
-    for (const LagCurve& c : curves)
-        std::printf("%-6s %s: peak r = %+.3f at %+5.0f ms (chance 95%%: %+.3f .. %+.3f)\n", c.feature.c_str(), c.axis.c_str(), c.peakR(),
-                    c.peakLagMs(), c.chanceLow, c.chanceHigh);
-    const std::string png = (std::filesystem::path(out).parent_path() / "lag.png").string();
-    writeLagPlot(png.empty() ? "lag.png" : png, curves);
+    writeLagCsv(out, curves);
+    for (const LagCurve& c : curves) std::printf("%s\n", describe(c).c_str());
+    std::string png = (std::filesystem::path(out).parent_path() / "lag.png").string();
+    if (std::filesystem::path(out).parent_path().empty()) png = "lag.png";
+    writeLagPng(png, curves);
     std::fprintf(stderr, "lag: %lld frames (%lld speaking) -> %s, %s\n", (long long)input.motion.cols(),
                  (long long)std::count(speaking.begin(), speaking.begin() + input.motion.cols(), 1), out.c_str(), png.c_str());
     return 0;

@@ -59,6 +59,7 @@ struct ExperimentPaths {
     std::string table2() const;
     std::string sd() const;
     std::string chance() const;
+    std::string lag() const;       // the training split's lag analysis (lag.h)
     std::string report() const;
     std::string figuresDir() const;
     std::string models() const;

@@ -68,4 +68,15 @@ struct LagCurve {
 // A curve per feature and axis, in the input's feature order, then rx, ry, rz.
 std::vector<LagCurve> lagAnalysis(const LagInput& input, const LagOptions& options = {});
 
+// Appends `part` to `all` after `gapFrames` unused frames, so that no lag up to the gap pairs
+// frames of two takes (the training split of several takes is analysed as one input).
+void appendLagInput(LagInput& all, const LagInput& part, int gapFrames);
+
+// feature,axis,lag_ms,r,chance_low,chance_high, a row per lag (atomically).
+void writeLagCsv(const std::string& path, const std::vector<LagCurve>& curves);
+// A panel per feature: r against the lag per axis, the chance band's top, the zero lag.
+void writeLagPng(const std::string& path, const std::vector<LagCurve>& curves);
+// "energy rx: peak r = +0.580 at +200 ms (chance 95%: -0.025 .. +0.027)"
+std::string describe(const LagCurve& curve);
+
 }  // namespace headmotion

@@ -3,14 +3,15 @@
 // figures (Figure-2-style SD bars, local CCA over time) via plot.h.
 //
 //   ExperimentResults r = ...;            // filled by runExperiment (experiment.h)
-//   writeResultTables(dir, r);            // table1.csv, table2.csv, sd.csv, chance.csv
-//   writeFigures(dir + "/figures", r);    // sd.png, local_cca_test.png, chance_test.png
+//   writeResultTables(dir, r);            // table1.csv, table2.csv, sd.csv, chance.csv, lag.csv
+//   writeFigures(dir + "/figures", r);    // sd.png, local_cca_test.png, chance_test.png, lag.png
 //   writeReportMarkdown(dir + "/report.md", r);
 #pragma once
 #include <string>
 #include <vector>
 
 #include "headmotion/config.h"
+#include "headmotion/lag.h"
 
 namespace headmotion {
 
@@ -74,6 +75,7 @@ struct ExperimentResults {
     std::vector<ChanceRow> chance;
     std::vector<SdRow> sd;
     std::vector<LocalCcaCurve> curves;       // test split, ground truth vs each system
+    std::vector<LagCurve> lag;               // the training split's lag analysis (lag.h)
     std::vector<std::string> training;       // one line per trained model (epochs, losses)
     double seconds = 0;                      // wall time of the run
     std::string commandLine;

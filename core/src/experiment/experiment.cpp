@@ -19,6 +19,7 @@
 #include "headmotion/seed.h"
 #include "headmotion/systems.h"
 #include "headmotion/features.h"
+#include "headmotion/lag.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
 #include "headmotion/motion.h"
@@ -172,6 +173,7 @@ private:
     std::string tmp_;
     std::ofstream log_;
     std::vector<Piece> pieces_;
+    LagInput trainingLag_;  // the training frames of every take, for the lag analysis
     ExperimentResults res_;
     int stage_ = 0;
     const int stages_ = 11;
@@ -222,6 +224,15 @@ private:
     }
 
     void load();
+    // Adds frames [a, b) of a take to the lag analysis's input: only they are used, and takes
+    // are kept apart by more than the largest lag.
+    void addTrainingLag(const Signal& analysis, const MotionTrack& motion, const FrameMask& speaking, Eigen::Index a, Eigen::Index b) {
+        const Eigen::Index n = Eigen::Index(speaking.size());
+        FrameMask use(speaking.size(), 0), valid(speaking.size(), 0);
+        for (Eigen::Index t = a; t < b && t < n; ++t) use[std::size_t(t)] = speaking[std::size_t(t)], valid[std::size_t(t)] = motion.valid[std::size_t(t)];
+        const LagOptions defaults;
+        appendLagInput(trainingLag_, lagInput(analysis, motion.rotvec.leftCols(n), valid, use), int(std::lround(defaults.maxLagSeconds * kMotionRate)) + 1);
+    }
     std::vector<SequenceView> views(int split, Eigen::MatrixXf Piece::*feature) const {
         std::vector<SequenceView> v;
         for (const auto& p : pieces_)
@@ -382,7 +393,14 @@ void Runner::load() {
             p.motion = rot.middleCols(a, len);
             p.speaking.assign(speaking.begin() + a, speaking.begin() + a + len);
             pieces_.push_back(std::move(p));
+            if (split == 0) addTrainingLag(analysis, motion, speaking, a, a + len);
         }
+    }
+    if (!trainingLag_.features.empty()) {
+        LagOptions lag;
+        lag.seed = cfg_.seed;  // lag.cpp draws its shifts from seedFor(seed, its tag)
+        res_.lag = lagAnalysis(trainingLag_, lag);
+        for (const LagCurve& c : res_.lag) log("lag (training split): " + describe(c));
     }
     for (int s = 0; s < 3; ++s) {
         SplitSummary sum;

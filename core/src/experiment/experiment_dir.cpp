@@ -47,6 +47,7 @@ std::string ExperimentPaths::table1() const { return dir + "/table1.csv"; }
 std::string ExperimentPaths::table2() const { return dir + "/table2.csv"; }
 std::string ExperimentPaths::sd() const { return dir + "/sd.csv"; }
 std::string ExperimentPaths::chance() const { return dir + "/chance.csv"; }
+std::string ExperimentPaths::lag() const { return dir + "/lag.csv"; }
 std::string ExperimentPaths::report() const { return dir + "/report.md"; }
 std::string ExperimentPaths::figuresDir() const { return dir + "/figures"; }
 std::string ExperimentPaths::models() const { return dir + "/models"; }

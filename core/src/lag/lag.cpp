@@ -1,6 +1,8 @@
 #include "headmotion/lag.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <iomanip>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -8,6 +10,8 @@
 #include <Eigen/Dense>
 
 #include "headmotion/features.h"
+#include "headmotion/plot.h"
+#include "headmotion/table.h"
 #include "headmotion/seed.h"
 
 namespace headmotion {
@@ -175,6 +179,68 @@ std::vector<LagCurve> lagAnalysis(const LagInput& in, const LagOptions& o) {
         }
     }
     return curves;
+}
+
+void appendLagInput(LagInput& all, const LagInput& part, int gapFrames) {
+    if (all.features.empty()) {
+        all = part;
+        return;
+    }
+    const Eigen::Index gap = all.motion.cols() > 0 ? gapFrames : 0;
+    const Eigen::Index n0 = all.motion.cols(), n = n0 + gap + part.motion.cols();
+    all.motion.conservativeResize(3, n);
+    all.motion.middleCols(n0, gap).setZero();
+    all.motion.rightCols(part.motion.cols()) = part.motion;
+    all.valid.resize(std::size_t(n0 + gap), 0);
+    all.valid.insert(all.valid.end(), part.valid.begin(), part.valid.end());
+    for (std::size_t i = 0; i < all.features.size() && i < part.features.size(); ++i) {
+        LagFeature& f = all.features[i];
+        f.values.conservativeResize(f.values.rows(), n);
+        f.values.middleCols(n0, gap).setZero();
+        f.values.rightCols(part.motion.cols()) = part.features[i].values;
+        f.use.resize(std::size_t(n0 + gap), 0);
+        f.use.insert(f.use.end(), part.features[i].use.begin(), part.features[i].use.end());
+    }
+}
+
+void writeLagCsv(const std::string& path, const std::vector<LagCurve>& curves) {
+    writeFileAtomically(path, [&](std::ostream& o) {
+        o << "feature,axis,lag_ms,r,chance_low,chance_high\n" << std::setprecision(6);
+        for (const LagCurve& c : curves)
+            for (std::size_t k = 0; k < c.r.size(); ++k)
+                o << c.feature << ',' << c.axis << ',' << 10 * c.lagFrames[k] << ',' << c.r[k] << ',' << c.chanceLow << ',' << c.chanceHigh << '\n';
+    });
+}
+
+std::string describe(const LagCurve& c) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%-6s %s: peak r = %+.3f at %+5.0f ms (chance 95%%: %+.3f .. %+.3f)", c.feature.c_str(), c.axis.c_str(),
+                  c.peakR(), c.peakLagMs(), c.chanceLow, c.chanceHigh);
+    return line;
+}
+
+void writeLagPng(const std::string& path, const std::vector<LagCurve>& curves) {
+    std::vector<Canvas> panels;
+    for (std::size_t i = 0; i < curves.size(); i += 3) {
+        LineChart chart;
+        chart.title = curves[i].feature + (curves[i].feature == "mfcc" ? ": first canonical correlation" : ": correlation");
+        chart.xLabel = "lag (ms; > 0: the motion follows the speech)";
+        chart.yLabel = "r";
+        for (std::size_t a = i; a < i + 3 && a < curves.size(); ++a) {
+            LineSeries s;
+            s.name = curves[a].axis;
+            for (std::size_t k = 0; k < curves[a].r.size(); ++k)
+                if (std::isfinite(curves[a].r[k])) {
+                    s.x.push_back(10.0 * curves[a].lagFrames[k]);
+                    s.y.push_back(curves[a].r[k]);
+                }
+            chart.series.push_back(std::move(s));
+            chart.horizontalLines.push_back({curves[a].chanceHigh, curves[a].axis + " chance 97.5%"});
+        }
+        chart.verticalMarkers.push_back({0.0, "0"});
+        panels.push_back(drawLineChart(chart, 640, 420));
+    }
+    writePng(path, sideBySide(panels, 8));
 }
 
 }  // namespace headmotion

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
 #include "headmotion/plot.h"
 #include "headmotion/systems.h"
@@ -79,6 +80,7 @@ void writeResultTables(const std::string& dir, const ExperimentResults& r) {
         o << "system,axis,sd,sd_velocity\n";
         for (const auto& x : r.sd) o << x.system << "," << kAxes[x.axis] << "," << num(x.sd) << "," << num(x.sdVelocity) << "\n";
     });
+    if (!r.lag.empty()) writeLagCsv(ExperimentPaths{dir}.lag(), r.lag);
     writeFileAtomically(dir + "/chance.csv", [&](std::ostream& o) {
         o << "split,shift,local_cca\n";
         for (const auto& c : r.chance)
@@ -88,6 +90,7 @@ void writeResultTables(const std::string& dir, const ExperimentResults& r) {
 
 void writeFigures(const std::string& dir, const ExperimentResults& r) {
     ensureDirectory(dir);
+    if (!r.lag.empty()) writeLagPng(dir + "/lag.png", r.lag);
     // Figure 2: SD of each axis and of its velocity, per system (test split).
     {
         std::vector<std::string> series;
@@ -284,6 +287,17 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
         o << "| " << (x.system == "groundtruth" ? "ground truth" : systemLabel(x.system)) << " | " << kAxes[x.axis] << " | "
           << num(x.sd, 4) << " | " << num(x.sdVelocity, 4) << " |\n";
     o << "\n## Local CCA over time (test split)\n\n![local CCA](figures/local_cca_test.png)\n\n";
+    if (!r.lag.empty()) {
+        o << "## Lag of the motion behind the speech (training split)\n\n"
+             "Correlation of each speech feature's frame-to-frame change at frame t with each axis's at t + lag, over "
+             "speaking frames (`headmotion lag`; > 0: the motion follows the speech); the peak per feature and axis, and "
+             "the 95 % band of circularly shifted motion. `lag.csv` has every lag. ![lag](figures/lag.png)\n\n"
+             "| feature | axis | peak lag (ms) | r | chance 95 % |\n|---|---|---|---|---|\n";
+        for (const LagCurve& c : r.lag)
+            o << "| " << c.feature << " | " << c.axis << " | " << num(c.peakLagMs(), 0) << " | " << num(c.peakR(), 3) << " | "
+              << num(c.chanceLow, 3) << " .. " << num(c.chanceHigh, 3) << " |\n";
+        o << "\n";
+    }
 
     o << "## Training\n\n";
     for (const auto& line : r.training) o << "- " << line << "\n";
