@@ -3,10 +3,13 @@
 # runs them in the Release stage and leaves them out of the sanitizer stage; the code they run is
 # run there too, by Experiment.RealTakeQuickWritesEverything, Experiment.CancelledOrFailedRun…,
 # AppState.EachTestTakeShowsItsOwnAudioAndTable2sNumbers (several test takes) and the AlphaSweep
-# tests. A name that is not in the folder ctest is reading is ignored.
+# tests. Lag.FindsThePlantedLagOfTheSynthCorpus (three 90 s corpora: 7 s in Release, 199 s under
+# ASan) likewise; Lag.CommandWrites… and every experiment run the lag analysis there. A name
+# that is not in the folder ctest is reading is ignored.
 set_tests_properties(
   Experiment.SameSeedSameTable2AndEveryOutput
   Experiment.CliPredictOnAnotherWav
   Experiment.PlantedSignalSmall
   Experiment.SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces
+  Lag.FindsThePlantedLagOfTheSynthCorpus
   PROPERTIES LABELS slow)
