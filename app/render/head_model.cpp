@@ -659,8 +659,7 @@ HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
 
 bool isMouthInterior(const HeadModel& model, int material) {
     if (material < 0 || material >= int(model.materials.size())) return false;
-    std::string n = model.materials[material].name;
-    for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string n = lower(model.materials[material].name);
     return n.find("teeth") != std::string::npos || n.find("tooth") != std::string::npos || n.find("gum") != std::string::npos ||
            n.find("tongue") != std::string::npos;
 }
@@ -673,6 +672,10 @@ bool isEyeWhite(const HeadModel& model, int material) {
     for (const char* part : {"lash", "brow", "lid", "iris", "pupil", "cornea", "socket"})
         if (n.find(part) != std::string::npos) return false;
     return true;
+}
+
+bool isIris(const HeadModel& model, int material) {
+    return material >= 0 && material < int(model.materials.size()) && lower(model.materials[material].name).find("iris") != std::string::npos;
 }
 
 EyeShape eyeShape(const Primitive& primitive) {

@@ -151,6 +151,8 @@ bool isMouthInterior(const HeadModel& model, int material);
 // "brow", "lid", "iris", "pupil", "cornea" or "socket"): the renderer paints an iris and a
 // pupil on it (eyeShape), so a head whose eyes are bare white balls still looks at the camera.
 bool isEyeWhite(const HeadModel& model, int material);
+// Whether `material` is an iris, by its name ("iris"): its colour is the painted iris's.
+bool isIris(const HeadModel& model, int material);
 
 // Where the eye of an eye-white primitive is, in the primitive's own (unskinned) space: its
 // centre(s) and radius from the rest positions' bounds. One primitive may hold both eyes (a box

@@ -128,11 +128,8 @@ HeadRenderer::HeadRenderer(const HeadModel& model, const std::string& shaderDir)
                                 loc("uBaseColor"), loc("uMetallic"), loc("uRoughness"), loc("uJointMatrices"),
                                 loc("uMorphDeltas"), loc("uBaseColorTexture"), loc("uEyeCentre"), loc("uIrisColour")};
     }
-    for (const Material& m : model.materials) {
-        std::string name = m.name;
-        for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
-        if (name.find("iris") != std::string::npos) g.irisColour = glm::vec3(m.baseColor);
-    }
+    for (std::size_t m = 0; m < model.materials.size(); ++m)
+        if (isIris(model, int(m))) g.irisColour = glm::vec3(model.materials[m].baseColor);
 
     glGenBuffers(1, &g.jointBuffer);
     glBindBuffer(GL_TEXTURE_BUFFER, g.jointBuffer);
