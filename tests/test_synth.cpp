@@ -170,3 +170,51 @@ TEST(Synth, ALagDelaysThePlantedPitchByWholeFrames) {
     EXPECT_EQ(bad.exitCode, 1);
     EXPECT_NE(bad.err.find("--lag-ms must be in [0, 2000]"), std::string::npos) << bad.err;
 }
+
+// --rule: the other couplings. "onset" nods only on rises of loudness (never below its own
+// minimum between them); "two-axis" turns the yaw too, 100 ms after the nod; the BVH carries
+// both, rule.txt says which; an unknown rule is a one-line error.
+TEST(Synth, OtherRulesCoupleOnsetsOrTwoAxesAtTwoLags) {
+    TempDir dir;
+    SynthOptions o;
+    o.voice = "builtin";
+    o.minTakeSeconds = o.maxTakeSeconds = 12;
+    o.lagMs = 150;
+    o.rule = "two-axis";
+    const SynthReport r = synthCorpus(0.2, 6, dir.file("two"), o);
+    const Signal audio = mixToMono(readAudio(r.takes[0].wav));
+    const SynthCoupling two = synthCoupling(audio.samples, audio.rate, o);
+    EXPECT_EQ(two.pitch, synthPitch(audio.samples, audio.rate, 150));
+    ASSERT_EQ(two.yaw.size(), two.pitch.size());
+    EXPECT_GT(two.yaw.cwiseAbs().maxCoeff(), 0.01);
+    // The yaw's term is a slower envelope 250 ms late: it correlates best with the nod 100 ms earlier.
+    auto corr = [&](Eigen::Index shift) {
+        const Eigen::Index n = two.pitch.size() - shift;
+        const Eigen::VectorXd a = two.pitch.head(n).array() - two.pitch.head(n).mean();
+        const Eigen::VectorXd b = two.yaw.tail(n).array() - two.yaw.tail(n).mean();
+        return a.dot(b) / std::sqrt(a.squaredNorm() * b.squaredNorm());
+    };
+    EXPECT_LT(corr(10), corr(0));  // negative gain: the yaw turns away as the voice swells
+    EXPECT_LT(corr(10), -0.8);
+    const Bvh bvh = readBvh(r.takes[0].bvh);
+    const auto q = globalOrientations(bvh, findJoint(bvh, "Head"));
+    double worst = 0;
+    for (Eigen::Index k = 0; k < two.pitch.size(); ++k) worst = std::max(worst, std::abs(rotvecFromQuat(q[std::size_t(k)]).x() - two.pitch[k]));
+    EXPECT_LT(worst, 1e-6);
+    EXPECT_NE(readFile(r.ruleFile).find("v[k]     = -0.01 * (q[max(0, k - 25)]"), std::string::npos) << readFile(r.ruleFile);
+
+    o.rule = "onset";
+    o.lagMs = 0;
+    const SynthCoupling onset = synthCoupling(audio.samples, audio.rate, o);
+    EXPECT_EQ(onset.yaw.cwiseAbs().maxCoeff(), 0.0);
+    const double floor = onset.pitch.minCoeff();
+    long atFloor = 0;
+    for (Eigen::Index k = 0; k < onset.pitch.size(); ++k) atFloor += onset.pitch[k] == floor ? 1 : 0;
+    EXPECT_GT(atFloor, onset.pitch.size() / 4) << "most frames are no rise";
+
+    o.rule = "nod";
+    EXPECT_THROW(synthCorpus(0.2, 6, dir.file("bad"), o), UsageError);
+    const headmotion::test::CommandResult bad = headmotion::test::runCli("synth --rule nod --out " + headmotion::test::shellQuote(dir.file("x")));
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_NE(bad.err.find("unknown rule 'nod' (energy, onset or two-axis)"), std::string::npos) << bad.err;
+}

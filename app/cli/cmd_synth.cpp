@@ -17,6 +17,7 @@ static int runSynth(const Args& args) {
         throw UsageError("headmotion synth: --voice must be auto, espeak or builtin");
     options.lagMs = args.number("lag-ms", 0.0);
     if (!(options.lagMs >= 0.0 && options.lagMs <= 2000.0)) throw UsageError("headmotion synth: --lag-ms must be in [0, 2000]");
+    options.rule = args.get("rule", "energy");
     const SynthReport r = synthCorpus(minutes, uint64_t(seed), args.get("out"), options);
     std::printf("synth: %zu takes, %.1f s (%.1f s speech, %d utterances, %s) in %s; rule in %s\n", r.takes.size(),
                 r.totalSeconds, r.speechSeconds, r.utterances, r.engine.c_str(), r.outDir.c_str(), r.ruleFile.c_str());
@@ -32,6 +33,8 @@ Command synthCommand() {
               {"seed", "S", "random seed (default 1); the same seed gives the same files"},
               {"voice", "V", "auto (espeak-ng when installed) | espeak | builtin"},
               {"lag-ms", "L", "the planted pitch follows the speech by L ms (default 0: same frame; 10 ms steps)"},
+              {"rule", "R", "energy (default) | onset: nods on rises of loudness | two-axis: the yaw follows too,\n"
+                            "100 ms after the nod (rule.txt states the rule)"},
               {"out", "DIR", "output folder"}}},
             runSynth};
 }

@@ -53,6 +53,12 @@ struct SynthOptions {
     // over speaking frames but 0.04 at a 50 ms and -0.05..-0.10 at a 200 ms delay. A lag is for
     // testing lag-aware analysis and models (`headmotion lag`).
     double lagMs = 0.0;
+    // Which rule couples the motion to the speech (rule.txt states it in full; synthCoupling):
+    //   "energy"   the nod follows the smoothed log energy (above; the default);
+    //   "onset"    nods on rises of loudness: the 100 ms rise of the smoothed energy, clipped at 0;
+    //   "two-axis" the nod as "energy", and the yaw also turns against a slower (300 ms) energy
+    //              envelope, later than the nod by lagMs + 100 ms: two axes at two lags.
+    std::string rule = "energy";
 };
 
 struct SynthTake {
@@ -90,10 +96,17 @@ constexpr double kSynthRollScale = 0.01;        // rad
 Eigen::Index synthFrameCount(std::size_t samples, int rate);
 // e[k] of the rule (nepers), one per motion frame.
 Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate);
-// pitch[k] of the rule (radians) from the mono samples of a take, following the speech by lagMs.
+// pitch[k] of the "energy" rule (radians) from the mono samples of a take, following the speech by lagMs.
 Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate, double lagMs = 0.0);
+// The speech-driven part of the motion under options.rule: the pitch, and what is added to the
+// yaw's sway (zero except for "two-axis"). std::invalid_argument for an unknown rule.
+struct SynthCoupling {
+    Eigen::VectorXd pitch, yaw;
+};
+SynthCoupling synthCoupling(const std::vector<float>& samples, int rate, const SynthOptions& options);
+const std::vector<std::string>& synthRules();  // "energy", "onset", "two-axis"
 
-// The rule text written to rule.txt, with the lag.
-std::string synthRuleText(double lagMs = 0.0);
+// The rule text written to rule.txt, with the rule and the lag.
+std::string synthRuleText(const SynthOptions& options = {});
 
 }  // namespace headmotion

@@ -221,40 +221,98 @@ Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate) {
     return e;
 }
 
-Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate, double lagMs) {
-    const Eigen::VectorXd e = synthLogEnergy(samples, rate);
-    const Eigen::Index n = e.size();
-    Eigen::VectorXd s(n), d(n);
-    const double a = 1.0 - std::exp(-1.0 / (kSynthMotionRate * kSynthSmoothingSeconds));
-    for (Eigen::Index k = 0; k < n; ++k) s[k] = k == 0 ? e[0] : s[k - 1] + a * (e[k] - s[k - 1]);
-    const Eigen::Index lag = Eigen::Index(std::lround(lagMs / 1000.0 * kSynthMotionRate));
-    for (Eigen::Index k = 0; k < n; ++k) d[k] = s[std::max<Eigen::Index>(0, k - lag)];
-    if (n > 0) d.array() -= d.mean();
-    return kSynthPitchGain * d;
+namespace {
+
+Eigen::Index lagFrames(double ms) { return Eigen::Index(std::lround(ms / 1000.0 * kSynthMotionRate)); }
+
+// First-order low-pass with time constant `seconds`, started at the first value.
+Eigen::VectorXd lowPass(const Eigen::VectorXd& e, double seconds) {
+    Eigen::VectorXd s(e.size());
+    const double a = 1.0 - std::exp(-1.0 / (kSynthMotionRate * seconds));
+    for (Eigen::Index k = 0; k < e.size(); ++k) s[k] = k == 0 ? e[0] : s[k - 1] + a * (e[k] - s[k - 1]);
+    return s;
 }
 
-std::string synthRuleText(double lagMs) {
-    const long lag = std::lround(lagMs / 1000.0 * kSynthMotionRate);
+// x delayed by `lag` frames (the first value repeated), minus its mean.
+Eigen::VectorXd delayedCentred(const Eigen::VectorXd& x, Eigen::Index lag) {
+    Eigen::VectorXd d(x.size());
+    for (Eigen::Index k = 0; k < x.size(); ++k) d[k] = x[std::max<Eigen::Index>(0, k - lag)];
+    if (d.size() > 0) d.array() -= d.mean();
+    return d;
+}
+
+constexpr double kOnsetGain = 0.02;       // rad per neper of rise
+constexpr int kOnsetFrames = 10;          // the rise over 100 ms
+constexpr double kYawGain = -0.01;        // rad per neper, turning away as the voice swells
+constexpr double kYawSmoothingSeconds = 0.3;
+constexpr int kYawExtraLagFrames = 10;    // the yaw follows 100 ms after the nod
+
+}  // namespace
+
+const std::vector<std::string>& synthRules() {
+    static const std::vector<std::string> rules{"energy", "onset", "two-axis"};
+    return rules;
+}
+
+Eigen::VectorXd synthPitch(const std::vector<float>& samples, int rate, double lagMs) {
+    return kSynthPitchGain * delayedCentred(lowPass(synthLogEnergy(samples, rate), kSynthSmoothingSeconds), lagFrames(lagMs));
+}
+
+SynthCoupling synthCoupling(const std::vector<float>& samples, int rate, const SynthOptions& options) {
+    const Eigen::VectorXd e = synthLogEnergy(samples, rate);
+    const Eigen::Index lag = lagFrames(options.lagMs);
+    SynthCoupling c;
+    c.yaw = Eigen::VectorXd::Zero(e.size());
+    if (options.rule == "energy" || options.rule == "two-axis") {
+        c.pitch = synthPitch(samples, rate, options.lagMs);
+        if (options.rule == "two-axis")
+            c.yaw = kYawGain * delayedCentred(lowPass(e, kYawSmoothingSeconds), lag + kYawExtraLagFrames);
+    } else if (options.rule == "onset") {
+        const Eigen::VectorXd s = lowPass(e, kSynthSmoothingSeconds);
+        Eigen::VectorXd rise(s.size());
+        for (Eigen::Index k = 0; k < s.size(); ++k) rise[k] = std::max(0.0, s[k] - s[std::max<Eigen::Index>(0, k - kOnsetFrames)]);
+        c.pitch = kOnsetGain * delayedCentred(rise, lag);
+    } else {
+        throw std::invalid_argument("synth: unknown rule '" + options.rule + "' (energy, onset or two-axis)");
+    }
+    return c;
+}
+
+std::string synthRuleText(const SynthOptions& options) {
+    const long lag = long(lagFrames(options.lagMs));
     const std::string lagLine = lag == 0 ? "  d[k]     = s[k]                                                       (no lag)\n"
                                          : "  d[k]     = s[max(0, k - " + std::to_string(lag) + ")]                                 (lag " +
                                                std::to_string(lag * 10) + " ms: the motion follows the speech)\n";
-    return "headmotion synthetic corpus: head motion made from the speech by a known rule.\n"
+    const bool onset = options.rule == "onset", twoAxis = options.rule == "two-axis";
+    const std::string pitchLine =
+        onset ? "  u[k]     = max(0, s[k] - s[max(0, k - 10)])                          (the 100 ms rise: onsets)\n"
+                "  pitch[k] = 0.02 * (u[max(0, k - " + std::to_string(lag) + ")] - its mean over the take)         (about x: nod; rule onset)\n"
+              : "  pitch[k] = 0.01 * (d[k] - mean_k d[k])                                (about x: nod)\n";
+    const std::string yawTerm = twoAxis ? " + v[k]" : "";
+    const std::string yawLines =
+        twoAxis ? "  q[k]     = q[k-1] + b*(e[k] - q[k-1]), q[0] = e[0], b = 1 - exp(-1/(100*0.3))  (tau 300 ms)\n"
+                  "  v[k]     = -0.01 * (q[max(0, k - " + std::to_string(lag + kYawExtraLagFrames) + ")] - its mean over the take)   (rule two-axis: the yaw "
+                  "follows " + std::to_string(10 * (lag + kYawExtraLagFrames)) + " ms later)\n"
+                : "";
+    return "headmotion synthetic corpus: head motion made from the speech by a known rule" +
+           std::string(onset || twoAxis ? " (" + options.rule + ")" : "") + ".\n"
            "Motion at 100 frames/s; frame k covers samples [k*160, k*160+400) of the 16 kHz WAV as\n"
            "written (16-bit), shortened at the end of the take. Rotation vectors in radians.\n"
            "  e[k]     = ln(1e-6 + mean(x^2) over frame k)\n"
            "  s[k]     = s[k-1] + a*(e[k] - s[k-1]), s[0] = e[0], a = 1 - exp(-1/(100*0.1))  (low-pass, tau 100 ms)\n"
-           + lagLine +
-           "  pitch[k] = 0.01 * (d[k] - mean_k d[k])                                (about x: nod)\n"
-           "  yaw[k]   = sum_{i=1..3} A_i*sin(2*pi*f_i*k/100 + phi_i),\n"
-           "             A_i ~ U(0.02,0.05), f_i ~ U(0.05,0.4) Hz, phi_i ~ U(0,2*pi), per take   (about y)\n"
+           + lagLine + pitchLine +
+           "  yaw[k]   = sum_{i=1..3} A_i*sin(2*pi*f_i*k/100 + phi_i)" + yawTerm + ",\n"
+           "             A_i ~ U(0.02,0.05), f_i ~ U(0.05,0.4) Hz, phi_i ~ U(0,2*pi), per take   (about y)\n" + yawLines +
            "  roll[k]  = 0.01 * n[k], n[k] = rho*n[k-1] + sqrt(1-rho^2)*w[k], n[0] = w[0],\n"
            "             w ~ N(0,1), rho = exp(-1/5)                                (about z)\n"
            "  head orientation R[k] = exp([pitch, yaw, roll]) (rotation vector)\n"
            "Files per take: take_NNN.wav (16 kHz mono), take_NNN.bvh (Hips->Spine->Neck->Head, Head joint\n"
            "carries R[k], ZYX degrees, 100 fps), take_NNN_segments.csv (start,end of each utterance, s),\n"
            "take_NNN_rule.csv (time,pitch,yaw,roll exactly as above).\n"
-           "Only pitch depends on the speech: a model that predicts pitch from audio is right; yaw and\n"
-           "roll are unpredictable from the audio by construction.\n";
+           + (twoAxis ? "Pitch and the yaw's second term depend on the speech; the sway and roll are unpredictable\n"
+                        "from the audio by construction.\n"
+                      : "Only pitch depends on the speech: a model that predicts pitch from audio is right; yaw and\n"
+                        "roll are unpredictable from the audio by construction.\n");
 }
 
 SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir) {
@@ -266,6 +324,8 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         throw UsageError("synth: minutes must be between 0.05 and 1440, got " + std::to_string(minutes));
     if (!(options.minTakeSeconds > 0) || options.maxTakeSeconds < options.minTakeSeconds || options.sampleRate < 8000)
         throw UsageError("synth: bad take length or sample rate options");
+    if (std::find(synthRules().begin(), synthRules().end(), options.rule) == synthRules().end())
+        throw UsageError("synth: unknown rule '" + options.rule + "' (energy, onset or two-axis)");
     ensureDirectory(outDir);
 
     SynthReport report;
@@ -360,7 +420,8 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         writeWav(take.wav, signal);
         // The rule runs on the audio as stored (16-bit), so it can be recomputed from the WAV.
         const Signal stored = mixToMono(readAudio(take.wav));
-        const Eigen::VectorXd pitch = synthPitch(stored.samples, stored.rate, options.lagMs);
+        const SynthCoupling coupled = synthCoupling(stored.samples, stored.rate, options);
+        const Eigen::VectorXd& pitch = coupled.pitch;
         const Eigen::Index frames = pitch.size();
 
         MotionTrack head;
@@ -373,7 +434,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         for (Eigen::Index k = 0; k < frames; ++k) {
             const double w = rng.normal();
             noise = k == 0 ? w : rho * noise + std::sqrt(1.0 - rho * rho) * w;
-            double yaw = 0;
+            double yaw = coupled.yaw[k];
             for (int i = 0; i < 3; ++i)
                 yaw += amp[std::size_t(i)] * std::sin(2.0 * M_PI * freq[std::size_t(i)] * double(k) / kSynthMotionRate +
                                                       phase[std::size_t(i)]);
@@ -406,7 +467,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
     }
 
     report.ruleFile = outDir + "/rule.txt";
-    const std::string text = synthRuleText(options.lagMs);
+    const std::string text = synthRuleText(options);
     writeFileAtomically(report.ruleFile, [&](std::ostream& os) { os << text; });
     return report;
 }
