@@ -19,19 +19,21 @@ namespace {
 int runLag(const Args& args) {
     const std::string audioPath = args.get("audio"), mocap = args.get("mocap"), out = args.get("out");
     const double maxLag = args.number("max-lag", 1.0);
-    if (!(maxLag >= 0.01 && maxLag <= 10.0)) throw UsageError("headmotion lag: --max-lag must be in [0.01, 10] seconds");
+    // Bad values exit 2 like bad data (issue 13 asks so of this command), not 1 as a malformed command line.
+    if (!(maxLag >= 0.01 && maxLag <= 600.0)) throw InputError("headmotion lag: --max-lag must be in [0.01, 600] seconds, got " + args.get("max-lag"));
     const std::vector<std::string> features = splitList(args.get("features", "energy,f0,mfcc"));
     for (const std::string& f : features)
-        if (f != "energy" && f != "f0" && f != "mfcc") throw UsageError("headmotion lag: --features takes energy, f0 and mfcc, not '" + f + "'");
+        if (f != "energy" && f != "f0" && f != "mfcc") throw InputError("headmotion lag: --features takes energy, f0 and mfcc, not '" + f + "'");
     const SpeechAudio speech = loadSpeech(audioPath);
     const MotionTrack head = loadMotion(mocap, args.get("joint", "Head"));
     const int frames = frameCount(speech.analysis.samples.size());
     const std::vector<uint8_t> speaking =
         args.has("segments") ? readSegments(args.get("segments"), frames) : voiceActivity(speech.analysis);
     const LagInput input = lagInput(speech.analysis, head.rotvec, head.valid, speaking, features);
-    if (input.motion.cols() < 2 * long(std::lround(maxLag * 100)) + 100)
-        failInput(mocap, "", "only " + std::to_string(input.motion.cols()) + " frames pair with the audio: too short for lags of ±" +
-                                 std::to_string(maxLag) + " s");
+    // A lag beyond a quarter of the take pairs too few frames at its ends to mean anything.
+    if (input.motion.cols() < 4 * long(std::lround(maxLag * 100)))
+        failInput(mocap, "", "only " + std::to_string(input.motion.cols()) + " frames pair with the audio: --max-lag " + args.get("max-lag", "1") +
+                                 " s is longer than a quarter of that");
     LagOptions options;
     options.maxLagSeconds = maxLag;
     const std::string prewhiten = args.get("prewhiten", "diff");

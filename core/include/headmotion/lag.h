@@ -12,6 +12,7 @@
 // (ln F0 on voiced frames only), "mfcc" (MFCC-39; its first canonical correlation with the
 // axis, i.e. the multiple correlation, >= 0). r is Pearson's for the 1-d features.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -60,7 +61,12 @@ struct LagCurve {
     std::vector<int> lagFrames;       // -max .. +max
     std::vector<double> r;            // per lag; NaN where fewer than 50 frames pair up
     double chanceLow = 0, chanceHigh = 0;  // 2.5th and 97.5th percentiles over shifts and lags
+    // The 95th percentile over shifts of the largest |r| over lags (the chance grid's, every
+    // 50 ms): what the peak must clear when all lags are tested at once (the pointwise band above
+    // is cleared somewhere by chance on most curves).
+    double chancePeak = 0;
     int peak = 0;                     // index of the largest |r| (r for mfcc)
+    bool peakClearsChance() const { return std::abs(peakR()) > chancePeak; }
     double peakLagMs() const { return 10.0 * lagFrames[std::size_t(peak)]; }
     double peakR() const { return r[std::size_t(peak)]; }
 };
@@ -76,7 +82,7 @@ void appendLagInput(LagInput& all, const LagInput& part, int gapFrames);
 void writeLagCsv(const std::string& path, const std::vector<LagCurve>& curves);
 // A panel per feature: r against the lag per axis, the chance band's top, the zero lag.
 void writeLagPng(const std::string& path, const std::vector<LagCurve>& curves);
-// "energy rx: peak r = +0.580 at +200 ms (chance 95%: -0.025 .. +0.027)"
+// "energy rx: peak r = +0.580 at +200 ms (chance 95%: -0.025 .. +0.027; chance peak 0.041: clears it)"
 std::string describe(const LagCurve& curve);
 
 }  // namespace headmotion

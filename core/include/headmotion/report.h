@@ -76,6 +76,7 @@ struct ExperimentResults {
     std::vector<SdRow> sd;
     std::vector<LocalCcaCurve> curves;       // test split, ground truth vs each system
     std::vector<LagCurve> lag;               // the training split's lag analysis (lag.h)
+    std::string ccaContext;                  // the CCCAE's CCA context and why (cca_context.h); "" = 0 as given
     std::vector<std::string> training;       // one line per trained model (epochs, losses)
     double seconds = 0;                      // wall time of the run
     std::string commandLine;

@@ -158,7 +158,7 @@ std::vector<LagCurve> lagAnalysis(const LagInput& in, const LagOptions& o) {
                 c.lagFrames.push_back(lag);
                 c.r.push_back(correlationAt(z, f.use, y, motionValid, lag, signedR));
             }
-            std::vector<double> chance;
+            std::vector<double> chance, chancePeaks;
             for (long s : shifts) {
                 Eigen::VectorXd shifted(n);
                 std::vector<uint8_t> valid(static_cast<std::size_t>(n));
@@ -166,10 +166,17 @@ std::vector<LagCurve> lagAnalysis(const LagInput& in, const LagOptions& o) {
                     shifted[t] = y[(t + s) % n];
                     valid[std::size_t(t)] = motionValid[std::size_t((t + s) % n)];
                 }
-                for (int lag = -maxLag; lag <= maxLag; lag += 5) chance.push_back(correlationAt(z, f.use, shifted, valid, lag, signedR));
+                double peak = 0;
+                for (int lag = -maxLag; lag <= maxLag; lag += 5) {
+                    const double r = correlationAt(z, f.use, shifted, valid, lag, signedR);
+                    chance.push_back(r);
+                    if (std::isfinite(r)) peak = std::max(peak, std::abs(r));
+                }
+                chancePeaks.push_back(peak);
             }
             c.chanceLow = percentile(chance, 0.025);
             c.chanceHigh = percentile(chance, 0.975);
+            c.chancePeak = percentile(chancePeaks, 0.95);
             double best = -1;
             for (std::size_t i = 0; i < c.r.size(); ++i) {
                 const double v = signedR ? std::abs(c.r[i]) : c.r[i];
@@ -213,9 +220,10 @@ void writeLagCsv(const std::string& path, const std::vector<LagCurve>& curves) {
 }
 
 std::string describe(const LagCurve& c) {
-    char line[160];
-    std::snprintf(line, sizeof line, "%-6s %s: peak r = %+.3f at %+5.0f ms (chance 95%%: %+.3f .. %+.3f)", c.feature.c_str(), c.axis.c_str(),
-                  c.peakR(), c.peakLagMs(), c.chanceLow, c.chanceHigh);
+    char line[200];
+    std::snprintf(line, sizeof line, "%-6s %s: peak r = %+.3f at %+5.0f ms (chance 95%%: %+.3f .. %+.3f; chance peak %.3f: %s)",
+                  c.feature.c_str(), c.axis.c_str(), c.peakR(), c.peakLagMs(), c.chanceLow, c.chanceHigh, c.chancePeak,
+                  c.peakClearsChance() ? "clears it" : "within chance");
     return line;
 }
 

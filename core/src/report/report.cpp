@@ -291,12 +291,16 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
         o << "## Lag of the motion behind the speech (training split)\n\n"
              "Correlation of each speech feature's frame-to-frame change at frame t with each axis's at t + lag, over "
              "speaking frames (`headmotion lag`; > 0: the motion follows the speech); the peak per feature and axis, and "
-             "the 95 % band of circularly shifted motion. `lag.csv` has every lag. ![lag](figures/lag.png)\n\n"
-             "| feature | axis | peak lag (ms) | r | chance 95 % |\n|---|---|---|---|---|\n";
+             "the 95 % band of circularly shifted motion, and the chance peak (95th percentile of the shifted motion's largest "
+             "|r| over all lags: a peak above it is not one of the many lags' chance excursions). `lag.csv` has every lag. "
+             "![lag](figures/lag.png)\n\n"
+             "| feature | axis | peak lag (ms) | r | chance 95 % | chance peak |\n|---|---|---|---|---|---|\n";
         for (const LagCurve& c : r.lag)
             o << "| " << c.feature << " | " << c.axis << " | " << num(c.peakLagMs(), 0) << " | " << num(c.peakR(), 3) << " | "
-              << num(c.chanceLow, 3) << " .. " << num(c.chanceHigh, 3) << " |\n";
+              << num(c.chanceLow, 3) << " .. " << num(c.chanceHigh, 3) << " | " << num(c.chancePeak, 3)
+              << (c.peakClearsChance() ? " (cleared)" : "") << " |\n";
         o << "\n";
+        if (!r.ccaContext.empty()) o << r.ccaContext << "\n\n";
     }
 
     o << "## Training\n\n";
