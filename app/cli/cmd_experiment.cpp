@@ -30,6 +30,18 @@ static int runExperimentCommand(const Args& args) {
         if (t < 0 || t > 1024) throw UsageError("headmotion experiment: --threads must be in [0, 1024]");
         o.config.threads = int(t);
     }
+    if (args.has("cca-context")) {
+        const std::string k = args.get("cca-context");
+        if (k == "auto") {
+            o.config.cccae.ccaContext = kCcaContextAuto;
+        } else {
+            const long v = args.integer("cca-context", 0);
+            if (v < 0 || v > kMaxCcaContextFrames)  // exit 2, as issue 13 asks of a bad value here
+                throw InputError("headmotion experiment: --cca-context must be auto or frames in [0, " +
+                                 std::to_string(kMaxCcaContextFrames) + "], got " + k);
+            o.config.cccae.ccaContext = int(v);
+        }
+    }
     if (args.has("quick")) o.config = quickConfig(o.config);
     o.outDir = args.get("out");
     o.commandLine = "headmotion experiment";
@@ -39,6 +51,7 @@ static int runExperimentCommand(const Args& args) {
     if (args.has("config")) o.commandLine += " --config " + args.get("config");
     if (args.has("seed")) o.commandLine += " --seed " + args.get("seed");
     if (args.has("threads")) o.commandLine += " --threads " + args.get("threads");
+    if (args.has("cca-context")) o.commandLine += " --cca-context " + args.get("cca-context");
     if (args.has("quick")) o.commandLine += " --quick";
     o.commandLine += " --out " + o.outDir;
     o.cancel = InterruptGuard::flag();
@@ -75,6 +88,8 @@ Command experimentCommand() {
               {"config", "C.json", "parameters (assets/default-config.json lists them all); unknown keys are errors"},
               {"seed", "S", "random seed (default 1); the same seed and threads give the same tables"},
               {"threads", "N", "threads (default 0 = all cores)"},
+              {"cca-context", "K|auto", "the CCCAE's CCA term sees ±K frames of bottleneck through a learned filter\n"
+                                        "(default 0 = the paper's same frame; auto = from the training split's lag analysis)"},
               {"quick", "", "few epochs: a smoke test"},
               {"out", "DIR", "output folder (replaced only when the run succeeds)"}}},
             runExperimentCommand};

@@ -46,7 +46,11 @@
 //   CCA batches of 1024 frames (> 30 × 30 bottleneck by far; DESIGN.md asks for ≥ 500) drawn
 //     at random from the training speaking frames ("random"), so each batch estimates the
 //     correlation over the whole training set, as the paper's CCA(f(X), Y) over the sequence;
-//     "consecutive" uses blocks of consecutive speaking frames instead.
+//     "consecutive" uses blocks of consecutive speaking frames instead. With a CCA context
+//     (cca_context K > 0) a CCCAE batch is instead spans of 128 consecutive frames at random
+//     places (about 8 per batch, as many as hold `batch` speaking frames), each encoded with K
+//     frames of margin either side: h(t) needs the code of t's neighbours, and 128-frame spans
+//     keep the margins' extra encoding to 2K/128 while a batch still samples 8 places.
 //   The reconstruction term is the MEAN squared error per element (PyTorch's MSELoss), not the
 //     paper's sum over frames: with normalised inputs it starts near 1, the same scale as the
 //     CCA term (a sum of 3 correlations ≤ 3), so α = 1 means a real balance rather than a
@@ -61,6 +65,9 @@
 #include "headmotion/vad.h"
 
 namespace headmotion {
+
+inline constexpr int kCcaContextAuto = -1;
+inline constexpr int kMaxCcaContextFrames = 100;  // ±1 s, the lag analysis's default range
 
 struct TrainingConfig {
     int epochs = 30;            // at most
@@ -80,6 +87,10 @@ struct CccaeConfig {
     int ccaComponents = 3;                     // k: motion has 3 dims
     double ccaReg = 1e-4;                      // r1 = r2 (absolute ridge on the covariances)
     std::string ccaBatching = "random";        // "random" | "consecutive"
+    // ±frames of bottleneck the CCA term relates to each motion frame (cca_context.h); 0 = the
+    // paper's same-frame term; kCcaContextAuto = chosen from the training split's lag analysis
+    // (config.json then records the number chosen). Only the CCCAE (alpha > 0) uses it.
+    int ccaContext = 0;
     double muLaw = 255;                        // input companding (0 = linear samples; README)
     TrainingConfig train{40, 1024, 5, 3, 1e-3};  // batch = the CCA batch (≥ 500 frames); lr: README
 };

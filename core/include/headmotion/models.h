@@ -62,10 +62,14 @@ struct WaveformEmbedder {
     Normaliser input;       // normaliser of the companded frames (training speaking frames)
     nn::Autoencoder net;    // encoder 100 → … → bottleneck, decoder back
     Normaliser motion;      // the motion normaliser used for the CCA term (recorded only)
+    // With a CCA context (cccae.cca_context K > 0, cca_context.h): each bottleneck unit's
+    // learned temporal filter over ±K frames, the view the CCA term was trained on; no layers = none.
+    nn::Mlp ccaFilter;
 
     // Raw waveform frames (100 × n) → the network's input: companded, then normalised.
     Eigen::MatrixXf normalise(const Eigen::MatrixXf& waveform) const;
-    // Raw waveform frames (100 × n) → bottleneck features W (bottleneck × n).
+    // Raw waveform frames (100 × n, consecutive frames of one take) → features W (bottleneck × n):
+    // the bottleneck, through ccaFilter when there is one.
     Eigen::MatrixXf embed(const Eigen::MatrixXf& waveform, int threads = 1) const;
 };
 
@@ -80,7 +84,9 @@ struct EmbedderTraining {
 WaveformEmbedder makeEmbedder(const CccaeConfig& config, const std::string& name, double alpha, uint64_t seed);
 // Fits the normalisers on `train`'s masked frames, pre-trains layer-wise (config.train.
 // pretrainEpochs per layer; skipped when `pretrained` is given: its weights are copied), then
-// fine-tunes on the CCCAE objective with early stopping on the validation objective.
+// fine-tunes on the CCCAE objective with early stopping on the validation objective. With alpha
+// > 0 and config.ccaContext K > 0 the CCA term sees the filtered bottleneck (cca_context.h) and
+// batches are spans of consecutive frames (config.h); K must be resolved (not kCcaContextAuto).
 EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<SequenceView>& train,
                                const std::vector<SequenceView>& valid, const CccaeConfig& config,
                                uint64_t seed, const TrainHooks& hooks, const WaveformEmbedder* pretrained = nullptr);

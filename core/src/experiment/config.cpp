@@ -112,6 +112,22 @@ struct Section {
             v = x;
         }
     }
+    // Frames of context, or "auto" (kCcaContextAuto).
+    void contextField(const std::string& k, int& v, int hi) {
+        if (out) {
+            if (v == kCcaContextAuto) (*out)[k] = "auto";
+            else (*out)[k] = v;
+        }
+        if (const auto* j = find(k)) {
+            if (j->is_string() && j->get<std::string>() == "auto") {
+                v = kCcaContextAuto;
+                return;
+            }
+            if (!j->is_number_integer() || j->get<long long>() < 0 || j->get<long long>() > hi)
+                fail(k, "expected \"auto\" or an integer in [0, " + std::to_string(hi) + "] (frames)");
+            v = int(j->get<long long>());
+        }
+    }
     // A nested section: `visit` is called on it; reading requires an object.
     void section(const std::string& k, const std::function<void(Section&)>& visit) {
         Section s;
@@ -173,6 +189,7 @@ void visit(Section& s, ExperimentConfig& c) {
         a.field("cca_components", c.cccae.ccaComponents, 1, 3);
         a.field("cca_reg", c.cccae.ccaReg, 0.0, 1e3);
         a.field("cca_batching", c.cccae.ccaBatching, {"random", "consecutive"});
+        a.contextField("cca_context", c.cccae.ccaContext, kMaxCcaContextFrames);
         a.field("mu_law", c.cccae.muLaw, 0.0, 1e6);
         a.section("train", [&](Section& t) { visitTraining(t, c.cccae.train); });
     });

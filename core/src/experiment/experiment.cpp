@@ -19,6 +19,7 @@
 #include "headmotion/seed.h"
 #include "headmotion/systems.h"
 #include "headmotion/features.h"
+#include "headmotion/cca_context.h"
 #include "headmotion/lag.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
@@ -401,6 +402,12 @@ void Runner::load() {
         lag.seed = cfg_.seed;  // lag.cpp draws its shifts from seedFor(seed, its tag)
         res_.lag = lagAnalysis(trainingLag_, lag);
         for (const LagCurve& c : res_.lag) log("lag (training split): " + describe(c));
+    }
+    if (cfg_.cccae.ccaContext == kCcaContextAuto) {
+        cfg_.cccae.ccaContext = chooseCcaContext(res_.lag, &res_.ccaContext);  // config.json records the number
+        log(res_.ccaContext);
+    } else if (cfg_.cccae.ccaContext > 0) {
+        res_.ccaContext = "cca_context: K = " + std::to_string(cfg_.cccae.ccaContext) + " frames (as given)";
     }
     for (int s = 0; s < 3; ++s) {
         SplitSummary sum;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "headmotion/cca.h"
+#include "headmotion/cca_context.h"
 #include "headmotion/error.h"
 #include "headmotion/table.h"
 
@@ -82,7 +83,9 @@ Eigen::MatrixXf WaveformEmbedder::normalise(const Eigen::MatrixXf& waveform) con
 }
 
 Eigen::MatrixXf WaveformEmbedder::embed(const Eigen::MatrixXf& waveform, int threads) const {
-    return net.encode(normalise(waveform), threads);
+    Eigen::MatrixXf code = net.encode(normalise(waveform), threads);
+    if (ccaFilter.layers.empty() || code.cols() == 0) return code;
+    return applyContextFilter(ccaFilter.layers[0], code, 0, code.cols());
 }
 
 WaveformEmbedder makeEmbedder(const CccaeConfig& config, const std::string& name, double alpha, uint64_t seed) {
@@ -115,9 +118,194 @@ std::vector<nn::TrainResult> pretrainEmbedder(WaveformEmbedder& model, const std
                                    trainOptions(t, "pretrain " + model.name, seed, hooks));
 }
 
+namespace {
+
+// Frames per span of a CCA-context batch (config.h: a batch of 1024 speaking frames is about 8
+// spans at random places, and the ±K margins each span needs cost 2K/128 more encoding).
+constexpr Eigen::Index kContextSpan = 128;
+
+// Every frame of each sequence, normalised, and the spans of kContextSpan frames holding at least
+// one masked frame.
+struct ContextData {
+    struct Span {
+        std::size_t seq;
+        Eigen::Index first, count;
+    };
+    std::vector<Eigen::MatrixXf> x, y;
+    std::vector<const FrameMask*> mask;
+    std::vector<Span> spans;
+    long maskedFrames = 0;
+};
+
+ContextData contextData(const WaveformEmbedder& model, const std::vector<SequenceView>& seqs) {
+    ContextData d;
+    for (const SequenceView& s : seqs) {
+        const std::size_t q = d.x.size();
+        d.x.push_back(model.normalise(*s.features));
+        d.y.push_back(model.motion.apply(*s.motion));
+        d.mask.push_back(s.mask);
+        const Eigen::Index n = s.features->cols();
+        for (Eigen::Index a = 0; a < n; a += kContextSpan) {
+            const Eigen::Index count = std::min(kContextSpan, n - a);
+            long masked = 0;
+            for (Eigen::Index t = a; t < a + count; ++t) masked += (*s.mask)[std::size_t(t)] ? 1 : 0;
+            if (masked) d.spans.push_back({q, a, count});
+            d.maskedFrames += masked;
+        }
+    }
+    return d;
+}
+
+// Fine-tuning of a CCCAE whose CCA term sees ±K frames of bottleneck (cca_context.h).
+nn::TrainResult fineTuneWithContext(WaveformEmbedder& model, const std::vector<SequenceView>& train,
+                                    const std::vector<SequenceView>& valid, const CccaeConfig& config, uint64_t seed,
+                                    const TrainHooks& hooks, double* validRecon, double* validCca) {
+    const int k = config.ccaContext;
+    model.ccaFilter = makeContextFilter(config.bottleneck, k);
+    const ContextData tr = contextData(model, train), va = contextData(model, valid);
+    if (tr.spans.empty()) throw std::invalid_argument("no speaking frames in the training split");
+    const int threads = nn::resolveThreads(hooks.threads);
+    const double meanMasked = double(tr.maskedFrames) / double(tr.spans.size());
+    const int spansPerBatch = std::max(1, int(std::lround(double(config.train.batch) / meanMasked)));
+    const int maxEncoded = spansPerBatch * int(kContextSpan + 2 * k), maxDecoded = spansPerBatch * int(kContextSpan);
+    nn::MlpPass<float> enc(model.net.encoder, maxEncoded, threads), dec(model.net.decoder, maxDecoded, threads);
+    const Eigen::Index dims = config.bottleneck;
+    Eigen::MatrixXf xb(kFrameLength, maxEncoded), xSel(kFrameLength, maxDecoded), codeSel(dims, maxDecoded), h(dims, maxDecoded),
+        ySel(3, maxDecoded), dCode(dims, maxEncoded), dOut, dCodeSel, dH;
+    DeepCcaOptions cca;
+    cca.components = config.ccaComponents;
+    cca.r1 = cca.r2 = config.ccaReg;
+    const double alpha = model.alpha;
+    const Eigen::Index minCcaBatch = std::max<Eigen::Index>(2 * config.bottleneck, config.train.batch / 2);
+    double ccaSum = 0;
+    long ccaCount = 0;
+
+    struct Placed {
+        Eigen::Index lo, len, offset;          // encoded frames [lo, lo + len) of the sequence at `offset` in xb
+        std::vector<Eigen::Index> centre;      // masked frames, relative to lo
+        Eigen::Index firstSelected;            // their first column in the selections
+    };
+    std::vector<Placed> placed;
+    nn::TrainingProblem problem;
+    problem.nets = {&model.net.encoder, &model.net.decoder, &model.ccaFilter};
+    problem.trainFrames = Eigen::Index(tr.spans.size());
+    problem.batchStep = [&](const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
+        placed.clear();
+        Eigen::Index total = 0, m = 0;
+        for (Eigen::Index i : b) {
+            const ContextData::Span& s = tr.spans[std::size_t(i)];
+            const Eigen::MatrixXf& x = tr.x[s.seq];
+            Placed p;
+            p.lo = std::max<Eigen::Index>(0, s.first - k);
+            p.len = std::min<Eigen::Index>(x.cols(), s.first + s.count + k) - p.lo;
+            p.offset = total;
+            p.firstSelected = m;
+            xb.middleCols(total, p.len) = x.middleCols(p.lo, p.len);
+            for (Eigen::Index t = s.first; t < s.first + s.count; ++t)
+                if ((*tr.mask[s.seq])[std::size_t(t)]) {
+                    p.centre.push_back(t - p.lo);
+                    xSel.col(m) = x.col(t);
+                    ySel.col(m) = tr.y[s.seq].col(t);
+                    ++m;
+                }
+            total += p.len;
+            placed.push_back(std::move(p));
+        }
+        const Eigen::MatrixXf code = enc.forward(xb, 0, total);
+        for (const Placed& p : placed)
+            for (std::size_t j = 0; j < p.centre.size(); ++j)
+                codeSel.col(p.firstSelected + Eigen::Index(j)) = code.col(p.offset + p.centre[j]);
+        auto recon = dec.forward(codeSel, 0, m);
+        const double loss = nn::mseLoss<float>(recon, xSel.leftCols(m), &dOut);
+        dec.backward(dOut, grads[1], &dCodeSel);
+        dCode.leftCols(total).setZero();
+        for (const Placed& p : placed)
+            for (std::size_t j = 0; j < p.centre.size(); ++j)
+                dCode.col(p.offset + p.centre[j]) += dCodeSel.col(p.firstSelected + Eigen::Index(j));
+        grads[2].weight[0].setZero();
+        grads[2].bias[0].setZero();
+        double c = 0;
+        if (m >= minCcaBatch) {
+            // h for the masked centre frames, span by span (a span's margins are its neighbours;
+            // at a sequence's ends the edge frames repeat, as in embed()).
+            std::vector<Eigen::MatrixXf> spanCode;
+            for (const Placed& p : placed) {
+                spanCode.push_back(code.middleCols(p.offset, p.len));
+                for (std::size_t j = 0; j < p.centre.size(); ++j)
+                    h.col(p.firstSelected + Eigen::Index(j)) =
+                        applyContextFilter(model.ccaFilter.layers[0], spanCode.back(), p.centre[j], 1);
+            }
+            c = deepCca(Eigen::Ref<const Eigen::MatrixXf>(h.leftCols(m)), Eigen::Ref<const Eigen::MatrixXf>(ySel.leftCols(m)), cca,
+                        alpha > 0 ? &dH : nullptr);
+            if (alpha > 0) {
+                dH *= -float(alpha);
+                for (std::size_t q = 0; q < placed.size(); ++q) {
+                    const Placed& p = placed[q];
+                    Eigen::MatrixXf dSpan = Eigen::MatrixXf::Zero(dims, p.len);
+                    for (std::size_t j = 0; j < p.centre.size(); ++j)
+                        contextFilterBackward(model.ccaFilter.layers[0], spanCode[q], p.centre[j], 1,
+                                              Eigen::MatrixXf(dH.col(p.firstSelected + Eigen::Index(j))), dSpan, grads[2]);
+                    dCode.middleCols(p.offset, p.len) += dSpan;
+                }
+            }
+            ccaSum += c;
+            ++ccaCount;
+        }
+        enc.backward(dCode.leftCols(total), grads[0]);
+        return loss - alpha * c;
+    };
+    double lastValidRecon = std::numeric_limits<double>::quiet_NaN(), lastValidCca = lastValidRecon;
+    auto evaluateValid = [&] {
+        long n = 0;
+        for (const FrameMask* mk : va.mask)
+            for (uint8_t v : *mk) n += v ? 1 : 0;
+        Eigen::MatrixXf xs(kFrameLength, n), cs(dims, n), hs(dims, n), ys(3, n);
+        Eigen::Index j = 0;
+        for (std::size_t q = 0; q < va.x.size(); ++q) {
+            const Eigen::MatrixXf code = model.net.encoder.predict(va.x[q], threads);
+            const Eigen::MatrixXf hq = applyContextFilter(model.ccaFilter.layers[0], code, 0, code.cols());
+            for (Eigen::Index t = 0; t < code.cols(); ++t)
+                if ((*va.mask[q])[std::size_t(t)]) {
+                    xs.col(j) = va.x[q].col(t), cs.col(j) = code.col(t), hs.col(j) = hq.col(t), ys.col(j) = va.y[q].col(t);
+                    ++j;
+                }
+        }
+        lastValidRecon = nn::mseLoss<float>(model.net.decoder.predict(cs, threads), xs);
+        lastValidCca = n >= 2 ? deepCca(Eigen::Ref<const Eigen::MatrixXf>(hs), Eigen::Ref<const Eigen::MatrixXf>(ys), cca)
+                              : std::numeric_limits<double>::quiet_NaN();
+    };
+    const bool validating = va.maskedFrames > 2 * config.bottleneck;
+    if (validating)
+        problem.validationLoss = [&] {
+            evaluateValid();
+            return lastValidRecon - alpha * lastValidCca;
+        };
+    problem.addMetrics = [&](nn::EpochReport& r) {
+        r.metrics.push_back({"cca", ccaCount ? ccaSum / double(ccaCount) : std::numeric_limits<double>::quiet_NaN()});
+        if (validating) {
+            r.metrics.push_back({"valid_recon", lastValidRecon});
+            r.metrics.push_back({"valid_cca", lastValidCca});
+        }
+        ccaSum = 0;
+        ccaCount = 0;
+    };
+    nn::TrainOptions opt = trainOptions(config.train, model.name, seed, hooks);
+    opt.batchSize = spansPerBatch;
+    const nn::TrainResult result = nn::train(problem, opt);
+    if (validating) {
+        evaluateValid();
+        *validRecon = lastValidRecon;
+        *validCca = lastValidCca;
+    }
+    return result;
+}
+
+}  // namespace
+
 EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<SequenceView>& train,
                                const std::vector<SequenceView>& valid, const CccaeConfig& config, uint64_t seed,
                                const TrainHooks& hooks, const WaveformEmbedder* pretrained) {
+    if (config.ccaContext < 0) throw std::invalid_argument("cccae.cca_context \"auto\" must be resolved before training");
     EmbedderTraining result;
     if (pretrained) {
         const std::string name = model.name;
@@ -132,6 +320,11 @@ EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<Sequen
                 result.fineTuning.cancelled = true;
                 return result;
             }
+    }
+    model.ccaFilter = nn::Mlp{};
+    if (model.alpha > 0 && config.ccaContext > 0) {
+        result.fineTuning = fineTuneWithContext(model, train, valid, config, seed, hooks, &result.validReconstruction, &result.validCca);
+        return result;
     }
     Eigen::MatrixXf x, y, xv, yv;
     gatherMasked(train, &x, &y);
@@ -580,6 +773,7 @@ ModelFile toModelFile(const WaveformEmbedder& m) {
     f.nets["decoder"] = m.net.decoder;
     putNormaliser(f, "input", m.input);
     putNormaliser(f, "motion", m.motion);
+    if (!m.ccaFilter.layers.empty()) f.nets["cca_filter"] = m.ccaFilter;
     return f;
 }
 
@@ -622,6 +816,15 @@ WaveformEmbedder embedderFromFile(const ModelFile& f, const std::string& file) {
                                              std::to_string(kFrameLength) + " waveform samples");
     m.input = getNormaliser(f, file, "input", kFrameLength);
     m.motion = getNormaliser(f, file, "motion", 3);
+    if (f.nets.count("cca_filter")) {  // absent: no CCA context
+        m.ccaFilter = net(f, file, "cca_filter");
+        const auto& l = m.ccaFilter.layers;
+        if (l.size() != 1 || l[0].outputSize() != m.net.encoder.outputSize() || l[0].inputSize() % 2 != 1 ||
+            contextOf(l[0]) > kMaxCcaContextFrames || l[0].activation != nn::Activation::Linear)
+            failInput(file, "entry cca_filter", "is not a linear filter of the " + std::to_string(m.net.encoder.outputSize()) +
+                                                    " bottleneck units over an odd number of frames (at most " +
+                                                    std::to_string(2 * kMaxCcaContextFrames + 1) + ")");
+    }
     return m;
 }
 

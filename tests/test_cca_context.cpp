@@ -1,0 +1,196 @@
+// The CCCAE's CCA context (cca_context.h): the filter's values, its analytic gradient through the
+// deep-CCA objective against finite differences, the "auto" choice from lag curves, and the
+// filter in the model file.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "headmotion/cca.h"
+#include "headmotion/cca_context.h"
+#include "headmotion/config.h"
+#include "headmotion/error.h"
+#include "headmotion/model_file.h"
+#include "headmotion/models.h"
+#include "test_support.h"
+
+using namespace headmotion;
+
+namespace {
+
+Eigen::MatrixXd gaussian(Eigen::Index r, Eigen::Index c, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> n;
+    Eigen::MatrixXd m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+    return m;
+}
+
+nn::DenseLayer<double> randomTaps(int units, int k, std::uint64_t seed) {
+    nn::DenseLayer<double> l;
+    l.weight = gaussian(units, 2 * k + 1, seed);
+    l.bias = gaussian(units, 1, seed + 1);
+    return l;
+}
+
+// deepCca(filter(code)[first, first + count), motion): the objective the CCCAE's batch sees.
+double objective(const nn::DenseLayer<double>& taps, const Eigen::MatrixXd& code, Eigen::Index first, Eigen::Index count,
+                 const Eigen::MatrixXd& motion, const DeepCcaOptions& o) {
+    return deepCca(applyContextFilter(taps, code, first, count), motion, o);
+}
+
+double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return (a - b).norm() / std::max({a.norm(), b.norm(), 1e-300});
+}
+
+LagCurve curve(const std::string& feature, int peakFrames, double r, double chancePeak) {
+    LagCurve c;
+    c.feature = feature;
+    c.axis = "rx";
+    for (int lag = -100; lag <= 100; ++lag) {
+        c.lagFrames.push_back(lag);
+        c.r.push_back(lag == peakFrames ? r : 0.01);
+    }
+    c.peak = peakFrames + 100;
+    c.chancePeak = chancePeak;
+    return c;
+}
+
+}  // namespace
+
+TEST(CcaContext, IdentityAtStartAndOneTapIsADelayWithEdgesRepeated) {
+    const Eigen::MatrixXf code = gaussian(4, 20, 3).cast<float>();
+    const nn::Mlp identity = makeContextFilter(4, 6);
+    ASSERT_EQ(identity.layers.size(), 1u);
+    EXPECT_EQ(contextOf(identity.layers[0]), 6);
+    EXPECT_EQ(applyContextFilter(identity.layers[0], code, 0, 20), code);
+
+    // Only tap j = K − 5: h(t) = code(t − 5), the first frame repeated before the start.
+    nn::DenseLayer<float> delay = identity.layers[0];
+    delay.weight.setZero();
+    delay.weight.col(1).setOnes();
+    const Eigen::MatrixXf h = applyContextFilter(delay, code, 0, 20);
+    for (Eigen::Index t = 0; t < 20; ++t) EXPECT_EQ(h.col(t), code.col(std::max<Eigen::Index>(0, t - 5))) << t;
+    // A window of frames gives the same columns as the whole sequence.
+    EXPECT_EQ(applyContextFilter(delay, code, 7, 9), h.middleCols(7, 9));
+}
+
+TEST(CcaContext, GradientThroughTheFilterAndDeepCcaMatchesFiniteDifferences) {
+    // 5 units, ±3 frames, 60 frames of which 40 (from frame 10) are paired with a motion that
+    // follows unit 0 by two frames, so the objective is far from both 0 and its maximum.
+    const int units = 5, k = 3;
+    const Eigen::Index n = 60, first = 10, count = 40;
+    const Eigen::MatrixXd code = gaussian(units, n, 11);
+    Eigen::MatrixXd motion = gaussian(3, count, 12) * 0.5;
+    for (Eigen::Index i = 0; i < count; ++i) motion(0, i) += code(0, first + i - 2);
+    const nn::DenseLayer<double> taps = randomTaps(units, k, 13);
+    DeepCcaOptions o;
+    o.components = 2;
+
+    Eigen::MatrixXd dH;
+    const double value = deepCca(applyContextFilter(taps, code, first, count), motion, o, &dH);
+    ASSERT_GT(value, 0.1);
+    Eigen::MatrixXd dCode = Eigen::MatrixXd::Zero(units, n);
+    nn::MlpGradients<double> g;
+    g.weight.push_back(Eigen::MatrixXd::Zero(units, 2 * k + 1));
+    g.bias.push_back(Eigen::VectorXd::Zero(units));
+    contextFilterBackward(taps, code, first, count, dH, dCode, g);
+
+    const double step = 1e-6;
+    Eigen::MatrixXd numCode(units, n), numTaps(units, 2 * k + 1);
+    Eigen::MatrixXd c = code;
+    for (Eigen::Index i = 0; i < c.size(); ++i) {
+        const double keep = c.data()[i];
+        c.data()[i] = keep + step;
+        const double up = objective(taps, c, first, count, motion, o);
+        c.data()[i] = keep - step;
+        const double down = objective(taps, c, first, count, motion, o);
+        c.data()[i] = keep;
+        numCode.data()[i] = (up - down) / (2 * step);
+    }
+    nn::DenseLayer<double> t = taps;
+    for (Eigen::Index i = 0; i < t.weight.size(); ++i) {
+        const double keep = t.weight.data()[i];
+        t.weight.data()[i] = keep + step;
+        const double up = objective(t, code, first, count, motion, o);
+        t.weight.data()[i] = keep - step;
+        const double down = objective(t, code, first, count, motion, o);
+        t.weight.data()[i] = keep;
+        numTaps.data()[i] = (up - down) / (2 * step);
+    }
+    EXPECT_LT(relativeError(dCode, numCode), 1e-6);
+    EXPECT_LT(relativeError(g.weight[0], numTaps), 1e-6);
+    // Frames that no tap reaches get no gradient; the edge-repeated ones do.
+    EXPECT_EQ(dCode.col(first - k - 1).norm(), 0.0);
+    EXPECT_GT(dCode.col(first - k).norm(), 0.0);
+    EXPECT_LT(g.bias[0].norm(), 1e-9);  // the CCA centres h: a bias changes nothing
+}
+
+TEST(CcaContext, AutoTakesTheLargestClearedLagAwayFromZero) {
+    std::string why;
+    // A cleared peak at +200 ms: K = 20 + 10 frames of slack.
+    EXPECT_EQ(chooseCcaContext({curve("energy", 20, 0.5, 0.1), curve("mfcc", 3, 0.9, 0.1)}, &why), 30);
+    EXPECT_NE(why.find("K = 30 frames (energy rx peaks at +200 ms"), std::string::npos) << why;
+    // A motion that leads the speech counts by its size.
+    EXPECT_EQ(chooseCcaContext({curve("energy", -12, -0.4, 0.1)}), 22);
+    // Peaks within 30 ms of 0, or less than 1.5 times the chance peak, leave the paper's term.
+    EXPECT_EQ(chooseCcaContext({curve("energy", 3, 0.9, 0.1), curve("f0", 40, 0.08, 0.1), curve("mfcc", 33, 0.14, 0.1)}, &why), 0);
+    EXPECT_NE(why.find("K = 0"), std::string::npos) << why;
+    EXPECT_EQ(chooseCcaContext({}), 0);
+    // Never beyond ±500 ms.
+    EXPECT_EQ(chooseCcaContext({curve("energy", 90, 0.5, 0.1)}), kMaxCcaContext);
+}
+
+TEST(CcaContext, TheFilterIsSavedWithTheEmbedderAndABadOneIsAnError) {
+    CccaeConfig config;
+    config.encoderHidden = {8};
+    config.bottleneck = 4;
+    WaveformEmbedder m = makeEmbedder(config, "cccae", 1.0, 5);
+    m.input.mean = Eigen::VectorXf::Zero(kFrameLength);
+    m.input.scale = Eigen::VectorXf::Ones(kFrameLength);
+    m.motion.mean = Eigen::VectorXf::Zero(3);
+    m.motion.scale = Eigen::VectorXf::Ones(3);
+    m.ccaFilter = makeContextFilter(4, 2);
+    m.ccaFilter.layers[0].weight(1, 0) = 0.25f;
+    const Eigen::MatrixXf wave = gaussian(kFrameLength, 30, 9).cast<float>();
+    const Eigen::MatrixXf code = m.net.encode(m.normalise(wave));
+    EXPECT_EQ(m.embed(wave), applyContextFilter(m.ccaFilter.layers[0], code, 0, 30));  // W is the filtered code
+
+    test::TempDir dir;
+    saveModelFile(dir.file("m.hmm"), toModelFile(m));
+    const WaveformEmbedder back = embedderFromFile(loadModelFile(dir.file("m.hmm")), dir.file("m.hmm"));
+    EXPECT_EQ(back.embed(wave), m.embed(wave));
+
+    ModelFile f = toModelFile(m);
+    f.nets["cca_filter"] = makeContextFilter(3, 2);  // 3 units for a 4-unit bottleneck
+    try {
+        embedderFromFile(f, "x.hmm");
+        FAIL() << "a filter of the wrong width was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("x.hmm:entry cca_filter: is not a linear filter of the 4 bottleneck units"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(CcaContext, ANegativeOrHugeContextIsAOneLineErrorWithNothingWritten) {
+    test::TempDir dir;
+    for (const std::string& k : {"-1", "101"}) {
+        const test::CommandResult r = test::runCli("experiment --take a.wav:a.bvh --cca-context " + k + " --out " + test::shellQuote(dir.file("out")));
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_NE(r.err.find("--cca-context must be auto or frames in [0, 100], got " + k), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(test::fileExists(dir.file("out")));
+    }
+    // In a config file too, where "auto" is the other value.
+    test::writeFile(dir.file("c.json"), "{\"cccae\": {\"cca_context\": \"often\"}}");
+    try {
+        loadConfig(dir.file("c.json"));
+        FAIL() << "accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("c.json:key cccae.cca_context: expected \"auto\" or an integer in [0, 100] (frames)"), std::string::npos)
+            << e.what();
+    }
+    test::writeFile(dir.file("a.json"), "{\"cccae\": {\"cca_context\": \"auto\"}}");
+    EXPECT_EQ(loadConfig(dir.file("a.json")).cccae.ccaContext, kCcaContextAuto);
+    EXPECT_NE(configJson(loadConfig(dir.file("a.json"))).find("\"cca_context\": \"auto\""), std::string::npos);
+}
