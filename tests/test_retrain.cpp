@@ -13,6 +13,7 @@
 #include "headmotion/error.h"
 #include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
+#include "headmotion/models.h"
 #include "headmotion/retrain.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
@@ -42,26 +43,38 @@ ExperimentConfig tinyConfig() {
 }
 
 // One experiment per test process on a 70-second synthetic corpus of two takes, each cut in
-// time, so every split holds two takes (per-take rows); removed at exit.
+// time, so every split holds two takes (per-take rows); removed at exit. tinyOptions() makes
+// only the corpus and returns what makes the experiment.
 struct Tiny {
     TempDir dir;
     std::string experiment;
+    ExperimentOptions options;
 };
 
-const Tiny& tiny() {
+Tiny& tinyCorpus() {
     static Tiny t;
     static const bool made = [] {
         SynthOptions so;
         so.minTakeSeconds = 34;
         so.maxTakeSeconds = 36;
         const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, t.dir.file("corpus"), so);
-        ExperimentOptions o;
-        for (const auto& take : corpus.takes) o.takes.push_back({take.wav, take.bvh, take.segments});
-        o.split = parseSplit("time:0.6,0.2,0.2");
-        o.config = tinyConfig();
-        o.outDir = t.dir.file("experiment");
-        runExperiment(o);
-        t.experiment = o.outDir;
+        for (const auto& take : corpus.takes) t.options.takes.push_back({take.wav, take.bvh, take.segments});
+        t.options.split = parseSplit("time:0.6,0.2,0.2");
+        t.options.config = tinyConfig();
+        t.options.outDir = t.dir.file("experiment");
+        return true;
+    }();
+    (void)made;
+    return t;
+}
+
+ExperimentOptions tinyOptions() { return tinyCorpus().options; }
+
+const Tiny& tiny() {
+    Tiny& t = tinyCorpus();
+    static const bool made = [&t] {
+        runExperiment(t.options);
+        t.experiment = t.options.outDir;
         return true;
     }();
     (void)made;
@@ -122,6 +135,30 @@ TEST(AlphaSweep, RetrainingAtTheExperimentsAlphaReproducesItsPredictionsAndTable
     }
     EXPECT_EQ(rows, 2 * 3 * 3) << "two systems, three splits, pooled and two takes each";
     EXPECT_EQ(r->scores.size(), std::size_t(rows));
+}
+
+// With a CCA context (cca_context.h) the experiment saves the CCCAE's filter, config.json the K,
+// and the sweep retrains with that K: at the experiment's alpha, bit for bit its predictions.
+TEST(AlphaSweep, WithACcaContextTheSweepRetrainsTheSameFilteredCccae) {
+    TempDir work;
+    ExperimentOptions o = tinyOptions();
+    o.config.cccae.ccaContext = 4;
+    o.outDir = work.file("context");
+    runExperiment(o);
+    const ExperimentFolder folder = openExperimentFolder(o.outDir);
+    EXPECT_EQ(folder.config.cccae.ccaContext, 4);
+    const ModelSet models = loadModels(o.outDir + "/models");
+    ASSERT_EQ(models.embedders.at("cccae").ccaFilter.layers.size(), 1u);
+    EXPECT_EQ(models.embedders.at("cccae").ccaFilter.layers[0].weight.cols(), 9);
+    EXPECT_TRUE(models.embedders.at("ae").ccaFilter.layers.empty()) << "the AE has no CCA term to filter";
+    AlphaSweep sweep(folder);
+    const AlphaResult* r = sweep.result(1.0);
+    ASSERT_NE(r, nullptr);
+    for (int s = 0; s < kSplitCount; ++s) {
+        const Eigen::MatrixXf saved = folder.prediction("cccae", s).rotvec.cast<float>();
+        EXPECT_TRUE(r->predictions[s].at("cccae") == saved) << splitName(s) << ": not bit for bit";
+    }
+    EXPECT_NE(readFile(o.outDir + "/report.md").find("cca_context: K = 4 frames (as given)"), std::string::npos);
 }
 
 TEST(AlphaSweep, TheResultAtAnAlphaDoesNotDependOnTheAlphasVisitedBefore) {
