@@ -37,6 +37,7 @@ one_corpus() {  # lag_ms
   "$hm" lag --audio "$dir/corpus/take_000.wav" --mocap "$dir/corpus/take_000.bvh" --out "$dir/lag.csv" | tee "$dir/lag.txt"
   corpus_split "$dir/corpus"
   for ctx in 0 auto; do
+    if [ -f "$dir/exp_$ctx/table2.csv" ]; then continue; fi  # a finished run is kept (rerun: delete it)
     local start; start=$(date +%s)
     "$hm" experiment "${takes[@]}" --split "$split" --seed 1 --cca-context "$ctx" --out "$dir/exp_$ctx" ${LAG_ARGS:-} > "$dir/exp_$ctx.txt"
     echo "cca_context $ctx: $(( $(date +%s) - start )) s wall (load $(cut -d' ' -f1-3 /proc/loadavg))" | tee -a "$dir/times.txt"
@@ -46,7 +47,7 @@ import csv, re, sys
 d, lag = sys.argv[1], float(sys.argv[2])
 def tables(e):
     t1 = {(r["feature"], r["split"]): r for r in csv.DictReader(open(f"{d}/{e}/table1.csv"))}
-    t2 = {(r["system"], r["split"]): r for r in csv.DictReader(open(f"{d}/{e}/table2.csv"))}
+    t2 = {(r["system"], r["split"]): r for r in csv.DictReader(open(f"{d}/{e}/table2.csv")) if r["take"] == ""}  # pooled rows
     ch = sorted(float(r["local_cca"]) for r in csv.DictReader(open(f"{d}/{e}/chance.csv")) if r["split"] == "test")
     k = 0.95 * (len(ch) - 1); lo = int(k)
     p95 = ch[lo] + (ch[min(lo + 1, len(ch) - 1)] - ch[lo]) * (k - lo)
@@ -60,7 +61,7 @@ for e in ("exp_0", "exp_auto"):
     g = lambda s, c="local_cca": float(t2[(s, "test")][c])
     w = lambda f: float(t1[(f, "test")]["chance_corrected"])
     k = re.search(r'"cca_context": (\d+)', open(f"{d}/{e}/config.json").read()).group(1)
-    rows[e] = dict(cccae=g("cccae"), lo=g("cccae", "low"), hi=g("cccae", "high"), ae=g("ae"), mfcc=g("mfcc"),
+    rows[e] = dict(cccae=g("cccae"), lo=g("cccae", "ci_low"), hi=g("cccae", "ci_high"), ae=g("ae"), mfcc=g("mfcc"),
                    nmse=g("cccae", "nmse"), mean=mean, p95=p95, wc=w("w_cccae"), wa=w("w_ae"), wv=w("waveform"), k=k)
     r = rows[e]
     print(f"{e:8s} K={r['k']:>2s}: M_CCCAE {r['cccae']:.3f} [{r['lo']:.3f}, {r['hi']:.3f}] (NMSE {r['nmse']:.3f}), M_AE {r['ae']:.3f}, "

@@ -4,7 +4,9 @@
 # run there too, by Experiment.RealTakeQuickWritesEverything, Experiment.CancelledOrFailedRun…,
 # AppState.EachTestTakeShowsItsOwnAudioAndTable2sNumbers (several test takes) and the AlphaSweep
 # tests. Lag.FindsThePlantedLagOfTheSynthCorpus (three 90 s corpora: 7 s in Release, 199 s under
-# ASan) likewise; Lag.CommandWrites… and every experiment run the lag analysis there. A name
+# ASan) likewise; Lag.CommandWrites… and every experiment run the lag analysis there.
+# CcaContext.AutoOnALaggedCorpus… (an experiment on a 3-minute corpus) likewise: the context's
+# training runs there in AlphaSweep.WithACcaContext…, the choice of K in CcaContext.Auto…. A name
 # that is not in the folder ctest is reading is ignored.
 set_tests_properties(
   Experiment.SameSeedSameTable2AndEveryOutput
@@ -12,4 +14,5 @@ set_tests_properties(
   Experiment.PlantedSignalSmall
   Experiment.SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces
   Lag.FindsThePlantedLagOfTheSynthCorpus
+  CcaContext.AutoOnALaggedCorpusChoosesKAndTable1AddsTheLaggedRows
   PROPERTIES LABELS slow)

@@ -10,6 +10,9 @@
 #include "headmotion/cca_context.h"
 #include "headmotion/config.h"
 #include "headmotion/error.h"
+#include "headmotion/experiment.h"
+#include "headmotion/synth.h"
+#include "headmotion/table.h"
 #include "headmotion/model_file.h"
 #include "headmotion/models.h"
 #include "test_support.h"
@@ -153,12 +156,13 @@ TEST(CcaContext, TheFilterIsSavedWithTheEmbedderAndABadOneIsAnError) {
     m.ccaFilter = makeContextFilter(4, 2);
     m.ccaFilter.layers[0].weight(1, 0) = 0.25f;
     const Eigen::MatrixXf wave = gaussian(kFrameLength, 30, 9).cast<float>();
-    const Eigen::MatrixXf code = m.net.encode(m.normalise(wave));
-    EXPECT_EQ(m.embed(wave), applyContextFilter(m.ccaFilter.layers[0], code, 0, 30));  // W is the filtered code
+    EXPECT_EQ(m.embed(wave), m.net.encode(m.normalise(wave)));  // W is the frame's own code
 
     test::TempDir dir;
     saveModelFile(dir.file("m.hmm"), toModelFile(m));
     const WaveformEmbedder back = embedderFromFile(loadModelFile(dir.file("m.hmm")), dir.file("m.hmm"));
+    ASSERT_EQ(back.ccaFilter.layers.size(), 1u);
+    EXPECT_EQ(back.ccaFilter.layers[0].weight, m.ccaFilter.layers[0].weight);
     EXPECT_EQ(back.embed(wave), m.embed(wave));
 
     ModelFile f = toModelFile(m);
@@ -193,4 +197,48 @@ TEST(CcaContext, ANegativeOrHugeContextIsAOneLineErrorWithNothingWritten) {
     test::writeFile(dir.file("a.json"), "{\"cccae\": {\"cca_context\": \"auto\"}}");
     EXPECT_EQ(loadConfig(dir.file("a.json")).cccae.ccaContext, kCcaContextAuto);
     EXPECT_NE(configJson(loadConfig(dir.file("a.json"))).find("\"cca_context\": \"auto\""), std::string::npos);
+}
+
+// A small lagged corpus end to end: "auto" reads the planted 200 ms from the training split's
+// lag analysis (K = 20 + 10), config.json records the number, the CCCAE keeps its filter, and
+// Table 1 gets every feature again at the coupling lag.
+TEST(CcaContext, AutoOnALaggedCorpusChoosesKAndTable1AddsTheLaggedRows) {
+    test::TempDir dir;
+    SynthOptions so;
+    so.voice = "builtin";
+    so.minTakeSeconds = so.maxTakeSeconds = 60;
+    so.lagMs = 200;
+    const SynthReport corpus = synthCorpus(3, 8, dir.file("corpus"), so);
+    ExperimentOptions o;
+    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
+    o.split = parseSplit("takes:0/1/2");
+    ExperimentConfig c;
+    c.threads = 2;
+    c.cccae.encoderHidden = {64, 32};
+    c.cccae.bottleneck = 12;
+    c.cccae.train = {2, 512, 2, 1, 1e-3};
+    c.cccae.ccaContext = kCcaContextAuto;
+    c.regression.context = 10;
+    c.regression.hidden = {64, 64};
+    c.regression.train = {2, 256, 2, 1, 5e-4};
+    c.regression.pretrainFrames = 1024;
+    c.postfilter.hidden = {32, 16};
+    c.postfilter.train = {2, 256, 2, 1, 1e-3};
+    c.metrics.bootstrap = 100;
+    o.config = quickConfig(c);
+    o.outDir = dir.file("exp");
+    const ExperimentResults r = runExperiment(o);
+    EXPECT_EQ(r.config.cccae.ccaContext, 30) << r.ccaContext;
+    EXPECT_NE(r.ccaContext.find("cca_context auto: K = 30 frames"), std::string::npos) << r.ccaContext;
+    EXPECT_NE(test::readFile(o.outDir + "/config.json").find("\"cca_context\": 30"), std::string::npos);
+    EXPECT_NE(test::readFile(o.outDir + "/report.md").find("cca_context auto: K = 30 frames"), std::string::npos);
+    const ModelSet models = loadModels(o.outDir + "/models");
+    ASSERT_EQ(models.embedders.at("cccae").ccaFilter.layers.size(), 1u);
+    EXPECT_EQ(models.embedders.at("cccae").ccaFilter.layers[0].weight.cols(), 61);
+    int lagged = 0, same = 0;
+    for (const Table1Row& row : r.table1) (row.lagMs == 200 ? lagged : same) += row.lagMs == 200 || row.lagMs == 0 ? 1 : 0;
+    EXPECT_EQ(lagged, 6 * 3) << "six features, three splits";
+    EXPECT_EQ(same, 6 * 3);
+    const TextTable t1 = readTextCsv(o.outDir + "/table1.csv");
+    EXPECT_EQ(t1.columns.back(), "lag_ms");
 }

@@ -64,5 +64,8 @@ void contextFilterBackward(const nn::DenseLayer<Scalar>& taps,
 // smoothed envelope spreads over the frames before it), at most kMaxCcaContext; 0 when no curve
 // counts. `why` gets one line for the log.
 int chooseCcaContext(const std::vector<LagCurve>& curves, std::string* why = nullptr);
+// The lag (frames, signed) of the curve with the strongest evidence of those "auto" counts (the
+// largest |peak r| / chance peak); 0 when none counts. Table 1's lagged rows use it.
+int couplingLagFrames(const std::vector<LagCurve>& curves);
 
 }  // namespace headmotion

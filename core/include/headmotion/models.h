@@ -63,13 +63,14 @@ struct WaveformEmbedder {
     nn::Autoencoder net;    // encoder 100 → … → bottleneck, decoder back
     Normaliser motion;      // the motion normaliser used for the CCA term (recorded only)
     // With a CCA context (cccae.cca_context K > 0, cca_context.h): each bottleneck unit's
-    // learned temporal filter over ±K frames, the view the CCA term was trained on; no layers = none.
+    // learned temporal filter over ±K frames, the view the CCA term was trained on; no layers =
+    // none. Kept with the model; W stays the frame's own code (embed), which the regression sees
+    // over its ±25 frames.
     nn::Mlp ccaFilter;
 
     // Raw waveform frames (100 × n) → the network's input: companded, then normalised.
     Eigen::MatrixXf normalise(const Eigen::MatrixXf& waveform) const;
-    // Raw waveform frames (100 × n, consecutive frames of one take) → features W (bottleneck × n):
-    // the bottleneck, through ccaFilter when there is one.
+    // Raw waveform frames (100 × n) → bottleneck features W (bottleneck × n).
     Eigen::MatrixXf embed(const Eigen::MatrixXf& waveform, int threads = 1) const;
 };
 

@@ -24,6 +24,10 @@ struct Table1Row {
     double shiftedMean = 0;    // mean local CCA against circularly shifted motion
     double chanceCorrected = 0;  // localCca − shiftedMean
     int windows = 0;
+    // 0: the paper's rows (feature and motion of the same frame). Else the feature at t − lag
+    // against the motion at t: with a CCA context the experiment adds a row per feature and split
+    // at the training split's coupling lag (couplingLagFrames, cca_context.h).
+    int lagMs = 0;
 };
 
 // Table 2: a system's prediction against the ground truth.

@@ -61,16 +61,32 @@ template void contextFilterBackward<double>(const nn::DenseLayer<double>&, const
                                             Eigen::Index, const Eigen::MatrixXd&, Eigen::MatrixXd&,
                                             nn::MlpGradients<double>&);
 
+namespace {
+
+constexpr int kNearZeroFrames = 3;  // 30 ms
+constexpr int kSlackFrames = 10;    // 100 ms
+constexpr double kEvidence = 1.5;   // times the chance peak
+
+// A curve "auto" counts: a peak well above chance, away from lag 0.
+bool counts(const LagCurve& c) {
+    return !c.r.empty() && std::abs(c.peakR()) >= kEvidence * c.chancePeak && std::abs(c.lagFrames[std::size_t(c.peak)]) > kNearZeroFrames;
+}
+
+}  // namespace
+
+int couplingLagFrames(const std::vector<LagCurve>& curves) {
+    const LagCurve* best = nullptr;
+    for (const LagCurve& c : curves)
+        if (counts(c) && (!best || std::abs(c.peakR()) / c.chancePeak > std::abs(best->peakR()) / best->chancePeak)) best = &c;
+    return best ? best->lagFrames[std::size_t(best->peak)] : 0;
+}
+
 int chooseCcaContext(const std::vector<LagCurve>& curves, std::string* why) {
-    constexpr int kNearZeroFrames = 3;  // 30 ms
-    constexpr int kSlackFrames = 10;    // 100 ms
-    constexpr double kEvidence = 1.5;   // times the chance peak
     int k = 0;
     const LagCurve* deciding = nullptr;
     for (const LagCurve& c : curves) {
-        if (c.r.empty() || !(std::abs(c.peakR()) >= kEvidence * c.chancePeak)) continue;
+        if (!counts(c)) continue;
         const int lag = std::abs(c.lagFrames[std::size_t(c.peak)]);
-        if (lag <= kNearZeroFrames) continue;
         const int want = std::min(kMaxCcaContext, lag + kSlackFrames);
         if (want > k) k = want, deciding = &c;
     }

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
 #include <unistd.h>
 
 #include "headmotion/audio.h"
@@ -257,6 +258,24 @@ private:
             }
         return out;
     }
+    // x (a split's concatenation) delayed by `lag` frames within each piece: column t holds the
+    // frame t − lag of its piece; frames whose source falls outside the piece, or is not
+    // speaking, are dropped from the mask.
+    void delayWithinPieces(int split, int lag, Eigen::MatrixXd& x, FrameMask& mask) const {
+        const Eigen::MatrixXd source = x;
+        const FrameMask speaking = mask;
+        Eigen::Index offset = 0;
+        for (const auto& p : pieces_) {
+            if (p.split != split) continue;
+            for (Eigen::Index t = 0; t < p.frames(); ++t) {
+                const Eigen::Index from = t - lag;
+                const bool inside = from >= 0 && from < p.frames();
+                if (inside) x.col(offset + t) = source.col(offset + from);
+                mask[std::size_t(offset + t)] = inside && speaking[std::size_t(offset + t)] && speaking[std::size_t(offset + from)];
+            }
+            offset += p.frames();
+        }
+    }
     FrameMask concatMask(int split) const {
         FrameMask m;
         for (const auto& p : pieces_)
@@ -404,7 +423,8 @@ void Runner::load() {
         for (const LagCurve& c : res_.lag) log("lag (training split): " + describe(c));
     }
     if (cfg_.cccae.ccaContext == kCcaContextAuto) {
-        cfg_.cccae.ccaContext = chooseCcaContext(res_.lag, &res_.ccaContext);  // config.json records the number
+        cfg_.cccae.ccaContext = chooseCcaContext(res_.lag, &res_.ccaContext);
+        res_.config.cccae.ccaContext = cfg_.cccae.ccaContext;  // config.json records the number
         log(res_.ccaContext);
     } else if (cfg_.cccae.ccaContext > 0) {
         res_.ccaContext = "cca_context: K = " + std::to_string(cfg_.cccae.ccaContext) + " frames (as given)";
@@ -525,22 +545,29 @@ ExperimentResults Runner::run() {
             const std::vector<std::pair<std::string, Eigen::MatrixXf Piece::*>> feats = {
                 {"f0e", &Piece::f0e}, {"fbank", &Piece::fbank}, {"mfcc", &Piece::mfcc},
                 {"waveform", &Piece::waveform}, {"w_ae", &Piece::wAe}, {"w_cccae", &Piece::wCccae}};
-            std::vector<std::pair<int, int>> jobs;
+            // With a CCA context, every feature also at the coupling lag (Table1Row::lagMs).
+            const int coupling = cfg_.cccae.ccaContext > 0 ? couplingLagFrames(res_.lag) : 0;
+            std::vector<std::tuple<int, int, int>> jobs;
             for (int s = 0; s < 3; ++s)
                 if (hasSplit(s))
-                    for (int f = 0; f < int(feats.size()); ++f) jobs.push_back({f, s});
+                    for (int f = 0; f < int(feats.size()); ++f) {
+                        jobs.push_back({f, s, 0});
+                        if (coupling != 0) jobs.push_back({f, s, coupling});
+                    }
             std::vector<Table1Row> rows(jobs.size());
             std::vector<std::string> errors(jobs.size());
 #pragma omp parallel for schedule(dynamic) num_threads(cfg_.threads)
             for (int j = 0; j < int(jobs.size()); ++j) {
-                const auto [f, s] = jobs[std::size_t(j)];
+                const auto [f, s, lag] = jobs[std::size_t(j)];
                 Table1Row& r = rows[std::size_t(j)];
                 r.feature = feats[std::size_t(f)].first;
                 r.split = splitName(s);
+                r.lagMs = int(std::lround(1000.0 * lag / kMotionRate));
                 try {
-                    const Eigen::MatrixXd x = concat(s, feats[std::size_t(f)].second);
+                    Eigen::MatrixXd x = concat(s, feats[std::size_t(f)].second);
                     const Eigen::MatrixXd y = concat(s, &Piece::motion);
-                    const FrameMask m = concatMask(s);
+                    FrameMask m = concatMask(s);
+                    if (lag != 0) delayWithinPieces(s, lag, x, m);
                     const LocalCcaSummary l = localCcaSummary(x, y, m, cfg_.metrics);
                     r.localCca = l.mean;
                     r.low = l.low;
@@ -563,7 +590,7 @@ ExperimentResults Runner::run() {
                 if (!e.empty()) log(e);
             res_.table1 = rows;
             for (const auto& r : rows)
-                log("table1 " + r.feature + " " + r.split + ": local CCA " + fmt(r.localCca) + " [" + fmt(r.low) + ", " + fmt(r.high) +
+                log("table1 " + r.feature + " " + r.split + (r.lagMs ? " at " + std::to_string(r.lagMs) + " ms" : "") + ": local CCA " + fmt(r.localCca) + " [" + fmt(r.low) + ", " + fmt(r.high) +
                     "], chance-corrected " + fmt(r.chanceCorrected));
         }
 

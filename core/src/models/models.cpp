@@ -83,9 +83,7 @@ Eigen::MatrixXf WaveformEmbedder::normalise(const Eigen::MatrixXf& waveform) con
 }
 
 Eigen::MatrixXf WaveformEmbedder::embed(const Eigen::MatrixXf& waveform, int threads) const {
-    Eigen::MatrixXf code = net.encode(normalise(waveform), threads);
-    if (ccaFilter.layers.empty() || code.cols() == 0) return code;
-    return applyContextFilter(ccaFilter.layers[0], code, 0, code.cols());
+    return net.encode(normalise(waveform), threads);
 }
 
 WaveformEmbedder makeEmbedder(const CccaeConfig& config, const std::string& name, double alpha, uint64_t seed) {

@@ -38,7 +38,7 @@ std::string featureLabel(const std::string& f) {
 
 const Table1Row* find1(const ExperimentResults& r, const std::string& feature, const std::string& split) {
     for (const auto& x : r.table1)
-        if (x.feature == feature && x.split == split) return &x;
+        if (x.feature == feature && x.split == split && x.lagMs == 0) return &x;
     return nullptr;
 }
 const Table2Row* find2(const ExperimentResults& r, const std::string& system, const std::string& split) {
@@ -63,10 +63,10 @@ std::vector<std::string> systemsOf(const ExperimentResults& r) {
 
 void writeResultTables(const std::string& dir, const ExperimentResults& r) {
     writeFileAtomically(dir + "/table1.csv", [&](std::ostream& o) {
-        o << "feature,split,local_cca,chance_corrected,ci_low,ci_high,shifted_mean,windows\n";
+        o << "feature,split,local_cca,chance_corrected,ci_low,ci_high,shifted_mean,windows,lag_ms\n";
         for (const auto& x : r.table1)
             o << x.feature << "," << x.split << "," << num(x.localCca) << "," << num(x.chanceCorrected) << "," << num(x.low) << ","
-              << num(x.high) << "," << num(x.shiftedMean) << "," << x.windows << "\n";
+              << num(x.high) << "," << num(x.shiftedMean) << "," << x.windows << "," << x.lagMs << "\n";
     });
     writeFileAtomically(dir + "/table2.csv", [&](std::ostream& o) {
         // 12 decimals: the viewer and the alpha sweep recompute these to 1e-9 (scorePrediction).
@@ -145,7 +145,7 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
         b.colours = {{"raw", {90, 90, 200}}, {"chance-corrected", {40, 160, 70}}};
         std::vector<double> raw, corr, lo, hi, lo2, hi2;
         for (const auto& x : r.table1)
-            if (x.split == "test") {
+            if (x.split == "test" && x.lagMs == 0) {
                 b.groups.push_back(featureLabel(x.feature));
                 raw.push_back(x.localCca);
                 corr.push_back(x.chanceCorrected);
@@ -240,6 +240,17 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
         o << " | " << (t ? num(t->chanceCorrected, 3) : "–") << " |\n";
     }
     o << "\n(Paper W rows: train / valid / test.) ![Table 1](figures/table1_test.png)\n\n";
+    bool lagged = false;
+    for (const auto& x : r.table1)
+        if (x.lagMs != 0 && x.split == "test") {
+            if (!lagged)
+                o << "At the training split's coupling lag (the CCCAE has a CCA context): each feature at t − lag against the motion "
+                     "at t, test split.\n\n| feature | lag (ms) | local CCA | chance-corrected |\n|---|---|---|---|\n";
+            lagged = true;
+            o << "| " << featureLabel(x.feature) << " | " << x.lagMs << " | " << num(x.localCca, 3) << " [" << num(x.low, 3) << ", "
+              << num(x.high, 3) << "] | " << num(x.chanceCorrected, 3) << " |\n";
+        }
+    if (lagged) o << "\n";
 
     // Table 2
     o << "## Table 2: predicted head motion against the ground truth\n\n"
