@@ -136,6 +136,8 @@ ChanceDistribution chanceDistribution(const Eigen::MatrixXd& truth, const FrameM
                                       const Eigen::MatrixXd* other = nullptr);
 // (1 + #{values ≥ score}) / (1 + n); NaN for a NaN score.
 double pValue(const ChanceDistribution& chance, double score);
+// The q-quantile (0..1) of `values` with the interpolation above; NaN for none.
+double percentile(std::vector<double> values, double q);
 
 struct ChanceCorrected {
     double raw = 0;          // local CCA(feature, motion)

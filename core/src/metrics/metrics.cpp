@@ -318,6 +318,8 @@ ChanceDistribution chanceDistribution(const Eigen::MatrixXd& truth, const FrameM
     return c;
 }
 
+double percentile(std::vector<double> values, double q) { return quantile(std::move(values), q); }
+
 double pValue(const ChanceDistribution& chance, double score) {
     if (std::isnan(score)) return kNaN;
     long n = 0, above = 0;

@@ -1,0 +1,44 @@
+// Metrics over several stretches scored each on its own and pooled window by window: the
+// cross-validation's test folds (kfold.h), where no local-CCA window may straddle the boundary
+// between two folds (two different models, and possibly two takes).
+//
+//   std::vector<Stretch> s = {{&predA, &truthA, &maskA}, {&predB, &truthB, &maskB}};
+//   LocalCcaSummary l = pooledLocalCca(s, o);      // windows of A, then of B; one bootstrap
+//   ChanceDistribution c = pooledChance(s, o);     // x ignored: truth against its own shifts
+//   ChanceCorrected t = pooledChanceCorrected(s, o);  // x = the feature (Table 1)
+//
+// Definitions (metrics.h for one stretch; with one stretch these are exactly its numbers):
+//   pooled local CCA   the windows of metrics.h laid in each stretch separately, their scores
+//                      concatenated in stretch order; mean over all of them; the bootstrap
+//                      interval resamples the pooled scores (options.bootstrap, options.seed).
+//                      windowStarts are frames of the stretches laid end to end.
+//   pooled chance      each stretch draws its own shifts (chanceShifts of its length and the
+//                      seed); draw i's value is the mean over every window of every stretch of
+//                      local CCA(shift_i(truth), truth) within that stretch: the windows pooled
+//                      as the score is. The draw count is the smallest stretch's; shifts are
+//                      those of the first stretch (for the record; each stretch used its own).
+//   pooled chance-corrected   the feature's pooled local CCA minus the mean over draws of the
+//                      pooled local CCA(feature, shift_i(motion)), shifts as above.
+// A stretch shorter than two windows has no shift: InputError, as chanceShifts.
+#pragma once
+#include <vector>
+
+#include "headmotion/metrics.h"
+
+namespace headmotion {
+
+struct Stretch {
+    const Eigen::MatrixXd* x = nullptr;      // prediction or feature (frames are columns)
+    const Eigen::MatrixXd* truth = nullptr;  // 3 × n motion
+    const FrameMask* mask = nullptr;         // n (empty: every frame)
+};
+
+LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const MetricOptions& options);
+ChanceDistribution pooledChance(const std::vector<Stretch>& stretches, const MetricOptions& options);
+ChanceCorrected pooledChanceCorrected(const std::vector<Stretch>& stretches, const MetricOptions& options);
+
+// Table 2's scores of the pooled stretches: NMSE and global CCA over all their frames, local
+// CCA pooled as above (scorePrediction's numbers for one stretch).
+PredictionScore pooledScore(const std::vector<Stretch>& stretches, const MetricOptions& options);
+
+}  // namespace headmotion
