@@ -5,11 +5,15 @@
 # AppState.EachTestTakeShowsItsOwnAudioAndTable2sNumbers (several test takes) and the AlphaSweep
 # tests. Lag.FindsThePlantedLagOfTheSynthCorpus (three 90 s corpora: 7 s in Release, 199 s under
 # ASan) likewise; Lag.CommandWrites… and every experiment run the lag analysis there. A name
-# that is not in the folder ctest is reading is ignored.
+# that is not in the folder ctest is reading is ignored. The Kfold experiments (two kfold:3 runs
+# of a 30 s take: 27 s in Release; the real take under kfold:6) likewise; under ASan the kfold
+# rule and the pooled metrics run there (Kfold.*, Pooled.*), the pooled run itself in Release only.
 set_tests_properties(
   Experiment.SameSeedSameTable2AndEveryOutput
   Experiment.CliPredictOnAnotherWav
   Experiment.PlantedSignalSmall
   Experiment.SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces
   Lag.FindsThePlantedLagOfTheSynthCorpus
+  Kfold.SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables
+  Kfold.RealTakeSixFolds
   PROPERTIES LABELS slow)

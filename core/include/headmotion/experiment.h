@@ -39,13 +39,16 @@ struct TakeSpec {
 TakeSpec parseTake(const std::string& text);
 
 struct SplitSpec {
-    enum class Kind { Takes, Time } kind = Kind::Time;
+    enum class Kind { Takes, Time, Kfold } kind = Kind::Time;
     std::vector<int> train, valid, test;          // take indices (Kind::Takes)
     double trainFraction = 0.7, validFraction = 0.15, testFraction = 0.15;  // Kind::Time
+    int folds = 0;                                // Kind::Kfold: K (kfold.h has the fold rule)
+    int fold = 0;                                 // Kind::Kfold: 0 = the whole cross-validation;
+                                                  // 1..K = one fold's ordinary run (kfold.cpp)
     std::string text;                             // as given
 };
-// "takes:0,1/2/3" or "time:0.7,0.15,0.15"; UsageError naming the problem. validate() checks
-// indices against the take count.
+// "takes:0,1/2/3", "time:0.7,0.15,0.15" or "kfold:K" (integer K >= 2); UsageError naming the
+// problem. validate() checks indices against the take count.
 SplitSpec parseSplit(const std::string& text);
 void validateSplit(const SplitSpec& split, int takes);
 

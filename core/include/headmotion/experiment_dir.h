@@ -43,6 +43,8 @@ int splitIndex(const std::string& name);
 struct ExperimentPiece {
     int split = 0, take = 0;
     Eigen::Index start = 0, frames = 0;  // 100 Hz frames in the take
+    int fold = 0;                        // kfold: the fold (1..K) whose models predicted it
+                                         // (config.json "fold"; 0 and absent otherwise)
     double startSeconds() const;
     double endSeconds() const;
 };
@@ -81,6 +83,10 @@ struct ExperimentRecord {
     Eigen::Index frames(int split) const;
     // The rows of a split's CSV (its pieces in order) that belong to `take`.
     std::vector<Eigen::Index> rowsOf(int split, int take) const;
+    // kfold (kfold.h): the folds of a split's pieces, ascending (empty for other splits), and
+    // the rows of the split's CSV that fold `fold` tested.
+    std::vector<int> foldsIn(int split) const;
+    std::vector<Eigen::Index> rowsOfFold(int split, int fold) const;
 };
 // config.json: every setting, then "data" (command_line, split, takes, pieces).
 std::string recordJson(const ExperimentRecord& record);
@@ -96,5 +102,11 @@ struct ExperimentFolder : ExperimentRecord {
     std::vector<Table2Row> table2() const;
 };
 ExperimentFolder openExperimentFolder(const std::string& dir);
+// kfold: fold k's own complete experiment folder, DIR/folds/fold<k> (kfold.h).
+std::string foldFolder(const std::string& dir, int fold);
+
+// Puts a finished folder `tmp` in place as `out`: an existing `out` is moved aside and removed
+// only once `tmp` is renamed (put back if that fails). InputError naming `out` on failure.
+void publishFolder(const std::string& tmp, const std::string& out);
 
 }  // namespace headmotion

@@ -16,6 +16,7 @@
 #include "headmotion/cca.h"
 #include "headmotion/error.h"
 #include "headmotion/experiment_dir.h"
+#include "headmotion/kfold.h"
 #include "headmotion/seed.h"
 #include "headmotion/systems.h"
 #include "headmotion/features.h"
@@ -113,7 +114,8 @@ SplitSpec parseSplit(const std::string& text) {
         if (s.train.empty() || s.test.empty()) throw UsageError("--split " + text + ": train and test need at least one take each");
         return s;
     }
-    throw UsageError("--split " + text + ": expected takes:TRAIN/VALID/TEST or time:TRAIN,VALID,TEST");
+    if (text.rfind("kfold:", 0) == 0) return parseKfoldSplit(text);
+    throw UsageError("--split " + text + ": expected takes:TRAIN/VALID/TEST, time:TRAIN,VALID,TEST or kfold:K");
 }
 
 void validateSplit(const SplitSpec& split, int takes) {
@@ -363,7 +365,11 @@ void Runner::load() {
 
         // Cut into pieces.
         std::vector<std::pair<int, std::pair<Eigen::Index, Eigen::Index>>> cuts;  // split, [a, b)
-        if (opt_.split.kind == SplitSpec::Kind::Time) {
+        if (opt_.split.kind == SplitSpec::Kind::Kfold) {
+            for (const FoldCut& c : foldCuts(opt_.split.folds, opt_.split.fold, int(k), int(opt_.takes.size()), n,
+                                             2 * Eigen::Index(cfg_.metrics.window), spec.audio))
+                cuts.push_back({c.split, {c.start, c.end}});
+        } else if (opt_.split.kind == SplitSpec::Kind::Time) {
             const Eigen::Index a = Eigen::Index(std::llround(double(n) * opt_.split.trainFraction));
             const Eigen::Index b = Eigen::Index(std::llround(double(n) * (opt_.split.trainFraction + opt_.split.validFraction)));
             cuts = {{0, {0, a}}, {1, {a, b}}, {2, {b, n}}};
@@ -677,28 +683,12 @@ ExperimentResults Runner::run() {
     return res_;
 }
 
-void Runner::finish() {
-    const fs::path out = fs::absolute(opt_.outDir).lexically_normal();
-    std::error_code ec;
-    const bool existed = fs::exists(out, ec);
-    const std::string old = out.string() + ".old-" + std::to_string(::getpid());
-    if (existed) {
-        fs::remove_all(old, ec);
-        fs::rename(out, old, ec);
-        if (ec) failInput(out.string(), "", "cannot move the earlier results aside: " + ec.message());
-    }
-    fs::rename(tmp_, out, ec);
-    if (ec) {
-        std::error_code ec2;
-        if (existed) fs::rename(old, out, ec2);
-        failInput(out.string(), "", "cannot move the results into place: " + ec.message());
-    }
-    if (existed) fs::remove_all(old, ec);
-}
+void Runner::finish() { publishFolder(tmp_, opt_.outDir); }
 
 }  // namespace
 
 ExperimentResults runExperiment(const ExperimentOptions& options) {
+    if (options.split.kind == SplitSpec::Kind::Kfold && options.split.fold == 0) return runKfoldExperiment(options);
     Runner r(options);
     return r.run();
 }

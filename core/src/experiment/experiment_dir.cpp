@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "headmotion/error.h"
 #include "headmotion/features.h"
@@ -94,6 +95,45 @@ std::vector<Eigen::Index> ExperimentRecord::rowsOf(int split, int take) const {
     return rows;
 }
 
+std::vector<int> ExperimentRecord::foldsIn(int split) const {
+    std::vector<int> out;
+    for (const auto& p : pieces)
+        if (p.split == split && p.fold > 0 && std::find(out.begin(), out.end(), p.fold) == out.end()) out.push_back(p.fold);
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::vector<Eigen::Index> ExperimentRecord::rowsOfFold(int split, int fold) const {
+    std::vector<Eigen::Index> rows;
+    Eigen::Index j = 0;
+    for (const auto& p : pieces)
+        if (p.split == split)
+            for (Eigen::Index i = 0; i < p.frames; ++i, ++j)
+                if (p.fold == fold) rows.push_back(j);
+    return rows;
+}
+
+std::string foldFolder(const std::string& dir, int fold) { return dir + "/folds/fold" + std::to_string(fold); }
+
+void publishFolder(const std::string& tmp, const std::string& target) {
+    const fs::path out = fs::absolute(target).lexically_normal();
+    std::error_code ec;
+    const bool existed = fs::exists(out, ec);
+    const std::string old = out.string() + ".old-" + std::to_string(::getpid());
+    if (existed) {
+        fs::remove_all(old, ec);
+        fs::rename(out, old, ec);
+        if (ec) failInput(out.string(), "", "cannot move the earlier results aside: " + ec.message());
+    }
+    fs::rename(tmp, out, ec);
+    if (ec) {
+        std::error_code ec2;
+        if (existed) fs::rename(old, out, ec2);
+        failInput(out.string(), "", "cannot move the results into place: " + ec.message());
+    }
+    if (existed) fs::remove_all(old, ec);
+}
+
 std::string recordJson(const ExperimentRecord& r) {
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(configJson(r.config));
     nlohmann::ordered_json data;
@@ -102,13 +142,15 @@ std::string recordJson(const ExperimentRecord& r) {
     data["takes"] = nlohmann::ordered_json::array();
     for (const auto& t : r.takes) data["takes"].push_back({{"audio", t.audio}, {"motion", t.motion}, {"segments", t.segments}});
     data["pieces"] = nlohmann::ordered_json::array();
-    for (const auto& p : r.pieces)
+    for (const auto& p : r.pieces) {
         data["pieces"].push_back({{"split", splitName(p.split)},
                                   {"take", p.take},
                                   {"start_frame", p.start},
                                   {"frames", p.frames},
                                   {"start", p.startSeconds()},
                                   {"end", p.endSeconds()}});
+        if (p.fold > 0) data["pieces"].back()["fold"] = p.fold;
+    }
     j["data"] = data;
     return j.dump(2) + "\n";
 }
@@ -170,6 +212,10 @@ ExperimentRecord parseRecord(const std::string& dir, const std::string& file) {
             bad(key, "has neither start_frame/frames nor start/end");
         }
         if (x.start < 0 || x.frames <= 0 || x.frames > 100000000) bad(key, "not a stretch of a take");
+        if (p.contains("fold")) {
+            if (!p["fold"].is_number_integer() || p["fold"].get<long>() < 1 || p["fold"].get<long>() > 1000) bad(key + ".fold", "not a fold number (1..1000)");
+            x.fold = p["fold"];
+        }
         r.pieces.push_back(x);
     }
     std::stable_sort(r.pieces.begin(), r.pieces.end(), [](const ExperimentPiece& a, const ExperimentPiece& b) { return a.split < b.split; });

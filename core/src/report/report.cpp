@@ -273,6 +273,29 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
                 o << "| " << systemLabel(x.system) << " | " << x.split << " | " << x.take << " | " << num(x.nmse, 3) << " | " << num(x.localCca, 3)
                   << " [" << num(x.low, 3) << ", " << num(x.high, 3) << "] | " << x.windows << " | " << num(x.pValue, 3) << " |\n";
     }
+    // Cross-validation (kfold.h): each fold's own rows; the rows above pool them.
+    bool perFold = false;
+    for (const auto& x : r.table2) perFold |= x.split.rfind("fold", 0) == 0;
+    if (perFold) {
+        long pooled = 0;
+        for (const auto& x : r.table2)
+            if (x.split == "test" && x.take < 0) pooled = std::max(pooled, long(x.windows));
+        o << "\nCross-validation `" << r.split << "`: the `test` numbers above pool every fold's test stretch (" << pooled
+          << " local-CCA windows, none across a fold boundary; the bootstrap interval over them, the chance distribution "
+             "from circular shifts within each fold pooled the same way). Each fold, tested by the models trained on the "
+             "others (its own experiment in `folds/fold<k>/`):\n\n"
+             "| system | fold | NMSE | local CCA [CI] | global CCA | windows | p |\n|---|---|---|---|---|---|---|\n";
+        for (const auto& x : r.table2)
+            if (x.split.rfind("fold", 0) == 0)
+                o << "| " << systemLabel(x.system) << " | " << x.split << " | " << num(x.nmse, 3) << " | " << num(x.localCca, 3) << " ["
+                  << num(x.low, 3) << ", " << num(x.high, 3) << "] | " << num(x.globalCca, 3) << " | " << x.windows << " | "
+                  << num(x.pValue, 3) << " |\n";
+        o << "\nTable 1 per fold:\n\n| feature | fold | local CCA [CI] | chance-corrected | windows |\n|---|---|---|---|---|\n";
+        for (const auto& x : r.table1)
+            if (x.split.rfind("fold", 0) == 0)
+                o << "| " << featureLabel(x.feature) << " | " << x.split << " | " << num(x.localCca, 3) << " [" << num(x.low, 3) << ", "
+                  << num(x.high, 3) << "] | " << num(x.chanceCorrected, 3) << " | " << x.windows << " |\n";
+    }
     o << "\nChance (local CCA of the ground truth with its own circular shifts): paper ρA = 0.16, ρB = 0.11 "
          "(another speaker's motion). Ours:\n\n| split | mean | 95th percentile | shifts |\n|---|---|---|---|\n";
     for (const auto& c : r.chance)
@@ -288,7 +311,7 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
           << num(x.sd, 4) << " | " << num(x.sdVelocity, 4) << " |\n";
     o << "\n## Local CCA over time (test split)\n\n![local CCA](figures/local_cca_test.png)\n\n";
     if (!r.lag.empty()) {
-        o << "## Lag of the motion behind the speech (training split)\n\n"
+        o << "## Lag of the motion behind the speech (" << (perFold ? "fold 1's training split" : "training split") << ")\n\n"
              "Correlation of each speech feature's frame-to-frame change at frame t with each axis's at t + lag, over "
              "speaking frames (`headmotion lag`; > 0: the motion follows the speech); the peak per feature and axis, and "
              "the 95 % band of circularly shifted motion. `lag.csv` has every lag. ![lag](figures/lag.png)\n\n"
@@ -301,7 +324,13 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
 
     o << "## Training\n\n";
     for (const auto& line : r.training) o << "- " << line << "\n";
-    o << "\nEvery parameter is in `config.json`; the models (with their normalisers) are in `models/` "
+    if (perFold)
+        o << "\nA cross-validation trains every model once per fold: fold k's models, predictions, tables and report are "
+             "in `folds/fold<k>/` (an experiment folder of its own: open it to view, render or sweep alpha on that fold); "
+             "this folder holds the pooled test split (`predictions/<system>_test.csv`, each stretch predicted by its "
+             "fold's models; config.json's pieces say which fold).\n";
+    else
+        o << "\nEvery parameter is in `config.json`; the models (with their normalisers) are in `models/` "
          "(`headmotion predict --models models --system cccae --audio X.wav --out P.csv`). Predictions: "
          "`predictions/<system>_<split>.csv` and `groundtruth_<split>.csv` (time, rx, ry, rz in radians at 100 Hz, "
          "speaking, take). The log is `log.txt`.\n";

@@ -1,0 +1,315 @@
+// Cross-validation, --split kfold:K (kfold.h): the fold rule, the whole run on a short synthetic
+// take, bad K on the command line, and the real take. The pooled metrics: test_pooled.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+
+#include "headmotion/error.h"
+#include "headmotion/experiment.h"
+#include "headmotion/experiment_dir.h"
+#include "headmotion/kfold.h"
+#include "headmotion/retrain.h"
+#include "headmotion/synth.h"
+#include "headmotion/table.h"
+#include "test_support.h"
+
+using namespace headmotion;
+using headmotion::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string usageErrorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const UsageError& e) {
+        return e.what();
+    }
+    return "(no UsageError)";
+}
+
+// Checks one fold's cuts of a take: they tile [0, n) in order, one validation stretch that
+// touches no test frame. Returns the test stretch ({0, 0} when the take only trains).
+std::pair<Eigen::Index, Eigen::Index> checkTiling(const std::vector<FoldCut>& cuts, Eigen::Index n, const std::string& what) {
+    Eigen::Index at = 0, trainFrames = 0, validFrames = 0;
+    std::pair<Eigen::Index, Eigen::Index> test{0, 0}, valid{0, 0};
+    int valids = 0, tests = 0;
+    for (const FoldCut& c : cuts) {
+        EXPECT_EQ(c.start, at) << what << ": the cuts leave a gap or overlap";
+        EXPECT_GT(c.end, c.start) << what;
+        at = c.end;
+        if (c.split == kTest) test = {c.start, c.end}, ++tests;
+        if (c.split == kValid) valid = {c.start, c.end}, validFrames += c.end - c.start, ++valids;
+        if (c.split == kTrain) trainFrames += c.end - c.start;
+    }
+    EXPECT_EQ(at, n) << what << ": the cuts do not reach the end of the take";
+    EXPECT_LE(tests, 1) << what;
+    if (tests == 1 && cuts.size() == 1) return test;  // a take tested whole has nothing else
+    EXPECT_EQ(valids, 1) << what << ": validation is one contiguous stretch";
+    if (tests == 1) {
+        EXPECT_NE(valid.second, test.first) << what << ": validation touches the test stretch";
+        EXPECT_NE(valid.first, test.second) << what << ": validation touches the test stretch";
+    }
+    EXPECT_NEAR(double(validFrames), kKfoldValidFraction * double(trainFrames + validFrames), 1.0) << what;
+    return test;
+}
+
+}  // namespace
+
+TEST(Kfold, ParseSplit) {
+    const SplitSpec s = parseSplit("kfold:6");
+    EXPECT_EQ(s.kind, SplitSpec::Kind::Kfold);
+    EXPECT_EQ(s.folds, 6);
+    EXPECT_EQ(s.fold, 0);
+    EXPECT_EQ(usageErrorOf([] { parseSplit("kfold:1"); }), "--split kfold:1: the number of folds must be in 2..1000");
+    EXPECT_EQ(usageErrorOf([] { parseSplit("kfold:0"); }), "--split kfold:0: the number of folds must be in 2..1000");
+    EXPECT_EQ(usageErrorOf([] { parseSplit("kfold:2.5"); }), "--split kfold:2.5: '2.5' is not a whole number of folds (e.g. kfold:6)");
+    EXPECT_EQ(usageErrorOf([] { parseSplit("kfold:six"); }), "--split kfold:six: 'six' is not a whole number of folds (e.g. kfold:6)");
+    EXPECT_EQ(usageErrorOf([] { parseSplit("kfold:-3"); }), "--split kfold:-3: '-3' is not a whole number of folds (e.g. kfold:6)");
+    EXPECT_EQ(usageErrorOf([] { parseSplit("kfold:"); }), "--split kfold:: '' is not a whole number of folds (e.g. kfold:6)");
+    EXPECT_NO_THROW(validateSplit(s, 1));
+}
+
+// One take (or fewer takes than K): K contiguous folds in time, every frame tested exactly once.
+TEST(Kfold, EveryFrameOfATakeIsTestedExactlyOnce) {
+    for (const Eigen::Index n : {Eigen::Index(6883), Eigen::Index(1200), Eigen::Index(12345)})
+        for (int K = 2; K <= 20; ++K) {
+            if (n / K < 600) continue;
+            for (const int takes : {1, K - 1}) {
+                if (takes < 1) continue;
+                std::vector<int> testedBy(std::size_t(n), 0);
+                for (int f = 1; f <= K; ++f) {
+                    const std::string what = "n " + std::to_string(n) + " kfold:" + std::to_string(K) + " fold " + std::to_string(f);
+                    const auto t = checkTiling(foldCuts(K, f, 0, takes, n, 600, "a.wav"), n, what);
+                    ASSERT_GT(t.second, t.first) << what << ": every take is tested in every fold";
+                    EXPECT_NEAR(double(t.second - t.first), double(n) / K, 1.0) << what;
+                    for (Eigen::Index i = t.first; i < t.second; ++i) ++testedBy[std::size_t(i)];
+                }
+                for (Eigen::Index i = 0; i < n; ++i) ASSERT_EQ(testedBy[std::size_t(i)], 1) << "frame " << i << " of " << n << ", K " << K;
+            }
+        }
+}
+
+// K takes or more: whole takes, round-robin; the training takes keep their last 15 % to validate.
+TEST(Kfold, WithAsManyTakesAsFoldsWholeTakesAreAssignedRoundRobin) {
+    const int K = 3, takes = 7;
+    const Eigen::Index n[takes] = {1000, 2000, 1500, 800, 3000, 650, 900};
+    for (int take = 0; take < takes; ++take) {
+        int testedIn = 0;
+        for (int f = 1; f <= K; ++f) {
+            const auto cuts = foldCuts(K, f, take, takes, n[take], 600, "a.wav");
+            const auto t = checkTiling(cuts, n[take], "take " + std::to_string(take) + " fold " + std::to_string(f));
+            if (t.second > t.first) {
+                ++testedIn;
+                EXPECT_EQ(f, take % K + 1);
+                EXPECT_EQ(cuts.size(), 1u) << "a test take is tested whole";
+            } else {
+                ASSERT_EQ(cuts.size(), 2u);
+                EXPECT_EQ(cuts[1].split, kValid) << "validation at the end of a training take";
+            }
+        }
+        EXPECT_EQ(testedIn, 1);
+    }
+}
+
+TEST(Kfold, TooManyFoldsIsAnInputErrorNamingTheLargestK) {
+    EXPECT_EQ(test::inputErrorOf([] { foldCuts(12, 1, 0, 1, 6883, 600, "take.wav"); }),
+              "take.wav: kfold:12 cuts take 0 (6883 frames) into folds of 573 frames, fewer than two local-CCA windows (600 frames) "
+              "that each fold's chance distribution needs: at most kfold:11 here");
+    EXPECT_NO_THROW(foldCuts(11, 1, 0, 1, 6883, 600, "take.wav"));
+    EXPECT_EQ(test::inputErrorOf([] { foldCuts(2, 2, 0, 1, 900, 600, "t.wav"); }),
+              "t.wav: kfold:2 cuts take 0 (900 frames) into folds of 450 frames, fewer than two local-CCA windows (600 frames) "
+              "that each fold's chance distribution needs: the take is too short for cross-validation");
+    // Whole takes: any take too short to be tested alone, whichever fold is running.
+    EXPECT_NE(test::inputErrorOf([] { foldCuts(2, 1, 3, 4, 500, 600, "s.wav"); }).find("s.wav: kfold:2 tests this take (take 3, 500 frames) whole"),
+              std::string::npos);
+}
+
+namespace {
+
+// The small shapes of test_experiment.cpp: seconds per fold in Release.
+ExperimentConfig smallConfig() {
+    ExperimentConfig c;
+    c.threads = 2;
+    c.cccae.encoderHidden = {128, 64};
+    c.cccae.train = {1, 512, 4, 1, 1e-3};
+    c.regression.hidden = {128, 128};
+    c.regression.train = {1, 256, 4, 1, 5e-4};
+    c.regression.pretrainFrames = 2048;
+    c.postfilter.hidden = {64, 32};
+    c.postfilter.train = {1, 256, 4, 1, 1e-3};
+    c.metrics.bootstrap = 200;
+    return quickConfig(c);
+}
+
+// One synthetic take of 30 s, made once per test process (seed 1 speaks from 0.4 to 29 s, so
+// every fold's test and validation stretches hold speech).
+struct OneTake {
+    TempDir dir;
+    TakeSpec take;
+};
+OneTake& oneTake() {
+    static OneTake t;
+    static const bool made = [] {
+        SynthOptions o;
+        o.minTakeSeconds = o.maxTakeSeconds = 30;
+        const SynthReport r = synthCorpus(0.5, 1, t.dir.path() + "/corpus", o);
+        t.take = {r.takes.front().wav, r.takes.front().bvh, r.takes.front().segments};
+        return true;
+    }();
+    (void)made;
+    return t;
+}
+
+const Table2Row* row2(const std::vector<Table2Row>& rows, const std::string& system, const std::string& split) {
+    for (const Table2Row& r : rows)
+        if (r.system == system && r.split == split && r.take < 0) return &r;
+    return nullptr;
+}
+
+// Every frame of the take is in exactly one test piece, each piece labelled with its fold, and the
+// pooled test CSVs hold each fold's own predictions.
+void checkFolder(const std::string& dir, int K) {
+    const ExperimentFolder f = openExperimentFolder(dir);
+    EXPECT_FALSE(f.hasSplit(kTrain));
+    EXPECT_FALSE(f.hasSplit(kValid));
+    std::vector<int> folds;
+    for (int k = 1; k <= K; ++k) folds.push_back(k);
+    EXPECT_EQ(f.foldsIn(kTest), folds);
+    const ExperimentFolder f1 = openExperimentFolder(foldFolder(dir, 1));
+    const Eigen::Index n = f1.frames(kTrain) + f1.frames(kValid) + f1.frames(kTest);  // the whole take
+    Eigen::Index at = 0;
+    for (const ExperimentPiece& p : f.pieces) {
+        EXPECT_EQ(p.take, 0);
+        EXPECT_EQ(p.start, at) << "test pieces tile the take in time order, disjoint";
+        at += p.frames;
+        // The fold's own folder tested exactly this stretch.
+        const ExperimentFolder fk = openExperimentFolder(foldFolder(dir, p.fold));
+        int tests = 0;
+        for (const ExperimentPiece& q : fk.pieces)
+            if (q.split == kTest) {
+                ++tests;
+                EXPECT_EQ(q.start, p.start);
+                EXPECT_EQ(q.frames, p.frames);
+            }
+        EXPECT_EQ(tests, 1);
+        const std::vector<Eigen::Index> rows = f.rowsOfFold(kTest, p.fold);
+        ASSERT_EQ(Eigen::Index(rows.size()), p.frames);
+        const MotionCsv mine = f.prediction("cccae_pf", kTest), theirs = fk.prediction("cccae_pf", kTest);
+        for (std::size_t i = 0; i < rows.size(); i += 97)
+            EXPECT_EQ(mine.rotvec.col(rows[i]), theirs.rotvec.col(Eigen::Index(i))) << "fold " << p.fold << " row " << i;
+    }
+    EXPECT_EQ(at, n) << "every frame tested exactly once";
+    EXPECT_EQ(f.truth(kTest).rows(), n);
+    // Pooled windows are the folds' windows together, for every system and feature.
+    const std::vector<Table2Row> t2 = f.table2();
+    for (const std::string sys : {"mfcc", "ae", "cccae", "mfcc_pf", "ae_pf", "cccae_pf"}) {
+        const Table2Row* pooled = row2(t2, sys, "test");
+        ASSERT_NE(pooled, nullptr) << sys;
+        int sum = 0;
+        for (int k = 1; k <= K; ++k) {
+            const Table2Row* r = row2(t2, sys, "fold" + std::to_string(k));
+            ASSERT_NE(r, nullptr) << sys << " fold " << k;
+            EXPECT_GT(r->windows, 0);
+            sum += r->windows;
+        }
+        EXPECT_EQ(pooled->windows, sum) << sys;
+        EXPECT_TRUE(std::isfinite(pooled->pValue)) << sys;
+    }
+    const TextTable t1 = readTextCsv(f.paths.table1());
+    int pooled1 = 0, fold1 = 0;
+    for (const auto& r : t1.rows)
+        if (r[0] == "w_cccae") (r[1] == "test" ? pooled1 : fold1) += std::stoi(r[std::size_t(t1.column("windows"))]);
+    EXPECT_EQ(pooled1, fold1);
+    EXPECT_GT(pooled1, 0);
+}
+
+}  // namespace
+
+TEST(Kfold, SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) {
+    OneTake& t = oneTake();
+    TempDir out;
+    ExperimentOptions o;
+    o.takes = {t.take};
+    o.split = parseSplit("kfold:3");
+    o.config = smallConfig();
+    o.outDir = out.file("a");
+    std::vector<std::string> progress;
+    o.progress = [&](const std::string& line) { progress.push_back(line); };
+    const ExperimentResults r = runExperiment(o);
+    checkFolder(out.file("a"), 3);
+    bool saidFold = false;
+    for (const auto& line : progress) saidFold |= line.rfind("fold 2/3: ", 0) == 0;
+    EXPECT_TRUE(saidFold) << "progress lines say which fold is running";
+    for (const std::string file : {"report.md", "figures/local_cca_test.png", "figures/table2_test.png", "chance.csv", "sd.csv",
+                                   "folds/fold3/models/cccae.hmm", "folds/fold2/report.md"})
+        EXPECT_TRUE(test::fileExists(out.file("a/" + file))) << file;
+    EXPECT_FALSE(fs::exists(out.file("a/models"))) << "the pooled folder has no single model";
+    EXPECT_NE(test::readFile(out.file("a/report.md")).find("| M_CCCAE | fold3 |"), std::string::npos);
+    // The alpha sweep needs one model: it names the fold folders instead.
+    EXPECT_NE(test::inputErrorOf([&] { AlphaSweep s(openExperimentFolder(out.file("a")), 1); }).find("folds/fold<k>"), std::string::npos);
+    // The same seed again: the same tables, byte for byte.
+    o.outDir = out.file("b");
+    o.progress = nullptr;
+    runExperiment(o);
+    for (const std::string file : {"table1.csv", "table2.csv", "chance.csv", "sd.csv", "groundtruth_test.csv", "predictions/cccae_test.csv"})
+        EXPECT_EQ(test::readFile(out.file("a/" + file)), test::readFile(out.file("b/" + file))) << file;
+    for (const auto& e : fs::directory_iterator(out.path()))
+        EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    (void)r;
+}
+
+// Too many folds for the take: one line, exit 2, nothing written; a K that is not a number of
+// folds is a usage error (exit 1) like every malformed --split.
+TEST(Kfold, CliTooManyFoldsExitsTwoWithOneLineAndWritesNothing) {
+    OneTake& t = oneTake();
+    TempDir out;
+    const std::string take = " --take " + test::shellQuote(t.take.audio + ":" + t.take.motion);
+    auto r = test::runCli("experiment" + take + " --split kfold:6 --quick --threads 2 --out " + out.file("x/e"));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("kfold:6 cuts take 0 (3000 frames) into folds of 500 frames"), std::string::npos) << r.err;
+    // Progress lines come first (stderr is not a terminal here); the error is one line of its own.
+    std::vector<std::string> errors;
+    std::istringstream lines(r.err);
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("error: ", 0) == 0) errors.push_back(line);
+    ASSERT_EQ(errors.size(), 1u) << r.err;
+    EXPECT_NE(errors[0].find("at most kfold:5 here"), std::string::npos) << "the whole message on the error's line: " << r.err;
+    EXPECT_FALSE(fs::exists(out.file("x"))) << "nothing written, not even the parent folder";
+    r = test::runCli("experiment" + take + " --split kfold:1 --quick --out " + out.file("y"));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.err, "--split kfold:1: the number of folds must be in 2..1000\n");
+    EXPECT_FALSE(fs::exists(out.file("y")));
+    if (test::realTakeWav().empty()) return;
+    r = test::runCli("experiment --take " + test::shellQuote(test::realTakeWav() + ":" + test::realTakeBvh()) +
+                     " --split kfold:12 --quick --out " + out.file("z"));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("kfold:12 cuts take 0 (6883 frames) into folds of 573 frames"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("at most kfold:11 here"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out.file("z")));
+}
+
+// The real take under kfold:6: every frame tested exactly once, pooled windows about six times a
+// fold's.
+TEST(Kfold, RealTakeSixFolds) {
+    if (test::realTakeWav().empty()) GTEST_SKIP() << "no ../shared data";
+    TempDir out;
+    ExperimentOptions o;
+    o.takes = {{test::realTakeWav(), test::realTakeBvh(), ""}};
+    o.split = parseSplit("kfold:6");
+    o.config = smallConfig();
+    o.outDir = out.file("real");
+    runExperiment(o);
+    checkFolder(out.file("real"), 6);
+    const ExperimentFolder f = openExperimentFolder(out.file("real"));
+    const std::vector<Table2Row> t2 = f.table2();
+    const Table2Row* pooled = row2(t2, "cccae", "test");
+    const Table2Row* one = row2(t2, "cccae", "fold1");
+    ASSERT_TRUE(pooled && one);
+    EXPECT_NEAR(double(pooled->windows), 6.0 * one->windows, 6.0) << "pooled windows are about K times one fold's";
+    EXPECT_EQ(f.frames(kTest), 6883);
+}
