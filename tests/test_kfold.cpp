@@ -11,6 +11,7 @@
 #include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
 #include "headmotion/kfold.h"
+#include "headmotion/metrics.h"
 #include "headmotion/retrain.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
@@ -249,6 +250,26 @@ TEST(Kfold, SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) {
         EXPECT_TRUE(test::fileExists(out.file("a/" + file))) << file;
     EXPECT_FALSE(fs::exists(out.file("a/models"))) << "the pooled folder has no single model";
     EXPECT_NE(test::readFile(out.file("a/report.md")).find("| M_CCCAE | fold3 |"), std::string::npos);
+    // The viewer's numbers (screenshot --print-metrics: the window's own code) are table2.csv's:
+    // the pooled rows on the pooled folder, fold 2's on its folder, which the fold box opens.
+    EXPECT_EQ(pooledFolderOf(foldFolder(out.file("a"), 2)), fs::path(out.file("a")).lexically_normal().string());
+    EXPECT_EQ(pooledFolderOf(out.file("a")), "");
+    const std::vector<Table2Row> t2 = openExperimentFolder(out.file("a")).table2();
+    for (const auto& [dir, split] : std::vector<std::pair<std::string, std::string>>{{out.file("a"), "test"}, {foldFolder(out.file("a"), 2), "fold2"}}) {
+        const auto shown = test::runCli("screenshot --experiment " + dir + " --split test --print-metrics");
+        if (shown.exitCode != 0 && shown.err.find("unknown command") != std::string::npos) break;  // built without the renderer
+        ASSERT_EQ(shown.exitCode, 0) << shown.err;
+        const TextTable m = parseTextCsv(shown.out, "print-metrics");
+        int seen = 0;
+        for (const auto& row : m.rows) {
+            const Table2Row* want = row2(t2, row[std::size_t(m.column("system"))], split);
+            ASSERT_NE(want, nullptr) << row[0];
+            EXPECT_NEAR(std::stod(row[std::size_t(m.column("local_cca"))]), want->localCca, 1e-9) << dir << " " << row[0];
+            EXPECT_NEAR(std::stod(row[std::size_t(m.column("nmse"))]), want->nmse, 1e-9) << dir << " " << row[0];
+            ++seen;
+        }
+        EXPECT_EQ(seen, 6) << shown.out;
+    }
     // The alpha sweep needs one model: it names the fold folders instead.
     EXPECT_NE(test::inputErrorOf([&] { AlphaSweep s(openExperimentFolder(out.file("a")), 1); }).find("folds/fold<k>"), std::string::npos);
     // The same seed again: the same tables, byte for byte.
@@ -293,8 +314,9 @@ TEST(Kfold, CliTooManyFoldsExitsTwoWithOneLineAndWritesNothing) {
     EXPECT_FALSE(fs::exists(out.file("z")));
 }
 
-// The real take under kfold:6: every frame tested exactly once, pooled windows about six times a
-// fold's.
+// The real take under kfold:6: every frame tested exactly once; the pooled windows are the folds'
+// (six folds of about 2 windows each: some windows hold too few speaking frames and are skipped),
+// several times the 2-3 that the default time split's test stretch holds.
 TEST(Kfold, RealTakeSixFolds) {
     if (test::realTakeWav().empty()) GTEST_SKIP() << "no ../shared data";
     TempDir out;
@@ -310,6 +332,17 @@ TEST(Kfold, RealTakeSixFolds) {
     const Table2Row* pooled = row2(t2, "cccae", "test");
     const Table2Row* one = row2(t2, "cccae", "fold1");
     ASSERT_TRUE(pooled && one);
-    EXPECT_NEAR(double(pooled->windows), 6.0 * one->windows, 6.0) << "pooled windows are about K times one fold's";
     EXPECT_EQ(f.frames(kTest), 6883);
+    int folds = 0;
+    for (int k = 1; k <= 6; ++k) folds += row2(t2, "cccae", "fold" + std::to_string(k))->windows;
+    EXPECT_EQ(pooled->windows, folds);
+    EXPECT_GE(one->windows, 1);
+    // The windows of time:0.7,0.15,0.15's test stretch (the last 15 %), with the same mask.
+    const MotionCsv truth = f.truth(kTest);
+    const Eigen::Index from = std::llround(0.85 * 6883);
+    const Eigen::MatrixXd last = truth.rotvec.rightCols(6883 - from);
+    const FrameMask mask(truth.speaking.begin() + from, truth.speaking.end());
+    const int timeSplit = int(localCcaSummary(last, last, mask, f.config.metrics).windowScores.size());
+    EXPECT_GE(timeSplit, 1);
+    EXPECT_GE(pooled->windows, 4 * timeSplit) << "pooled " << pooled->windows << ", time split " << timeSplit;
 }

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -8,6 +9,34 @@
 #include "panels.h"
 
 namespace headmotion::gui {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A cross-validation (kfold.h): the pooled folder lists its folds, each a complete experiment in
+// folds/fold<k> that the viewer opens (its test stretch, its own models and alpha sweep); a
+// fold's folder offers the way back to the pooled one.
+void drawFoldSelector(AppState& app) {
+    const Session& s = app.session;
+    const std::vector<int> folds = s.experiment->foldsIn(kTest);
+    const std::string pooled = pooledFolderOf(s.folder);
+    if (folds.empty() && pooled.empty()) return;
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(130);
+    const std::string current = pooled.empty() ? "all folds" : fs::path(s.folder).lexically_normal().filename().string() + " only";
+    if (ImGui::BeginCombo("##fold", current.c_str())) {
+        if (!pooled.empty()) {
+            if (ImGui::Selectable("all folds (pooled)")) app.openExperiment(pooled);
+        } else {
+            for (int k : folds)
+                if (ImGui::Selectable(("fold " + std::to_string(k) + " (its own experiment)").c_str())) app.openExperiment(foldFolder(s.folder, k));
+        }
+        ImGui::EndCombo();
+    }
+}
+
+}  // namespace
 
 void drawViewSelector(AppState& app) {
     const Session& s = app.session;
@@ -33,6 +62,7 @@ void drawViewSelector(AppState& app) {
         ImGui::TextDisabled("take %d", s.take);
     }
     if (split != s.split || take != s.take) app.showSplit(split, take);
+    drawFoldSelector(app);
 }
 
 void drawExperimentBox(AppState& app) {

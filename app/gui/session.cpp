@@ -7,6 +7,7 @@
 
 #include "compose.h"
 #include "headmotion/error.h"
+#include "headmotion/pooled.h"
 #include "headmotion/systems.h"
 
 namespace headmotion::gui {
@@ -93,6 +94,11 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, int
                                             }() + ")");
     s.take = take;
     s.metrics = e.config.metrics;
+    if (!e.foldsIn(split).empty()) {  // each piece of a take is one fold's stretch
+        long row = 0;
+        for (const ExperimentPiece& p : e.pieces)
+            if (p.split == split && p.take == take) s.foldStarts.push_back(row), row += long(p.frames);
+    }
     const MotionCsv truth = rowsOfTake(e.truth(split), take);
     s.speaking = truth.speaking;
     addTrack(s, trackOf("groundtruth", render::motionClip("groundtruth", e.paths.truth(split), truth)));
@@ -122,7 +128,21 @@ void computeMetrics(Session& session) {
         sys.sd = sd(x, mask, session.metrics.frameRate);
         if (k == 0) continue;
         try {
-            sys.score = scorePrediction(x, y, mask, session.metrics);
+            if (session.foldStarts.size() > 1) {  // no window across a fold boundary (pooled.h)
+                std::vector<Eigen::MatrixXd> xs, ys;
+                std::vector<FrameMask> ms;
+                for (std::size_t f = 0; f < session.foldStarts.size() && session.foldStarts[f] < frames; ++f) {
+                    const long a = session.foldStarts[f], b = f + 1 < session.foldStarts.size() ? std::min(frames, session.foldStarts[f + 1]) : frames;
+                    xs.push_back(x.middleCols(a, b - a));
+                    ys.push_back(y.middleCols(a, b - a));
+                    ms.emplace_back(mask.begin() + a, mask.begin() + b);
+                }
+                std::vector<Stretch> stretches;
+                for (std::size_t f = 0; f < xs.size(); ++f) stretches.push_back({&xs[f], &ys[f], &ms[f]});
+                sys.score = pooledScore(stretches, session.metrics);
+            } else {
+                sys.score = scorePrediction(x, y, mask, session.metrics);
+            }
             sys.scored = true;
             MetricOptions sliding = session.metrics;
             sliding.window = int(std::min<long>(session.metrics.window, frames));

@@ -10,7 +10,9 @@
 // The numbers beside each head (NMSE, local CCA and its 95 % interval) are Table 2's: the same
 // code (metrics.h scorePrediction) on the same frames with the experiment's metric options, so
 // for the shown split and take they equal table2.csv's row (the per-take row when the split
-// holds several takes, else the pooled one). The curve over time uses sliding windows of the
+// holds several takes, else the pooled one); in a cross-validation's pooled folder each fold's
+// stretch is scored on its own and the windows pooled (pooled.h), as table2.csv's `test` rows
+// are. The curve over time uses sliding windows of the
 // same length every kCurveHop frames, labelled as such.
 #pragma once
 #include <optional>
@@ -49,6 +51,8 @@ struct Session {
     SpeechAudio audio;                    // empty when there is none
     std::vector<float> jaw;               // jawOpen at 100 Hz from the audio's start
     double start = 0, end = 0;            // the span the timeline covers, seconds in the take
+    std::vector<long> foldStarts;         // kfold (kfold.h): the first row of each fold's stretch of
+                                          // the shown take; the numbers pool them as table2.csv does
     std::vector<std::string> warnings;    // e.g. audio shorter than the motion
     bool hasAudio() const { return audio.analysis.rate > 0; }
     float jawAt(double t) const;

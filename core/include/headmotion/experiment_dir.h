@@ -102,8 +102,10 @@ struct ExperimentFolder : ExperimentRecord {
     std::vector<Table2Row> table2() const;
 };
 ExperimentFolder openExperimentFolder(const std::string& dir);
-// kfold: fold k's own complete experiment folder, DIR/folds/fold<k> (kfold.h).
+// kfold: fold k's own complete experiment folder, DIR/folds/fold<k> (kfold.h); and back: DIR
+// for a folder DIR/folds/fold<k> whose DIR is an experiment folder, "" for any other.
 std::string foldFolder(const std::string& dir, int fold);
+std::string pooledFolderOf(const std::string& foldDir);
 
 // Puts a finished folder `tmp` in place as `out`: an existing `out` is moved aside and removed
 // only once `tmp` is renamed (put back if that fails). InputError naming `out` on failure.

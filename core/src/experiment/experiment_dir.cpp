@@ -115,6 +115,17 @@ std::vector<Eigen::Index> ExperimentRecord::rowsOfFold(int split, int fold) cons
 
 std::string foldFolder(const std::string& dir, int fold) { return dir + "/folds/fold" + std::to_string(fold); }
 
+std::string pooledFolderOf(const std::string& foldDir) {
+    const fs::path here = fs::path(foldDir).lexically_normal();
+    const fs::path dir = (here.has_filename() ? here : here.parent_path());
+    const std::string name = dir.filename().string();
+    if (name.rfind("fold", 0) != 0 || name.size() == 4 || name.find_first_not_of("0123456789", 4) != std::string::npos) return "";
+    if (dir.parent_path().filename() != "folds") return "";
+    const fs::path pooled = dir.parent_path().parent_path();
+    std::error_code ec;
+    return fs::exists(pooled / "config.json", ec) ? pooled.string() : "";
+}
+
 void publishFolder(const std::string& tmp, const std::string& target) {
     const fs::path out = fs::absolute(target).lexically_normal();
     std::error_code ec;
