@@ -16,4 +16,5 @@ set_tests_properties(
   Lag.FindsThePlantedLagOfTheSynthCorpus
   Kfold.SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables
   Kfold.RealTakeSixFolds
+  Kfold.TwoTakesCutInTimeOrAssignedWhole
   PROPERTIES LABELS slow)

@@ -283,6 +283,56 @@ TEST(Kfold, SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) {
     (void)r;
 }
 
+// Two takes: under kfold:3 (fewer takes than folds) each fold tests a stretch of both, and the
+// pooled split gets a row per take; under kfold:2 whole takes go to the folds round-robin.
+TEST(Kfold, TwoTakesCutInTimeOrAssignedWhole) {
+    static TempDir corpus;
+    SynthOptions so;
+    so.minTakeSeconds = so.maxTakeSeconds = 30;
+    const SynthReport rep = synthCorpus(1.0, 1, corpus.path() + "/corpus", so);
+    ASSERT_EQ(rep.takes.size(), 2u);
+    TempDir out;
+    ExperimentOptions o;
+    for (const auto& t : rep.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
+    o.config = smallConfig();
+    for (const int K : {3, 2}) {
+        o.split = parseSplit("kfold:" + std::to_string(K));
+        o.outDir = out.file("k" + std::to_string(K));
+        runExperiment(o);
+        const ExperimentFolder f = openExperimentFolder(o.outDir);
+        ASSERT_EQ(f.pieces.size(), K == 3 ? 6u : 2u);
+        // Each take is tiled by its test pieces, in time order, take by take.
+        for (int take = 0; take < 2; ++take) {
+            Eigen::Index at = 0;
+            std::vector<int> folds;
+            for (const ExperimentPiece& p : f.pieces)
+                if (p.take == take) {
+                    EXPECT_EQ(p.start, at);
+                    at += p.frames;
+                    folds.push_back(p.fold);
+                }
+            const ExperimentFolder f1 = openExperimentFolder(foldFolder(o.outDir, 1));
+            Eigen::Index n = 0;
+            for (const ExperimentPiece& p : f1.pieces)
+                if (p.take == take) n += p.frames;
+            EXPECT_EQ(at, n) << "take " << take << " under kfold:" << K;
+            if (K == 3) EXPECT_EQ(folds, (std::vector<int>{1, 2, 3}));
+            else EXPECT_EQ(folds, (std::vector<int>{take + 1})) << "round-robin: take i in fold i mod K + 1";
+        }
+        const std::vector<Table2Row> t2 = f.table2();
+        int perTake = 0, pooledWindows = 0, foldWindows = 0, takeWindows = 0;
+        for (const Table2Row& r : t2) {
+            if (r.system != "cccae") continue;
+            if (r.split == "test" && r.take >= 0) ++perTake, takeWindows += r.windows;
+            if (r.split == "test" && r.take < 0) pooledWindows = r.windows;
+            if (r.split.rfind("fold", 0) == 0) foldWindows += r.windows;
+        }
+        EXPECT_EQ(perTake, 2);
+        EXPECT_EQ(pooledWindows, foldWindows);
+        EXPECT_EQ(pooledWindows, takeWindows);
+    }
+}
+
 // Too many folds for the take: one line, exit 2, nothing written; a K that is not a number of
 // folds is a usage error (exit 1) like every malformed --split.
 TEST(Kfold, CliTooManyFoldsExitsTwoWithOneLineAndWritesNothing) {
