@@ -7,7 +7,8 @@
 //
 // Steps: load each take (audio → 4 kHz mono; motion → 100 Hz rotation vectors of the head;
 // durations aligned to the shorter), speaking mask (VAD on the audio, or the take's segments
-// file), split (whole takes, or each take cut in time), features (waveform, MFCC-39, FBank-27,
+// file), split (whole takes, or each take cut in time; kfold:K is K such runs and their pooled
+// test split, kfold.h), features (waveform, MFCC-39, FBank-27,
 // F0+E-6); pre-train the waveform autoencoder once, fine-tune it with alpha = 0 (AE) and with
 // alpha (CCCAE); extract W_AE and W_CCCAE; Table 1 (local CCA of each feature with the motion,
 // chance-corrected); train M_MFCC, M_AE, M_CCCAE on ±25 frames of their features; the
