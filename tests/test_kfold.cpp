@@ -220,6 +220,29 @@ void checkFolder(const std::string& dir, int K) {
         EXPECT_EQ(pooled->windows, sum) << sys;
         EXPECT_TRUE(std::isfinite(pooled->pValue)) << sys;
     }
+    // A fold's rows are its own experiment's test rows (one take: one stretch per fold): the W
+    // features, recomputed from the fold's saved AE and CCCAE, are the ones it scored.
+    for (int k = 1; k <= K; ++k) {
+        const ExperimentFolder fk = openExperimentFolder(foldFolder(dir, k));
+        for (const Table2Row& own : fk.table2())
+            if (own.split == "test" && own.take < 0) {
+                const Table2Row* mine = row2(t2, own.system, "fold" + std::to_string(k));
+                ASSERT_NE(mine, nullptr) << own.system;
+                EXPECT_NEAR(mine->localCca, own.localCca, 1e-9) << own.system << " fold " << k;
+                EXPECT_NEAR(mine->nmse, own.nmse, 1e-9) << own.system << " fold " << k;
+                EXPECT_EQ(mine->windows, own.windows) << own.system << " fold " << k;
+            }
+        const TextTable a = readTextCsv(fk.paths.table1()), b = readTextCsv(f.paths.table1());
+        int compared = 0;
+        for (const auto& ra : a.rows)
+            for (const auto& rb : b.rows)
+                if (ra[1] == "test" && rb[1] == "fold" + std::to_string(k) && ra[0] == rb[0]) {
+                    EXPECT_EQ(ra[2], rb[2]) << ra[0] << " fold " << k << ": local CCA";
+                    EXPECT_EQ(ra[3], rb[3]) << ra[0] << " fold " << k << ": chance-corrected";
+                    ++compared;
+                }
+        EXPECT_EQ(compared, 6) << "fold " << k;
+    }
     const TextTable t1 = readTextCsv(f.paths.table1());
     int pooled1 = 0, fold1 = 0;
     for (const auto& r : t1.rows)
