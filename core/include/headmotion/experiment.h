@@ -7,7 +7,8 @@
 //
 // Steps: load each take (audio → 4 kHz mono; motion → 100 Hz rotation vectors of the head;
 // durations aligned to the shorter), speaking mask (VAD on the audio, or the take's segments
-// file), split (whole takes, or each take cut in time), features (waveform, MFCC-39, FBank-27,
+// file), split (whole takes, or each take cut in time; kfold:K is K such runs and their pooled
+// test split, kfold.h), features (waveform, MFCC-39, FBank-27,
 // F0+E-6); pre-train the waveform autoencoder once, fine-tune it with alpha = 0 (AE) and with
 // alpha (CCCAE); extract W_AE and W_CCCAE; Table 1 (local CCA of each feature with the motion,
 // chance-corrected); train M_MFCC, M_AE, M_CCCAE on ±25 frames of their features; the
@@ -39,13 +40,16 @@ struct TakeSpec {
 TakeSpec parseTake(const std::string& text);
 
 struct SplitSpec {
-    enum class Kind { Takes, Time } kind = Kind::Time;
+    enum class Kind { Takes, Time, Kfold } kind = Kind::Time;
     std::vector<int> train, valid, test;          // take indices (Kind::Takes)
     double trainFraction = 0.7, validFraction = 0.15, testFraction = 0.15;  // Kind::Time
+    int folds = 0;                                // Kind::Kfold: K (kfold.h has the fold rule)
+    int fold = 0;                                 // Kind::Kfold: 0 = the whole cross-validation;
+                                                  // 1..K = one fold's ordinary run (kfold.cpp)
     std::string text;                             // as given
 };
-// "takes:0,1/2/3" or "time:0.7,0.15,0.15"; UsageError naming the problem. validate() checks
-// indices against the take count.
+// "takes:0,1/2/3", "time:0.7,0.15,0.15" or "kfold:K" (integer K >= 2); UsageError naming the
+// problem. validate() checks indices against the take count.
 SplitSpec parseSplit(const std::string& text);
 void validateSplit(const SplitSpec& split, int takes);
 
