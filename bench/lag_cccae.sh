@@ -46,26 +46,29 @@ one_corpus() {  # lag_ms
 import csv, re, sys
 d, lag = sys.argv[1], float(sys.argv[2])
 def tables(e):
-    t1 = {(r["feature"], r["split"]): r for r in csv.DictReader(open(f"{d}/{e}/table1.csv"))}
+    # Table 1 at the coupling lag when the experiment has those rows (a CCA context), else the paper's.
+    rows1 = list(csv.DictReader(open(f"{d}/{e}/table1.csv")))
+    lagged = [r for r in rows1 if r.get("lag_ms", "0") != "0"]
+    t1 = {(r["feature"], r["split"]): r for r in (lagged or rows1)}
     t2 = {(r["system"], r["split"]): r for r in csv.DictReader(open(f"{d}/{e}/table2.csv")) if r["take"] == ""}  # pooled rows
     ch = sorted(float(r["local_cca"]) for r in csv.DictReader(open(f"{d}/{e}/chance.csv")) if r["split"] == "test")
     k = 0.95 * (len(ch) - 1); lo = int(k)
     p95 = ch[lo] + (ch[min(lo + 1, len(ch) - 1)] - ch[lo]) * (k - lo)
-    return t1, t2, sum(ch) / len(ch), p95
+    return t1, t2, sum(ch) / len(ch), p95, (lagged[0]["lag_ms"] + " ms" if lagged else "0 ms")
 checks = []
 peaks = [float(m.group(1)) for m in re.finditer(r"energy rx: peak r = \S+ at\s+([-+]\d+) ms", open(f"{d}/lag.txt").read())]
 checks.append((f"headmotion lag: energy rx peak {peaks[0]:+.0f} ms within 30 ms of {lag:+.0f}", abs(peaks[0] - lag) <= 30))
 rows = {}
 for e in ("exp_0", "exp_auto"):
-    t1, t2, mean, p95 = tables(e)
+    t1, t2, mean, p95, at = tables(e)
     g = lambda s, c="local_cca": float(t2[(s, "test")][c])
     w = lambda f: float(t1[(f, "test")]["chance_corrected"])
     k = re.search(r'"cca_context": (\d+)', open(f"{d}/{e}/config.json").read()).group(1)
-    rows[e] = dict(cccae=g("cccae"), lo=g("cccae", "ci_low"), hi=g("cccae", "ci_high"), ae=g("ae"), mfcc=g("mfcc"),
+    rows[e] = dict(at=at, cccae=g("cccae"), lo=g("cccae", "ci_low"), hi=g("cccae", "ci_high"), ae=g("ae"), mfcc=g("mfcc"),
                    nmse=g("cccae", "nmse"), mean=mean, p95=p95, wc=w("w_cccae"), wa=w("w_ae"), wv=w("waveform"), k=k)
     r = rows[e]
     print(f"{e:8s} K={r['k']:>2s}: M_CCCAE {r['cccae']:.3f} [{r['lo']:.3f}, {r['hi']:.3f}] (NMSE {r['nmse']:.3f}), M_AE {r['ae']:.3f}, "
-          f"M_MFCC {r['mfcc']:.3f}, chance mean {r['mean']:.3f} p95 {r['p95']:.3f}; W corrected: CCCAE {r['wc']:.3f}, AE {r['wa']:.3f}, waveform {r['wv']:.3f}")
+          f"M_MFCC {r['mfcc']:.3f}, chance mean {r['mean']:.3f} p95 {r['p95']:.3f}; W corrected at {r['at']}: CCCAE {r['wc']:.3f}, AE {r['wa']:.3f}, waveform {r['wv']:.3f}")
 a, z = rows["exp_auto"], rows["exp_0"]
 if lag != 0:
     checks += [(f"auto: M_CCCAE {a['cccae']:.3f} > chance p95 {a['p95']:.3f}", a["cccae"] > a["p95"]),
