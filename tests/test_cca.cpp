@@ -11,17 +11,10 @@
 #include "test_support.h"
 
 using namespace headmotion;
+using headmotion::test::gaussian;
 using headmotion::test::TempDir;
 
 namespace {
-
-Eigen::MatrixXd gaussian(Eigen::Index r, Eigen::Index c, std::uint64_t seed) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> n;
-    Eigen::MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-    return m;
-}
 
 // Y = ρ·X + sqrt(1 − ρ²)·N, per dimension: canonical correlations ρ (sorted).
 void correlatedPair(Eigen::Index n, const std::vector<double>& rho, std::uint64_t seed, Eigen::MatrixXd& x,

@@ -18,16 +18,9 @@
 #include "test_support.h"
 
 using namespace headmotion;
+using headmotion::test::gaussian;
 
 namespace {
-
-Eigen::MatrixXd gaussian(Eigen::Index r, Eigen::Index c, std::uint64_t seed) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> n;
-    Eigen::MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-    return m;
-}
 
 nn::DenseLayer<double> randomTaps(int units, int k, std::uint64_t seed) {
     nn::DenseLayer<double> l;
@@ -178,7 +171,7 @@ TEST(CcaContext, TheFilterIsSavedWithTheEmbedderAndABadOneIsAnError) {
 
 TEST(CcaContext, ANegativeOrHugeContextIsAOneLineErrorWithNothingWritten) {
     test::TempDir dir;
-    for (const std::string& k : {"-1", "101"}) {
+    for (const std::string k : {"-1", "101"}) {
         const test::CommandResult r = test::runCli("experiment --take a.wav:a.bvh --cca-context " + k + " --out " + test::shellQuote(dir.file("out")));
         EXPECT_EQ(r.exitCode, 2) << r.err;
         EXPECT_NE(r.err.find("--cca-context must be auto or frames in [0, 100], got " + k), std::string::npos) << r.err;
@@ -212,20 +205,8 @@ TEST(CcaContext, AutoOnALaggedCorpusChoosesKAndTable1AddsTheLaggedRows) {
     ExperimentOptions o;
     for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
     o.split = parseSplit("takes:0/1/2");
-    ExperimentConfig c;
-    c.threads = 2;
-    c.cccae.encoderHidden = {64, 32};
-    c.cccae.bottleneck = 12;
-    c.cccae.train = {2, 512, 2, 1, 1e-3};
-    c.cccae.ccaContext = kCcaContextAuto;
-    c.regression.context = 10;
-    c.regression.hidden = {64, 64};
-    c.regression.train = {2, 256, 2, 1, 5e-4};
-    c.regression.pretrainFrames = 1024;
-    c.postfilter.hidden = {32, 16};
-    c.postfilter.train = {2, 256, 2, 1, 1e-3};
-    c.metrics.bootstrap = 100;
-    o.config = quickConfig(c);
+    o.config = test::tinyConfig();
+    o.config.cccae.ccaContext = kCcaContextAuto;
     o.outDir = dir.file("exp");
     const ExperimentResults r = runExperiment(o);
     EXPECT_EQ(r.config.cccae.ccaContext, 30) << r.ccaContext;

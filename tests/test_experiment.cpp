@@ -22,21 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A small, fast configuration (the defaults' shapes scaled down) for CI.
-ExperimentConfig smallConfig(int epochs) {
-    ExperimentConfig c;
-    c.threads = 2;
-    c.cccae.encoderHidden = {128, 64};
-    c.cccae.train = {epochs, 512, 4, 1, 1e-3};
-    c.regression.hidden = {128, 128};
-    c.regression.train = {epochs, 256, 4, 1, 5e-4};
-    c.regression.pretrainFrames = 2048;
-    c.postfilter.hidden = {64, 32};
-    c.postfilter.train = {epochs, 256, 4, 1, 1e-3};
-    c.metrics.bootstrap = 200;
-    return c;
-}
-
 struct Corpus {
     TempDir dir;
     SynthReport report;
@@ -92,7 +77,7 @@ TEST(Experiment, SameSeedSameTable2AndEveryOutput) {
     ExperimentOptions o;
     o.takes = c.takes;
     o.split = takesSplit(int(c.takes.size()));
-    o.config = quickConfig(smallConfig(2));
+    o.config = quickConfig(test::smallConfig(2));
     o.outDir = out.file("a");
     runExperiment(o);
     o.outDir = out.file("b");
@@ -140,7 +125,7 @@ TEST(Experiment, SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
     std::string train;
     for (int i = 0; i < n - 3; ++i) train += (i ? "," : "") + std::to_string(i);
     o.split = parseSplit("takes:" + train + "/" + std::to_string(n - 3) + "/" + std::to_string(n - 2) + "," + std::to_string(n - 1));
-    o.config = quickConfig(smallConfig(1));
+    o.config = quickConfig(test::smallConfig(1));
     o.outDir = out.file("e");
     runExperiment(o);
     const ExperimentFolder f = openExperimentFolder(out.file("e"));
@@ -192,7 +177,7 @@ TEST(Experiment, CancelledOrFailedRunLeavesEarlierResultsUntouched) {
     ExperimentOptions o;
     o.takes = c.takes;
     o.split = takesSplit(int(c.takes.size()));
-    o.config = quickConfig(smallConfig(1));
+    o.config = quickConfig(test::smallConfig(1));
     o.outDir = out.file("res");
     std::atomic<bool> cancel{true};
     o.cancel = &cancel;
@@ -224,7 +209,7 @@ TEST(Experiment, PlantedSignalSmall) {
     ExperimentOptions o;
     o.takes = c.takes;
     o.split = takesSplit(int(c.takes.size()));
-    o.config = smallConfig(12);
+    o.config = test::smallConfig(12);
     o.outDir = out.file("p");
     const ExperimentResults r = runExperiment(o);
     auto t2 = [&](const std::string& s) {
@@ -258,7 +243,7 @@ TEST(Experiment, RealTakeQuickWritesEverything) {
     ExperimentOptions o;
     o.takes = {{test::realTakeWav(), test::realTakeBvh(), ""}};
     o.split = parseSplit("time:0.7,0.15,0.15");
-    o.config = quickConfig(smallConfig(1));
+    o.config = quickConfig(test::smallConfig(1));
     o.outDir = out.file("real");
     const ExperimentResults r = runExperiment(o);
     EXPECT_EQ(r.table2.size(), 6u * 3u);
@@ -278,7 +263,7 @@ TEST(Experiment, CliPredictOnAnotherWav) {
     std::string takes;
     for (const auto& t : c.takes) takes += " --take " + test::shellQuote(t.audio + ":" + t.motion);
     // The file's small shapes, through --config as a user would pass them.
-    test::writeFile(out.file("small.json"), configJson(smallConfig(2)));
+    test::writeFile(out.file("small.json"), configJson(test::smallConfig(2)));
     auto r = test::runCli("experiment" + takes + " --split " + takesSplit(int(c.takes.size())).text +
                           " --config " + out.file("small.json") + " --quick --threads 2 --out " + out.file("e"));
     ASSERT_EQ(r.exitCode, 0) << r.err;

@@ -131,21 +131,6 @@ TEST(Kfold, TooManyFoldsIsAnInputErrorNamingTheLargestK) {
 
 namespace {
 
-// The small shapes of test_experiment.cpp: seconds per fold in Release.
-ExperimentConfig smallConfig() {
-    ExperimentConfig c;
-    c.threads = 2;
-    c.cccae.encoderHidden = {128, 64};
-    c.cccae.train = {1, 512, 4, 1, 1e-3};
-    c.regression.hidden = {128, 128};
-    c.regression.train = {1, 256, 4, 1, 5e-4};
-    c.regression.pretrainFrames = 2048;
-    c.postfilter.hidden = {64, 32};
-    c.postfilter.train = {1, 256, 4, 1, 1e-3};
-    c.metrics.bootstrap = 200;
-    return quickConfig(c);
-}
-
 // One synthetic take of 30 s, made once per test process (seed 1 speaks from 0.4 to 29 s, so
 // every fold's test and validation stretches hold speech).
 struct OneTake {
@@ -259,7 +244,7 @@ TEST(Kfold, SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) {
     ExperimentOptions o;
     o.takes = {t.take};
     o.split = parseSplit("kfold:3");
-    o.config = smallConfig();
+    o.config = quickConfig(test::smallConfig(1));
     o.outDir = out.file("a");
     std::vector<std::string> progress;
     o.progress = [&](const std::string& line) { progress.push_back(line); };
@@ -317,7 +302,7 @@ TEST(Kfold, TwoTakesCutInTimeOrAssignedWhole) {
     TempDir out;
     ExperimentOptions o;
     for (const auto& t : rep.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
-    o.config = smallConfig();
+    o.config = quickConfig(test::smallConfig(1));
     for (const int K : {3, 2}) {
         o.split = parseSplit("kfold:" + std::to_string(K));
         o.outDir = out.file("k" + std::to_string(K));
@@ -396,7 +381,7 @@ TEST(Kfold, RealTakeSixFolds) {
     ExperimentOptions o;
     o.takes = {{test::realTakeWav(), test::realTakeBvh(), ""}};
     o.split = parseSplit("kfold:6");
-    o.config = smallConfig();
+    o.config = quickConfig(test::smallConfig(1));
     o.outDir = out.file("real");
     runExperiment(o);
     checkFolder(out.file("real"), 6);

@@ -25,23 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The experiment's shapes scaled down, --quick's budget: a few seconds per alpha.
-ExperimentConfig tinyConfig() {
-    ExperimentConfig c;
-    c.threads = 2;
-    c.cccae.encoderHidden = {64, 32};
-    c.cccae.bottleneck = 12;
-    c.cccae.train = {2, 512, 2, 1, 1e-3};
-    c.regression.context = 10;
-    c.regression.hidden = {64, 64};
-    c.regression.train = {2, 256, 2, 1, 5e-4};
-    c.regression.pretrainFrames = 1024;
-    c.postfilter.hidden = {32, 16};
-    c.postfilter.train = {2, 256, 2, 1, 1e-3};
-    c.metrics.bootstrap = 100;
-    return quickConfig(c);
-}
-
 // One experiment per test process on a 70-second synthetic corpus of two takes, each cut in
 // time, so every split holds two takes (per-take rows); removed at exit. tinyOptions() makes
 // only the corpus and returns what makes the experiment.
@@ -60,7 +43,7 @@ Tiny& tinyCorpus() {
         const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, t.dir.file("corpus"), so);
         for (const auto& take : corpus.takes) t.options.takes.push_back({take.wav, take.bvh, take.segments});
         t.options.split = parseSplit("time:0.6,0.2,0.2");
-        t.options.config = tinyConfig();
+        t.options.config = test::tinyConfig();
         t.options.outDir = t.dir.file("experiment");
         return true;
     }();

@@ -46,7 +46,10 @@ bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double
     bool saved = false;
     {
         OffscreenFramebuffer target(width, height);
-        std::unique_ptr<HeadsView> heads = openHeads(app, HeadLook{.path = head, .lod = lod});
+        HeadLook look;
+        look.path = head;
+        look.lod = lod;
+        std::unique_ptr<HeadsView> heads = openHeads(app, look);
         HeadsTarget headsTarget;
         std::vector<LabelledViewport> drawn;
         // ImGui lays windows out over a couple of frames (sizes are known after the first).

@@ -134,3 +134,47 @@ void writeFakeExperiment(const std::string& dir, const FakeExperiment& spec) {
 }
 
 }  // namespace headmotion::test
+
+#include <random>
+
+namespace headmotion::test {
+
+Eigen::MatrixXd gaussian(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> n;
+    Eigen::MatrixXd m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+    return m;
+}
+
+ExperimentConfig smallConfig(int epochs) {
+    ExperimentConfig c;
+    c.threads = 2;
+    c.cccae.encoderHidden = {128, 64};
+    c.cccae.train = {epochs, 512, 4, 1, 1e-3};
+    c.regression.hidden = {128, 128};
+    c.regression.train = {epochs, 256, 4, 1, 5e-4};
+    c.regression.pretrainFrames = 2048;
+    c.postfilter.hidden = {64, 32};
+    c.postfilter.train = {epochs, 256, 4, 1, 1e-3};
+    c.metrics.bootstrap = 200;
+    return c;
+}
+
+ExperimentConfig tinyConfig() {
+    ExperimentConfig c;
+    c.threads = 2;
+    c.cccae.encoderHidden = {64, 32};
+    c.cccae.bottleneck = 12;
+    c.cccae.train = {2, 512, 2, 1, 1e-3};
+    c.regression.context = 10;
+    c.regression.hidden = {64, 64};
+    c.regression.train = {2, 256, 2, 1, 5e-4};
+    c.regression.pretrainFrames = 1024;
+    c.postfilter.hidden = {32, 16};
+    c.postfilter.train = {2, 256, 2, 1, 1e-3};
+    c.metrics.bootstrap = 100;
+    return quickConfig(c);
+}
+
+}  // namespace headmotion::test

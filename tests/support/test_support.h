@@ -83,3 +83,22 @@ struct FakeExperiment {
 void writeFakeExperiment(const std::string& dir, const FakeExperiment& spec);
 
 }  // namespace headmotion::test
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "headmotion/config.h"
+
+namespace headmotion::test {
+
+// A rows x cols matrix of independent standard normal values, from std::mt19937_64(seed).
+Eigen::MatrixXd gaussian(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed);
+
+// The experiment's shapes scaled down for tests. smallConfig: 128/64-unit nets trained for
+// `epochs` (seconds per experiment in Release; not passed through quickConfig). tinyConfig:
+// 64/32 units, a 12-unit bottleneck and --quick's budget (a few seconds per alpha).
+ExperimentConfig smallConfig(int epochs);
+ExperimentConfig tinyConfig();
+
+}  // namespace headmotion::test

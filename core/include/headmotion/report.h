@@ -12,6 +12,7 @@
 
 #include "headmotion/config.h"
 #include "headmotion/lag.h"
+#include "headmotion/metrics.h"
 
 namespace headmotion {
 
@@ -41,6 +42,9 @@ struct Table2Row {
     double pValue = 0;     // against the split's chance distribution
     int windows = 0;
 };
+
+// Table 2's row of a prediction's scores (pValue NaN: the caller adds it against its chance).
+Table2Row table2Row(const std::string& system, const std::string& split, int take, const PredictionScore& score);
 
 struct ChanceRow {
     std::string split;

@@ -160,9 +160,6 @@ AlphaBudget alphaBudget(const ExperimentConfig& config);
 
 // ---- the sweep ------------------------------------------------------------------------------------
 
-// Table 2's row of a prediction's scores (pValue NaN: the caller adds it against its chance).
-Table2Row scoreRow(const std::string& system, int split, int take, const PredictionScore& score);
-
 struct AlphaResult {
     double alpha = 0;
     bool saved = false;            // loaded from DIR/alpha/<alpha>/ (not trained by this object)

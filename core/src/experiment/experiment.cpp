@@ -30,6 +30,7 @@
 #include "headmotion/retrain.h"
 #include "headmotion/table.h"
 #include "headmotion/vad.h"
+#include "run_log.h"
 
 namespace headmotion {
 
@@ -175,7 +176,7 @@ private:
     const ExperimentOptions& opt_;
     ExperimentConfig cfg_;
     std::string tmp_;
-    std::ofstream log_;
+    RunLog log_;
     std::vector<Piece> pieces_;
     LagInput trainingLag_;  // the training frames of every take, for the lag analysis
     ExperimentResults res_;
@@ -184,13 +185,7 @@ private:
     std::string stageName_;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 
-    void log(const std::string& line) {
-        if (log_) {
-            log_ << line << "\n";
-            log_.flush();
-        }
-        if (opt_.log) opt_.log(line);
-    }
+    void log(const std::string& line) { log_.line(line, opt_.log); }
     void progress(const std::string& line) {
         if (opt_.progress) opt_.progress(line);
     }
@@ -342,7 +337,7 @@ private:
     }
     Table2Row table2Row(const std::string& system, int split, int take, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& truth,
                         const FrameMask& mask, const ChanceDistribution* dist) const {
-        Table2Row r = scoreRow(system, split, take, scorePrediction(pred, truth, mask, cfg_.metrics));
+        Table2Row r = headmotion::table2Row(system, splitName(split), take, scorePrediction(pred, truth, mask, cfg_.metrics));
         r.pValue = dist ? pValue(*dist, r.localCca) : std::numeric_limits<double>::quiet_NaN();
         return r;
     }

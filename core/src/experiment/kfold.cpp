@@ -21,6 +21,7 @@
 #include "headmotion/pooled.h"
 #include "headmotion/systems.h"
 #include "headmotion/table.h"
+#include "run_log.h"
 
 namespace headmotion {
 
@@ -137,19 +138,13 @@ private:
     const ExperimentOptions& opt_;
     const int K_;
     std::string tmp_;
-    std::ofstream log_;
+    RunLog log_;
     std::vector<TestPiece> pieces_;  // time order: take, then start
     std::vector<std::string> systems_;
     ExperimentResults res_;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 
-    void log(const std::string& line) {
-        if (log_) {
-            log_ << line << "\n";
-            log_.flush();
-        }
-        if (opt_.log) opt_.log(line);
-    }
+    void log(const std::string& line) { log_.line(line, opt_.log); }
     void progress(const std::string& line) {
         if (opt_.progress) opt_.progress(line);
     }
@@ -258,16 +253,7 @@ void KfoldRun::score() {
     for (const std::string& sys : systems_)
         for (const Group& g : groups) {
             const PredictionScore p = pooledScore(stretches(g.fold, g.take, sys, -1), m);
-            Table2Row r;
-            r.system = sys;
-            r.split = g.split;
-            r.take = g.take;
-            r.nmse = p.nmse;
-            r.localCca = p.localCca;
-            r.low = p.low;
-            r.high = p.high;
-            r.globalCca = p.globalCca;
-            r.windows = p.windows;
+            Table2Row r = table2Row(sys, g.split, g.take, p);
             r.pValue = pValue(chance.at({g.fold, g.take}), r.localCca);
             res_.table2.push_back(r);
             if (g.take < 0)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -13,6 +14,21 @@
 #include "headmotion/table.h"
 
 namespace headmotion {
+
+Table2Row table2Row(const std::string& system, const std::string& split, int take, const PredictionScore& score) {
+    Table2Row r;
+    r.system = system;
+    r.split = split;
+    r.take = take;
+    r.nmse = score.nmse;
+    r.localCca = score.localCca;
+    r.low = score.low;
+    r.high = score.high;
+    r.windows = score.windows;
+    r.globalCca = score.globalCca;
+    r.pValue = std::numeric_limits<double>::quiet_NaN();
+    return r;
+}
 
 namespace {
 

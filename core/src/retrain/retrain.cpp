@@ -211,21 +211,6 @@ std::string AlphaBudget::describe() const {
 
 // ---- results --------------------------------------------------------------------------------------
 
-Table2Row scoreRow(const std::string& system, int split, int take, const PredictionScore& score) {
-    Table2Row r;
-    r.system = system;
-    r.split = splitName(split);
-    r.take = take;
-    r.nmse = score.nmse;
-    r.localCca = score.localCca;
-    r.low = score.low;
-    r.high = score.high;
-    r.windows = score.windows;
-    r.globalCca = score.globalCca;
-    r.pValue = std::numeric_limits<double>::quiet_NaN();
-    return r;
-}
-
 const Table2Row* AlphaResult::score(const std::string& system, int split, int take) const {
     for (const auto& r : scores)
         if (r.system == system && r.split == splitName(split) && r.take == take) return &r;
@@ -580,7 +565,7 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
                 MotionCsv track = truth_[s];
                 track.rotvec = pred;
                 const MotionCsv p = take < 0 ? track : rowsOfTake(track, take), truth = take < 0 ? truth_[s] : rowsOfTake(truth_[s], take);
-                r->scores.push_back(scoreRow(system, s, take, scorePrediction(p.rotvec, truth.rotvec, truth.speaking, folder_.config.metrics)));
+                r->scores.push_back(table2Row(system, splitName(s), take, scorePrediction(p.rotvec, truth.rotvec, truth.speaking, folder_.config.metrics)));
             }
         }
     }
