@@ -49,7 +49,9 @@ TEST(Blinks, SeededScheduleAtANaturalRate) {
     for (std::size_t i = 0; i < a.blinks().size(); ++i) {
         EXPECT_GE(a.blinks()[i].seconds, 0.10);
         EXPECT_LE(a.blinks()[i].seconds, 0.15);
-        if (i) EXPECT_GE(a.blinks()[i].start - (a.blinks()[i - 1].start + a.blinks()[i - 1].seconds), 0.8 - 1e-9);
+        if (i) {
+            EXPECT_GE(a.blinks()[i].start - (a.blinks()[i - 1].start + a.blinks()[i - 1].seconds), 0.8 - 1e-9);
+        }
     }
     // A shorter take is a prefix of a longer one: a segment blinks as the whole take does.
     const BlinkSchedule shorter(BlinkOptions{}, 60.0);

@@ -111,4 +111,22 @@ std::string pooledFolderOf(const std::string& foldDir);
 // only once `tmp` is renamed (put back if that fails). InputError naming `out` on failure.
 void publishFolder(const std::string& tmp, const std::string& out);
 
+// A results folder built beside its target, `<out>.tmp-<pid>` (made fresh and empty, with any
+// missing parents), and put in place by publish(). Destroyed unpublished (a failed or cancelled
+// run) it removes itself and the parents it had to make, so a failed run leaves the disk as it
+// found it and any earlier `out` untouched.
+class StagedFolder {
+public:
+    explicit StagedFolder(const std::string& out);
+    ~StagedFolder();
+    StagedFolder(const StagedFolder&) = delete;
+    StagedFolder& operator=(const StagedFolder&) = delete;
+    const std::string& path() const { return tmp_; }
+    void publish();  // publishFolder(path(), out)
+
+private:
+    std::string out_, tmp_, createdParent_;
+    bool published_ = false;
+};
+
 }  // namespace headmotion

@@ -346,7 +346,6 @@ private:
             if (p.split == split) return true;
         return false;
     }
-    void finish();
 };
 
 void Runner::load() {
@@ -465,19 +464,9 @@ ExperimentResults Runner::run() {
     res_.split = opt_.split.text;
     res_.commandLine = opt_.commandLine;
 
-    // The temporary output folder beside the target.
     const fs::path out = fs::absolute(opt_.outDir).lexically_normal();
-    // The outermost parent this run creates, removed again if the run fails.
-    fs::path created;
-    for (fs::path p = out.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
-        created = p;
-        if (p == p.parent_path()) break;
-    }
-    if (out.has_parent_path()) ensureDirectory(out.parent_path().string());
-    tmp_ = out.string() + ".tmp-" + std::to_string(::getpid());
-    std::error_code ec;
-    fs::remove_all(tmp_, ec);
-    ensureDirectory(tmp_);
+    StagedFolder staged(opt_.outDir);
+    tmp_ = staged.path();
     try {
         log_.open(ExperimentPaths{tmp_}.log());
         log("headmotion experiment, " + std::to_string(cfg_.threads) + " threads, seed " + std::to_string(cfg_.seed) +
@@ -702,17 +691,13 @@ ExperimentResults Runner::run() {
         checkCancel();
         log("done in " + duration(res_.seconds) + "; results in " + out.string());
         log_.close();
-        finish();
+        staged.publish();
     } catch (...) {
         log_.close();
-        fs::remove_all(tmp_, ec);
-        if (!created.empty()) fs::remove_all(created, ec);
         throw;
     }
     return res_;
 }
-
-void Runner::finish() { publishFolder(tmp_, opt_.outDir); }
 
 }  // namespace
 

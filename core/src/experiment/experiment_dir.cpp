@@ -145,6 +145,31 @@ void publishFolder(const std::string& tmp, const std::string& target) {
     if (existed) fs::remove_all(old, ec);
 }
 
+StagedFolder::StagedFolder(const std::string& out) : out_(out) {
+    const fs::path target = fs::absolute(out).lexically_normal();
+    for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
+        createdParent_ = p.string();
+        if (p == p.parent_path()) break;
+    }
+    if (target.has_parent_path()) ensureDirectory(target.parent_path().string());
+    tmp_ = target.string() + ".tmp-" + std::to_string(::getpid());
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+    ensureDirectory(tmp_);
+}
+
+StagedFolder::~StagedFolder() {
+    if (published_) return;
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+    if (!createdParent_.empty()) fs::remove_all(createdParent_, ec);
+}
+
+void StagedFolder::publish() {
+    publishFolder(tmp_, out_);
+    published_ = true;
+}
+
 std::string recordJson(const ExperimentRecord& r) {
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(configJson(r.config));
     nlohmann::ordered_json data;

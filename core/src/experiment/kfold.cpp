@@ -343,16 +343,8 @@ ExperimentResults KfoldRun::run() {
     if (opt_.outDir.empty()) throw UsageError("experiment: --out is needed");
     if (K_ < 2) throw UsageError("--split " + opt_.split.text + ": the number of folds must be at least 2");
     const fs::path out = fs::absolute(opt_.outDir).lexically_normal();
-    fs::path created;  // the outermost parent this run creates, removed again if it fails
-    for (fs::path p = out.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
-        created = p;
-        if (p == p.parent_path()) break;
-    }
-    if (out.has_parent_path()) ensureDirectory(out.parent_path().string());
-    tmp_ = out.string() + ".tmp-" + std::to_string(::getpid());
-    std::error_code ec;
-    fs::remove_all(tmp_, ec);
-    ensureDirectory(tmp_);
+    StagedFolder staged(opt_.outDir);
+    tmp_ = staged.path();
     try {
         log_.open(ExperimentPaths{tmp_}.log());
         log("headmotion experiment, cross-validation " + opt_.split.text + ": " + std::to_string(K_) +
@@ -410,11 +402,9 @@ ExperimentResults KfoldRun::run() {
         if (opt_.cancel && opt_.cancel->load()) throw Cancelled("cancelled while writing the pooled results");
         log("done in " + fmt(res_.seconds, 0) + " s; results in " + out.string());
         log_.close();
-        publishFolder(tmp_, opt_.outDir);
+        staged.publish();
     } catch (...) {
         log_.close();
-        fs::remove_all(tmp_, ec);
-        if (!created.empty()) fs::remove_all(created, ec);
         throw;
     }
     return res_;
