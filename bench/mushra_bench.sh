@@ -8,14 +8,9 @@
 # with the load average before and after (the machine may be shared).
 #   bench/mushra_bench.sh [BUILD_DIR]        MUSHRA_ARGS adds options to `mushra`
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build}
-cli=$build/headmotion
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-shared=${HEADMOTION_SHARED:-$here/../shared}
-take=$shared/data/zeggs-067-speech2/067_Speech_2_x_1_0
+# shellcheck source=bench/common.sh
+source "$(dirname "$0")/common.sh"
+take=$real_take
 if [ -f "$take.wav" ]; then
   corpus="the real take (ZEGGS 067_Speech_2)"
   "$cli" experiment --take "$take.wav:$take.bvh" --split time:0.5,0.1,0.4 --quick --seed 1 --out "$work/exp" > "$work/exp.log" 2>&1 ||

@@ -14,25 +14,11 @@
 # the two sides run alternately (old, new, then new, old, ...) on the same input, each with
 # the load average beside it (the machine is shared), and the means and their quotient close.
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build}
-cli=$build/headmotion
+# shellcheck source=bench/common.sh
+source "$(dirname "$0")/common.sh"
 seconds=${BENCH_SECONDS:-20}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-shared=${HEADMOTION_SHARED:-$here/../shared}
-wav=$shared/data/zeggs-067-speech2/067_Speech_2_x_1_0.wav
-if [ ! -f "$wav" ]; then
-  wav=$work/tone.wav
-  sox -n -r 16000 -c 1 -b 16 "$wav" synth "$seconds" sine 180 tremolo 4 90 vol 0.5
-fi
-# Four different smooth motions at 100 Hz (rotation vectors in radians).
-for k in 1 2 3 4; do
-  awk -v k="$k" -v n="$(( seconds * 100 + 101 ))" 'BEGIN { print "time,rx,ry,rz";
-    for (i = 0; i < n; i++) { t = i / 100; printf "%.2f,%.5f,%.5f,%.5f\n", t, 0.12*sin(t*1.3*k), 0.3*sin(t*0.7+k), 0.08*sin(t*2.1/k) } }' > "$work/m$k.csv"
-done
-[ -f "$wav" ] || { echo "no audio"; exit 1; }
+wav=$(speech_wav "$seconds")
+four_motions "$seconds"
 # The load average is printed beside each run: the machine may be shared.
 old=${2:-}
 pairs=${BENCH_PAIRS:-2}

@@ -9,22 +9,10 @@
 #   bench/render_quality.sh [BUILD_DIR]
 #     QUALITY_SETTINGS   ';'-separated option sets (default: the auto LOD and the trades below)
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build}
-cli=$build/headmotion
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-shared=${HEADMOTION_SHARED:-$here/../shared}
-wav=$shared/data/zeggs-067-speech2/067_Speech_2_x_1_0.wav
-if [ ! -f "$wav" ]; then
-  wav=$work/tone.wav
-  sox -n -r 16000 -c 1 -b 16 "$wav" synth 20 sine 180 tremolo 4 90 vol 0.5
-fi
-for k in 1 2 3 4; do
-  awk -v k="$k" 'BEGIN { print "time,rx,ry,rz";
-    for (i = 0; i <= 2000; i++) { t = i / 100; printf "%.2f,%.5f,%.5f,%.5f\n", t, 0.12*sin(t*1.3*k), 0.3*sin(t*0.7+k), 0.08*sin(t*2.1/k) } }' > "$work/m$k.csv"
-done
+# shellcheck source=bench/common.sh
+source "$(dirname "$0")/common.sh"
+wav=$(speech_wav 20)
+four_motions 19
 render() {  # out start end options...
   local out=$1 t0=$2 t1=$3; shift 3
   "$cli" render --audio "$wav" --start "$t0" --end "$t1" --size 1280x720 --fps 25 --layout grid \
