@@ -253,6 +253,12 @@ TEST(RenderCli, AStretchOfATakeHasItsLengthAndTheTakesAudioFromItsStart) {
     };
     expectStretch(exp + " --split test --start 15 --end 17.5", dir.file("a.mp4"), 15, 17.5);
     expectStretch(exp + " --split train --start 3.2 --duration 2", dir.file("b.mp4"), 3.2, 5.2);
+    // A k-fold folder's pooled test split: the whole take, each stretch predicted by its own
+    // fold's models; a stretch across the folds' boundary (at 10 s) renders as one.
+    test::FakeExperiment pooled = spec;
+    pooled.pieces = {{kTest, 0, 0, 1000, 1}, {kTest, 0, 1000, 1000, 2}};
+    test::writeFakeExperiment(dir.file("pooled"), pooled);
+    expectStretch(fallbackArgs() + " --experiment " + shellQuote(dir.file("pooled")) + " --start 8.5 --end 11", dir.file("p.mp4"), 8.5, 11);
     // The test split's CSV (times 14-19 s of the take) with the whole take's audio: by default
     // the stretch that both cover; --start and --end in the CSV's time.
     const std::string csv = " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(dir.file("exp/groundtruth_test.csv"));
