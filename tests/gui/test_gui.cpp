@@ -93,17 +93,36 @@ std::size_t distinctColours(const Picture& p) {
     return colours.size();
 }
 
-// The distinct colours inside the heads' viewports only: the panel's text, plots and playhead
-// move with the real-time clock, so counted with them the heads' edges drown in their noise.
-std::size_t distinctHeadColours(const Picture& p, const std::vector<ViewportLine>& heads) {
-    std::set<uint32_t> colours;
-    for (const ViewportLine& h : heads)
-        for (int y = std::max(0, h.y); y < std::min(p.height, h.y + h.h); ++y)
-            for (int x = std::max(0, h.x); x < std::min(p.width, h.x + h.w); ++x) {
-                const uint8_t* c = p.at(x, y);
-                colours.insert(uint32_t(c[0]) << 16 | uint32_t(c[1]) << 8 | c[2]);
+// Of the heads' silhouette pixels (not background, a background pixel beside them; background:
+// within 3 levels of the viewport's bottom-right corner), the fraction that are blends: closer to
+// the background than 0.7 times the pixel two steps further in. Multisampling mixes a partly
+// covered pixel with the background, so the fraction rises; it does not depend on the pose the
+// heads have at the frame, which the real-time clock decides.
+double blendedSilhouetteFraction(const Picture& p, const std::vector<ViewportLine>& heads) {
+    long edges = 0, blended = 0;
+    for (const ViewportLine& h : heads) {
+        const uint8_t* bg = p.at(h.x + h.w - 3, h.y + h.h - 3);
+        auto fromBg = [&](int x, int y) {
+            const uint8_t* c = p.at(x, y);
+            int d = 0;
+            for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(int(c[k]) - int(bg[k])));
+            return d;
+        };
+        for (int y = std::max(2, h.y + 2); y < std::min(p.height - 2, h.y + h.h - 2); ++y)
+            for (int x = std::max(2, h.x + 2); x < std::min(p.width - 2, h.x + h.w - 2); ++x) {
+                const int d = fromBg(x, y);
+                if (d <= 3) continue;
+                for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+                    if (fromBg(x + dx, y + dy) > 3) continue;
+                    const int inner = fromBg(x - 2 * dx, y - 2 * dy);
+                    if (inner <= 3) break;
+                    ++edges;
+                    if (double(d) < 0.7 * double(inner)) ++blended;
+                    break;
+                }
             }
-    return colours.size();
+    }
+    return edges > 0 ? double(blended) / double(edges) : 0.0;
 }
 
 // The fraction of a head's viewport that differs from its background (the bottom-right corner).
@@ -176,16 +195,16 @@ TEST(Gui, ScreenshotOfAnExperimentShowsEveryHead) {
     expectEveryHeadDrawn(png, heads, 1280, 720);
 }
 
-// --msaa 4 smooths the heads' edges (more distinct colours along them), --msaa 0 does not;
+// --msaa 4 smooths the heads' edges (more silhouette pixels blended with the background), --msaa 0 does not;
 // auto drops 4x while playing when the frames fall under --min-fps (an unreachable 1e6 here)
 // and keeps it when they do not (0.01).
 TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhenPlaybackFallsBehind) {
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
     TempDir dir;
     writeExperiment(dir);
-    std::map<std::string, double> colours;
+    std::map<std::string, double> blends;
     for (const std::string m : {"0", "4", "auto --min-fps 1e6", "auto --min-fps 0.01"}) {
-        const std::string png = dir.file("msaa-" + std::to_string(colours.size()) + ".png");
+        const std::string png = dir.file("msaa-" + std::to_string(blends.size()) + ".png");
         const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
                                        " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
         ASSERT_EQ(r.exitCode, 0) << m << r.out << r.err;
@@ -193,11 +212,11 @@ TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhenPlaybackFallsBehin
         const std::vector<ViewportLine> heads = viewports(r.out);
         ASSERT_EQ(heads.size(), 3u) << m << r.out;
         for (const auto& h : heads) ASSERT_GT(drawnFraction(pic, h), 0.05) << m << ": " << h.name << " not drawn";
-        colours[m] = double(distinctHeadColours(pic, heads));
+        blends[m] = blendedSilhouetteFraction(pic, heads);
     }
-    const double none = colours["0"], four = colours["4"];
-    const double behind = colours["auto --min-fps 1e6"], keepingUp = colours["auto --min-fps 0.01"];
-    EXPECT_GT(four, none + 200) << "no smoother edges with --msaa 4";
+    const double none = blends["0"], four = blends["4"];
+    const double behind = blends["auto --min-fps 1e6"], keepingUp = blends["auto --min-fps 0.01"];
+    EXPECT_GT(four, none + 0.1) << "no smoother edges with --msaa 4: " << none << " / " << four;
     EXPECT_LT(std::fabs(behind - none), std::fabs(behind - four)) << none << " / " << behind << " / " << four;
     EXPECT_LT(std::fabs(keepingUp - four), std::fabs(keepingUp - none)) << none << " / " << keepingUp << " / " << four;
 }
