@@ -11,7 +11,6 @@
 #include <map>
 #include <sstream>
 #include <tuple>
-#include <unistd.h>
 
 #include "headmotion/audio.h"
 #include "headmotion/cca.h"
