@@ -54,10 +54,22 @@ add_library(headmotion_core STATIC ${HEADMOTION_CORE_SOURCES})
 target_include_directories(headmotion_core PUBLIC ${CMAKE_SOURCE_DIR}/core/include)
 target_link_libraries(headmotion_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads
                       PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
-target_compile_definitions(headmotion_core PUBLIC
-  HEADMOTION_SHARED_DEFAULT="${HEADMOTION_SHARED_DEFAULT}"
-  HEADMOTION_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  HEADMOTION_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(headmotion_core PUBLIC HEADMOTION_VERSION="${PROJECT_VERSION}")
+# The build's own paths (source, ../shared, the executables the tests run) live in one generated
+# header, included only by the few files that need them, so the rest of the build does not depend
+# on where the tree was checked out.
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/generated/build_paths.h CONTENT "#pragma once
+#define HEADMOTION_SOURCE_DIR \"${CMAKE_SOURCE_DIR}\"
+#define HEADMOTION_SHARED_DEFAULT \"${HEADMOTION_SHARED_DEFAULT}\"
+#define HEADMOTION_TEST_DATA \"${CMAKE_SOURCE_DIR}/tests/data\"
+#define HEADMOTION_GOLDEN_DIR \"${CMAKE_SOURCE_DIR}/tests/render/golden\"
+#define HEADMOTION_FALLBACK_HEAD \"${CMAKE_SOURCE_DIR}/assets/fallback_head.glb\"
+#define HEADMOTION_SHADER_DIR \"${CMAKE_SOURCE_DIR}/shaders\"
+#define HEADMOTION_CLI \"$<TARGET_FILE:headmotion>\"
+#define HEADMOTION_GUI \"$<$<TARGET_EXISTS:headmotion-gui>:$<TARGET_FILE:headmotion-gui>>\"
+#define HEADMOTION_MAKE_FALLBACK_HEAD \"$<$<TARGET_EXISTS:make_fallback_head>:$<TARGET_FILE:make_fallback_head>>\"
+")
+target_include_directories(headmotion_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 # ---- the command line -----------------------------------------------------------------------
 file(GLOB HEADMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*.cpp)
@@ -70,7 +82,6 @@ if(HEADMOTION_TESTS)
     ${CMAKE_SOURCE_DIR}/tests/support/test_avatar.cpp)
   target_include_directories(headmotion_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
   target_link_libraries(headmotion_test_support PUBLIC headmotion_core)
-  target_compile_definitions(headmotion_test_support PRIVATE HEADMOTION_CLI="$<TARGET_FILE:headmotion>")
 endif()
 
 # ---- rendering (OpenGL through OSMesa for the CLI, GLFW for the GUI): app/render owns it ------
@@ -88,9 +99,6 @@ if(HEADMOTION_TESTS)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE headmotion_test_support headmotion_core GTest::gtest_main)
-    target_compile_definitions(${name} PRIVATE
-      HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
-      HEADMOTION_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
     add_dependencies(${name} headmotion)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endforeach()

@@ -1,6 +1,7 @@
 // CCA: against an independent numpy computation, on pairs with a known correlation, and the
 // deep-CCA objective's analytic gradient against finite differences.
 #include <gtest/gtest.h>
+#include "build_paths.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,6 @@
 // Config, the three models, their files.
 #include <gtest/gtest.h>
+#include "build_paths.h"
 
 #include <cmath>
 #include <fstream>

@@ -3,6 +3,7 @@
 // configs against what its page code reads, the rendered stimuli (ffprobe), and the test page in
 // headless chromium (tests/mushra/page_test.mjs).
 #include <gtest/gtest.h>
+#include "build_paths.h"
 #include <nlohmann/json.hpp>
 
 #include <cmath>

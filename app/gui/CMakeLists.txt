@@ -33,10 +33,6 @@ target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_UI=1)
 if(HEADMOTION_TESTS)
   add_executable(test_gui ${CMAKE_SOURCE_DIR}/tests/gui/test_gui.cpp)
   target_link_libraries(test_gui PRIVATE headmotion_test_support headmotion_render headmotion_video headmotion_core GTest::gtest_main)
-  target_compile_definitions(test_gui PRIVATE
-    HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
-    HEADMOTION_GUI="$<TARGET_FILE:headmotion-gui>"
-    HEADMOTION_FALLBACK_HEAD="${CMAKE_SOURCE_DIR}/assets/fallback_head.glb")
   add_dependencies(test_gui headmotion-gui)
   set_target_properties(test_gui PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_gui DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -44,7 +40,6 @@ if(HEADMOTION_TESTS)
   # The UI state without a window (drops, runs, Cancel); libGL only resolves the UI's GL calls.
   add_executable(test_app_state ${CMAKE_SOURCE_DIR}/tests/gui/test_app_state.cpp)
   target_link_libraries(test_app_state PRIVATE headmotion_test_support headmotion_ui OpenGL::GL GTest::gtest_main)
-  target_compile_definitions(test_app_state PRIVATE HEADMOTION_CLI="$<TARGET_FILE:headmotion>")
   add_dependencies(test_app_state headmotion)
   set_target_properties(test_app_state PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_app_state DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

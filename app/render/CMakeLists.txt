@@ -20,7 +20,6 @@ add_library(headmotion_render STATIC
   ${HM_RENDER_DIR}/blinks.cpp)
 target_include_directories(headmotion_render PUBLIC ${HM_RENDER_DIR} ${GLM_INCLUDE_DIR})
 target_link_libraries(headmotion_render PUBLIC headmotion_core PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer PkgConfig::STB)
-target_compile_definitions(headmotion_render PRIVATE HEADMOTION_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")
 # stb_easy_font is a header of static functions, not all of them used.
 set_source_files_properties(${HM_RENDER_DIR}/compose.cpp PROPERTIES COMPILE_OPTIONS "-Wno-unused-function")
 
@@ -52,11 +51,6 @@ if(HEADMOTION_TESTS)
   foreach(name test_render test_render_cli test_clip_renderer test_framing test_eyes)
     add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp)
     target_link_libraries(${name} PRIVATE headmotion_test_support headmotion_clip headmotion_headless GTest::gtest_main)
-    target_compile_definitions(${name} PRIVATE
-      HEADMOTION_CLI="$<TARGET_FILE:headmotion>"
-      HEADMOTION_MAKE_FALLBACK_HEAD="$<TARGET_FILE:make_fallback_head>"
-      HEADMOTION_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/tests/render/golden"
-      HEADMOTION_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
     add_dependencies(${name} headmotion make_fallback_head)
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

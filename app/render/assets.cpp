@@ -1,4 +1,5 @@
 #include "assets.h"
+#include "build_paths.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,6 +3,7 @@
 // frame share one joint upload (orphaned each frame, so llvmpipe never waits on a buffer still
 // in use by the previous frame's draws).
 #include "renderer.h"
+#include "build_paths.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -14,10 +15,6 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gl.h"
-
-#ifndef HEADMOTION_SHADER_DIR
-#define HEADMOTION_SHADER_DIR "shaders"
-#endif
 
 namespace headmotion::render {
 namespace {

@@ -4,6 +4,7 @@
 // Bad input (a NaN in a motion CSV, a truncated .glb, a missing take) shows a message in the
 // window (its red text is in the screenshot) and the GUI goes on; a bad command line exits 2.
 #include <gtest/gtest.h>
+#include "build_paths.h"
 
 #include <cmath>
 #include <cstdio>

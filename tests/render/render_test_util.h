@@ -1,6 +1,7 @@
 // Small helpers shared by the render tests: image statistics and hand-made glTF files.
 #pragma once
 #include <cmath>
+#include "build_paths.h"
 #include <cstdint>
 #include <cstring>
 #include <string>

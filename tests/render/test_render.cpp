@@ -2,6 +2,7 @@
 // tip), LOD, and golden images rendered headless (OSMesa) against tests/render/golden/.
 // HEADMOTION_UPDATE_GOLDEN=1 rewrites the golden PNGs (tests/render/update_golden.sh).
 #include <gtest/gtest.h>
+#include "build_paths.h"
 
 #include <cstdlib>
 #include <cstring>

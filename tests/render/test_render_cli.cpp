@@ -2,6 +2,7 @@
 // click and a marked frame, PNG sequences, labels, the fallback head without ../shared, and
 // the bad-input errors (exit 2, one line naming the file).
 #include <gtest/gtest.h>
+#include "build_paths.h"
 
 #include <cmath>
 #include <cstdio>

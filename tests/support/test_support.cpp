@@ -1,4 +1,5 @@
 #include "test_support.h"
+#include "build_paths.h"
 
 #include <array>
 #include <cstdio>

@@ -1,4 +1,5 @@
 #include "headmotion/table.h"
+#include "build_paths.h"
 
 #include <cerrno>
 #include <cmath>
