@@ -462,7 +462,7 @@ TEST(ModelFile, TruncatedForeignAndCorruptFilesGiveOneLineErrors) {
     test::writeFile(path, bytes + "xx");
     EXPECT_NE(loadError(path).find("2 unexpected bytes after the checksum"), std::string::npos);
 
-    EXPECT_NE(loadError(tmp.file("missing.hmm")).find("cannot open"), std::string::npos);
+    EXPECT_NE(loadError(tmp.file("missing.hmm")).find("missing.hmm: no such file"), std::string::npos);
 }
 
 TEST(ModelFile, HostileSizesWithAValidChecksumAreRejectedBeforeAllocating) {

@@ -166,7 +166,7 @@ TEST(Vad, SegmentsErrorsNameFileAndLine) {
     writeFile(p, "0.5,inf\n");
     EXPECT_EQ(segmentsError(p), p + ":line 1, field 2: end 'inf' is not a number");
     const std::string missing = dir.file("none.csv");
-    EXPECT_EQ(segmentsError(missing), missing + ": cannot open segments file");
+    EXPECT_EQ(segmentsError(missing), missing + ": no such file");
     // A hostile end time does not allocate or loop past the frame count.
     writeFile(p, "0,1e300\n");
     EXPECT_EQ(readSegments(p, 5), std::vector<uint8_t>(5, 1));

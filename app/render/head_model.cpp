@@ -6,9 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -17,6 +15,7 @@
 #include <tiny_gltf.h>
 
 #include "headmotion/error.h"
+#include "headmotion/table.h"
 
 namespace headmotion::render {
 namespace {
@@ -40,17 +39,6 @@ std::string oneLine(std::string s) {
         else if (c != '\r') out += c;
     }
     return out;
-}
-
-std::string readWhole(const std::string& path) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) failInput(path, "", "no such file");
-    if (fs::is_directory(path, ec)) failInput(path, "", "is a folder, not a glTF file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
 }
 
 uint32_t readU32(const std::string& bytes, std::size_t at) {
@@ -434,7 +422,7 @@ std::string jawDescription(const HeadModel& model) {
 }
 
 HeadModel loadHeadModel(const std::string& path, const LoadOptions& options) {
-    const std::string bytes = readWhole(path);
+    const std::string bytes = readTextFile(path, std::size_t(1) << 30, "glTF");
     if (bytes.empty()) failInput(path, "", "empty file");
     bool binary = false;
     const std::string json = jsonOf(path, bytes, binary);

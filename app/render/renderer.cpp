@@ -8,13 +8,13 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gl.h"
+#include "headmotion/error.h"
+#include "headmotion/table.h"
 
 namespace headmotion::render {
 namespace {
@@ -22,11 +22,11 @@ namespace {
 constexpr int kMaxActiveMorphs = 8;
 
 std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot read the shader (set HEADMOTION_SHADERS to the shaders/ folder)");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    try {
+        return readTextFile(path, std::size_t(1) << 20, "shader");
+    } catch (const InputError& e) {
+        throw std::runtime_error(std::string(e.what()) + " (set HEADMOTION_SHADERS to the shaders/ folder)");
+    }
 }
 
 GLuint compile(GLenum type, const std::string& source, const std::string& name) {

@@ -5,13 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
 
 #include "headmotion/error.h"
 #include "headmotion/features.h"
+#include "headmotion/table.h"
 
 namespace headmotion {
 
@@ -273,11 +273,7 @@ ExperimentConfig parseConfig(const std::string& text, const std::string& name, c
 }
 
 ExperimentConfig loadConfig(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open the config file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parseConfig(ss.str(), path);
+    return parseConfig(readTextFile(path, std::size_t(1) << 30, "config"), path);
 }
 
 std::string configJson(const ExperimentConfig& config) {

@@ -4,12 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "headmotion/error.h"
 #include "headmotion/features.h"
+#include "headmotion/table.h"
 #include "internal.h"
 
 namespace headmotion {
@@ -84,8 +85,7 @@ bool parseNumber(const std::string& s, double& v) {
 
 std::vector<uint8_t> readSegments(const std::string& path, int frames) {
     if (frames < 0) throw std::invalid_argument("readSegments: negative frame count");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open segments file");
+    std::istringstream in(readTextFile(path, std::size_t(1) << 30, "segments"));
     std::vector<uint8_t> mask(static_cast<std::size_t>(frames), 0);
     std::string line;
     long lineNo = 0;

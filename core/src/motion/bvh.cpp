@@ -9,8 +9,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 
 namespace headmotion {
@@ -344,12 +342,7 @@ Bvh parseBvh(const std::string& text, const std::string& name) {
 }
 
 Bvh readBvh(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", "cannot open BVH file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) failInput(path, "", "read error");
-    return parseBvh(ss.str(), path);
+    return parseBvh(readTextFile(path, std::size_t(1) << 30, "BVH"), path);
 }
 
 std::string formatBvh(const Bvh& bvh) {

@@ -2,10 +2,8 @@
 #include "headmotion/model_file.h"
 
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -391,12 +389,7 @@ void saveModelFile(const std::string& path, const ModelFile& model) {
 }
 
 ModelFile loadModelFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) failInput(path, "", std::string("cannot open the model file: ") + std::strerror(errno));
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    if (in.bad()) failInput(path, "", "read error");
-    return parseModelFile(buffer.str(), path);
+    return parseModelFile(readTextFile(path, std::size_t(1) << 30, "model"), path);
 }
 
 void exportNpz(const std::string& path, const ModelFile& model) {

@@ -370,10 +370,9 @@ void AlphaSweep::loadSaved() {
         r->alpha = alpha;
         r->saved = true;
         const std::string infoPath = dir + "/alpha.json";
-        std::ifstream info(infoPath, std::ios::binary);
-        if (!info) failInput(infoPath, "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
+        if (!fs::is_regular_file(infoPath, ec)) failInput(infoPath, "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
         try {
-            const nlohmann::json j = nlohmann::json::parse(info);
+            const nlohmann::json j = nlohmann::json::parse(readTextFile(infoPath, std::size_t(1) << 20, "alpha.json"));
             if (!j.is_object() || !j.contains("alpha") || !j["alpha"].is_number()) failInput(infoPath, "key alpha", "missing");
             if (alphaKey(j["alpha"].get<double>()) != alphaKey(alpha)) failInput(infoPath, "key alpha", "does not match the folder's name");
             r->alpha = j["alpha"].get<double>();
