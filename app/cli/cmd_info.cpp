@@ -41,9 +41,9 @@ static int runInfo(const Args& args) {
             std::string list;
             for (const auto& n : names) list += (list.empty() ? "" : " ") + n;
             std::printf("  joints: %s\n", list.c_str());
-            m = headMotion(bvh, joint, relativeTo, kMotionRate);
+            m = headMotion(bvh, joint, relativeTo, kFrameRate);
         } else {
-            m = loadMotion(path, joint, relativeTo, kMotionRate);
+            m = loadMotion(path, joint, relativeTo, kFrameRate);
         }
         motionSeconds = m.duration();
         std::printf("  head motion: %s, %lld frames at %.0f Hz (%.3f s), %lld valid\n", m.source.c_str(),

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "headmotion/error.h"
 #include "headmotion/features.h"
+#include "headmotion/frame_rate.h"
 #include "headmotion/lag.h"
 #include "headmotion/motion.h"
 #include "headmotion/vad.h"
@@ -31,7 +32,7 @@ int runLag(const Args& args) {
         args.has("segments") ? readSegments(args.get("segments"), frames) : voiceActivity(speech.analysis);
     const LagInput input = lagInput(speech.analysis, head.rotvec, head.valid, speaking, features);
     // A lag beyond a quarter of the take pairs too few frames at its ends to mean anything.
-    if (input.motion.cols() < 4 * long(std::lround(maxLag * 100)))
+    if (input.motion.cols() < 4 * long(std::lround(maxLag * kFrameRate)))
         failInput(mocap, "", "only " + std::to_string(input.motion.cols()) + " frames pair with the audio: --max-lag " + args.get("max-lag", "1") +
                                  " s is longer than a quarter of that");
     LagOptions options;

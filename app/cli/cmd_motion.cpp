@@ -15,11 +15,11 @@ static int runMotion(const Args& args) {
     const bool csv = mocap.size() > 4 && mocap.compare(mocap.size() - 4, 4, ".csv") == 0;
     if (csv && !isRotationTable(readCsv(mocap))) {
         // Marker data: say which gaps were filled and which frames are masked.
-        const MarkerMotion mm = readMarkerMotion(mocap, kMotionRate);
+        const MarkerMotion mm = readMarkerMotion(mocap, kFrameRate);
         for (const MarkerGap& g : mm.gaps) std::fprintf(stderr, "%s: %s\n", mocap.c_str(), describe(g).c_str());
         m = mm.track;
     } else {
-        m = loadMotion(mocap, args.get("joint", "Head"), args.get("relative-to", ""), kMotionRate);
+        m = loadMotion(mocap, args.get("joint", "Head"), args.get("relative-to", ""), kFrameRate);
     }
     writeMotionTable(out, m);
     std::fprintf(stderr, "%s: %lld frames at %.0f Hz (%.2f s, %lld valid) -> %s\n", m.source.c_str(),

@@ -7,6 +7,7 @@
 
 #include "compose.h"
 #include "headmotion/error.h"
+#include "headmotion/frame_rate.h"
 #include "headmotion/pooled.h"
 #include "headmotion/systems.h"
 
@@ -14,8 +15,6 @@ namespace headmotion::gui {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kJawRate = 100.0;
 
 Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) {
     Eigen::MatrixXd m(3, frames);
@@ -44,7 +43,7 @@ void addTrack(Session& s, SystemTrack track) {
 
 float Session::jawAt(double t) const {
     if (jaw.empty()) return 0.0f;
-    const long i = std::clamp(long(std::lround(t * kJawRate)), 0L, long(jaw.size()) - 1);
+    const long i = std::clamp(long(std::lround(t * kFrameRate)), 0L, long(jaw.size()) - 1);
     return jaw[std::size_t(i)];
 }
 
@@ -63,8 +62,8 @@ void addMotion(Session& session, const std::string& name, const std::string& pat
 
 void setAudio(Session& session, const std::string& path) {
     session.audio = loadSpeech(path);
-    const long frames = std::max(1L, long(std::ceil(session.audio.analysis.duration() * kJawRate)));
-    session.jaw = render::jawFromAudio(session.audio.analysis, kJawRate, frames);
+    const long frames = std::max(1L, long(std::ceil(session.audio.analysis.duration() * kFrameRate)));
+    session.jaw = render::jawFromAudio(session.audio.analysis, kFrameRate, frames);
     if (session.systems.empty()) {
         session.start = 0;
         session.end = session.audio.original.duration();

@@ -9,6 +9,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "headmotion/error.h"
+#include "headmotion/frame_rate.h"
 #include "headmotion/motion_csv.h"
 #include "headmotion/table.h"
 
@@ -42,7 +43,7 @@ std::string defaultHeadPath(const std::string& option) {
 
 double MotionClip::end() const {
     if (times.empty()) return 0.0;
-    const double step = times.size() > 1 ? (times.back() - times.front()) / double(times.size() - 1) : 0.01;
+    const double step = times.size() > 1 ? (times.back() - times.front()) / double(times.size() - 1) : kFrameSeconds;
     return times.back() + step;
 }
 

@@ -74,7 +74,7 @@ std::vector<Eigen::Quaterniond> relativeOrientations(const Bvh& bvh, int joint, 
 // slerp from the BVH rate to `rate`, as rotation vectors relative to the take's mean
 // orientation. All frames valid. source = "<file>:<joint>".
 MotionTrack headMotion(const Bvh& bvh, const std::string& joint = "Head", const std::string& relativeTo = "",
-                       double rate = kMotionRate);
+                       double rate = kFrameRate);
 
 // A minimal skeleton Hips -> Spine -> Neck -> Head -> End Site (cm, Y up) whose Head joint
 // carries the track's rotations (ZYX channels, degrees) at the track's rate; the other joints

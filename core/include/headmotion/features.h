@@ -34,12 +34,12 @@
 #include <vector>
 
 #include "headmotion/audio.h"
+#include "headmotion/frame_rate.h"
 
 namespace headmotion {
 
 constexpr int kFrameLength = 100;  // samples at 4 kHz = 25 ms
-constexpr int kFrameShift = 40;    // samples at 4 kHz = 10 ms
-constexpr int kFrameRate = 100;    // frames per second
+constexpr int kFrameShift = kAnalysisRate / kFrameRate;  // samples at 4 kHz = 10 ms (40)
 
 // ceil(samples / 40): the number of frames SPTK's `frame -l 100 -p 40` gives.
 int frameCount(std::size_t samples);

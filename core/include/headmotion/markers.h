@@ -36,8 +36,8 @@ struct Table;
 // Gaps longer than this are masked instead of interpolated.
 constexpr double kMaxInterpolatedGapSeconds = 0.100;
 
-MotionTrack readRotationCsv(const std::string& path, double rate = kMotionRate);
-MotionTrack parseRotationCsv(const std::string& text, const std::string& name, double rate = kMotionRate);
+MotionTrack readRotationCsv(const std::string& path, double rate = kFrameRate);
+MotionTrack parseRotationCsv(const std::string& text, const std::string& name, double rate = kFrameRate);
 
 // A run of rows where one marker is missing.
 struct MarkerGap {
@@ -61,9 +61,9 @@ struct MarkerMotion {
     Eigen::Matrix3Xd reference;    // centred reference shape (3 x markers)
 };
 
-MarkerMotion readMarkerMotion(const std::string& path, double rate = kMotionRate);
-MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name, double rate = kMotionRate);
-MotionTrack readMarkerCsv(const std::string& path, double rate = kMotionRate);
+MarkerMotion readMarkerMotion(const std::string& path, double rate = kFrameRate);
+MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name, double rate = kFrameRate);
+MotionTrack readMarkerCsv(const std::string& path, double rate = kFrameRate);
 
 // The least-squares rotation R minimising sum |R * from_i - to_i|^2 over the columns of two
 // centred point sets (3 x n each), always a proper rotation (det +1).

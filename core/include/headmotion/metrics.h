@@ -50,6 +50,8 @@
 #include <utility>
 #include <vector>
 
+#include "headmotion/frame_rate.h"
+
 namespace headmotion {
 
 using FrameMask = std::vector<uint8_t>;
@@ -62,7 +64,9 @@ struct MetricOptions {
     int bootstrap = 1000;  // bootstrap resamples for the 95 % interval
     int shifts = 20;       // circular shifts in the chance distribution / correction
     uint64_t seed = 1;     // bootstrap and shift draws
-    double frameRate = 100;  // Hz, for velocity in rad/s and times in the description
+    // Hz, for velocity in rad/s and times in the description. An option, not kFrameRate itself,
+    // because these functions score any track (metrics know nothing of where it came from).
+    double frameRate = kFrameRate;
 };
 
 // One paragraph saying what every option means, for report tables and exports.
@@ -86,7 +90,7 @@ struct MotionSd {
     long frames = 0;             // masked frames
     long velocityPairs = 0;      // consecutive masked pairs
 };
-MotionSd sd(const Eigen::MatrixXd& track, const FrameMask& mask = {}, double frameRate = 100);
+MotionSd sd(const Eigen::MatrixXd& track, const FrameMask& mask = {}, double frameRate = kFrameRate);
 
 struct Interval {
     double low = 0, high = 0;

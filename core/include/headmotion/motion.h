@@ -17,17 +17,17 @@
 #include <string>
 #include <vector>
 
+#include "headmotion/frame_rate.h"
+
 namespace headmotion {
 
-// The rate the paper's pipeline runs at (frames per second).
-constexpr double kMotionRate = 100.0;
 // Audio and motion durations further apart than this are reported as a mismatch.
 constexpr double kDurationTolerance = 0.1;
 // Longest take accepted anywhere (48 hours): larger declared sizes are rejected before allocating.
 constexpr double kMaxTakeSeconds = 48.0 * 3600.0;
 
 struct MotionTrack {
-    double rate = kMotionRate;
+    double rate = kFrameRate;
     Eigen::Matrix3Xd rotvec;     // 3 x frames, radians
     std::vector<uint8_t> valid;  // one per frame; 0 marks a masked frame (e.g. a long marker gap)
     std::string source;          // file (and joint) it came from, for messages and exports
@@ -59,7 +59,7 @@ std::string describe(const Alignment& alignment);
 // given for a CSV. When `notes` is given it receives one line per thing the user should know
 // (marker gaps left uninterpolated, masked frames), for the CLI to print.
 MotionTrack loadMotion(const std::string& path, const std::string& joint = "Head",
-                       const std::string& relativeTo = "", double rate = kMotionRate,
+                       const std::string& relativeTo = "", double rate = kFrameRate,
                        std::vector<std::string>* notes = nullptr);
 
 // Writes time,rx,ry,rz,valid (CSV, or .npy by extension) through writeTable.

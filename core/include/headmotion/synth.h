@@ -87,7 +87,6 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
 SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir, const SynthOptions& options);
 
 // The rule's constants.
-constexpr double kSynthMotionRate = 100.0;
 constexpr double kSynthPitchGain = 0.01;        // rad per neper
 constexpr double kSynthSmoothingSeconds = 0.1;  // low-pass time constant
 constexpr double kSynthRollScale = 0.01;        // rad

@@ -229,7 +229,7 @@ private:
         FrameMask use(speaking.size(), 0), valid(speaking.size(), 0);
         for (Eigen::Index t = a; t < b && t < n; ++t) use[std::size_t(t)] = speaking[std::size_t(t)], valid[std::size_t(t)] = motion.valid[std::size_t(t)];
         const LagOptions defaults;
-        appendLagInput(trainingLag_, lagInput(analysis, motion.rotvec.leftCols(n), valid, use), int(std::lround(defaults.maxLagSeconds * kMotionRate)) + 1);
+        appendLagInput(trainingLag_, lagInput(analysis, motion.rotvec.leftCols(n), valid, use), int(std::lround(defaults.maxLagSeconds * kFrameRate)) + 1);
     }
     std::vector<SequenceView> views(int split, Eigen::MatrixXf Piece::*feature) const {
         std::vector<SequenceView> v;
@@ -287,7 +287,7 @@ private:
         for (const auto& p : pieces_)
             if (p.split == split)
                 for (Eigen::Index i = 0; i < p.frames(); ++i) {
-                    m.time.push_back(double(p.start + i) / kMotionRate);
+                    m.time.push_back(double(p.start + i) / kFrameRate);
                     m.take.push_back(p.take);
                 }
         writeMotionCsv(path, m);
@@ -353,7 +353,7 @@ void Runner::load() {
         checkCancel();
         const TakeSpec& spec = opt_.takes[k];
         Signal analysis = loadSpeech(spec.audio).analysis;
-        MotionTrack motion = loadMotion(spec.motion, cfg_.motion.joint, cfg_.motion.relativeTo, kMotionRate);
+        MotionTrack motion = loadMotion(spec.motion, cfg_.motion.joint, cfg_.motion.relativeTo, kFrameRate);
         const Alignment a = alignDurations(analysis.duration(), motion.duration());
         log("take " + std::to_string(k) + ": " + spec.audio + " + " + spec.motion + ": " + describe(a) +
             (a.mismatchReported ? "  (durations differ: the shorter is used)" : ""));
@@ -372,7 +372,7 @@ void Runner::load() {
         const Eigen::MatrixXf rot = motion.rotvec.leftCols(n).cast<float>();
         long sp = 0;
         for (uint8_t s : speaking) sp += s;
-        log("take " + std::to_string(k) + ": " + std::to_string(n) + " frames (" + fmt(double(n) / kMotionRate, 1) + " s), " +
+        log("take " + std::to_string(k) + ": " + std::to_string(n) + " frames (" + fmt(double(n) / kFrameRate, 1) + " s), " +
             fmt(100.0 * double(sp) / double(n), 1) + " % speaking (" + (spec.segments.empty() ? "VAD" : spec.segments) + ")");
         res_.takes.push_back(spec.audio + " : " + spec.motion);
 
@@ -437,10 +437,10 @@ void Runner::load() {
                 sum.frames += p.frames();
                 for (uint8_t m : p.speaking) sum.speakingFrames += m;
                 if (!what.str().empty()) what << "; ";
-                what << "take " << p.take << " " << fmt(double(p.start) / kMotionRate, 1) << "–"
-                     << fmt(double(p.start + p.frames()) / kMotionRate, 1) << " s";
+                what << "take " << p.take << " " << fmt(double(p.start) / kFrameRate, 1) << "–"
+                     << fmt(double(p.start + p.frames()) / kFrameRate, 1) << " s";
             }
-        sum.seconds = double(sum.frames) / kMotionRate;
+        sum.seconds = double(sum.frames) / kFrameRate;
         sum.what = what.str();
         res_.splits.push_back(sum);
         log(std::string(splitName(s)) + ": " + fmt(sum.seconds, 1) + " s, " + std::to_string(sum.speakingFrames) + " speaking frames (" +
@@ -551,7 +551,7 @@ ExperimentResults Runner::run() {
                 Table1Row& r = rows[std::size_t(j)];
                 r.feature = feats[std::size_t(f)].first;
                 r.split = splitName(s);
-                r.lagMs = int(std::lround(1000.0 * lag / kMotionRate));
+                r.lagMs = int(std::lround(1000.0 * lag / kFrameRate));
                 try {
                     Eigen::MatrixXd x = concat(s, feats[std::size_t(f)].second);
                     const Eigen::MatrixXd y = concat(s, &Piece::motion);

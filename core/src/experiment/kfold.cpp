@@ -321,7 +321,7 @@ void KfoldRun::writeFolder() {
             c.rotvec.middleCols(j, p.frames) = sys.empty() ? p.truth : p.pred.at(sys);
             c.speaking.insert(c.speaking.end(), p.speaking.begin(), p.speaking.end());
             for (Eigen::Index i = 0; i < p.frames; ++i) {
-                c.time.push_back(double(p.start + i) / kMotionRate);
+                c.time.push_back(double(p.start + i) / kFrameRate);
                 c.take.push_back(p.take);
             }
             j += p.frames;
@@ -387,10 +387,10 @@ ExperimentResults KfoldRun::run() {
             for (const TestPiece& p : pieces_) {
                 t.frames += p.frames;
                 for (uint8_t s : p.speaking) t.speakingFrames += s;
-                what << (what.str().empty() ? "" : "; ") << "fold " << p.fold << ": take " << p.take << " " << fmt(double(p.start) / kMotionRate, 1)
-                     << "–" << fmt(double(p.start + p.frames) / kMotionRate, 1) << " s";
+                what << (what.str().empty() ? "" : "; ") << "fold " << p.fold << ": take " << p.take << " " << fmt(double(p.start) / kFrameRate, 1)
+                     << "–" << fmt(double(p.start + p.frames) / kFrameRate, 1) << " s";
             }
-            t.seconds = double(t.frames) / kMotionRate;
+            t.seconds = double(t.frames) / kFrameRate;
             t.what = what.str();
             res_.splits.insert(res_.splits.begin(), t);
         }

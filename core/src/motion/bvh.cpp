@@ -463,7 +463,7 @@ MotionTrack headMotion(const Bvh& bvh, const std::string& joint, const std::stri
     if (!(rate > 0) || !std::isfinite(rate)) failInput(bvh.source, "", "motion rate must be positive");
     // A hostile rate (or a hand-built Bvh) must not allocate without bound.
     const double outFrames = bvh.duration() * rate;
-    if (outFrames > kMaxTakeSeconds * kMotionRate)
+    if (outFrames > kMaxTakeSeconds * kFrameRate)
         failInput(bvh.source, "", "take too long to resample to " + std::to_string(rate) + " Hz");
     if (outFrames > 1e5 && outFrames > 1000.0 * double(bvh.frames()))
         failInput(bvh.source, "", "Frame Time " + std::to_string(bvh.frameTime) + " s is too coarse to resample to " +

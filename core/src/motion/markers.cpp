@@ -79,7 +79,7 @@ MotionTrack resampleRows(const std::vector<double>& times, const std::vector<Eig
     const std::size_t rows = times.size();
     const double step = rows > 1 ? medianStep : 1.0 / rate;
     const double span = times.back() - times.front() + step;
-    if (span > kMaxTakeSeconds || span * rate > kMaxTakeSeconds * kMotionRate)
+    if (span > kMaxTakeSeconds || span * rate > kMaxTakeSeconds * kFrameRate)
         failInput(name, "", "time column spans " + number(span, 1) + " s, more than 48 hours at " + number(rate, 0) + " Hz");
     const Eigen::Index n = std::max<Eigen::Index>(1, Eigen::Index(std::floor(span * rate + 1e-6)));
     // Upsampling by more than 1000x is not a motion file but a time column gone wrong.

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "headmotion/error.h"
+#include "headmotion/frame_rate.h"
 #include "headmotion/mushra.h"
 #include "headmotion/systems.h"
 #include "headmotion/table.h"
@@ -44,15 +45,13 @@ struct Run {
     double start = 0, end = 0;  // end = last row + one frame
 };
 
-constexpr double kRowStep = 0.01;  // the experiment's 100 Hz
-
 std::vector<Run> runsOf(const Track& t) {
     std::vector<Run> runs;
     for (std::size_t i = 0; i < t.size(); ++i) {
-        if (runs.empty() || runs.back().take != t.take[i] || std::abs(t.time[i] - (runs.back().end)) > 0.5 * kRowStep) {
-            runs.push_back({t.take[i], t.time[i], t.time[i] + kRowStep});
+        if (runs.empty() || runs.back().take != t.take[i] || std::abs(t.time[i] - (runs.back().end)) > 0.5 * kFrameSeconds) {
+            runs.push_back({t.take[i], t.time[i], t.time[i] + kFrameSeconds});
         } else {
-            runs.back().end = t.time[i] + kRowStep;
+            runs.back().end = t.time[i] + kFrameSeconds;
         }
     }
     return runs;
@@ -67,7 +66,7 @@ double overlap(const Stretch& a, const Stretch& b) {
 std::pair<double, double> speakingSeconds(const Track& t, const Stretch& s) {
     double sp = 0, li = 0;
     for (std::size_t i = 0; i < t.size(); ++i)
-        if (t.take[i] == s.take && t.time[i] >= s.start - 1e-9 && t.time[i] < s.end - 1e-9) (t.speaking[i] ? sp : li) += kRowStep;
+        if (t.take[i] == s.take && t.time[i] >= s.start - 1e-9 && t.time[i] < s.end - 1e-9) (t.speaking[i] ? sp : li) += kFrameSeconds;
     return {sp, li};
 }
 
@@ -177,7 +176,7 @@ Track mergeTracks(const std::vector<Track>& tracks) {
     }
     std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.take != b.take ? a.take < b.take : a.time < b.time; });
     for (const Row& r : rows) {
-        if (!out.time.empty() && out.take.back() == r.take && r.time - out.time.back() < 0.5 * kRowStep) continue;
+        if (!out.time.empty() && out.take.back() == r.take && r.time - out.time.back() < 0.5 * kFrameSeconds) continue;
         out.take.push_back(r.take);
         out.time.push_back(r.time);
         out.rx.push_back(r.t->rx[r.i]);

@@ -3,6 +3,7 @@
 #include "headmotion/audio.h"
 #include "headmotion/bvh.h"
 #include "headmotion/error.h"
+#include "headmotion/frame_rate.h"
 #include "headmotion/motion.h"
 #include "headmotion/table.h"
 
@@ -202,12 +203,12 @@ struct TempFolder {
 
 Eigen::Index synthFrameCount(std::size_t samples, int rate) {
     if (rate <= 0) return 0;
-    return Eigen::Index(double(samples) * kSynthMotionRate / rate + 1e-9);
+    return Eigen::Index(double(samples) * kFrameRate / rate + 1e-9);
 }
 
 Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate) {
     const Eigen::Index frames = synthFrameCount(samples.size(), rate);
-    const std::size_t hop = std::size_t(std::lround(rate / kSynthMotionRate));
+    const std::size_t hop = std::size_t(std::lround(double(rate) / kFrameRate));
     const std::size_t window = std::size_t(std::lround(rate * 0.025));
     std::vector<double> prefix(samples.size() + 1, 0.0);
     for (std::size_t i = 0; i < samples.size(); ++i) prefix[i + 1] = prefix[i] + double(samples[i]) * samples[i];
@@ -223,12 +224,12 @@ Eigen::VectorXd synthLogEnergy(const std::vector<float>& samples, int rate) {
 
 namespace {
 
-Eigen::Index lagFrames(double ms) { return Eigen::Index(std::lround(ms / 1000.0 * kSynthMotionRate)); }
+Eigen::Index lagFrames(double ms) { return Eigen::Index(std::lround(ms / 1000.0 * kFrameRate)); }
 
 // First-order low-pass with time constant `seconds`, started at the first value.
 Eigen::VectorXd lowPass(const Eigen::VectorXd& e, double seconds) {
     Eigen::VectorXd s(e.size());
-    const double a = 1.0 - std::exp(-1.0 / (kSynthMotionRate * seconds));
+    const double a = 1.0 - std::exp(-1.0 / (kFrameRate * seconds));
     for (Eigen::Index k = 0; k < e.size(); ++k) s[k] = k == 0 ? e[0] : s[k - 1] + a * (e[k] - s[k - 1]);
     return s;
 }
@@ -425,7 +426,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         const Eigen::Index frames = pitch.size();
 
         MotionTrack head;
-        head.rate = kSynthMotionRate;
+        head.rate = kFrameRate;
         head.rotvec.resize(3, frames);
         head.valid.assign(std::size_t(frames), 1);
         head.source = take.bvh;
@@ -436,7 +437,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
             noise = k == 0 ? w : rho * noise + std::sqrt(1.0 - rho * rho) * w;
             double yaw = coupled.yaw[k];
             for (int i = 0; i < 3; ++i)
-                yaw += amp[std::size_t(i)] * std::sin(2.0 * M_PI * freq[std::size_t(i)] * double(k) / kSynthMotionRate +
+                yaw += amp[std::size_t(i)] * std::sin(2.0 * M_PI * freq[std::size_t(i)] * double(k) / kFrameRate +
                                                       phase[std::size_t(i)]);
             head.rotvec.col(k) << pitch[k], yaw, kSynthRollScale * noise;
         }
@@ -446,7 +447,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         rule.columns = {"time", "pitch", "yaw", "roll"};
         rule.rows.resize(frames, 4);
         for (Eigen::Index k = 0; k < frames; ++k) {
-            rule.rows(k, 0) = double(k) / kSynthMotionRate;
+            rule.rows(k, 0) = double(k) / kFrameRate;
             rule.rows.block<1, 3>(k, 1) = head.rotvec.col(k).transpose();
         }
         writeTable(take.rule, rule);
