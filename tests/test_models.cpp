@@ -11,6 +11,7 @@
 #include "headmotion/config.h"
 #include "headmotion/error.h"
 #include "headmotion/models.h"
+#include "headmotion/systems.h"
 #include "test_support.h"
 
 using namespace headmotion;
@@ -288,4 +289,14 @@ TEST(Models, SaveLoadRoundTripAndCorruptFile) {
     test::writeFile(dir.file("regression_cccae.hmm"), test::readFile(dir.file("cccae.hmm")));
     const std::string err2 = inputErrorOf([&] { loadModels(dir.path()); });
     EXPECT_NE(err2.find("expected a regressor model"), std::string::npos) << err2;
+}
+
+TEST(Models, FileNamesOfEachSystem) {
+    using Files = std::vector<std::string>;
+    EXPECT_EQ(modelFileNames("mfcc"), (Files{"regression_mfcc.hmm"}));
+    EXPECT_EQ(modelFileNames("ae"), (Files{"ae.hmm", "regression_ae.hmm"}));
+    EXPECT_EQ(modelFileNames("cccae_pf"), (Files{"cccae.hmm", "regression_cccae.hmm", "postfilter.hmm"}));
+    EXPECT_TRUE(modelFileNames("nope").empty());
+    EXPECT_EQ(embedderIds(), (Files{"ae", "cccae"}));
+    EXPECT_EQ(pretrainedFileName(), "pretrained.hmm");
 }

@@ -37,4 +37,20 @@ std::string systemIdList(bool withPostfiltered = true);
 std::string systemId(const std::string& regressor, bool postfiltered);
 bool isGroundTruthName(const std::string& id);
 
+// The saved models' file names in an experiment's models/ folder, spelled here alone:
+//   embedderFileName("cccae")   == "cccae.hmm"             the waveform autoencoder of ae, cccae
+//   regressorFileName("cccae")  == "regression_cccae.hmm"  the regression net of any regression id
+//   postfilterFileName()        == "postfilter.hmm"
+//   pretrainedFileName()        == "pretrained.hmm"        the layer-wise pre-trained autoencoder
+std::string embedderFileName(const std::string& regressor);
+std::string regressorFileName(const std::string& regressor);
+std::string postfilterFileName();
+std::string pretrainedFileName();
+// The regressions whose input is an embedder's bottleneck (ae, cccae), not a fixed feature.
+const std::vector<std::string>& embedderIds();
+// The files `system`'s predictions are made from, in that order: its regression's embedder
+// when it has one, the regressor, and the post-filter when the system is post-filtered.
+// Empty for an unknown id.
+std::vector<std::string> modelFileNames(const std::string& system);
+
 }  // namespace headmotion

@@ -862,17 +862,18 @@ PostFilter postFilterFromFile(const ModelFile& f, const std::string& file) {
 }
 
 void saveModels(const std::string& dir, const ModelSet& models) {
+    namespace fs = std::filesystem;
     ensureDirectory(dir);
-    auto save = [&](const std::string& stem, const ModelFile& f) {
+    auto save = [&](const std::string& file, const ModelFile& f) {
         ModelFile g = f;
         g.texts["config"] = models.configJson;
-        saveModelFile(dir + "/" + stem + ".hmm", g);
-        exportNpz(dir + "/" + stem + ".npz", g);
+        saveModelFile(dir + "/" + file, g);
+        exportNpz(dir + "/" + fs::path(file).replace_extension(".npz").string(), g);
     };
-    for (const auto& [name, m] : models.embedders) save(name, toModelFile(m));
-    for (const auto& [name, m] : models.regressors) save("regression_" + name, toModelFile(m));
-    if (models.hasPostfilter) save("postfilter", toModelFile(models.postfilter));
-    if (models.hasPretrained) save("pretrained", toModelFile(models.pretrained));
+    for (const auto& [name, m] : models.embedders) save(embedderFileName(name), toModelFile(m));
+    for (const auto& [name, m] : models.regressors) save(regressorFileName(name), toModelFile(m));
+    if (models.hasPostfilter) save(postfilterFileName(), toModelFile(models.postfilter));
+    if (models.hasPretrained) save(pretrainedFileName(), toModelFile(models.pretrained));
     writeFileAtomically(dir + "/config.json", [&](std::ostream& o) { o << models.configJson; });
 }
 
@@ -881,27 +882,27 @@ ModelSet loadModels(const std::string& dir) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) failInput(dir, "", "not a models folder (expected the DIR/models of an experiment)");
     ModelSet m;
-    auto load = [&](const std::string& stem) -> std::optional<ModelFile> {
-        const std::string path = dir + "/" + stem + ".hmm";
+    auto load = [&](const std::string& file) -> std::optional<ModelFile> {
+        const std::string path = dir + "/" + file;
         if (!fs::exists(path, ec)) return std::nullopt;
         return loadModelFile(path);
     };
-    for (const std::string name : {"ae", "cccae"})
-        if (auto f = load(name)) {
-            m.embedders[name] = embedderFromFile(*f, dir + "/" + name + ".hmm");
+    for (const std::string& name : embedderIds())
+        if (auto f = load(embedderFileName(name))) {
+            m.embedders[name] = embedderFromFile(*f, dir + "/" + embedderFileName(name));
             m.configJson = f->texts.count("config") ? f->texts.at("config") : m.configJson;
         }
     for (const std::string& name : regressionIds())
-        if (auto f = load("regression_" + name)) m.regressors[name] = regressorFromFile(*f, dir + "/regression_" + name + ".hmm");
-    if (auto f = load("postfilter")) {
-        m.postfilter = postFilterFromFile(*f, dir + "/postfilter.hmm");
+        if (auto f = load(regressorFileName(name))) m.regressors[name] = regressorFromFile(*f, dir + "/" + regressorFileName(name));
+    if (auto f = load(postfilterFileName())) {
+        m.postfilter = postFilterFromFile(*f, dir + "/" + postfilterFileName());
         m.hasPostfilter = true;
     }
-    if (auto f = load("pretrained")) {
-        m.pretrained = embedderFromFile(*f, dir + "/pretrained.hmm");
+    if (auto f = load(pretrainedFileName())) {
+        m.pretrained = embedderFromFile(*f, dir + "/" + pretrainedFileName());
         m.hasPretrained = true;
     }
-    if (m.regressors.empty()) failInput(dir, "", "no regression model (regression_*.hmm) in this folder");
+    if (m.regressors.empty()) failInput(dir, "", "no regression model (" + regressorFileName("*") + ") in this folder");
     return m;
 }
 
@@ -910,7 +911,7 @@ Eigen::MatrixXf systemFeatures(const ModelSet& models, const std::string& system
     if (system == "mfcc") return mfcc39(mono4k);
     auto it = models.embedders.find(system);
     if (it == models.embedders.end())
-        throw UsageError("no " + system + " embedder (" + system + ".hmm) in the models folder");
+        throw UsageError("no " + system + " embedder (" + embedderFileName(system) + ") in the models folder");
     return it->second.embed(waveformFrames(mono4k), threads);
 }
 
@@ -918,14 +919,14 @@ Eigen::MatrixXf predictMotion(const ModelSet& models, const std::string& system,
                               int threads) {
     auto it = models.regressors.find(system);
     if (it == models.regressors.end())
-        throw UsageError("no regression model for system '" + system + "' (regression_" + system + ".hmm) in the models folder");
+        throw UsageError("no regression model for system '" + system + "' (" + regressorFileName(system) + ") in the models folder");
     const Eigen::MatrixXf f = systemFeatures(models, system, mono4k, threads);
     if (f.rows() != it->second.input.mean.size())
-        failInput("regression_" + system + ".hmm", "entry input_mean",
+        failInput(regressorFileName(system), "entry input_mean",
                   "expects " + std::to_string(it->second.input.mean.size()) + "-d features, got " + std::to_string(f.rows()));
     Eigen::MatrixXf motion = it->second.predict(f, threads);
     if (postfilter) {
-        if (!models.hasPostfilter) throw UsageError("--postfilter: no postfilter.hmm in the models folder");
+        if (!models.hasPostfilter) throw UsageError("--postfilter: no " + postfilterFileName() + " in the models folder");
         motion = models.postfilter.apply(motion, threads);
     }
     return motion;

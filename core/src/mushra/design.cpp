@@ -270,14 +270,9 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     std::map<std::string, std::pair<std::string, std::string>> modelCache;
     auto models = [&](const std::string& system) {
         if (auto it = modelCache.find(system); it != modelCache.end()) return it->second;
-        const SystemInfo& info = systemOf(system);
-        const std::string& base = info.regressor;
-        std::vector<std::string> files;
-        if (base == "ae" || base == "cccae") files.push_back("models/" + base + ".hmm");
-        files.push_back("models/regression_" + base + ".hmm");
-        if (info.postfiltered) files.push_back("models/postfilter.hmm");
         std::string names, hashes;
-        for (const std::string& f : files) {
+        for (const std::string& file : modelFileNames(system)) {
+            const std::string f = "models/" + file;
             const std::string full = ex.dir + "/" + f;
             names += (names.empty() ? "" : " ") + f;
             hashes += (hashes.empty() ? "" : " ") + (fs::exists(full) ? sha256File(full) : std::string("missing"));

@@ -337,9 +337,9 @@ void AlphaSweep::ensureData() {
 AlphaSweep::~AlphaSweep() = default;
 
 std::string AlphaSweep::startsFrom() const {
-    if (pretrainedSaved_) return "the pre-trained autoencoder (models/pretrained.hmm)";
+    if (pretrainedSaved_) return "the pre-trained autoencoder (models/" + pretrainedFileName() + ")";
     return "the pre-trained autoencoder (recomputed from seed " + std::to_string(folder_.config.seed) +
-           ": the folder predates models/pretrained.hmm)";
+           ": the folder predates models/" + pretrainedFileName() + ")";
 }
 
 std::vector<Eigen::Index> AlphaSweep::rowsOf(int split, int take) const {
@@ -387,7 +387,7 @@ void AlphaSweep::loadSaved() {
         }
         const ModelSet m = loadModels(ExperimentPaths{dir}.models());
         if (!m.embedders.count("cccae") || !m.regressors.count("cccae"))
-            failInput(ExperimentPaths{dir}.models(), "", "needs cccae.hmm and regression_cccae.hmm");
+            failInput(ExperimentPaths{dir}.models(), "", "needs " + embedderFileName("cccae") + " and " + regressorFileName("cccae"));
         r->cccae = m.embedders.at("cccae");
         r->regressor = m.regressors.at("cccae");
         ExperimentFolder inside = folder_;  // the alpha folder holds predictions/ as the experiment does
@@ -447,7 +447,7 @@ const WaveformEmbedder& AlphaSweep::pretrained(double alpha, const AlphaSweepHoo
     static const WaveformEmbedder none;
     if (pretrained_) return *pretrained_;
     ensureData();
-    if (hooks.onLog) hooks.onLog(folder_.paths.models() + "/pretrained.hmm missing: recomputing the layer-wise pre-training from seed " +
+    if (hooks.onLog) hooks.onLog(folder_.paths.models() + "/" + pretrainedFileName() + " missing: recomputing the layer-wise pre-training from seed " +
                                  std::to_string(folder_.config.seed));
     std::vector<SequenceView> train, valid;
     for (const auto& p : data_.pieces)
@@ -530,7 +530,7 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
     auto r = std::make_unique<AlphaResult>();
     r->alpha = alpha;
     r->threads = threads_;
-    r->startedFrom = pretrainedSaved_ ? "models/pretrained.hmm" : "pre-training recomputed from seed " + std::to_string(folder_.config.seed);
+    r->startedFrom = pretrainedSaved_ ? "models/" + pretrainedFileName() : "pre-training recomputed from seed " + std::to_string(folder_.config.seed);
     r->training = t.training;
     r->cccae = std::move(t.cccae);
     r->regressor = std::move(t.regressor);

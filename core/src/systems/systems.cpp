@@ -79,4 +79,30 @@ std::string systemIdList(bool withPostfiltered) {
 
 std::string systemId(const std::string& regressor, bool postfiltered) { return regressor + (postfiltered ? "_pf" : ""); }
 
+std::string embedderFileName(const std::string& regressor) { return regressor + ".hmm"; }
+std::string regressorFileName(const std::string& regressor) { return "regression_" + regressor + ".hmm"; }
+std::string postfilterFileName() { return "postfilter.hmm"; }
+std::string pretrainedFileName() { return "pretrained.hmm"; }
+
+const std::vector<std::string>& embedderIds() {
+    static const std::vector<std::string> ids = [] {
+        std::vector<std::string> v;
+        for (const SystemInfo& s : systemRegistry())
+            if (!s.postfiltered && s.feature.rfind("w_", 0) == 0) v.push_back(s.id);
+        return v;
+    }();
+    return ids;
+}
+
+std::vector<std::string> modelFileNames(const std::string& system) {
+    const SystemInfo* s = findSystem(system);
+    if (!s) return {};
+    std::vector<std::string> files;
+    for (const std::string& e : embedderIds())
+        if (e == s->regressor) files.push_back(embedderFileName(e));
+    files.push_back(regressorFileName(s->regressor));
+    if (s->postfiltered) files.push_back(postfilterFileName());
+    return files;
+}
+
 }  // namespace headmotion
