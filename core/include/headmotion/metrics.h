@@ -40,7 +40,7 @@
 //                 dimension; the shifted baseline has the same dimension, frames and
 //                 smoothness, and removes that bias. 0 = no better than chance.
 // Percentiles use linear interpolation between order statistics (numpy's default).
-// Random draws use std::mt19937_64 with our own bounded sampling, so the same seed gives the
+// Random draws come from seed.h's Rng (its own streams of `seed`), so the same seed gives the
 // same numbers on every platform. Mismatched shapes, wrong mask lengths, non-finite values in
 // evaluated frames and bad options throw InputError ("<metric>:<place>: <what>").
 #pragma once

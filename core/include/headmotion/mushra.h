@@ -24,8 +24,8 @@
 // same take's ground truth (any split) from a stretch of the same length that does not overlap
 // the segment; "other-take" (needs at least two test takes): another test take's ground truth.
 // Every condition of a segment plays the segment's own audio. Hidden ids ("s" + 10 hex digits)
-// come from the same seeded generator (our own: splitmix64 + integer arithmetic, so the same
-// seed gives the same manifest on every platform and compiler).
+// come from the same seeded stream (seed.h's Rng, so the same seed gives the same manifest on
+// every platform and compiler).
 //
 // Ratings, three formats, told apart by content (every other column or key is ignored):
 // - our page's CSV: session_test_id (the participant), trial_id, rating_stimulus (a hidden id),

@@ -81,7 +81,7 @@ public:
     using Vector = typename DenseLayer<Scalar>::Vector;
 
     MlpT() = default;
-    // Random initialisation from a std::mt19937_64 seeded with `seed`: He-normal
+    // Random initialisation from Rng(seed, its tag) (seed.h): He-normal
     // (std sqrt(2/in)) for ReLU layers, Xavier-uniform (±sqrt(6/(in+out))) for the others;
     // biases zero. std::invalid_argument if the spec is inconsistent.
     MlpT(const MlpSpec& spec, std::uint64_t seed);

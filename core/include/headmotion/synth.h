@@ -30,7 +30,7 @@
 // silence and ends with silence). take_NNN_segments.csv lists start,end (seconds) of each
 // utterance. Without espeak-ng (or with SynthOptions::voice = "builtin") a small additive
 // vowel synthesiser stands in, so the corpus can always be made.
-// Everything is drawn from one seeded generator (splitmix64): the same seed and options give
+// Everything is drawn from seed.h's generator, one stream per take: the same seed and options give
 // byte-identical files.
 #pragma once
 #include <Eigen/Core>

@@ -134,12 +134,9 @@ std::vector<LagCurve> lagAnalysis(const LagInput& in, const LagOptions& o) {
     const long minShift = std::lround(o.minShiftSeconds * kFrameRate);
     // The same shifts for every curve, so their chance bands compare.
     std::vector<long> shifts;
-    uint64_t state = seedFor(o.seed, kShiftTag);
+    Rng rng(o.seed, kShiftTag);
     if (n > 2 * minShift)
-        for (int s = 0; s < o.shifts; ++s) {
-            state = seedFor(state, uint64_t(s) + 1);
-            shifts.push_back(minShift + long(state % uint64_t(n - 2 * minShift)));
-        }
+        for (int s = 0; s < o.shifts; ++s) shifts.push_back(minShift + long(rng.uniformBelow(uint64_t(n - 2 * minShift))));
     std::vector<LagCurve> curves;
     Eigen::Matrix3Xd motion = in.motion;
     std::vector<uint8_t> motionValid = in.valid;

@@ -3,6 +3,7 @@
 
 #include "headmotion/cca.h"
 #include "headmotion/error.h"
+#include "headmotion/seed.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,6 @@
 #include <exception>
 #include <limits>
 #include <numeric>
-#include <random>
 #include <set>
 #include <sstream>
 
@@ -33,15 +33,9 @@ void checkFinite(const char* metric, const char* what, const Eigen::MatrixXd& m,
             failInput(metric, atFrame(t), std::string(what) + " is not finite");
 }
 
-// Uniform integer in [0, n) from the engine, identical on every standard library (the
-// std distributions are not specified bit for bit).
-uint64_t uniformBelow(std::mt19937_64& rng, uint64_t n) {
-    const uint64_t limit = std::numeric_limits<uint64_t>::max() - std::numeric_limits<uint64_t>::max() % n;
-    uint64_t v;
-    do v = rng();
-    while (v >= limit);
-    return v % n;
-}
+// The metrics' streams under seed.h's rule.
+constexpr uint64_t kBootstrapTag = 0xB0075;
+constexpr uint64_t kChanceShiftTag = 0x5A1F7;
 
 double quantile(std::vector<double> v, double q) {
     if (v.empty()) return kNaN;
@@ -238,11 +232,11 @@ Interval bootstrapInterval(const std::vector<double>& values, int resamples, uin
         if (!std::isnan(x)) v.push_back(x);
     if (v.empty()) return {kNaN, kNaN};
     if (v.size() == 1) return {v[0], v[0]};
-    std::mt19937_64 rng(seed);
+    Rng rng(seed, kBootstrapTag);
     std::vector<double> means(static_cast<size_t>(resamples));
     for (double& m : means) {
         double s = 0;
-        for (size_t i = 0; i < v.size(); ++i) s += v[uniformBelow(rng, v.size())];
+        for (size_t i = 0; i < v.size(); ++i) s += v[rng.uniformBelow(v.size())];
         m = s / static_cast<double>(v.size());
     }
     return {quantile(means, (1 - level) / 2), quantile(means, (1 + level) / 2)};
@@ -287,10 +281,10 @@ std::vector<long> chanceShifts(long frames, const MetricOptions& o) {
         return out;
     }
     // Floyd's sampling: `shifts` distinct values, each subset equally likely.
-    std::mt19937_64 rng(o.seed ^ 0x9e3779b97f4a7c15ull);
+    Rng rng(o.seed, kChanceShiftTag);
     std::set<long> chosen;
     for (long j = count - o.shifts; j < count; ++j) {
-        const long t = static_cast<long>(uniformBelow(rng, static_cast<uint64_t>(j + 1)));
+        const long t = static_cast<long>(rng.uniformBelow(static_cast<uint64_t>(j + 1)));
         chosen.insert(chosen.count(t) ? j : t);
     }
     for (long v : chosen) out.push_back(lo + v);

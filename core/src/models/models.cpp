@@ -7,17 +7,24 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
-#include <random>
 #include <sstream>
 
 #include "headmotion/cca.h"
 #include "headmotion/cca_context.h"
 #include "headmotion/error.h"
+#include "headmotion/seed.h"
 #include "headmotion/table.h"
 
 namespace headmotion {
 
 namespace {
+
+// The streams a model's training draws from, under seed.h's rule (Rng(seed, tag), seedFor).
+constexpr uint64_t kPretrainTag = 0x93E7;        // layer-wise pre-training (before fine-tuning)
+constexpr uint64_t kPretrainPickTag = 0x91C4;    // the regressor's pre-training subset
+constexpr uint64_t kMirrorTag = 0x3199;          // the decoder mirrored for that pre-training
+constexpr uint64_t kDropoutTag = 0xD909;         // input dropout
+constexpr uint64_t kFineTuneTag = 0xF17E;        // the post-filter's training after pre-training
 
 nn::TrainOptions trainOptions(const TrainingConfig& t, const std::string& name, uint64_t seed, const TrainHooks& hooks) {
     nn::TrainOptions o;
@@ -113,7 +120,7 @@ std::vector<nn::TrainResult> pretrainEmbedder(WaveformEmbedder& model, const std
     TrainingConfig t = config.train;
     t.epochs = t.pretrainEpochs;
     return nn::pretrainAutoencoder(model.net, x, xv.cols() ? &xv : nullptr,
-                                   trainOptions(t, "pretrain " + model.name, seed, hooks));
+                                   trainOptions(t, "pretrain " + model.name, seedFor(seed, kPretrainTag), hooks));
 }
 
 namespace {
@@ -506,10 +513,10 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
     // Greedy layer-wise pre-training of the hidden layers on a random subset of inputs.
     const std::size_t hidden = model.net.layers.size() - 1;
     if (config.train.pretrainEpochs > 0 && hidden > 0 && !tr.frames.empty()) {
-        std::mt19937_64 rng(seed ^ 0x5bd1e995ull);
+        Rng rng(seed, kPretrainPickTag);
         std::vector<Eigen::Index> pick(tr.frames.size());
         for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = Eigen::Index(i);
-        for (std::size_t i = pick.size(); i > 1; --i) std::swap(pick[i - 1], pick[rng() % i]);  // tiny modulo bias: fine here
+        for (std::size_t i = pick.size(); i > 1; --i) std::swap(pick[i - 1], pick[rng.uniformBelow(i)]);
         pick.resize(std::min<std::size_t>(pick.size(), std::size_t(config.pretrainFrames)));
         std::sort(pick.begin(), pick.end());
         Eigen::MatrixXf xp(d * span, Eigen::Index(pick.size()));
@@ -519,11 +526,11 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
         std::vector<int> sizes{model.net.inputSize()};
         for (std::size_t i = 0; i < hidden; ++i) sizes.push_back(model.net.layers[i].outputSize());
         const nn::Autoencoder mirror =
-            nn::makeAutoencoder(sizes, config.hiddenActivation, config.hiddenActivation, nn::Activation::Linear, seed + 17);
+            nn::makeAutoencoder(sizes, config.hiddenActivation, config.hiddenActivation, nn::Activation::Linear, seedFor(seed, kMirrorTag));
         ae.decoder = mirror.decoder;
         TrainingConfig t = config.train;
         t.epochs = t.pretrainEpochs;
-        result.pretraining = nn::pretrainAutoencoder(ae, xp, nullptr, trainOptions(t, "pretrain " + modelName, seed, hooks));
+        result.pretraining = nn::pretrainAutoencoder(ae, xp, nullptr, trainOptions(t, "pretrain " + modelName, seedFor(seed, kPretrainTag), hooks));
         for (std::size_t i = 0; i < hidden; ++i) model.net.layers[i] = ae.encoder.layers[i];
         for (const auto& r : result.pretraining)
             if (r.cancelled) {
@@ -535,7 +542,7 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
     const int batch = int(std::min<std::size_t>(std::size_t(config.train.batch), std::max<std::size_t>(1, tr.frames.size())));
     nn::MlpPass<float> pass(model.net, batch, threads);
     Eigen::MatrixXf xb(d * span, batch), yb(3, batch), dOut;
-    std::mt19937_64 dropRng(seed ^ 0x9e3779b97f4a7c15ull);
+    Rng dropRng(seed, kDropoutTag);
     nn::TrainingProblem problem;
     problem.nets = {&model.net};
     problem.trainFrames = Eigen::Index(tr.frames.size());
@@ -548,7 +555,7 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
             const uint64_t keepBelow = uint64_t((1.0 - config.inputDropout) * 0x1.0p32);
             const float scale = float(1.0 / (1.0 - config.inputDropout));
             float* v = xb.data();
-            for (Eigen::Index i = 0; i < xb.rows() * n; ++i) v[i] = (dropRng() >> 32) < keepBelow ? v[i] * scale : 0.0f;
+            for (Eigen::Index i = 0; i < xb.rows() * n; ++i) v[i] = (dropRng.next() >> 32) < keepBelow ? v[i] * scale : 0.0f;
         }
         auto out = pass.forward(xb, 0, n);
         const double loss = nn::mseLoss<float>(out, yb.leftCols(n), &dOut);
@@ -697,13 +704,13 @@ std::vector<nn::TrainResult> trainPostFilter(PostFilter& model, const std::vecto
     if (config.train.pretrainEpochs > 0) {
         TrainingConfig t = config.train;
         t.epochs = t.pretrainEpochs;
-        results = nn::pretrainAutoencoder(model.net, w, wv.cols() ? &wv : nullptr, trainOptions(t, "pretrain postfilter", seed, hooks),
+        results = nn::pretrainAutoencoder(model.net, w, wv.cols() ? &wv : nullptr, trainOptions(t, "pretrain postfilter", seedFor(seed, kPretrainTag), hooks),
                                           noise);
         for (const auto& r : results)
             if (r.cancelled) return results;
     }
     results.push_back(nn::trainAutoencoder(model.net, w, wv.cols() ? &wv : nullptr,
-                                           trainOptions(config.train, "postfilter", seed + 1, hooks), noise));
+                                           trainOptions(config.train, "postfilter", seedFor(seed, kFineTuneTag), hooks), noise));
     return results;
 }
 

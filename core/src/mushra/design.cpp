@@ -15,6 +15,7 @@
 #include "headmotion/error.h"
 #include "headmotion/frame_rate.h"
 #include "headmotion/mushra.h"
+#include "headmotion/seed.h"
 #include "headmotion/systems.h"
 #include "headmotion/table.h"
 
@@ -23,22 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// splitmix64: a fixed, portable generator (std:: distributions differ between libraries).
-class Rng {
-public:
-    explicit Rng(std::uint64_t seed) : state_(seed) {}
-    std::uint64_t next() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return double(next() >> 11) * 0x1.0p-53; }
-    std::uint64_t below(std::uint64_t n) { return n == 0 ? 0 : next() % n; }
-
-private:
-    std::uint64_t state_;
-};
+constexpr std::uint64_t kDesignTag = 0x6D75736872;  // the design's stream (seed.h)
 
 struct Run {
     int take = 0;
@@ -258,7 +244,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     const Track truth = mergeTracks(ex.allTruth.empty() ? std::vector<Track>{test} : ex.allTruth);
     const std::vector<Run> truthRuns = runsOf(truth);
 
-    Rng rng(o.seed ^ 0x6d75736872614d55ULL);
+    Rng rng(o.seed, kDesignTag);
     std::set<std::string> ids;
     auto hiddenId = [&]() {
         for (;;) {
@@ -284,7 +270,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     bool overlapped = false;
     for (int g = 1; g <= o.groups; ++g) {
         for (int t = 1; t <= o.samples; ++t) {
-            long steps = minSteps + long(rng.below(std::uint64_t(maxSteps - minSteps + 1)));
+            long steps = minSteps + long(rng.uniformBelow(std::uint64_t(maxSteps - minSteps + 1)));
             steps = std::min(steps, longestSteps);
             const double length = double(steps) * step;
             std::vector<Stretch> all = candidates(testRuns, length, step, [](const Stretch&) { return true; });
@@ -294,7 +280,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
             Stretch best{};
             double bestScore = 1e300;
             for (int c = 0; c < 64; ++c) {
-                const Stretch s = all[rng.below(all.size())];
+                const Stretch s = all[rng.uniformBelow(all.size())];
                 double ov = 0;
                 for (const Stretch& p : chosen) ov += overlap(s, p);
                 const auto [sp, li] = speakingSeconds(test, s);
@@ -314,13 +300,13 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
                     failInput(truth.path, "",
                               "take " + std::to_string(best.take) + " has no " + fixed(length) +
                                   " s of ground truth outside the segment for a shifted anchor (shorter --max, or --anchor other-take)");
-                source = pool[rng.below(pool.size())];
+                source = pool[rng.uniformBelow(pool.size())];
             } else {
                 const std::vector<Stretch> pool = candidates(truthRuns, length, step, [&](const Stretch& s) {
                     return s.take != best.take && testTakes.count(s.take);
                 });
                 if (pool.empty()) failInput(truth.path, "", "no other test take has " + fixed(length) + " s of ground truth for the anchor");
-                source = pool[rng.below(pool.size())];
+                source = pool[rng.uniformBelow(pool.size())];
             }
 
             for (const std::string& c : d.conditions) {

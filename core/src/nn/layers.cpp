@@ -6,12 +6,12 @@
 // inside the team. The ranges depend only on the thread count, which keeps results
 // bit-identical from run to run.
 #include "headmotion/nn.h"
+#include "headmotion/seed.h"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 namespace headmotion::nn {
 
@@ -35,15 +35,7 @@ int resolveThreads(int threads) { return threads > 0 ? threads : std::max(1, omp
 
 namespace {
 
-// Uniform in [0, 1) from the top 53 bits: the same numbers with every standard library
-// (std::uniform_real_distribution and std::normal_distribution are implementation-defined).
-double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
-
-double standardNormal(std::mt19937_64& rng) {
-    // Box-Muller; 1 − u keeps the logarithm finite.
-    double u1 = 1.0 - uniform01(rng), u2 = uniform01(rng);
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
+constexpr std::uint64_t kWeightsTag = 0x3E1647;  // the initial weights' stream (seed.h)
 
 struct Range {
     Eigen::Index begin, size;
@@ -105,7 +97,7 @@ MlpT<Scalar>::MlpT(const MlpSpec& spec, std::uint64_t seed) {
                                     "), got " + std::to_string(spec.activations.size()));
     for (int s : spec.sizes)
         if (s <= 0) throw std::invalid_argument("MlpSpec sizes must be positive");
-    std::mt19937_64 rng(seed);
+    Rng rng(seed, kWeightsTag);
     for (std::size_t l = 0; l + 1 < spec.sizes.size(); ++l) {
         int in = spec.sizes[l], out = spec.sizes[l + 1];
         DenseLayer<Scalar> layer;
@@ -115,10 +107,10 @@ MlpT<Scalar>::MlpT(const MlpSpec& spec, std::uint64_t seed) {
         Scalar* w = layer.weight.data();
         if (layer.activation == Activation::Relu) {
             double sd = std::sqrt(2.0 / in);
-            for (Eigen::Index i = 0; i < layer.weight.size(); ++i) w[i] = Scalar(sd * standardNormal(rng));
+            for (Eigen::Index i = 0; i < layer.weight.size(); ++i) w[i] = Scalar(sd * rng.normal());
         } else {
             double a = std::sqrt(6.0 / (in + out));
-            for (Eigen::Index i = 0; i < layer.weight.size(); ++i) w[i] = Scalar(a * (2.0 * uniform01(rng) - 1.0));
+            for (Eigen::Index i = 0; i < layer.weight.size(); ++i) w[i] = Scalar(a * (2.0 * rng.uniform() - 1.0));
         }
         layers.push_back(std::move(layer));
     }

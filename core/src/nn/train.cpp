@@ -1,33 +1,24 @@
 // The mini-batch training loop, regression and autoencoder helpers, layer-wise pre-training.
 #include "headmotion/nn.h"
+#include "headmotion/seed.h"
 
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <random>
 #include <sstream>
 
 namespace headmotion::nn {
 
 namespace {
 
-// Unbiased integer in [0, n) (Lemire), the same on every standard library.
-std::uint64_t uniformBelow(std::mt19937_64& rng, std::uint64_t n) {
-    unsigned __int128 m = (unsigned __int128)rng() * n;
-    std::uint64_t low = std::uint64_t(m);
-    if (low < n) {
-        const std::uint64_t threshold = (0 - n) % n;
-        while (low < threshold) {
-            m = (unsigned __int128)rng() * n;
-            low = std::uint64_t(m);
-        }
-    }
-    return std::uint64_t(m >> 64);
-}
+// The streams of a training run under seed.h's rule.
+constexpr std::uint64_t kBatchOrderTag = 0xBA7C40;
+constexpr std::uint64_t kInputNoiseTag = 0x4015E;
+constexpr std::uint64_t kEncoderTag = 0xE4C0DE, kDecoderTag = 0xDEC0DE;
 
-void shuffle(std::vector<Eigen::Index>& v, std::mt19937_64& rng) {
-    for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[uniformBelow(rng, i)]);
+void shuffle(std::vector<Eigen::Index>& v, Rng& rng) {
+    for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng.uniformBelow(i)]);
 }
 
 std::string describe(double x) { return std::isnan(x) ? "NaN" : (x > 0 ? "+Inf" : "-Inf"); }
@@ -36,12 +27,6 @@ std::string formatRate(double lr) {
     std::ostringstream s;
     s << lr;
     return s.str();
-}
-
-// Box-Muller normal from a seeded generator, the same on every standard library.
-float gaussian(std::mt19937_64& rng) {
-    double u1 = 1.0 - double(rng() >> 11) * 0x1.0p-53, u2 = double(rng() >> 11) * 0x1.0p-53;
-    return float(std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2));
 }
 
 }  // namespace
@@ -69,7 +54,7 @@ TrainResult train(TrainingProblem& problem, const TrainOptions& options) {
     std::vector<Mlp> best;
     for (Mlp* net : problem.nets) best.push_back(*net);
 
-    std::mt19937_64 rng(options.seed);
+    Rng rng(options.seed, kBatchOrderTag);
     std::vector<Eigen::Index> order(std::size_t(problem.trainFrames));
     std::iota(order.begin(), order.end(), Eigen::Index(0));
     std::vector<Eigen::Index> batch;
@@ -205,8 +190,7 @@ Autoencoder makeAutoencoder(const std::vector<int>& encoderSizes, Activation hid
     MlpSpec dec{std::vector<int>(encoderSizes.rbegin(), encoderSizes.rend()),
                 std::vector<Activation>(encoderSizes.size() - 1, hidden)};
     dec.activations.back() = output;
-    std::mt19937_64 seeds(seed);
-    const std::uint64_t encSeed = seeds(), decSeed = seeds();
+    const std::uint64_t encSeed = seedFor(seed, kEncoderTag), decSeed = seedFor(seed, kDecoderTag);
     return {Mlp(enc, encSeed), Mlp(dec, decSeed)};
 }
 
@@ -222,7 +206,7 @@ TrainResult trainAutoencoder(Autoencoder& ae, const Eigen::MatrixXf& inputs, con
     const int batchSize = int(std::min<Eigen::Index>(options.batchSize, std::max<Eigen::Index>(1, inputs.cols())));
     MlpPass<float> enc(ae.encoder, batchSize, threads), dec(ae.decoder, batchSize, threads);
     Eigen::MatrixXf xb(inputs.rows(), batchSize), xNoisy(inputs.rows(), batchSize), dOut, dCode;
-    std::mt19937_64 noiseRng(options.seed ^ 0x9e3779b97f4a7c15ull);
+    Rng noiseRng(options.seed, kInputNoiseTag);
 
     TrainingProblem problem;
     problem.nets = {&ae.encoder, &ae.decoder};
@@ -234,7 +218,7 @@ TrainResult trainAutoencoder(Autoencoder& ae, const Eigen::MatrixXf& inputs, con
         if (inputNoise > 0) {
             for (Eigen::Index j = 0; j < n; ++j)
                 for (Eigen::Index r = 0; r < xb.rows(); ++r)
-                    xNoisy(r, j) = xb(r, j) + float(inputNoise) * gaussian(noiseRng);
+                    xNoisy(r, j) = xb(r, j) + float(inputNoise * noiseRng.normal());
             in = &xNoisy;
         }
         auto code = enc.forward(*in, 0, n);

@@ -5,6 +5,7 @@
 #include "headmotion/error.h"
 #include "headmotion/frame_rate.h"
 #include "headmotion/motion.h"
+#include "headmotion/seed.h"
 #include "headmotion/table.h"
 
 #include <fcntl.h>
@@ -27,31 +28,15 @@ namespace headmotion {
 
 namespace {
 
-// splitmix64: tiny, fast, and the same on every platform (std:: distributions are not).
-class Rng {
-public:
-    explicit Rng(uint64_t seed) : state_(seed) {}
-    uint64_t next() {
-        uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return double(next() >> 11) * 0x1.0p-53; }
-    double uniform(double a, double b) { return a + (b - a) * uniform(); }
-    int pick(int n) { return int(uniform() * n) % n; }
-    double normal() {  // Box-Muller, one value per call
-        const double u1 = 1.0 - uniform(), u2 = uniform();
-        return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-    }
+// The corpus's streams under seed.h's rule: the take lengths, then one stream per take.
+constexpr uint64_t kTakeLengthsTag = 0x1E6;
+constexpr uint64_t kTakeTag = 0x7A6E;
 
-private:
-    uint64_t state_;
-};
+int pick(Rng& rng, int n) { return int(rng.uniformBelow(uint64_t(n))); }
 
 template <std::size_t N>
 const char* pickWord(Rng& rng, const std::array<const char*, N>& words) {
-    return words[std::size_t(rng.pick(int(N)))];
+    return words[std::size_t(pick(rng, int(N)))];
 }
 
 std::string makeSentence(Rng& rng) {
@@ -77,7 +62,7 @@ std::string makeSentence(Rng& rng) {
     static constexpr std::array<const char*, 8> openers = {
         "Well,", "Honestly,", "You know,", "Actually,", "So,", "Yesterday,", "Of course,", "I think"};
     std::string s;
-    const int form = rng.pick(5);
+    const int form = pick(rng, 5);
     if (form == 0) s += std::string(pickWord(rng, openers)) + " ";
     std::string det = pickWord(rng, determiners);
     if (form == 0) det[0] = char(std::tolower(static_cast<unsigned char>(det[0])));
@@ -90,7 +75,7 @@ std::string makeSentence(Rng& rng) {
     s += std::string(pickWord(rng, verbs)) + " the " + pickWord(rng, adjectives) + " " + pickWord(rng, nouns);
     if (form >= 2) s += std::string(", ") + pickWord(rng, endings);
     if (form == 4) s += std::string(", and then ") + pickWord(rng, verbs) + " the " + pickWord(rng, nouns);
-    s += rng.pick(6) == 0 ? "!" : ".";
+    s += pick(rng, 6) == 0 ? "!" : ".";
     return s;
 }
 
@@ -159,7 +144,7 @@ std::vector<float> builtinUtterance(Rng& rng, int rate, int speed, int pitch, co
     double phase = 0;
     for (int k = 0; k < syllables; ++k) {
         const double dur = rng.uniform(0.12, 0.25) * tempo;
-        const auto& v = vowels[std::size_t(rng.pick(int(vowels.size())))];
+        const auto& v = vowels[std::size_t(pick(rng, int(vowels.size())))];
         const double f0 = f0Base * (1.15 - 0.3 * double(k) / syllables) * rng.uniform(0.95, 1.05);
         const int harmonics = std::max(1, std::min(40, int(0.45 * rate / f0)));
         std::vector<double> amp(static_cast<std::size_t>(harmonics));
@@ -178,7 +163,7 @@ std::vector<float> builtinUtterance(Rng& rng, int rate, int speed, int pitch, co
             for (int h = 0; h < harmonics; ++h) y += amp[std::size_t(h)] * std::sin((h + 1) * phase);
             out.push_back(float(0.15 * env * y));
         }
-        if (rng.pick(3) == 0) out.insert(out.end(), std::size_t(0.04 * rate), 0.0f);  // word break
+        if (pick(rng, 3) == 0) out.insert(out.end(), std::size_t(0.04 * rate), 0.0f);  // word break
     }
     return trimSilence(out);
 }
@@ -352,7 +337,7 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
     const std::string tmpWav = tmp.path + "/utterance.wav";
 
     // Take lengths: U(min, max), the last one absorbing a remainder shorter than a take.
-    Rng master(seed);
+    Rng master(seed, kTakeLengthsTag);
     std::vector<double> lengths;
     double remaining = minutes * 60.0;
     while (remaining > 1e-9) {
@@ -368,15 +353,15 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
     const int rate = options.sampleRate;
 
     for (std::size_t t = 0; t < lengths.size(); ++t) {
-        Rng rng(master.next());
+        Rng rng(seedFor(seed, kTakeTag), t);
         SynthTake take;
         const std::string stem = outDir + "/" + takeName(t);
         take.wav = stem + ".wav";
         take.bvh = stem + ".bvh";
         take.segments = stem + "_segments.csv";
         take.rule = stem + "_rule.csv";
-        take.voice = useEspeak ? std::string(voices[std::size_t(rng.pick(int(voices.size())))]) +
-                                     variants[std::size_t(rng.pick(int(variants.size())))]
+        take.voice = useEspeak ? std::string(voices[std::size_t(pick(rng, int(voices.size())))]) +
+                                     variants[std::size_t(pick(rng, int(variants.size())))]
                                : "builtin";
         // Motion parameters first, so they do not depend on how long the speech came out.
         std::array<double, 3> amp, freq, phase;
@@ -392,8 +377,8 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         int silentUtterances = 0;
         while (true) {
             const std::string sentence = makeSentence(rng);
-            const int speed = 130 + rng.pick(61);
-            const int pitch = 30 + rng.pick(41);
+            const int speed = 130 + pick(rng, 61);
+            const int pitch = 30 + pick(rng, 41);
             const double pause = rng.uniform(0.3, 2.0);
             std::vector<float> u = useEspeak ? espeakUtterance(options, tmpWav, take.voice, speed, pitch, sentence)
                                              : builtinUtterance(rng, rate, speed, pitch, sentence);
