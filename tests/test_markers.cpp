@@ -8,6 +8,7 @@
 #include "headmotion/error.h"
 #include "headmotion/markers.h"
 #include "headmotion/motion.h"
+#include "headmotion/motion_csv.h"
 #include "headmotion/rotation.h"
 #include "test_support.h"
 
@@ -237,4 +238,77 @@ TEST(RotationCsv, ValidColumnRoundTripsThroughWriteMotionTable) {
     ASSERT_EQ(notes.size(), 1u);
     EXPECT_NE(notes[0].find("5 of 50 frames masked"), std::string::npos) << notes[0];
     EXPECT_THROW(loadMotion(dir.file("m.csv"), "Neck"), UsageError);
+}
+
+// The one head-motion CSV dialect (motion_csv.h): each older dialect is read with the same
+// meaning by both readers, and writeMotionCsv writes what it read.
+TEST(MotionCsv, ReadsTheMotionCommandsDialect) {
+    TempDir dir;
+    // `headmotion motion` before the dialect was one: time,rx,ry,rz,valid, NaN in a masked row.
+    writeFile(dir.file("motion.csv"), "time,rx,ry,rz,valid\n0,0.1,0.2,0.3,1\n0.01,nan,nan,nan,0\n0.02,0.4,0.5,0.6,1\n");
+    const MotionCsv m = readMotionCsv(dir.file("motion.csv"));
+    ASSERT_EQ(m.rows(), 3);
+    EXPECT_TRUE(m.hasValid);
+    EXPECT_FALSE(m.hasSpeaking);
+    EXPECT_EQ(m.valid, (FrameMask{1, 0, 1}));
+    EXPECT_EQ(m.speaking, (FrameMask{1, 1, 1})) << "no speaking column: every frame speaks";
+    EXPECT_EQ(m.rotvec.col(1), Eigen::Vector3d::Zero()) << "a masked row reads as 0";
+    EXPECT_EQ(m.rotvec(2, 2), 0.6);
+    const MotionTrack t = loadMotion(dir.file("motion.csv"));
+    EXPECT_EQ(t.valid, (std::vector<uint8_t>{1, 0, 1})) << "loadMotion gives valid the same meaning";
+    // NaN in a measured row is still an error naming the place.
+    writeFile(dir.file("bad.csv"), "time,rx,ry,rz,valid\n0,0.1,0.2,0.3,1\n0.01,nan,0,0,1\n");
+    EXPECT_EQ(errorOf([&] { readMotionCsv(dir.file("bad.csv")); }), dir.file("bad.csv") + ":line 3, field 2: rx is NaN");
+    writeFile(dir.file("flag.csv"), "time,rx,ry,rz,valid\n0,0.1,0.2,0.3,2\n");
+    EXPECT_EQ(errorOf([&] { readMotionCsv(dir.file("flag.csv")); }), dir.file("flag.csv") + ":line 2, field 5: valid must be 0 or 1");
+}
+
+TEST(MotionCsv, ReadsTheExperimentsDialect) {
+    TempDir dir;
+    // An experiment's predictions before the dialect was one: time,rx,ry,rz,speaking,take.
+    writeFile(dir.file("pred.csv"), "time,rx,ry,rz,speaking,take\n0,0.1,0,0,1,0\n0.01,0.2,0,0,0,0\n0,0.3,0,0,1,1\n");
+    const MotionCsv m = readMotionCsv(dir.file("pred.csv"));
+    ASSERT_EQ(m.rows(), 3);
+    EXPECT_FALSE(m.hasValid);
+    EXPECT_EQ(m.valid, (FrameMask{1, 1, 1})) << "no valid column: every frame is measured";
+    EXPECT_EQ(m.speaking, (FrameMask{1, 0, 1}));
+    EXPECT_EQ(m.take, (std::vector<int>{0, 0, 1}));
+    // loadMotion reads one take's rows (speaking is not motion and is left to the caller) and
+    // says so when the file holds several.
+    writeFile(dir.file("one.csv"), "time,rx,ry,rz,speaking,take\n0,0.1,0,0,1,2\n0.01,0.2,0,0,0,2\n");
+    const MotionTrack one = loadMotion(dir.file("one.csv"));
+    ASSERT_EQ(one.frames(), 2);
+    EXPECT_EQ(one.rotvec(0, 1), 0.2);
+    EXPECT_EQ(errorOf([&] { loadMotion(dir.file("pred.csv")); }),
+              dir.file("pred.csv") + ":line 4, field 6: holds rows of several takes; give one take's motion");
+}
+
+TEST(MotionCsv, WritesEveryColumnItHoldsAndWriteMotionTableWritesTheSameDialect) {
+    TempDir dir;
+    MotionCsv m;
+    m.time = {0.0, 0.01, 0.0};
+    m.rotvec = Eigen::MatrixXd::Zero(3, 3);
+    m.rotvec(1, 2) = -0.25;
+    m.valid = {1, 0, 1};
+    m.speaking = {0, 1, 1};
+    m.take = {0, 0, 3};
+    m.hasValid = m.hasSpeaking = m.hasTake = true;
+    writeMotionCsv(dir.file("all.csv"), m);
+    EXPECT_EQ(test::readFile(dir.file("all.csv")).substr(0, 33), "time,rx,ry,rz,valid,speaking,take");
+    const MotionCsv back = readMotionCsv(dir.file("all.csv"));
+    EXPECT_EQ(back.valid, m.valid);
+    EXPECT_EQ(back.speaking, m.speaking);
+    EXPECT_EQ(back.take, m.take);
+    EXPECT_EQ(back.rotvec, m.rotvec);
+    EXPECT_EQ(rowsOfTake(back, 3).valid, (FrameMask{1}));
+
+    MotionTrack t;
+    t.rotvec = Eigen::Matrix3Xd::Constant(3, 4, 0.125);
+    t.valid = {1, 1, 0, 1};
+    writeMotionTable(dir.file("t.csv"), t);
+    const MotionCsv fromTable = readMotionCsv(dir.file("t.csv"));
+    EXPECT_TRUE(fromTable.hasValid);
+    EXPECT_FALSE(fromTable.hasSpeaking);
+    EXPECT_EQ(fromTable.valid, (FrameMask{1, 1, 0, 1}));
+    EXPECT_EQ(fromTable.time, (std::vector<double>{0.0, 0.01, 0.02, 0.03}));
 }

@@ -78,8 +78,18 @@ MotionClip motionClip(const std::string& name, const std::string& path, const Mo
     clip.name = name;
     clip.path = path;
     clip.times = rows.time;
-    for (Eigen::Index i = 0; i < rows.rows(); ++i)
+    // A frame without a measurement (valid 0) takes the slerp of the measured frames around it.
+    MotionClip measured;
+    for (Eigen::Index i = 0; i < rows.rows(); ++i) {
         clip.rotvecs.push_back(glm::vec3(glm::dvec3(rows.rotvec(0, i), rows.rotvec(1, i), rows.rotvec(2, i))));
+        if (rows.valid.empty() || rows.valid[std::size_t(i)]) {
+            measured.times.push_back(rows.time[std::size_t(i)]);
+            measured.rotvecs.push_back(clip.rotvecs.back());
+        }
+    }
+    if (measured.times.size() < clip.times.size())
+        for (std::size_t i = 0; i < clip.times.size(); ++i)
+            if (!rows.valid[i]) clip.rotvecs[i] = measured.sample(clip.times[i]);
     return clip;
 }
 

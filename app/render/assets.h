@@ -33,8 +33,9 @@ struct MotionClip {
     glm::vec3 sample(double t) const;
 };
 
-// Reads a head-motion CSV of one take (motion_csv.h: time, rx, ry, rz by name; other columns
-// ignored); its errors, and one for rows of several takes.
+// Reads a head-motion CSV of one take (motion_csv.h: time, rx, ry, rz by name, frames with
+// valid 0 interpolated across; other columns ignored); its errors, and one for rows of several
+// takes.
 MotionClip readMotionClip(const std::string& name, const std::string& path);
 
 // The clip of rows already read (e.g. one take's rows of an experiment track), named `name`,

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include "assets.h"
 #include "blinks.h"
 #include "clip_renderer.h"
 #include "osmesa_context.h"
@@ -152,4 +153,16 @@ TEST(Eyes, ClipsOfOneTakeBlinkAtTheSameFrames) {
         std::snprintf(name, sizeof name, "/frame_%05ld.png", k);
         EXPECT_EQ(readPng(dir + "/off" + name, w, h), rest) << "--blink off, frame " << k;
     }
+}
+
+// A frame without a measurement (valid 0 in the head-motion CSV) is interpolated across, not
+// drawn as the zero rotation it reads as.
+TEST(MotionClip, FramesWithoutAMeasurementAreInterpolatedAcross) {
+    TempDir dir;
+    writeFile(dir.file("m.csv"), "time,rx,ry,rz,valid\n0,0.2,0,0,1\n0.01,nan,nan,nan,0\n0.02,0.4,0,0,1\n");
+    const MotionClip clip = readMotionClip("m", dir.file("m.csv"));
+    ASSERT_EQ(clip.times.size(), 3u);
+    EXPECT_NEAR(clip.rotvecs[1].x, 0.3f, 1e-5f);
+    EXPECT_NEAR(clip.sample(0.005).x, 0.25f, 1e-5f);
+    EXPECT_NEAR(clip.end(), 0.03, 1e-12);
 }

@@ -62,7 +62,7 @@ MotionTrack loadMotion(const std::string& path, const std::string& joint = "Head
                        const std::string& relativeTo = "", double rate = kFrameRate,
                        std::vector<std::string>* notes = nullptr);
 
-// Writes time,rx,ry,rz,valid (CSV, or .npy by extension) through writeTable.
+// Writes time,rx,ry,rz,valid (CSV, or .npy by extension) through writeMotionCsv.
 void writeMotionTable(const std::string& path, const MotionTrack& track);
 
 }  // namespace headmotion

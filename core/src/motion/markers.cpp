@@ -138,6 +138,12 @@ MotionTrack rotationTrack(const Table& table, const std::string& name, const std
         failInput(name, atLine(1), "a rotation CSV needs columns time,rx,ry,rz (header: " + headerList(table) + ")");
     const Eigen::Index rows = table.rows.rows();
     if (rows == 0) failInput(name, "", "no data rows after the header");
+    // One take's motion: an experiment's track of several takes is told apart before its times
+    // restart (motion_csv.h's take column).
+    if (const int ck = findColumn(table, "take"); ck >= 0)
+        for (Eigen::Index r = 1; r < rows; ++r)
+            if (table.rows(r, ck) != table.rows(0, ck))
+                failInput(name, atField(lines[std::size_t(r)], ck + 1), "holds rows of several takes; give one take's motion");
     double medianStep = 0;
     const std::vector<double> times = checkedTimes(table, ct, name, lines, medianStep);
     // A "valid" column (as writeMotionTable writes) masks rows; masked rows may hold NaN.

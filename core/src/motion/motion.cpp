@@ -3,6 +3,7 @@
 #include "headmotion/bvh.h"
 #include "headmotion/error.h"
 #include "headmotion/markers.h"
+#include "headmotion/motion_csv.h"
 #include "headmotion/table.h"
 
 #include <algorithm>
@@ -85,16 +86,17 @@ MotionTrack loadMotion(const std::string& path, const std::string& joint, const 
 }
 
 void writeMotionTable(const std::string& path, const MotionTrack& track) {
-    Table table;
-    table.columns = {"time", "rx", "ry", "rz", "valid"};
+    MotionCsv rows;
     const Eigen::Index n = track.frames();
-    table.rows.resize(n, 5);
+    rows.rotvec = track.rotvec;
+    rows.hasValid = true;
     for (Eigen::Index i = 0; i < n; ++i) {
-        table.rows(i, 0) = track.startSeconds + double(i) / track.rate;
-        table.rows.block<1, 3>(i, 1) = track.rotvec.col(i).transpose();
-        table.rows(i, 4) = (std::size_t(i) >= track.valid.size() || track.valid[std::size_t(i)]) ? 1.0 : 0.0;
+        rows.time.push_back(track.startSeconds + double(i) / track.rate);
+        rows.valid.push_back(std::size_t(i) >= track.valid.size() || track.valid[std::size_t(i)] ? 1 : 0);
     }
-    writeTable(path, table);
+    rows.speaking.assign(std::size_t(n), 1);
+    rows.take.assign(std::size_t(n), 0);
+    writeMotionCsv(path, rows);
 }
 
 }  // namespace headmotion

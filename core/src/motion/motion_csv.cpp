@@ -13,7 +13,7 @@ namespace {
 
 MotionCsv fromTable(const Table& t, const std::string& name) {
     const long ct = t.column("time"), cx = t.column("rx"), cy = t.column("ry"), cz = t.column("rz");
-    const long cs = t.column("speaking"), ck = t.column("take");
+    const long cv = t.column("valid"), cs = t.column("speaking"), ck = t.column("take");
     for (const auto& [c, label] : {std::pair{ct, "time"}, {cx, "rx"}, {cy, "ry"}, {cz, "rz"}})
         if (c < 0) {
             std::string header;
@@ -24,16 +24,24 @@ MotionCsv fromTable(const Table& t, const std::string& name) {
     const Eigen::Index n = t.rows.rows();
     if (n == 0) failInput(name, "", "no rows after the header");
     MotionCsv m;
+    m.hasValid = cv >= 0;
     m.hasSpeaking = cs >= 0;
     m.hasTake = ck >= 0;
     m.time.resize(std::size_t(n));
     m.rotvec.resize(3, n);
+    m.valid.assign(std::size_t(n), 1);
     m.speaking.assign(std::size_t(n), 1);
     m.take.assign(std::size_t(n), 0);
     for (Eigen::Index i = 0; i < n; ++i) {
         const long line = t.lineOf(i);
+        if (cv >= 0) {
+            const double v = t.rows(i, cv);
+            if (v != 0 && v != 1) failInput(name, atField(line, cv + 1), "valid must be 0 or 1");
+            m.valid[std::size_t(i)] = v != 0 ? 1 : 0;
+        }
+        const bool measured = m.valid[std::size_t(i)] != 0;
         for (long c : {ct, cx, cy, cz})
-            if (!std::isfinite(t.rows(i, c)))
+            if ((c == ct || measured) && !std::isfinite(t.rows(i, c)))
                 failInput(name, atField(line, c + 1), t.columns[std::size_t(c)] + " is " + (std::isnan(t.rows(i, c)) ? "NaN" : "infinite"));
         if (ck >= 0) {
             const double k = t.rows(i, ck);
@@ -46,7 +54,8 @@ MotionCsv fromTable(const Table& t, const std::string& name) {
             m.speaking[std::size_t(i)] = s != 0 ? 1 : 0;
         }
         m.time[std::size_t(i)] = t.rows(i, ct);
-        m.rotvec.col(i) << t.rows(i, cx), t.rows(i, cy), t.rows(i, cz);
+        if (measured) m.rotvec.col(i) << t.rows(i, cx), t.rows(i, cy), t.rows(i, cz);
+        else m.rotvec.col(i).setZero();
         if (i > 0 && m.take[std::size_t(i)] == m.take[std::size_t(i - 1)] && m.time[std::size_t(i)] <= m.time[std::size_t(i - 1)])
             failInput(name, atField(line, ct + 1), "time does not increase");
     }
@@ -66,6 +75,7 @@ MotionCsv readMotionCsv(const std::string& path) {
 void writeMotionCsv(const std::string& path, const MotionCsv& m) {
     Table t;
     t.columns = {"time", "rx", "ry", "rz"};
+    if (m.hasValid) t.columns.push_back("valid");
     if (m.hasSpeaking) t.columns.push_back("speaking");
     if (m.hasTake) t.columns.push_back("take");
     const Eigen::Index n = m.rows();
@@ -74,6 +84,7 @@ void writeMotionCsv(const std::string& path, const MotionCsv& m) {
         t.rows(i, 0) = m.time[std::size_t(i)];
         t.rows.block(i, 1, 1, 3) = m.rotvec.col(i).transpose();
         Eigen::Index c = 4;
+        if (m.hasValid) t.rows(i, c++) = m.valid[std::size_t(i)] ? 1 : 0;
         if (m.hasSpeaking) t.rows(i, c++) = m.speaking[std::size_t(i)] ? 1 : 0;
         if (m.hasTake) t.rows(i, c++) = m.take[std::size_t(i)];
     }
@@ -82,6 +93,7 @@ void writeMotionCsv(const std::string& path, const MotionCsv& m) {
 
 MotionCsv rowsOfTake(const MotionCsv& m, int take) {
     MotionCsv out;
+    out.hasValid = m.hasValid;
     out.hasSpeaking = m.hasSpeaking;
     out.hasTake = m.hasTake;
     std::vector<Eigen::Index> rows;
@@ -91,6 +103,7 @@ MotionCsv rowsOfTake(const MotionCsv& m, int take) {
     for (std::size_t j = 0; j < rows.size(); ++j) {
         out.time.push_back(m.time[std::size_t(rows[j])]);
         out.rotvec.col(Eigen::Index(j)) = m.rotvec.col(rows[j]);
+        if (!m.valid.empty()) out.valid.push_back(m.valid[std::size_t(rows[j])]);
         out.speaking.push_back(m.speaking[std::size_t(rows[j])]);
         out.take.push_back(take);
     }
