@@ -40,13 +40,14 @@ struct TakeAudio {
 // The stimulus's motion on the take's timeline (stimulusMotion counts from the segment start).
 MotionClip stimulusClip(const mushra::Stimulus& s, const mushra::Track& track) {
     const mushra::StimulusMotion m = mushra::stimulusMotion(s, track);
-    MotionClip clip;
-    clip.name = s.id;
-    clip.path = s.motionFile;
+    std::vector<double> times;
+    Eigen::Matrix3Xd rotvecs(3, Eigen::Index(m.time.size()));
     for (std::size_t k = 0; k < m.time.size(); ++k) {
-        clip.times.push_back(s.segment.start + m.time[k]);
-        clip.rotvecs.emplace_back(float(m.rx[k]), float(m.ry[k]), float(m.rz[k]));
+        times.push_back(s.segment.start + m.time[k]);
+        rotvecs.col(Eigen::Index(k)) << m.rx[k], m.ry[k], m.rz[k];
     }
+    MotionClip clip = motionClip(s.id, times, rotvecs);
+    clip.motion.source = s.motionFile;
     return clip;
 }
 

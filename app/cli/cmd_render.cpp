@@ -80,8 +80,8 @@ Stretch renderedStretch(const Args& args, const std::vector<MotionClip>& heads, 
     double lo = 0, hi = audio.original.duration();  // what every head and the audio cover
     std::string loFile, hiFile = audio.path, hiWhat = "audio";
     for (const MotionClip& h : heads) {
-        if (h.times.front() > lo) lo = h.times.front(), loFile = h.path;
-        if (h.end() < hi) hi = h.end(), hiFile = h.path, hiWhat = "motion";
+        if (h.start() > lo) lo = h.start(), loFile = h.motion.source;
+        if (h.end() < hi) hi = h.end(), hiFile = h.motion.source, hiWhat = "motion";
     }
     if (args.has("end") && args.has("duration")) throw UsageError("headmotion render: give --end or --duration, not both");
     Stretch s{args.has("start") ? args.number("start", 0.0) : lo, hi};

@@ -137,8 +137,8 @@ void AppState::update() {
             // The update is of the shown take's rows (RetrainJob::show); an older view's is dropped.
             const Eigen::MatrixXf& m = it->second;
             if (u->split != session.split || u->take != session.take) continue;
-            const std::size_t n = std::min(sys.clip.rotvecs.size(), std::size_t(m.cols()));
-            for (std::size_t i = 0; i < n; ++i) sys.clip.rotvecs[i] = glm::vec3(m(0, Eigen::Index(i)), m(1, Eigen::Index(i)), m(2, Eigen::Index(i)));
+            const Eigen::Index n = std::min(sys.clip.motion.rows(), m.cols());
+            sys.clip.motion.rotvec.leftCols(n) = m.leftCols(n).cast<double>();
             changed = true;
         }
         if (changed) computeMetrics(session);  // the plots follow the predictions

@@ -20,7 +20,7 @@ void drawTimeline(AppState& app, double t) {
     auto xAt = [&](double time) { return origin.x + float((time - s.start) / span) * size.x; };
 
     // Speaking mask: a green band along the bottom for every run of speaking frames.
-    const auto& times = s.systems.empty() ? std::vector<double>{} : s.systems.front().clip.times;
+    const auto& times = s.systems.empty() ? std::vector<double>{} : s.systems.front().clip.motion.time;
     for (std::size_t i = 0; i < s.speaking.size() && i < times.size();) {
         if (!s.speaking[i]) { ++i; continue; }
         std::size_t j = i;

@@ -16,12 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) {
-    Eigen::MatrixXd m(3, frames);
-    for (long i = 0; i < frames; ++i)
-        for (int a = 0; a < 3; ++a) m(a, i) = clip.rotvecs[std::size_t(i)][a];
-    return m;
-}
+Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) { return clip.motion.rotvec.leftCols(frames); }
 
 SystemTrack trackOf(const std::string& id, render::MotionClip clip) {
     SystemTrack t;
@@ -33,7 +28,7 @@ SystemTrack trackOf(const std::string& id, render::MotionClip clip) {
 void addTrack(Session& s, SystemTrack track) {
     track.label = systemLabel(track.id);
     if (s.systems.empty()) {
-        s.start = track.clip.times.front();
+        s.start = track.clip.start();
         s.end = track.clip.end();
     }
     s.systems.push_back(std::move(track));
@@ -117,7 +112,7 @@ void computeMetrics(Session& session) {
     const SystemTrack& ref = session.systems.front();
     for (std::size_t k = 0; k < session.systems.size(); ++k) {
         SystemTrack& sys = session.systems[k];
-        const long frames = long(std::min({sys.clip.rotvecs.size(), ref.clip.rotvecs.size(), session.speaking.size()}));
+        const long frames = long(std::min({sys.clip.rows(), ref.clip.rows(), session.speaking.size()}));
         sys.ccaTimes.clear();
         sys.ccaScores.clear();
         sys.scored = false;
@@ -149,7 +144,7 @@ void computeMetrics(Session& session) {
             sliding.bootstrap = 1;
             const LocalCcaSummary l = localCcaSummary(x, y, mask, sliding);
             for (std::size_t w = 0; w < l.windowScores.size(); ++w) {
-                sys.ccaTimes.push_back(sys.clip.times[std::size_t(l.windowStarts[w])] + 0.5 * sliding.window / session.metrics.frameRate);
+                sys.ccaTimes.push_back(sys.clip.motion.time[std::size_t(l.windowStarts[w])] + 0.5 * sliding.window / session.metrics.frameRate);
                 sys.ccaScores.push_back(l.windowScores[w]);
             }
         } catch (const InputError&) {

@@ -31,7 +31,7 @@ inline constexpr int kCurveHop = 50;  // frames between the sliding curve's wind
 struct SystemTrack {
     std::string id;            // the system id (systems.h) or the name given with --motion
     std::string label;         // the registry's paper name ("M_CCCAE + post-filter"), else id
-    render::MotionClip clip;   // times, rotvecs
+    render::MotionClip clip;   // the head-motion rows it plays
     bool visible = true;
     MotionSd sd;               // of the speaking frames
     bool scored = false;       // score holds Table 2's numbers (not for the ground truth itself)

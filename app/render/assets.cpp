@@ -42,15 +42,22 @@ std::string defaultHeadPath(const std::string& option) {
 }
 
 double MotionClip::end() const {
+    const std::vector<double>& times = motion.time;
     if (times.empty()) return 0.0;
     const double step = times.size() > 1 ? (times.back() - times.front()) / double(times.size() - 1) : kFrameSeconds;
     return times.back() + step;
 }
 
+glm::vec3 MotionClip::row(std::size_t i) const {
+    const Eigen::Index c = Eigen::Index(i);
+    return glm::vec3(glm::dvec3(motion.rotvec(0, c), motion.rotvec(1, c), motion.rotvec(2, c)));
+}
+
 glm::vec3 MotionClip::sample(double t) const {
+    const std::vector<double>& times = motion.time;
     if (times.empty()) return glm::vec3(0.0f);
-    if (t <= times.front()) return rotvecs.front();
-    if (t >= times.back()) return rotvecs.back();
+    if (t <= times.front()) return row(0);
+    if (t >= times.back()) return row(times.size() - 1);
     const std::size_t hi = std::size_t(std::upper_bound(times.begin(), times.end(), t) - times.begin());
     const std::size_t lo = hi - 1;
     const float a = float((t - times[lo]) / (times[hi] - times[lo]));
@@ -58,7 +65,7 @@ glm::vec3 MotionClip::sample(double t) const {
         const float angle = glm::length(r);
         return angle < 1e-9f ? glm::quat(1, 0, 0, 0) : glm::angleAxis(angle, r / angle);
     };
-    const glm::quat q = glm::slerp(quat(rotvecs[lo]), quat(rotvecs[hi]), a);
+    const glm::quat q = glm::slerp(quat(row(lo)), quat(row(hi)), a);
     const glm::quat qp = q.w < 0 ? -q : q;
     const float angle = 2.0f * std::atan2(glm::length(glm::vec3(qp.x, qp.y, qp.z)), qp.w);
     const glm::vec3 axis(qp.x, qp.y, qp.z);
@@ -76,20 +83,36 @@ MotionClip readMotionClip(const std::string& name, const std::string& path) {
 MotionClip motionClip(const std::string& name, const std::string& path, const MotionCsv& rows) {
     MotionClip clip;
     clip.name = name;
-    clip.path = path;
-    clip.times = rows.time;
+    clip.motion = rows;
+    clip.motion.source = path;
     // A frame without a measurement (valid 0) takes the slerp of the measured frames around it.
-    MotionClip measured;
-    for (Eigen::Index i = 0; i < rows.rows(); ++i) {
-        clip.rotvecs.push_back(glm::vec3(glm::dvec3(rows.rotvec(0, i), rows.rotvec(1, i), rows.rotvec(2, i))));
+    std::vector<double> times;
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index i = 0; i < rows.rows(); ++i)
         if (rows.valid.empty() || rows.valid[std::size_t(i)]) {
-            measured.times.push_back(rows.time[std::size_t(i)]);
-            measured.rotvecs.push_back(clip.rotvecs.back());
+            times.push_back(rows.time[std::size_t(i)]);
+            kept.push_back(i);
         }
-    }
-    if (measured.times.size() < clip.times.size())
-        for (std::size_t i = 0; i < clip.times.size(); ++i)
-            if (!rows.valid[i]) clip.rotvecs[i] = measured.sample(clip.times[i]);
+    if (kept.size() == std::size_t(rows.rows())) return clip;
+    Eigen::Matrix3Xd measuredRotvecs(3, Eigen::Index(kept.size()));
+    for (std::size_t j = 0; j < kept.size(); ++j) measuredRotvecs.col(Eigen::Index(j)) = rows.rotvec.col(kept[j]);
+    const MotionClip measured = motionClip(name, times, measuredRotvecs);
+    for (Eigen::Index i = 0; i < rows.rows(); ++i)
+        if (!rows.valid[std::size_t(i)]) {
+            const glm::vec3 r = measured.sample(rows.time[std::size_t(i)]);
+            clip.motion.rotvec.col(i) << r.x, r.y, r.z;
+        }
+    return clip;
+}
+
+MotionClip motionClip(const std::string& name, const std::vector<double>& times, const Eigen::Matrix3Xd& rotvecs) {
+    MotionClip clip;
+    clip.name = name;
+    clip.motion.time = times;
+    clip.motion.rotvec = rotvecs;
+    clip.motion.valid.assign(times.size(), 1);
+    clip.motion.speaking.assign(times.size(), 1);
+    clip.motion.take.assign(times.size(), 0);
     return clip;
 }
 

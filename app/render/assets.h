@@ -24,14 +24,20 @@ std::string defaultHeadPath(const std::string& option);
 // The project's own assets/ folder (where fallback_head.glb is committed).
 std::string projectAssetDirectory();
 
+// A head as the renderer plays it: one take's rows of the head-motion CSV, frames without a
+// measurement already filled in, under the label it is drawn with.
 struct MotionClip {
-    std::string name, path;
-    std::vector<double> times;          // seconds, strictly increasing
-    std::vector<glm::vec3> rotvecs;     // radians, the project's head-motion convention
+    std::string name;  // the label
+    MotionCsv motion;  // times strictly increasing; motion.source names the file in messages
+    std::size_t rows() const { return std::size_t(motion.rows()); }
+    double start() const { return motion.time.empty() ? 0.0 : motion.time.front(); }
     double end() const;                 // last time + one row spacing
+    glm::vec3 row(std::size_t i) const;  // radians, the project's head-motion convention
     // The rotation at time t: slerp between the rows around t, held at the ends.
     glm::vec3 sample(double t) const;
 };
+// A clip of `rotvecs` (3 × n) at `times`, for motion made in memory.
+MotionClip motionClip(const std::string& name, const std::vector<double>& times, const Eigen::Matrix3Xd& rotvecs);
 
 // Reads a head-motion CSV of one take (motion_csv.h: time, rx, ry, rz by name, frames with
 // valid 0 interpolated across; other columns ignored); its errors, and one for rows of several

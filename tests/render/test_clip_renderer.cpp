@@ -26,14 +26,14 @@ constexpr int kSize = 96;
 
 // 3 s at 100 Hz; the head yaws and pitches steadily, so every 0.1 s looks different.
 MotionClip sweepingMotion(const std::string& name, float rate) {
-    MotionClip m;
-    m.name = name;
+    std::vector<double> times;
+    Eigen::Matrix3Xd rotvecs(3, 301);
     for (int i = 0; i <= 300; ++i) {
         const double t = i / 100.0;
-        m.times.push_back(t);
-        m.rotvecs.emplace_back(0.2f * rate * float(t - 1.5), rate * float(t - 1.5), 0.0f);
+        times.push_back(t);
+        rotvecs.col(i) << 0.2f * rate * float(t - 1.5), rate * float(t - 1.5), 0.0f;
     }
-    return m;
+    return motionClip(name, times, rotvecs);
 }
 
 // One head filling a kSize square, drawn the plain way.

@@ -122,10 +122,7 @@ TEST(Eyes, ClipsOfOneTakeBlinkAtTheSameFrames) {
     settings.labels = false;
     ClipRenderer clips(model, settings);
     const Blink first = BlinkSchedule(settings.blinks, 60.0).blinks().front();
-    MotionClip still;
-    still.name = "still";
-    still.times = {0.0, 60.0};
-    still.rotvecs = {glm::vec3(0.0f), glm::vec3(0.0f)};
+    const MotionClip still = motionClip("still", {0.0, 60.0}, Eigen::Matrix3Xd::Zero(3, 2));
     Clip clip;
     clip.heads = {still};
     clip.t0 = std::max(0.0, first.start - 0.4);
@@ -161,8 +158,9 @@ TEST(MotionClip, FramesWithoutAMeasurementAreInterpolatedAcross) {
     TempDir dir;
     writeFile(dir.file("m.csv"), "time,rx,ry,rz,valid\n0,0.2,0,0,1\n0.01,nan,nan,nan,0\n0.02,0.4,0,0,1\n");
     const MotionClip clip = readMotionClip("m", dir.file("m.csv"));
-    ASSERT_EQ(clip.times.size(), 3u);
-    EXPECT_NEAR(clip.rotvecs[1].x, 0.3f, 1e-5f);
+    ASSERT_EQ(clip.rows(), 3u);
+    EXPECT_NEAR(clip.row(1).x, 0.3f, 1e-5f);
+    EXPECT_EQ(clip.motion.valid, (FrameMask{1, 0, 1})) << "filled in for drawing, still unmeasured";
     EXPECT_NEAR(clip.sample(0.005).x, 0.25f, 1e-5f);
     EXPECT_NEAR(clip.end(), 0.03, 1e-12);
 }

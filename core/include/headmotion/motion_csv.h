@@ -31,6 +31,7 @@ struct MotionCsv {
     FrameMask speaking;              // n
     std::vector<int> take;           // n
     bool hasValid = false, hasSpeaking = false, hasTake = false;
+    std::string source;              // the file(s) it came from, for messages
     Eigen::Index rows() const { return rotvec.cols(); }
 };
 

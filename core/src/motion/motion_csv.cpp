@@ -24,6 +24,7 @@ MotionCsv fromTable(const Table& t, const std::string& name) {
     const Eigen::Index n = t.rows.rows();
     if (n == 0) failInput(name, "", "no rows after the header");
     MotionCsv m;
+    m.source = name;
     m.hasValid = cv >= 0;
     m.hasSpeaking = cs >= 0;
     m.hasTake = ck >= 0;
@@ -93,6 +94,7 @@ void writeMotionCsv(const std::string& path, const MotionCsv& m) {
 
 MotionCsv rowsOfTake(const MotionCsv& m, int take) {
     MotionCsv out;
+    out.source = m.source;
     out.hasValid = m.hasValid;
     out.hasSpeaking = m.hasSpeaking;
     out.hasTake = m.hasTake;
