@@ -38,17 +38,10 @@ struct TakeAudio {
 };
 
 // The stimulus's motion on the take's timeline (stimulusMotion counts from the segment start).
-MotionClip stimulusClip(const mushra::Stimulus& s, const mushra::Track& track) {
-    const mushra::StimulusMotion m = mushra::stimulusMotion(s, track);
-    std::vector<double> times;
-    Eigen::Matrix3Xd rotvecs(3, Eigen::Index(m.time.size()));
-    for (std::size_t k = 0; k < m.time.size(); ++k) {
-        times.push_back(s.segment.start + m.time[k]);
-        rotvecs.col(Eigen::Index(k)) << m.rx[k], m.ry[k], m.rz[k];
-    }
-    MotionClip clip = motionClip(s.id, times, rotvecs);
-    clip.motion.source = s.motionFile;
-    return clip;
+MotionClip stimulusClip(const mushra::Stimulus& s, const MotionCsv& track) {
+    MotionCsv m = mushra::stimulusMotion(s, track);
+    for (double& t : m.time) t += s.segment.start;
+    return motionClip(s.id, s.motionFile, m);
 }
 
 // HEMVIP plays every stimulus from a URL, so its configs are written only when the URLs are known.
@@ -103,7 +96,7 @@ int runMushra(const Args& args) {
                                    : args.has("video-urls")   ? mushra::readVideoUrls(args.get("video-urls"), design)
                                                               : mushra::VideoUrls{};
     for (const std::string& w : design.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    std::map<std::string, mushra::Track> tracks;  // condition -> its motion
+    std::map<std::string, MotionCsv> tracks;  // condition -> its motion
     tracks["reference"] = ex.testTruth;
     tracks["anchor"] = mushra::mergeTracks(ex.allTruth);
     for (const std::string& s : o.systems) tracks[s] = ex.prediction(s);

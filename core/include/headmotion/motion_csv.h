@@ -44,6 +44,8 @@ MotionCsv parseMotionCsv(const std::string& text, const std::string& name);
 // Writes time,rx,ry,rz, then valid, speaking and take when the track has them.
 void writeMotionCsv(const std::string& path, const MotionCsv& track);
 
+// The given rows (indices in order), every column with them.
+MotionCsv rowsAt(const MotionCsv& track, const std::vector<Eigen::Index>& rows);
 // The rows of one take (in order); empty when the take has none.
 MotionCsv rowsOfTake(const MotionCsv& track, int take);
 // The distinct takes in order of first appearance.

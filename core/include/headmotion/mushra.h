@@ -69,20 +69,11 @@
 #include <vector>
 
 #include "headmotion/experiment_dir.h"
+#include "headmotion/motion_csv.h"
 
 namespace headmotion::mushra {
 
 // ---- the experiment folder --------------------------------------------------------------------
-
-// A head-motion CSV of an experiment (time,rx,ry,rz,speaking[,take]) with take-local times.
-struct Track {
-    std::string path;
-    std::vector<int> take;
-    std::vector<double> time;  // seconds in the take's audio
-    std::vector<double> rx, ry, rz;
-    std::vector<uint8_t> speaking;
-    std::size_t size() const { return time.size(); }
-};
 
 // What mushra needs from `headmotion experiment --out DIR` (read through experiment_dir.h).
 struct ExperimentInfo {
@@ -90,16 +81,16 @@ struct ExperimentInfo {
     ExperimentFolder folder;
     std::map<int, std::string> audio;  // take -> audio file (as recorded, or the override)
     double alpha = 1.0;                // config.json cccae.alpha
-    Track testTruth;                   // groundtruth_test.csv
-    std::vector<Track> allTruth;       // every split's ground truth
-    Track prediction(const std::string& system) const;  // predictions/<system>_test.csv
+    MotionCsv testTruth;                   // groundtruth_test.csv
+    std::vector<MotionCsv> allTruth;       // every split's ground truth
+    MotionCsv prediction(const std::string& system) const;  // predictions/<system>_test.csv
 };
 // Reads DIR; InputError naming the file for anything missing or malformed. `audioOverride`
 // (take -> path) wins over what the folder records.
 ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::string>& audioOverride = {});
 // Rows of several tracks (e.g. every split's ground truth) sorted by take and time, duplicates
 // dropped; `path` lists the sources.
-Track mergeTracks(const std::vector<Track>& tracks);
+MotionCsv mergeTracks(const std::vector<MotionCsv>& tracks);
 
 // ---- the design -------------------------------------------------------------------------------
 
@@ -153,11 +144,7 @@ Design planDesign(const ExperimentInfo& experiment, const DesignOptions& options
 
 // The motion of a stimulus: rows of the source stretch (take-local times shifted so the
 // segment starts at 0), 3 x N radians, and their times.
-struct StimulusMotion {
-    std::vector<double> time;
-    std::vector<double> rx, ry, rz;
-};
-StimulusMotion stimulusMotion(const Stimulus& s, const Track& track);
+MotionCsv stimulusMotion(const Stimulus& s, const MotionCsv& track);
 
 std::string sha256File(const std::string& path);  // hex; InputError when unreadable
 std::string sha256(const std::string& bytes);

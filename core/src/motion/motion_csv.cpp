@@ -92,24 +92,29 @@ void writeMotionCsv(const std::string& path, const MotionCsv& m) {
     writeTable(path, t);
 }
 
-MotionCsv rowsOfTake(const MotionCsv& m, int take) {
+MotionCsv rowsAt(const MotionCsv& m, const std::vector<Eigen::Index>& rows) {
     MotionCsv out;
     out.source = m.source;
     out.hasValid = m.hasValid;
     out.hasSpeaking = m.hasSpeaking;
     out.hasTake = m.hasTake;
+    out.rotvec.resize(3, Eigen::Index(rows.size()));
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+        const std::size_t i = std::size_t(rows[j]);
+        out.time.push_back(m.time[i]);
+        out.rotvec.col(Eigen::Index(j)) = m.rotvec.col(rows[j]);
+        if (!m.valid.empty()) out.valid.push_back(m.valid[i]);
+        if (!m.speaking.empty()) out.speaking.push_back(m.speaking[i]);
+        if (!m.take.empty()) out.take.push_back(m.take[i]);
+    }
+    return out;
+}
+
+MotionCsv rowsOfTake(const MotionCsv& m, int take) {
     std::vector<Eigen::Index> rows;
     for (Eigen::Index i = 0; i < m.rows(); ++i)
         if (m.take[std::size_t(i)] == take) rows.push_back(i);
-    out.rotvec.resize(3, Eigen::Index(rows.size()));
-    for (std::size_t j = 0; j < rows.size(); ++j) {
-        out.time.push_back(m.time[std::size_t(rows[j])]);
-        out.rotvec.col(Eigen::Index(j)) = m.rotvec.col(rows[j]);
-        if (!m.valid.empty()) out.valid.push_back(m.valid[std::size_t(rows[j])]);
-        out.speaking.push_back(m.speaking[std::size_t(rows[j])]);
-        out.take.push_back(take);
-    }
-    return out;
+    return rowsAt(m, rows);
 }
 
 std::vector<int> takesOf(const MotionCsv& m) {

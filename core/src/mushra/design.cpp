@@ -31,9 +31,9 @@ struct Run {
     double start = 0, end = 0;  // end = last row + one frame
 };
 
-std::vector<Run> runsOf(const Track& t) {
+std::vector<Run> runsOf(const MotionCsv& t) {
     std::vector<Run> runs;
-    for (std::size_t i = 0; i < t.size(); ++i) {
+    for (std::size_t i = 0; i < t.time.size(); ++i) {
         if (runs.empty() || runs.back().take != t.take[i] || std::abs(t.time[i] - (runs.back().end)) > 0.5 * kFrameSeconds) {
             runs.push_back({t.take[i], t.time[i], t.time[i] + kFrameSeconds});
         } else {
@@ -49,9 +49,9 @@ double overlap(const Stretch& a, const Stretch& b) {
 }
 
 // Speaking and listening seconds of a stretch of the track.
-std::pair<double, double> speakingSeconds(const Track& t, const Stretch& s) {
+std::pair<double, double> speakingSeconds(const MotionCsv& t, const Stretch& s) {
     double sp = 0, li = 0;
-    for (std::size_t i = 0; i < t.size(); ++i)
+    for (std::size_t i = 0; i < t.time.size(); ++i)
         if (t.take[i] == s.take && t.time[i] >= s.start - 1e-9 && t.time[i] < s.end - 1e-9) (t.speaking[i] ? sp : li) += kFrameSeconds;
     return {sp, li};
 }
@@ -133,42 +133,37 @@ std::string sha256File(const std::string& path) { return sha256(readTextFile(pat
 
 // ---- tracks -----------------------------------------------------------------------------------
 
-static Track toTrack(const MotionCsv& m, const std::string& path) {
-    Track track;
-    track.path = path;
-    track.take = m.take;
-    track.time = m.time;
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-        track.rx.push_back(m.rotvec(0, i));
-        track.ry.push_back(m.rotvec(1, i));
-        track.rz.push_back(m.rotvec(2, i));
-    }
-    track.speaking = m.speaking;
-    return track;
+static MotionCsv withSource(MotionCsv m, const std::string& path) {
+    m.source = path;
+    return m;
 }
 
-Track mergeTracks(const std::vector<Track>& tracks) {
+MotionCsv mergeTracks(const std::vector<MotionCsv>& tracks) {
     struct Row {
         int take;
         double time;
-        const Track* t;
-        std::size_t i;
+        const MotionCsv* t;
+        Eigen::Index i;
     };
     std::vector<Row> rows;
-    Track out;
-    for (const Track& t : tracks) {
-        out.path += (out.path.empty() ? "" : " ") + t.path;
-        for (std::size_t i = 0; i < t.size(); ++i) rows.push_back({t.take[i], t.time[i], &t, i});
+    MotionCsv out;
+    for (const MotionCsv& t : tracks) {
+        out.source += (out.source.empty() ? "" : " ") + t.source;
+        for (Eigen::Index i = 0; i < t.rows(); ++i) rows.push_back({t.take[std::size_t(i)], t.time[std::size_t(i)], &t, i});
     }
     std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.take != b.take ? a.take < b.take : a.time < b.time; });
-    for (const Row& r : rows) {
-        if (!out.time.empty() && out.take.back() == r.take && r.time - out.time.back() < 0.5 * kFrameSeconds) continue;
+    std::vector<const Row*> kept;
+    for (const Row& r : rows)
+        if (kept.empty() || kept.back()->take != r.take || r.time - kept.back()->time >= 0.5 * kFrameSeconds) kept.push_back(&r);
+    out.rotvec.resize(3, Eigen::Index(kept.size()));
+    out.hasSpeaking = out.hasTake = true;
+    for (std::size_t j = 0; j < kept.size(); ++j) {
+        const Row& r = *kept[j];
         out.take.push_back(r.take);
         out.time.push_back(r.time);
-        out.rx.push_back(r.t->rx[r.i]);
-        out.ry.push_back(r.t->ry[r.i]);
-        out.rz.push_back(r.t->rz[r.i]);
-        out.speaking.push_back(r.t->speaking[r.i]);
+        out.rotvec.col(Eigen::Index(j)) = r.t->rotvec.col(r.i);
+        out.speaking.push_back(r.t->speaking[std::size_t(r.i)]);
+        out.valid.push_back(r.t->valid.empty() ? 1 : r.t->valid[std::size_t(r.i)]);
     }
     return out;
 }
@@ -185,14 +180,14 @@ ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::s
     if (!info.folder.hasSplit(kTest)) failInput(info.folder.paths.truth(kTest), "", "missing: the experiment has no test split");
     for (int s = 0; s < kSplitCount; ++s) {
         if (!info.folder.hasSplit(s)) continue;
-        info.allTruth.push_back(toTrack(info.folder.truth(s), info.folder.paths.truth(s)));
+        info.allTruth.push_back(withSource(info.folder.truth(s), info.folder.paths.truth(s)));
         if (s == kTest) info.testTruth = info.allTruth.back();
     }
     return info;
 }
 
-Track ExperimentInfo::prediction(const std::string& system) const {
-    return toTrack(folder.prediction(system, kTest), folder.paths.prediction(system, kTest));
+MotionCsv ExperimentInfo::prediction(const std::string& system) const {
+    return withSource(folder.prediction(system, kTest), folder.paths.prediction(system, kTest));
 }
 
 // ---- the design -------------------------------------------------------------------------------
@@ -224,7 +219,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     }
     d.conditions.push_back("anchor");
 
-    const Track& test = ex.testTruth;
+    const MotionCsv& test = ex.testTruth;
     const std::vector<Run> testRuns = runsOf(test);
     std::set<int> testTakes(test.take.begin(), test.take.end());
     if (o.anchor == "other-take" && testTakes.size() < 2)
@@ -239,9 +234,9 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     if (longestSteps < minSteps || maxSteps < minSteps) {
         char buf[200];
         std::snprintf(buf, sizeof buf, "the longest stretch of the test split is %.2f s, shorter than a %.2f s segment", longest, o.minSeconds);
-        failInput(test.path, "", buf);
+        failInput(test.source, "", buf);
     }
-    const Track truth = mergeTracks(ex.allTruth.empty() ? std::vector<Track>{test} : ex.allTruth);
+    const MotionCsv truth = mergeTracks(ex.allTruth.empty() ? std::vector<MotionCsv>{test} : ex.allTruth);
     const std::vector<Run> truthRuns = runsOf(truth);
 
     Rng rng(o.seed, kDesignTag);
@@ -274,7 +269,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
             steps = std::min(steps, longestSteps);
             const double length = double(steps) * step;
             std::vector<Stretch> all = candidates(testRuns, length, step, [](const Stretch&) { return true; });
-            if (all.empty()) failInput(test.path, "", "no stretch of " + fixed(length) + " s in the test split");
+            if (all.empty()) failInput(test.source, "", "no stretch of " + fixed(length) + " s in the test split");
             // Up to 64 random placements: the first without overlap that holds both speaking and
             // listening (>= 0.5 s each) wins, else the one with the least overlap.
             Stretch best{};
@@ -297,7 +292,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
                 const std::vector<Stretch> pool =
                     candidates(truthRuns, length, step, [&](const Stretch& s) { return s.take == best.take && overlap(s, best) <= 1e-9; });
                 if (pool.empty())
-                    failInput(truth.path, "",
+                    failInput(truth.source, "",
                               "take " + std::to_string(best.take) + " has no " + fixed(length) +
                                   " s of ground truth outside the segment for a shifted anchor (shorter --max, or --anchor other-take)");
                 source = pool[rng.uniformBelow(pool.size())];
@@ -305,7 +300,7 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
                 const std::vector<Stretch> pool = candidates(truthRuns, length, step, [&](const Stretch& s) {
                     return s.take != best.take && testTakes.count(s.take);
                 });
-                if (pool.empty()) failInput(truth.path, "", "no other test take has " + fixed(length) + " s of ground truth for the anchor");
+                if (pool.empty()) failInput(truth.source, "", "no other test take has " + fixed(length) + " s of ground truth for the anchor");
                 source = pool[rng.uniformBelow(pool.size())];
             }
 
@@ -321,14 +316,14 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
                 s.source = c == "anchor" ? source : best;
                 s.audioFile = ex.audio.at(best.take);
                 if (c == "reference") {
-                    s.motionFile = test.path;
+                    s.motionFile = test.source;
                 } else if (c == "anchor") {
                     std::string files;
-                    for (const Track& tr : ex.allTruth.empty() ? std::vector<Track>{test} : ex.allTruth) {
+                    for (const MotionCsv& tr : ex.allTruth.empty() ? std::vector<MotionCsv>{test} : ex.allTruth) {
                         bool has = false;
-                        for (std::size_t i = 0; i < tr.size() && !has; ++i)
+                        for (std::size_t i = 0; i < tr.time.size() && !has; ++i)
                             has = tr.take[i] == source.take && tr.time[i] >= source.start - 1e-9 && tr.time[i] < source.end - 1e-9;
-                        if (has) files += (files.empty() ? "" : " ") + tr.path;
+                        if (has) files += (files.empty() ? "" : " ") + tr.source;
                     }
                     s.motionFile = files;
                 } else {
@@ -350,17 +345,15 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     return d;
 }
 
-StimulusMotion stimulusMotion(const Stimulus& s, const Track& track) {
-    StimulusMotion m;
-    for (std::size_t i = 0; i < track.size(); ++i) {
-        if (track.take[i] != s.source.take || track.time[i] < s.source.start - 0.05 || track.time[i] > s.source.end + 0.05) continue;
-        m.time.push_back(track.time[i] - s.source.start);
-        m.rx.push_back(track.rx[i]);
-        m.ry.push_back(track.ry[i]);
-        m.rz.push_back(track.rz[i]);
-    }
+MotionCsv stimulusMotion(const Stimulus& s, const MotionCsv& track) {
+    std::vector<Eigen::Index> rows;
+    for (std::size_t i = 0; i < track.time.size(); ++i)
+        if (track.take[i] == s.source.take && track.time[i] >= s.source.start - 0.05 && track.time[i] <= s.source.end + 0.05)
+            rows.push_back(Eigen::Index(i));
+    MotionCsv m = rowsAt(track, rows);
+    for (double& t : m.time) t -= s.source.start;
     if (m.time.empty() || m.time.front() > 0.02 || m.time.back() < s.source.length() - 0.02)
-        failInput(track.path, "", "does not cover take " + std::to_string(s.source.take) + " " + fixed(s.source.start) + "-" + fixed(s.source.end) + " s");
+        failInput(track.source, "", "does not cover take " + std::to_string(s.source.take) + " " + fixed(s.source.start) + "-" + fixed(s.source.end) + " s");
     return m;
 }
 
