@@ -48,13 +48,8 @@ endif()
 # in the environment overrides it at run time.
 get_filename_component(HEADMOTION_SHARED_DEFAULT "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
-# ---- core: no OpenGL, no windows ------------------------------------------------------------
-file(GLOB HEADMOTION_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/src/*/*.cpp)
-add_library(headmotion_core STATIC ${HEADMOTION_CORE_SOURCES})
-target_include_directories(headmotion_core PUBLIC ${CMAKE_SOURCE_DIR}/core/include)
-target_link_libraries(headmotion_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads
-                      PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
-target_compile_definitions(headmotion_core PUBLIC HEADMOTION_VERSION="${PROJECT_VERSION}")
+# ---- core: no OpenGL, no windows; a library per module (core/CMakeLists.txt) ----------------
+add_subdirectory(core)
 # The build's own paths (source, ../shared, the executables the tests run) live in one generated
 # header, included only by the few files that need them, so the rest of the build does not depend
 # on where the tree was checked out.
@@ -69,7 +64,6 @@ file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/generated/build_paths.h CONTENT "#pragm
 #define HEADMOTION_GUI \"$<$<TARGET_EXISTS:headmotion-gui>:$<TARGET_FILE:headmotion-gui>>\"
 #define HEADMOTION_MAKE_FALLBACK_HEAD \"$<$<TARGET_EXISTS:make_fallback_head>:$<TARGET_FILE:make_fallback_head>>\"
 ")
-target_include_directories(headmotion_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 # ---- the command line -----------------------------------------------------------------------
 file(GLOB HEADMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*.cpp)

@@ -11,6 +11,7 @@
 #include "headmotion/features.h"
 #include "headmotion/lag.h"
 #include "headmotion/motion.h"
+#include "headmotion/report.h"
 #include "headmotion/vad.h"
 
 namespace headmotion::cli {

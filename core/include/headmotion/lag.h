@@ -80,8 +80,6 @@ void appendLagInput(LagInput& all, const LagInput& part, int gapFrames);
 
 // feature,axis,lag_ms,r,chance_low,chance_high, a row per lag (atomically).
 void writeLagCsv(const std::string& path, const std::vector<LagCurve>& curves);
-// A panel per feature: r against the lag per axis, the chance band's top, the zero lag.
-void writeLagPng(const std::string& path, const std::vector<LagCurve>& curves);
 // "energy rx: peak r = +0.580 at +200 ms (chance 95%: -0.025 .. +0.027; chance peak 0.041: clears it)"
 std::string describe(const LagCurve& curve);
 

@@ -50,9 +50,9 @@
 #include <utility>
 #include <vector>
 
-namespace headmotion {
+#include "headmotion/frame_mask.h"
 
-using FrameMask = std::vector<uint8_t>;
+namespace headmotion {
 
 struct MetricOptions {
     int window = 300;      // local CCA window, frames (3 s at 100 Hz, the paper's)

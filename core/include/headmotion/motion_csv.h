@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "headmotion/metrics.h"
+#include "headmotion/frame_mask.h"
 
 namespace headmotion {
 

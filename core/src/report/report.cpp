@@ -7,7 +7,6 @@
 #include <map>
 #include <sstream>
 
-#include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
 #include "headmotion/plot.h"
 #include "headmotion/systems.h"
@@ -96,7 +95,7 @@ void writeResultTables(const std::string& dir, const ExperimentResults& r) {
         o << "system,axis,sd,sd_velocity\n";
         for (const auto& x : r.sd) o << x.system << "," << kAxes[x.axis] << "," << num(x.sd) << "," << num(x.sdVelocity) << "\n";
     });
-    if (!r.lag.empty()) writeLagCsv(ExperimentPaths{dir}.lag(), r.lag);
+    if (!r.lag.empty()) writeLagCsv(dir + "/lag.csv", r.lag);
     writeFileAtomically(dir + "/chance.csv", [&](std::ostream& o) {
         o << "split,shift,local_cca\n";
         for (const auto& c : r.chance)
