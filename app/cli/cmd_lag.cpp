@@ -12,6 +12,7 @@
 #include "headmotion/frame_rate.h"
 #include "headmotion/lag.h"
 #include "headmotion/motion.h"
+#include "headmotion/report.h"
 #include "headmotion/vad.h"
 
 namespace headmotion::cli {

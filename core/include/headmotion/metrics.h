@@ -50,11 +50,10 @@
 #include <utility>
 #include <vector>
 
+#include "headmotion/frame_mask.h"
 #include "headmotion/frame_rate.h"
 
 namespace headmotion {
-
-using FrameMask = std::vector<uint8_t>;
 
 struct MetricOptions {
     int window = 300;      // local CCA window, frames (3 s at 100 Hz, the paper's)
