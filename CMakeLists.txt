@@ -72,9 +72,14 @@ file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/generated/build_paths.h CONTENT "#pragm
 target_include_directories(headmotion_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 # ---- the command line -----------------------------------------------------------------------
+# app/args: the option parser and its exit codes (docs/conventions.md), one for the CLI's
+# commands and the viewer alike.
+add_library(headmotion_args STATIC ${CMAKE_SOURCE_DIR}/app/args/args.cpp)
+target_include_directories(headmotion_args PUBLIC ${CMAKE_SOURCE_DIR}/app/args)
+target_link_libraries(headmotion_args PUBLIC headmotion_core)
 file(GLOB HEADMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*.cpp)
 add_executable(headmotion ${HEADMOTION_CLI_SOURCES})
-target_link_libraries(headmotion PRIVATE headmotion_core)
+target_link_libraries(headmotion PRIVATE headmotion_args headmotion_core)
 
 # ---- the tests' helpers, compiled once for every test folder -------------------------------
 if(HEADMOTION_TESTS)
@@ -105,13 +110,14 @@ if(HEADMOTION_TESTS)
 endif()
 
 # ---- test labels -----------------------------------------------------------------------------
-# tests/slow_tests.cmake labels `slow` the tests that train networks or run whole experiments;
-# scripts/test.sh runs them in the Release stage only (it says why). ctest reads the file in each
-# folder after that folder's discovered tests exist, so it can name them.
+# A test whose name starts with Slow_ (TEST(Experiment, Slow_...)) trains networks or runs whole
+# experiments: tests/label_tests.cmake labels it `slow`, and scripts/test.sh runs it in the
+# Release stage only (it says why). ctest reads the file in each folder after that folder's
+# discovered tests exist, so it sees their names.
 if(HEADMOTION_TESTS)
   foreach(dir ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/app/render ${CMAKE_SOURCE_DIR}/app/gui)
     if(EXISTS ${dir}/CMakeLists.txt)
-      set_property(DIRECTORY ${dir} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_SOURCE_DIR}/tests/slow_tests.cmake)
+      set_property(DIRECTORY ${dir} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_SOURCE_DIR}/tests/label_tests.cmake)
     endif()
   endforeach()
 endif()

@@ -40,7 +40,7 @@ CC=clang CXX=clang++ cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDe
   -DHEADMOTION_SANITIZE=ON -DHEADMOTION_FUZZ=ON -DHEADMOTION_BENCH=OFF >/dev/null
 cmake --build "$asan" -j "$jobs"
 
-# The tests labelled `slow` (tests/slow_tests.cmake: whole experiments, the planted signal,
+# The tests labelled `slow` (named Slow_..., tests/label_tests.cmake: whole experiments, the planted signal,
 # network training to convergence) took most of this stage's time under ASan and run no code the
 # rest do not, so they run in the Release stage only; every module's tests and every bad-input
 # test run here.

@@ -173,8 +173,8 @@ TEST(CcaContext, ANegativeOrHugeContextIsAOneLineErrorWithNothingWritten) {
     test::TempDir dir;
     for (const std::string k : {"-1", "101"}) {
         const test::CommandResult r = test::runCli("experiment --take a.wav:a.bvh --cca-context " + k + " --out " + test::shellQuote(dir.file("out")));
-        EXPECT_EQ(r.exitCode, 2) << r.err;
-        EXPECT_NE(r.err.find("--cca-context must be auto or frames in [0, 100], got " + k), std::string::npos) << r.err;
+        EXPECT_EQ(r.exitCode, 1) << "outside the option's range: a usage error\n" << r.err;
+        EXPECT_NE(r.err.find("headmotion experiment: --cca-context must be auto or frames in [0, 100], got " + k), std::string::npos) << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
         EXPECT_FALSE(test::fileExists(dir.file("out")));
     }
@@ -195,7 +195,7 @@ TEST(CcaContext, ANegativeOrHugeContextIsAOneLineErrorWithNothingWritten) {
 // A small lagged corpus end to end: "auto" reads the planted 200 ms from the training split's
 // lag analysis (K = 20 + 10), config.json records the number, the CCCAE keeps its filter, and
 // Table 1 gets every feature again at the coupling lag.
-TEST(CcaContext, AutoOnALaggedCorpusChoosesKAndTable1AddsTheLaggedRows) {
+TEST(CcaContext, Slow_AutoOnALaggedCorpusChoosesKAndTable1AddsTheLaggedRows) {
     test::TempDir dir;
     SynthOptions so;
     so.voice = "builtin";

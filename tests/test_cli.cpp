@@ -2,7 +2,12 @@
 // stderr naming the file and the place, exit code 2, and leaves the output path alone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <vector>
 
 #include "headmotion/audio.h"
 #include "headmotion/table.h"
@@ -43,6 +48,94 @@ std::string wavBytes(double seconds) {
 }
 
 }  // namespace
+
+// docs/conventions.md: a malformed option (unknown, repeated, no value, not a number, outside its
+// documented range, an unknown word) exits 1 with one line naming the option, before any file is
+// read or written. Every input named here is missing, so a command that read a file before it
+// checked its options would exit 2 instead.
+TEST(Cli, AMalformedOptionOfEveryCommandExitsOneWithOneLineNamingIt) {
+    TempDir dir;
+    const std::string out = " --out " + shellQuote(dir.file("out/x"));
+    const std::string wav = " --audio " + shellQuote(dir.file("none.wav")), bvh = " --mocap " + shellQuote(dir.file("none.bvh"));
+    const std::string take = " --take " + shellQuote(dir.file("none.wav") + ":" + dir.file("none.bvh"));
+    const std::string exp = " --experiment " + shellQuote(dir.file("none"));
+    const std::string motion = " --motion gt=" + shellQuote(dir.file("none.csv"));
+    struct Case {
+        std::string command, arguments, option;
+    };
+    const std::vector<Case> cases = {
+        {"info", wav + " --bogus 1", "--bogus"},
+        {"info", wav + " --joint", "--joint"},
+        {"info", wav + wav, "--audio"},
+        {"features", wav + " --set mfcc2" + out, "--set"},
+        {"motion", bvh + " --joint" + out, "--joint"},
+        {"synth", " --minutes 0" + out, "--minutes"},
+        {"synth", " --minutes two" + out, "--minutes"},
+        {"synth", " --voice robot" + out, "--voice"},
+        {"synth", " --rule nod" + out, "--rule"},
+        {"synth", " --lag-ms 2500" + out, "--lag-ms"},
+        {"synth", " --seed -1" + out, "--seed"},
+        {"lag", wav + bvh + " --max-lag 0" + out, "--max-lag"},
+        {"lag", wav + bvh + " --features pitch" + out, "--features"},
+        {"lag", wav + bvh + " --prewhiten maybe" + out, "--prewhiten"},
+        {"experiment", take + " --cca-context 101" + out, "--cca-context"},
+        {"experiment", take + " --cca-context often" + out, "--cca-context"},
+        {"experiment", take + " --threads 2000" + out, "--threads"},
+        {"experiment", take + " --seed -1" + out, "--seed"},
+        {"experiment", take + " --alpha x" + out, "--alpha"},
+        {"experiment", take + " --split time:0.5" + out, "--split"},
+        {"experiment", take + " --split kfold:1" + out, "--split"},
+        {"experiment", " --take a.wav" + out, "--take"},
+        {"experiment", take + " --config " + shellQuote(dir.file("none.json")) + " --threads -1" + out, "--threads"},
+        {"alpha-sweep", exp + " --alpha 101", "--alpha"},
+        {"alpha-sweep", exp + " --alpha 0.5,abc", "--alpha"},
+        {"alpha-sweep", exp + " --alpha 1 --threads -1", "--threads"},
+        {"predict", " --models " + shellQuote(dir.file("none")) + " --system cccae" + wav + " --threads 9999" + out, "--threads"},
+        {"predict", " --models " + shellQuote(dir.file("none")) + " --system nope" + wav + out, "--system"},
+        {"export", " --motion " + shellQuote(dir.file("none.csv")) + " --format fbx" + out, "--format"},
+        {"mushra-analyze", " --manifest " + shellQuote(dir.file("none.csv")) + out, "--ratings"},
+        {"render", wav + motion + " --fps 0" + out + ".mp4", "--fps"},
+        {"render", wav + motion + " --msaa 32" + out + ".mp4", "--msaa"},
+        {"render", wav + motion + " --preset turbo" + out + ".mp4", "--preset"},
+        {"render", wav + motion + " --cull maybe" + out + ".mp4", "--cull"},
+        {"render", wav + motion + " --duration x" + out + ".mp4", "--duration"},
+        {"render", wav + motion + " --start 5 --end 3" + out + ".mp4", "--start"},
+        {"render", wav + motion + " --layout stack" + out + ".mp4", "--layout"},
+        {"render", wav + motion + " --lod 2" + out + ".mp4", "--lod"},
+        {"render", wav + motion + " --pivot 1,2" + out + ".mp4", "--pivot"},
+        {"render", exp + " --split dev" + out + ".mp4", "--split"},
+        {"render", exp + " --take first" + out + ".mp4", "--take"},
+        {"mushra", exp + " --groups 0" + out, "--groups"},
+        {"mushra", exp + " --anchor far" + out, "--anchor"},
+        {"mushra", exp + " --lod 2" + out, "--lod"},
+        {"mushra", exp + " --blink sometimes" + out, "--blink"},
+        {"mushra", exp + " --audio x.wav" + out, "--audio"},
+        {"screenshot", exp + " --time x --out " + shellQuote(dir.file("p.png")), "--time"},
+        {"screenshot", exp + " --split dev --out " + shellQuote(dir.file("p.png")), "--split"},
+        {"screenshot", exp + " --size 10x10 --out " + shellQuote(dir.file("p.png")), "--size"},
+        {"screenshot", exp + " --lod 0 --out " + shellQuote(dir.file("p.png")), "--lod"},
+    };
+    std::set<std::string> covered;
+    for (const Case& c : cases) {
+        const std::string line = c.command + c.arguments;
+        const CommandResult r = runCli(line);
+        EXPECT_EQ(r.exitCode, 1) << line << "\n" << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << line << ": not one line:\n" << r.err;
+        EXPECT_NE(r.err.find(c.option), std::string::npos) << line << ": does not name " << c.option << ":\n" << r.err;
+        covered.insert(c.command);
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "a usage error writes nothing";
+    // Every command is in the table: the overview lists them.
+    const std::string overview = runCli("--help").out;
+    std::istringstream lines(overview.substr(overview.find("commands:")));
+    std::string lineText;
+    std::getline(lines, lineText);
+    for (std::string l; std::getline(lines, l);) {
+        std::istringstream words(l);
+        std::string name;
+        if (words >> name) EXPECT_TRUE(covered.count(name)) << "no malformed-option case for " << name;
+    }
+}
 
 TEST(Cli, HelpAndUsageErrors) {
     EXPECT_EQ(runCli("--help").exitCode, 0);

@@ -71,7 +71,7 @@ TEST(Experiment, ParseSplitAndTake) {
     EXPECT_THROW(parseTake("a.wav"), UsageError);
 }
 
-TEST(Experiment, SameSeedSameTable2AndEveryOutput) {
+TEST(Experiment, Slow_SameSeedSameTable2AndEveryOutput) {
     Corpus& c = corpus();
     TempDir out;
     ExperimentOptions o;
@@ -115,7 +115,7 @@ TEST(Experiment, SameSeedSameTable2AndEveryOutput) {
 // model places each take's rows at its own times; Table 2's numbers recomputed from the folder
 // (what the viewer shows) equal the file's to 1e-9; the same folder in the previous version's
 // record (pieces in seconds only) opens to the same pieces.
-TEST(Experiment, SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
+TEST(Experiment, Slow_SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
     Corpus& c = corpus();
     const int n = int(c.takes.size());
     ASSERT_GE(n, 4);
@@ -202,7 +202,7 @@ TEST(Experiment, CancelledOrFailedRunLeavesEarlierResultsUntouched) {
 // W_AE -0.011, waveform -0.017; M_CCCAE 0.826, M_AE 0.449. The comparison with chance is printed
 // but not asserted here: one 45 s test take gives ~10 windows and a chance 95th percentile of
 // 0.91 (0.86 on the 20-minute corpus, where bench/planted_signal.sh checks M_CCCAE against it).
-TEST(Experiment, PlantedSignalSmall) {
+TEST(Experiment, Slow_PlantedSignalSmall) {
     // The planted rule: head pitch = the smoothed log energy of the same frame (synth.h).
     Corpus& c = corpus();
     TempDir out;
@@ -255,9 +255,11 @@ TEST(Experiment, RealTakeQuickWritesEverything) {
     EXPECT_NEAR(gt.rows(0, 0), 0.85 * 68.83, 0.05);  // the test split starts at 85 % of the take
 }
 
-TEST(Experiment, CliPredictOnAnotherWav) {
+TEST(Experiment, Slow_CliPredictOnAnotherWav) {
+    // A command that is missing or broken fails here, never skips.
     const auto probe = test::runCli("experiment --help");
-    if (probe.exitCode != 0) GTEST_SKIP() << "experiment/predict are not registered in app/cli/main.cpp yet";
+    ASSERT_EQ(probe.exitCode, 0) << probe.err;
+    ASSERT_EQ(test::runCli("predict --help").exitCode, 0);
     Corpus& c = corpus();
     TempDir out;
     std::string takes;

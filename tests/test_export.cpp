@@ -120,7 +120,7 @@ TEST(Export, CliBvhAndGltfFromPredictionCsv) {
         csv += std::to_string(t / 100.0) + "," + std::to_string(0.1 * std::sin(t * 0.1)) + ",0.05,0,1\n";
     test::writeFile(dir.file("p.csv"), csv);
     const auto probe = test::runCli("export --help");
-    if (probe.exitCode != 0) GTEST_SKIP() << "export is not registered in app/cli/main.cpp yet";
+    ASSERT_EQ(probe.exitCode, 0) << probe.err;
     auto r = test::runCli("export --motion " + dir.file("p.csv") + " --format bvh --out " + dir.file("p.bvh"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(readBvh(dir.file("p.bvh")).frames(), 100);

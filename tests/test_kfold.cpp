@@ -238,7 +238,7 @@ void checkFolder(const std::string& dir, int K) {
 
 }  // namespace
 
-TEST(Kfold, SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) {
+TEST(Kfold, Slow_SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) {
     OneTake& t = oneTake();
     TempDir out;
     ExperimentOptions o;
@@ -293,7 +293,7 @@ TEST(Kfold, SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) {
 
 // Two takes: under kfold:3 (fewer takes than folds) each fold tests a stretch of both, and the
 // pooled split gets a row per take; under kfold:2 whole takes go to the folds round-robin.
-TEST(Kfold, TwoTakesCutInTimeOrAssignedWhole) {
+TEST(Kfold, Slow_TwoTakesCutInTimeOrAssignedWhole) {
     static TempDir corpus;
     SynthOptions so;
     so.minTakeSeconds = so.maxTakeSeconds = 30;
@@ -375,7 +375,7 @@ TEST(Kfold, CliTooManyFoldsExitsTwoWithOneLineAndWritesNothing) {
 // The real take under kfold:6: every frame tested exactly once; the pooled windows are the folds'
 // (six folds of about 2 windows each: some windows hold too few speaking frames and are skipped),
 // several times the 2-3 that the default time split's test stretch holds.
-TEST(Kfold, RealTakeSixFolds) {
+TEST(Kfold, Slow_RealTakeSixFolds) {
     if (test::realTakeWav().empty()) GTEST_SKIP() << "no ../shared data";
     TempDir out;
     ExperimentOptions o;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <tuple>
 
 #include "headmotion/audio.h"
 #include "headmotion/lag.h"
@@ -29,7 +30,7 @@ SynthTake plantedTake(const TempDir& dir, double lagMs, uint64_t seed) {
 
 }  // namespace
 
-TEST(Lag, FindsThePlantedLagOfTheSynthCorpus) {
+TEST(Lag, Slow_FindsThePlantedLagOfTheSynthCorpus) {
     TempDir dir;
     for (const auto& [lagMs, seed] : {std::pair{200.0, 3ull}, std::pair{0.0, 4ull}, std::pair{350.0, 5ull}}) {
         const SynthTake take = plantedTake(dir, lagMs, seed);
@@ -66,20 +67,21 @@ TEST(Lag, CommandWritesTheCurvesAPlotAndOneLineErrors) {
     EXPECT_TRUE(fileExists(dir.file("lag.png")));
 
     const CommandResult feature = runCli("lag --audio " + shellQuote(take.wav) + " --mocap " + shellQuote(take.bvh) + " --features pitch --out " + shellQuote(dir.file("x.csv")));
-    EXPECT_EQ(feature.exitCode, 2);
-    EXPECT_NE(feature.err.find("--features takes energy, f0 and mfcc, not 'pitch'"), std::string::npos) << feature.err;
+    EXPECT_EQ(feature.exitCode, 1) << "an unknown word is a usage error";
+    EXPECT_NE(feature.err.find("headmotion lag: --features takes energy, f0 and mfcc, not 'pitch'"), std::string::npos) << feature.err;
     writeFile(dir.file("short.csv"), "time,rx,ry,rz\n0,0,0,0\n0.01,0,0,0\n0.02,0,0,0\n");
     const CommandResult shortMotion = runCli("lag --audio " + shellQuote(take.wav) + " --mocap " + shellQuote(dir.file("short.csv")) + " --out " + shellQuote(dir.file("x.csv")));
     EXPECT_EQ(shortMotion.exitCode, 2);
     EXPECT_NE(shortMotion.err.find("short.csv: only 3 frames pair with the audio: --max-lag 1 s is longer than a quarter of that"),
               std::string::npos) << shortMotion.err;
     EXPECT_FALSE(fileExists(dir.file("x.csv")));
-    // 90 s of take: a 25 s lag is more than a quarter; a lag <= 0 is no lag.
-    for (const auto& [lag, message] : {std::pair<std::string, std::string>{"25", "--max-lag 25 s is longer than a quarter"},
-                                       {"0", "--max-lag must be in [0.01, 600] seconds, got 0"},
-                                       {"-1", "--max-lag must be in [0.01, 600] seconds, got -1"}}) {
+    // 90 s of take: a 25 s lag is more than a quarter, a value the take cannot take (exit 2); a lag
+    // <= 0 is outside the option's range, a usage error (exit 1).
+    for (const auto& [lag, message, code] : {std::tuple<std::string, std::string, int>{"25", "--max-lag 25 s is longer than a quarter", 2},
+                                             {"0", "--max-lag must be in [0.01, 600] seconds, got 0", 1},
+                                             {"-1", "--max-lag must be in [0.01, 600] seconds, got -1", 1}}) {
         const CommandResult bad = runCli("lag --audio " + shellQuote(take.wav) + " --mocap " + shellQuote(take.bvh) + " --max-lag " + lag + " --out " + shellQuote(dir.file("x.csv")));
-        EXPECT_EQ(bad.exitCode, 2) << lag;
+        EXPECT_EQ(bad.exitCode, code) << lag;
         EXPECT_NE(bad.err.find(message), std::string::npos) << bad.err;
         EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
     }

@@ -285,7 +285,7 @@ TEST(MushraDesign, ThePostFilteredSystemsByDefaultTheRawOnRequest) {
     }
     // The command line takes the library's default, and says so.
     const CommandResult help = runCli("mushra --help");
-    if (help.exitCode != 0) GTEST_SKIP() << "headmotion was built without rendering";
+    ASSERT_EQ(help.exitCode, 0) << help.err;
     EXPECT_NE((help.out + help.err).find("default mfcc_pf,ae_pf,cccae_pf"), std::string::npos) << help.out << help.err;
 }
 
@@ -519,7 +519,7 @@ TEST(MushraHemvip, AVideoUrlMapGivesEachVideoItsUrlAndABadMapIsAOneLineError) {
     expectBad(mapText(r), "line 5", "fields");
 
     // Through the command line: exit 2 and nothing written, before anything is rendered.
-    if (runCli("mushra --help").exitCode != 0) GTEST_SKIP() << "headmotion was built without rendering";
+    ASSERT_EQ(runCli("mushra --help").exitCode, 0) << "the mushra command is missing";
     r = rows;
     r[1] = "s0000000000,https://vimeo.com/1";
     writeFile(bad, mapText(r));
@@ -778,7 +778,7 @@ TEST_F(MushraRatings, ABadHemvipExportIsOneLineNamingTheLineAndWritesNothing) {
 
 TEST(MushraStimuli, DurationsStreamsAndIdenticalAudio) {
     if (run("ffprobe -version >/dev/null 2>&1").exitCode != 0) GTEST_SKIP() << "ffprobe is missing (apt-get install ffmpeg)";
-    if (runCli("mushra --help").exitCode != 0) GTEST_SKIP() << "headmotion was built without rendering";
+    ASSERT_EQ(runCli("mushra --help").exitCode, 0) << "the mushra command is missing";
     TempDir dir;
     makeExperiment(dir.file("exp"));
     const std::string cmd = "mushra --experiment " + shellQuote(dir.file("exp")) + " --groups 1 --samples 1 --size 320x180 --lod 0.15 --msaa 0 --out " + shellQuote(dir.file("stim"));

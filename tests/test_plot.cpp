@@ -253,19 +253,52 @@ TEST(Plot, LineChartAndBoxPlotRender) {
     writePng(dir + "/lines.png", lc);
     EXPECT_EQ(decodePng(dir + "/lines.png").w, 960);
 
+    // Two boxes of known quartiles (numpy's linear interpolation): {10..50} has 20, 30, 40 and no
+    // outliers; the second 42.5, 50, 57.5, whiskers at 40 and 60 and the outliers 0 and 100.
     BoxPlot b;
     b.title = "MUSHRA";
     b.yLabel = "rating";
-    b.names = {"truth", "mfcc", "ae", "cccae", "cccae_pf", "anchor"};
-    for (size_t i = 0; i < b.names.size(); ++i) {
-        std::vector<double> s;
-        for (int k = 0; k < 40; ++k) s.push_back(std::clamp(80 - 10.0 * i + 12 * n(rng), 0.0, 100.0));
-        s.push_back(i == 1 ? 100 : 2);
-        b.samples.push_back(s);
-    }
+    b.names = {"truth", "cccae"};
+    b.samples = {{10, 20, 30, 40, 50}, {0, 40, 45, 50, 55, 60, 100}};
+    const Rgb colours[2] = {{200, 30, 30}, {30, 60, 200}};
+    b.colours = {{"truth", colours[0]}, {"cccae", colours[1]}};
     b.yMin = 0;
     b.yMax = 100;
-    writePng(dir + "/box.png", drawBoxPlot(b));
+    ChartLayout boxLayout;
+    const Canvas box = drawBoxPlot(b, 960, 600, &boxLayout);
+    const PlotArea& area = boxLayout.area;
+    const double quartiles[2][5] = {{10, 20, 30, 40, 50}, {40, 42.5, 50, 57.5, 60}};  // whisker, q1, median, q3, whisker
+    const double slot = double(area.right - area.left) / 2;
+    for (int i = 0; i < 2; ++i) {
+        SCOPED_TRACE(b.names[std::size_t(i)]);
+        auto row = [&](double v) { return int(std::lround(area.yPixel(v))); };
+        const int q1 = row(quartiles[i][1]), median = row(quartiles[i][2]), q3 = row(quartiles[i][3]);
+        const int centre = int(std::lround(area.left + slot * (i + 0.5)));
+        const int x = centre + int(0.7 * std::min(slot * 0.3, 50.0));  // inside the box, beside the whisker caps
+        const Rgb edge = colours[i], fill = box.pixel(x, (q3 + median) / 2);
+        EXPECT_EQ(box.pixel(x, q3), edge) << "the box's top edge at q3";
+        EXPECT_EQ(box.pixel(x, q1), edge) << "the box's bottom edge at q1";
+        EXPECT_EQ(box.pixel(x, median), kBlack) << "the median line";
+        EXPECT_EQ(box.pixel(x, q3 - 3), kWhite) << "nothing above q3 beside the whisker";
+        EXPECT_EQ(box.pixel(x, q1 + 3), kWhite) << "nothing below q1 beside the whisker";
+        EXPECT_FALSE(fill == kWhite || fill == edge || fill == kBlack);
+        EXPECT_TRUE(fill.r >= edge.r && fill.g >= edge.g && fill.b >= edge.b) << "the fill is the box's colour lightened";
+        for (int y = q3 + 3; y <= q1 - 3; ++y)
+            if (std::abs(y - median) > 2) ASSERT_EQ(box.pixel(x, y), fill) << "row " << y << " inside the box";
+        // The whiskers run from the box to their ends along the centre, and stop there.
+        EXPECT_EQ(box.pixel(centre, (row(quartiles[i][4]) + q3) / 2), edge);
+        EXPECT_EQ(box.pixel(centre, (row(quartiles[i][0]) + q1) / 2), edge);
+        EXPECT_EQ(box.pixel(centre + 3, row(quartiles[i][4]) - 6), kWhite) << "above the upper whisker";
+    }
+    // The second box's outliers are drawn as rings around their values.
+    const int secondCentre = int(std::lround(area.left + slot * 1.5));
+    for (double outlier : {0.0, 100.0}) {
+        int ring = 0;
+        for (int dy = -5; dy <= 5; ++dy)
+            for (int dx = -5; dx <= 5; ++dx) ring += box.pixel(secondCentre + dx, int(std::lround(area.yPixel(outlier))) + dy) == colours[1];
+        EXPECT_GT(ring, 8) << "outlier " << outlier;
+    }
+    writePng(dir + "/box.png", box);
     BarChart v = sdChart();
     v.title = "SD of velocity";
     v.yLabel = "SD (rad/s)";

@@ -2,7 +2,8 @@
 // reproduces its predictions and table2 rows, an alpha's result does not depend on the order of
 // the alphas visited, saved results are loaded and not trained again, a folder without
 // models/pretrained.hmm recomputes it, cancel leaves nothing behind, and `headmotion
-// alpha-sweep` writes its CSV and figure and rejects bad input with one line and exit 2.
+// alpha-sweep` writes its CSV and figure and rejects a malformed --alpha (exit 1) and a bad
+// folder (exit 2) with one line.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -287,9 +288,9 @@ TEST(AlphaSweepCli, BadInputIsOneLineExit2AndChangesNothing) {
         EXPECT_TRUE(oneLine(r.err)) << args << ": not one line:\n" << r.err;
         EXPECT_NE(r.err.find(named), std::string::npos) << args << ": does not name " << named << ":\n" << r.err;
     };
-    expectBad("--experiment " + q + " --alpha 101", "101", 2);
-    expectBad("--experiment " + q + " --alpha 0.5,abc", "'abc' is not a number", 2);
-    expectBad("--experiment " + q + " --alpha -1", "outside 0-100", 2);
+    expectBad("--experiment " + q + " --alpha 101", "101", 1);
+    expectBad("--experiment " + q + " --alpha 0.5,abc", "'abc' is not a number", 1);
+    expectBad("--experiment " + q + " --alpha -1", "outside 0-100", 1);
     expectBad("--experiment " + q, "--alpha", 1);
     expectBad("--experiment " + q + " --alpha 1 --threads x", "--threads", 1);
     EXPECT_EQ(snapshot(dir), untouched);

@@ -216,5 +216,5 @@ TEST(Synth, OtherRulesCoupleOnsetsOrTwoAxesAtTwoLags) {
     EXPECT_THROW(synthCorpus(0.2, 6, dir.file("bad"), o), UsageError);
     const headmotion::test::CommandResult bad = headmotion::test::runCli("synth --rule nod --out " + headmotion::test::shellQuote(dir.file("x")));
     EXPECT_EQ(bad.exitCode, 1);
-    EXPECT_NE(bad.err.find("unknown rule 'nod' (energy, onset or two-axis)"), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find("headmotion synth: --rule is energy, onset or two-axis, not 'nod'"), std::string::npos) << bad.err;
 }

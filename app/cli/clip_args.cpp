@@ -30,25 +30,20 @@ render::HeadModel loadHead(const Args& args, render::LoadOptions load) {
     load.headNodeName = args.get("head-node", "");
     load.jawMorph = args.get("jaw-morph", "");
     load.jawJoint = args.get("jaw-joint", "");
-    if (!load.jawMorph.empty() && !load.jawJoint.empty()) throw UsageError("--jaw-morph and --jaw-joint are two ways to open the mouth: give one");
+    if (!load.jawMorph.empty() && !load.jawJoint.empty()) args.fail("--jaw-morph and --jaw-joint are two ways to open the mouth: give one");
     render::HeadModel model = render::loadHeadModel(args.has("head") ? args.get("head") : render::defaultHeadPath(args.get("assets", "")), load);
     // A head without a jaw or eyelids is said, not hidden.
     std::fprintf(stderr, "%s\n%s\n", render::jawDescription(model).c_str(), render::blinkDescription(model).c_str());
     return model;
 }
 
-render::ClipSettings videoSettings(const std::string& command, const Args& args, const std::string& defaultSize, long maxFps) {
+render::ClipSettings videoSettings(const Args& args, const std::string& defaultSize, long maxFps) {
     render::ClipSettings s;
-    parseFrameSize(command, args.get("size", defaultSize), 16, true, s.width, s.height);
-    const long fps = args.integer("fps", 25);
-    if (fps < 1 || fps > maxFps) throw UsageError("headmotion " + command + ": --fps must be 1.." + std::to_string(maxFps));
-    s.fps = int(fps);
-    const long msaa = args.integer("msaa", 4);
-    if (msaa < 0 || msaa > 16) throw UsageError("headmotion " + command + ": --msaa is 0..16 samples");
-    s.msaa = int(msaa);
-    s.preset = args.get("preset", "superfast");
-    const std::string blink = args.get("blink", "on");
-    if (blink != "on" && blink != "off") throw UsageError("headmotion " + command + ": --blink is on or off, not '" + blink + "'");
+    parseFrameSize(args, defaultSize, 16, true, s.width, s.height);
+    s.fps = int(args.integer("fps", 25, 1, maxFps));
+    s.msaa = int(args.integer("msaa", 4, 0, 16));
+    s.preset = args.word("preset", "superfast", {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow", "placebo"});
+    const std::string blink = args.word("blink", "on", {"on", "off"});
     s.blinks.enabled = blink == "on";
     return s;
 }

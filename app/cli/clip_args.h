@@ -26,7 +26,8 @@ std::vector<OptionSpec> joinOptions(std::vector<OptionSpec> first, const More&..
 render::HeadModel loadHead(const Args& args, render::LoadOptions load = {});
 
 // --size (even sides, default `defaultSize`), --fps (1..maxFps, default 25), --msaa (0..16,
-// default 4) and --preset; UsageError "headmotion <command>: ..." otherwise.
-render::ClipSettings videoSettings(const std::string& command, const Args& args, const std::string& defaultSize, long maxFps);
+// default 4), --preset (an x264 preset) and --blink (on or off); UsageError naming the option
+// otherwise.
+render::ClipSettings videoSettings(const Args& args, const std::string& defaultSize, long maxFps);
 
 }  // namespace headmotion::cli

@@ -12,13 +12,13 @@ namespace headmotion::cli {
 
 static int runAlphaSweepCommand(const Args& args) {
     const std::string dir = args.get("experiment");
-    const std::vector<double> alphas = parseAlphaList(args.get("alpha"));
-    int threads = 0;
-    if (args.has("threads")) {
-        const long t = args.integer("threads", 0);
-        if (t < 0 || t > 1024) throw UsageError("headmotion alpha-sweep: --threads must be in [0, 1024]");
-        threads = int(t);
+    std::vector<double> alphas;
+    try {
+        alphas = parseAlphaList(args.get("alpha"));
+    } catch (const InputError& e) {  // a malformed list is the option's text, not the data: exit 1
+        args.fail(e.what());
     }
+    const int threads = int(args.integer("threads", 0, 0, 1024));
     // Everything is read (models, audio, every saved alpha) before anything is trained or written.
     AlphaSweep sweep(openExperimentFolder(dir), threads);
     progress("alpha-sweep: " + std::to_string(alphas.size()) + " alpha value(s), " + std::to_string(sweep.threads()) +

@@ -1,5 +1,6 @@
 // headmotion experiment: the paper's whole evaluation (core/experiment.h).
 #include <cstdio>
+#include <cstdlib>
 
 #include "commands.h"
 #include "headmotion/config.h"
@@ -11,37 +12,31 @@ namespace headmotion::cli {
 static int runExperimentCommand(const Args& args) {
     ExperimentOptions o;
     for (const auto& t : args.all("take")) o.takes.push_back(parseTake(t));
-    if (o.takes.empty()) throw UsageError("headmotion experiment: at least one --take AUDIO:MOTION is needed");
+    if (o.takes.empty()) args.fail("at least one --take AUDIO:MOTION is needed");
     o.split = parseSplit(args.get("split", "time:0.7,0.15,0.15"));
     validateSplit(o.split, int(o.takes.size()));
-    o.config = args.has("config") ? loadConfig(args.get("config")) : ExperimentConfig{};
-    if (args.has("alpha")) {
-        const double a = args.number("alpha", 1.0);
-        if (!(a >= 0)) throw UsageError("headmotion experiment: --alpha must be >= 0");
-        o.config.cccae.alpha = a;
-    }
-    if (args.has("seed")) {
-        const long s = args.integer("seed", 1);
-        if (s < 0) throw UsageError("headmotion experiment: --seed must be >= 0");
-        o.config.seed = uint64_t(s);
-    }
-    if (args.has("threads")) {
-        const long t = args.integer("threads", 0);
-        if (t < 0 || t > 1024) throw UsageError("headmotion experiment: --threads must be in [0, 1024]");
-        o.config.threads = int(t);
-    }
-    if (args.has("cca-context")) {
+    // Every option's form is checked (exit 1) before the config file is read (exit 2).
+    const double alpha = args.number("alpha", 1.0);
+    if (!(alpha >= 0)) args.fail("--alpha must be >= 0, got '" + args.get("alpha") + "'");
+    const long seed = args.integer("seed", 1);
+    if (seed < 0) args.fail("--seed must be >= 0, got '" + args.get("seed") + "'");
+    const long threads = args.integer("threads", 0, 0, 1024);
+    int ccaContext = 0;
+    if (args.has("cca-context") && args.get("cca-context") == "auto") {
+        ccaContext = kCcaContextAuto;
+    } else if (args.has("cca-context")) {
         const std::string k = args.get("cca-context");
-        if (k == "auto") {
-            o.config.cccae.ccaContext = kCcaContextAuto;
-        } else {
-            const long v = args.integer("cca-context", 0);
-            if (v < 0 || v > kMaxCcaContextFrames)  // exit 2, as issue 13 asks of a bad value here
-                throw InputError("headmotion experiment: --cca-context must be auto or frames in [0, " +
-                                 std::to_string(kMaxCcaContextFrames) + "], got " + k);
-            o.config.cccae.ccaContext = int(v);
-        }
+        char* end = nullptr;
+        const long v = std::strtol(k.c_str(), &end, 10);
+        if (k.empty() || *end != '\0' || v < 0 || v > kMaxCcaContextFrames)
+            args.fail("--cca-context must be auto or frames in [0, " + std::to_string(kMaxCcaContextFrames) + "], got " + k);
+        ccaContext = int(v);
     }
+    o.config = args.has("config") ? loadConfig(args.get("config")) : ExperimentConfig{};
+    if (args.has("alpha")) o.config.cccae.alpha = alpha;
+    if (args.has("seed")) o.config.seed = uint64_t(seed);
+    if (args.has("threads")) o.config.threads = int(threads);
+    if (args.has("cca-context")) o.config.cccae.ccaContext = ccaContext;
     if (args.has("quick")) o.config = quickConfig(o.config);
     o.outDir = args.get("out");
     o.commandLine = "headmotion experiment";

@@ -9,7 +9,7 @@ namespace headmotion::cli {
 
 static int runExport(const Args& args) {
     const std::string format = args.get("format"), in = args.get("motion"), out = args.get("out");
-    if (format != "bvh" && format != "gltf") throw UsageError("headmotion export: --format must be bvh or gltf");
+    if (format != "bvh" && format != "gltf") args.fail("--format must be bvh or gltf, not '" + format + "'");
     const MotionTrack m = readMotionForExport(in);
     if (format == "bvh")
         exportBvh(m, out);

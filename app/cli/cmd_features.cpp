@@ -10,7 +10,12 @@ namespace headmotion::cli {
 
 static int runFeatures(const Args& args) {
     const std::string audioPath = args.get("audio");
-    const FeatureSet set = parseFeatureSet(args.get("set"));
+    FeatureSet set;
+    try {
+        set = parseFeatureSet(args.get("set"));
+    } catch (const UsageError& e) {
+        args.fail(std::string("--set: ") + e.what());
+    }
     const std::string out = args.get("out");
     const SpeechAudio audio = loadSpeech(audioPath);
     const Eigen::MatrixXf f = computeFeatures(set, audio.analysis);

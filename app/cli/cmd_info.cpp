@@ -17,7 +17,7 @@ bool isBvh(const std::string& path) {
 }  // namespace
 
 static int runInfo(const Args& args) {
-    if (!args.has("audio") && !args.has("mocap")) throw UsageError("headmotion info: give --audio and/or --mocap");
+    if (!args.has("audio") && !args.has("mocap")) args.fail("give --audio and/or --mocap");
     double audioSeconds = -1, motionSeconds = -1;
     if (args.has("audio")) {
         const SpeechAudio a = loadSpeech(args.get("audio"));

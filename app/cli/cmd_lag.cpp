@@ -18,12 +18,14 @@ namespace {
 
 int runLag(const Args& args) {
     const std::string audioPath = args.get("audio"), mocap = args.get("mocap"), out = args.get("out");
+    // The options' form first (exit 1); what the take allows (exit 2) once it is read.
     const double maxLag = args.number("max-lag", 1.0);
-    // Bad values exit 2 like bad data (issue 13 asks so of this command), not 1 as a malformed command line.
-    if (!(maxLag >= 0.01 && maxLag <= 600.0)) throw InputError("headmotion lag: --max-lag must be in [0.01, 600] seconds, got " + args.get("max-lag"));
+    if (!(maxLag >= 0.01 && maxLag <= 600.0)) args.fail("--max-lag must be in [0.01, 600] seconds, got " + args.get("max-lag"));
     const std::vector<std::string> features = splitList(args.get("features", "energy,f0,mfcc"));
     for (const std::string& f : features)
-        if (f != "energy" && f != "f0" && f != "mfcc") throw InputError("headmotion lag: --features takes energy, f0 and mfcc, not '" + f + "'");
+        if (f != "energy" && f != "f0" && f != "mfcc") args.fail("--features takes energy, f0 and mfcc, not '" + f + "'");
+    if (features.empty()) args.fail("--features needs at least one of energy, f0 and mfcc");
+    const bool prewhiten = args.word("prewhiten", "diff", {"diff", "none"}) == "diff";
     const SpeechAudio speech = loadSpeech(audioPath);
     const MotionTrack head = loadMotion(mocap, args.get("joint", "Head"));
     const int frames = frameCount(speech.analysis.samples.size());
@@ -36,9 +38,7 @@ int runLag(const Args& args) {
                                  " s is longer than a quarter of that");
     LagOptions options;
     options.maxLagSeconds = maxLag;
-    const std::string prewhiten = args.get("prewhiten", "diff");
-    if (prewhiten != "diff" && prewhiten != "none") throw UsageError("headmotion lag: --prewhiten is diff or none, not '" + prewhiten + "'");
-    options.prewhiten = prewhiten == "diff";
+    options.prewhiten = prewhiten;
     const std::vector<LagCurve> curves = lagAnalysis(input, options);
 
     writeLagCsv(out, curves);

@@ -67,15 +67,17 @@ void reportHemvip(const std::string& out, const mushra::Design& design, const mu
 int runMushra(const Args& args) {
     // ---- options ----
     mushra::DesignOptions o;
-    o.groups = int(args.integer("groups", 5));
-    o.samples = int(args.integer("samples", 3));
+    o.groups = int(args.integer("groups", 5, 1, 1000));
+    o.samples = int(args.integer("samples", 3, 1, 1000));
     o.minSeconds = args.number("min", 8.0);
     o.maxSeconds = args.number("max", 12.0);
-    o.anchor = args.get("anchor", "shifted");
+    o.anchor = args.word("anchor", "shifted", {"shifted", "other-take"});
     const long seed = args.integer("seed", 1);
-    if (seed < 0) throw UsageError("headmotion mushra: --seed must be >= 0");
+    if (seed < 0) args.fail("--seed must be >= 0, got '" + args.get("seed") + "'");
+    const double lod = args.number("lod", 1.0);
+    if (!(lod > 0.0 && lod <= 1.0)) args.fail("--lod is a triangle ratio in (0, 1], got '" + args.get("lod") + "'");
     o.seed = std::uint64_t(seed);
-    ClipSettings settings = videoSettings("mushra", args, "960x720", 120);
+    ClipSettings settings = videoSettings(args, "960x720", 120);
     settings.labels = false;  // a label would give the condition away
     settings.progressEvery = 25;
     const int fps = settings.fps;
@@ -86,14 +88,14 @@ int runMushra(const Args& args) {
         char* end = nullptr;
         const long take = eq == std::string::npos ? -1 : std::strtol(a.c_str(), &end, 10);
         if (eq == std::string::npos || end != a.c_str() + eq || take < 0 || eq + 1 == a.size())
-            throw UsageError("headmotion mushra: --audio needs TAKE=FILE (take index as in the experiment), got '" + a + "'");
+            args.fail("--audio needs TAKE=FILE (take index as in the experiment), got '" + a + "'");
         o.audioOverride[int(take)] = a.substr(eq + 1);
     }
     const std::string out = args.get("out");
     const std::string experiment = args.get("experiment");
 
     if (args.has("video-base-url") && args.has("video-urls"))
-        throw UsageError("headmotion mushra: give --video-base-url or --video-urls, not both");
+        args.fail("give --video-base-url or --video-urls, not both");
 
     // ---- the design and every input, before any output ----
     const mushra::ExperimentInfo ex = mushra::readExperiment(experiment, o.audioOverride);
@@ -121,8 +123,6 @@ int runMushra(const Args& args) {
         }
         a.jaw = jawFromAudio(a.speech.analysis, double(fps), long(std::ceil(a.speech.original.duration() * double(fps))) + 2);
     }
-    const double lod = args.number("lod", 1.0);
-    if (!(lod > 0.0 && lod <= 1.0)) throw UsageError("headmotion mushra: --lod is a triangle ratio in (0, 1]");
     HeadModel model = loadHead(args);
     if (lod < 1.0) model = simplifyHead(model, float(lod));
 

@@ -13,7 +13,7 @@ namespace {
 
 int runMushraAnalyze(const Args& args) {
     const std::vector<std::string> files = args.all("ratings");
-    if (files.empty()) throw UsageError("headmotion mushra-analyze: give at least one --ratings FILE");
+    if (files.empty()) args.fail("give at least one --ratings FILE");
     const std::string out = args.get("out");
     const mushra::Manifest manifest = mushra::readManifest(args.get("manifest"));
     const std::vector<mushra::Rating> ratings = mushra::readRatings(files, manifest);

@@ -16,10 +16,9 @@ namespace headmotion::cli {
 static int runPredict(const Args& args) {
     const std::string system = args.get("system");
     const SystemInfo* info = findSystem(system);
-    if (!info || info->postfiltered)
-        throw UsageError("headmotion predict: --system must be one of " + systemIdList(false) + " (--postfilter adds the post-filter)");
+    if (!info || info->postfiltered) args.fail("--system must be one of " + systemIdList(false) + " (--postfilter adds the post-filter)");
     const std::string dir = args.get("models"), audioPath = args.get("audio"), out = args.get("out");
-    const long threads = args.integer("threads", 0);
+    const long threads = args.integer("threads", 0, 0, 1024);
     const ModelSet models = loadModels(dir);
     VadConfig vad;
     if (!models.configJson.empty()) {

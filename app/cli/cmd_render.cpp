@@ -24,24 +24,21 @@ namespace {
 namespace fs = std::filesystem;
 using namespace headmotion::render;
 
-glm::vec3 parsePivot(const std::string& s) {
+glm::vec3 parsePivot(const Args& args) {
+    const std::string s = args.get("pivot");
     glm::vec3 p;
     if (std::sscanf(s.c_str(), "%f,%f,%f", &p.x, &p.y, &p.z) != 3 || !std::isfinite(p.x + p.y + p.z))
-        throw UsageError("headmotion render: --pivot needs X,Y,Z in model units, got '" + s + "'");
+        args.fail("--pivot needs X,Y,Z in model units, got '" + s + "'");
     return p;
 }
 
 double ratio(const Args& args, const char* name, const char* what) {
     const double r = args.number(name, 1.0);
-    if (r <= 0.0 || r > 1.0) throw UsageError(std::string("headmotion render: --") + name + " is " + what);
+    if (r <= 0.0 || r > 1.0) args.fail(std::string("--") + name + " is " + what + ", got '" + args.get(name) + "'");
     return r;
 }
 
-bool onOff(const Args& args, const char* name) {
-    const std::string v = args.get(name, "on");
-    if (v != "on" && v != "off") throw UsageError(std::string("headmotion render: --") + name + " is on or off");
-    return v == "on";
-}
+bool onOff(const Args& args, const char* name) { return args.word(name, "on", {"on", "off"}) == "on"; }
 
 // The audio, with only the rendered part (plus half a second, past the resampler's filter, so
 // the jaw is the same) resampled to the analysis rate: a short render of a long take does not
@@ -75,7 +72,20 @@ struct Stretch {
     double t0 = 0, t1 = 0;
 };
 
-Stretch renderedStretch(const Args& args, const std::vector<MotionClip>& heads, const SpeechAudio& audio, int fps) {
+// --start, --end and --duration as given (NaN: not given), read before any file.
+struct AskedStretch {
+    double start = NAN, end = NAN, duration = NAN;
+};
+
+AskedStretch askedStretch(const Args& args) {
+    if (args.has("end") && args.has("duration")) args.fail("give --end or --duration, not both");
+    AskedStretch a{args.number("start", NAN), args.number("end", NAN), args.number("duration", NAN)};
+    if (args.has("duration") && !(a.duration > 0)) args.fail("--duration must be positive, got '" + args.get("duration") + "'");
+    if (args.has("start") && args.has("end") && !(a.start < a.end)) args.fail("--start " + args.get("start") + " is not before --end " + args.get("end"));
+    return a;
+}
+
+Stretch renderedStretch(const AskedStretch& asked, const std::vector<MotionClip>& heads, const SpeechAudio& audio, int fps) {
     const double slack = 1.0 / double(fps) + 1e-9;
     double lo = 0, hi = audio.original.duration();  // what every head and the audio cover
     std::string loFile, hiFile = audio.path, hiWhat = "audio";
@@ -83,17 +93,9 @@ Stretch renderedStretch(const Args& args, const std::vector<MotionClip>& heads, 
         if (h.times.front() > lo) lo = h.times.front(), loFile = h.path;
         if (h.end() < hi) hi = h.end(), hiFile = h.path, hiWhat = "motion";
     }
-    if (args.has("end") && args.has("duration")) throw UsageError("headmotion render: give --end or --duration, not both");
-    Stretch s{args.has("start") ? args.number("start", 0.0) : lo, hi};
-    if (args.has("end")) s.t1 = args.number("end", 0.0);
-    if (args.has("duration")) {
-        const double d = args.number("duration", 0.0);
-        if (!(d > 0)) throw UsageError("headmotion render: --duration must be positive");
-        s.t1 = std::min(hi, s.t0 + d);
-    }
-    if (!std::isfinite(s.t0) || !std::isfinite(s.t1)) throw UsageError("headmotion render: --start and --end must be numbers");
-    if (args.has("start") && args.has("end") && !(s.t0 < s.t1))
-        throw InputError("headmotion render: --start " + seconds3(s.t0) + " is not before --end " + seconds3(s.t1));
+    Stretch s{std::isnan(asked.start) ? lo : asked.start, hi};
+    if (!std::isnan(asked.end)) s.t1 = asked.end;
+    if (!std::isnan(asked.duration)) s.t1 = std::min(hi, s.t0 + asked.duration);
     if (s.t0 < lo - slack) {
         if (loFile.empty()) throw InputError("headmotion render: --start " + seconds3(s.t0) + " is before the audio starts (0 s)");
         failInput(loFile, "", "motion starts at " + seconds3(lo) + ", after --start " + seconds3(s.t0));
@@ -115,7 +117,7 @@ struct ExperimentClip {
 
 ExperimentClip readExperimentClip(const Args& args) {
     const ExperimentFolder f = openExperimentFolder(args.get("experiment"));
-    const int split = splitIndex(args.get("split", "test"));
+    const int split = splitIndex(args.get("split", "test"));  // its form checked in runRender
     if (!f.hasSplit(split)) failInput(f.paths.truth(split), "", std::string("the experiment has no ") + splitName(split) + " split");
     const std::vector<int> takes = f.takesIn(split);
     const int take = int(args.integer("take", takes.front()));
@@ -142,17 +144,28 @@ ExperimentClip readExperimentClip(const Args& args) {
 
 int runRender(const Args& args) {
     // ---- options ----
-    ClipSettings settings = videoSettings("render", args, "1280x720", 240);
+    ClipSettings settings = videoSettings(args, "1280x720", 240);
     settings.gain = float(args.number("gain", 1.0));
     settings.cullBackFaces = onOff(args, "cull");
     settings.resolveBoxes = onOff(args, "boxes");  // resolve, read back and encode only a box around each head
+    const AskedStretch asked = askedStretch(args);
+    if (args.has("layout")) args.word("layout", "grid", {"grid", "single"});
+    if (args.has("split")) args.word("split", "test", {"train", "valid", "test"});
+    if (args.has("take")) args.integer("take", 0);
+    if (args.has("lod") && args.get("lod") != "auto") ratio(args, "lod", "auto or a triangle ratio in (0, 1]");
+    if (args.has("lod-mouth")) ratio(args, "lod-mouth", "a triangle ratio in (0, 1]");
+    LoadOptions load;
+    if (args.has("pivot")) {
+        load.hasPivot = true;
+        load.pivot = parsePivot(args);
+    }
     const std::string out = args.get("out");
     const std::vector<std::string> motionArgs = args.all("motion");
     const bool fromExperiment = args.has("experiment");
     if (fromExperiment == !motionArgs.empty())
-        throw UsageError("headmotion render: give --experiment DIR, or --audio A and at least one --motion NAME=FILE.csv");
+        args.fail("give --experiment DIR, or --audio A and at least one --motion NAME=FILE.csv");
     if (!isVideoFile(out) && fs::path(out).has_extension() && !fs::is_directory(out))
-        throw UsageError("headmotion render: --out must end in .mp4 or name a folder for PNG frames, got '" + out + "'");
+        args.fail("--out must end in .mp4 or name a folder for PNG frames, got '" + out + "'");
 
     // ---- inputs (all checked before any output is made) ----
     SpeechAudio speech;
@@ -166,19 +179,13 @@ int runRender(const Args& args) {
         speech.original = readAudio(speech.path);
         for (const std::string& m : motionArgs) clip.heads.push_back(readHeadMotion(m));
     }
-    const Stretch stretch = renderedStretch(args, clip.heads, speech, settings.fps);
+    const Stretch stretch = renderedStretch(asked, clip.heads, speech, settings.fps);
     clip.t0 = stretch.t0;
     clip.t1 = stretch.t1;
     analyseUpTo(speech, clip.t1);
     clip.audio = &speech.original;
     const std::string layout = args.get("layout", clip.heads.size() == 1 ? "single" : "grid");
-    if (layout != "grid" && layout != "single") throw UsageError("headmotion render: --layout is grid or single");
-    if (layout == "single" && clip.heads.size() != 1) throw UsageError("headmotion render: --layout single takes exactly one head");
-    LoadOptions load;
-    if (args.has("pivot")) {
-        load.hasPivot = true;
-        load.pivot = parsePivot(args.get("pivot"));
-    }
+    if (layout == "single" && clip.heads.size() != 1) args.fail("--layout single takes exactly one head");
     const HeadModel full = loadHead(args, load);
 
     // Level of detail from the head's size on screen: llvmpipe's rasteriser is the cost, so the

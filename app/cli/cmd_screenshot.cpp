@@ -18,11 +18,14 @@ namespace {
 
 int runScreenshot(const Args& args) {
     int width = 1600, height = 900;
-    parseFrameSize("screenshot", args.get("size", "1600x900"), 240, false, width, height);
+    parseFrameSize(args, "1600x900", 240, false, width, height);
     const bool print = args.has("print-metrics");
-    if (!print && !args.has("out")) throw UsageError("headmotion screenshot: --out P.png is needed (or --print-metrics)");
-    const int split = splitIndex(args.get("split", "test"));
+    if (!print && !args.has("out")) args.fail("--out P.png is needed (or --print-metrics)");
+    const int split = splitIndex(args.word("split", "test", {"train", "valid", "test"}));
     const long take = args.integer("take", -1);
+    const double gain = args.number("gain", 1.0), lod = args.number("lod", -1);
+    if (args.has("lod") && !(lod > 0 && lod <= 1)) args.fail("--lod is a triangle ratio in (0, 1], got '" + args.get("lod") + "'");
+    const double askedTime = args.number("time", 0.0);  // read before the folder: a malformed --time is exit 1
 
     gui::AppState app;
     // Errors in the folder are the command's errors (exit 2), not messages in a picture.
@@ -34,19 +37,19 @@ int runScreenshot(const Args& args) {
         if (!args.has("out")) return 0;
     }
     const std::string out = args.get("out");
-    const double t = args.number("time", std::min(app.session.start + 2.0, app.session.end));
-    if (t < app.session.start || t > app.session.end) {
+    const double t = args.has("time") ? askedTime : std::min(app.session.start + 2.0, app.session.end);
+    if (t < app.session.start || t > app.session.end) {  // a time the experiment does not have: exit 2
         char span[96];
         std::snprintf(span, sizeof span, "%.2f s .. %.2f s", app.session.start, app.session.end);
-        throw UsageError("--time " + args.get("time") + " is outside the experiment's timeline (" + span + ")");
+        throw InputError(args.get("experiment") + ": --time " + args.get("time") + " is outside the experiment's timeline (" + span + ")");
     }
     app.clock = std::make_unique<gui::SilentClock>(app.session.start, app.session.end);
     app.clock->seek(t);
     app.loopFrom = app.loopTo = app.session.start;
-    app.gain = float(args.number("gain", 1.0));
+    app.gain = float(gain);
 
     render::OsMesaContext gl;
-    const bool saved = gui::saveOffscreenFrame(app, t, args.get("head", ""), args.number("lod", -1), width, height, out);
+    const bool saved = gui::saveOffscreenFrame(app, t, args.get("head", ""), lod, width, height, out);
     for (const std::string& e : app.errors) std::fprintf(stderr, "warning: %s\n", e.c_str());
     if (!saved) throw InputError(out + ": cannot write the screenshot");
     return 0;

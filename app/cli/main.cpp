@@ -1,4 +1,6 @@
-// headmotion: one binary, subcommands. Exit codes: 0 ok, 1 usage error, 2 bad input.
+// headmotion: one binary, subcommands. Exit codes (docs/conventions.md): 0 done, 1 a malformed
+// option (UsageError), 2 a file or the data refuses a value (InputError), 3 any other failure,
+// 130 interrupted.
 #include <algorithm>
 #include <atomic>
 #include <csignal>

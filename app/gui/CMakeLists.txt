@@ -15,7 +15,7 @@ file(GLOB HM_GUI_SOURCES CONFIGURE_DEPENDS ${HM_GUI_DIR}/*.cpp)
 list(REMOVE_ITEM HM_GUI_SOURCES ${HM_GUI_DIR}/main.cpp)
 add_library(headmotion_ui OBJECT ${HM_GUI_SOURCES})
 target_include_directories(headmotion_ui PUBLIC ${HM_GUI_DIR} /usr/include/imgui/backends)
-target_link_libraries(headmotion_ui PUBLIC headmotion_render headmotion_video headmotion_core PkgConfig::IMGUI PkgConfig::PORTAUDIO)
+target_link_libraries(headmotion_ui PUBLIC headmotion_args headmotion_render headmotion_video headmotion_core PkgConfig::IMGUI PkgConfig::PORTAUDIO)
 
 add_executable(headmotion-gui ${HM_GUI_DIR}/main.cpp)
 target_link_libraries(headmotion-gui PRIVATE headmotion_ui PkgConfig::GLFW OpenGL::GL ${CMAKE_DL_LIBS})

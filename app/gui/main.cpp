@@ -179,7 +179,7 @@ int runGui(const Options& o) {
         const bool timeUp = o.seconds > 0 && countingSince &&
                             std::chrono::duration<double>(std::chrono::steady_clock::now() - *countingSince).count() >= o.seconds;
         if ((o.frames > 0 && frame > o.frames) || timeUp) {
-            if (!o.screenshot.empty()) exitCode = saveScreenshot(o.screenshot, fbWidth, fbHeight, drawn) ? 0 : 1;
+            if (!o.screenshot.empty()) exitCode = saveScreenshot(o.screenshot, fbWidth, fbHeight, drawn) ? 0 : 2;
             std::printf("playhead %.3f s (span %.3f to %.3f s), %ld frames, %s clock, %lld audio frames played\n", t, app.session.start,
                         app.session.end, frame - 1, app.clock->audible() ? "portaudio" : "silent", app.clock->framesPlayed());
             break;
@@ -219,20 +219,25 @@ int runGui(const Options& o) {
 
 }  // namespace
 
+// Exit codes as in every headmotion command (docs/conventions.md): 1 a malformed option, 2 a
+// file that refuses (the screenshot cannot be written), 3 anything else (no display, no OpenGL).
 int main(int argc, char** argv) {
     try {
         bool help = false;
         const Options o = parseOptions(argc, argv, help);
         if (help) {
-            std::fputs(kUsage, stdout);
+            std::fputs(usage().c_str(), stdout);
             return 0;
         }
         return runGui(o);
     } catch (const UsageError& e) {
         std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "headmotion-gui: error: %s\n", e.what());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "headmotion-gui: %s\n", e.what());
-        return 1;
+        std::fprintf(stderr, "headmotion-gui: error: %s\n", e.what());
+        return 3;
     }
 }

@@ -1,6 +1,7 @@
 // The command line of headmotion-gui.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace headmotion::gui {
@@ -27,8 +28,9 @@ struct Options {
     int threads = 1;            // retraining threads (a core stays with the window)
 };
 
-// UsageError with a one-line message for a bad command line; `help` set for --help.
+// Parsed by the CLI's option parser (app/args/args.h), so a malformed option is a UsageError with
+// one line naming it, exit 1, as in every headmotion command; `help` set for --help.
 Options parseOptions(int argc, char** argv, bool& help);
-extern const char* const kUsage;
+std::string usage();  // the --help text
 
 }  // namespace headmotion::gui

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include "build_paths.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -240,9 +241,10 @@ TEST(Gui, HeadlessScreenshotCommandDrawsTheGui) {
     const Picture pic = readPicture(png);
     EXPECT_GT(distinctColours(pic), 200u);
 
-    // A time off the timeline is a usage error; a folder that is not an experiment names its file.
+    // A time off the timeline is a value the experiment cannot take, and a folder that is not an
+    // experiment names its file: both exit 2 (docs/conventions.md).
     const CommandResult late = runCli(common + " --time 99 --out " + shellQuote(dir.file("late.png")));
-    EXPECT_EQ(late.exitCode, 1);
+    EXPECT_EQ(late.exitCode, 2);
     EXPECT_NE(late.err.find("--time 99 is outside the experiment's timeline"), std::string::npos) << late.err;
     EXPECT_FALSE(fileExists(dir.file("late.png")));
     const CommandResult none = runCli("screenshot --experiment " + shellQuote(dir.path()) + " --out " + shellQuote(dir.file("none.png")));
@@ -402,27 +404,34 @@ TEST(Gui, MissingTakeFailsTheExperimentInTheWindowAndGoesOn) {
     EXPECT_GT(messagePixels(readPicture(dir.file("shot.png"))), 30);
 }
 
-TEST(Gui, BadCommandLineExitsTwo) {
-    const CommandResult r = run(shellQuote(HEADMOTION_GUI) + " --frames x");
-    EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.err.find("--frames needs a number"), std::string::npos) << r.err;
-    const CommandResult s = run(shellQuote(HEADMOTION_GUI) + " --screenshot a.png");
-    EXPECT_EQ(s.exitCode, 2);
-    EXPECT_NE(s.err.find("--screenshot needs --frames"), std::string::npos) << s.err;
-    const CommandResult t = run(shellQuote(HEADMOTION_GUI) + " --take a.wav");
-    EXPECT_EQ(t.exitCode, 2);
-    EXPECT_NE(t.err.find("--take needs AUDIO:MOTION"), std::string::npos) << t.err;
-    const CommandResult b = run(shellQuote(HEADMOTION_GUI) + " --benchmark 0");
-    EXPECT_EQ(b.exitCode, 2);
-    const CommandResult m = run(shellQuote(HEADMOTION_GUI) + " --msaa 8");
-    EXPECT_EQ(m.exitCode, 2);
-    EXPECT_NE(m.err.find("--msaa is auto, 0 or 4, got '8'"), std::string::npos) << m.err;
-    const CommandResult f = run(shellQuote(HEADMOTION_GUI) + " --min-fps 0");
-    EXPECT_EQ(f.exitCode, 2);
-    EXPECT_NE(f.err.find("--min-fps needs frames per second"), std::string::npos) << f.err;
-    const CommandResult e = run(shellQuote(HEADMOTION_GUI) + " --blink sometimes");
-    EXPECT_EQ(e.exitCode, 2);
-    EXPECT_NE(e.err.find("--blink is on or off, got 'sometimes'"), std::string::npos) << e.err;
+// The viewer's command line goes through the CLI's parser: a malformed option exits 1 with one
+// line naming it, as every headmotion command does (docs/conventions.md).
+TEST(Gui, BadCommandLineExitsOneWithOneLineNamingTheOption) {
+    for (const auto& [options, message] : std::vector<std::pair<std::string, std::string>>{
+             {"--frames x", "headmotion-gui: --frames needs a whole number, got 'x'"},
+             {"--frames 0", "headmotion-gui: --frames needs a whole number from 1"},
+             {"--screenshot a.png", "headmotion-gui: --screenshot needs --frames N"},
+             {"--take a.wav", "headmotion-gui: --take needs AUDIO:MOTION"},
+             {"--benchmark 0", "headmotion-gui: --benchmark needs seconds, more than 0"},
+             {"--msaa 8", "headmotion-gui: --msaa is auto, 0 or 4, not '8'"},
+             {"--min-fps 0", "headmotion-gui: --min-fps needs frames per second"},
+             {"--blink sometimes", "headmotion-gui: --blink is on or off, not 'sometimes'"},
+             {"--threads 0", "headmotion-gui: --threads must be a whole number in [1, 256], got '0'"},
+             {"--alpha 101", "headmotion-gui: --alpha must be in [0, 100], got '101'"},
+             {"--size 10x10", "headmotion-gui: --size needs WIDTHxHEIGHT"},
+             {"--lod", "headmotion-gui: --lod needs a value"},
+             {"--play --play", "headmotion-gui: --play given twice"},
+             {"--bogus", "headmotion-gui: unknown option --bogus"},
+             {"stray", "headmotion-gui: unexpected argument 'stray'"}}) {
+        const CommandResult r = run(shellQuote(HEADMOTION_GUI) + " " + options);
+        EXPECT_EQ(r.exitCode, 1) << options;
+        EXPECT_EQ(r.err.rfind(message, 0), 0u) << options << ": " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << options << ": " << r.err;
+    }
+    const CommandResult help = run(shellQuote(HEADMOTION_GUI) + " --help");
+    EXPECT_EQ(help.exitCode, 0);
+    EXPECT_NE(help.out.find("usage: headmotion-gui [options]"), std::string::npos) << help.out;
+    EXPECT_NE(help.out.find("keys: space play/pause"), std::string::npos) << help.out;
 }
 
 TEST(Gui, JawMorphNamingNoTargetShowsTheErrorInTheWindow) {

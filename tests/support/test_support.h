@@ -1,4 +1,9 @@
 // Helpers shared by the tests: temporary folders, running the CLI, the ../shared data.
+//
+// Slow tests: a test that trains networks to convergence or runs a whole experiment is named
+// Slow_<Name> (TEST(Experiment, Slow_PlantedSignalSmall)). ctest labels every such name `slow`
+// (tests/label_tests.cmake), and scripts/test.sh leaves them out of the sanitizer stage, so the
+// label goes wherever the test is renamed or moved.
 #pragma once
 #include <functional>
 #include <string>

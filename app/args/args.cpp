@@ -19,7 +19,7 @@ Args::Args(const CommandSpec& spec, const std::vector<std::string>& argv) : spec
             continue;
         }
         if (a.rfind("--", 0) != 0)
-            throw UsageError("headmotion " + spec.name + ": unexpected argument '" + a + "' (see --help)");
+            throw UsageError(spec.program() + ": unexpected argument '" + a + "' (see --help)");
         std::string name = a.substr(2), value;
         bool inlineValue = false;
         if (size_t eq = name.find('='); eq != std::string::npos) {
@@ -30,24 +30,25 @@ Args::Args(const CommandSpec& spec, const std::vector<std::string>& argv) : spec
         const OptionSpec* opt = nullptr;
         for (const auto& o : spec.options)
             if (o.name == name) opt = &o;
-        if (!opt) throw UsageError("headmotion " + spec.name + ": unknown option --" + name + " (see --help)");
+        if (!opt) throw UsageError(spec.program() + ": unknown option --" + name + " (see --help)");
         if (opt->valueName.empty()) {
-            if (inlineValue) throw UsageError("headmotion " + spec.name + ": --" + name + " takes no value");
+            if (inlineValue) throw UsageError(spec.program() + ": --" + name + " takes no value");
             value = "1";
         } else if (!inlineValue) {
-            if (i + 1 >= argv.size()) throw UsageError("headmotion " + spec.name + ": --" + name + " needs a value " + opt->valueName);
+            // The next option is not a value: "--joint --out x" lacks the joint.
+            if (i + 1 >= argv.size() || argv[i + 1].rfind("--", 0) == 0) throw UsageError(spec.program() + ": --" + name + " needs a value " + opt->valueName);
             value = argv[++i];
         }
         auto& slot = values_[name];
         if (!slot.empty() && !opt->repeatable)
-            throw UsageError("headmotion " + spec.name + ": --" + name + " given twice");
+            throw UsageError(spec.program() + ": --" + name + " given twice");
         slot.push_back(value);
     }
 }
 
 std::string Args::get(const std::string& name) const {
     auto it = values_.find(name);
-    if (it == values_.end()) throw UsageError("headmotion " + spec_.name + ": missing --" + name + " (see --help)");
+    if (it == values_.end()) throw UsageError(spec_.program() + ": missing --" + name + " (see --help)");
     return it->second.back();
 }
 
@@ -68,7 +69,7 @@ double Args::number(const std::string& name, double fallback) const {
     errno = 0;
     const double v = std::strtod(s.c_str(), &end);
     if (s.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-        throw UsageError("headmotion " + spec_.name + ": --" + name + " needs a number, got '" + s + "'");
+        throw UsageError(spec_.program() + ": --" + name + " needs a number, got '" + s + "'");
     return v;
 }
 
@@ -79,31 +80,64 @@ long Args::integer(const std::string& name, long fallback) const {
     errno = 0;
     const long v = std::strtol(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0' || errno == ERANGE)
-        throw UsageError("headmotion " + spec_.name + ": --" + name + " needs a whole number, got '" + s + "'");
+        throw UsageError(spec_.program() + ": --" + name + " needs a whole number, got '" + s + "'");
     return v;
 }
 
+namespace {
+std::string shortest(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+}  // namespace
+
+double Args::number(const std::string& name, double fallback, double lo, double hi) const {
+    const double v = number(name, fallback);
+    if (!(v >= lo && v <= hi)) fail("--" + name + " must be in [" + shortest(lo) + ", " + shortest(hi) + "], got '" + get(name) + "'");
+    return v;
+}
+
+long Args::integer(const std::string& name, long fallback, long lo, long hi) const {
+    const long v = integer(name, fallback);
+    if (v < lo || v > hi) fail("--" + name + " must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + get(name) + "'");
+    return v;
+}
+
+std::string Args::word(const std::string& name, const std::string& fallback, const std::vector<std::string>& words) const {
+    const std::string v = get(name, fallback);
+    if (std::find(words.begin(), words.end(), v) != words.end()) return v;
+    std::string list;  // "a, b or c"
+    for (std::size_t i = 0; i < words.size(); ++i) list += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
+    fail("--" + name + " is " + list + ", not '" + v + "'");
+}
+
+void Args::fail(const std::string& what) const { throw UsageError(spec_.program() + ": " + what); }
+
 std::string usageText(const CommandSpec& spec) {
     std::ostringstream o;
-    o << "usage: headmotion " << spec.name << " [options]\n\n" << spec.summary << "\n\noptions:\n";
+    o << "usage: " << spec.program() << " [options]\n\n" << spec.summary << "\n\noptions:\n";
     for (const auto& opt : spec.options) {
         std::string left = "  --" + opt.name + (opt.valueName.empty() ? "" : " " + opt.valueName);
         if (left.size() < 30) left.append(30 - left.size(), ' ');
         else left += "  ";
-        o << left << opt.help << (opt.repeatable ? " (repeatable)" : "") << "\n";
+        std::string help = opt.help;  // a help of several lines keeps its column
+        for (std::size_t at = help.find('\n'); at != std::string::npos; at = help.find('\n', at + 31)) help.insert(at + 1, 30, ' ');
+        o << left << help << (opt.repeatable ? " (repeatable)" : "") << "\n";
     }
     o << "  --help                      this text\n";
     return o.str();
 }
 
-void parseFrameSize(const std::string& command, const std::string& text, int minSide, bool even, int& width, int& height) {
+void parseFrameSize(const Args& args, const std::string& fallback, int minSide, bool even, int& width, int& height) {
+    const std::string text = args.get("size", fallback);
     char tail = 0;
     int w = 0, h = 0;
     const bool ok = std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) == 2 && w >= minSide && h >= minSide && w <= 8192 &&
                     h <= 8192 && (!even || (w % 2 == 0 && h % 2 == 0));
     if (!ok)
-        throw UsageError("headmotion " + command + ": --size needs WIDTHxHEIGHT, " + (even ? "even numbers" : "numbers") + " from " +
-                         std::to_string(minSide) + " to 8192, got '" + text + "'");
+        args.fail(std::string("--size needs WIDTHxHEIGHT, ") + (even ? "even numbers" : "numbers") + " from " + std::to_string(minSide) +
+                  " to 8192, got '" + text + "'");
     width = w;
     height = h;
 }
