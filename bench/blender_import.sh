@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Blender's import of `headmotion export` output (issue 12): installs Debian's blender if it is
+# Blender's import of `headmotion export` output: installs Debian's blender if it is
 # missing (apt-get --no-install-recommends: 72 packages, 475 MB), generates 6 s of head motion at
 # 100 Hz (all three axes up to ±40°, a fast yaw sweep across ±40°), exports it to BVH, .gltf and
 # .glb, and runs bench/blender_import.py in `blender -b`: each file imported (import_anim.bvh with

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A lag in the coupling (issue 13): a synth corpus whose planted motion follows the speech by
+# A lag in the coupling: a synth corpus whose planted motion follows the speech by
 # LAG_MS (default 200), and one without a lag (LAG0=1, the default, also runs it). For each:
 #   headmotion lag on the first take: the planted lag found within ±30 ms;
 #   the experiment with the paper's CCA term (cca_context 0) and with --cca-context auto, side

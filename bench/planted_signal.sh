@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Planted signal, full size: a 20-minute synthetic corpus whose head pitch follows the speech's
 # smoothed log energy (no delay; headmotion synth, rule.txt), split by takes (70/15/15 of
-# the takes), the whole experiment, then the checks of issue 3:
+# the takes), the whole experiment, then the checks that the method finds the planted signal:
 #   M_CCCAE test local CCA > chance 95th percentile and >= chance mean + 0.1, and > M_AE;
 #   W_CCCAE chance-corrected local CCA (test) > W_AE's and > the raw waveform's.
 # Usage: bench/planted_signal.sh [BUILD_DIR] [WORK_DIR]     (prints the numbers and PASS/FAIL)

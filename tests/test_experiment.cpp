@@ -195,7 +195,7 @@ TEST(Experiment, CancelledOrFailedRunLeavesEarlierResultsUntouched) {
         EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
-// The CI form of the planted-signal check (the full 20-minute one is
+// The CI form of the planted-signal check (the full 20-minute one is
 // bench/planted_signal.sh). At this size it asserts what the paper's Table 1 and 2 pattern needs
 // and the small corpus can show: W_CCCAE carries the planted motion once the dimension bias is
 // removed and W_AE and the raw waveform do not, and M_CCCAE beats M_AE. Measured: W_CCCAE 0.160,

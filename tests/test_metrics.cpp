@@ -15,7 +15,7 @@ using namespace headmotion;
 namespace {
 
 // White noise smoothed twice by a 25-frame moving average: correlated over ~0.3 s at 100 Hz,
-// like head rotation, so per-window CCA is high by chance as the issue describes.
+// like head rotation, so per-window CCA is high by chance.
 Eigen::MatrixXd smoothTrack(int dims, long frames, uint64_t seed) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> n(0, 1);

@@ -20,8 +20,8 @@ std::vector<OptionSpec> videoOptions(const std::string& defaultSize) {
     return {
         {"size", "WxH", "video frame size in pixels (default " + defaultSize + ")"},
         {"fps", "N", "video frame rate (default 25)"},
-        {"msaa", "N", "multisampling samples (default 4)"},
-        {"preset", "NAME", "x264 preset (default superfast)"},
+        {"msaa", "N", "multisampling samples, 0 to 16 (default 4)"},
+        {"preset", "NAME", "x264 preset, ultrafast to placebo (default superfast)"},
         {"blink", "on|off", "seeded eye blinks, the same frames in every clip of a take (default on)"},
     };
 }

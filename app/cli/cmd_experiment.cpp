@@ -82,8 +82,8 @@ Command experimentCommand() {
               {"alpha", "A", "weight of the CCA term of the CCCAE (default 1; 0 = plain AE)"},
               {"config", "C.json", "parameters (assets/default-config.json lists them all); unknown keys are errors"},
               {"seed", "S", "random seed (default 1); the same seed and threads give the same tables"},
-              {"threads", "N", "threads (default 0 = all cores)"},
-              {"cca-context", "K|auto", "the CCCAE's CCA term sees ±K frames of bottleneck through a learned filter\n"
+              {"threads", "N", "threads, 0 to 1024 (default 0 = all cores)"},
+              {"cca-context", "K|auto", "the CCCAE's CCA term sees ±K frames (0 to 100) of bottleneck through a learned filter\n"
                                         "(default 0 = the paper's same frame; auto = from the training split's lag analysis)"},
               {"quick", "", "few epochs: a smoke test"},
               {"out", "DIR", "output folder (replaced only when the run succeeds)"}}},

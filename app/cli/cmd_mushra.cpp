@@ -184,8 +184,8 @@ Command mushraCommand() {
              joinOptions(
                  std::vector<OptionSpec>{
                      {"experiment", "DIR", "a finished `headmotion experiment --out DIR`"},
-                     {"groups", "N", "test groups (default 5; each participant takes one)"},
-                     {"samples", "N", "test-set segments per group (default 3)"},
+                     {"groups", "N", "test groups, 1 to 1000 (default 5; each participant takes one)"},
+                     {"samples", "N", "test-set segments per group, 1 to 1000 (default 3)"},
                      {"min", "S", "shortest segment in seconds (default 8)"},
                      {"max", "S", "longest segment in seconds (default 12)"},
                      {"anchor", "shifted|other-take", "anchor motion: the same take's ground truth elsewhere (default), or another test take's"},

@@ -53,7 +53,7 @@ Command predictCommand() {
               {"system", "S", "mfcc | ae | cccae (systems.h)"},
               {"postfilter", "", "apply the post-filter (denoising autoencoder over 50-frame windows)"},
               {"audio", "A", "audio file (any format libsndfile reads)"},
-              {"threads", "N", "threads (default 0 = all cores)"},
+              {"threads", "N", "threads, 0 to 1024 (default 0 = all cores)"},
               {"out", "P.csv", "output .csv (or .npy)"}}},
             runPredict};
 }

@@ -18,8 +18,8 @@ namespace headmotion::gui {
 std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
                                         int fbHeight, float pixelScale, unsigned framebuffer = 0);
 
-// ImGui's dark style with an opaque panel background (the colour the translucent one showed
-// over the old window clear), so drawFrame need not clear what the panel covers. Call once
+// ImGui's dark style with an opaque panel background (the colour ImGui's translucent one shows
+// over the window's clear colour), so drawFrame need not clear what the panel covers. Call once
 // after ImGui::CreateContext().
 void applyStyle();
 

@@ -36,7 +36,7 @@ struct HeadInstance {
     bool clear = true;
     // Closed scanned heads hide their back faces anyway; culling them halves llvmpipe's
     // rasterisation. Materials marked doubleSided (glTF) are never culled; false draws every
-    // back face of the others too (the old behaviour, for a mesh whose inside shows).
+    // back face of the others too (for a mesh whose inside shows).
     bool cullBackFaces = true;
 };
 

@@ -366,7 +366,7 @@ void VideoWriter::finish() {
     m.release();
     std::error_code ec;
     std::filesystem::rename(m.tempPath, m.path, ec);
-    if (ec) throw std::runtime_error(m.path + ": cannot rename the finished video into place: " + ec.message());
+    if (ec) throw InputError(m.path + ": cannot rename the finished video into place: " + ec.message());
     m.finished = true;
 }
 
@@ -374,11 +374,11 @@ void writePng(const std::string& path, int width, int height, const std::vector<
     const std::string temp = path + ".tmp-" + std::to_string(::getpid()) + ".png";
     if (!stbi_write_png(temp.c_str(), width, height, 4, rgba.data(), width * 4)) {
         std::remove(temp.c_str());
-        throw std::runtime_error(path + ": cannot write the PNG");
+        throw InputError(path + ": cannot write the PNG");
     }
     std::error_code ec;
     std::filesystem::rename(temp, path, ec);
-    if (ec) throw std::runtime_error(path + ": cannot rename the PNG into place: " + ec.message());
+    if (ec) throw InputError(path + ": cannot rename the PNG into place: " + ec.message());
 }
 
 std::vector<uint8_t> readPng(const std::string& path, int& width, int& height) {

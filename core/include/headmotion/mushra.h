@@ -193,8 +193,8 @@ struct Manifest {
 Manifest readManifest(const std::string& path);
 
 // STIM/index.html: the test, self-contained (works from file:// and behind any static server;
-// videos by relative path). A hemvip.json of older versions in STIM is removed: it ran in
-// neither webMUSHRA nor HEMVIP.
+// videos by relative path). A STIM/hemvip.json is removed: a single config that runs in neither
+// webMUSHRA nor HEMVIP.
 void writeTestPage(const std::string& stimDir, const Design& design);
 std::string testPageHtml(const Design& design);
 

@@ -1,4 +1,4 @@
-// Alpha tuning as a reproducible, saved sweep (issue 11): the CCCAE and its regressor trained
+// Alpha tuning as a reproducible, saved sweep: the CCCAE and its regressor trained
 // again for another alpha, every alpha from the same starting point, each result kept under
 // DIR/alpha/<alpha>/. No GL and no threads of its own: the CLI (`headmotion alpha-sweep`) calls
 // it directly, the GUI's alpha slider from its worker (app/gui/retrain_job.h).
@@ -13,11 +13,10 @@
 //   start    the pre-trained autoencoder: the alpha-independent greedy layer-wise pre-training of
 //            the waveform autoencoder with its input and motion normalisers
 //            (pretrainWaveformAutoencoder, seeds seedFor(seed, 1) and seedFor(seed, 2)). The
-//            experiment saves it as models/pretrained.hmm. A folder without that file (written
-//            before it was saved) gets it RECOMPUTED, deterministically from config.json's seed and
-//            settings at the sweep's thread count, in memory (nothing is written to models/); the
-//            CCCAE of such a folder was trained with the earlier seeds, so its own alpha is not
-//            reproduced there.
+//            experiment saves it as models/pretrained.hmm. A folder without that file gets it
+//            RECOMPUTED, deterministically from config.json's seed and settings at the sweep's
+//            thread count, in memory (nothing is written to models/); the CCCAE of such a folder
+//            was trained with other seeds, so its own alpha is not reproduced there.
 //   CCCAE    fine-tuned at alpha from that start with config.json's cccae.train budget and early
 //            stopping (--quick's when the experiment was quick), seed seedFor(seed, 14, alpha);
 //   W        its bottleneck on every piece of every split;

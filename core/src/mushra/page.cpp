@@ -258,8 +258,8 @@ void writeTestPage(const std::string& stimDir, const Design& d) {
     ensureDirectory(stimDir);
     const std::string html = testPageHtml(d);
     writeFileAtomically(stimDir + "/index.html", [&](std::ostream& o) { o << html; });
-    // Older versions wrote STIM/hemvip.json, which neither webMUSHRA nor HEMVIP could run; left
-    // beside the new outputs it would be mistaken for a config that works.
+    // A STIM/hemvip.json is a single config that neither webMUSHRA nor HEMVIP runs; left beside
+    // these outputs it would be mistaken for one that works.
     std::error_code ec;
     std::filesystem::remove(stimDir + "/hemvip.json", ec);
 }
