@@ -77,7 +77,7 @@ Command experimentCommand() {
              "The paper's whole evaluation: trains the AE and the CCCAE on waveform frames, the regression nets\n"
              "M_MFCC, M_AE, M_CCCAE and the post-filter, and writes Table 1, Table 2, the SD figure, predictions,\n"
              "the chance distribution, report.md, config.json and the models into --out (complete or not at all).",
-             {{"take", "A.wav:M.bvh", "a take: audio and motion (BVH or CSV), optionally :SEGMENTS.csv; repeatable", true},
+             {{"take", "A.wav:M.bvh", "a take: audio and motion (BVH or CSV), optionally :SEGMENTS.csv", true},
               {"split", "S", "takes:TRAIN/VALID/TEST (take indices, e.g. takes:0,1/2/3), time:0.7,0.15,0.15 (default) or kfold:K (K-fold cross-validation, docs/pipeline.md)"},
               {"alpha", "A", "weight of the CCA term of the CCCAE (default 1; 0 = plain AE)"},
               {"config", "C.json", "parameters (assets/default-config.json lists them all); unknown keys are errors"},

@@ -36,7 +36,7 @@ Command mushraAnalyzeCommand() {
              "MUSHRA ratings -> boxplot, medians/means with 95% intervals, Wilcoxon + Holm, post-screening, report.md",
              {
                  {"ratings", "FILE",
-                  "ratings: the test page's CSV, webMUSHRA's mushra.csv or HEMVIP's export (output.json); repeat for more", true},
+                  "ratings: the test page's CSV, webMUSHRA's mushra.csv or HEMVIP's export (output.json)", true},
                  {"manifest", "STIM/manifest.csv", "the manifest written by headmotion mushra"},
                  {"out", "DIR", "output folder (report.md, boxplot.png, summary.csv, wilcoxon.csv, screening.csv)"},
              }},
