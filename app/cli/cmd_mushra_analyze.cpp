@@ -13,7 +13,7 @@ namespace {
 
 int runMushraAnalyze(const Args& args) {
     const std::vector<std::string> files = args.all("ratings");
-    if (files.empty()) throw UsageError("headmotion mushra-analyze: give at least one --ratings FILE");
+    if (files.empty()) args.fail("give at least one --ratings FILE");
     const std::string out = args.get("out");
     const mushra::Manifest manifest = mushra::readManifest(args.get("manifest"));
     const std::vector<mushra::Rating> ratings = mushra::readRatings(files, manifest);
@@ -36,7 +36,7 @@ Command mushraAnalyzeCommand() {
              "MUSHRA ratings -> boxplot, medians/means with 95% intervals, Wilcoxon + Holm, post-screening, report.md",
              {
                  {"ratings", "FILE",
-                  "ratings: the test page's CSV, webMUSHRA's mushra.csv or HEMVIP's export (output.json); repeat for more", true},
+                  "ratings: the test page's CSV, webMUSHRA's mushra.csv or HEMVIP's export (output.json)", true},
                  {"manifest", "STIM/manifest.csv", "the manifest written by headmotion mushra"},
                  {"out", "DIR", "output folder (report.md, boxplot.png, summary.csv, wilcoxon.csv, screening.csv)"},
              }},

@@ -16,10 +16,9 @@ namespace headmotion::cli {
 static int runPredict(const Args& args) {
     const std::string system = args.get("system");
     const SystemInfo* info = findSystem(system);
-    if (!info || info->postfiltered)
-        throw UsageError("headmotion predict: --system must be one of " + systemIdList(false) + " (--postfilter adds the post-filter)");
+    if (!info || info->postfiltered) args.fail("--system must be one of " + systemIdList(false) + " (--postfilter adds the post-filter)");
     const std::string dir = args.get("models"), audioPath = args.get("audio"), out = args.get("out");
-    const long threads = args.integer("threads", 0);
+    const long threads = args.integer("threads", 0, 0, 1024);
     const ModelSet models = loadModels(dir);
     VadConfig vad;
     if (!models.configJson.empty()) {
@@ -54,7 +53,7 @@ Command predictCommand() {
               {"system", "S", "mfcc | ae | cccae (systems.h)"},
               {"postfilter", "", "apply the post-filter (denoising autoencoder over 50-frame windows)"},
               {"audio", "A", "audio file (any format libsndfile reads)"},
-              {"threads", "N", "threads (default 0 = all cores)"},
+              {"threads", "N", "threads, 0 to 1024 (default 0 = all cores)"},
               {"out", "P.csv", "output .csv (or .npy)"}}},
             runPredict};
 }
