@@ -11,6 +11,7 @@
 #include "headmotion/error.h"
 #include "headmotion/model_file.h"
 #include "headmotion/nn.h"
+#include "headmotion/seed.h"
 #include "test_support.h"
 
 using namespace headmotion;
@@ -554,4 +555,24 @@ TEST(ModelFile, NpzExportLoadsInNumpyWithShapesAndValues) {
         }
     }
     EXPECT_EQ(lines["config"], "config () " + m.texts.at("config"));
+}
+
+// seed.h's generator against an independent implementation of splitmix64 and Lemire's bounded
+// draw (Python, arbitrary-precision integers): a seed means these numbers on every platform.
+TEST(Seed, RngIsSplitmixFromSeedForAndUniformBelowIsLemires) {
+    Rng a(7, 42);
+    EXPECT_EQ(a.next(), 0x1622f0efd22b656bull);
+    EXPECT_EQ(a.next(), 0x1a7d008328730875ull);
+    EXPECT_EQ(a.next(), 0x3ddb8848e19a1dd1ull);
+    Rng b(7, 42);
+    std::vector<uint64_t> draws;
+    for (int i = 0; i < 8; ++i) draws.push_back(b.uniformBelow(10));
+    EXPECT_EQ(draws, (std::vector<uint64_t>{0, 1, 2, 7, 1, 9, 0, 0}));
+    EXPECT_NE(Rng(7, 43).next(), Rng(7, 42).next()) << "another tag, another stream";
+    Rng c(1, 1);
+    for (int i = 0; i < 1000; ++i) {
+        const double u = c.uniform();
+        ASSERT_TRUE(u >= 0.0 && u < 1.0) << u;
+    }
+    EXPECT_EQ(Rng(1, 1).uniformBelow(0), 0u);
 }
