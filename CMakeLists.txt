@@ -54,7 +54,9 @@ add_library(headmotion_core STATIC ${HEADMOTION_CORE_SOURCES})
 target_include_directories(headmotion_core PUBLIC ${CMAKE_SOURCE_DIR}/core/include)
 target_link_libraries(headmotion_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads
                       PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
-target_compile_definitions(headmotion_core PUBLIC HEADMOTION_VERSION="${PROJECT_VERSION}")
+# EIGEN_DONT_PARALLELIZE: Eigen's own threading would cut a product's sums by its core count;
+# the engine threads over fixed chunks instead, so results do not depend on the thread count.
+target_compile_definitions(headmotion_core PUBLIC HEADMOTION_VERSION="${PROJECT_VERSION}" EIGEN_DONT_PARALLELIZE)
 # The build's own paths (source, ../shared, the executables the tests run) live in one generated
 # header, included only by the few files that need them, so the rest of the build does not depend
 # on where the tree was checked out.

@@ -283,6 +283,41 @@ TEST(NnTrain, SameSeedAndThreadsGiveBitIdenticalWeightsAndOutputs) {
     EXPECT_FALSE(a == c);
 }
 
+TEST(NnTrain, OneEpochGivesIdenticalWeightsAtOneTwoAndFourThreads) {
+    // Sizes that give every split a remainder: 300 frames a batch (column chunks 80, 80, 80, 60),
+    // layers of 100 and 700 units (row chunks 32, 32, 32, 4 and 176, 176, 176, 172) and over 2^16
+    // parameters (Adam in element chunks).
+    Eigen::MatrixXf x, y;
+    makeFunctionData(1500, 32, x, y);
+    auto regression = [&](int threads) {
+        Mlp net({{3, 100, 700, 1}, {Activation::Tanh, Activation::Relu, Activation::Linear}}, 7);
+        TrainOptions opt;
+        opt.maxEpochs = 1;
+        opt.batchSize = 300;
+        opt.seed = 7;
+        opt.threads = threads;
+        trainRegression(net, x, y, nullptr, nullptr, opt);
+        Eigen::MatrixXf out = net.predict(x, threads);
+        return weightBytes(net) + std::string(reinterpret_cast<const char*>(out.data()), std::size_t(out.size()) * 4);
+    };
+    const Eigen::MatrixXf wave = randomMatrix(100, 1300, 33).cast<float>();
+    auto autoencoder = [&](int threads) {
+        Autoencoder ae = makeAutoencoder({100, 300, 30}, Activation::Tanh, Activation::Linear, Activation::Linear, 8);
+        TrainOptions opt;
+        opt.maxEpochs = 1;
+        opt.batchSize = 300;
+        opt.seed = 8;
+        opt.threads = threads;
+        trainAutoencoder(ae, wave, nullptr, opt, 0.1);
+        return weightBytes(ae.encoder) + weightBytes(ae.decoder);
+    };
+    const std::string r1 = regression(1), a1 = autoencoder(1);
+    for (int threads : {2, 4}) {
+        EXPECT_TRUE(regression(threads) == r1) << "regression weights at " << threads << " threads differ from 1 thread";
+        EXPECT_TRUE(autoencoder(threads) == a1) << "autoencoder weights at " << threads << " threads differ from 1 thread";
+    }
+}
+
 TEST(NnTrain, NanInTheLossNamesModelEpochAndBatch) {
     Eigen::MatrixXf x, y;
     makeFunctionData(300, 41, x, y);
@@ -457,7 +492,11 @@ TEST(ModelFile, TruncatedForeignAndCorruptFilesGiveOneLineErrors) {
     std::string future = bytes;
     future[8] = 2;
     test::writeFile(path, future);
-    EXPECT_EQ(loadError(path), path + ":byte 8: model file version 2 is not supported (this build reads version 1)");
+    EXPECT_EQ(loadError(path), path + ":byte 8: model file version 2 is newer than this build reads (version 1): use a newer headmotion");
+    std::string zero = bytes;
+    zero[8] = 0;
+    test::writeFile(path, zero);
+    EXPECT_EQ(loadError(path), path + ":byte 8: model file version 0 is not a valid version");
 
     test::writeFile(path, bytes + "xx");
     EXPECT_NE(loadError(path).find("2 unexpected bytes after the checksum"), std::string::npos);

@@ -4,9 +4,11 @@
 // models/pretrained.hmm recomputes it, cancel leaves nothing behind, and `headmotion
 // alpha-sweep` writes its CSV and figure and rejects bad input with one line and exit 2.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -209,6 +211,54 @@ TEST(AlphaSweep, SavedResultsAreLoadedWhenOpenedAgainNotTrained) {
     EXPECT_TRUE(fileExists(dir + "/figures/alpha_sweep.png"));
 }
 
+TEST(AlphaSweep, AResultTrainedWithAnotherSeedOrConfigIsTrainedAgainNotReused) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    Eigen::MatrixXf first;
+    {
+        AlphaSweep sweep(openExperimentFolder(dir));
+        const AlphaResult* r = sweep.result(0.25);
+        ASSERT_NE(r, nullptr);
+        first = r->predictions[kTest].at("cccae");
+    }
+    const std::string info = dir + "/alpha/0.25/alpha.json";
+    const nlohmann::json saved = nlohmann::json::parse(readFile(info));
+    ASSERT_TRUE(saved.contains("config") && saved.contains("seed")) << saved.dump();
+    EXPECT_FALSE(saved["config"].contains("threads")) << "results do not depend on the thread count";
+    auto tampered = [&](const std::function<void(nlohmann::json&)>& change) {
+        nlohmann::json j = saved;
+        change(j);
+        writeFile(info, j.dump(2));
+    };
+    const std::vector<std::pair<std::string, std::function<void(nlohmann::json&)>>> cases = {
+        {"another seed", [](nlohmann::json& j) { j["seed"] = j["seed"].get<uint64_t>() + 1; }},
+        {"another config", [](nlohmann::json& j) { j["config"]["cccae"]["cca_reg"] = 0.125; }},
+        {"no record", [](nlohmann::json& j) { j.erase("config"); }},
+    };
+    for (const auto& [what, change] : cases) {
+        tampered(change);
+        AlphaSweep again(openExperimentFolder(dir));
+        EXPECT_EQ(again.find(0.25), nullptr) << what << ": a result trained otherwise was found";
+        int epochs = 0;
+        std::string log;
+        AlphaSweepHooks h;
+        h.onEpoch = [&](const nn::EpochReport&, const AlphaState&) { ++epochs; };
+        h.onLog = [&](const std::string& line) { log += line + "\n"; };
+        const AlphaResult* r = again.result(0.25, h);
+        ASSERT_NE(r, nullptr) << what;
+        EXPECT_GT(epochs, 0) << what << ": not trained again";
+        EXPECT_NE(log.find("not reused"), std::string::npos) << what << ": " << log;
+        EXPECT_TRUE(r->predictions[kTest].at("cccae") == first) << what;
+        const nlohmann::json now = nlohmann::json::parse(readFile(info));
+        EXPECT_TRUE(now["seed"] == saved["seed"] && now["config"] == saved["config"]) << what << ": the folder was not replaced";
+        for (const auto& e : fs::directory_iterator(dir + "/alpha"))
+            EXPECT_NE(e.path().filename().string()[0], '.') << what << ": left " << e.path();
+    }
+    // The thread count is not part of the record: a result is found at any.
+    AlphaSweep other(openExperimentFolder(dir), 1);
+    EXPECT_NE(other.find(0.25), nullptr);
+}
+
 TEST(AlphaSweep, AFolderWithoutThePretrainedAutoencoderRecomputesItTheSame) {
     TempDir work;
     const std::string with = copyOfTiny(work, "with"), without = copyOfTiny(work, "without");
@@ -314,4 +364,44 @@ TEST(AlphaSweepCli, BadInputIsOneLineExit2AndChangesNothing) {
     EXPECT_EQ(snapshot(dir), withOther);
     EXPECT_FALSE(fs::exists(dir + "/alpha/0.5"));
     EXPECT_FALSE(fs::exists(dir + "/alpha_sweep.csv"));
+}
+
+// The same config and seed give the same bytes at any thread count: every CSV and model file of
+// `experiment --quick` and of `alpha-sweep --alpha 0.5` at --threads 1 and --threads 2.
+TEST(AlphaSweepCli, ExperimentAndSweepAreByteIdenticalAtOneAndTwoThreads) {
+    TempDir work;
+    const ExperimentOptions o = tinyOptions();
+    writeFile(work.file("tiny.json"), configJson(o.config));
+    std::string takes;
+    for (const auto& t : o.takes) takes += " --take " + shellQuote(t.audio + ":" + t.motion + ":" + t.segments);
+    std::map<int, std::string> dirs;
+    for (int threads : {1, 2}) {
+        const std::string dir = work.file("t" + std::to_string(threads)), n = " --threads " + std::to_string(threads);
+        auto r = runCli("experiment" + takes + " --split time:0.6,0.2,0.2 --config " + work.file("tiny.json") + " --quick" + n +
+                        " --out " + dir);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        r = runCli("alpha-sweep --experiment " + shellQuote(dir) + " --alpha 0.5" + n);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        dirs[threads] = dir;
+    }
+    auto outputs = [](const std::string& dir) {
+        std::map<std::string, std::string> files;
+        for (const auto& e : fs::recursive_directory_iterator(dir)) {
+            const std::string ext = e.path().extension().string();
+            if (e.is_regular_file() && (ext == ".csv" || ext == ".hmm" || ext == ".npz"))
+                files[fs::relative(e.path(), dir).string()] = readFile(e.path().string());
+        }
+        return files;
+    };
+    const auto one = outputs(dirs[1]), two = outputs(dirs[2]);
+    std::vector<std::string> names;
+    for (const auto& [name, bytes] : one) names.push_back(name);
+    for (const std::string f : {"table1.csv", "table2.csv", "models/cccae.hmm", "models/regression_cccae.hmm", "predictions/cccae_pf_test.csv",
+                                "alpha/0.5/models/cccae.hmm", "alpha/0.5/table2.csv", "alpha/0.5/predictions/cccae_test.csv", "alpha_sweep.csv"})
+        EXPECT_TRUE(one.count(f)) << f << " missing";
+    ASSERT_EQ(one.size(), two.size());
+    for (const auto& [name, bytes] : one) {
+        ASSERT_TRUE(two.count(name)) << name << " only at 1 thread";
+        EXPECT_TRUE(two.at(name) == bytes) << name << " differs between 1 and 2 threads";
+    }
 }

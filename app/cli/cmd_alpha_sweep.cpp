@@ -59,7 +59,7 @@ Command alphaSweepCommand() {
              "and DIR/figures/alpha_sweep.png.",
              {{"experiment", "DIR", "an experiment folder (headmotion experiment --out DIR)"},
               {"alpha", "A,B,...", "alpha values in 0-100, e.g. 0,0.25,0.5,1,2,4 (to the thousandth)"},
-              {"threads", "N", "threads (default: the experiment's, so its own alpha is reproduced bit for bit)"}}},
+              {"threads", "N", "threads (default: the experiment's; the results are the same at any)"}}},
             runAlphaSweepCommand};
 }
 

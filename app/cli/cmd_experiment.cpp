@@ -86,7 +86,7 @@ Command experimentCommand() {
               {"split", "S", "takes:TRAIN/VALID/TEST (take indices, e.g. takes:0,1/2/3), time:0.7,0.15,0.15 (default) or kfold:K (K-fold cross-validation, docs/pipeline.md)"},
               {"alpha", "A", "weight of the CCA term of the CCCAE (default 1; 0 = plain AE)"},
               {"config", "C.json", "parameters (assets/default-config.json lists them all); unknown keys are errors"},
-              {"seed", "S", "random seed (default 1); the same seed and threads give the same tables"},
+              {"seed", "S", "random seed (default 1); the same seed gives the same tables at any thread count"},
               {"threads", "N", "threads (default 0 = all cores)"},
               {"cca-context", "K|auto", "the CCCAE's CCA term sees ±K frames of bottleneck through a learned filter\n"
                                         "(default 0 = the paper's same frame; auto = from the training split's lag analysis)"},

@@ -43,7 +43,7 @@ struct RetrainUpdate {
 struct AlphaPoint {
     double alpha = 0;
     std::string source;                 // "experiment", "saved" (DIR/alpha/<alpha>/), "trained" (this session)
-    int threads = 0;                    // trained with (results are bit for bit per thread count)
+    int threads = 0;                    // trained with (the results do not depend on it)
     std::optional<Table2Row> cccae, cccaePf;
 };
 

@@ -6,7 +6,7 @@
 //   std::string text = configJson(c);                // every key, pretty-printed
 //
 // JSON layout (assets/default-config.json is exactly configJson(ExperimentConfig{})):
-//   { "framing": {...}, "vad": {...}, "motion": {...}, "cccae": {..., "train": {...}},
+//   { "format_version": 1, "framing": {...}, "vad": {...}, "motion": {...}, "cccae": {..., "train": {...}},
 //     "regression": {..., "train": {...}}, "postfilter": {..., "train": {...}},
 //     "metrics": {...}, "seed": 1, "threads": 0, "quick": false, "quick_epochs": 2 }
 // An unknown key is an InputError "<file>:key cccae.bottlenek: unknown key (known: ...)"; a
@@ -143,6 +143,10 @@ struct ExperimentConfig {
     bool quick = false;
     int quickEpochs = 2;
 };
+
+// The layout of config.json, written as its first key "format_version". A file without one is
+// version 1; a newer version than kConfigFormatVersion is an InputError naming the file.
+inline constexpr unsigned kConfigFormatVersion = 1;
 
 // The defaults, with `overrides` (a JSON file) applied; InputError naming the key and file.
 ExperimentConfig loadConfig(const std::string& path);

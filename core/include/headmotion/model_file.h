@@ -8,7 +8,8 @@
 //     ModelFile g = loadModelFile("models/cccae.hmm");
 //     exportNpz("models/cccae.npz", f);               // numpy.load(...)["encoder.0.weight"]
 //
-// File format (little-endian), version 1:
+// File format (little-endian), version 1 (kModelFileVersion; written on save, checked on load:
+// a newer version than this build reads is an InputError naming the file):
 //     "HMMODEL\0" | u32 version | u64 payload length | payload | u32 CRC-32 of the payload
 //     payload = u32 entry count, then per entry: u8 kind (1 net, 2 vector, 3 text),
 //               u32 name length, name bytes, content

@@ -6,10 +6,11 @@
 // Weights are float32 in the product (nn::Mlp); the same code runs in double (nn::MlpD) for
 // gradient checks.
 //
-// Reproducibility: the same seed and the same thread count give bit-identical weights and
-// outputs. Work is split across threads by fixed column (forward, input gradient) and row
-// (weight gradient) ranges that depend only on the thread count, so every number is computed by
-// the same sequence of operations in every run. A different thread count may round differently.
+// Reproducibility: the same seed gives bit-identical weights and outputs at every thread count.
+// Work is split into chunks of columns (forward, input gradient), rows (weight gradient) and
+// elements (Adam) whose bounds depend on the batch and layer sizes only; each chunk is computed
+// by the same sequence of operations whichever thread runs it, and nothing is summed across
+// chunks. The thread count changes only how many chunks run at once.
 //
 // Typical use, a regression net:
 //     nn::Mlp net({{1530, 512, 512, 512, 3}, {Tanh, Tanh, Tanh, Linear}}, /*seed*/ 1);

@@ -13,9 +13,9 @@
 //   start    the pre-trained autoencoder: the alpha-independent greedy layer-wise pre-training of
 //            the waveform autoencoder with its input and motion normalisers
 //            (pretrainWaveformAutoencoder, seeds seedFor(seed, 1) and seedFor(seed, 2)). The
-//            experiment saves it as models/pretrained.hmm. A folder without that file (written
-//            before it was saved) gets it RECOMPUTED, deterministically from config.json's seed and
-//            settings at the sweep's thread count, in memory (nothing is written to models/); the
+//            experiment saves it as models/pretrained.hmm. A version 1 folder without that file
+//            (written before it was saved) gets it RECOMPUTED, deterministically from config.json's seed and
+//            settings, in memory (nothing is written to models/); the
 //            CCCAE of such a folder was trained with the earlier seeds, so its own alpha is not
 //            reproduced there.
 //   CCCAE    fine-tuned at alpha from that start with config.json's cccae.train budget and early
@@ -27,8 +27,8 @@
 //   predictions of every piece, raw (cccae) and through the experiment's post-filter (cccae_pf;
 //            the post-filter is trained on motion alone, so it does not depend on alpha).
 // Nothing carries over from one alpha to the next: the result at an alpha is the same, bit for
-// bit at a given thread count, whatever was trained before it. At the experiment's own alpha and
-// thread count it is the experiment's cccae / cccae_pf: its predictions and its table2 rows.
+// bit at every thread count, whatever was trained before it. At the experiment's own alpha it is
+// the experiment's cccae / cccae_pf: its predictions and its table2 rows.
 // An alpha counts to the thousandth (alphaKey): 0.2501 is 0.25, trained at 0.25 (the
 // experiment's own alpha keeps its exact value).
 //
@@ -39,8 +39,11 @@
 //   table2.csv    table2.csv's columns and rows for cccae and cccae_pf (scorePrediction with
 //                 config.json's metric options; every digit, %.17g; p_value nan): pooled rows
 //                 with an empty take, and a row per take for a split of several takes
-//   alpha.json    alpha, seed, threads, seconds, what it started from, the training lines
-// A folder there is loaded, never trained again. One that cannot be read (or a folder in alpha/
+//   alpha.json    alpha, seed, config (config.json without threads and format_version: the
+//                 numbers do not depend on the thread count), threads (informative), seconds,
+//                 what it started from, the training lines
+// A folder there trained with the experiment's seed and config is loaded, never trained again;
+// one trained with another seed or config (or not saying which) is trained again and replaced. One that cannot be read (or a folder in alpha/
 // whose name is not an alpha) is an InputError naming it when the sweep opens, before anything
 // is trained or written.
 #pragma once
@@ -203,8 +206,8 @@ public:
     // there are none), models/pretrained.hmm when there (else recomputed at the first training),
     // the ground truth and every saved DIR/alpha/<alpha>/ (InputError naming the first that
     // cannot be read). The takes' audio (`audio` as loadRetrainData) is read at the first
-    // training. `threads` ≤ 0: config.json's (the
-    // experiment's own thread count, so its alpha reproduces).
+    // training. `threads` ≤ 0: config.json's; the
+    // results do not depend on it.
     explicit AlphaSweep(ExperimentFolder folder, int threads = 0, const std::vector<std::string>& audio = {});
     ~AlphaSweep();
     AlphaSweep(const AlphaSweep&) = delete;
@@ -256,6 +259,7 @@ private:
     std::unique_ptr<WaveformEmbedder> pretrained_;
     bool pretrainedSaved_ = false;
     std::map<long, std::unique_ptr<AlphaResult>> results_;  // by alphaKey
+    std::map<long, std::string> stale_;  // saved with another seed or config: why (trained again, replaced)
 };
 
 // Parses "0,0.25,0.5,1": every item a number in [0, 100]; InputError naming the item otherwise

@@ -262,6 +262,15 @@ ExperimentConfig parseConfig(const std::string& text, const std::string& name, c
     // "data" is what an experiment recorded about its inputs (takes, split pieces): not a
     // setting, so a config.json written by `experiment` can be passed back with --config.
     j.erase("data");
+    if (j.contains("format_version")) {
+        const ordered_json& v = j["format_version"];
+        if (!v.is_number_unsigned() || v.get<uint64_t>() < 1)
+            failInput(name, "key format_version", "expected a positive integer, got " + v.dump());
+        if (v.get<uint64_t>() > kConfigFormatVersion)
+            failInput(name, "key format_version", "version " + v.dump() + " is newer than this build reads (" +
+                                                      std::to_string(kConfigFormatVersion) + "): use a newer headmotion");
+        j.erase("format_version");
+    }
     ExperimentConfig c = base;
     Section s;
     s.in = &j;
@@ -283,6 +292,7 @@ ExperimentConfig loadConfig(const std::string& path) {
 std::string configJson(const ExperimentConfig& config) {
     ExperimentConfig c = config;
     ordered_json j = ordered_json::object();
+    j["format_version"] = kConfigFormatVersion;
     Section s;
     s.out = &j;
     visit(s, c);

@@ -481,7 +481,9 @@ ExperimentResults Runner::run() {
         PretrainedAutoencoder pre = pretrainWaveformAutoencoder(cfg_, trainWave, validWave, h);
         requireNotCancelled(pre.cancelled);
         ModelSet models;
-        models.configJson = configJson(cfg_);
+        ExperimentConfig made = cfg_;
+        made.threads = 0;  // the models do not depend on it, so their files do not either
+        models.configJson = configJson(made);
         models.pretrained = pre.model;
         models.hasPretrained = true;
         std::vector<std::string> training;  // logged as trained, reported in the paper's order

@@ -241,7 +241,7 @@ ExperimentRecord parseRecord(const std::string& dir, const std::string& file) {
             x.start = p["start_frame"];
             x.frames = p["frames"];
         } else if (p.contains("start") && p["start"].is_number() && p.contains("end") && p["end"].is_number()) {
-            // Folders from before start_frame/frames were recorded: seconds on the 100 Hz grid.
+            // Version 1 folders written before start_frame/frames were recorded: seconds on the 100 Hz grid.
             x.start = Eigen::Index(std::llround(p["start"].get<double>() * kFrameRate));
             x.frames = Eigen::Index(std::llround(p["end"].get<double>() * kFrameRate)) - x.start;
         } else {

@@ -802,7 +802,7 @@ WaveformEmbedder embedderFromFile(const ModelFile& f, const std::string& file) {
     WaveformEmbedder m;
     m.name = text(f, file, "name");
     m.alpha = textNumber(f, file, "alpha");
-    // Files written before companding existed have no mu_law entry: linear samples.
+    // Version 1 files written before companding existed have no mu_law entry: linear samples.
     m.muLaw = f.texts.count("mu_law") ? textNumber(f, file, "mu_law") : 0.0;
     if (m.muLaw < 0 || m.muLaw > 1e6) failInput(file, "entry mu_law", "out of range [0, 1e6]");
     m.net.encoder = net(f, file, "encoder");

@@ -1,10 +1,11 @@
 // Dense layers, MLPs, forward/backward passes, MSE and Adam.
 //
-// Threading: one OpenMP team per pass. The forward pass and the input gradient are split by
-// batch columns (each thread runs all layers on its own columns, no synchronisation); weight
-// gradients are split by rows of dW (one barrier per layer). Eigen's GEMM runs single-threaded
-// inside the team. The ranges depend only on the thread count, which keeps results
-// bit-identical from run to run.
+// Threading: one OpenMP team per pass, working on chunks whose bounds depend on the batch and
+// layer sizes only, never on the thread count. The forward pass and the input gradient run on
+// column chunks (each chunk through every layer, no synchronisation); weight gradients on row
+// chunks of dW (one barrier per layer); Adam on element chunks of each array. Each chunk is one
+// serial Eigen expression (Eigen's own threading is off: EIGEN_DONT_PARALLELIZE), computed the
+// same way whichever thread runs it, so the numbers are bit-identical at every thread count.
 #include "headmotion/nn.h"
 
 #include <omp.h>
@@ -49,26 +50,30 @@ struct Range {
     Eigen::Index begin, size;
 };
 
+// Work units of a pass: about kChunksPerPass of them (enough to keep 4 threads busy), at least
+// `minChunk` long so each product stays large enough to run at full speed, and a multiple of 16
+// floats so chunks start on the same alignment (and never share a cache line of dW).
+constexpr Eigen::Index kChunksPerPass = 4, kMinColumnChunk = 64, kMinRowChunk = 32;
+
+struct Chunks {
+    Eigen::Index size, length, count;  // `size` items cut into `count` chunks of `length` (the last shorter)
+    Chunks(Eigen::Index n, Eigen::Index minChunk)
+        : size(n), length((std::max(minChunk, (n + kChunksPerPass - 1) / kChunksPerPass) + 15) / 16 * 16),
+          count((n + length - 1) / length) {}
+    Range chunk(Eigen::Index c) const { return {c * length, std::min(length, size - c * length)}; }
+    // Chunks [first, last) go to thread t of nt: contiguous, in order.
+    Eigen::Index first(int t, int nt) const { return count * t / nt; }
+    Eigen::Index last(int t, int nt) const { return count * (t + 1) / nt; }
+};
+
 // Threads worth using for a batch: one when the GEMM work is too small to pay for waking a
-// team (about 10 µs per region, far more when the machine is busy).
+// team (about 10 µs per region, far more when the machine is busy). Changes only the speed.
 template <typename Scalar>
 int teamSize(const MlpT<Scalar>& net, Eigen::Index n, int threads) {
     double macs = 0;
     for (const auto& l : net.layers) macs += double(l.weight.size()) * double(n);
     if (macs < 1e6) return 1;
-    return int(std::min<Eigen::Index>(threads, std::max<Eigen::Index>(1, n / 16)));
-}
-
-Range columnRange(int t, int threads, Eigen::Index n) {
-    Eigen::Index b = n * t / threads, e = n * (t + 1) / threads;
-    return {b, e - b};
-}
-
-// Row chunks are multiples of 16 floats (one cache line) so threads never share a line of dW.
-Range rowRange(int t, int threads, Eigen::Index rows) {
-    Eigen::Index chunk = ((rows + threads - 1) / threads + 15) / 16 * 16;
-    Eigen::Index b = std::min(rows, chunk * t), e = std::min(rows, b + chunk);
-    return {b, e - b};
+    return int(std::min<Eigen::Index>(threads, Chunks(n, kMinColumnChunk).count));
 }
 
 template <typename Block, typename Vec>
@@ -220,11 +225,12 @@ typename MlpPass<Scalar>::ConstView MlpPass<Scalar>::forward(ConstView input) {
     input_ = input.data();
     const Eigen::Index n = count;
     const int T = teamSize(*net_, n, threads_);
+    const Chunks columns(n, kMinColumnChunk);
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-        const Range cols = columnRange(t, nt, n);
-        if (cols.size > 0) {
+        for (Eigen::Index c = columns.first(t, nt); c < columns.last(t, nt); ++c) {
+            const Range cols = columns.chunk(c);
             for (std::size_t l = 0; l < layers.size(); ++l) {
                 const auto& layer = layers[l];
                 const Scalar* inData = l == 0 ? input_ : activations_[l - 1].data();
@@ -265,38 +271,44 @@ void MlpPass<Scalar>::backward(const Eigen::Ref<const Matrix>& outputGradient, M
     }
     if (inputGradient) inputGradient->resize(net_->inputSize(), n);
     const int T = teamSize(*net_, n, threads_);
+    const Chunks columns(n, kMinColumnChunk);
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-        const Range cols = columnRange(t, nt, n);
-        int cur = 0;
-        {
+        const Eigen::Index firstColumns = columns.first(t, nt), lastColumns = columns.last(t, nt);
+        for (Eigen::Index c = firstColumns; c < lastColumns; ++c) {
+            const Range cols = columns.chunk(c);
             Eigen::Map<Matrix> d(delta_[0].data(), net_->outputSize(), n);
             ConstView a(activations_[L - 1].data(), net_->outputSize(), n);
             auto dBlock = d.middleCols(cols.begin, cols.size);
             dBlock = outputGradient.middleCols(cols.begin, cols.size);
             multiplyDerivative(dBlock, a.middleCols(cols.begin, cols.size), layers[L - 1].activation);
         }
+        int cur = 0;
         for (std::size_t li = L; li-- > 0;) {
             const auto& layer = layers[li];
             // Every thread's columns of dZ must be in place before the row-split dW.
 #pragma omp barrier
             ConstView dz(delta_[cur].data(), layer.outputSize(), n);
             ConstView x(li == 0 ? input_ : activations_[li - 1].data(), layer.inputSize(), n);
-            const Range rows = rowRange(t, nt, layer.outputSize());
-            if (rows.size > 0) {
+            const Chunks rowChunks(layer.outputSize(), kMinRowChunk);
+            for (Eigen::Index c = rowChunks.first(t, nt); c < rowChunks.last(t, nt); ++c) {
+                const Range rows = rowChunks.chunk(c);
                 grads.weight[li].middleRows(rows.begin, rows.size).noalias() =
                     dz.middleRows(rows.begin, rows.size) * x.transpose();
                 grads.bias[li].segment(rows.begin, rows.size) = dz.middleRows(rows.begin, rows.size).rowwise().sum();
             }
-            if ((li > 0 || inputGradient) && cols.size > 0) {
+            if (li > 0 || inputGradient) {
                 Scalar* destData = li > 0 ? delta_[1 - cur].data() : inputGradient->data();
                 Eigen::Map<Matrix> dest(destData, layer.inputSize(), n);
-                auto dBlock = dest.middleCols(cols.begin, cols.size);
-                dBlock.noalias() = layer.weight.transpose() * dz.middleCols(cols.begin, cols.size);
-                if (li > 0) {
-                    ConstView a(activations_[li - 1].data(), layer.inputSize(), n);
-                    multiplyDerivative(dBlock, a.middleCols(cols.begin, cols.size), layers[li - 1].activation);
+                for (Eigen::Index c = firstColumns; c < lastColumns; ++c) {
+                    const Range cols = columns.chunk(c);
+                    auto dBlock = dest.middleCols(cols.begin, cols.size);
+                    dBlock.noalias() = layer.weight.transpose() * dz.middleCols(cols.begin, cols.size);
+                    if (li > 0) {
+                        ConstView a(activations_[li - 1].data(), layer.inputSize(), n);
+                        multiplyDerivative(dBlock, a.middleCols(cols.begin, cols.size), layers[li - 1].activation);
+                    }
                 }
             }
             cur = 1 - cur;
@@ -353,40 +365,40 @@ void Adam::step(Mlp& net, const MlpGradients<float>& grads, int threads) {
     const float invSqrtBc2 = float(1.0 / std::sqrt(bc2));
     const float eps = float(options_.epsilon);
 
-    // One flat list of (param, grad, m, v) arrays, cut into equal element ranges per thread.
+    // Every (param, grad, m, v) array cut into chunks of kAdamChunk elements from its start, so
+    // each element takes the same (vector or scalar) path at every thread count.
+    constexpr Eigen::Index kAdamChunk = 16384;
     struct Slot {
         float *w, *m, *v;
         const float* g;
         Eigen::Index size;
     };
-    std::vector<Slot> slots;
+    std::vector<Slot> chunks;
     Eigen::Index total = 0;
+    auto addChunks = [&](float* w, float* m, float* v, const float* g, Eigen::Index size) {
+        for (Eigen::Index i = 0; i < size; i += kAdamChunk)
+            chunks.push_back({w + i, m + i, v + i, g + i, std::min(kAdamChunk, size - i)});
+        total += size;
+    };
     for (std::size_t l = 0; l < L; ++l) {
         auto& layer = net.layers[l];
         if (grads.weight[l].size() != layer.weight.size() || grads.bias[l].size() != layer.bias.size())
             throw std::invalid_argument("Adam::step: gradient shapes do not match layer " + std::to_string(l));
-        slots.push_back({layer.weight.data(), m_.weight[l].data(), v_.weight[l].data(), grads.weight[l].data(),
-                         layer.weight.size()});
-        slots.push_back({layer.bias.data(), m_.bias[l].data(), v_.bias[l].data(), grads.bias[l].data(), layer.bias.size()});
-        total += layer.weight.size() + layer.bias.size();
+        addChunks(layer.weight.data(), m_.weight[l].data(), v_.weight[l].data(), grads.weight[l].data(), layer.weight.size());
+        addChunks(layer.bias.data(), m_.bias[l].data(), v_.bias[l].data(), grads.bias[l].data(), layer.bias.size());
     }
-    const int T = total < (1 << 16) ? 1 : resolveThreads(threads);
+    const long count = long(chunks.size());
+    const int T = total < (1 << 16) ? 1 : int(std::min<long>(resolveThreads(threads), count));
 #pragma omp parallel num_threads(T) if (T > 1)
     {
         const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-        const Eigen::Index begin = total * t / nt, end = total * (t + 1) / nt;
-        Eigen::Index offset = 0;
-        for (const Slot& s : slots) {
-            Eigen::Index b = std::max(begin, offset), e = std::min(end, offset + s.size);
-            if (b < e) {
-                Eigen::Index i = b - offset, len = e - b;
-                Eigen::Map<Eigen::ArrayXf> w(s.w + i, len), m(s.m + i, len), v(s.v + i, len);
-                Eigen::Map<const Eigen::ArrayXf> g(s.g + i, len);
-                m = b1 * m + (1.0f - b1) * g;
-                v = b2 * v + (1.0f - b2) * g.square();
-                w -= stepSize * m / (v.sqrt() * invSqrtBc2 + eps);
-            }
-            offset += s.size;
+        for (long c = count * t / nt; c < count * (t + 1) / nt; ++c) {
+            const Slot& s = chunks[std::size_t(c)];
+            Eigen::Map<Eigen::ArrayXf> w(s.w, s.size), m(s.m, s.size), v(s.v, s.size);
+            Eigen::Map<const Eigen::ArrayXf> g(s.g, s.size);
+            m = b1 * m + (1.0f - b1) * g;
+            v = b2 * v + (1.0f - b2) * g.square();
+            w -= stepSize * m / (v.sqrt() * invSqrtBc2 + eps);
         }
     }
 }

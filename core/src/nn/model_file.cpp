@@ -323,10 +323,11 @@ ModelFile parseModelFile(const std::string& bytes, const std::string& name) {
         failInput(name, "byte 0", "not a headmotion model file (the HMMODEL signature is missing)");
     Reader header(bytes, name, 8, bytes.size());
     const std::uint32_t version = header.u32("the format version");
-    if (version != kModelFileVersion)
+    if (version == 0) failInput(name, "byte 8", "model file version 0 is not a valid version");
+    if (version > kModelFileVersion)
         failInput(name, "byte 8",
-                  "model file version " + std::to_string(version) + " is not supported (this build reads version " +
-                      std::to_string(kModelFileVersion) + ")");
+                  "model file version " + std::to_string(version) + " is newer than this build reads (version " +
+                      std::to_string(kModelFileVersion) + "): use a newer headmotion");
     const std::uint64_t payloadSize = header.u64("the payload length");
     const std::uint64_t available = bytes.size() - kHeaderSize;
     if (payloadSize > available || available - payloadSize < 4)

@@ -309,6 +309,29 @@ std::vector<double> parseAlphaList(const std::string& text, const std::string& w
     return out;
 }
 
+namespace {
+
+// What an alpha result was trained from and must match to be reused: the experiment's seed and
+// config.json without the keys that cannot change a number (threads: results are identical at
+// every thread count; format_version).
+nlohmann::json trainedWith(const ExperimentConfig& config) {
+    nlohmann::json j = nlohmann::json::parse(configJson(config));
+    j.erase("threads");
+    j.erase("format_version");
+    return j;
+}
+
+// Why a saved alpha.json does not match the experiment, "" when it does.
+std::string trainedOtherwise(const nlohmann::json& saved, const ExperimentConfig& config) {
+    if (!saved.contains("seed") || !saved.contains("config")) return "it does not record the seed and config it was trained with";
+    if (!saved["seed"].is_number_unsigned() || saved["seed"].get<uint64_t>() != config.seed)
+        return "it was trained with seed " + saved["seed"].dump() + ", the experiment's is " + std::to_string(config.seed);
+    if (saved["config"] != trainedWith(config)) return "it was trained with another config";
+    return "";
+}
+
+}  // namespace
+
 AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<std::string>& audio)
     : folder_(std::move(folder)), audio_(audio) {
     threads_ = nn::resolveThreads(threads > 0 ? threads : folder_.config.threads);
@@ -377,6 +400,11 @@ void AlphaSweep::loadSaved() {
             if (!j.is_object() || !j.contains("alpha") || !j["alpha"].is_number()) failInput(infoPath, "key alpha", "missing");
             if (alphaKey(j["alpha"].get<double>()) != alphaKey(alpha)) failInput(infoPath, "key alpha", "does not match the folder's name");
             r->alpha = j["alpha"].get<double>();
+            const std::string otherwise = trainedOtherwise(j, folder_.config);
+            if (!otherwise.empty()) {
+                stale_[alphaKey(alpha)] = otherwise;
+                continue;
+            }
             if (j.contains("threads") && j["threads"].is_number_integer()) r->threads = j["threads"];
             if (j.contains("seconds") && j["seconds"].is_number()) r->seconds = j["seconds"];
             if (j.contains("started_from") && j["started_from"].is_string()) r->startedFrom = j["started_from"];
@@ -435,6 +463,8 @@ std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alpha
             out.push_back(r);
             continue;
         }
+        if (auto st = stale_.find(alphaKey(alpha)); st != stale_.end() && hooks.onLog)
+            hooks.onLog("alpha " + alphaText(alpha) + ": " + folder_.paths.alphaDir(alpha) + " not reused: " + st->second + "; training again");
         const AlphaResult* r = train(alpha, hooks, int(i), int(alphas.size()), toTrain - trained - 1, trained ? trainedSeconds / trained : -1);
         if (!r) break;  // cancelled
         trainedSeconds += r->seconds;
@@ -582,7 +612,7 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
         ensureDirectory(files.predictionsDir());
         ExperimentConfig c = folder_.config;
         c.cccae.alpha = alpha;
-        c.threads = threads_;
+        c.threads = 0;  // the models do not depend on it, so their files do not either
         ModelSet m;
         m.configJson = configJson(c);
         m.embedders["cccae"] = r->cccae;
@@ -600,15 +630,24 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
         nlohmann::ordered_json j;
         j["alpha"] = alpha;
         j["seed"] = folder_.config.seed;
+        j["config"] = trainedWith(folder_.config);
         j["threads"] = threads_;
         j["seconds"] = r->seconds;
         j["started_from"] = r->startedFrom;
         j["budget"] = budget.describe();
         j["training"] = r->training;
         writeFileAtomically(tmp + "/alpha.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+        const std::string old = root + "/.old-" + alphaText(alpha) + "-" + std::to_string(::getpid());
+        const bool replacing = stale_.count(alphaKey(alpha)) && fs::is_directory(final, ec);
+        if (replacing) fs::rename(final, old, ec);
         fs::rename(tmp, final, ec);
+        if (replacing) {
+            std::error_code ignored;
+            fs::remove_all(old, ignored);
+        }
+        stale_.erase(alphaKey(alpha));
         if (ec) {
-            // Another process saved this alpha meanwhile (the same result at the same threads): keep it.
+            // Another process saved this alpha meanwhile (the same result, whatever its thread count): keep it.
             if (!fs::is_directory(final)) failInput(final, "", "cannot move the result into place: " + ec.message());
             fs::remove_all(tmp, ec);
         }
