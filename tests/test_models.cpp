@@ -71,6 +71,18 @@ TEST(Config, WrongTypeNamesKey) {
     EXPECT_NE(e4.find("my.json"), std::string::npos) << e4;
 }
 
+TEST(Config, FormatVersionIsWrittenAndANewerOneIsRefused) {
+    const std::string text = configJson(ExperimentConfig{});
+    EXPECT_EQ(text.substr(0, text.find(',')), "{\n  \"format_version\": " + std::to_string(kConfigFormatVersion));
+    // A file without one is version 1: it reads as before.
+    EXPECT_EQ(parseConfig(R"({"seed": 7})", "old.json").seed, 7u);
+    EXPECT_EQ(parseConfig(R"({"format_version": 1, "seed": 7})", "v1.json").seed, 7u);
+    EXPECT_EQ(inputErrorOf([] { parseConfig(R"({"format_version": 2, "seed": 7})", "new.json"); }),
+              "new.json:key format_version: version 2 is newer than this build reads (1): use a newer headmotion");
+    EXPECT_NE(inputErrorOf([] { parseConfig(R"({"format_version": "x"})", "bad.json"); }).find("bad.json:key format_version"),
+              std::string::npos);
+}
+
 TEST(Config, QuickShrinksEpochs) {
     const ExperimentConfig q = quickConfig(ExperimentConfig{});
     EXPECT_TRUE(q.quick);
