@@ -19,6 +19,10 @@ if(NOT HEADMOTION_ARCH STREQUAL "none")
   add_compile_options(-march=${HEADMOTION_ARCH})
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Eigen's own threading would cut a product's sums by its core count; the engine threads over
+# fixed chunks instead, so results do not depend on the thread count. Every target, so every
+# translation unit sees the same Eigen.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 false positives inside Eigen's AVX-512 kernels and libstdc++'s string concatenation.
   add_compile_options(-Wno-array-bounds -Wno-stringop-overflow -Wno-restrict -Wno-maybe-uninitialized)
