@@ -12,7 +12,7 @@
 #include "headmotion/experiment_dir.h"
 #include "headmotion/kfold.h"
 #include "headmotion/metrics.h"
-#include "headmotion/retrain.h"
+#include "headmotion/alpha_sweep.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
 #include "test_support.h"

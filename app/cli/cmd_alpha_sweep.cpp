@@ -1,12 +1,12 @@
 // headmotion alpha-sweep: the CCCAE and M_CCCAE trained again for several alphas, each from the
 // experiment's pre-trained autoencoder with its own budget, saved under DIR/alpha/<alpha>/
-// (core/retrain.h).
+// (core/alpha_sweep.h).
 #include <cstdio>
 
 #include "commands.h"
 #include "headmotion/error.h"
 #include "headmotion/experiment_dir.h"
-#include "headmotion/retrain.h"
+#include "headmotion/alpha_sweep.h"
 
 namespace headmotion::cli {
 

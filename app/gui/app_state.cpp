@@ -43,7 +43,7 @@ void AppState::showSplit(int split, int take) {
         session = std::move(next);
         warnings = session.warnings;
         resetClock();
-        if (retrain) retrain->show(session.split, session.take);
+        if (alphaSweep) alphaSweep->show(session.split, session.take);
     } catch (const std::exception& e) {
         report(e.what());
     }
@@ -59,11 +59,11 @@ void AppState::openExperiment(const std::string& dir) {
         report(e.what());
         return;
     }
-    retrain.reset();
+    alphaSweep.reset();
     alpha.requested = -1;
     if (fs::is_directory(fs::path(dir) / "models")) {
-        retrain = std::make_unique<RetrainJob>(dir, retrainThreads);
-        retrain->show(session.split, session.take);
+        alphaSweep = std::make_unique<AlphaSweepJob>(dir, retrainThreads);
+        alphaSweep->show(session.split, session.take);
         try {
             const fs::path config = fs::path(dir) / "config.json";
             if (fs::exists(config)) alpha.alpha = float(loadConfig(config.string()).cccae.alpha);
@@ -116,10 +116,10 @@ void AppState::dropped(const std::string& path) {
 }
 
 void AppState::requestAlpha() {
-    if (!retrain || retrain->failed()) return;
+    if (!alphaSweep || alphaSweep->failed()) return;
     if (alpha.alpha == alpha.requested) return;
     alpha.requested = alpha.alpha;
-    retrain->request(alpha.alpha);  // every alpha gets the experiment's own budget
+    alphaSweep->request(alpha.alpha);  // every alpha gets the experiment's own budget
 }
 
 void AppState::update() {
@@ -128,13 +128,13 @@ void AppState::update() {
         else report(done->message);
         warnings.insert(warnings.end(), done->warnings.begin(), done->warnings.end());
     }
-    if (!retrain) return;
-    if (auto u = retrain->poll()) {
+    if (!alphaSweep) return;
+    if (auto u = alphaSweep->poll()) {
         bool changed = false;
         for (SystemTrack& sys : session.systems) {
             auto it = u->predictions.find(sys.id);
             if (it == u->predictions.end()) continue;
-            // The update is of the shown take's rows (RetrainJob::show); an older view's is dropped.
+            // The update is of the shown take's rows (AlphaSweepJob::show); an older view's is dropped.
             const Eigen::MatrixXf& m = it->second;
             if (u->split != session.split || u->take != session.take) continue;
             const std::size_t n = std::min(sys.clip.rotvecs.size(), std::size_t(m.cols()));

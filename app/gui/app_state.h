@@ -9,7 +9,7 @@
 #include "experiment_job.h"
 #include "msaa_policy.h"
 #include "playback.h"
-#include "retrain_job.h"
+#include "alpha_sweep_job.h"
 #include "session.h"
 
 namespace headmotion::gui {
@@ -45,7 +45,7 @@ struct AppState {
     std::string audioOption;          // --audio, used when the folder names no audio
     TakeInputs take;
     ExperimentJob experiment;
-    std::unique_ptr<RetrainJob> retrain;
+    std::unique_ptr<AlphaSweepJob> alphaSweep;
     AlphaControl alpha;
     int retrainThreads = 1;
     bool autoplay = false;            // a new session starts playing (--play, --frames, --benchmark)

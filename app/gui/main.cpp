@@ -136,7 +136,7 @@ int runGui(const Options& o) {
     for (long frame = 1; !glfwWindowShouldClose(window);) {
         glfwPollEvents();
         app.update();
-        if (!alphaAsked && app.retrain && app.retrain->ready()) {
+        if (!alphaAsked && app.alphaSweep && app.alphaSweep->ready()) {
             app.alpha.alpha = float(o.alpha);
             app.requestAlpha();
             alphaAsked = true;
@@ -164,8 +164,8 @@ int runGui(const Options& o) {
         // --wait: frames count once the background work is done (or after 15 minutes).
         // (busy() until the result is opened: counting from the moment the run ends would start the
         // clock on the old session, a frame before the new one replaces it.)
-        const bool working = app.experiment.busy() || (app.retrain && app.retrain->busy()) ||
-                             (!alphaAsked && app.retrain && !app.retrain->failed());
+        const bool working = app.experiment.busy() || (app.alphaSweep && app.alphaSweep->busy()) ||
+                             (!alphaAsked && app.alphaSweep && !app.alphaSweep->failed());
         const bool waitOver = std::chrono::steady_clock::now() - started > std::chrono::minutes(15);
         const bool counting = !(o.wait && working && !waitOver);
         if (counting) {
@@ -208,7 +208,7 @@ int runGui(const Options& o) {
     }
     heads.reset();  // GL objects go before the context
     headsTarget.reset();
-    app.retrain.reset();
+    app.alphaSweep.reset();
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();

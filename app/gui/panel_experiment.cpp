@@ -133,11 +133,11 @@ void drawAlphaCurve(const std::vector<AlphaPoint>& points, const Session& s) {
 }  // namespace
 
 void drawAlphaBox(AppState& app) {
-    if (!app.retrain) {
+    if (!app.alphaSweep) {
         ImGui::TextDisabled("alpha: open an experiment with models/ to retrain");
         return;
     }
-    const bool usable = app.retrain->ready();
+    const bool usable = app.alphaSweep->ready();
     if (!usable) ImGui::BeginDisabled();
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("alpha", &app.alpha.alpha, 0.0f, 4.0f, "%.2f");
@@ -145,15 +145,15 @@ void drawAlphaBox(AppState& app) {
     if (!usable) ImGui::EndDisabled();
     // Retrain when the slider is let go (not on every pixel of a drag).
     if (usable && released) app.requestAlpha();
-    if (usable) ImGui::TextDisabled("each alpha: from %s, %s", app.retrain->startsFrom().c_str(), app.retrain->budget().describe().c_str());
-    const RetrainProgress p = app.retrain->progress();
+    if (usable) ImGui::TextDisabled("each alpha: from %s, %s", app.alphaSweep->startsFrom().c_str(), app.alphaSweep->budget().describe().c_str());
+    const AlphaSweepJobProgress p = app.alphaSweep->progress();
     if (p.active) {
         ImGui::ProgressBar(float(p.fraction), ImVec2(-1, 0));
     }
-    const std::string status = app.retrain->status();
-    if (app.retrain->failed()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status.c_str());
+    const std::string status = app.alphaSweep->status();
+    if (app.alphaSweep->failed()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status.c_str());
     else ImGui::TextDisabled("%s", status.c_str());
-    drawAlphaCurve(app.retrain->points(), app.session);
+    drawAlphaCurve(app.alphaSweep->points(), app.session);
 }
 
 }  // namespace headmotion::gui

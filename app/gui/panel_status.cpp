@@ -33,8 +33,8 @@ void drawStatusLine(AppState& app) {
         if (ImGui::SmallButton("Cancel")) app.experiment.cancel();
         ImGui::SameLine();
         ImGui::Text("experiment: %s, %s", st.stage.c_str(), timeLeft(st.secondsLeft).c_str());
-    } else if (app.retrain && app.retrain->busy()) {
-        ImGui::Text("alpha: %s", app.retrain->status().c_str());
+    } else if (app.alphaSweep && app.alphaSweep->busy()) {
+        ImGui::Text("alpha: %s", app.alphaSweep->status().c_str());
     } else {
         ImGui::TextDisabled("ready%s", app.session.folder.empty() ? "" : (": " + app.session.folder).c_str());
     }

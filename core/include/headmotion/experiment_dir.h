@@ -8,7 +8,7 @@
 //   DIR/predictions/<system>_<split>.csv   the same columns, one file per system (systems.h)
 //   DIR/table1.csv, table2.csv, sd.csv, chance.csv, report.md, figures/*.png, log.txt
 //   DIR/models/                      the trained models (models.h)
-//   DIR/alpha/<alpha>/               one alpha of the sweep (retrain.h); DIR/alpha_sweep.csv
+//   DIR/alpha/<alpha>/               one alpha of the sweep (alpha_sweep.h); DIR/alpha_sweep.csv
 //
 //   ExperimentFolder e = openExperimentFolder("out/experiment");  // InputError naming what is missing
 //   for (int take : e.takesIn(kTest)) {

@@ -155,7 +155,7 @@ std::vector<nn::TrainResult> trainPostFilter(PostFilter& model, const std::vecto
 //   regression_mfcc.hmm, regression_ae.hmm, regression_cccae.hmm   ContextRegressor
 //   postfilter.hmm                         PostFilter
 //   pretrained.hmm                         WaveformEmbedder: the layer-wise pre-trained autoencoder
-//                                          every CCCAE starts from (retrain.h; absent in older folders)
+//                                          every CCCAE starts from (alpha_sweep.h; absent in older folders)
 //   config.json                            the experiment's config
 struct ModelSet {
     std::map<std::string, WaveformEmbedder> embedders;    // "ae", "cccae"

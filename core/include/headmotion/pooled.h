@@ -1,13 +1,15 @@
-// Metrics over several stretches scored each on its own and pooled window by window: the
-// cross-validation's test folds (kfold.h), where no local-CCA window may straddle the boundary
-// between two folds (two different models, and possibly two takes).
+// Metrics over several stretches scored each on its own and pooled window by window: the pieces
+// of a split (one per take, or the cross-validation's folds), where no local-CCA window may
+// straddle the boundary between two takes or two folds. The pipeline's scorer (pipeline.h)
+// computes every table's numbers here.
 //
 //   std::vector<Stretch> s = {{&predA, &truthA, &maskA}, {&predB, &truthB, &maskB}};
 //   LocalCcaSummary l = pooledLocalCca(s, o);      // windows of A, then of B; one bootstrap
 //   ChanceDistribution c = pooledChance(s, o);     // x ignored: truth against its own shifts
 //   ChanceCorrected t = pooledChanceCorrected(s, o);  // x = the feature (Table 1)
 //
-// Definitions (metrics.h for one stretch; with one stretch these are exactly its numbers):
+// Definitions (metrics.h for one stretch; with one stretch each function returns metrics.h's
+// function of that stretch, so the numbers are its own bit for bit):
 //   pooled local CCA   the windows of metrics.h laid in each stretch separately, their scores
 //                      concatenated in stretch order; mean over all of them; the bootstrap
 //                      interval resamples the pooled scores (options.bootstrap, options.seed).
@@ -40,5 +42,8 @@ ChanceCorrected pooledChanceCorrected(const std::vector<Stretch>& stretches, con
 // Table 2's scores of the pooled stretches: NMSE and global CCA over all their frames, local
 // CCA pooled as above (scorePrediction's numbers for one stretch).
 PredictionScore pooledScore(const std::vector<Stretch>& stretches, const MetricOptions& options);
+
+// The SD of x (truth ignored) over the pooled frames; velocity pairs stay inside a stretch.
+MotionSd pooledSd(const std::vector<Stretch>& stretches, double frameRate);
 
 }  // namespace headmotion

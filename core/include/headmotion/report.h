@@ -16,9 +16,14 @@
 
 namespace headmotion {
 
+// Table 1's speech features, in the table's order (the one list; pipeline.h maps them to the
+// experiment's feature tracks).
+inline constexpr int kTable1FeatureCount = 6;
+inline constexpr const char* kTable1Features[kTable1FeatureCount] = {"f0e", "fbank", "mfcc", "waveform", "w_ae", "w_cccae"};
+
 // Table 1: a speech feature against the head motion.
 struct Table1Row {
-    std::string feature;   // "f0e", "fbank", "mfcc", "waveform", "w_ae", "w_cccae"
+    std::string feature;   // one of kTable1Features
     std::string split;     // "train", "valid", "test"
     double localCca = 0;   // raw local CCA
     double low = 0, high = 0;  // 95 % bootstrap interval over windows

@@ -25,6 +25,8 @@ struct SystemInfo {
 const std::vector<SystemInfo>& systemRegistry();
 // The three regressions' ids: mfcc, ae, cccae.
 const std::vector<std::string>& regressionIds();
+// The systems an alpha changes (made by M_CCCAE): cccae, cccae_pf. The alpha sweep retrains them.
+const std::vector<std::string>& alphaSystemIds();
 // nullptr for an unknown id.
 const SystemInfo* findSystem(const std::string& id);
 // The label of a system id; "Ground truth" for the ground truth (groundtruth, reference, gt);

@@ -85,6 +85,7 @@ double finiteMean(const std::vector<double>& v) {
 
 LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled local CCA", stretches, true);
+    if (stretches.size() == 1) return localCcaSummary(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
     LocalCcaSummary out;
     MetricOptions one = o;
     one.bootstrap = 1;
@@ -107,6 +108,7 @@ LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const Metr
 ChanceDistribution pooledChance(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled chance", stretches, false);
     validateOptions(o);
+    if (stretches.size() == 1) return chanceDistribution(*stretches[0].truth, maskOf(stretches[0]), o);
     std::size_t draws = 0;
     const auto shifts = shiftsOf(stretches, o, draws);
     ChanceDistribution c;
@@ -123,6 +125,7 @@ ChanceDistribution pooledChance(const std::vector<Stretch>& stretches, const Met
 ChanceCorrected pooledChanceCorrected(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled chance-corrected local CCA", stretches, true);
     validateOptions(o);
+    if (stretches.size() == 1) return chanceCorrectedLocalCca(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
     ChanceCorrected r;
     r.raw = pooledLocalCca(stretches, o).mean;
     std::size_t draws = 0;
@@ -136,6 +139,7 @@ ChanceCorrected pooledChanceCorrected(const std::vector<Stretch>& stretches, con
 
 PredictionScore pooledScore(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled score", stretches, true);
+    if (stretches.size() == 1) return scorePrediction(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
     Eigen::Index n = 0;
     for (const Stretch& s : stretches) n += s.truth->cols();
     Eigen::MatrixXd x(stretches.front().x->rows(), n), y(stretches.front().truth->rows(), n);
@@ -159,6 +163,26 @@ PredictionScore pooledScore(const std::vector<Stretch>& stretches, const MetricO
     r.high = r.local.high;
     r.windows = int(r.local.windowScores.size());
     return r;
+}
+
+MotionSd pooledSd(const std::vector<Stretch>& stretches, double frameRate) {
+    check("pooled SD", stretches, true);
+    if (stretches.size() == 1) return sd(*stretches[0].x, maskOf(stretches[0]), frameRate);
+    // The stretches side by side with a masked frame between two: no velocity pair spans a gap.
+    Eigen::Index n = 0;
+    for (const Stretch& s : stretches) n += s.x->cols() + 1;
+    Eigen::MatrixXd track = Eigen::MatrixXd::Zero(stretches.front().x->rows(), n);
+    FrameMask mask(std::size_t(n), 0);
+    Eigen::Index j = 0;
+    for (const Stretch& s : stretches) {
+        const Eigen::Index m = s.x->cols();
+        if (s.x->rows() != track.rows()) failInput("pooled SD", "", "the stretches' tracks differ in shape");
+        track.middleCols(j, m) = *s.x;
+        const FrameMask& sm = maskOf(s);
+        for (Eigen::Index t = 0; t < m; ++t) mask[std::size_t(j + t)] = sm.empty() ? 1 : sm[std::size_t(t)];
+        j += m + 1;
+    }
+    return sd(track, mask, frameRate);
 }
 
 }  // namespace headmotion

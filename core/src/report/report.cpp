@@ -245,7 +245,7 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
         {"mfcc", {"0.238", "0.257"}},  {"waveform", {"0.186", "0.157"}},
         {"w_ae", {"0.221 / 0.196 / 0.196", "0.110 / 0.135 / 0.176"}},
         {"w_cccae", {"0.264 / 0.234 / 0.248", "0.220 / 0.240 / 0.266"}}};
-    for (const std::string f : {"f0e", "fbank", "mfcc", "waveform", "w_ae", "w_cccae"}) {
+    for (const std::string f : kTable1Features) {
         const auto p = paper1.at(f);
         o << "| " << featureLabel(f) << " | " << p.first << " | " << p.second;
         for (const std::string s : {"train", "valid", "test"}) {

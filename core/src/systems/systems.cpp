@@ -33,6 +33,16 @@ std::vector<SystemInfo> makeRegistry() {
 
 }  // namespace
 
+const std::vector<std::string>& alphaSystemIds() {
+    static const std::vector<std::string> ids = [] {
+        std::vector<std::string> v;
+        for (const SystemInfo& s : systemRegistry())
+            if (s.regressor == "cccae") v.push_back(s.id);
+        return v;
+    }();
+    return ids;
+}
+
 const std::vector<SystemInfo>& systemRegistry() {
     static const std::vector<SystemInfo> registry = makeRegistry();
     return registry;

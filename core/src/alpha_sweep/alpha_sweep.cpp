@@ -1,5 +1,5 @@
-// Alpha tuning as a reproducible, saved sweep (retrain.h).
-#include "headmotion/retrain.h"
+// The alpha sweep: every alpha from the same start, saved (alpha_sweep.h).
+#include "headmotion/alpha_sweep.h"
 
 #include <nlohmann/json.hpp>
 
@@ -27,13 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string fixed(double v, int digits) {
-    if (!std::isfinite(v)) return "nan";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-    return buf;
-}
-
 std::string exact(double v) {
     if (!std::isfinite(v)) return "nan";
     char buf[64];
@@ -41,23 +34,12 @@ std::string exact(double v) {
     return buf;
 }
 
-std::string duration(double seconds) {
-    if (!std::isfinite(seconds) || seconds < 0) return "?";
-    const long s = long(seconds + 0.5);
-    std::string out;
-    if (s >= 3600) out += std::to_string(s / 3600) + "h";
-    if (s >= 60) out += std::to_string((s / 60) % 60) + "m";
-    return out + std::to_string(s % 60) + "s";
-}
-
-const char* const kAlphaSystems[] = {"cccae", "cccae_pf"};
-
 }  // namespace
 
 // ---- the data -----------------------------------------------------------------------------------
 
-RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<std::string>& audioOverride) {
-    RetrainData data;
+AlphaSweepData loadAlphaSweepData(const ExperimentFolder& folder, const std::vector<std::string>& audioOverride) {
+    AlphaSweepData data;
     for (std::size_t k = 0; k < folder.takes.size(); ++k)
         data.audio.push_back(k < audioOverride.size() && !audioOverride[k].empty() ? audioOverride[k] : folder.takes[k].audio);
     for (int s = 0; s < kSplitCount; ++s) {
@@ -66,7 +48,7 @@ RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<st
         Eigen::Index row = 0;
         for (const ExperimentPiece& piece : folder.pieces) {
             if (piece.split != s) continue;
-            RetrainPiece p;
+            AlphaSweepPiece p;
             p.take = piece.take;
             p.split = s;
             p.start = piece.start;
@@ -92,96 +74,6 @@ RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<st
         }
     }
     return data;
-}
-
-// ---- the starting point ---------------------------------------------------------------------------
-
-PretrainedAutoencoder pretrainWaveformAutoencoder(const ExperimentConfig& config, const std::vector<SequenceView>& train,
-                                                  const std::vector<SequenceView>& valid, const TrainHooks& hooks) {
-    PretrainedAutoencoder p;
-    p.model = makeEmbedder(config.cccae, "autoencoder", 0.0, seedFor(config.seed, 1));
-    p.layers = pretrainEmbedder(p.model, train, valid, config.cccae, seedFor(config.seed, 2), hooks);
-    for (const auto& r : p.layers) p.cancelled |= r.cancelled;
-    return p;
-}
-
-// ---- one alpha ------------------------------------------------------------------------------------
-
-std::string trainingLine(const std::string& name, const EmbedderTraining& t, const CccaeConfig& config) {
-    return name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " + std::to_string(t.fineTuning.bestEpoch) +
-           "), valid reconstruction MSE " + fixed(t.validReconstruction, 4) + ", valid deep-CCA (sum of top " +
-           std::to_string(config.ccaComponents) + ") " + fixed(t.validCca, 3);
-}
-
-std::string trainingLine(const std::string& name, const RegressorTraining& t, const RegressionConfig& config) {
-    const std::string watched = config.stopOn == "local_cca" ? "valid 1 - local CCA " : "valid MSE (normalised) ";
-    return name + ": " + std::to_string(t.fineTuning.epochs) + " epochs (best " + std::to_string(t.fineTuning.bestEpoch) + "), " +
-           watched + fixed(t.fineTuning.bestValidLoss, 4) + ", train MSE " + fixed(t.fineTuning.finalTrainLoss, 4);
-}
-
-AlphaTraining trainAlpha(const WaveformEmbedder& pretrained, double alpha, const std::vector<AlphaPiece>& pieces,
-                         const ExperimentConfig& config, const PostFilter* postfilter, const AlphaHooks& hooks) {
-    AlphaTraining out;
-    out.alpha = alpha;
-    const int threads = nn::resolveThreads(hooks.threads);
-    auto views = [&](int split, const std::vector<Eigen::MatrixXf>* features) {
-        std::vector<SequenceView> v;
-        for (std::size_t i = 0; i < pieces.size(); ++i)
-            if (pieces[i].split == split) {
-                SequenceView s = pieces[i].waveform;
-                if (features) s.features = &(*features)[i];
-                v.push_back(s);
-            }
-        return v;
-    };
-    AlphaState state;
-    state.alpha = alpha;
-    state.stage = "CCCAE";
-    state.cccae = &out.cccae;
-    TrainHooks h;
-    h.threads = threads;
-    h.cancel = hooks.cancel;
-    h.onEpoch = [&](const nn::EpochReport& r) {
-        if (hooks.onEpoch) hooks.onEpoch(r, state);
-    };
-
-    // The CCCAE, fine-tuned at alpha from the pre-trained autoencoder (its weights and normalisers).
-    if (hooks.onStage) hooks.onStage("CCCAE (alpha = " + fixed(alpha, 2) + "): fine-tuning");
-    out.cccae.name = "cccae";
-    out.cccae.alpha = alpha;
-    out.embedder = trainEmbedder(out.cccae, views(kTrain, nullptr), views(kValid, nullptr), config.cccae,
-                                 seedFor(config.seed, kAlphaCccaeTag, alpha), h, &pretrained);
-    if (out.embedder.fineTuning.cancelled) {
-        out.cancelled = true;
-        return out;
-    }
-    out.training.push_back(trainingLine("cccae", out.embedder, config.cccae));
-    out.features.resize(pieces.size());
-    for (std::size_t i = 0; i < pieces.size(); ++i) out.features[i] = out.cccae.embed(*pieces[i].waveform.features, threads);
-
-    // M_CCCAE on the new W_CCCAE, layer-wise pre-trained as the experiment's regressions are.
-    if (hooks.onStage) hooks.onStage(systemLabel("cccae") + ": regression on ±" + std::to_string(config.regression.context) + " frames");
-    const auto tr = views(kTrain, &out.features), va = views(kValid, &out.features);
-    out.regressor = makeRegressor(config.regression, "cccae", int(out.features.front().rows()), seedFor(config.seed, kAlphaRegressorInitTag, alpha));
-    state.stage = "regression";
-    state.regressor = &out.regressor;
-    state.features = &out.features;
-    out.regression = trainRegressor(out.regressor, tr, va, config.regression, seedFor(config.seed, kAlphaRegressorTrainTag, alpha), h,
-                                    "M_cccae", config.metrics);
-    if (out.regression.fineTuning.cancelled) {
-        out.cancelled = true;
-        return out;
-    }
-    out.training.push_back(trainingLine("M_cccae", out.regression, config.regression));
-
-    // Every piece predicted, as the experiment evaluates them.
-    out.predictions.resize(pieces.size());
-    if (postfilter) out.postfiltered.resize(pieces.size());
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-        out.predictions[i] = out.regressor.predict(out.features[i], threads);
-        if (postfilter) out.postfiltered[i] = postfilter->apply(out.predictions[i], threads);
-    }
-    return out;
 }
 
 // ---- the budget -----------------------------------------------------------------------------------
@@ -226,7 +118,7 @@ void writeSweepRows(const std::string& path, const std::vector<const AlphaResult
         for (const AlphaResult* r : results)
             for (const Table2Row& x : r->scores)
                 o << alphaText(r->alpha) << "," << x.system << "," << x.split << "," << (x.take >= 0 ? std::to_string(x.take) : "") << ","
-                  << fixed(x.nmse, 12) << "," << fixed(x.localCca, 12) << "," << fixed(x.low, 12) << "," << fixed(x.high, 12) << "\n";
+                  << fixedText(x.nmse, 12) << "," << fixedText(x.localCca, 12) << "," << fixedText(x.low, 12) << "," << fixedText(x.high, 12) << "\n";
     });
 }
 
@@ -330,7 +222,7 @@ AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<s
 }
 
 void AlphaSweep::ensureData() {
-    if (!dataLoaded_) data_ = loadRetrainData(folder_, audio_);
+    if (!dataLoaded_) data_ = loadAlphaSweepData(folder_, audio_);
     dataLoaded_ = true;
 }
 
@@ -395,8 +287,8 @@ void AlphaSweep::loadSaved() {
         inside.paths.dir = dir;
         for (int s = 0; s < kSplitCount; ++s)
             if (folder_.hasSplit(s))
-                for (const char* system : kAlphaSystems)
-                    if (std::string(system) == "cccae" || models_.hasPostfilter)
+                for (const std::string& system : alphaSystemIds())
+                    if (system == "cccae" || models_.hasPostfilter)
                         r->predictions[s][system] = inside.prediction(system, s).rotvec.cast<float>();
         if (!fs::exists(inside.paths.table2(), ec)) failInput(inside.paths.table2(), "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
         r->scores = inside.table2();
@@ -422,7 +314,7 @@ const AlphaResult* AlphaSweep::result(double alpha, const AlphaSweepHooks& hooks
 
 std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alphas, const AlphaSweepHooks& hooks) {
     for (double a : alphas)
-        if (!(a >= 0 && a <= 100)) failInput("alpha", "", fixed(a, 3) + " is outside 0-100");
+        if (!(a >= 0 && a <= 100)) failInput("alpha", "", fixedText(a, 3) + " is outside 0-100");
     std::vector<const AlphaResult*> out;
     double trainedSeconds = 0;
     int trained = 0, toTrain = 0;
@@ -469,6 +361,90 @@ const WaveformEmbedder& AlphaSweep::pretrained(double alpha, const AlphaSweepHoo
     return *pretrained_;
 }
 
+std::unique_ptr<AlphaResult> AlphaSweep::collect(double alpha, CccaeTraining&& t) const {
+    auto r = std::make_unique<AlphaResult>();
+    r->alpha = alpha;
+    r->threads = threads_;
+    r->startedFrom = pretrainedSaved_ ? "models/pretrained.hmm" : "pre-training recomputed from seed " + std::to_string(folder_.config.seed);
+    r->training = t.training;
+    r->cccae = std::move(t.cccae);
+    r->regressor = std::move(t.regressor);
+    // Each split's rows: its pieces in the CSV's order (data_ is ordered so).
+    for (int s = 0; s < kSplitCount; ++s) {
+        if (!folder_.hasSplit(s)) continue;
+        for (const std::string& system : alphaSystemIds()) {
+            const std::vector<Eigen::MatrixXf>& per = system == "cccae" ? t.predictions : t.postfiltered;
+            if (per.empty()) continue;
+            Eigen::MatrixXf m(3, folder_.frames(s));
+            Eigen::Index j = 0;
+            for (std::size_t i = 0; i < data_.pieces.size(); ++i)
+                if (data_.pieces[i].split == s) {
+                    m.middleCols(j, per[i].cols()) = per[i];
+                    j += per[i].cols();
+                }
+            r->predictions[s][system] = std::move(m);
+        }
+    }
+    // Table 2's scores: the pipeline's scorer over the split's pieces, pooled and per take.
+    for (int s = 0; s < kSplitCount; ++s) {
+        if (!folder_.hasSplit(s)) continue;
+        const std::vector<ScoredStretch> st = stretches(s, &r->predictions[s]);
+        std::vector<std::string> systems;
+        for (const auto& [system, m] : st.front().predictions) systems.push_back(system);
+        for (const Table2Row& row : scoreTable2(st, splitBlocks(st), systems, folder_.config.metrics)) r->scores.push_back(row);
+    }
+    return r;
+}
+
+// Saved complete or not at all: built beside, then renamed. Returns where.
+std::string AlphaSweep::save(const AlphaResult& r, const std::string& budget) const {
+    const std::string root = folder_.paths.alphaRoot(), final = folder_.paths.alphaDir(r.alpha);
+    ensureDirectory(root);
+    const std::string tmp = root + "/.tmp-" + alphaText(r.alpha) + "-" + std::to_string(::getpid());
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    try {
+        const ExperimentPaths files{tmp};
+        ensureDirectory(files.predictionsDir());
+        ExperimentConfig c = folder_.config;
+        c.cccae.alpha = r.alpha;
+        c.threads = threads_;
+        ModelSet m;
+        m.configJson = configJson(c);
+        m.embedders["cccae"] = r.cccae;
+        m.regressors["cccae"] = r.regressor;
+        saveModels(files.models(), m);
+        for (int s = 0; s < kSplitCount; ++s)
+            if (folder_.hasSplit(s)) {
+                MotionCsv track = truth_[s];  // the ground truth's time, speaking and take columns
+                for (const auto& [system, pred] : r.predictions[s]) {
+                    track.rotvec = pred.cast<double>();
+                    writeMotionCsv(files.prediction(system, s), track);
+                }
+            }
+        writeAlphaTable2(files.table2(), r.scores);
+        nlohmann::ordered_json j;
+        j["alpha"] = r.alpha;
+        j["seed"] = folder_.config.seed;
+        j["threads"] = threads_;
+        j["seconds"] = r.seconds;
+        j["started_from"] = r.startedFrom;
+        j["budget"] = budget;
+        j["training"] = r.training;
+        writeFileAtomically(tmp + "/alpha.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+        fs::rename(tmp, final, ec);
+        if (ec) {
+            // Another process saved this alpha meanwhile (the same result at the same threads): keep it.
+            if (!fs::is_directory(final)) failInput(final, "", "cannot move the result into place: " + ec.message());
+            fs::remove_all(tmp, ec);
+        }
+    } catch (...) {
+        fs::remove_all(tmp, ec);
+        throw;
+    }
+    return final;
+}
+
 const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter,
                                      double secondsPerAlpha) {
     using Clock = std::chrono::steady_clock;
@@ -489,13 +465,13 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
     for (double c : epochCosts(folder_.config, trainFrames, validFrames)) costDone.push_back(costDone.back() + c);
     std::string part;
     int partStart = 0, partDone = 0;
-    AlphaHooks ah;
+    CccaeHooks ah;
     ah.threads = threads_;
     ah.cancel = hooks.cancel;
     ah.onStage = [&](const std::string& stage) {
         if (hooks.onLog) hooks.onLog("alpha " + alphaText(alpha) + ": " + stage);
     };
-    ah.onEpoch = [&](const nn::EpochReport& r, const AlphaState& state) {
+    ah.onEpoch = [&](const nn::EpochReport& r, const CccaeState& state) {
         const bool pretraining = r.modelName.rfind("pretrain", 0) == 0;
         const std::string now = state.stage + (pretraining ? " pre-training" : "");
         if (now != part) {
@@ -518,114 +494,52 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
         p.secondsLeft = perAlpha - elapsed + remainingAfter * (secondsPerAlpha > 0 ? secondsPerAlpha : perAlpha);
         std::ostringstream line;
         line << "[alpha " << (index + 1) << "/" << count << "] alpha " << alphaText(alpha) << ": " << r.modelName << " epoch " << r.epoch
-             << "/" << r.maxEpochs << ", loss " << fixed(r.trainLoss, 4) << " | " << int(100 * p.fraction) << " % of this alpha's budget, <= "
-             << duration(p.secondsLeft) << " left";
+             << "/" << r.maxEpochs << ", loss " << fixedText(r.trainLoss, 4) << " | " << int(100 * p.fraction) << " % of this alpha's budget, <= "
+             << durationText(p.secondsLeft) << " left";
         p.line = line.str();
         hooks.onProgress(p);
     };
-    std::vector<AlphaPiece> pieces;
+    std::vector<CccaePiece> pieces;
     for (const auto& p : data_.pieces) pieces.push_back({p.split, {&p.waveform, &p.motion, &p.speaking}});
-    AlphaTraining t = trainAlpha(start, alpha, pieces, folder_.config, postfilter(), ah);
+    CccaeTraining t = trainCccae(start, alpha, pieces, folder_.config, postfilter(), ah);
     if (t.cancelled) return nullptr;
 
-    auto r = std::make_unique<AlphaResult>();
-    r->alpha = alpha;
-    r->threads = threads_;
-    r->startedFrom = pretrainedSaved_ ? "models/pretrained.hmm" : "pre-training recomputed from seed " + std::to_string(folder_.config.seed);
-    r->training = t.training;
-    r->cccae = std::move(t.cccae);
-    r->regressor = std::move(t.regressor);
-    // Each split's rows: its pieces in the CSV's order (data_ is ordered so).
-    for (int s = 0; s < kSplitCount; ++s) {
-        if (!folder_.hasSplit(s)) continue;
-        for (const char* system : kAlphaSystems) {
-            const std::vector<Eigen::MatrixXf>& per = std::string(system) == "cccae" ? t.predictions : t.postfiltered;
-            if (per.empty()) continue;
-            Eigen::MatrixXf m(3, folder_.frames(s));
-            Eigen::Index j = 0;
-            for (std::size_t i = 0; i < data_.pieces.size(); ++i)
-                if (data_.pieces[i].split == s) {
-                    m.middleCols(j, per[i].cols()) = per[i];
-                    j += per[i].cols();
-                }
-            r->predictions[s][system] = std::move(m);
-        }
-    }
-    // Table 2's scores: pooled, and per take for a split of several takes.
-    for (int s = 0; s < kSplitCount; ++s) {
-        if (!folder_.hasSplit(s)) continue;
-        std::vector<int> takes = folder_.takesIn(s);
-        if (takes.size() < 2) takes.clear();
-        takes.insert(takes.begin(), -1);
-        for (const char* system : kAlphaSystems) {
-            auto it = r->predictions[s].find(system);
-            if (it == r->predictions[s].end()) continue;
-            const Eigen::MatrixXd pred = it->second.cast<double>();
-            for (int take : takes) {
-                MotionCsv track = truth_[s];
-                track.rotvec = pred;
-                const MotionCsv p = take < 0 ? track : rowsOfTake(track, take), truth = take < 0 ? truth_[s] : rowsOfTake(truth_[s], take);
-                r->scores.push_back(table2Row(system, splitName(s), take, scorePrediction(p.rotvec, truth.rotvec, truth.speaking, folder_.config.metrics)));
-            }
-        }
-    }
+    std::unique_ptr<AlphaResult> r = collect(alpha, std::move(t));
     r->seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-
-    // Saved complete or not at all: built beside, then renamed.
-    const std::string root = folder_.paths.alphaRoot(), final = folder_.paths.alphaDir(alpha);
-    ensureDirectory(root);
-    const std::string tmp = root + "/.tmp-" + alphaText(alpha) + "-" + std::to_string(::getpid());
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    try {
-        const ExperimentPaths files{tmp};
-        ensureDirectory(files.predictionsDir());
-        ExperimentConfig c = folder_.config;
-        c.cccae.alpha = alpha;
-        c.threads = threads_;
-        ModelSet m;
-        m.configJson = configJson(c);
-        m.embedders["cccae"] = r->cccae;
-        m.regressors["cccae"] = r->regressor;
-        saveModels(files.models(), m);
-        for (int s = 0; s < kSplitCount; ++s)
-            if (folder_.hasSplit(s)) {
-                MotionCsv track = truth_[s];  // the ground truth's time, speaking and take columns
-                for (const auto& [system, pred] : r->predictions[s]) {
-                    track.rotvec = pred.cast<double>();
-                    writeMotionCsv(files.prediction(system, s), track);
-                }
-            }
-        writeAlphaTable2(files.table2(), r->scores);
-        nlohmann::ordered_json j;
-        j["alpha"] = alpha;
-        j["seed"] = folder_.config.seed;
-        j["threads"] = threads_;
-        j["seconds"] = r->seconds;
-        j["started_from"] = r->startedFrom;
-        j["budget"] = budget.describe();
-        j["training"] = r->training;
-        writeFileAtomically(tmp + "/alpha.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
-        fs::rename(tmp, final, ec);
-        if (ec) {
-            // Another process saved this alpha meanwhile (the same result at the same threads): keep it.
-            if (!fs::is_directory(final)) failInput(final, "", "cannot move the result into place: " + ec.message());
-            fs::remove_all(tmp, ec);
-        }
-    } catch (...) {
-        fs::remove_all(tmp, ec);
-        throw;
-    }
+    const std::string final = save(*r, budget.describe());
     if (hooks.onLog) {
         for (const auto& line : r->training) hooks.onLog("alpha " + alphaText(alpha) + ": " + line);
-        hooks.onLog("alpha " + alphaText(alpha) + ": trained in " + duration(r->seconds) + ", saved in " + final);
+        hooks.onLog("alpha " + alphaText(alpha) + ": trained in " + durationText(r->seconds) + ", saved in " + final);
     }
     const AlphaResult* out = r.get();
     results_[alphaKey(alpha)] = std::move(r);
     return out;
 }
 
-std::map<std::string, Eigen::MatrixXf> AlphaSweep::predict(const AlphaState& state, int split, int take) const {
+std::vector<ScoredStretch> AlphaSweep::stretches(int split, const std::map<std::string, Eigen::MatrixXf>* predictions) const {
+    std::vector<ScoredStretch> out;
+    const MotionCsv& truth = truth_[std::size_t(split)];
+    Eigen::Index row = 0;
+    for (const ExperimentPiece& p : folder_.pieces) {
+        if (p.split != split) continue;
+        ScoredStretch s;
+        s.split = split;
+        s.take = p.take;
+        s.fold = p.fold;
+        s.start = p.start;
+        s.truth = truth.rotvec.middleCols(row, p.frames);
+        s.speaking.assign(truth.speaking.begin() + row, truth.speaking.begin() + row + p.frames);
+        if (predictions)
+            for (const std::string& system : alphaSystemIds())
+                if (auto it = predictions->find(system); it != predictions->end())
+                    s.predictions.emplace_back(system, it->second.middleCols(row, p.frames).cast<double>());
+        out.push_back(std::move(s));
+        row += p.frames;
+    }
+    return out;
+}
+
+std::map<std::string, Eigen::MatrixXf> AlphaSweep::predict(const CccaeState& state, int split, int take) const {
     std::map<std::string, Eigen::MatrixXf> out;
     if (!state.regressor || !state.features) return out;
     const int threads = threads_;
@@ -668,7 +582,7 @@ void AlphaSweep::writeSweep() const {
     err.title = "test NMSE vs alpha";
     err.yLabel = "NMSE";
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const char* system : kAlphaSystems) {
+    for (const std::string& system : alphaSystemIds()) {
         LineSeries c, e;
         c.name = e.name = systemLabel(system);
         for (const AlphaResult* r : all)
@@ -699,7 +613,8 @@ void AlphaSweep::writeSweep() const {
         cca.xMax = err.xMax = hi;
         if (folder_.hasSplit(kTest)) {
             try {
-                const ChanceDistribution d = chanceDistribution(truth_[kTest].rotvec, truth_[kTest].speaking, folder_.config.metrics);
+                const std::vector<ScoredStretch> test = stretches(kTest, nullptr);
+                const ChanceDistribution d = pooledChance(stretchesOf(test, {"test", kTest}, ""), folder_.config.metrics);
                 LineSeries band;
                 band.name = "chance (mean, p95)";
                 band.x = {lo, hi};

@@ -1,4 +1,4 @@
-// The alpha slider's worker: opens the experiment's alpha sweep (core/retrain.h: models,
+// The alpha slider's worker: opens the experiment's alpha sweep (core/alpha_sweep.h: models,
 // pre-trained autoencoder, take audio, every saved DIR/alpha/<alpha>/) in a thread, then trains
 // each requested alpha there, newest request first (a running one is cancelled between batches
 // when another comes; nothing of it is kept). Every alpha starts from the pre-trained
@@ -7,7 +7,7 @@
 // An alpha that is saved, trained in this session, or the experiment's own (its predictions and
 // table2 rows) is answered at once on the calling thread. The window polls every frame.
 //
-//   RetrainJob job("out/experiment", 1);          // 1 thread: the other core draws the window
+//   AlphaSweepJob job("out/experiment", 1);          // 1 thread: the other core draws the window
 //   job.show(kTest, 2);                           // predictions and scores of take 2 of the test split
 //   job.request(0.5);
 //   if (auto u = job.poll()) ...                  // per-epoch snapshots, then the final result
@@ -27,7 +27,7 @@
 
 #include <Eigen/Core>
 
-#include "headmotion/retrain.h"
+#include "headmotion/alpha_sweep.h"
 
 namespace headmotion::gui {
 
@@ -47,7 +47,7 @@ struct AlphaPoint {
     std::optional<Table2Row> cccae, cccaePf;
 };
 
-struct RetrainProgress {
+struct AlphaSweepJobProgress {
     bool active = false;                // training now
     double alpha = 0;
     std::string stage;                  // "pre-training", "CCCAE", "regression"
@@ -56,12 +56,12 @@ struct RetrainProgress {
     double secondsLeft = -1;            // an upper bound (early stopping ends sooner); < 0 unknown
 };
 
-class RetrainJob {
+class AlphaSweepJob {
 public:
     // Starts opening `dir`'s sweep in the worker; `audio` overrides the takes' recorded audio
     // (index = take, "" = as recorded).
-    explicit RetrainJob(const std::string& dir, int threads = 1, const std::vector<std::string>& audio = {});
-    ~RetrainJob();
+    explicit AlphaSweepJob(const std::string& dir, int threads = 1, const std::vector<std::string>& audio = {});
+    ~AlphaSweepJob();
 
     // The split and take the updates' predictions and the points' scores are for (-1: the
     // split's first take). Re-posts the current alpha's result for it when that is not the
@@ -82,7 +82,7 @@ public:
     std::vector<AlphaPoint> points() const;  // by alpha
     std::string startsFrom() const;          // "the pre-trained autoencoder (models/pretrained.hmm)"
     AlphaBudget budget() const;              // the epochs an alpha may take
-    RetrainProgress progress() const;
+    AlphaSweepJobProgress progress() const;
 
 private:
     void run(std::string dir, std::vector<std::string> audio);
@@ -105,7 +105,7 @@ private:
     int split_ = kTest, take_ = -1;
     std::string startsFrom_;
     AlphaBudget budget_;
-    RetrainProgress progress_;
+    AlphaSweepJobProgress progress_;
     std::string status_ = "loading the models";
     std::atomic<bool> cancel_{false}, quit_{false}, ready_{false}, failed_{false}, busy_{true};
     std::atomic<double> loadedAlpha_{0};

@@ -1,4 +1,4 @@
-#include "retrain_job.h"
+#include "alpha_sweep_job.h"
 
 #include <cstdio>
 #include <exception>
@@ -7,11 +7,11 @@
 
 namespace headmotion::gui {
 
-RetrainJob::RetrainJob(const std::string& dir, int threads, const std::vector<std::string>& audio) : threads_(threads) {
+AlphaSweepJob::AlphaSweepJob(const std::string& dir, int threads, const std::vector<std::string>& audio) : threads_(threads) {
     worker_ = std::thread([this, dir, audio] { run(dir, audio); });
 }
 
-RetrainJob::~RetrainJob() {
+AlphaSweepJob::~AlphaSweepJob() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         quit_ = true;
@@ -21,46 +21,46 @@ RetrainJob::~RetrainJob() {
     if (worker_.joinable()) worker_.join();
 }
 
-void RetrainJob::setStatus(const std::string& s) {
+void AlphaSweepJob::setStatus(const std::string& s) {
     std::lock_guard<std::mutex> lock(mutex_);
     status_ = s;
 }
 
-std::string RetrainJob::status() const {
+std::string AlphaSweepJob::status() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return status_;
 }
 
-void RetrainJob::post(RetrainUpdate u) {
+void AlphaSweepJob::post(RetrainUpdate u) {
     std::lock_guard<std::mutex> lock(mutex_);
     update_ = std::move(u);
 }
 
-std::optional<RetrainUpdate> RetrainJob::poll() {
+std::optional<RetrainUpdate> AlphaSweepJob::poll() {
     std::lock_guard<std::mutex> lock(mutex_);
     std::optional<RetrainUpdate> u;
     u.swap(update_);
     return u;
 }
 
-std::string RetrainJob::startsFrom() const {
+std::string AlphaSweepJob::startsFrom() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return startsFrom_;
 }
 
-AlphaBudget RetrainJob::budget() const {
+AlphaBudget AlphaSweepJob::budget() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return budget_;
 }
 
-RetrainProgress RetrainJob::progress() const {
+AlphaSweepJobProgress AlphaSweepJob::progress() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return progress_;
 }
 
-void RetrainJob::addKnown(const AlphaResult* r, const std::string& source) { known_[alphaKey(r->alpha)] = {r, source}; }
+void AlphaSweepJob::addKnown(const AlphaResult* r, const std::string& source) { known_[alphaKey(r->alpha)] = {r, source}; }
 
-std::optional<RetrainUpdate> RetrainJob::knownUpdate(long key) const {
+std::optional<RetrainUpdate> AlphaSweepJob::knownUpdate(long key) const {
     auto it = known_.find(key);
     if (it == known_.end() || !sweep_) return std::nullopt;
     const AlphaResult& r = *it->second.first;
@@ -78,7 +78,7 @@ std::optional<RetrainUpdate> RetrainJob::knownUpdate(long key) const {
     return u;
 }
 
-void RetrainJob::show(int split, int take) {
+void AlphaSweepJob::show(int split, int take) {
     std::lock_guard<std::mutex> lock(mutex_);
     split_ = split;
     take_ = take;
@@ -91,7 +91,7 @@ void RetrainJob::show(int split, int take) {
     }
 }
 
-std::vector<AlphaPoint> RetrainJob::points() const {
+std::vector<AlphaPoint> AlphaSweepJob::points() const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<AlphaPoint> out;
     if (!ready_) return out;
@@ -108,7 +108,7 @@ std::vector<AlphaPoint> RetrainJob::points() const {
     return out;
 }
 
-void RetrainJob::request(double alpha) {
+void AlphaSweepJob::request(double alpha) {
     std::lock_guard<std::mutex> lock(mutex_);
     const long key = alphaKey(alpha);
     current_ = key;
@@ -127,7 +127,7 @@ void RetrainJob::request(double alpha) {
     wake_.notify_all();
 }
 
-void RetrainJob::run(std::string dir, std::vector<std::string> audio) {
+void AlphaSweepJob::run(std::string dir, std::vector<std::string> audio) {
     try {
         ExperimentFolder folder = openExperimentFolder(dir);
         // The experiment's own alpha: its predictions and table2 rows, as a result like the others.
@@ -176,7 +176,7 @@ void RetrainJob::run(std::string dir, std::vector<std::string> audio) {
                 status_ = "alpha " + alphaText(alpha) + ": " + known_.at(alphaKey(alpha)).second + " result";
                 continue;
             }
-            progress_ = RetrainProgress{};
+            progress_ = AlphaSweepJobProgress{};
             progress_.active = true;
             progress_.alpha = alpha;
             status_ = "alpha " + alphaText(alpha) + ": starting from " + startsFrom_;
@@ -192,7 +192,7 @@ void RetrainJob::run(std::string dir, std::vector<std::string> audio) {
             progress_.secondsLeft = p.secondsLeft;
             status_ = p.line;
         };
-        h.onEpoch = [&](const nn::EpochReport& report, const AlphaState& state) {
+        h.onEpoch = [&](const nn::EpochReport& report, const CccaeState& state) {
             if (state.stage != "regression" || report.modelName.rfind("pretrain", 0) == 0) return;
             int split = kTest, take = -1;
             {

@@ -1,7 +1,7 @@
-// Alpha tuning as a reproducible, saved sweep (issue 11): the CCCAE and its regressor trained
-// again for another alpha, every alpha from the same starting point, each result kept under
-// DIR/alpha/<alpha>/. No GL and no threads of its own: the CLI (`headmotion alpha-sweep`) calls
-// it directly, the GUI's alpha slider from its worker (app/gui/retrain_job.h).
+// The alpha sweep: the CCCAE and its regressor trained again for another alpha, every alpha from
+// the same starting point, each result kept under DIR/alpha/<alpha>/. No GL and no threads of
+// its own: the CLI (`headmotion alpha-sweep`) calls it directly, the GUI's alpha slider from its
+// worker (app/gui/alpha_sweep_job.h).
 //
 //   AlphaSweep sweep(openExperimentFolder("out/experiment"));  // models, take audio, saved alphas
 //   const AlphaResult* r = sweep.result(0.5, hooks);           // saved: loaded; else trained + saved
@@ -9,21 +9,21 @@
 //   r->score("cccae_pf", kTest)                                // Table 2's numbers for that split
 //   sweep.writeSweep();                                        // alpha_sweep.csv + figures/alpha_sweep.png
 //
-// WHAT AN ALPHA IS. The experiment makes its own CCCAE with the same function (trainAlpha), so:
+// WHAT AN ALPHA IS. The experiment makes its own CCCAE with the same stage (pipeline.h trainCccae), so:
 //   start    the pre-trained autoencoder: the alpha-independent greedy layer-wise pre-training of
 //            the waveform autoencoder with its input and motion normalisers
-//            (pretrainWaveformAutoencoder, seeds seedFor(seed, 1) and seedFor(seed, 2)). The
+//            (pretrainWaveformAutoencoder, seed_tag::kPretrainInit and kPretrainLayers). The
 //            experiment saves it as models/pretrained.hmm. A folder without that file (written
 //            before it was saved) gets it RECOMPUTED, deterministically from config.json's seed and
 //            settings at the sweep's thread count, in memory (nothing is written to models/); the
 //            CCCAE of such a folder was trained with the earlier seeds, so its own alpha is not
 //            reproduced there.
 //   CCCAE    fine-tuned at alpha from that start with config.json's cccae.train budget and early
-//            stopping (--quick's when the experiment was quick), seed seedFor(seed, 14, alpha);
+//            stopping (--quick's when the experiment was quick), seed seed_tag::kCccaeFineTune with alpha;
 //   W        its bottleneck on every piece of every split;
-//   M_CCCAE  the regression net on ±context frames of W, initialised with seedFor(seed, 24, alpha),
+//   M_CCCAE  the regression net on ±context frames of W, initialised with kCccaeRegressorInit,
 //            layer-wise pre-trained and trained (config.json's regression budget, early stopping
-//            on regression.stop_on) with seedFor(seed, 25, alpha);
+//            on regression.stop_on) with kCccaeRegressorTrain, both with alpha;
 //   predictions of every piece, raw (cccae) and through the experiment's post-filter (cccae_pf;
 //            the post-filter is trained on motion alone, so it does not depend on alpha).
 // Nothing carries over from one alpha to the next: the result at an alpha is the same, bit for
@@ -36,9 +36,10 @@
 // and renamed; names starting with '.' are not results):
 //   models/cccae.hmm, models/regression_cccae.hmm (+ .npz, config.json)    models.h saveModels
 //   predictions/{cccae,cccae_pf}_{train,valid,test}.csv   motion_csv.h, the experiment's rows
-//   table2.csv    table2.csv's columns and rows for cccae and cccae_pf (scorePrediction with
-//                 config.json's metric options; every digit, %.17g; p_value nan): pooled rows
-//                 with an empty take, and a row per take for a split of several takes
+//   table2.csv    table2.csv's columns and rows for cccae and cccae_pf (the pipeline's scorer,
+//                 pooled over the split's pieces, with config.json's metric options; every
+//                 digit, %.17g; p_value nan): pooled rows with an empty take, and a row per take
+//                 for a split of several takes
 //   alpha.json    alpha, seed, threads, seconds, what it started from, the training lines
 // A folder there is loaded, never trained again. One that cannot be read (or a folder in alpha/
 // whose name is not an alpha) is an InputError naming it when the sweep opens, before anything
@@ -57,93 +58,31 @@
 #include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
+#include "headmotion/pipeline.h"
 #include "headmotion/report.h"
 
 namespace headmotion {
 
 // ---- the data -----------------------------------------------------------------------------------
 
-struct RetrainPiece {
+struct AlphaSweepPiece {
     int take = 0;
-    int split = 0;                 // 0 train, 1 valid, 2 test
+    int split = kTrain;
     Eigen::Index start = 0;        // first frame in the take
     Eigen::MatrixXf waveform;      // 100 × n raw frames
     Eigen::MatrixXf motion;        // 3 × n radians
     FrameMask speaking;            // n
 };
 
-struct RetrainData {
-    std::vector<RetrainPiece> pieces;  // by split, each split's pieces in its CSV's order
+struct AlphaSweepData {
+    std::vector<AlphaSweepPiece> pieces;  // by split, each split's pieces in its CSV's order
     std::vector<std::string> audio;    // per take
 };
 
 // The pieces of every split from the folder, with each take's waveform frames; `audio` (index =
 // take, "" = as recorded) overrides the takes' recorded audio. InputError naming the file for a
 // missing/corrupt ground truth or audio, or audio too short for the motion it should cover.
-RetrainData loadRetrainData(const ExperimentFolder& folder, const std::vector<std::string>& audio = {});
-
-// ---- the starting point ---------------------------------------------------------------------------
-
-// The seed tags of the alpha-dependent training (seed.h seedFor(seed, tag, alpha)).
-inline constexpr uint64_t kAlphaCccaeTag = 14, kAlphaRegressorInitTag = 24, kAlphaRegressorTrainTag = 25;
-
-struct PretrainedAutoencoder {
-    WaveformEmbedder model;                 // name "autoencoder", alpha 0
-    std::vector<nn::TrainResult> layers;    // one per layer
-    bool cancelled = false;
-};
-// A fresh autoencoder with the config's sizes (seedFor(seed, 1)), its normalisers fitted on the
-// training speaking frames and pre-trained layer-wise (seedFor(seed, 2)): what the AE and every
-// CCCAE start from.
-PretrainedAutoencoder pretrainWaveformAutoencoder(const ExperimentConfig& config, const std::vector<SequenceView>& train,
-                                                  const std::vector<SequenceView>& valid, const TrainHooks& hooks);
-
-// ---- one alpha ------------------------------------------------------------------------------------
-
-// One piece of a split: its raw waveform frames (100 × n), motion and speaking mask.
-struct AlphaPiece {
-    int split = 0;
-    SequenceView waveform;
-};
-
-// The weights as they are at an epoch (valid during the callback only).
-struct AlphaState {
-    double alpha = 0;
-    std::string stage;                                     // "CCCAE" or "regression"
-    const WaveformEmbedder* cccae = nullptr;
-    const ContextRegressor* regressor = nullptr;           // regression stage only
-    const std::vector<Eigen::MatrixXf>* features = nullptr;  // W per piece; regression stage only
-};
-
-struct AlphaHooks {
-    int threads = 0;                                       // ≤ 0: all cores
-    const std::atomic<bool>* cancel = nullptr;             // checked between batches
-    std::function<void(const std::string&)> onStage;       // before the CCCAE and before the regression
-    std::function<void(const nn::EpochReport&, const AlphaState&)> onEpoch;  // every epoch (pre-training too)
-};
-
-struct AlphaTraining {
-    double alpha = 0;
-    bool cancelled = false;
-    WaveformEmbedder cccae;                                // name "cccae"
-    ContextRegressor regressor;                            // feature "cccae"
-    EmbedderTraining embedder;
-    RegressorTraining regression;
-    std::vector<Eigen::MatrixXf> features;                 // W_CCCAE per piece
-    std::vector<Eigen::MatrixXf> predictions, postfiltered;  // per piece (postfiltered empty without one)
-    std::vector<std::string> training;                     // "cccae: …", "M_cccae: …" as the log says
-};
-
-// Fine-tunes the CCCAE at `alpha` from `pretrained`, embeds every piece, trains the M_CCCAE
-// regressor and predicts every piece (+ `postfilter` when given): the experiment's budget and
-// stopping rule from `config`, seeded by (config.seed, alpha) alone (see above).
-AlphaTraining trainAlpha(const WaveformEmbedder& pretrained, double alpha, const std::vector<AlphaPiece>& pieces,
-                         const ExperimentConfig& config, const PostFilter* postfilter, const AlphaHooks& hooks);
-
-// The one-line summaries the experiment logs: "cccae: 12 epochs (best 9), valid reconstruction
-// MSE …" and "M_cccae: 7 epochs (best 5), valid 1 - local CCA …".
-std::string trainingLine(const std::string& name, const EmbedderTraining& t, const CccaeConfig& config);
-std::string trainingLine(const std::string& name, const RegressorTraining& t, const RegressionConfig& config);
+AlphaSweepData loadAlphaSweepData(const ExperimentFolder& folder, const std::vector<std::string>& audio = {});
 
 // What one alpha costs at most, in epochs, from config.json.
 struct AlphaBudget {
@@ -194,7 +133,7 @@ struct AlphaSweepHooks {
     std::function<void(const AlphaProgress&)> onProgress;
     std::function<void(const std::string&)> onLog;          // what is loaded, trained, saved
     // After every epoch with the state of the weights (the GUI's snapshots).
-    std::function<void(const nn::EpochReport&, const AlphaState&)> onEpoch;
+    std::function<void(const nn::EpochReport&, const CccaeState&)> onEpoch;
 };
 
 class AlphaSweep {
@@ -202,7 +141,7 @@ public:
     // Opens the sweep of an experiment folder: its models (InputError naming DIR/models when
     // there are none), models/pretrained.hmm when there (else recomputed at the first training),
     // the ground truth and every saved DIR/alpha/<alpha>/ (InputError naming the first that
-    // cannot be read). The takes' audio (`audio` as loadRetrainData) is read at the first
+    // cannot be read). The takes' audio (`audio` as loadAlphaSweepData) is read at the first
     // training. `threads` ≤ 0: config.json's (the
     // experiment's own thread count, so its alpha reproduces).
     explicit AlphaSweep(ExperimentFolder folder, int threads = 0, const std::vector<std::string>& audio = {});
@@ -236,7 +175,7 @@ public:
 
     // The predictions of one split (rows of `take` only; -1: all rows) for these weights: what
     // the regression stage's snapshots show.
-    std::map<std::string, Eigen::MatrixXf> predict(const AlphaState& state, int split, int take = -1) const;
+    std::map<std::string, Eigen::MatrixXf> predict(const CccaeState& state, int split, int take = -1) const;
     // The rows of a split's CSV that belong to `take` (-1: all).
     std::vector<Eigen::Index> rowsOf(int split, int take) const;
 
@@ -244,13 +183,17 @@ private:
     const WaveformEmbedder& pretrained(double alpha, const AlphaSweepHooks& hooks, int index, int count);
     const AlphaResult* train(double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter, double secondsPerAlpha);
     void loadSaved();
+    std::unique_ptr<AlphaResult> collect(double alpha, CccaeTraining&& training) const;  // predictions and scores
+    std::string save(const AlphaResult& result, const std::string& budget) const;        // DIR/alpha/<alpha>/
+    // A split's pieces as the scorer sees them, each with its rows of `predictions` (the split's CSV rows).
+    std::vector<ScoredStretch> stretches(int split, const std::map<std::string, Eigen::MatrixXf>* predictions) const;
     void ensureData();  // the takes' audio, read at the first training
 
     ExperimentFolder folder_;
     int threads_ = 1;
     ModelSet models_;
     std::vector<std::string> audio_;
-    RetrainData data_;
+    AlphaSweepData data_;
     bool dataLoaded_ = false;
     std::array<MotionCsv, kSplitCount> truth_;  // each split's ground truth, as the experiment held it
     std::unique_ptr<WaveformEmbedder> pretrained_;

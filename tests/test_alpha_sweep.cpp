@@ -1,4 +1,4 @@
-// The alpha sweep (retrain.h) on a real tiny experiment: retraining at the experiment's own alpha
+// The alpha sweep (alpha_sweep.h) on a real tiny experiment: retraining at the experiment's own alpha
 // reproduces its predictions and table2 rows, an alpha's result does not depend on the order of
 // the alphas visited, saved results are loaded and not trained again, a folder without
 // models/pretrained.hmm recomputes it, cancel leaves nothing behind, and `headmotion
@@ -14,7 +14,7 @@
 #include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
 #include "headmotion/models.h"
-#include "headmotion/retrain.h"
+#include "headmotion/alpha_sweep.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
 #include "test_support.h"
@@ -174,7 +174,7 @@ TEST(AlphaSweep, SavedResultsAreLoadedWhenOpenedAgainNotTrained) {
     {
         AlphaSweep sweep(openExperimentFolder(dir));
         AlphaSweepHooks h;
-        h.onEpoch = [&](const nn::EpochReport& r, const AlphaState& state) {
+        h.onEpoch = [&](const nn::EpochReport& r, const CccaeState& state) {
             if (state.stage != "regression" || r.modelName != "M_cccae") return;
             ++snapshots;
             shownColumns = sweep.predict(state, kTest, 1).at("cccae_pf").cols();
@@ -194,7 +194,7 @@ TEST(AlphaSweep, SavedResultsAreLoadedWhenOpenedAgainNotTrained) {
     EXPECT_TRUE(found->saved);
     int epochs = 0;
     AlphaSweepHooks count;
-    count.onEpoch = [&](const nn::EpochReport&, const AlphaState&) { ++epochs; };
+    count.onEpoch = [&](const nn::EpochReport&, const CccaeState&) { ++epochs; };
     EXPECT_EQ(again.result(0.25, count), found);
     EXPECT_EQ(epochs, 0) << "a saved alpha was trained again";
     EXPECT_TRUE(found->predictions[kTest].at("cccae") == test.at("cccae"));
@@ -229,7 +229,7 @@ TEST(AlphaSweep, CancelLeavesNoAlphaFolderBehind) {
     std::atomic<bool> cancel{false};
     AlphaSweepHooks h;
     h.cancel = &cancel;
-    h.onEpoch = [&](const nn::EpochReport&, const AlphaState&) { cancel = true; };
+    h.onEpoch = [&](const nn::EpochReport&, const CccaeState&) { cancel = true; };
     EXPECT_EQ(sweep.result(3.0, h), nullptr);
     EXPECT_EQ(sweep.find(3.0), nullptr);
     EXPECT_FALSE(fs::exists(dir + "/alpha/3"));
