@@ -5,22 +5,23 @@
 //   o.outDir = "out/experiment";  o.config = ExperimentConfig{};
 //   ExperimentResults r = runExperiment(o);
 //
-// Steps: load each take (audio → 4 kHz mono; motion → 100 Hz rotation vectors of the head;
-// durations aligned to the shorter), speaking mask (VAD on the audio, or the take's segments
-// file), split (whole takes, or each take cut in time; kfold:K is K such runs and their pooled
-// test split, kfold.h), features (waveform, MFCC-39, FBank-27,
-// F0+E-6); pre-train the waveform autoencoder once, fine-tune it with alpha = 0 (AE) and with
-// alpha (CCCAE); extract W_AE and W_CCCAE; Table 1 (local CCA of each feature with the motion,
-// chance-corrected); train M_MFCC, M_AE, M_CCCAE on ±25 frames of their features; the
-// post-filter on clean training motion; predict every split; Table 2 (NMSE, local CCA with a
-// bootstrap interval, global CCA, p-value against the chance distribution of circular shifts);
-// SD per axis (Figure 2); figures; report; models.
+// Steps (each a stage of pipeline.h): load each take (audio → 4 kHz mono; motion → 100 Hz
+// rotation vectors of the head; durations aligned to the shorter), speaking mask (VAD on the
+// audio, or the take's segments file), split into pieces (whole takes, or each take cut in time;
+// kfold:K is K such runs and their pooled test split, kfold.h), features (waveform, MFCC-39,
+// FBank-27, F0+E-6); pre-train the waveform autoencoder once, fine-tune it with alpha = 0 (AE)
+// and with alpha (CCCAE); extract W_AE and W_CCCAE; train M_MFCC, M_AE, M_CCCAE on ±25 frames of
+// their features; the post-filter on clean training motion; predict every piece; score: Table 1
+// (local CCA of each feature with the motion, chance-corrected), Table 2 (NMSE, local CCA with a
+// bootstrap interval, global CCA, p-value against the chance distribution of circular shifts),
+// SD per axis (Figure 2); write figures, report, models.
 //
 // Outputs go to "<outDir>.tmp-<pid>" and the folder is renamed to outDir only when everything
 // is written; an existing outDir is replaced only then (kept until that moment), so a failed or
-// cancelled run leaves it untouched, and parent folders the run created are removed again. Metrics use only the speaking frames of each split. For
-// a split holding several sequences (takes, or one piece per take), the sequences are
-// concatenated in order for the metrics (windows may straddle a boundary).
+// cancelled run leaves it untouched, and parent folders the run created are removed again.
+// Metrics use only the speaking frames of each split. A split holding several pieces (takes,
+// or one piece per take) is scored by the pipeline's scorer: local-CCA windows inside each
+// piece, pooled window by window, so no window straddles a take boundary.
 #pragma once
 #include <atomic>
 #include <functional>

@@ -272,6 +272,9 @@ using ScoreBlocks = std::vector<std::vector<ScoreGroup>>;
 // The experiment's blocks: each split present, pooled, then one group per take when it holds
 // several takes.
 ScoreBlocks splitBlocks(const std::vector<ScoredStretch>& stretches);
+// The cross-validation's one block (kfold.h): "test" of every fold pooled, a group per take when
+// there are several, then "fold1" … "foldK".
+ScoreBlocks foldBlocks(const std::vector<ScoredStretch>& stretches, int folds);
 
 struct ScoreOptions {
     MetricOptions metrics;

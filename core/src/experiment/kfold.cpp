@@ -106,7 +106,6 @@ private:
     void runFold(RunShell& shell, int k);
     void collect(int fold, const ExperimentFolder& f);
     SplitSummary testSummary() const;
-    ScoreBlocks blocks() const;
 };
 
 void KfoldRun::collect(int fold, const ExperimentFolder& f) {
@@ -188,19 +187,6 @@ SplitSummary KfoldRun::testSummary() const {
     return t;
 }
 
-// "test" = every fold pooled, a row per take when there are several, then a row per fold.
-ScoreBlocks KfoldRun::blocks() const {
-    std::vector<int> takes;
-    for (const ScoredStretch& p : stretches_)
-        if (std::find(takes.begin(), takes.end(), p.take) == takes.end()) takes.push_back(p.take);
-    std::sort(takes.begin(), takes.end());
-    std::vector<ScoreGroup> groups = {{"test", kTest, -1, 0}};
-    if (takes.size() > 1)
-        for (int take : takes) groups.push_back({"test", kTest, take, 0});
-    for (int k = 1; k <= K_; ++k) groups.push_back({"fold" + std::to_string(k), kTest, -1, k});
-    return {groups};
-}
-
 ExperimentResults KfoldRun::run() {
     if (opt_.takes.empty()) throw UsageError("experiment: at least one --take is needed");
     if (K_ < 2) throw UsageError("--split " + opt_.split.text + ": the number of folds must be at least 2");
@@ -217,7 +203,7 @@ ExperimentResults KfoldRun::run() {
     shell.progress("pooling the " + std::to_string(K_) + " folds' test stretches: Table 1, Table 2, chance, SD");
     shell.checkCancel();
     const ScoreOptions score{res_.config.metrics, res_.config.threads, 0};
-    scoreTables(stretches_, blocks(), systems_, score, res_, [&shell](const std::string& l) { shell.log(l); });
+    scoreTables(stretches_, foldBlocks(stretches_, K_), systems_, score, res_, [&shell](const std::string& l) { shell.log(l); });
     res_.seconds = shell.seconds();
     writeExperimentFolder(shell.dir(), experimentRecord(opt_, res_.config, stretches_), res_, stretches_, nullptr);
     shell.publish();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <tuple>
 
 #include "headmotion/error.h"
@@ -107,9 +108,9 @@ void scoreTable1(const std::vector<ScoredStretch>& stretches, const ScoreBlocks&
 // The group's chance distribution; none (and a log line) when a stretch is too short for shifts
 // that avoid the window. A row for every group of every take.
 const ChanceDistribution* groupChance(const std::vector<ScoredStretch>& stretches, const ScoreGroup& g, const MetricOptions& m,
-                                      std::map<const ScoreGroup*, ChanceDistribution>& cache, ExperimentResults& res,
+                                      std::map<const ScoreGroup*, std::optional<ChanceDistribution>>& cache, ExperimentResults& res,
                                       const std::function<void(const std::string&)>& log) {
-    if (auto it = cache.find(&g); it != cache.end()) return &it->second;
+    if (auto it = cache.find(&g); it != cache.end()) return it->second ? &*it->second : nullptr;
     const std::string what = g.label + (g.take >= 0 ? " take " + std::to_string(g.take) : "");
     const std::vector<Stretch> s = stretchesOf(stretches, g, "");
     ChanceRow row;
@@ -127,13 +128,14 @@ const ChanceDistribution* groupChance(const std::vector<ScoredStretch>& stretche
             log("chance " + what + ": mean " + fixedText(d.mean) + ", 95th percentile " + fixedText(d.p95) + " over " +
                 std::to_string(d.values.size()) + " shifts");
         }
-        return &cache.emplace(&g, d).first->second;
+        return &*cache.emplace(&g, d).first->second;
     } catch (const InputError& e) {
         if (g.take < 0) {
             row.mean = row.p95 = kNaN;
             res.chance.push_back(row);
         }
         log("chance distribution for " + what + ": " + e.what());
+        cache.emplace(&g, std::nullopt);
         return nullptr;
     }
 }
@@ -174,6 +176,18 @@ ScoreBlocks splitBlocks(const std::vector<ScoredStretch>& stretches) {
     return blocks;
 }
 
+ScoreBlocks foldBlocks(const std::vector<ScoredStretch>& stretches, int folds) {
+    std::vector<int> takes;
+    for (const ScoredStretch& p : stretches)
+        if (p.split == kTest && std::find(takes.begin(), takes.end(), p.take) == takes.end()) takes.push_back(p.take);
+    std::sort(takes.begin(), takes.end());
+    std::vector<ScoreGroup> groups = {{"test", kTest, -1, 0}};
+    if (takes.size() > 1)
+        for (int take : takes) groups.push_back({"test", kTest, take, 0});
+    for (int k = 1; k <= folds; ++k) groups.push_back({"fold" + std::to_string(k), kTest, -1, k});
+    return {groups};
+}
+
 std::vector<Table2Row> scoreTable2(const std::vector<ScoredStretch>& stretches, const ScoreBlocks& blocks,
                                    const std::vector<std::string>& systems, const MetricOptions& metrics) {
     std::vector<Table2Row> rows;
@@ -188,7 +202,7 @@ void scoreTables(const std::vector<ScoredStretch>& stretches, const ScoreBlocks&
                  const ScoreOptions& o, ExperimentResults& res, const std::function<void(const std::string&)>& log) {
     const MetricOptions& m = o.metrics;
     scoreTable1(stretches, blocks, o, res, log);
-    std::map<const ScoreGroup*, ChanceDistribution> chance;
+    std::map<const ScoreGroup*, std::optional<ChanceDistribution>> chance;
     for (const auto& block : blocks)
         for (const ScoreGroup& g : block)
             if (g.take < 0) groupChance(stretches, g, m, chance, res, log);

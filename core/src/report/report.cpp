@@ -203,8 +203,16 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
     }
 }
 
-void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
-    std::ostringstream o;
+namespace {
+
+bool hasFolds(const ExperimentResults& r) {
+    for (const auto& x : r.table2)
+        if (x.split.rfind("fold", 0) == 0) return true;
+    return false;
+}
+
+// The header, the data and the metric definitions.
+void reportIntro(std::ostream& o, const ExperimentResults& r) {
     const auto& m = r.config.metrics;
     o << "# headmotion experiment report\n\n";
     if (!r.commandLine.empty()) o << "Command: `" << r.commandLine << "`\n\n";
@@ -235,6 +243,9 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
          "- **SD** (Figure 2): population SD of each axis over the test split's speaking frames (rad) and of its "
          "velocity, the frame-to-frame difference × " << m.frameRate << " (rad/s), over consecutive speaking pairs.\n\n";
 
+}
+
+void reportTable1(std::ostream& o, const ExperimentResults& r) {
     // Table 1
     o << "## Table 1: local CCA between speech features and head motion\n\n"
          "Paper (Subjects A / B, test; W features also train/valid) beside ours (raw [95 % CI], and chance-corrected).\n\n"
@@ -268,6 +279,9 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
         }
     if (lagged) o << "\n";
 
+}
+
+void reportTable2(std::ostream& o, const ExperimentResults& r) {
     // Table 2
     o << "## Table 2: predicted head motion against the ground truth\n\n"
          "| system | paper A train NMSE / CCA | paper A test NMSE / CCA | paper B test NMSE / CCA | ours train NMSE | ours train "
@@ -293,7 +307,9 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
     bool perTake = false;
     for (const auto& x : r.table2) perTake |= x.take >= 0;
     if (perTake) {
-        o << "\nPer take (the split's takes scored on their own frames; `take` as in config.json):\n\n"
+        o << "\nThe pooled rows of a split of several takes lay their local-CCA windows inside each take's piece and pool "
+             "them window by window, since a window across the end of one take and the start of the next would pair two "
+             "unrelated motions.\n\nPer take (the split's takes scored on their own frames; `take` as in config.json):\n\n"
              "| system | split | take | NMSE | local CCA [CI] | windows | p |\n|---|---|---|---|---|---|---|\n";
         for (const auto& x : r.table2)
             if (x.take >= 0)
@@ -301,8 +317,7 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
                   << " [" << num(x.low, 3) << ", " << num(x.high, 3) << "] | " << x.windows << " | " << num(x.pValue, 3) << " |\n";
     }
     // Cross-validation (kfold.h): each fold's own rows; the rows above pool them.
-    bool perFold = false;
-    for (const auto& x : r.table2) perFold |= x.split.rfind("fold", 0) == 0;
+    const bool perFold = hasFolds(r);
     if (perFold) {
         long pooled = 0;
         for (const auto& x : r.table2)
@@ -330,6 +345,11 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
     o << "\nA system is distinguishable from unsynchronised motion only when its score is above the 95th percentile "
          "(p < 0.05). ![Table 2](figures/table2_test.png)\n\n";
 
+}
+
+// Figure 2, the curves, the lag analysis and the training lines.
+void reportFiguresAndTraining(std::ostream& o, const ExperimentResults& r) {
+    const bool perFold = hasFolds(r);
     // SD
     o << "## Figure 2: SD of rotation and velocity (test split)\n\n![SD](figures/sd.png)\n\n"
          "| system | axis | SD (rad) | SD velocity (rad/s) |\n|---|---|---|---|\n";
@@ -365,6 +385,16 @@ void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
          "(`headmotion predict --models models --system cccae --audio X.wav --out P.csv`). Predictions: "
          "`predictions/<system>_<split>.csv` and `groundtruth_<split>.csv` (time, rx, ry, rz in radians at 100 Hz, "
          "speaking, take). The log is `log.txt`.\n";
+}
+
+}  // namespace
+
+void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
+    std::ostringstream o;
+    reportIntro(o, r);
+    reportTable1(o, r);
+    reportTable2(o, r);
+    reportFiguresAndTraining(o, r);
     const std::string text = o.str();
     writeFileAtomically(path, [&](std::ostream& out) { out << text; });
 }
