@@ -33,7 +33,7 @@
 //                      stretch), "fold<k>" with the fold's own shifts
 //   sd.csv, figures/, report.md   the pooled numbers
 //   no models/         a cross-validation has K models; they are in folds/fold<k>/models
-// POOLING (pooled.h): local-CCA windows are laid in each test piece on its own, so none
+// POOLING (the pipeline's scorer, pipeline.h, over pooled.h): local-CCA windows are laid in each test piece on its own, so none
 // straddles a fold (or take) boundary, and the pooled mean, bootstrap interval and window count
 // are over all of them; the chance value of draw i pools, window by window, the i-th circular
 // shift within every piece; NMSE and global CCA are over all pooled frames. A fold's row pools
