@@ -11,6 +11,7 @@
 #include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
+#include "headmotion/pooled.h"
 #include "headmotion/models.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
@@ -145,11 +146,19 @@ TEST(Experiment, SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
         EXPECT_EQ(sc.windows, r.windows);
     }
     EXPECT_EQ(perTake, 2 * 6) << "a row per test take and system";
-    // The pooled test row is over the three takes' windows together.
+    // The pooled test row pools the two takes' windows, each take's laid inside that take.
     for (const Table2Row& r : rows)
         if (r.split == "test" && r.take < 0 && r.system == "cccae") {
-            const PredictionScore sc = scorePrediction(f.prediction("cccae", kTest).rotvec, f.truth(kTest).rotvec, f.truth(kTest).speaking, f.config.metrics);
+            std::vector<MotionCsv> truth, pred;
+            for (int take : f.takesIn(kTest)) {
+                truth.push_back(rowsOfTake(f.truth(kTest), take));
+                pred.push_back(rowsOfTake(f.prediction("cccae", kTest), take));
+            }
+            std::vector<Stretch> s;
+            for (std::size_t k = 0; k < truth.size(); ++k) s.push_back({&pred[k].rotvec, &truth[k].rotvec, &truth[k].speaking});
+            const PredictionScore sc = pooledScore(s, f.config.metrics);
             EXPECT_NEAR(sc.localCca, r.localCca, 1e-9);
+            EXPECT_EQ(sc.windows, r.windows);
         }
     // The previous version's record: pieces with start/end seconds only.
     std::string json = test::readFile(out.file("e/config.json"));
