@@ -44,14 +44,16 @@
 #include <vector>
 
 #include "headmotion/experiment.h"
+#include "headmotion/experiment_dir.h"
 
 namespace headmotion {
 
 inline constexpr double kKfoldValidFraction = 0.15;
 
-// One contiguous stretch [start, end) of a take in one split (0 train, 1 valid, 2 test).
+// One contiguous stretch [start, end) of a take in split role `split` (kTrain, kValid, kTest);
+// the pipeline's cut of a take into pieces (pipeline.h Cut) for every split kind.
 struct FoldCut {
-    int split = 0;
+    int split = kTrain;
     Eigen::Index start = 0, end = 0;
 };
 

@@ -39,6 +39,7 @@
 #include "headmotion/config.h"
 #include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
+#include "headmotion/kfold.h"
 #include "headmotion/lag.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
@@ -113,10 +114,7 @@ Take loadTake(const TakeSpec& spec, int index, const ExperimentConfig& config);
 FrameMask speakingMask(const Take& take, const ExperimentConfig& config);
 
 // One contiguous stretch [start, end) of a take in split role `split` (kTrain, kValid, kTest).
-struct Cut {
-    int split = kTrain;
-    Eigen::Index start = 0, end = 0;
-};
+using Cut = FoldCut;
 // The take's pieces under the split (kfold: foldCuts of split.fold; time: three cuts; takes: the
 // whole take in its split, or nothing when it is in none).
 std::vector<Cut> cutTake(const SplitSpec& split, int take, int takes, Eigen::Index frames, const ExperimentConfig& config,

@@ -41,8 +41,7 @@ std::vector<Cut> cutTake(const SplitSpec& split, int take, int takes, Eigen::Ind
                          const std::string& name) {
     std::vector<Cut> cuts;
     if (split.kind == SplitSpec::Kind::Kfold) {
-        for (const FoldCut& c : foldCuts(split.folds, split.fold, take, takes, n, 2 * Eigen::Index(config.metrics.window), name))
-            cuts.push_back({c.split, c.start, c.end});
+        cuts = foldCuts(split.folds, split.fold, take, takes, n, 2 * Eigen::Index(config.metrics.window), name);
     } else if (split.kind == SplitSpec::Kind::Time) {
         const Eigen::Index a = Eigen::Index(std::llround(double(n) * split.trainFraction));
         const Eigen::Index b = Eigen::Index(std::llround(double(n) * (split.trainFraction + split.validFraction)));
