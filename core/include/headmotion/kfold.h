@@ -33,7 +33,7 @@
 //                      stretch), "fold<k>" with the fold's own shifts
 //   sd.csv, figures/, report.md   the pooled numbers
 //   no models/         a cross-validation has K models; they are in folds/fold<k>/models
-// POOLING (pooled.h): local-CCA windows are laid in each test piece on its own, so none
+// POOLING (the pipeline's scorer, pipeline.h, over pooled.h): local-CCA windows are laid in each test piece on its own, so none
 // straddles a fold (or take) boundary, and the pooled mean, bootstrap interval and window count
 // are over all of them; the chance value of draw i pools, window by window, the i-th circular
 // shift within every piece; NMSE and global CCA are over all pooled frames. A fold's row pools
@@ -44,14 +44,16 @@
 #include <vector>
 
 #include "headmotion/experiment.h"
+#include "headmotion/experiment_dir.h"
 
 namespace headmotion {
 
 inline constexpr double kKfoldValidFraction = 0.15;
 
-// One contiguous stretch [start, end) of a take in one split (0 train, 1 valid, 2 test).
+// One contiguous stretch [start, end) of a take in split role `split` (kTrain, kValid, kTest);
+// the pipeline's cut of a take into pieces (pipeline.h Cut) for every split kind.
 struct FoldCut {
-    int split = 0;
+    int split = kTrain;
     Eigen::Index start = 0, end = 0;
 };
 
