@@ -243,7 +243,7 @@ TEST(AlphaSweep, AResultTrainedWithAnotherSeedOrConfigIsTrainedAgainNotReused) {
         int epochs = 0;
         std::string log;
         AlphaSweepHooks h;
-        h.onEpoch = [&](const nn::EpochReport&, const AlphaState&) { ++epochs; };
+        h.onEpoch = [&](const nn::EpochReport&, const CccaeState&) { ++epochs; };
         h.onLog = [&](const std::string& line) { log += line + "\n"; };
         const AlphaResult* r = again.result(0.25, h);
         ASSERT_NE(r, nullptr) << what;
