@@ -31,14 +31,14 @@ std::string AlphaSweepJob::status() const {
     return status_;
 }
 
-void AlphaSweepJob::post(RetrainUpdate u) {
+void AlphaSweepJob::post(AlphaSweepUpdate u) {
     std::lock_guard<std::mutex> lock(mutex_);
     update_ = std::move(u);
 }
 
-std::optional<RetrainUpdate> AlphaSweepJob::poll() {
+std::optional<AlphaSweepUpdate> AlphaSweepJob::poll() {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::optional<RetrainUpdate> u;
+    std::optional<AlphaSweepUpdate> u;
     u.swap(update_);
     return u;
 }
@@ -60,11 +60,11 @@ AlphaSweepJobProgress AlphaSweepJob::progress() const {
 
 void AlphaSweepJob::addKnown(const AlphaResult* r, const std::string& source) { known_[alphaKey(r->alpha)] = {r, source}; }
 
-std::optional<RetrainUpdate> AlphaSweepJob::knownUpdate(long key) const {
+std::optional<AlphaSweepUpdate> AlphaSweepJob::knownUpdate(long key) const {
     auto it = known_.find(key);
     if (it == known_.end() || !sweep_) return std::nullopt;
     const AlphaResult& r = *it->second.first;
-    RetrainUpdate u;
+    AlphaSweepUpdate u;
     u.alpha = r.alpha;
     u.final = true;
     u.split = split_;
@@ -200,7 +200,7 @@ void AlphaSweepJob::run(std::string dir, std::vector<std::string> audio) {
                 split = split_;
                 take = take_;
             }
-            RetrainUpdate u;
+            AlphaSweepUpdate u;
             u.alpha = alpha;
             u.split = split;
             u.take = take;

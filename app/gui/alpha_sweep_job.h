@@ -31,7 +31,7 @@
 
 namespace headmotion::gui {
 
-struct RetrainUpdate {
+struct AlphaSweepUpdate {
     double alpha = 0;
     bool final = false;  // the finished (or saved) result; else an epoch's snapshot
     int split = kTest, take = -1;  // what the predictions are of (the show() in force)
@@ -71,7 +71,7 @@ public:
     // The window's epochs field is gone from the model: every alpha has the experiment's budget
     // (budget()); the argument is ignored.
     void request(double alpha, int /*epochs*/) { request(alpha); }
-    std::optional<RetrainUpdate> poll();  // the newest update since the last poll
+    std::optional<AlphaSweepUpdate> poll();  // the newest update since the last poll
 
     std::string status() const;           // "loading", "ready", "alpha 0.5: M_cccae epoch 3/20 ... left", an error
     bool ready() const { return ready_; }
@@ -86,10 +86,10 @@ public:
 
 private:
     void run(std::string dir, std::vector<std::string> audio);
-    void post(RetrainUpdate u);
+    void post(AlphaSweepUpdate u);
     void setStatus(const std::string& s);
     // Under mutex_: the final update of a known alpha for the shown split/take.
-    std::optional<RetrainUpdate> knownUpdate(long key) const;
+    std::optional<AlphaSweepUpdate> knownUpdate(long key) const;
     void addKnown(const AlphaResult* r, const std::string& source);
 
     int threads_;
@@ -99,7 +99,7 @@ private:
     mutable std::mutex mutex_;
     std::condition_variable wake_;
     std::optional<double> pending_;
-    std::optional<RetrainUpdate> update_;
+    std::optional<AlphaSweepUpdate> update_;
     std::map<long, std::pair<const AlphaResult*, std::string>> known_;  // alphaKey → result, source
     std::optional<long> current_;                  // the alpha last asked for
     int split_ = kTest, take_ = -1;

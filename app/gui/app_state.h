@@ -47,7 +47,7 @@ struct AppState {
     ExperimentJob experiment;
     std::unique_ptr<AlphaSweepJob> alphaSweep;
     AlphaControl alpha;
-    int retrainThreads = 1;
+    int alphaSweepThreads = 1;
     bool autoplay = false;            // a new session starts playing (--play, --frames, --benchmark)
     MsaaPolicy msaa;                  // the heads' samples, frame by frame (--msaa, --min-fps)
     double loopFrom = 0, loopTo = 0;  // the timeline's selection (seconds); empty when equal

@@ -49,7 +49,7 @@ std::optional<Key> playbackKey(int glfwKey) {
 // Loads what the command line names; failures go to the window's messages.
 void openInputs(AppState& app, const Options& o) {
     app.audioOption = o.audio;
-    app.retrainThreads = o.threads;
+    app.alphaSweepThreads = o.threads;
     app.take.outDir = o.out;
     app.take.split = o.split;
     app.take.quick = o.quick;

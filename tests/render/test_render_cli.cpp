@@ -194,7 +194,6 @@ TEST(RenderCli, BadInputsAreOneLineErrors) {
     const std::string shortMotion = writeMotion(dir, "short.csv", 0.5);
     const std::string shortArgs = fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(shortMotion) + out;
     expectBadInput(shortArgs + " --end 0.9", shortMotion, "motion ends at 0.510 s, before --end 0.900 s");
-    expectBadInput(shortArgs + " --start 0.2 --end 0.1", "--start 0.200 s", "is not before --end 0.100 s");
     expectBadInput(shortArgs + " --start -1", "--start -1.000 s", "before the audio starts");
     expectBadInput(shortArgs + " --start 0.8", shortMotion, "not after the start 0.800 s");
     expectBadInput(fallbackArgs() + " --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(gt) + out + " --end 1.5", wav, "audio ends at 1.000 s, before --end 1.500 s");
@@ -288,5 +287,9 @@ TEST(RenderCli, UsageErrors) {
     const CommandResult jaw = runCli("render" + base + " --jaw-morph jawOpen --jaw-joint Jaw --out " + shellQuote(dir.file("v.mp4")));
     EXPECT_EQ(jaw.exitCode, 1);
     EXPECT_NE(jaw.err.find("--jaw-morph and --jaw-joint are two ways to open the mouth: give one"), std::string::npos) << jaw.err;
+    // An empty range is judged from the command line alone: a usage error, before any file is read.
+    const CommandResult range = runCli("render" + base + " --start 0.2 --end 0.1 --out " + shellQuote(dir.file("v.mp4")));
+    EXPECT_EQ(range.exitCode, 1);
+    EXPECT_NE(range.err.find("--start 0.2 is not before --end 0.1"), std::string::npos) << range.err;
     EXPECT_FALSE(fileExists(dir.file("v.mp4")));
 }
