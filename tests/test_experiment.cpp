@@ -139,10 +139,10 @@ TEST(Experiment, Slow_SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
         const MotionCsv truth = rowsOfTake(f.truth(kTest), r.take), pred = rowsOfTake(f.prediction(r.system, kTest), r.take);
         EXPECT_DOUBLE_EQ(truth.time.front(), 0.0) << "a whole-take piece starts at 0 s of its take";
         const PredictionScore sc = scorePrediction(pred.rotvec, truth.rotvec, truth.speaking, f.config.metrics);
-        EXPECT_NEAR(sc.nmse, r.nmse, 1e-9) << r.system << " take " << r.take;
-        EXPECT_NEAR(sc.localCca, r.localCca, 1e-9) << r.system << " take " << r.take;
-        EXPECT_NEAR(sc.low, r.low, 1e-9);
-        EXPECT_NEAR(sc.high, r.high, 1e-9);
+        EXPECT_NEAR(sc.nmse, r.nmse, test::kCsvTolerance) << r.system << " take " << r.take;
+        EXPECT_NEAR(sc.localCca, r.localCca, test::kCsvTolerance) << r.system << " take " << r.take;
+        EXPECT_NEAR(sc.low, r.low, test::kCsvTolerance);
+        EXPECT_NEAR(sc.high, r.high, test::kCsvTolerance);
         EXPECT_EQ(sc.windows, r.windows);
     }
     EXPECT_EQ(perTake, 2 * 6) << "a row per test take and system";

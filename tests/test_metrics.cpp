@@ -164,6 +164,7 @@ TEST(Bootstrap, IntervalContainsTheMeanShrinksAndIsSeeded) {
 TEST(LocalCcaSummary, SameSeedSameNumbersAndConsistentWithCca) {
     const Eigen::MatrixXd a = smoothTrack(3, 3000, 11), b = smoothTrack(3, 3000, 12);
     MetricOptions o;
+    o.fit = LocalCcaFit::kWindow;  // the per-window refit (test_local_cca_fit.cpp: the others)
     const LocalCcaSummary s1 = localCcaSummary(a, b, {}, o), s2 = localCcaSummary(a, b, {}, o);
     EXPECT_EQ(s1.mean, s2.mean);
     EXPECT_EQ(s1.low, s2.low);
@@ -209,7 +210,10 @@ TEST(Chance, ShiftsNeverOverlapTheirWindows) {
 }
 
 TEST(Chance, MeanMatchesIndependentTracksAndASystemNearTruthHasTheSmallestPValue) {
+    for (LocalCcaFit fit : {LocalCcaFit::kWindow, LocalCcaFit::kSequence}) {
+    SCOPED_TRACE(localCcaFitName(fit));
     MetricOptions o;
+    o.fit = fit;
     const long N = 30000;  // 100 windows
     const Eigen::MatrixXd truth = smoothTrack(3, N, 21);
     const ChanceDistribution c = chanceDistribution(truth, {}, o);
@@ -217,7 +221,7 @@ TEST(Chance, MeanMatchesIndependentTracksAndASystemNearTruthHasTheSmallestPValue
     // Local CCA of truth against independent smooth tracks of the same kind.
     double independent = 0;
     for (int k = 0; k < 4; ++k) independent += localCcaSummary(smoothTrack(3, N, 100 + k), truth, {}, o).mean / 4;
-    EXPECT_GT(c.mean, 0.3);  // high by chance: 3-d smooth signals in 300-frame windows
+    if (fit == LocalCcaFit::kWindow) EXPECT_GT(c.mean, 0.3);  // high by chance: 3-d smooth signals in 300-frame windows
     EXPECT_NEAR(c.mean, independent, 0.03) << "chance " << c.mean << " independent " << independent;
     EXPECT_GE(c.p95, c.mean);
     EXPECT_LE(c.p95, *std::max_element(c.values.begin(), c.values.end()));
@@ -236,12 +240,14 @@ TEST(Chance, MeanMatchesIndependentTracksAndASystemNearTruthHasTheSmallestPValue
     EXPECT_NEAR(co.mean, independent, 0.04);
     const Eigen::MatrixXd shortTrack = Eigen::MatrixXd::Zero(3, 10);
     EXPECT_THROW(chanceDistribution(truth, {}, o, &shortTrack), InputError);
+    }
 }
 
 // ---- chance-corrected score -----------------------------------------------------------------
 
 TEST(ChanceCorrected, RemovesTheDimensionBiasOfAHundredDimensionalFeature) {
     MetricOptions o;
+    o.fit = LocalCcaFit::kWindow;  // the bias is the per-window refit's
     const long N = 6000;  // 20 windows, a minute of speech
     const Eigen::MatrixXd motion = smoothTrack(3, N, 31);
     const Eigen::MatrixXd feature = whiteNoise(100, N, 32);  // independent of the motion

@@ -75,11 +75,20 @@ TEST(Config, WrongTypeNamesKey) {
 TEST(Config, FormatVersionIsWrittenAndANewerOneIsRefused) {
     const std::string text = configJson(ExperimentConfig{});
     EXPECT_EQ(text.substr(0, text.find(',')), "{\n  \"format_version\": " + std::to_string(kConfigFormatVersion));
-    // A file without one is version 1: it reads as before.
-    EXPECT_EQ(parseConfig(R"({"seed": 7})", "old.json").seed, 7u);
-    EXPECT_EQ(parseConfig(R"({"format_version": 1, "seed": 7})", "v1.json").seed, 7u);
-    EXPECT_EQ(inputErrorOf([] { parseConfig(R"({"format_version": 2, "seed": 7})", "new.json"); }),
-              "new.json:key format_version: version 2 is newer than this build reads (1): use a newer headmotion");
+    // A file without one takes the defaults for what it leaves out.
+    EXPECT_EQ(parseConfig(R"({"seed": 7})", "partial.json").seed, 7u);
+    EXPECT_EQ(parseConfig(R"({"seed": 7})", "partial.json").metrics.fit, ExperimentConfig{}.metrics.fit);
+    // Version 1 had no local-CCA fit: its experiments were scored per window, and read so.
+    const ExperimentConfig v1 = parseConfig(R"({"format_version": 1, "seed": 7})", "v1.json");
+    EXPECT_EQ(v1.seed, 7u);
+    EXPECT_EQ(v1.metrics.fit, LocalCcaFit::kWindow);
+    EXPECT_EQ(parseConfig(R"({"format_version": 1, "metrics": {"local_cca": {"fit": "train"}}})", "v1.json").metrics.fit,
+              LocalCcaFit::kTrain);
+    EXPECT_EQ(parseConfig(configJson(ExperimentConfig{}), "v2.json").metrics.fit, ExperimentConfig{}.metrics.fit);
+    EXPECT_EQ(inputErrorOf([] { parseConfig(R"({"format_version": 3, "seed": 7})", "new.json"); }),
+              "new.json:key format_version: version 3 is newer than this build reads (2): use a newer headmotion");
+    EXPECT_EQ(inputErrorOf([] { parseConfig(R"({"metrics": {"local_cca": {"fit": "windowed"}}})", "fit.json"); }),
+              "fit.json:key metrics.local_cca.fit: unknown local CCA fit \"windowed\" (window, sequence or train)");
     EXPECT_NE(inputErrorOf([] { parseConfig(R"({"format_version": "x"})", "bad.json"); }).find("bad.json:key format_version"),
               std::string::npos);
 }
@@ -217,7 +226,10 @@ TEST(Models, RegressorLearnsALaggedRelation) {
         ContextRegressor q = makeRegressor(c, "x", d, 1);
         const RegressorTraining t = trainRegressor(q, {{&ft, &mt, &a}}, {{&fv, &mv, &b}}, c, 1, {}, "M_x", metric);
         const Eigen::MatrixXf pv = q.predict(fv);
-        const double lcca = localCcaSummary(pv.cast<double>(), mv.cast<double>(), b, metric).mean;
+        // Early stopping always uses the per-window fit, whatever the scoring definition.
+        MetricOptions perWindow = metric;
+        perWindow.fit = LocalCcaFit::kWindow;
+        const double lcca = localCcaSummary(pv.cast<double>(), mv.cast<double>(), b, perWindow).mean;
         const double mse = (q.target.apply(pv) - q.target.apply(mv)).squaredNorm() / double(3 * pv.cols());
         EXPECT_NEAR(t.fineTuning.bestValidLoss, std::string(stop) == "mse" ? mse : 1.0 - lcca, 1e-5) << stop;
         EXPECT_GT(lcca, 0.8) << stop;

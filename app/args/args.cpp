@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "headmotion/error.h"
+#include "headmotion/metrics.h"
 
 namespace headmotion::cli {
 
@@ -127,6 +128,19 @@ std::string usageText(const CommandSpec& spec) {
     }
     o << "  --help                      this text\n";
     return o.str();
+}
+
+OptionSpec localCcaFitOption() {
+    return {"local-cca-fit", "window|sequence|train",
+            "where local CCA's canonical pair comes from (default: the config's metrics.local_cca.fit):\n"
+            "refitted per window, fitted once per scored stretch, or on the training split (docs/pipeline.md)"};
+}
+
+std::optional<LocalCcaFit> localCcaFit(const Args& args) {
+    if (!args.has("local-cca-fit")) return std::nullopt;
+    std::vector<std::string> words;
+    for (LocalCcaFit f : kLocalCcaFits) words.push_back(localCcaFitName(f));
+    return parseLocalCcaFit(args.word("local-cca-fit", "", words), "--local-cca-fit");
 }
 
 void parseFrameSize(const Args& args, const std::string& fallback, int minSide, bool even, int& width, int& height) {

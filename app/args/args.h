@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+namespace headmotion {
+enum class LocalCcaFit;  // metrics.h
+}
+
 namespace headmotion::cli {
 
 struct OptionSpec {
@@ -60,6 +64,12 @@ std::string usageText(const CommandSpec& spec);
 // 8192], even when a video encoder needs it (yuv420p). UsageError "<program>: --size needs ..."
 // otherwise.
 void parseFrameSize(const Args& args, const std::string& fallback, int minSide, bool even, int& width, int& height);
+
+// --local-cca-fit window|sequence|train, for every command that scores (metrics.h LocalCcaFit):
+// its line for the option table, and the fit it names (nullopt when absent; UsageError for any
+// other word).
+OptionSpec localCcaFitOption();
+std::optional<LocalCcaFit> localCcaFit(const Args& args);
 
 // A comma-separated option value ("mfcc,cccae_pf") as its items, empty items dropped; and back.
 std::vector<std::string> splitList(const std::string& text);

@@ -1,11 +1,13 @@
 // headmotion experiment: the paper's whole evaluation (core/experiment.h).
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "commands.h"
 #include "headmotion/config.h"
 #include "headmotion/error.h"
 #include "headmotion/experiment.h"
+#include "headmotion/metrics.h"
 
 namespace headmotion::cli {
 
@@ -32,7 +34,9 @@ static int runExperimentCommand(const Args& args) {
             args.fail("--cca-context must be auto or frames in [0, " + std::to_string(kMaxCcaContextFrames) + "], got " + k);
         ccaContext = int(v);
     }
+    const std::optional<LocalCcaFit> fit = localCcaFit(args);
     o.config = args.has("config") ? loadConfig(args.get("config")) : ExperimentConfig{};
+    if (fit) o.config.metrics.fit = *fit;
     if (args.has("alpha")) o.config.cccae.alpha = alpha;
     if (args.has("seed")) o.config.seed = uint64_t(seed);
     if (args.has("threads")) o.config.threads = int(threads);
@@ -47,6 +51,7 @@ static int runExperimentCommand(const Args& args) {
     if (args.has("seed")) o.commandLine += " --seed " + args.get("seed");
     if (args.has("threads")) o.commandLine += " --threads " + args.get("threads");
     if (args.has("cca-context")) o.commandLine += " --cca-context " + args.get("cca-context");
+    if (fit) o.commandLine += " --local-cca-fit " + args.get("local-cca-fit");
     if (args.has("quick")) o.commandLine += " --quick";
     o.commandLine += " --out " + o.outDir;
     o.cancel = InterruptGuard::flag();
@@ -85,6 +90,7 @@ Command experimentCommand() {
               {"threads", "N", "threads, 0 to 1024 (default 0 = all cores)"},
               {"cca-context", "K|auto", "the CCCAE's CCA term sees ±K frames (0 to 100) of bottleneck through a learned filter\n"
                                         "(default 0 = the paper's same frame; auto = from the training split's lag analysis)"},
+              localCcaFitOption(),
               {"quick", "", "few epochs: a smoke test"},
               {"out", "DIR", "output folder (replaced only when the run succeeds)"}}},
             runExperimentCommand};

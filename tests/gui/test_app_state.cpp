@@ -173,10 +173,10 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
             if (!sys.scored) continue;
             for (const Table2Row& r : table2)
                 if (r.system == sys.id && r.split == "test" && r.take == take) {
-                    EXPECT_NEAR(sys.score.nmse, r.nmse, 1e-9) << sys.id;
-                    EXPECT_NEAR(sys.score.localCca, r.localCca, 1e-9) << sys.id;
-                    EXPECT_NEAR(sys.score.low, r.low, 1e-9) << sys.id;
-                    EXPECT_NEAR(sys.score.high, r.high, 1e-9) << sys.id;
+                    EXPECT_NEAR(sys.score.nmse, r.nmse, kCsvTolerance) << sys.id;
+                    EXPECT_NEAR(sys.score.localCca, r.localCca, kCsvTolerance) << sys.id;
+                    EXPECT_NEAR(sys.score.low, r.low, kCsvTolerance) << sys.id;
+                    EXPECT_NEAR(sys.score.high, r.high, kCsvTolerance) << sys.id;
                     ++matched;
                 }
         }
@@ -190,7 +190,7 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
     for (const Table2Row& r : table2)
         if (r.system == "mfcc" && r.split == "valid") {
             EXPECT_EQ(r.take, -1);
-            EXPECT_NEAR(app.session.systems[1].score.localCca, r.localCca, 1e-9);
+            EXPECT_NEAR(app.session.systems[1].score.localCca, r.localCca, kCsvTolerance);
         }
     EXPECT_NE(metricsCsv(app.session).find("\nmfcc,valid,,"), std::string::npos) << metricsCsv(app.session);
 
@@ -205,10 +205,10 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
         for (const Table2Row& t : table2)
             if (t.system == row[0] && t.split == "test" && t.take == 3) {
                 found = true;
-                EXPECT_NEAR(std::stod(row[3]), t.nmse, 1e-9) << row[0];
-                EXPECT_NEAR(std::stod(row[4]), t.localCca, 1e-9) << row[0];
-                EXPECT_NEAR(std::stod(row[5]), t.low, 1e-9) << row[0];
-                EXPECT_NEAR(std::stod(row[6]), t.high, 1e-9) << row[0];
+                EXPECT_NEAR(std::stod(row[3]), t.nmse, kCsvTolerance) << row[0];
+                EXPECT_NEAR(std::stod(row[4]), t.localCca, kCsvTolerance) << row[0];
+                EXPECT_NEAR(std::stod(row[5]), t.low, kCsvTolerance) << row[0];
+                EXPECT_NEAR(std::stod(row[6]), t.high, kCsvTolerance) << row[0];
             }
         EXPECT_TRUE(found) << row[0];
     }

@@ -11,6 +11,12 @@
 
 namespace headmotion::test {
 
+// Scores recomputed from an experiment folder's CSVs against its table2.csv: the tracks are
+// written with 9 significant digits (float-exact), which parsed as doubles differ from the
+// floats by up to 5e-10 relative; a canonical pair fitted once on the stretch carries that into
+// the scores at about 1e-9.
+constexpr double kCsvTolerance = 1e-8;
+
 // A fresh folder under /tmp, removed when the object goes out of scope.
 class TempDir {
 public:

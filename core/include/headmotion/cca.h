@@ -6,6 +6,7 @@
 //     CcaResult g = cca(X, Y, 3, 1e-6);                  // g.correlations(0) is the first
 //     LocalCcaOptions o;  o.mask = &speaking;            // 300-frame windows, hop 300
 //     LocalCcaResult l = localCca(X, Y, o);              // l.mean, l.scores, l.windowStarts
+//     o.projection = &g;  localCca(X, Y, o);             // g's pair, correlated per window
 //     double v = deepCca(code, motion, {}, &dCode);      // value and dValue/dCode
 //
 // Regularisation in cca()/localCca() is relative: reg·(trace(C)/d)·I is added to each view's
@@ -38,6 +39,11 @@ struct LocalCcaOptions {
     const std::vector<bool>* mask = nullptr; // frames to use (e.g. speaking); others are dropped
     int minFrames = 0;                       // windows with fewer usable frames are skipped;
                                              // 0 = max(window/2, dimX + dimY + 2)
+    // A canonical pair fitted elsewhere (on the whole stretch, or on a training split): when set,
+    // a window's score is the mean over its first `components` pairs of the signed Pearson
+    // correlation of xWeights.col(k)ᵀ·x and yWeights.col(k)ᵀ·y over the window's usable frames
+    // (0 where either projected signal is constant), instead of a CCA refitted in the window.
+    const CcaResult* projection = nullptr;
 };
 
 struct LocalCcaResult {
@@ -50,6 +56,8 @@ struct LocalCcaResult {
 };
 
 // Windows [s, s + window) for s = 0, hop, 2·hop, … while s + window ≤ frames.
+// std::invalid_argument for mismatched views, bad options, or a projection whose dimensions or
+// component count do not fit the views.
 LocalCcaResult localCca(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const LocalCcaOptions& options = {});
 
 // ---- deep CCA (DESIGN.md "Deep-CCA term") -----------------------------------------------------

@@ -144,9 +144,11 @@ struct ExperimentConfig {
     int quickEpochs = 2;
 };
 
-// The layout of config.json, written as its first key "format_version". A file without one is
-// version 1; a newer version than kConfigFormatVersion is an InputError naming the file.
-inline constexpr unsigned kConfigFormatVersion = 1;
+// The layout of config.json, written as its first key "format_version"; a newer version than
+// kConfigFormatVersion is an InputError naming the file. Version 1 had no metrics.local_cca: a
+// file that says version 1 was scored with the per-window fit and reads so. A file without a
+// version (a user's partial config) takes the defaults for what it leaves out.
+inline constexpr unsigned kConfigFormatVersion = 2;
 
 // The defaults, with `overrides` (a JSON file) applied; InputError naming the key and file.
 ExperimentConfig loadConfig(const std::string& path);

@@ -21,9 +21,13 @@
 //   SD(axis)    = population SD over masked frames, in radians.
 //   SD velocity = population SD of (x[t+1] − x[t])·frameRate over pairs t, t+1 that are
 //                 BOTH masked, in rad/s (per-frame difference × 100 at 100 Hz).
-//   local CCA   = cca.h localCca: mean over windows of `window` frames every `hop` frames of
-//                 the mean of the first `components` canonical correlations; masked-out frames
-//                 are dropped inside each window, windows with too few frames are skipped.
+//   local CCA   = mean over windows of `window` frames every `hop` frames (cca.h localCca) of
+//                 the window's score, by `fit`: kWindow, the mean of the first `components`
+//                 canonical correlations of a CCA of the window; kSequence and kTrain, the mean
+//                 over the first `components` canonical pairs fitted once (on the stretch, on
+//                 the training split) of the signed Pearson r of the projected signals in the
+//                 window. Masked-out frames are dropped inside each window, windows with too few
+//                 frames are skipped (the same windows under every fit).
 //   interval    = percentile bootstrap: `bootstrap` resamples (with replacement) of the
 //                 per-window scores, the 2.5th and 97.5th percentiles of their means.
 //   chance      = local CCA between the ground truth and circular shifts of it (or of another
@@ -55,6 +59,24 @@
 
 namespace headmotion {
 
+// Where local CCA's canonical pair comes from (docs/pipeline.md "Local CCA: three definitions"):
+//   kWindow    refitted in every window; the score is its first canonical correlation(s), ≥ 0
+//   kSequence  fitted once on the scored stretch's masked frames; the score is the signed
+//              Pearson r of the two projected signals in each window (cca.h's projection)
+//   kTrain     fitted on the training split (pooled.h: Stretch::training) and applied unchanged
+//              to the stretch scored, so a test score is out of sample
+enum class LocalCcaFit { kWindow, kSequence, kTrain };
+constexpr LocalCcaFit kLocalCcaFits[] = {LocalCcaFit::kWindow, LocalCcaFit::kSequence, LocalCcaFit::kTrain};
+const char* localCcaFitName(LocalCcaFit fit);  // "window", "sequence", "train"
+// InputError naming `where` (a config key or an option) for anything but the three names.
+LocalCcaFit parseLocalCcaFit(const std::string& text, const std::string& where);
+
+// A canonical pair fitted once: xᵀ·xWeights.col(k) against yᵀ·yWeights.col(k), k < components.
+struct LocalCcaPair {
+    Eigen::MatrixXd xWeights;  // dimX × k
+    Eigen::MatrixXd yWeights;  // dimY × k
+};
+
 struct MetricOptions {
     int window = 300;      // local CCA window, frames (3 s at 100 Hz, the paper's)
     int hop = 300;         // frames between window starts (300 = non-overlapping)
@@ -63,6 +85,7 @@ struct MetricOptions {
     int bootstrap = 1000;  // bootstrap resamples for the 95 % interval
     int shifts = 20;       // circular shifts in the chance distribution / correction
     uint64_t seed = 1;     // bootstrap and shift draws
+    LocalCcaFit fit = LocalCcaFit::kSequence;  // where local CCA's canonical pair comes from (docs/pipeline.md)
     // Hz, for velocity in rad/s and times in the description. An option, not kFrameRate itself,
     // because these functions score any track (metrics know nothing of where it came from).
     double frameRate = kFrameRate;
@@ -106,8 +129,14 @@ struct LocalCcaSummary {
     std::vector<long> windowStarts;   // first frame of each evaluated window
     int windowsSkipped = 0;           // windows with too few masked frames
 };
+// Under kTrain `pair` is the pair fitted on the training split (required: InputError without);
+// under kSequence the pair is fitted here on the masked frames of x and y; kWindow fits none.
 LocalCcaSummary localCcaSummary(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask,
-                                const MetricOptions& options = {});
+                                const MetricOptions& options = {}, const LocalCcaPair* pair = nullptr);
+// cca() of the masked frames of x and y (options.components pairs, ridge options.reg): the
+// pair kSequence applies to its own stretch and kTrain fits on the training split.
+LocalCcaPair fitLocalCcaPair(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask,
+                             const MetricOptions& options);
 
 // Table 2's scores of one prediction against the ground truth over the masked frames: NMSE
 // (mean over the axes), local CCA with its bootstrap interval, and the global CCA (first
@@ -119,7 +148,10 @@ struct PredictionScore {
     LocalCcaSummary local;
 };
 PredictionScore scorePrediction(const Eigen::MatrixXd& prediction, const Eigen::MatrixXd& truth, const FrameMask& mask,
-                                const MetricOptions& options);
+                                const MetricOptions& options, const LocalCcaPair* pair = nullptr);
+
+// The first canonical correlation of x and y over the masked frames (ridge `reg`); NaN under 8.
+double globalCca(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask, double reg);
 
 // Column t of the result is column (t − shift) mod N of `track`.
 Eigen::MatrixXd circularShift(const Eigen::MatrixXd& track, long shift);
@@ -134,7 +166,9 @@ struct ChanceDistribution {
     double mean = 0;
     double p95 = 0;              // 95th percentile of values
 };
-// Local CCA between `truth` and circular shifts of `other` (nullptr: of `truth` itself).
+// Local CCA between `truth` and circular shifts of `other` (nullptr: of `truth` itself). Under
+// kSequence each shifted pair fits its own canonical pair; kTrain needs the training split's
+// shifts too, so it is pooled.h's alone (InputError here).
 ChanceDistribution chanceDistribution(const Eigen::MatrixXd& truth, const FrameMask& mask, const MetricOptions& options = {},
                                       const Eigen::MatrixXd* other = nullptr);
 // (1 + #{values ≥ score}) / (1 + n); NaN for a NaN score.
@@ -149,6 +183,7 @@ struct ChanceCorrected {
     std::vector<long> shifts;
     std::vector<double> shifted;  // one per shift
 };
+// Under kTrain: pooled.h's alone, as chanceDistribution.
 ChanceCorrected chanceCorrectedLocalCca(const Eigen::MatrixXd& feature, const Eigen::MatrixXd& motion,
                                         const FrameMask& mask, const MetricOptions& options = {});
 // Float features (as the feature extractors return them) are promoted to double.

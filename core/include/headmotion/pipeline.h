@@ -18,7 +18,9 @@
 //   writeExperimentFolder(dir, record, results, models, s);
 //
 // THE SCORER (scoreTables, pooled.h underneath): a table row scores a group of stretches (the
-// pieces of a split, of one take in it, of one fold). Local-CCA windows are laid inside each
+// pieces of a split, of one take in it, of one fold), local CCA by the configured fit
+// (metrics.h LocalCcaFit; under 'train' each stretch's pair comes from its fold's train split,
+// so the stretches given must include it). Local-CCA windows are laid inside each
 // stretch and pooled window by window, so no window crosses a take or fold boundary whatever
 // the split kind; NMSE and global CCA are over the group's frames; the chance value of draw i
 // pools, window by window, each stretch's i-th circular shift of its own truth; the SD's
@@ -286,8 +288,15 @@ void scoreTables(const std::vector<ScoredStretch>& stretches, const ScoreBlocks&
 // Table 2's rows of `systems` only (no chance: p-value NaN), block by block as above.
 std::vector<Table2Row> scoreTable2(const std::vector<ScoredStretch>& stretches, const ScoreBlocks& blocks,
                                    const std::vector<std::string>& systems, const MetricOptions& metrics);
-// The group's stretches of one track: a system's prediction ("" = the truth itself) against the truth.
-std::vector<Stretch> stretchesOf(const std::vector<ScoredStretch>& stretches, const ScoreGroup& group, const std::string& system);
+// The training split's stretches that a scored stretch's canonical pair is fitted on under
+// LocalCcaFit::kTrain (pooled.h Stretch::training): by fold and system, the stretches of the
+// train split of the same fold (fold 0 outside a cross-validation).
+using TrainingStretches = std::map<std::pair<int, std::string>, std::vector<Stretch>>;
+// The group's stretches of one track: a system's prediction ("" = the truth itself) against the
+// truth. With `training` (which must outlive the result), each points at its fold's training
+// stretches of the same track, filled in there; none when the stretches hold no train split.
+std::vector<Stretch> stretchesOf(const std::vector<ScoredStretch>& stretches, const ScoreGroup& group, const std::string& system,
+                                 TrainingStretches* training = nullptr);
 
 // ---- write ---------------------------------------------------------------------------------------
 

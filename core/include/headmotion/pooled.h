@@ -21,6 +21,12 @@
 //                      those of the first stretch (for the record; each stretch used its own).
 //   pooled chance-corrected   the feature's pooled local CCA minus the mean over draws of the
 //                      pooled local CCA(feature, shift_i(motion)), shifts as above.
+// Under kTrain (metrics.h LocalCcaFit) the pair of a stretch is fitLocalCcaPair of its training
+// stretches laid end to end (masked frames only); chance draw i fits its pair on the training
+// stretches paired with their own i-th shift the same way (shifted truth against truth; the
+// feature against shifted motion for Table 1) and applies it to the scored stretches' i-th
+// shift, so every chance value is out of sample as the score is. The draw count is then also
+// bounded by the training stretches' counts.
 // A stretch shorter than two windows has no shift: InputError, as chanceShifts.
 #pragma once
 #include <vector>
@@ -33,6 +39,10 @@ struct Stretch {
     const Eigen::MatrixXd* x = nullptr;      // prediction or feature (frames are columns)
     const Eigen::MatrixXd* truth = nullptr;  // 3 × n motion
     const FrameMask* mask = nullptr;         // n (empty: every frame)
+    // Under LocalCcaFit::kTrain: the training split's stretches of the same system (or feature)
+    // that this stretch's canonical pair is fitted on; stretches pointing at the same list share
+    // one fit. Required under kTrain (InputError without), unused otherwise.
+    const std::vector<Stretch>* training = nullptr;
 };
 
 LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const MetricOptions& options);

@@ -28,6 +28,7 @@ struct ExperimentResults {
     std::vector<Table1Row> table1;
     std::vector<Table2Row> table2;
     std::vector<ChanceRow> chance;
+    std::vector<FitRow> fits;                // every split pooled, under each local-CCA definition
     std::vector<SdRow> sd;
     std::vector<LocalCcaCurve> curves;       // test split, ground truth vs each system
     std::vector<LagCurve> lag;               // the training split's lag analysis (lag.h)

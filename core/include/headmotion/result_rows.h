@@ -40,6 +40,17 @@ struct Table2Row {
     int windows = 0;
 };
 
+// A system's pooled local CCA on one split under one definition (metrics.h LocalCcaFit, by its
+// name), with that definition's own chance and p-value: the three definitions side by side.
+struct FitRow {
+    std::string fit;       // "window", "sequence", "train"
+    std::string system;
+    std::string split;
+    double localCca = 0, low = 0, high = 0;
+    double chanceMean = 0, chanceP95 = 0, pValue = 0;
+    int windows = 0;
+};
+
 struct ChanceRow {
     std::string split;
     double mean = 0, p95 = 0;

@@ -47,6 +47,19 @@ void checkViews(const char* what, Eigen::Index xCols, Eigen::Index yCols) {
     if (xCols < 2) throw std::invalid_argument(std::string(what) + ": needs at least 2 frames");
 }
 
+// Mean over the first `components` pairs of the Pearson r of the projected window (frames as
+// columns); a constant projected signal correlates 0.
+double projectedCorrelation(const CcaResult& p, const Eigen::MatrixXd& xw, const Eigen::MatrixXd& yw, int components) {
+    double sum = 0;
+    for (int k = 0; k < components; ++k) {
+        const Eigen::RowVectorXd u = p.xWeights.col(k).transpose() * xw, v = p.yWeights.col(k).transpose() * yw;
+        const Eigen::RowVectorXd uc = u.array() - u.mean(), vc = v.array() - v.mean();
+        const double su = uc.squaredNorm(), sv = vc.squaredNorm();
+        sum += su > 0 && sv > 0 ? uc.dot(vc) / std::sqrt(su * sv) : 0.0;
+    }
+    return sum / components;
+}
+
 }  // namespace
 
 CcaResult cca(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, int components, double reg) {
@@ -88,6 +101,13 @@ LocalCcaResult localCca(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, cons
     if (options.mask && Eigen::Index(options.mask->size()) != X.cols())
         throw std::invalid_argument("localCca: the mask has " + std::to_string(options.mask->size()) +
                                     " frames, the views " + std::to_string(X.cols()));
+    if (const CcaResult* p = options.projection;
+        p && (p->xWeights.rows() != X.rows() || p->yWeights.rows() != Y.rows() || p->xWeights.cols() < options.components ||
+              p->yWeights.cols() < options.components))
+        throw std::invalid_argument("localCca: the projection is " + std::to_string(p->xWeights.rows()) + "/" +
+                                    std::to_string(p->yWeights.rows()) + "-dimensional with " + std::to_string(p->xWeights.cols()) +
+                                    " pairs, the views " + std::to_string(X.rows()) + "/" + std::to_string(Y.rows()) +
+                                    "-dimensional with " + std::to_string(options.components) + " components asked");
     LocalCcaResult result;
     result.minFrames = options.minFrames > 0
                            ? options.minFrames
@@ -111,8 +131,8 @@ LocalCcaResult localCca(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, cons
             xw.col(Eigen::Index(j)) = X.col(used[j]);
             yw.col(Eigen::Index(j)) = Y.col(used[j]);
         }
-        const CcaResult r = cca(xw, yw, options.components, options.reg);
-        result.scores.push_back(r.correlations.mean());
+        result.scores.push_back(options.projection ? projectedCorrelation(*options.projection, xw, yw, options.components)
+                                                   : cca(xw, yw, options.components, options.reg).correlations.mean());
         result.windowStarts.push_back(start);
         result.framesUsed.push_back(int(used.size()));
     }

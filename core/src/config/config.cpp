@@ -112,6 +112,19 @@ struct Section {
             v = x;
         }
     }
+    void field(const std::string& k, LocalCcaFit& v) {
+        if (out) (*out)[k] = localCcaFitName(v);
+        if (const auto* j = find(k)) {
+            if (!j->is_string()) fail(k, "expected window, sequence or train");
+            const std::string x = j->get<std::string>();
+            for (LocalCcaFit f : kLocalCcaFits)
+                if (x == localCcaFitName(f)) {
+                    v = f;
+                    return;
+                }
+            fail(k, "unknown local CCA fit \"" + x + "\" (window, sequence or train)");
+        }
+    }
     // Frames of context, or "auto" (kCcaContextAuto).
     void contextField(const std::string& k, int& v, int hi) {
         if (out) {
@@ -224,6 +237,7 @@ void visit(Section& s, ExperimentConfig& c) {
         m.field("shifts", c.metrics.shifts, 1, 100000);
         m.field("seed", c.metrics.seed);
         m.field("frame_rate", c.metrics.frameRate, 1e-3, 1e6);
+        m.section("local_cca", [&](Section& l) { l.field("fit", c.metrics.fit); });
     });
     s.field("seed", c.seed);
     s.field("threads", c.threads, 0, 1024);
@@ -262,6 +276,9 @@ ExperimentConfig parseConfig(const std::string& text, const std::string& name, c
     // "data" is what an experiment recorded about its inputs (takes, split pieces): not a
     // setting, so a config.json written by `experiment` can be passed back with --config.
     j.erase("data");
+    // A config recorded by format version 1 was scored with the per-window fit, the only one then.
+    const bool version1 = j.contains("format_version") && j["format_version"] == 1;
+    const bool hasFit = j.contains("metrics") && j["metrics"].is_object() && j["metrics"].contains("local_cca");
     if (j.contains("format_version")) {
         const ordered_json& v = j["format_version"];
         if (!v.is_number_unsigned() || v.get<uint64_t>() < 1)
@@ -272,6 +289,7 @@ ExperimentConfig parseConfig(const std::string& text, const std::string& name, c
         j.erase("format_version");
     }
     ExperimentConfig c = base;
+    if (version1 && !hasFit) c.metrics.fit = LocalCcaFit::kWindow;
     Section s;
     s.in = &j;
     s.file = name;

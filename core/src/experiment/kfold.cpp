@@ -99,35 +99,49 @@ private:
     const ExperimentOptions& opt_;
     const int K_;
     std::vector<ScoredStretch> stretches_;  // the folds' test stretches; time order once every fold ran
+    std::vector<ScoredStretch> training_;   // their train stretches, for local CCA fitted on the train split
     std::deque<std::array<Eigen::MatrixXf, kTable1FeatureCount>> features_;  // theirs, as each fold computed them
     std::vector<std::string> systems_;
     ExperimentResults res_;
 
     void runFold(RunShell& shell, int k);
     void collect(int fold, const ExperimentFolder& f);
+    void collectSplit(int fold, const ExperimentFolder& f, int split, std::vector<ScoredStretch>& into, bool features);
     SplitSummary testSummary() const;
 };
 
 void KfoldRun::collect(int fold, const ExperimentFolder& f) {
-    const MotionCsv truth = f.truth(kTest);
+    collectSplit(fold, f, kTest, stretches_, true);
+    // The train split for local CCA fitted on it (the configured fit, or beside it in the report);
+    // Table 1's features only where that is the configured fit.
+    collectSplit(fold, f, kTrain, training_, f.config.metrics.fit == LocalCcaFit::kTrain);
+}
+
+void KfoldRun::collectSplit(int fold, const ExperimentFolder& f, int split, std::vector<ScoredStretch>& into, bool features) {
+    const MotionCsv truth = f.truth(split);
     std::vector<std::pair<std::string, MotionCsv>> pred;
-    for (const std::string& s : f.predictedSystems(kTest)) pred.emplace_back(s, f.prediction(s, kTest));
+    for (const std::string& s : f.predictedSystems(split)) pred.emplace_back(s, f.prediction(s, split));
     if (systems_.empty())
         for (const auto& [s, m] : pred) systems_.push_back(s);
-    const ModelSet models = loadModels(f.paths.models());
+    const ModelSet models = features ? loadModels(f.paths.models()) : ModelSet{};
     const int threads = f.config.threads;
     Eigen::Index row = 0;
     std::map<int, SpeechAudio> audio;
     for (const ExperimentPiece& p : f.pieces) {
-        if (p.split != kTest) continue;
+        if (p.split != split) continue;
         ScoredStretch t;
-        t.split = kTest;
+        t.split = split;
         t.fold = fold;
         t.take = p.take;
         t.start = p.start;
         t.truth = truth.rotvec.middleCols(row, p.frames);
         t.speaking.assign(truth.speaking.begin() + row, truth.speaking.begin() + row + p.frames);
         for (const auto& [s, m] : pred) t.predictions.emplace_back(s, m.rotvec.middleCols(row, p.frames));
+        if (!features) {
+            into.push_back(std::move(t));
+            row += p.frames;
+            continue;
+        }
         // Table 1's features of the stretch, as the fold computed them: from the whole take, and
         // the W features through the fold's own AE and CCCAE.
         if (!audio.count(p.take)) audio.emplace(p.take, loadSpeech(opt_.takes[std::size_t(p.take)].audio));
@@ -138,7 +152,7 @@ void KfoldRun::collect(int fold, const ExperimentFolder& f) {
         mine[4] = models.embedders.at("ae").embed(mine[3], threads);
         mine[5] = models.embedders.at("cccae").embed(mine[3], threads);
         for (int k = 0; k < kTable1FeatureCount; ++k) t.features[std::size_t(k)] = &mine[std::size_t(k)];
-        stretches_.push_back(std::move(t));
+        into.push_back(std::move(t));
         row += p.frames;
     }
 }
@@ -203,7 +217,12 @@ ExperimentResults KfoldRun::run() {
     shell.progress("pooling the " + std::to_string(K_) + " folds' test stretches: Table 1, Table 2, chance, SD");
     shell.checkCancel();
     const ScoreOptions score{res_.config.metrics, res_.config.threads, 0};
-    scoreTables(stretches_, foldBlocks(stretches_, K_), systems_, score, res_, [&shell](const std::string& l) { shell.log(l); });
+    std::vector<ScoredStretch> withTraining;
+    if (!training_.empty()) {
+        withTraining = stretches_;
+        withTraining.insert(withTraining.end(), training_.begin(), training_.end());
+    }
+    scoreTables(training_.empty() ? stretches_ : withTraining, foldBlocks(stretches_, K_), systems_, score, res_, [&shell](const std::string& l) { shell.log(l); });
     res_.seconds = shell.seconds();
     writeExperimentFolder(shell.dir(), experimentRecord(opt_, res_.config, stretches_), res_, stretches_, nullptr);
     shell.publish();

@@ -52,9 +52,10 @@ std::string formatDouble(double v) {
     return buf;
 }
 
-// localCca with our options; the mask converted to what cca.h takes.
+// localCca with our options; the mask converted to what cca.h takes. Under kSequence the pair is
+// fitted here on the masked frames, under kTrain `pair` is required.
 LocalCcaResult runLocalCca(const char* metric, const Eigen::MatrixXd& x, const Eigen::MatrixXd& y,
-                           const FrameMask& mask, const MetricOptions& o) {
+                           const FrameMask& mask, const MetricOptions& o, const LocalCcaPair* pair = nullptr) {
     if (x.cols() != y.cols())
         failInput(metric, "", "the two views have " + std::to_string(x.cols()) + " and " + std::to_string(y.cols()) + " frames");
     if (x.rows() < 1 || y.rows() < 1) failInput(metric, "", "a view has no dimensions");
@@ -72,6 +73,16 @@ LocalCcaResult runLocalCca(const char* metric, const Eigen::MatrixXd& x, const E
         m.assign(mask.begin(), mask.end());
         lo.mask = &m;
     }
+    CcaResult projection;
+    if (o.fit == LocalCcaFit::kTrain && !pair)
+        failInput(metric, "fit", "'train' scores with a pair fitted on the training split, and none was given");
+    if (o.fit != LocalCcaFit::kWindow) {
+        const LocalCcaPair fitted = pair ? LocalCcaPair{} : fitLocalCcaPair(x, y, mask, o);
+        const LocalCcaPair& p = pair ? *pair : fitted;
+        projection.xWeights = p.xWeights;
+        projection.yWeights = p.yWeights;
+        lo.projection = &projection;
+    }
     try {
         return localCca(x, y, lo);
     } catch (const std::invalid_argument& e) {
@@ -79,6 +90,10 @@ LocalCcaResult runLocalCca(const char* metric, const Eigen::MatrixXd& x, const E
     }
 }
 
+void refuseTrainFit(const char* metric, const MetricOptions& o) {
+    if (o.fit == LocalCcaFit::kTrain)
+        failInput(metric, "fit", "'train' needs the training split's shifts too: score through pooled.h");
+}
 
 // Mean local CCA of (fixed, shift(moving)) or (shift(moving), fixed) for every shift. Shifts are
 // independent, so they run in parallel; each result lands in its own slot, so the numbers do
@@ -106,8 +121,45 @@ std::vector<double> shiftedScores(const char* metric, const Eigen::MatrixXd& fix
 
 }  // namespace
 
+const char* localCcaFitName(LocalCcaFit fit) {
+    switch (fit) {
+        case LocalCcaFit::kWindow: return "window";
+        case LocalCcaFit::kSequence: return "sequence";
+        case LocalCcaFit::kTrain: return "train";
+    }
+    return "?";
+}
+
+LocalCcaFit parseLocalCcaFit(const std::string& text, const std::string& where) {
+    for (LocalCcaFit f : kLocalCcaFits)
+        if (text == localCcaFitName(f)) return f;
+    failInput(where, "", "unknown local CCA fit '" + text + "' (window, sequence or train)");
+}
+
+LocalCcaPair fitLocalCcaPair(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask, const MetricOptions& o) {
+    const char* name = "local CCA pair";
+    if (x.cols() != y.cols())
+        failInput(name, "", "the two views have " + std::to_string(x.cols()) + " and " + std::to_string(y.cols()) + " frames");
+    checkMask(name, mask, x.cols());
+    checkFinite(name, "the first view", x, mask);
+    checkFinite(name, "the second view", y, mask);
+    Eigen::Index n = 0;
+    for (Eigen::Index t = 0; t < x.cols(); ++t) n += used(mask, t);
+    if (n < x.rows() + y.rows() + 2)
+        failInput(name, "", std::to_string(n) + " frames are too few to fit a " + std::to_string(x.rows()) + "×" +
+                                std::to_string(y.rows()) + " canonical pair");
+    Eigen::MatrixXd a(x.rows(), n), b(y.rows(), n);
+    for (Eigen::Index t = 0, j = 0; t < x.cols(); ++t)
+        if (used(mask, t)) a.col(j) = x.col(t), b.col(j++) = y.col(t);
+    const int components = static_cast<int>(std::min<Eigen::Index>({o.components, x.rows(), y.rows()}));
+    const CcaResult r = cca(a, b, components, o.reg);
+    return {r.xWeights, r.yWeights};
+}
+
 void validateOptions(const MetricOptions& o) {
     const char* name = "metric options";
+    if (o.fit != LocalCcaFit::kWindow && o.fit != LocalCcaFit::kSequence && o.fit != LocalCcaFit::kTrain)
+        failInput(name, "fit", "is not window, sequence or train");
     if (o.window < 2 || o.window > 1'000'000) failInput(name, "window", "must be in 2..1000000, got " + std::to_string(o.window));
     if (o.hop < 1 || o.hop > 1'000'000) failInput(name, "hop", "must be in 1..1000000, got " + std::to_string(o.hop));
     if (o.components < 1 || o.components > 1000)
@@ -120,14 +172,32 @@ void validateOptions(const MetricOptions& o) {
         failInput(name, "frameRate", "must be positive, got " + formatDouble(o.frameRate));
 }
 
+// What a window's score is under o.fit, for describeOptions.
+std::string fitDescription(const MetricOptions& o) {
+    const std::string pairs = o.components == 1 ? "the first canonical pair" : "the first " + std::to_string(o.components) + " canonical pairs";
+    switch (o.fit) {
+        case LocalCcaFit::kWindow:
+            return "(fit 'window') " + std::string(o.components == 1 ? "the first canonical correlation"
+                                                                     : "mean of the first " + std::to_string(o.components) +
+                                                                           " canonical correlations") +
+                   " of a CCA refitted in the window";
+        case LocalCcaFit::kSequence:
+            return "(fit 'sequence') the signed Pearson r, in the window, of the two signals projected on " + pairs +
+                   " fitted once on the whole scored stretch (a take or piece, its speaking frames)";
+        case LocalCcaFit::kTrain:
+            return "(fit 'train') the signed Pearson r, in the window, of the two signals projected on " + pairs +
+                   " fitted on the training split (each system's training predictions against the truth; a feature"
+                   " against the motion for Table 1) and applied unchanged, so the score is out of sample";
+    }
+    return "";
+}
+
 std::string describeOptions(const MetricOptions& o) {
     std::ostringstream s;
     s << "Local CCA: windows of " << o.window << " frames (" << formatDouble(o.window / o.frameRate) << " s at "
       << formatDouble(o.frameRate) << " Hz) every " << o.hop << " frames"
       << (o.hop == o.window ? " (non-overlapping)" : o.hop < o.window ? " (overlapping)" : " (with gaps)")
-      << "; score per window = "
-      << (o.components == 1 ? std::string("the first canonical correlation")
-                            : "mean of the first " + std::to_string(o.components) + " canonical correlations")
+      << "; score per window = " << fitDescription(o)
       << "; ridge " << formatDouble(o.reg)
       << " x trace(C)/d added to each covariance; only evaluated (speaking) frames enter a window, windows with"
          " too few are skipped; reported as the mean over windows with a 95 % percentile bootstrap interval ("
@@ -142,7 +212,8 @@ std::string describeOptions(const MetricOptions& o) {
 }
 
 std::vector<std::pair<std::string, std::string>> optionPairs(const MetricOptions& o) {
-    return {{"window", std::to_string(o.window)},
+    return {{"local_cca_fit", localCcaFitName(o.fit)},
+            {"window", std::to_string(o.window)},
             {"hop", std::to_string(o.hop)},
             {"components", std::to_string(o.components)},
             {"reg", formatDouble(o.reg)},
@@ -243,9 +314,9 @@ Interval bootstrapInterval(const std::vector<double>& values, int resamples, uin
 }
 
 LocalCcaSummary localCcaSummary(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask,
-                                const MetricOptions& options) {
+                                const MetricOptions& options, const LocalCcaPair* pair) {
     validateOptions(options);
-    const LocalCcaResult l = runLocalCca("local CCA", x, y, mask, options);
+    const LocalCcaResult l = runLocalCca("local CCA", x, y, mask, options, pair);
     LocalCcaSummary s;
     s.windowScores = l.scores;
     s.windowStarts = l.windowStarts;
@@ -294,6 +365,7 @@ std::vector<long> chanceShifts(long frames, const MetricOptions& o) {
 ChanceDistribution chanceDistribution(const Eigen::MatrixXd& truth, const FrameMask& mask, const MetricOptions& options,
                                       const Eigen::MatrixXd* other) {
     validateOptions(options);
+    refuseTrainFit("chance", options);
     const Eigen::MatrixXd& source = other ? *other : truth;
     if (source.cols() != truth.cols())
         failInput("chance", "", "the other track has " + std::to_string(source.cols()) + " frames, the ground truth " +
@@ -329,6 +401,7 @@ ChanceCorrected chanceCorrectedLocalCca(const Eigen::MatrixXd& feature, const Ei
                                         const MetricOptions& options) {
     validateOptions(options);
     const char* name = "chance-corrected local CCA";
+    refuseTrainFit(name, options);
     ChanceCorrected r;
     const LocalCcaResult raw = runLocalCca(name, feature, motion, mask, options);
     r.raw = raw.scores.empty() ? kNaN : raw.mean;
@@ -349,26 +422,26 @@ ChanceCorrected chanceCorrectedLocalCca(const Eigen::MatrixXf& feature, const Ei
     return chanceCorrectedLocalCca(Eigen::MatrixXd(feature.cast<double>()), motion, mask, options);
 }
 
+double globalCca(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const FrameMask& mask, double reg) {
+    long count = 0;
+    for (Eigen::Index t = 0; t < y.cols(); ++t) count += used(mask, t);
+    if (count < 8) return kNaN;
+    Eigen::MatrixXd a(x.rows(), count), b(y.rows(), count);
+    for (Eigen::Index t = 0, c = 0; t < y.cols(); ++t)
+        if (used(mask, t)) a.col(c) = x.col(t), b.col(c++) = y.col(t);
+    return cca(a, b, 1, reg).correlations(0);
+}
+
 PredictionScore scorePrediction(const Eigen::MatrixXd& prediction, const Eigen::MatrixXd& truth, const FrameMask& mask,
-                                const MetricOptions& options) {
+                                const MetricOptions& options, const LocalCcaPair* pair) {
     PredictionScore r;
     r.nmse = nmse(prediction, truth, mask).mean;
-    r.local = localCcaSummary(prediction, truth, mask, options);
+    r.local = localCcaSummary(prediction, truth, mask, options, pair);
     r.localCca = r.local.mean;
     r.low = r.local.low;
     r.high = r.local.high;
     r.windows = int(r.local.windowScores.size());
-    long count = 0;
-    for (Eigen::Index t = 0; t < truth.cols(); ++t) count += mask.empty() || mask[std::size_t(t)] ? 1 : 0;
-    Eigen::MatrixXd a(prediction.rows(), count), b(truth.rows(), count);
-    Eigen::Index c = 0;
-    for (Eigen::Index t = 0; t < truth.cols(); ++t)
-        if (mask.empty() || mask[std::size_t(t)]) {
-            a.col(c) = prediction.col(t);
-            b.col(c) = truth.col(t);
-            ++c;
-        }
-    r.globalCca = count >= 8 ? cca(a, b, 1, options.reg).correlations(0) : std::numeric_limits<double>::quiet_NaN();
+    r.globalCca = globalCca(prediction, truth, mask, options.reg);
     return r;
 }
 

@@ -37,10 +37,121 @@ std::vector<std::vector<long>> shiftsOf(const std::vector<Stretch>& stretches, c
     return out;
 }
 
+// The stretches' x, truth and masks laid end to end.
+struct Joined {
+    Eigen::MatrixXd x, y;
+    FrameMask mask;
+};
+Joined joined(const char* metric, const std::vector<Stretch>& stretches) {
+    Eigen::Index n = 0;
+    for (const Stretch& s : stretches) n += s.truth->cols();
+    Joined out{Eigen::MatrixXd(stretches.front().x->rows(), n), Eigen::MatrixXd(stretches.front().truth->rows(), n), {}};
+    Eigen::Index j = 0;
+    for (const Stretch& s : stretches) {
+        const Eigen::Index m = s.truth->cols();
+        if (s.x->cols() != m || s.x->rows() != out.x.rows() || s.truth->rows() != out.y.rows())
+            failInput(metric, "", "the stretches' tracks differ in shape");
+        out.x.middleCols(j, m) = *s.x;
+        out.y.middleCols(j, m) = *s.truth;
+        const FrameMask& sm = maskOf(s);
+        if (sm.empty()) out.mask.insert(out.mask.end(), std::size_t(m), uint8_t(1));
+        else out.mask.insert(out.mask.end(), sm.begin(), sm.end());
+        j += m;
+    }
+    return out;
+}
+
+// fitLocalCcaPair of the training stretches laid end to end; with `shifts`, one of the two views
+// is each stretch's truth circularly shifted by its shift: the first (chance) or the second
+// (Table 1's feature against shifted motion).
+LocalCcaPair fitOnTraining(const std::vector<Stretch>& training, const MetricOptions& o, const std::vector<long>* shifts = nullptr,
+                           bool shiftFirst = true) {
+    const char* name = "local CCA fit on the training split";
+    check(name, training, true);
+    if (!shifts) {
+        const Joined j = joined(name, training);
+        return fitLocalCcaPair(j.x, j.y, j.mask, o);
+    }
+    std::vector<Eigen::MatrixXd> shifted;
+    shifted.reserve(training.size());
+    std::vector<Stretch> views;
+    for (std::size_t k = 0; k < training.size(); ++k) {
+        const Stretch& s = training[k];
+        shifted.push_back(circularShift(*s.truth, (*shifts)[k]));
+        views.push_back(shiftFirst ? Stretch{&shifted.back(), s.truth, s.mask} : Stretch{s.x, &shifted.back(), s.mask});
+    }
+    const Joined j = joined(name, views);
+    return fitLocalCcaPair(j.x, j.y, j.mask, o);
+}
+
+const std::vector<Stretch>& trainingOf(const Stretch& s) {
+    if (!s.training || s.training->empty())
+        failInput("local CCA", "fit", "'train' fits on the training split, and a scored stretch has none");
+    return *s.training;
+}
+
+// Under kTrain, each stretch's pair (one fit per training list); empty otherwise.
+std::vector<LocalCcaPair> trainedPairs(const std::vector<Stretch>& stretches, const MetricOptions& o) {
+    std::vector<LocalCcaPair> pairs;
+    if (o.fit != LocalCcaFit::kTrain) return pairs;
+    std::vector<const std::vector<Stretch>*> fitted;
+    std::vector<std::size_t> index;
+    for (const Stretch& s : stretches) {
+        const std::vector<Stretch>* t = &trainingOf(s);
+        const auto it = std::find(fitted.begin(), fitted.end(), t);
+        if (it != fitted.end()) {
+            pairs.push_back(pairs[index[std::size_t(it - fitted.begin())]]);
+            continue;
+        }
+        fitted.push_back(t);
+        index.push_back(pairs.size());
+        pairs.push_back(fitOnTraining(*t, o));
+    }
+    return pairs;
+}
+
+// Under kTrain, draw i's pair for each scored stretch, fitted on its training list's i-th
+// shifts (draws shrinks to the training lists' counts); empty otherwise.
+std::vector<std::vector<LocalCcaPair>> shiftedPairs(const std::vector<Stretch>& stretches, const MetricOptions& o, bool chance,
+                                                    std::size_t& draws) {
+    std::vector<std::vector<LocalCcaPair>> pairs;  // [stretch][draw]
+    if (o.fit != LocalCcaFit::kTrain) return pairs;
+    std::vector<const std::vector<Stretch>*> lists;
+    std::vector<std::vector<std::vector<long>>> listShifts;
+    for (const Stretch& s : stretches) {
+        const std::vector<Stretch>* t = &trainingOf(s);
+        if (std::find(lists.begin(), lists.end(), t) != lists.end()) continue;
+        std::size_t n = 0;
+        lists.push_back(t);
+        listShifts.push_back(shiftsOf(*t, o, n));
+        draws = std::min(draws, n);
+    }
+    std::vector<std::vector<LocalCcaPair>> byList(lists.size(), std::vector<LocalCcaPair>(draws));
+    std::exception_ptr error;
+#pragma omp parallel for schedule(dynamic)
+    for (long j = 0; j < long(lists.size() * draws); ++j) {
+        const std::size_t l = std::size_t(j) / draws, i = std::size_t(j) % draws;
+        try {
+            std::vector<long> shift;
+            for (const auto& perStretch : listShifts[l]) shift.push_back(perStretch[i]);
+            byList[l][i] = fitOnTraining(*lists[l], o, &shift, chance);
+        } catch (...) {
+#pragma omp critical(headmotion_pooled_error)
+            if (!error) error = std::current_exception();
+        }
+    }
+    if (error) std::rethrow_exception(error);
+    for (const Stretch& s : stretches)
+        pairs.push_back(byList[std::size_t(std::find(lists.begin(), lists.end(), s.training) - lists.begin())]);
+    return pairs;
+}
+
 // Per draw, the mean over every window of every stretch of local CCA(a, b) where one of the two
 // is the stretch's truth shifted by its i-th shift: shifted first (chance) or second (Table 1).
+// `pairs` (kTrain): [stretch][draw] the pair each applies.
 std::vector<double> pooledShifted(const std::vector<Stretch>& stretches, const std::vector<std::vector<long>>& shifts,
-                                  std::size_t draws, bool chance, const MetricOptions& o) {
+                                  std::size_t draws, bool chance, const MetricOptions& o,
+                                  const std::vector<std::vector<LocalCcaPair>>& pairs) {
     MetricOptions one = o;
     one.bootstrap = 1;  // only the window scores are used
     const std::size_t S = stretches.size();
@@ -53,8 +164,9 @@ std::vector<double> pooledShifted(const std::vector<Stretch>& stretches, const s
         try {
             const Stretch& s = stretches[k];
             const Eigen::MatrixXd shifted = circularShift(*s.truth, shifts[k][i]);
-            const LocalCcaSummary l = chance ? localCcaSummary(shifted, *s.truth, maskOf(s), one)
-                                             : localCcaSummary(*s.x, shifted, maskOf(s), one);
+            const LocalCcaPair* pair = pairs.empty() ? nullptr : &pairs[k][i];
+            const LocalCcaSummary l = chance ? localCcaSummary(shifted, *s.truth, maskOf(s), one, pair)
+                                             : localCcaSummary(*s.x, shifted, maskOf(s), one, pair);
             for (double v : l.windowScores) sum[std::size_t(j)] += v;
             count[std::size_t(j)] = long(l.windowScores.size());
         } catch (...) {
@@ -81,17 +193,30 @@ double finiteMean(const std::vector<double>& v) {
     return n ? s / double(n) : kNaN;
 }
 
+// Draw i's values of every stretch, shifted first (chance) or second (Table 1); c.shifts are the
+// first stretch's.
+std::vector<double> shiftedDraws(const std::vector<Stretch>& stretches, const MetricOptions& o, bool chance, std::vector<long>& first) {
+    std::size_t draws = 0;
+    const auto shifts = shiftsOf(stretches, o, draws);
+    const auto pairs = shiftedPairs(stretches, o, chance, draws);
+    first.assign(shifts.front().begin(), shifts.front().begin() + long(draws));
+    return pooledShifted(stretches, shifts, draws, chance, o, pairs);
+}
+
 }  // namespace
 
 LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled local CCA", stretches, true);
-    if (stretches.size() == 1) return localCcaSummary(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
+    const std::vector<LocalCcaPair> pairs = trainedPairs(stretches, o);
+    auto pairOf = [&](std::size_t k) { return pairs.empty() ? nullptr : &pairs[k]; };
+    if (stretches.size() == 1) return localCcaSummary(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o, pairOf(0));
     LocalCcaSummary out;
     MetricOptions one = o;
     one.bootstrap = 1;
     long offset = 0;
-    for (const Stretch& s : stretches) {
-        const LocalCcaSummary l = localCcaSummary(*s.x, *s.truth, maskOf(s), one);
+    for (std::size_t k = 0; k < stretches.size(); ++k) {
+        const Stretch& s = stretches[k];
+        const LocalCcaSummary l = localCcaSummary(*s.x, *s.truth, maskOf(s), one, pairOf(k));
         out.windowScores.insert(out.windowScores.end(), l.windowScores.begin(), l.windowScores.end());
         for (long w : l.windowStarts) out.windowStarts.push_back(w + offset);
         out.windowsSkipped += l.windowsSkipped;
@@ -108,12 +233,9 @@ LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const Metr
 ChanceDistribution pooledChance(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled chance", stretches, false);
     validateOptions(o);
-    if (stretches.size() == 1) return chanceDistribution(*stretches[0].truth, maskOf(stretches[0]), o);
-    std::size_t draws = 0;
-    const auto shifts = shiftsOf(stretches, o, draws);
+    if (stretches.size() == 1 && o.fit != LocalCcaFit::kTrain) return chanceDistribution(*stretches[0].truth, maskOf(stretches[0]), o);
     ChanceDistribution c;
-    c.shifts.assign(shifts.front().begin(), shifts.front().begin() + long(draws));
-    c.values = pooledShifted(stretches, shifts, draws, true, o);
+    c.values = shiftedDraws(stretches, o, true, c.shifts);
     c.mean = finiteMean(c.values);
     std::vector<double> finite;
     for (double v : c.values)
@@ -125,13 +247,11 @@ ChanceDistribution pooledChance(const std::vector<Stretch>& stretches, const Met
 ChanceCorrected pooledChanceCorrected(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled chance-corrected local CCA", stretches, true);
     validateOptions(o);
-    if (stretches.size() == 1) return chanceCorrectedLocalCca(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
+    if (stretches.size() == 1 && o.fit != LocalCcaFit::kTrain)
+        return chanceCorrectedLocalCca(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
     ChanceCorrected r;
     r.raw = pooledLocalCca(stretches, o).mean;
-    std::size_t draws = 0;
-    const auto shifts = shiftsOf(stretches, o, draws);
-    r.shifts.assign(shifts.front().begin(), shifts.front().begin() + long(draws));
-    r.shifted = pooledShifted(stretches, shifts, draws, false, o);
+    r.shifted = shiftedDraws(stretches, o, false, r.shifts);
     r.shiftedMean = finiteMean(r.shifted);
     r.corrected = r.raw - r.shiftedMean;
     return r;
@@ -139,24 +259,12 @@ ChanceCorrected pooledChanceCorrected(const std::vector<Stretch>& stretches, con
 
 PredictionScore pooledScore(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled score", stretches, true);
-    if (stretches.size() == 1) return scorePrediction(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
-    Eigen::Index n = 0;
-    for (const Stretch& s : stretches) n += s.truth->cols();
-    Eigen::MatrixXd x(stretches.front().x->rows(), n), y(stretches.front().truth->rows(), n);
-    FrameMask mask;
-    Eigen::Index j = 0;
-    for (const Stretch& s : stretches) {
-        const Eigen::Index m = s.truth->cols();
-        if (s.x->cols() != m || s.x->rows() != x.rows() || s.truth->rows() != y.rows())
-            failInput("pooled score", "", "the stretches' tracks differ in shape");
-        x.middleCols(j, m) = *s.x;
-        y.middleCols(j, m) = *s.truth;
-        const FrameMask& sm = maskOf(s);
-        if (sm.empty()) mask.insert(mask.end(), std::size_t(m), uint8_t(1));
-        else mask.insert(mask.end(), sm.begin(), sm.end());
-        j += m;
-    }
-    PredictionScore r = scorePrediction(x, y, mask, o);  // NMSE and global CCA over every frame
+    if (stretches.size() == 1 && o.fit != LocalCcaFit::kTrain)
+        return scorePrediction(*stretches[0].x, *stretches[0].truth, maskOf(stretches[0]), o);
+    const Joined j = joined("pooled score", stretches);
+    PredictionScore r;
+    r.nmse = nmse(j.x, j.y, j.mask).mean;  // NMSE and global CCA over every frame
+    r.globalCca = globalCca(j.x, j.y, j.mask, o.reg);
     r.local = pooledLocalCca(stretches, o);
     r.localCca = r.local.mean;
     r.low = r.local.low;

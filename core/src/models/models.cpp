@@ -583,7 +583,11 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
             pred.middleCols(j, v.features->cols()) = model.predict(*v.features, threads).cast<double>();
             j += v.features->cols();
         }
-        return localCcaSummary(pred, validTruth, validMask, metric).mean;
+        // Always the per-window fit: the models must not depend on how they are later scored,
+        // so one run's predictions serve every local-CCA definition (docs/pipeline.md).
+        MetricOptions stop = metric;
+        stop.fit = LocalCcaFit::kWindow;
+        return localCcaSummary(pred, validTruth, validMask, stop).mean;
     };
     if (!va.frames.empty() && config.stopOn == "local_cca" && validTruth.cols() >= metric.window)
         problem.validationLoss = [&] {

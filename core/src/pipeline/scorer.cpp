@@ -1,6 +1,7 @@
 // The one scorer: Table 1, Table 2, chance, SD and curves over groups of stretches (pipeline.h).
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <map>
 #include <optional>
@@ -44,15 +45,21 @@ Table1Row table1Row(const std::vector<ScoredStretch>& all, const ScoreGroup& g, 
     r.lagMs = int(std::lround(1000.0 * lag / kFrameRate));
     const std::string what = std::string("table 1, ") + r.feature + "/" + r.split + ": ";
     try {
-        std::vector<Delayed> tracks;
-        std::vector<const ScoredStretch*> used;
-        for (const ScoredStretch& s : all)
-            if (g.matches(s) && s.features[std::size_t(feature)]) used.push_back(&s);
-        tracks.reserve(used.size());
+        std::deque<Delayed> tracks;
+        std::map<int, std::vector<Stretch>> training;  // by fold, for LocalCcaFit::kTrain
+        auto stretch = [&](const ScoredStretch& s) {
+            tracks.push_back(delayed(*s.features[std::size_t(feature)], s.speaking, lag));
+            return Stretch{&tracks.back().x, &s.truth, &tracks.back().mask};
+        };
         std::vector<Stretch> stretches;
-        for (const ScoredStretch* s : used) {
-            tracks.push_back(delayed(*s->features[std::size_t(feature)], s->speaking, lag));
-            stretches.push_back({&tracks.back().x, &s->truth, &tracks.back().mask});
+        for (const ScoredStretch& s : all) {
+            if (!g.matches(s) || !s.features[std::size_t(feature)]) continue;
+            stretches.push_back(stretch(s));
+            if (m.fit != LocalCcaFit::kTrain) continue;
+            if (!training.count(s.fold))
+                for (const ScoredStretch& t : all)
+                    if (t.split == kTrain && t.fold == s.fold && t.features[std::size_t(feature)]) training[s.fold].push_back(stretch(t));
+            if (!training[s.fold].empty()) stretches.back().training = &training[s.fold];
         }
         const LocalCcaSummary l = pooledLocalCca(stretches, m);
         r.localCca = l.mean;
@@ -112,7 +119,8 @@ const ChanceDistribution* groupChance(const std::vector<ScoredStretch>& stretche
                                       const std::function<void(const std::string&)>& log) {
     if (auto it = cache.find(&g); it != cache.end()) return it->second ? &*it->second : nullptr;
     const std::string what = g.label + (g.take >= 0 ? " take " + std::to_string(g.take) : "");
-    const std::vector<Stretch> s = stretchesOf(stretches, g, "");
+    TrainingStretches training;
+    const std::vector<Stretch> s = stretchesOf(stretches, g, "", &training);
     ChanceRow row;
     row.split = g.label;
     try {
@@ -140,6 +148,60 @@ const ChanceDistribution* groupChance(const std::vector<ScoredStretch>& stretche
     }
 }
 
+// The pooled groups (every take, every fold) under each local-CCA definition; the configured one
+// is copied from Table 2 and the chance rows, so its numbers are theirs.
+void scoreFits(const std::vector<ScoredStretch>& stretches, const ScoreBlocks& blocks, const std::vector<std::string>& systems,
+               const MetricOptions& configured, ExperimentResults& res, const std::function<void(const std::string&)>& log) {
+    for (LocalCcaFit fit : kLocalCcaFits) {
+        MetricOptions m = configured;
+        m.fit = fit;
+        for (const auto& block : blocks)
+            for (const ScoreGroup& g : block) {
+                if (g.take >= 0 || g.fold != 0) continue;
+                FitRow base;
+                base.fit = localCcaFitName(fit);
+                base.split = g.label;
+                base.chanceMean = base.chanceP95 = kNaN;
+                std::optional<ChanceDistribution> chance;
+                TrainingStretches training;
+                if (fit == configured.fit) {
+                    for (const ChanceRow& c : res.chance)
+                        if (c.split == g.label) base.chanceMean = c.mean, base.chanceP95 = c.p95;
+                } else {
+                    try {
+                        chance = pooledChance(stretchesOf(stretches, g, "", &training), m);
+                        base.chanceMean = chance->mean;
+                        base.chanceP95 = chance->p95;
+                    } catch (const InputError& e) {
+                        log("local CCA fit '" + base.fit + "', chance of " + g.label + ": " + e.what());
+                    }
+                }
+                for (const std::string& sys : systems) {
+                    FitRow r = base;
+                    r.system = sys;
+                    r.localCca = r.low = r.high = r.pValue = kNaN;
+                    if (fit == configured.fit) {
+                        for (const Table2Row& t : res.table2)
+                            if (t.system == sys && t.split == g.label && t.take < 0)
+                                r.localCca = t.localCca, r.low = t.low, r.high = t.high, r.pValue = t.pValue, r.windows = t.windows;
+                    } else {
+                        try {
+                            const LocalCcaSummary l = pooledLocalCca(stretchesOf(stretches, g, sys, &training), m);
+                            r.localCca = l.mean;
+                            r.low = l.low;
+                            r.high = l.high;
+                            r.windows = int(l.windowScores.size());
+                            r.pValue = chance ? pValue(*chance, l.mean) : kNaN;
+                        } catch (const InputError& e) {
+                            log("local CCA fit '" + r.fit + "', " + sys + " " + g.label + ": " + e.what());
+                        }
+                    }
+                    res.fits.push_back(r);
+                }
+            }
+    }
+}
+
 bool isSdGroup(const ScoreGroup& g) { return g.split == kTest && g.take < 0 && g.fold == 0; }
 
 }  // namespace
@@ -154,10 +216,24 @@ bool ScoreGroup::matches(const ScoredStretch& s) const {
     return s.split == split && (take < 0 || s.take == take) && (fold == 0 || s.fold == fold);
 }
 
-std::vector<Stretch> stretchesOf(const std::vector<ScoredStretch>& stretches, const ScoreGroup& g, const std::string& system) {
+std::vector<Stretch> stretchesOf(const std::vector<ScoredStretch>& stretches, const ScoreGroup& g, const std::string& system,
+                                 TrainingStretches* training) {
+    auto track = [&](const ScoredStretch& s) { return Stretch{system.empty() ? &s.truth : &s.prediction(system), &s.truth, &s.speaking}; };
     std::vector<Stretch> out;
-    for (const ScoredStretch& s : stretches)
-        if (g.matches(s)) out.push_back({system.empty() ? &s.truth : &s.prediction(system), &s.truth, &s.speaking});
+    for (const ScoredStretch& s : stretches) {
+        if (!g.matches(s)) continue;
+        out.push_back(track(s));
+        if (!training) continue;
+        const auto key = std::make_pair(s.fold, system);
+        auto it = training->find(key);
+        if (it == training->end()) {
+            std::vector<Stretch> fit;
+            for (const ScoredStretch& t : stretches)
+                if (t.split == kTrain && t.fold == s.fold) fit.push_back(track(t));
+            it = training->emplace(key, std::move(fit)).first;
+        }
+        if (!it->second.empty()) out.back().training = &it->second;
+    }
     return out;
 }
 
@@ -191,16 +267,18 @@ ScoreBlocks foldBlocks(const std::vector<ScoredStretch>& stretches, int folds) {
 std::vector<Table2Row> scoreTable2(const std::vector<ScoredStretch>& stretches, const ScoreBlocks& blocks,
                                    const std::vector<std::string>& systems, const MetricOptions& metrics) {
     std::vector<Table2Row> rows;
+    TrainingStretches training;
     for (const auto& block : blocks)
         for (const std::string& sys : systems)
             for (const ScoreGroup& g : block)
-                rows.push_back(table2Row(sys, g.label, g.take, pooledScore(stretchesOf(stretches, g, sys), metrics)));
+                rows.push_back(table2Row(sys, g.label, g.take, pooledScore(stretchesOf(stretches, g, sys, &training), metrics)));
     return rows;
 }
 
 void scoreTables(const std::vector<ScoredStretch>& stretches, const ScoreBlocks& blocks, const std::vector<std::string>& systems,
                  const ScoreOptions& o, ExperimentResults& res, const std::function<void(const std::string&)>& log) {
     const MetricOptions& m = o.metrics;
+    TrainingStretches training;
     scoreTable1(stretches, blocks, o, res, log);
     std::map<const ScoreGroup*, std::optional<ChanceDistribution>> chance;
     for (const auto& block : blocks)
@@ -216,7 +294,7 @@ void scoreTables(const std::vector<ScoredStretch>& stretches, const ScoreBlocks&
         }
         for (const std::string& sys : systems)
             for (const ScoreGroup& g : block) {
-                const std::vector<Stretch> s = stretchesOf(stretches, g, sys);
+                const std::vector<Stretch> s = stretchesOf(stretches, g, sys, &training);
                 const PredictionScore p = pooledScore(s, m);
                 Table2Row r = table2Row(sys, g.label, g.take, p);
                 const ChanceDistribution* d = groupChance(stretches, g, m, chance, res, log);
@@ -238,6 +316,7 @@ void scoreTables(const std::vector<ScoredStretch>& stretches, const ScoreBlocks&
                 res.curves.push_back(curve);
             }
     }
+    scoreFits(stretches, blocks, systems, m, res, log);
 }
 
 }  // namespace headmotion

@@ -67,6 +67,16 @@ const ChanceRow* findChance(const ExperimentResults& r, const std::string& split
     return nullptr;
 }
 
+// One phrase for a report's heading.
+const char* fitMeaning(LocalCcaFit fit) {
+    switch (fit) {
+        case LocalCcaFit::kWindow: return "a CCA refitted in every window";
+        case LocalCcaFit::kSequence: return "the canonical pair fitted once per scored stretch, signed r per window";
+        case LocalCcaFit::kTrain: return "the canonical pair fitted on the training split, signed r per window";
+    }
+    return "";
+}
+
 std::vector<std::string> systemsOf(const ExperimentResults& r) {
     std::vector<std::string> s;
     for (const auto& x : r.table2)
@@ -91,6 +101,14 @@ void writeResultTables(const std::string& dir, const ExperimentResults& r) {
               << num(x.localCca, 12) << "," << num(x.globalCca, 12) << "," << num(x.low, 12) << "," << num(x.high, 12) << ","
               << num(x.pValue, 12) << "," << x.windows << "\n";
     });
+    if (!r.fits.empty())
+        writeFileAtomically(dir + "/local_cca_fits.csv", [&](std::ostream& o) {
+            o << "fit,system,split,local_cca,ci_low,ci_high,chance_mean,chance_p95,p_value,windows\n";
+            for (const auto& x : r.fits)
+                o << x.fit << "," << x.system << "," << x.split << "," << num(x.localCca, 12) << "," << num(x.low, 12) << ","
+                  << num(x.high, 12) << "," << num(x.chanceMean, 12) << "," << num(x.chanceP95, 12) << "," << num(x.pValue, 12) << ","
+                  << x.windows << "\n";
+        });
     writeFileAtomically(dir + "/sd.csv", [&](std::ostream& o) {
         o << "system,axis,sd,sd_velocity\n";
         for (const auto& x : r.sd) o << x.system << "," << kAxes[x.axis] << "," << num(x.sd) << "," << num(x.sdVelocity) << "\n";
@@ -135,9 +153,12 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
         LineChart c;
         c.title = "local CCA per window (test, speaking frames)";
         c.xLabel = "seconds from the start of the test split";
-        c.yLabel = "local CCA";
-        c.yMin = 0;
+        c.yLabel = std::string("local CCA (") + localCcaFitName(r.config.metrics.fit) + ")";
+        c.yMin = 0;  // the per-window fit is ≥ 0; the signed ones go down to their lowest window
         c.yMax = 1;
+        for (const auto& curve : r.curves)
+            for (double v : curve.scores)
+                if (std::isfinite(v) && v < c.yMin) c.yMin = std::floor(v * 10) / 10;
         for (const auto& curve : r.curves) {
             LineSeries s;
             s.name = curve.system;
@@ -155,7 +176,7 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
     // Table 1 as bars: raw and chance-corrected local CCA on the test split.
     {
         BarChart b;
-        b.title = "Table 1 (test): local CCA of speech features with head motion";
+        b.title = std::string("Table 1 (test): local CCA (") + localCcaFitName(r.config.metrics.fit) + ") of features with motion";
         b.series = {"raw", "chance-corrected"};
         b.colours = {{"raw", {90, 90, 200}}, {"chance-corrected", {40, 160, 70}}};
         std::vector<double> raw, corr, lo, hi, lo2, hi2;
@@ -181,7 +202,7 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
     // Table 2 local CCA per system with intervals, against chance (test).
     {
         BarChart b;
-        b.title = "Table 2 (test): local CCA of predictions with ground truth (95 % CI)";
+        b.title = std::string("Table 2 (test): local CCA (") + localCcaFitName(r.config.metrics.fit) + ") with 95 % CI";
         b.groups = {"test"};
         for (const auto& s : systemsOf(r))
             if (const Table2Row* x = find2(r, s, "test")) {
@@ -197,6 +218,9 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
             b.errorHigh.push_back({ch->p95});
         }
         b.yMin = 0;
+        for (const auto& low : b.errorLow)
+            for (double v : low)
+                if (std::isfinite(v) && v < b.yMin) b.yMin = std::floor(v * 10) / 10;
         b.yMax = 1;
         if (!b.series.empty()) writePng(dir + "/table2_test.png", drawBarChart(b, 960, 520));
     }
@@ -247,7 +271,9 @@ void reportIntro(std::ostream& o, const ExperimentResults& r) {
 void reportTable1(std::ostream& o, const ExperimentResults& r) {
     // Table 1
     o << "## Table 1: local CCA between speech features and head motion\n\n"
-         "Paper (Subjects A / B, test; W features also train/valid) beside ours (raw [95 % CI], and chance-corrected).\n\n"
+         "Paper (Subjects A / B, test; W features also train/valid) beside ours (raw [95 % CI], and chance-corrected), "
+         "ours with local CCA fitted '" << localCcaFitName(r.config.metrics.fit) << "' (" << fitMeaning(r.config.metrics.fit)
+      << "; the paper's own definition is not stated beyond \"local CCA\").\n\n"
          "| feature | paper A test | paper B test | ours train | ours valid | ours test | ours test, chance-corrected |\n"
          "|---|---|---|---|---|---|---|\n";
     const std::map<std::string, std::pair<std::string, std::string>> paper1 = {
@@ -280,9 +306,50 @@ void reportTable1(std::ostream& o, const ExperimentResults& r) {
 
 }
 
+// The three local-CCA definitions side by side on the test split, each with its own chance.
+void reportFits(std::ostream& o, const ExperimentResults& r) {
+    bool any = false;
+    for (const auto& x : r.fits) any |= x.split == "test";
+    if (!any) return;
+    o << "### Local CCA under each definition (test split)\n\n"
+         "The same predictions scored three ways (docs/pipeline.md, \"Local CCA: three definitions\"): `window` refits a CCA "
+         "in every 300-frame window (always ≥ 0, and high by chance on smooth motion); `sequence` fits the canonical pair "
+         "once on the scored stretch and averages the signed r of the projections per window; `train` fits it on the "
+         "training split and applies it unchanged (out of sample). Each has its own chance (the same circular shifts) and "
+         "p-value; the configured one (`" << localCcaFitName(r.config.metrics.fit) << "`) is Table 2's.\n\n| system";
+    for (LocalCcaFit f : kLocalCcaFits) o << " | " << localCcaFitName(f) << " [CI] | p";
+    o << " |\n|---";
+    for (std::size_t i = 0; i < std::size(kLocalCcaFits); ++i) o << "|---|---";
+    o << "|\n";
+    auto row = [&](const std::string& fit, const std::string& system) -> const FitRow* {
+        for (const auto& x : r.fits)
+            if (x.fit == fit && x.system == system && x.split == "test") return &x;
+        return nullptr;
+    };
+    for (const auto& s : systemsOf(r)) {
+        o << "| " << systemLabel(s);
+        for (LocalCcaFit f : kLocalCcaFits) {
+            const FitRow* x = row(localCcaFitName(f), s);
+            o << " | " << (x ? num(x->localCca, 3) + " [" + num(x->low, 3) + ", " + num(x->high, 3) + "]" : "–") << " | "
+              << (x ? num(x->pValue, 3) : "–");
+        }
+        o << " |\n";
+    }
+    o << "| chance mean / p95";
+    for (LocalCcaFit f : kLocalCcaFits) {
+        const FitRow* x = nullptr;
+        for (const auto& y : r.fits)
+            if (!x && y.fit == localCcaFitName(f) && y.split == "test") x = &y;
+        o << " | " << (x ? num(x->chanceMean, 3) + " / " + num(x->chanceP95, 3) : "–") << " | ";
+    }
+    o << " |\n\n";
+}
+
 void reportTable2(std::ostream& o, const ExperimentResults& r) {
     // Table 2
     o << "## Table 2: predicted head motion against the ground truth\n\n"
+         "Our local CCA fitted '" << localCcaFitName(r.config.metrics.fit) << "' (" << fitMeaning(r.config.metrics.fit)
+      << "); the paper's columns are its own numbers. The other definitions are below the chance table.\n\n"
          "| system | paper A train NMSE / CCA | paper A test NMSE / CCA | paper B test NMSE / CCA | ours train NMSE | ours train "
          "local CCA [CI] | ours test NMSE | ours test local CCA [CI] | ours test global CCA | p (test) |\n"
          "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -343,6 +410,7 @@ void reportTable2(std::ostream& o, const ExperimentResults& r) {
         o << "| " << c.split << " | " << num(c.mean, 3) << " | " << num(c.p95, 3) << " | " << c.values.size() << " |\n";
     o << "\nA system is distinguishable from unsynchronised motion only when its score is above the 95th percentile "
          "(p < 0.05). ![Table 2](figures/table2_test.png)\n\n";
+    reportFits(o, r);
 
 }
 
