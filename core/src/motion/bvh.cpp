@@ -117,227 +117,313 @@ const char* channelName(BvhChannel channel) {
     return "?";
 }
 
-Bvh parseBvh(const std::string& text, const std::string& name) {
-    Bvh bvh;
-    bvh.source = name;
-    const std::vector<std::string_view> lines = splitLines(text);
-    if (lines.empty()) failInput(name, "", "empty file, not a BVH");
+namespace {
 
-    // ---- hierarchy: tokens up to the MOTION line -------------------------------------------
+// The hierarchy's words up to the MOTION line, each with its line number.
+struct HierarchyTokens {
     std::vector<Token> tokens;
+    std::size_t motionLine;  // index into the lines; lines.size() when there is no MOTION line
+};
+
+HierarchyTokens tokenizeHierarchy(const std::vector<std::string_view>& lines) {
+    HierarchyTokens h{{}, lines.size()};
     std::vector<std::string_view> words;
-    std::size_t motionLine = lines.size();  // index into lines
     for (std::size_t li = 0; li < lines.size(); ++li) {
         splitWords(lines[li], words);
         if (!words.empty() && equalsNoCase(words[0], "MOTION")) {
-            motionLine = li;
+            h.motionLine = li;
             break;
         }
-        for (auto w : words) tokens.push_back({w, long(li + 1)});
+        for (auto w : words) h.tokens.push_back({w, long(li + 1)});
     }
-    const long lastLine = long(lines.size());
-    if (tokens.empty() || !equalsNoCase(tokens[0].text, "HIERARCHY"))
-        failInput(name, atLine(tokens.empty() ? 1 : tokens[0].line),
-                  "not a BVH file: expected HIERARCHY, got " + (tokens.empty() ? std::string("nothing") : quoted(tokens[0].text)));
+    return h;
+}
 
-    std::vector<int> open;  // stack of joints whose '{' is not closed yet
-    std::size_t p = 1;
-    auto need = [&](std::size_t at, const char* what) -> const Token& {
-        if (at >= tokens.size())
-            failInput(name, atLine(tokens.back().line), std::string("hierarchy ends early: expected ") + what);
-        return tokens[at];
-    };
+// Builds bvh.joints from the hierarchy's tokens (the first, HIERARCHY, already checked).
+class HierarchyParser {
+public:
+    HierarchyParser(const std::vector<Token>& tokens, const std::string& name, Bvh& bvh)
+        : tokens_(tokens), name_(name), bvh_(bvh) {}
+
+    // Parses every token; returns the number of channels a frame holds.
+    int parse() {
+        while (p_ < tokens_.size()) {
+            const Token& t = tokens_[p_];
+            if (open_.empty()) {
+                root(t);
+                continue;
+            }
+            BvhJoint& top = bvh_.joints[std::size_t(open_.back())];
+            if (equalsNoCase(t.text, "OFFSET")) offset(top);
+            else if (equalsNoCase(t.text, "CHANNELS")) channels(t, top);
+            else if (equalsNoCase(t.text, "JOINT")) joint(t, top);
+            else if (equalsNoCase(t.text, "End")) endSite(t, top);
+            else if (t.text == "}") {
+                open_.pop_back();
+                ++p_;
+            } else {
+                failInput(name_, atLine(t.line), "unexpected " + quoted(t.text) + " in the hierarchy");
+            }
+        }
+        return channelTotal_;
+    }
+
+    // The hierarchy as a whole, once parse() has read it: a MOTION line follows, every joint is
+    // closed, and there is a joint and a channel.
+    void checkComplete(std::size_t motionLine, std::size_t lineCount) const {
+        if (motionLine == lineCount)
+            failInput(name_, atLine(long(lineCount)), "no MOTION section (the file ends after the hierarchy)");
+        if (!open_.empty())
+            failInput(name_, atLine(long(motionLine + 1)),
+                      "hierarchy not closed before MOTION: missing '}' for " + bvh_.joints[std::size_t(open_.back())].name);
+        if (bvh_.joints.empty()) failInput(name_, atLine(long(motionLine + 1)), "no ROOT joint before MOTION");
+        if (channelTotal_ == 0) failInput(name_, atLine(long(motionLine + 1)), "the hierarchy has no channels");
+    }
+
+private:
+    const Token& need(std::size_t at, const char* what) const {
+        if (at >= tokens_.size())
+            failInput(name_, atLine(tokens_.back().line), std::string("hierarchy ends early: expected ") + what);
+        return tokens_[at];
+    }
+
     // A joint's name is the rest of its line (names with spaces exist), up to a '{'.
-    auto readName = [&](long line) {
+    std::string readName(long line) {
         std::string n;
-        while (p < tokens.size() && tokens[p].line == line && tokens[p].text != "{") {
+        while (p_ < tokens_.size() && tokens_[p_].line == line && tokens_[p_].text != "{") {
             if (!n.empty()) n += ' ';
-            n += tokens[p].text;
-            ++p;
+            n += tokens_[p_].text;
+            ++p_;
         }
-        if (n.empty()) failInput(name, atLine(line), "joint without a name");
+        if (n.empty()) failInput(name_, atLine(line), "joint without a name");
         return n;
-    };
-    auto expectBrace = [&]() {
-        const Token& t = need(p, "'{'");
-        if (t.text != "{") failInput(name, atLine(t.line), "expected '{', got " + quoted(t.text));
-        ++p;
-    };
-    int channelTotal = 0;
-    while (p < tokens.size()) {
-        const Token& t = tokens[p];
-        const std::string_view w = t.text;
-        if (open.empty()) {
-            if (!equalsNoCase(w, "ROOT"))
-                failInput(name, atLine(t.line), "expected ROOT, got " + quoted(w));
-            ++p;
-            BvhJoint j;
-            j.name = readName(t.line);
-            bvh.joints.push_back(std::move(j));
-            expectBrace();
-            open.push_back(int(bvh.joints.size()) - 1);
-            continue;
-        }
-        BvhJoint& top = bvh.joints[std::size_t(open.back())];
-        if (equalsNoCase(w, "OFFSET")) {
-            for (int k = 0; k < 3; ++k) {
-                const Token& v = need(p + 1 + k, "three OFFSET values");
-                if (!parseNumber(v.text, top.offset[k]))
-                    failInput(name, atLine(v.line), "OFFSET value " + quoted(v.text) + " is not a number");
-            }
-            p += 4;
-        } else if (equalsNoCase(w, "CHANNELS")) {
-            if (top.endSite) failInput(name, atLine(t.line), "End Site with CHANNELS");
-            const Token& nt = need(p + 1, "a channel count");
-            int n = -1;
-            const auto [ptr, ec] = std::from_chars(nt.text.data(), nt.text.data() + nt.text.size(), n);
-            if (ec != std::errc() || ptr != nt.text.data() + nt.text.size() || n < 0 || n > 6)
-                failInput(name, atLine(nt.line), "CHANNELS count " + quoted(nt.text) + " must be 0 to 6");
-            top.channels.clear();
-            for (int k = 0; k < n; ++k) {
-                const Token& c = need(p + 2 + k, "channel names");
-                BvhChannel ch;
-                if (!parseChannel(c.text, ch))
-                    failInput(name, atLine(c.line), "unknown channel " + quoted(c.text) + " (expected Xposition..Zrotation)");
-                top.channels.push_back(ch);
-            }
-            top.firstChannel = channelTotal;
-            channelTotal += n;
-            p += 2 + std::size_t(n);
-        } else if (equalsNoCase(w, "JOINT")) {
-            if (top.endSite) failInput(name, atLine(t.line), "JOINT inside an End Site");
-            ++p;
-            BvhJoint j;
-            j.parent = open.back();
-            j.name = readName(t.line);
-            bvh.joints.push_back(std::move(j));
-            expectBrace();
-            open.push_back(int(bvh.joints.size()) - 1);
-        } else if (equalsNoCase(w, "End")) {
-            const Token& s = need(p + 1, "'Site'");
-            if (!equalsNoCase(s.text, "Site")) failInput(name, atLine(s.line), "expected 'End Site', got 'End " + std::string(s.text.substr(0, 40)) + "'");
-            if (top.endSite) failInput(name, atLine(t.line), "End Site inside an End Site");
-            p += 2;
-            BvhJoint j;
-            j.name = "End Site";
-            j.endSite = true;
-            j.parent = open.back();
-            j.firstChannel = channelTotal;
-            bvh.joints.push_back(std::move(j));
-            expectBrace();
-            open.push_back(int(bvh.joints.size()) - 1);
-        } else if (w == "}") {
-            open.pop_back();
-            ++p;
-        } else {
-            failInput(name, atLine(t.line), "unexpected " + quoted(w) + " in the hierarchy");
-        }
     }
-    if (motionLine == lines.size())
-        failInput(name, atLine(lastLine), "no MOTION section (the file ends after the hierarchy)");
-    if (!open.empty())
-        failInput(name, atLine(long(motionLine + 1)),
-                  "hierarchy not closed before MOTION: missing '}' for " + bvh.joints[std::size_t(open.back())].name);
-    if (bvh.joints.empty()) failInput(name, atLine(long(motionLine + 1)), "no ROOT joint before MOTION");
-    if (channelTotal == 0) failInput(name, atLine(long(motionLine + 1)), "the hierarchy has no channels");
 
-    // ---- MOTION header ---------------------------------------------------------------------
-    std::size_t li = motionLine + 1;
-    auto nextNonBlank = [&]() {
+    // Appends the joint and opens it at its '{'.
+    void openJoint(BvhJoint joint) {
+        bvh_.joints.push_back(std::move(joint));
+        const Token& t = need(p_, "'{'");
+        if (t.text != "{") failInput(name_, atLine(t.line), "expected '{', got " + quoted(t.text));
+        ++p_;
+        open_.push_back(int(bvh_.joints.size()) - 1);
+    }
+
+    void root(const Token& t) {
+        if (!equalsNoCase(t.text, "ROOT")) failInput(name_, atLine(t.line), "expected ROOT, got " + quoted(t.text));
+        ++p_;
+        BvhJoint j;
+        j.name = readName(t.line);
+        openJoint(std::move(j));
+    }
+
+    void offset(BvhJoint& top) {
+        for (int k = 0; k < 3; ++k) {
+            const Token& v = need(p_ + 1 + k, "three OFFSET values");
+            if (!parseNumber(v.text, top.offset[k]))
+                failInput(name_, atLine(v.line), "OFFSET value " + quoted(v.text) + " is not a number");
+        }
+        p_ += 4;
+    }
+
+    void channels(const Token& t, BvhJoint& top) {
+        if (top.endSite) failInput(name_, atLine(t.line), "End Site with CHANNELS");
+        const Token& nt = need(p_ + 1, "a channel count");
+        int n = -1;
+        const auto [ptr, ec] = std::from_chars(nt.text.data(), nt.text.data() + nt.text.size(), n);
+        if (ec != std::errc() || ptr != nt.text.data() + nt.text.size() || n < 0 || n > 6)
+            failInput(name_, atLine(nt.line), "CHANNELS count " + quoted(nt.text) + " must be 0 to 6");
+        top.channels.clear();
+        for (int k = 0; k < n; ++k) {
+            const Token& c = need(p_ + 2 + k, "channel names");
+            BvhChannel ch;
+            if (!parseChannel(c.text, ch))
+                failInput(name_, atLine(c.line), "unknown channel " + quoted(c.text) + " (expected Xposition..Zrotation)");
+            top.channels.push_back(ch);
+        }
+        top.firstChannel = channelTotal_;
+        channelTotal_ += n;
+        p_ += 2 + std::size_t(n);
+    }
+
+    void joint(const Token& t, const BvhJoint& top) {
+        if (top.endSite) failInput(name_, atLine(t.line), "JOINT inside an End Site");
+        ++p_;
+        BvhJoint j;
+        j.parent = open_.back();
+        j.name = readName(t.line);
+        openJoint(std::move(j));
+    }
+
+    void endSite(const Token& t, const BvhJoint& top) {
+        const Token& s = need(p_ + 1, "'Site'");
+        if (!equalsNoCase(s.text, "Site"))
+            failInput(name_, atLine(s.line), "expected 'End Site', got 'End " + std::string(s.text.substr(0, 40)) + "'");
+        if (top.endSite) failInput(name_, atLine(t.line), "End Site inside an End Site");
+        p_ += 2;
+        BvhJoint j;
+        j.name = "End Site";
+        j.endSite = true;
+        j.parent = open_.back();
+        j.firstChannel = channelTotal_;
+        openJoint(std::move(j));
+    }
+
+    const std::vector<Token>& tokens_;
+    const std::string& name_;
+    Bvh& bvh_;
+    std::size_t p_ = 1;      // the next token; tokens_[0] is HIERARCHY
+    std::vector<int> open_;  // stack of joints whose '{' is not closed yet
+    int channelTotal_ = 0;
+};
+
+// Walks the lines after MOTION; words holds the words of the line at li.
+struct MotionLines {
+    const std::vector<std::string_view>& lines;
+    std::size_t li;
+    std::vector<std::string_view> words;
+
+    // Moves li to the next line with a word (li itself if it has one); false at the end.
+    bool nextNonBlank() {
         while (li < lines.size()) {
             splitWords(lines[li], words);
             if (!words.empty()) return true;
             ++li;
         }
         return false;
-    };
-    // "Frames: N", "Frames N", "Frames:N"; "Frame Time: t", "Frame Time t".
-    auto valueAfter = [&](std::string_view line, std::size_t keyLength) {
-        std::string_view rest = line;
-        while (!rest.empty() && isSpace(rest.front())) rest.remove_prefix(1);
-        rest.remove_prefix(std::min(keyLength, rest.size()));
-        while (!rest.empty() && (isSpace(rest.front()) || rest.front() == ':')) rest.remove_prefix(1);
-        while (!rest.empty() && isSpace(rest.back())) rest.remove_suffix(1);
-        return rest;
-    };
-    auto startsWithKey = [&](std::string_view key) {
+    }
+    bool startsWithKey(std::string_view key) const {
         std::string_view s = lines[li];
         while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
         return s.size() >= key.size() && equalsNoCase(s.substr(0, key.size()), key);
-    };
-    if (!nextNonBlank() || !startsWithKey("Frames"))
-        failInput(name, atLine(long(std::min(li, lines.size() - 1) + 1)), "missing 'Frames:' after MOTION");
-    const long framesLine = long(li + 1);
-    const std::string_view framesText = valueAfter(lines[li], 6);
-    long long declared = -1;
-    {
-        const auto [ptr, ec] = std::from_chars(framesText.data(), framesText.data() + framesText.size(), declared);
-        if (ec != std::errc() || ptr != framesText.data() + framesText.size() || declared < 0)
-            failInput(name, atLine(framesLine), "Frames: " + quoted(framesText) + " is not a frame count");
     }
-    if (declared == 0) failInput(name, atLine(framesLine), "Frames: 0, the take has no motion");
-    ++li;
-    if (!nextNonBlank() || !startsWithKey("Frame Time"))
-        failInput(name, atLine(long(std::min(li, lines.size() - 1) + 1)), "missing 'Frame Time:' after Frames:");
-    const long frameTimeLine = long(li + 1);
-    {
-        std::string_view s = lines[li];
-        while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
-        s.remove_prefix(5);  // "Frame"
-        while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
-        const std::string_view ft = valueAfter(s, 4);  // "Time"
-        double frameTime = 0;
-        if (!parseNumber(ft, frameTime))
-            failInput(name, atLine(frameTimeLine), "Frame Time " + quoted(ft) + " is not a number");
-        if (!(frameTime > 0))
-            failInput(name, atLine(frameTimeLine), "Frame Time must be positive, got " + std::string(ft));
-        bvh.frameTime = frameTime;
-    }
-    ++li;
+    // The 1-based number of the line at li, or of the last line past the end.
+    long lineOrLast() const { return long(std::min(li, lines.size() - 1) + 1); }
+};
 
-    // Reject hostile counts before allocating: every value needs at least a digit and a
-    // separator, so the rest of the text bounds how many frames it can hold.
-    const std::size_t dataStart = li < lines.size() ? std::size_t(lines[li].data() - text.data()) : text.size();
+// "Frames: N", "Frames N", "Frames:N"; "Frame Time: t", "Frame Time t".
+std::string_view valueAfter(std::string_view line, std::size_t keyLength) {
+    std::string_view rest = line;
+    while (!rest.empty() && isSpace(rest.front())) rest.remove_prefix(1);
+    rest.remove_prefix(std::min(keyLength, rest.size()));
+    while (!rest.empty() && (isSpace(rest.front()) || rest.front() == ':')) rest.remove_prefix(1);
+    while (!rest.empty() && isSpace(rest.back())) rest.remove_suffix(1);
+    return rest;
+}
+
+struct FramesHeader {
+    long long declared;  // the count on the Frames: line, > 0
+    long line;           // that line's 1-based number
+};
+
+// Reads the Frames: line and moves past it.
+FramesHeader readFramesLine(MotionLines& m, const std::string& name) {
+    if (!m.nextNonBlank() || !m.startsWithKey("Frames"))
+        failInput(name, atLine(m.lineOrLast()), "missing 'Frames:' after MOTION");
+    const long framesLine = long(m.li + 1);
+    const std::string_view framesText = valueAfter(m.lines[m.li], 6);
+    long long declared = -1;
+    const auto [ptr, ec] = std::from_chars(framesText.data(), framesText.data() + framesText.size(), declared);
+    if (ec != std::errc() || ptr != framesText.data() + framesText.size() || declared < 0)
+        failInput(name, atLine(framesLine), "Frames: " + quoted(framesText) + " is not a frame count");
+    if (declared == 0) failInput(name, atLine(framesLine), "Frames: 0, the take has no motion");
+    ++m.li;
+    return {declared, framesLine};
+}
+
+// Reads the Frame Time: line and moves past it; the frame time in seconds, > 0.
+double readFrameTime(MotionLines& m, const std::string& name) {
+    if (!m.nextNonBlank() || !m.startsWithKey("Frame Time"))
+        failInput(name, atLine(m.lineOrLast()), "missing 'Frame Time:' after Frames:");
+    const long frameTimeLine = long(m.li + 1);
+    std::string_view s = m.lines[m.li];
+    while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+    s.remove_prefix(5);  // "Frame"
+    while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+    const std::string_view ft = valueAfter(s, 4);  // "Time"
+    double frameTime = 0;
+    if (!parseNumber(ft, frameTime))
+        failInput(name, atLine(frameTimeLine), "Frame Time " + quoted(ft) + " is not a number");
+    if (!(frameTime > 0))
+        failInput(name, atLine(frameTimeLine), "Frame Time must be positive, got " + std::string(ft));
+    ++m.li;
+    return frameTime;
+}
+
+// Rejects hostile counts before allocating: every value needs at least a digit and a
+// separator, so the rest of the text bounds how many frames it can hold. Returns that bound.
+double checkFrameCount(const std::string& text, const MotionLines& m, const FramesHeader& frames, int channelTotal,
+                       double frameTime, const std::string& name) {
+    const std::size_t dataStart = m.li < m.lines.size() ? std::size_t(m.lines[m.li].data() - text.data()) : text.size();
     const double bytesLeft = double(text.size() - dataStart);
     const double maxFrames = std::floor((bytesLeft + 1.0) / (2.0 * channelTotal));
-    // A count a little above the bound is a truncated file (reported below as fewer frames
-    // than declared); far above it, the header itself is wrong.
+    const long long declared = frames.declared;
+    // A count a little above the bound is a truncated file (reported by readFrames as fewer
+    // frames than declared); far above it, the header itself is wrong.
     if (double(declared) > 2.0 * maxFrames + 1000.0)
-        failInput(name, atLine(framesLine),
+        failInput(name, atLine(frames.line),
                   "Frames: " + std::to_string(declared) + " is more than the file can hold (" +
                       std::to_string(std::size_t(bytesLeft)) + " bytes of motion data hold at most " +
                       std::to_string((long long)maxFrames) + " frames of " + std::to_string(channelTotal) + " values)");
-    if (double(declared) * bvh.frameTime > kMaxTakeSeconds)
-        failInput(name, atLine(framesLine),
-                  "Frames: " + std::to_string(declared) + " at Frame Time " + std::to_string(bvh.frameTime) +
+    if (double(declared) * frameTime > kMaxTakeSeconds)
+        failInput(name, atLine(frames.line),
+                  "Frames: " + std::to_string(declared) + " at Frame Time " + std::to_string(frameTime) +
                       " s is longer than 48 hours");
+    return maxFrames;
+}
 
-    // ---- frames: one line each ------------------------------------------------------------
+// Reads the declared frames, one line each, into bvh.values (channelTotal rows, at most
+// maxFrames columns), and refuses motion lines past them.
+void readFrames(MotionLines& m, const FramesHeader& frames, int channelTotal, double maxFrames, const std::string& name,
+                Bvh& bvh) {
+    const long long declared = frames.declared;
     bvh.values.resize(channelTotal, Eigen::Index(std::min<double>(double(declared), maxFrames)));
-    for (long long f = 0; f < declared; ++f, ++li) {
-        if (!nextNonBlank())
-            failInput(name, atLine(lastLine),
+    for (long long f = 0; f < declared; ++f, ++m.li) {
+        if (!m.nextNonBlank())
+            failInput(name, atLine(long(m.lines.size())),
                       "only " + std::to_string(f) + " frames, fewer than the " + std::to_string(declared) +
-                          " declared by Frames: at line " + std::to_string(framesLine));
-        const long line = long(li + 1);
-        if (long(words.size()) != channelTotal)
+                          " declared by Frames: at line " + std::to_string(frames.line));
+        const long line = long(m.li + 1);
+        if (long(m.words.size()) != channelTotal)
             failInput(name, atLine(line),
-                      "frame " + std::to_string(f) + " has " + std::to_string(words.size()) + " values, expected " +
+                      "frame " + std::to_string(f) + " has " + std::to_string(m.words.size()) + " values, expected " +
                           std::to_string(channelTotal) + " (one per channel of the hierarchy)");
-        if (f >= bvh.values.cols())  // cannot happen by the size bound above; never write past it
+        if (f >= bvh.values.cols())  // cannot happen by checkFrameCount's bound; never write past it
             failInput(name, atLine(line), "more frames than the file size allows");
         for (int c = 0; c < channelTotal; ++c) {
             double v;
-            if (!parseNumber(words[std::size_t(c)], v))
+            if (!parseNumber(m.words[std::size_t(c)], v))
                 failInput(name, atField(line, c + 1),
-                          quoted(words[std::size_t(c)]) + " is not a number (frame " + std::to_string(f) + ")");
+                          quoted(m.words[std::size_t(c)]) + " is not a number (frame " + std::to_string(f) + ")");
             bvh.values(c, Eigen::Index(f)) = v;
         }
     }
-    if (nextNonBlank())
-        failInput(name, atLine(long(li + 1)),
+    if (m.nextNonBlank())
+        failInput(name, atLine(long(m.li + 1)),
                   "more motion lines than the " + std::to_string(declared) + " frames declared by Frames: at line " +
-                      std::to_string(framesLine));
+                      std::to_string(frames.line));
+}
+
+}  // namespace
+
+Bvh parseBvh(const std::string& text, const std::string& name) {
+    Bvh bvh;
+    bvh.source = name;
+    const std::vector<std::string_view> lines = splitLines(text);
+    if (lines.empty()) failInput(name, "", "empty file, not a BVH");
+
+    const HierarchyTokens h = tokenizeHierarchy(lines);
+    if (h.tokens.empty() || !equalsNoCase(h.tokens[0].text, "HIERARCHY"))
+        failInput(name, atLine(h.tokens.empty() ? 1 : h.tokens[0].line),
+                  "not a BVH file: expected HIERARCHY, got " + (h.tokens.empty() ? std::string("nothing") : quoted(h.tokens[0].text)));
+    HierarchyParser hierarchy(h.tokens, name, bvh);
+    const int channelTotal = hierarchy.parse();
+    hierarchy.checkComplete(h.motionLine, lines.size());
+
+    MotionLines m{lines, h.motionLine + 1, {}};
+    const FramesHeader frames = readFramesLine(m, name);
+    bvh.frameTime = readFrameTime(m, name);
+    const double maxFrames = checkFrameCount(text, m, frames, channelTotal, bvh.frameTime, name);
+    readFrames(m, frames, channelTotal, maxFrames, name, bvh);
     return bvh;
 }
 

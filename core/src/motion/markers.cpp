@@ -213,10 +213,10 @@ std::string describe(const MarkerGap& gap) {
            std::to_string(gap.firstLine) + "), " + (gap.interpolated ? "interpolated" : "not interpolated");
 }
 
-MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name, double rate) {
-    const Table table = parseCsv(text, name);
-    const Eigen::Index rows = table.rows.rows();
-    const std::vector<long>& lines = table.lines;
+namespace {
+
+// The marker count of a marker CSV's header: time first, then x,y,z per marker, at least 3.
+int checkMarkerColumns(const Table& table, const std::string& name) {
     const int cols = int(table.columns.size());
     int ct = findColumn(table, "time");
     if (ct < 0) ct = 0;
@@ -228,34 +228,52 @@ MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name,
     if (markers < 3)
         failInput(name, atLine(1), "only " + std::to_string(markers) + " marker(s) (" + std::to_string(coords) +
                                        " columns after time); a head rotation needs at least 3 markers");
-    if (rows == 0) failInput(name, "", "no data rows after the header");
+    if (table.rows.rows() == 0) failInput(name, "", "no data rows after the header");
+    return markers;
+}
 
-    MarkerMotion result;
-    result.markers = markers;
-    double medianStep = 0;
-    const std::vector<double> times = checkedTimes(table, 0, name, lines, medianStep);
-    const double step = rows > 1 ? medianStep : 1.0 / rate;
-    result.inputRate = rows > 1 ? 1.0 / medianStep : 0.0;
+// Each marker's positions over the rows, and which rows hold it (after gap filling).
+struct MarkerPositions {
+    std::vector<Eigen::Matrix3Xd> positions;                       // positions[m] is 3 x rows
+    Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic> present;  // markers x rows
 
-    // positions[m] is 3 x rows; present(m, r) after gap filling.
-    std::vector<Eigen::Matrix3Xd> positions(std::size_t(markers), Eigen::Matrix3Xd(3, rows));
-    Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic> present(markers, rows);
+    // The markers' positions at row r, 3 x markers.
+    Eigen::Matrix3Xd frame(Eigen::Index r) const {
+        Eigen::Matrix3Xd x(3, Eigen::Index(positions.size()));
+        for (std::size_t m = 0; m < positions.size(); ++m) x.col(Eigen::Index(m)) = positions[m].col(r);
+        return x;
+    }
+};
+
+MarkerPositions readPositions(const Table& table, int markers) {
+    const Eigen::Index rows = table.rows.rows();
+    MarkerPositions p{std::vector<Eigen::Matrix3Xd>(std::size_t(markers), Eigen::Matrix3Xd(3, rows)),
+                      Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic>(markers, rows)};
     for (int m = 0; m < markers; ++m)
         for (Eigen::Index r = 0; r < rows; ++r) {
-            const Eigen::Vector3d p = table.rows.block<1, 3>(r, 1 + 3 * m).transpose();
-            positions[std::size_t(m)].col(r) = p;
-            present(m, r) = p.allFinite();
+            const Eigen::Vector3d x = table.rows.block<1, 3>(r, 1 + 3 * m).transpose();
+            p.positions[std::size_t(m)].col(r) = x;
+            p.present(m, r) = x.allFinite();
         }
+    return p;
+}
 
-    for (int m = 0; m < markers; ++m) {
+// Finds every run of rows a marker is missing from; bounded runs up to
+// kMaxInterpolatedGapSeconds are filled linearly and marked present.
+std::vector<MarkerGap> fillGaps(MarkerPositions& p, const std::vector<double>& times, const std::vector<long>& lines,
+                                double step) {
+    std::vector<MarkerGap> gaps;
+    const Eigen::Index rows = p.present.cols();
+    for (int m = 0; m < int(p.positions.size()); ++m) {
+        Eigen::Matrix3Xd& positions = p.positions[std::size_t(m)];
         Eigen::Index r = 0;
         while (r < rows) {
-            if (present(m, r)) {
+            if (p.present(m, r)) {
                 ++r;
                 continue;
             }
             Eigen::Index e = r;
-            while (e < rows && !present(m, e)) ++e;  // [r, e) missing
+            while (e < rows && !p.present(m, e)) ++e;  // [r, e) missing
             MarkerGap gap;
             gap.marker = m;
             gap.firstRow = r;
@@ -266,83 +284,112 @@ MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name,
             const bool bounded = r > 0 && e < rows;
             if (bounded && gap.endSeconds - gap.startSeconds <= kMaxInterpolatedGapSeconds + 1e-9) {
                 const double t0 = times[std::size_t(r - 1)], t1 = times[std::size_t(e)];
-                const Eigen::Vector3d p0 = positions[std::size_t(m)].col(r - 1), p1 = positions[std::size_t(m)].col(e);
+                const Eigen::Vector3d p0 = positions.col(r - 1), p1 = positions.col(e);
                 for (Eigen::Index k = r; k < e; ++k) {
                     const double u = (times[std::size_t(k)] - t0) / (t1 - t0);
-                    positions[std::size_t(m)].col(k) = (1 - u) * p0 + u * p1;
-                    present(m, k) = 1;
+                    positions.col(k) = (1 - u) * p0 + u * p1;
+                    p.present(m, k) = 1;
                 }
                 gap.interpolated = true;
             }
-            result.gaps.push_back(gap);
+            gaps.push_back(gap);
             r = e;
         }
     }
+    return gaps;
+}
 
-    // Reference: mean shape of the complete rows, refined by generalised Procrustes.
+Eigen::Matrix3Xd centred(Eigen::Matrix3Xd x) {
+    x.colwise() -= x.rowwise().mean();
+    return x;
+}
+
+// The markers' rigid shape: the mean of the complete rows, refined by generalised Procrustes.
+// Refuses a take without a complete row or whose shape is (nearly) collinear.
+Eigen::Matrix3Xd referenceShape(const MarkerPositions& p, const std::string& name) {
+    const int markers = int(p.positions.size());
     std::vector<Eigen::Index> complete;
-    for (Eigen::Index r = 0; r < rows; ++r)
-        if (present.col(r).cast<int>().sum() == markers) complete.push_back(r);
+    for (Eigen::Index r = 0; r < p.present.cols(); ++r)
+        if (p.present.col(r).cast<int>().sum() == markers) complete.push_back(r);
     if (complete.empty())
         failInput(name, "", "no row has all " + std::to_string(markers) + " markers, so there is no reference shape");
-    auto frame = [&](Eigen::Index r) {
-        Eigen::Matrix3Xd x(3, markers);
-        for (int m = 0; m < markers; ++m) x.col(m) = positions[std::size_t(m)].col(r);
-        return x;
-    };
-    auto centred = [](Eigen::Matrix3Xd x) {
-        x.colwise() -= x.rowwise().mean();
-        return x;
-    };
     Eigen::Matrix3Xd reference = Eigen::Matrix3Xd::Zero(3, markers);
-    for (Eigen::Index r : complete) reference += centred(frame(r));
+    for (Eigen::Index r : complete) reference += centred(p.frame(r));
     reference /= double(complete.size());
     for (int iteration = 0; iteration < 3; ++iteration) {
         Eigen::Matrix3Xd next = Eigen::Matrix3Xd::Zero(3, markers);
         for (Eigen::Index r : complete) {
-            const Eigen::Matrix3Xd x = centred(frame(r));
+            const Eigen::Matrix3Xd x = centred(p.frame(r));
             next += kabschRotation(reference, x).transpose() * x;
         }
         reference = centred(next / double(complete.size()));
     }
-    {
-        Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(reference);
-        const Eigen::Vector3d s = svd.singularValues();
-        if (!(s[1] > 1e-9 * s[0]))
-            failInput(name, "", "the markers are (nearly) collinear, their rotation is not defined");
-    }
-    result.reference = reference;
+    Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(reference);
+    const Eigen::Vector3d s = svd.singularValues();
+    if (!(s[1] > 1e-9 * s[0])) failInput(name, "", "the markers are (nearly) collinear, their rotation is not defined");
+    return reference;
+}
 
-    // Per-row rotation from the markers present in that row.
-    std::vector<Eigen::Quaterniond> rowQuats(std::size_t(rows), Eigen::Quaterniond::Identity());
-    std::vector<uint8_t> usable(std::size_t(rows), 0);
+// Each row's rotation from the reference to the markers present in it; a row with fewer than
+// 3 markers, or only collinear ones, is not usable and counts in maskedRows.
+struct RowRotations {
+    std::vector<Eigen::Quaterniond> quats;
+    std::vector<uint8_t> usable;
+    Eigen::Index maskedRows = 0;
+};
+
+RowRotations rowRotations(const MarkerPositions& p, const Eigen::Matrix3Xd& reference) {
+    const Eigen::Index rows = p.present.cols();
+    const int markers = int(p.positions.size());
+    RowRotations out{std::vector<Eigen::Quaterniond>(std::size_t(rows), Eigen::Quaterniond::Identity()),
+                     std::vector<uint8_t>(std::size_t(rows), 0), 0};
     std::vector<int> subset;
     for (Eigen::Index r = 0; r < rows; ++r) {
         subset.clear();
         for (int m = 0; m < markers; ++m)
-            if (present(m, r)) subset.push_back(m);
+            if (p.present(m, r)) subset.push_back(m);
         if (int(subset.size()) < 3) {
-            ++result.maskedRows;
+            ++out.maskedRows;
             continue;
         }
         Eigen::Matrix3Xd a(3, subset.size()), b(3, subset.size());
         for (std::size_t k = 0; k < subset.size(); ++k) {
             a.col(Eigen::Index(k)) = reference.col(subset[k]);
-            b.col(Eigen::Index(k)) = positions[std::size_t(subset[k])].col(r);
+            b.col(Eigen::Index(k)) = p.positions[std::size_t(subset[k])].col(r);
         }
         a = centred(a);
         b = centred(b);
         Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(a);
         if (!(svd.singularValues()[1] > 1e-6 * svd.singularValues()[0])) {
-            ++result.maskedRows;  // the markers left are collinear
+            ++out.maskedRows;  // the markers left are collinear
             continue;
         }
-        rowQuats[std::size_t(r)] = quatFromMatrix(kabschRotation(a, b));
-        usable[std::size_t(r)] = 1;
+        out.quats[std::size_t(r)] = quatFromMatrix(kabschRotation(a, b));
+        out.usable[std::size_t(r)] = 1;
     }
+    return out;
+}
+
+}  // namespace
+
+MarkerMotion parseMarkerMotion(const std::string& text, const std::string& name, double rate) {
+    const Table table = parseCsv(text, name);
+    const Eigen::Index rows = table.rows.rows();
+    MarkerMotion result;
+    result.markers = checkMarkerColumns(table, name);
+    double medianStep = 0;
+    const std::vector<double> times = checkedTimes(table, 0, name, table.lines, medianStep);
+    const double step = rows > 1 ? medianStep : 1.0 / rate;
+    result.inputRate = rows > 1 ? 1.0 / medianStep : 0.0;
+
+    MarkerPositions positions = readPositions(table, result.markers);
+    result.gaps = fillGaps(positions, times, table.lines, step);
+    result.reference = referenceShape(positions, name);
+    const RowRotations rotations = rowRotations(positions, result.reference);
+    result.maskedRows = rotations.maskedRows;
 
     const double maxJump = std::max(kMaxInterpolatedGapSeconds, 1.5 * step) + 1e-9;
-    MotionTrack raw = resampleRows(times, rowQuats, usable, step, rate, maxJump, name);
+    MotionTrack raw = resampleRows(times, rotations.quats, rotations.usable, step, rate, maxJump, name);
     // Relative to the take's mean orientation, as for BVH.
     std::vector<Eigen::Quaterniond> q = quatsFromRotvecs(raw.rotvec);
     raw.rotvec = relativeRotvecs(q, meanOrientation(q, raw.valid));
