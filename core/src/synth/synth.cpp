@@ -305,38 +305,31 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
     return synthCorpus(minutes, seed, outDir, SynthOptions{});
 }
 
-SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir, const SynthOptions& options) {
+namespace {
+
+void checkSynthOptions(double minutes, const SynthOptions& options) {
     if (!(minutes >= 0.05) || !(minutes <= 60.0 * 24.0))
         throw UsageError("synth: minutes must be between 0.05 and 1440, got " + std::to_string(minutes));
     if (!(options.minTakeSeconds > 0) || options.maxTakeSeconds < options.minTakeSeconds || options.sampleRate < 8000)
         throw UsageError("synth: bad take length or sample rate options");
     if (std::find(synthRules().begin(), synthRules().end(), options.rule) == synthRules().end())
         throw UsageError("synth: unknown rule '" + options.rule + "' (energy, onset or two-axis)");
-    ensureDirectory(outDir);
+}
 
-    SynthReport report;
-    report.outDir = outDir;
-    report.seed = seed;
-    bool useEspeak;
-    if (options.voice == "builtin") {
-        useEspeak = false;
-    } else if (options.voice == "espeak") {
+// Whether the takes are spoken by espeak-ng (true) or the built-in voice.
+bool useEspeakFor(const SynthOptions& options) {
+    if (options.voice == "builtin") return false;
+    if (options.voice == "espeak") {
         if (!espeakWorks(options))
             throw std::runtime_error(options.espeakProgram + " not found or not working (Debian package espeak-ng)");
-        useEspeak = true;
-    } else if (options.voice == "auto") {
-        useEspeak = espeakWorks(options);
-    } else {
-        throw UsageError("synth: voice must be auto, espeak or builtin, got '" + options.voice + "'");
+        return true;
     }
-    report.engine = useEspeak ? "espeak-ng" : "builtin";
+    if (options.voice == "auto") return espeakWorks(options);
+    throw UsageError("synth: voice must be auto, espeak or builtin, got '" + options.voice + "'");
+}
 
-    TempFolder tmp;
-    tmp.path = outDir + "/.synth-tmp-" + std::to_string(::getpid());
-    std::filesystem::create_directories(tmp.path);
-    const std::string tmpWav = tmp.path + "/utterance.wav";
-
-    // Take lengths: U(min, max), the last one absorbing a remainder shorter than a take.
+// Take lengths: U(min, max), the last one absorbing a remainder shorter than a take.
+std::vector<double> takeLengths(double minutes, uint64_t seed, const SynthOptions& options) {
     Rng master(seed, kTakeLengthsTag);
     std::vector<double> lengths;
     double remaining = minutes * 60.0;
@@ -346,106 +339,177 @@ SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir
         lengths.push_back(len);
         remaining -= len;
     }
+    return lengths;
+}
 
-    static constexpr std::array<const char*, 6> voices = {"en-us", "en-gb", "en-gb-x-rp", "en-gb-scotland", "en-029",
-                                                          "en-gb-x-gbclan"};
-    static constexpr std::array<const char*, 9> variants = {"", "+f1", "+f2", "+f3", "+f4", "+m1", "+m2", "+m3", "+m4"};
+// The voice that speaks every take: espeak-ng (through a scratch WAV) or the built-in one.
+struct Speaker {
+    const SynthOptions& options;
+    bool espeak;
+    std::string tmpWav;
+
+    std::string pickVoice(Rng& rng) const {
+        static constexpr std::array<const char*, 6> voices = {"en-us",          "en-gb",  "en-gb-x-rp",
+                                                              "en-gb-scotland", "en-029", "en-gb-x-gbclan"};
+        static constexpr std::array<const char*, 9> variants = {"", "+f1", "+f2", "+f3", "+f4", "+m1", "+m2", "+m3", "+m4"};
+        return espeak ? std::string(voices[std::size_t(pick(rng, int(voices.size())))]) +
+                            variants[std::size_t(pick(rng, int(variants.size())))]
+                      : "builtin";
+    }
+};
+
+// The yaw's slow sway: three sines per take.
+struct Sway {
+    std::array<double, 3> amp, freq, phase;
+};
+
+Sway drawSway(Rng& rng) {
+    Sway s;
+    for (std::size_t i = 0; i < 3; ++i) {
+        s.amp[i] = rng.uniform(0.02, 0.05);
+        s.freq[i] = rng.uniform(0.05, 0.4);
+        s.phase[i] = rng.uniform(0.0, 2.0 * M_PI);
+    }
+    return s;
+}
+
+// A take's speech: utterances and pauses after a short lead-in, `target` samples in all, the
+// last 0.3 s or more silent; each utterance's [start, end) in seconds.
+struct TakeSpeech {
+    std::vector<float> audio;
+    std::vector<std::pair<double, double>> segments;
+    double speechSeconds = 0;
+};
+
+TakeSpeech speakTake(Rng& rng, const Speaker& speaker, const std::string& voice, std::size_t target) {
+    const int rate = speaker.options.sampleRate;
+    TakeSpeech out;
+    std::vector<float>& audio = out.audio;
+    audio.assign(std::size_t(rng.uniform(0.3, 1.0) * rate), 0.0f);
+    int silentUtterances = 0;
+    while (true) {
+        const std::string sentence = makeSentence(rng);
+        const int speed = 130 + pick(rng, 61);
+        const int pitch = 30 + pick(rng, 41);
+        const double pause = rng.uniform(0.3, 2.0);
+        std::vector<float> u = speaker.espeak ? espeakUtterance(speaker.options, speaker.tmpWav, voice, speed, pitch, sentence)
+                                              : builtinUtterance(rng, rate, speed, pitch, sentence);
+        if (u.empty()) {
+            if (++silentUtterances > 20) throw std::runtime_error("synth: the voice produces no sound");
+            continue;
+        }
+        // Keep at least 0.3 s of silence at the end of the take.
+        if (audio.size() + u.size() + std::size_t(0.3 * rate) > target) break;
+        out.segments.emplace_back(double(audio.size()) / rate, double(audio.size() + u.size()) / rate);
+        out.speechSeconds += double(u.size()) / rate;
+        audio.insert(audio.end(), u.begin(), u.end());
+        audio.insert(audio.end(), std::size_t(pause * rate), 0.0f);
+        if (audio.size() >= target) break;
+    }
+    audio.resize(target, 0.0f);
+    for (float& x : audio) x = std::clamp(x, -1.0f, 1.0f);
+    return out;
+}
+
+// The head's rotation per frame: the coupled pitch (and yaw term), the sway, and AR(1) roll.
+MotionTrack headTrack(Rng& rng, const SynthCoupling& coupled, const Sway& sway, const std::string& source) {
+    const Eigen::VectorXd& pitch = coupled.pitch;
+    const Eigen::Index frames = pitch.size();
+    MotionTrack head;
+    head.rate = kFrameRate;
+    head.rotvec.resize(3, frames);
+    head.valid.assign(std::size_t(frames), 1);
+    head.source = source;
+    const double rho = std::exp(-1.0 / 5.0);
+    double noise = 0;
+    for (Eigen::Index k = 0; k < frames; ++k) {
+        const double w = rng.normal();
+        noise = k == 0 ? w : rho * noise + std::sqrt(1.0 - rho * rho) * w;
+        double yaw = coupled.yaw[k];
+        for (std::size_t i = 0; i < 3; ++i)
+            yaw += sway.amp[i] * std::sin(2.0 * M_PI * sway.freq[i] * double(k) / kFrameRate + sway.phase[i]);
+        head.rotvec.col(k) << pitch[k], yaw, kSynthRollScale * noise;
+    }
+    return head;
+}
+
+void writeRuleTable(const std::string& path, const MotionTrack& head) {
+    Table rule;
+    rule.columns = {"time", "pitch", "yaw", "roll"};
+    rule.rows.resize(head.frames(), 4);
+    for (Eigen::Index k = 0; k < head.frames(); ++k) {
+        rule.rows(k, 0) = double(k) / kFrameRate;
+        rule.rows.block<1, 3>(k, 1) = head.rotvec.col(k).transpose();
+    }
+    writeTable(path, rule);
+}
+
+void writeSegments(const std::string& path, const std::vector<std::pair<double, double>>& segments) {
+    Table seg;
+    seg.columns = {"start", "end"};
+    seg.rows.resize(Eigen::Index(segments.size()), 2);
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+        seg.rows(Eigen::Index(i), 0) = segments[i].first;
+        seg.rows(Eigen::Index(i), 1) = segments[i].second;
+    }
+    writeTable(path, seg);
+}
+
+// Take t of the corpus, `seconds` long: its WAV, BVH, segments and rule files.
+SynthTake synthTake(std::size_t t, double seconds, uint64_t seed, const std::string& outDir, const Speaker& speaker) {
+    const SynthOptions& options = speaker.options;
     const int rate = options.sampleRate;
+    Rng rng(seedFor(seed, kTakeTag), t);
+    SynthTake take;
+    const std::string stem = outDir + "/" + takeName(t);
+    take.wav = stem + ".wav";
+    take.bvh = stem + ".bvh";
+    take.segments = stem + "_segments.csv";
+    take.rule = stem + "_rule.csv";
+    take.voice = speaker.pickVoice(rng);
+    // Motion parameters first, so they do not depend on how long the speech came out.
+    const Sway sway = drawSway(rng);
 
+    const std::size_t target = std::size_t(std::llround(seconds * rate));
+    TakeSpeech speech = speakTake(rng, speaker, take.voice, target);
+    take.speechSeconds = speech.speechSeconds;
+    take.utterances = int(speech.segments.size());
+    take.seconds = double(target) / rate;
+
+    Signal signal;
+    signal.rate = rate;
+    signal.channels = 1;
+    signal.samples = std::move(speech.audio);
+    writeWav(take.wav, signal);
+    // The rule runs on the audio as stored (16-bit), so it can be recomputed from the WAV.
+    const Signal stored = mixToMono(readAudio(take.wav));
+    const MotionTrack head = headTrack(rng, synthCoupling(stored.samples, stored.rate, options), sway, take.bvh);
+    writeBvh(take.bvh, headSkeletonBvh(head));
+    writeRuleTable(take.rule, head);
+    writeSegments(take.segments, speech.segments);
+    return take;
+}
+
+}  // namespace
+
+SynthReport synthCorpus(double minutes, uint64_t seed, const std::string& outDir, const SynthOptions& options) {
+    checkSynthOptions(minutes, options);
+    ensureDirectory(outDir);
+
+    SynthReport report;
+    report.outDir = outDir;
+    report.seed = seed;
+    const bool useEspeak = useEspeakFor(options);
+    report.engine = useEspeak ? "espeak-ng" : "builtin";
+
+    TempFolder tmp;
+    tmp.path = outDir + "/.synth-tmp-" + std::to_string(::getpid());
+    std::filesystem::create_directories(tmp.path);
+    const Speaker speaker{options, useEspeak, tmp.path + "/utterance.wav"};
+
+    const std::vector<double> lengths = takeLengths(minutes, seed, options);
     for (std::size_t t = 0; t < lengths.size(); ++t) {
-        Rng rng(seedFor(seed, kTakeTag), t);
-        SynthTake take;
-        const std::string stem = outDir + "/" + takeName(t);
-        take.wav = stem + ".wav";
-        take.bvh = stem + ".bvh";
-        take.segments = stem + "_segments.csv";
-        take.rule = stem + "_rule.csv";
-        take.voice = useEspeak ? std::string(voices[std::size_t(pick(rng, int(voices.size())))]) +
-                                     variants[std::size_t(pick(rng, int(variants.size())))]
-                               : "builtin";
-        // Motion parameters first, so they do not depend on how long the speech came out.
-        std::array<double, 3> amp, freq, phase;
-        for (int i = 0; i < 3; ++i) {
-            amp[std::size_t(i)] = rng.uniform(0.02, 0.05);
-            freq[std::size_t(i)] = rng.uniform(0.05, 0.4);
-            phase[std::size_t(i)] = rng.uniform(0.0, 2.0 * M_PI);
-        }
-
-        const std::size_t target = std::size_t(std::llround(lengths[t] * rate));
-        std::vector<float> audio(std::size_t(rng.uniform(0.3, 1.0) * rate), 0.0f);
-        std::vector<std::pair<double, double>> segments;
-        int silentUtterances = 0;
-        while (true) {
-            const std::string sentence = makeSentence(rng);
-            const int speed = 130 + pick(rng, 61);
-            const int pitch = 30 + pick(rng, 41);
-            const double pause = rng.uniform(0.3, 2.0);
-            std::vector<float> u = useEspeak ? espeakUtterance(options, tmpWav, take.voice, speed, pitch, sentence)
-                                             : builtinUtterance(rng, rate, speed, pitch, sentence);
-            if (u.empty()) {
-                if (++silentUtterances > 20) throw std::runtime_error("synth: the voice produces no sound");
-                continue;
-            }
-            // Keep at least 0.3 s of silence at the end of the take.
-            if (audio.size() + u.size() + std::size_t(0.3 * rate) > target) break;
-            segments.emplace_back(double(audio.size()) / rate, double(audio.size() + u.size()) / rate);
-            take.speechSeconds += double(u.size()) / rate;
-            audio.insert(audio.end(), u.begin(), u.end());
-            audio.insert(audio.end(), std::size_t(pause * rate), 0.0f);
-            if (audio.size() >= target) break;
-        }
-        audio.resize(target, 0.0f);
-        for (float& x : audio) x = std::clamp(x, -1.0f, 1.0f);
-        take.utterances = int(segments.size());
-        take.seconds = double(target) / rate;
-
-        Signal signal;
-        signal.rate = rate;
-        signal.channels = 1;
-        signal.samples = std::move(audio);
-        writeWav(take.wav, signal);
-        // The rule runs on the audio as stored (16-bit), so it can be recomputed from the WAV.
-        const Signal stored = mixToMono(readAudio(take.wav));
-        const SynthCoupling coupled = synthCoupling(stored.samples, stored.rate, options);
-        const Eigen::VectorXd& pitch = coupled.pitch;
-        const Eigen::Index frames = pitch.size();
-
-        MotionTrack head;
-        head.rate = kFrameRate;
-        head.rotvec.resize(3, frames);
-        head.valid.assign(std::size_t(frames), 1);
-        head.source = take.bvh;
-        const double rho = std::exp(-1.0 / 5.0);
-        double noise = 0;
-        for (Eigen::Index k = 0; k < frames; ++k) {
-            const double w = rng.normal();
-            noise = k == 0 ? w : rho * noise + std::sqrt(1.0 - rho * rho) * w;
-            double yaw = coupled.yaw[k];
-            for (int i = 0; i < 3; ++i)
-                yaw += amp[std::size_t(i)] * std::sin(2.0 * M_PI * freq[std::size_t(i)] * double(k) / kFrameRate +
-                                                      phase[std::size_t(i)]);
-            head.rotvec.col(k) << pitch[k], yaw, kSynthRollScale * noise;
-        }
-        writeBvh(take.bvh, headSkeletonBvh(head));
-
-        Table rule;
-        rule.columns = {"time", "pitch", "yaw", "roll"};
-        rule.rows.resize(frames, 4);
-        for (Eigen::Index k = 0; k < frames; ++k) {
-            rule.rows(k, 0) = double(k) / kFrameRate;
-            rule.rows.block<1, 3>(k, 1) = head.rotvec.col(k).transpose();
-        }
-        writeTable(take.rule, rule);
-
-        Table seg;
-        seg.columns = {"start", "end"};
-        seg.rows.resize(Eigen::Index(segments.size()), 2);
-        for (std::size_t i = 0; i < segments.size(); ++i) {
-            seg.rows(Eigen::Index(i), 0) = segments[i].first;
-            seg.rows(Eigen::Index(i), 1) = segments[i].second;
-        }
-        writeTable(take.segments, seg);
-
+        SynthTake take = synthTake(t, lengths[t], seed, outDir, speaker);
         report.totalSeconds += take.seconds;
         report.speechSeconds += take.speechSeconds;
         report.utterances += take.utterances;
