@@ -196,7 +196,9 @@ Design planDesign(const std::string& experimentDir, const DesignOptions& options
     return planDesign(readExperiment(experimentDir, options.audioOverride), options);
 }
 
-Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
+namespace {
+
+void checkDesignOptions(const DesignOptions& o) {
     if (o.groups < 1 || o.groups > 1000) throw UsageError("mushra: --groups must be 1..1000");
     if (o.samples < 1 || o.samples > 1000) throw UsageError("mushra: --samples must be 1..1000");
     if (!(o.minSeconds > 0) || !(o.maxSeconds >= o.minSeconds) || o.maxSeconds > 600)
@@ -204,139 +206,204 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     if (!(o.frameStep > 0) || o.frameStep > 1) throw UsageError("mushra: the frame step must be in (0, 1] s");
     if (o.anchor != "shifted" && o.anchor != "other-take") throw UsageError("mushra: --anchor is shifted or other-take");
     if (o.systems.empty()) throw UsageError("mushra: give at least one system");
+}
 
-    Design d;
-    d.experimentDir = ex.dir;
-    d.options = o;
-    d.conditions.push_back("reference");
+// reference, each system (known, once, with test predictions in the folder), anchor.
+std::vector<std::string> designConditions(const ExperimentInfo& ex, const DesignOptions& o) {
+    std::vector<std::string> conditions{"reference"};
     std::set<std::string> seen;
     for (const std::string& s : o.systems) {
         if (!findSystem(s)) throw UsageError("mushra: unknown system '" + s + "' (systems: " + systemIdList() + ")");
         if (!seen.insert(s).second) throw UsageError("mushra: system '" + s + "' given twice");
         const std::string pred = ex.folder.paths.prediction(s, kTest);
         if (!fs::exists(pred)) failInput(pred, "", "missing: the experiment has no test predictions of system '" + s + "'");
-        d.conditions.push_back(s);
+        conditions.push_back(s);
     }
-    d.conditions.push_back("anchor");
+    conditions.push_back("anchor");
+    return conditions;
+}
 
-    const MotionCsv& test = ex.testTruth;
-    const std::vector<Run> testRuns = runsOf(test);
-    std::set<int> testTakes(test.take.begin(), test.take.end());
-    if (o.anchor == "other-take" && testTakes.size() < 2)
-        throw UsageError("mushra: --anchor other-take needs an experiment with at least two test takes (this one has " +
-                         std::to_string(testTakes.size()) + "); use --anchor shifted");
+// Segment lengths in whole frame steps: [minSteps, maxSteps], none longer than the test
+// split's longest stretch (longestSteps).
+struct SegmentSteps {
+    long minSteps, maxSteps, longestSteps;
+};
+
+SegmentSteps segmentSteps(const std::vector<Run>& testRuns, const DesignOptions& o, const std::string& source) {
     double longest = 0;
     for (const Run& r : testRuns) longest = std::max(longest, r.end - r.start);
     const double step = o.frameStep;
-    const long minSteps = long(std::ceil(o.minSeconds / step - 1e-6));
-    const long maxSteps = long(std::floor(o.maxSeconds / step + 1e-6));
-    const long longestSteps = long(std::floor(longest / step + 1e-6));
-    if (longestSteps < minSteps || maxSteps < minSteps) {
+    const SegmentSteps s{long(std::ceil(o.minSeconds / step - 1e-6)), long(std::floor(o.maxSeconds / step + 1e-6)),
+                         long(std::floor(longest / step + 1e-6))};
+    if (s.longestSteps < s.minSteps || s.maxSteps < s.minSteps) {
         char buf[200];
         std::snprintf(buf, sizeof buf, "the longest stretch of the test split is %.2f s, shorter than a %.2f s segment", longest, o.minSeconds);
-        failInput(test.source, "", buf);
+        failInput(source, "", buf);
     }
-    const MotionCsv truth = mergeTracks(ex.allTruth.empty() ? std::vector<MotionCsv>{test} : ex.allTruth);
-    const std::vector<Run> truthRuns = runsOf(truth);
+    return s;
+}
 
-    Rng rng(o.seed, kDesignTag);
-    std::set<std::string> ids;
-    auto hiddenId = [&]() {
+// Draws the design's segments, anchors and hidden ids from one stream, in a fixed order per
+// trial: the length, the placement, the anchor's source, then one id per condition.
+class DesignPlanner {
+public:
+    DesignPlanner(const ExperimentInfo& ex, const DesignOptions& o, std::vector<Run> testRuns, SegmentSteps steps)
+        : ex_(ex),
+          o_(o),
+          test_(ex.testTruth),
+          testRuns_(std::move(testRuns)),
+          testTakes_(test_.take.begin(), test_.take.end()),
+          steps_(steps),
+          truthTracks_(ex.allTruth.empty() ? std::vector<MotionCsv>{test_} : ex.allTruth),
+          truth_(mergeTracks(truthTracks_)),
+          truthRuns_(runsOf(truth_)),
+          rng_(o.seed, kDesignTag) {}
+
+    // Appends one trial's stimuli, one per condition, to d.
+    void addTrial(Design& d, int group, int trial) {
+        long steps = steps_.minSteps + long(rng_.uniformBelow(std::uint64_t(steps_.maxSteps - steps_.minSteps + 1)));
+        steps = std::min(steps, steps_.longestSteps);
+        const double length = double(steps) * o_.frameStep;
+        const Stretch segment = placeSegment(length);
+        const Stretch source = anchorSource(segment, length);
+        for (const std::string& c : d.conditions) d.stimuli.push_back(stimulus(c, group, trial, segment, source));
+    }
+
+    // Whether some segment had to overlap another.
+    bool overlapped() const { return overlapped_; }
+
+private:
+    // Up to 64 random placements: the first without overlap that holds both speaking and
+    // listening (>= 0.5 s each) wins, else the one with the least overlap.
+    Stretch placeSegment(double length) {
+        std::vector<Stretch> all = candidates(testRuns_, length, o_.frameStep, [](const Stretch&) { return true; });
+        if (all.empty()) failInput(test_.source, "", "no stretch of " + fixed(length) + " s in the test split");
+        Stretch best{};
+        double bestScore = 1e300;
+        for (int c = 0; c < 64; ++c) {
+            const Stretch s = all[rng_.uniformBelow(all.size())];
+            double ov = 0;
+            for (const Stretch& p : chosen_) ov += overlap(s, p);
+            const auto [sp, li] = speakingSeconds(test_, s);
+            const double score = ov * 10.0 + ((sp >= 0.5 && li >= 0.5) ? 0.0 : 1.0);
+            if (score < bestScore) bestScore = score, best = s;
+            if (score == 0) break;
+        }
+        if (bestScore >= 10.0) overlapped_ = true;
+        chosen_.push_back(best);
+        return best;
+    }
+
+    // Where the anchor's motion comes from: the same take elsewhere, or another test take.
+    Stretch anchorSource(const Stretch& best, double length) {
+        if (o_.anchor == "shifted") {
+            const std::vector<Stretch> pool = candidates(truthRuns_, length, o_.frameStep, [&](const Stretch& s) {
+                return s.take == best.take && overlap(s, best) <= 1e-9;
+            });
+            if (pool.empty())
+                failInput(truth_.source, "",
+                          "take " + std::to_string(best.take) + " has no " + fixed(length) +
+                              " s of ground truth outside the segment for a shifted anchor (shorter --max, or --anchor other-take)");
+            return pool[rng_.uniformBelow(pool.size())];
+        }
+        const std::vector<Stretch> pool = candidates(truthRuns_, length, o_.frameStep, [&](const Stretch& s) {
+            return s.take != best.take && testTakes_.count(s.take);
+        });
+        if (pool.empty()) failInput(truth_.source, "", "no other test take has " + fixed(length) + " s of ground truth for the anchor");
+        return pool[rng_.uniformBelow(pool.size())];
+    }
+
+    Stimulus stimulus(const std::string& c, int group, int trial, const Stretch& segment, const Stretch& source) {
+        Stimulus s;
+        s.id = hiddenId();
+        s.file = "videos/" + s.id + ".mp4";
+        s.group = group;
+        s.trial = trial;
+        s.trialId = "g" + std::to_string(group) + "t" + std::to_string(trial);
+        s.condition = c;
+        s.segment = segment;
+        s.source = c == "anchor" ? source : segment;
+        s.audioFile = ex_.audio.at(segment.take);
+        if (c == "reference") {
+            s.motionFile = test_.source;
+        } else if (c == "anchor") {
+            s.motionFile = truthFilesHolding(source);
+        } else {
+            s.motionFile = ex_.folder.paths.prediction(c, kTest);
+            const std::string& base = systemOf(c).regressor;
+            s.alpha = base == "ae" ? 0.0 : base == "cccae" ? ex_.alpha : -1.0;
+            std::tie(s.modelFiles, s.modelHash) = models(c);
+        }
+        return s;
+    }
+
+    // The ground-truth files with a row inside the stretch, space separated.
+    std::string truthFilesHolding(const Stretch& source) const {
+        std::string files;
+        for (const MotionCsv& tr : truthTracks_) {
+            bool has = false;
+            for (std::size_t i = 0; i < tr.time.size() && !has; ++i)
+                has = tr.take[i] == source.take && tr.time[i] >= source.start - 1e-9 && tr.time[i] < source.end - 1e-9;
+            if (has) files += (files.empty() ? "" : " ") + tr.source;
+        }
+        return files;
+    }
+
+    std::string hiddenId() {
         for (;;) {
             char buf[16];
-            std::snprintf(buf, sizeof buf, "s%010llx", (unsigned long long)(rng.next() & 0xffffffffffULL));
-            if (ids.insert(buf).second) return std::string(buf);
+            std::snprintf(buf, sizeof buf, "s%010llx", (unsigned long long)(rng_.next() & 0xffffffffffULL));
+            if (ids_.insert(buf).second) return std::string(buf);
         }
-    };
-    std::map<std::string, std::pair<std::string, std::string>> modelCache;
-    auto models = [&](const std::string& system) {
-        if (auto it = modelCache.find(system); it != modelCache.end()) return it->second;
+    }
+
+    // The system's model files and their SHA-256s, space separated ("missing" for an absent one).
+    std::pair<std::string, std::string> models(const std::string& system) {
+        if (auto it = modelCache_.find(system); it != modelCache_.end()) return it->second;
         std::string names, hashes;
         for (const std::string& file : modelFileNames(system)) {
             const std::string f = "models/" + file;
-            const std::string full = ex.dir + "/" + f;
+            const std::string full = ex_.dir + "/" + f;
             names += (names.empty() ? "" : " ") + f;
             hashes += (hashes.empty() ? "" : " ") + (fs::exists(full) ? sha256File(full) : std::string("missing"));
         }
-        return modelCache[system] = {names, hashes};
-    };
-
-    std::vector<Stretch> chosen;
-    bool overlapped = false;
-    for (int g = 1; g <= o.groups; ++g) {
-        for (int t = 1; t <= o.samples; ++t) {
-            long steps = minSteps + long(rng.uniformBelow(std::uint64_t(maxSteps - minSteps + 1)));
-            steps = std::min(steps, longestSteps);
-            const double length = double(steps) * step;
-            std::vector<Stretch> all = candidates(testRuns, length, step, [](const Stretch&) { return true; });
-            if (all.empty()) failInput(test.source, "", "no stretch of " + fixed(length) + " s in the test split");
-            // Up to 64 random placements: the first without overlap that holds both speaking and
-            // listening (>= 0.5 s each) wins, else the one with the least overlap.
-            Stretch best{};
-            double bestScore = 1e300;
-            for (int c = 0; c < 64; ++c) {
-                const Stretch s = all[rng.uniformBelow(all.size())];
-                double ov = 0;
-                for (const Stretch& p : chosen) ov += overlap(s, p);
-                const auto [sp, li] = speakingSeconds(test, s);
-                const double score = ov * 10.0 + ((sp >= 0.5 && li >= 0.5) ? 0.0 : 1.0);
-                if (score < bestScore) bestScore = score, best = s;
-                if (score == 0) break;
-            }
-            if (bestScore >= 10.0) overlapped = true;
-            chosen.push_back(best);
-
-            // The anchor's source.
-            Stretch source{};
-            if (o.anchor == "shifted") {
-                const std::vector<Stretch> pool =
-                    candidates(truthRuns, length, step, [&](const Stretch& s) { return s.take == best.take && overlap(s, best) <= 1e-9; });
-                if (pool.empty())
-                    failInput(truth.source, "",
-                              "take " + std::to_string(best.take) + " has no " + fixed(length) +
-                                  " s of ground truth outside the segment for a shifted anchor (shorter --max, or --anchor other-take)");
-                source = pool[rng.uniformBelow(pool.size())];
-            } else {
-                const std::vector<Stretch> pool = candidates(truthRuns, length, step, [&](const Stretch& s) {
-                    return s.take != best.take && testTakes.count(s.take);
-                });
-                if (pool.empty()) failInput(truth.source, "", "no other test take has " + fixed(length) + " s of ground truth for the anchor");
-                source = pool[rng.uniformBelow(pool.size())];
-            }
-
-            for (const std::string& c : d.conditions) {
-                Stimulus s;
-                s.id = hiddenId();
-                s.file = "videos/" + s.id + ".mp4";
-                s.group = g;
-                s.trial = t;
-                s.trialId = "g" + std::to_string(g) + "t" + std::to_string(t);
-                s.condition = c;
-                s.segment = best;
-                s.source = c == "anchor" ? source : best;
-                s.audioFile = ex.audio.at(best.take);
-                if (c == "reference") {
-                    s.motionFile = test.source;
-                } else if (c == "anchor") {
-                    std::string files;
-                    for (const MotionCsv& tr : ex.allTruth.empty() ? std::vector<MotionCsv>{test} : ex.allTruth) {
-                        bool has = false;
-                        for (std::size_t i = 0; i < tr.time.size() && !has; ++i)
-                            has = tr.take[i] == source.take && tr.time[i] >= source.start - 1e-9 && tr.time[i] < source.end - 1e-9;
-                        if (has) files += (files.empty() ? "" : " ") + tr.source;
-                    }
-                    s.motionFile = files;
-                } else {
-                    s.motionFile = ex.folder.paths.prediction(c, kTest);
-                    const std::string& base = systemOf(c).regressor;
-                    s.alpha = base == "ae" ? 0.0 : base == "cccae" ? ex.alpha : -1.0;
-                    std::tie(s.modelFiles, s.modelHash) = models(c);
-                }
-                d.stimuli.push_back(std::move(s));
-            }
-        }
+        return modelCache_[system] = {names, hashes};
     }
-    if (overlapped) {
+
+    const ExperimentInfo& ex_;
+    const DesignOptions& o_;
+    const MotionCsv& test_;
+    const std::vector<Run> testRuns_;
+    const std::set<int> testTakes_;
+    const SegmentSteps steps_;
+    const std::vector<MotionCsv> truthTracks_;  // every split's ground truth (the test split's alone if none)
+    const MotionCsv truth_;
+    const std::vector<Run> truthRuns_;
+    Rng rng_;
+    std::set<std::string> ids_;
+    std::map<std::string, std::pair<std::string, std::string>> modelCache_;
+    std::vector<Stretch> chosen_;
+    bool overlapped_ = false;
+};
+
+}  // namespace
+
+Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
+    checkDesignOptions(o);
+    Design d;
+    d.experimentDir = ex.dir;
+    d.options = o;
+    d.conditions = designConditions(ex, o);
+
+    const std::vector<Run> testRuns = runsOf(ex.testTruth);
+    const std::set<int> testTakes(ex.testTruth.take.begin(), ex.testTruth.take.end());
+    if (o.anchor == "other-take" && testTakes.size() < 2)
+        throw UsageError("mushra: --anchor other-take needs an experiment with at least two test takes (this one has " +
+                         std::to_string(testTakes.size()) + "); use --anchor shifted");
+    DesignPlanner planner(ex, o, testRuns, segmentSteps(testRuns, o, ex.testTruth.source));
+    for (int g = 1; g <= o.groups; ++g)
+        for (int t = 1; t <= o.samples; ++t) planner.addTrial(d, g, t);
+    if (planner.overlapped()) {
         double total = 0;
         for (const Run& r : testRuns) total += r.end - r.start;
         d.warnings.push_back("the test split holds " + fixed(total, 1) + " s, too little for " + std::to_string(o.groups * o.samples) +
