@@ -161,176 +161,229 @@ ContextData contextData(const WaveformEmbedder& model, const std::vector<Sequenc
     return d;
 }
 
-// Fine-tuning of a CCCAE whose CCA term sees ±K frames of bottleneck (cca_context.h).
-nn::TrainResult fineTuneWithContext(WaveformEmbedder& model, const std::vector<SequenceView>& train,
-                                    const std::vector<SequenceView>& valid, const CccaeConfig& config, uint64_t seed,
-                                    const TrainHooks& hooks, double* validRecon, double* validCca) {
-    const int k = config.ccaContext;
-    model.ccaFilter = makeContextFilter(config.bottleneck, k);
-    const ContextData tr = contextData(model, train), va = contextData(model, valid);
-    if (tr.spans.empty()) throw std::invalid_argument("no speaking frames in the training split");
-    const int threads = nn::resolveThreads(hooks.threads);
-    const double meanMasked = double(tr.maskedFrames) / double(tr.spans.size());
-    const int spansPerBatch = std::max(1, int(std::lround(double(config.train.batch) / meanMasked)));
-    const int maxEncoded = spansPerBatch * int(kContextSpan + 2 * k), maxDecoded = spansPerBatch * int(kContextSpan);
-    nn::MlpPass<float> enc(model.net.encoder, maxEncoded, threads), dec(model.net.decoder, maxDecoded, threads);
-    const Eigen::Index dims = config.bottleneck;
-    Eigen::MatrixXf xb(kFrameLength, maxEncoded), xSel(kFrameLength, maxDecoded), codeSel(dims, maxDecoded), h(dims, maxDecoded),
-        ySel(3, maxDecoded), dCode(dims, maxEncoded), dOut, dCodeSel, dH;
+// The CCA term's mean over an epoch's batches and the last validation scores: the metrics both
+// fine-tunings add to each epoch's report.
+struct FineTuneMetrics {
+    double ccaSum = 0;
+    long ccaCount = 0;
+    double validRecon = std::numeric_limits<double>::quiet_NaN(), validCca = validRecon;
+
+    void addCca(double c) {
+        ccaSum += c;
+        ++ccaCount;
+    }
+    // Reports the epoch's mean CCA (and the validation scores when validating), then starts
+    // the next epoch's mean.
+    void report(nn::EpochReport& r, bool validating) {
+        r.metrics.push_back({"cca", ccaCount ? ccaSum / double(ccaCount) : std::numeric_limits<double>::quiet_NaN()});
+        if (validating) {
+            r.metrics.push_back({"valid_recon", validRecon});
+            r.metrics.push_back({"valid_cca", validCca});
+        }
+        ccaSum = 0;
+        ccaCount = 0;
+    }
+};
+
+DeepCcaOptions ccaOptions(const CccaeConfig& config) {
     DeepCcaOptions cca;
     cca.components = config.ccaComponents;
     cca.r1 = cca.r2 = config.ccaReg;
-    const double alpha = model.alpha;
-    const Eigen::Index minCcaBatch = std::max<Eigen::Index>(2 * config.bottleneck, config.train.batch / 2);
-    double ccaSum = 0;
-    long ccaCount = 0;
+    return cca;
+}
 
+// Fine-tuning of a CCCAE whose CCA term sees ±K frames of bottleneck (cca_context.h): each batch
+// encodes whole spans with their ±K margins, reconstructs the masked centre frames, and filters
+// their bottleneck over the context for the CCA with the motion.
+class ContextFineTune {
+public:
+    ContextFineTune(WaveformEmbedder& model, const ContextData& tr, const ContextData& va, const CccaeConfig& config,
+                    int threads, int spansPerBatch)
+        : model_(model),
+          tr_(tr),
+          va_(va),
+          config_(config),
+          k_(config.ccaContext),
+          dims_(config.bottleneck),
+          threads_(threads),
+          maxEncoded_(spansPerBatch * int(kContextSpan + 2 * k_)),
+          maxDecoded_(spansPerBatch * int(kContextSpan)),
+          enc_(model.net.encoder, maxEncoded_, threads),
+          dec_(model.net.decoder, maxDecoded_, threads),
+          xb_(kFrameLength, maxEncoded_),
+          xSel_(kFrameLength, maxDecoded_),
+          codeSel_(dims_, maxDecoded_),
+          h_(dims_, maxDecoded_),
+          ySel_(3, maxDecoded_),
+          dCode_(dims_, maxEncoded_),
+          cca_(ccaOptions(config)),
+          alpha_(model.alpha),
+          minCcaBatch_(std::max<Eigen::Index>(2 * config.bottleneck, config.train.batch / 2)) {}
+
+    nn::TrainResult run(uint64_t seed, const TrainHooks& hooks, int spansPerBatch, double* validRecon, double* validCca) {
+        nn::TrainingProblem problem;
+        problem.nets = {&model_.net.encoder, &model_.net.decoder, &model_.ccaFilter};
+        problem.trainFrames = Eigen::Index(tr_.spans.size());
+        problem.batchStep = [this](const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
+            return batchStep(b, grads);
+        };
+        const bool validating = va_.maskedFrames > 2 * config_.bottleneck;
+        if (validating)
+            problem.validationLoss = [this] {
+                evaluateValid();
+                return metrics_.validRecon - alpha_ * metrics_.validCca;
+            };
+        problem.addMetrics = [this, validating](nn::EpochReport& r) { metrics_.report(r, validating); };
+        nn::TrainOptions opt = trainOptions(config_.train, model_.name, seed, hooks);
+        opt.batchSize = spansPerBatch;
+        const nn::TrainResult result = nn::train(problem, opt);
+        if (validating) {
+            evaluateValid();
+            *validRecon = metrics_.validRecon;
+            *validCca = metrics_.validCca;
+        }
+        return result;
+    }
+
+private:
     struct Placed {
         Eigen::Index lo, len, offset;          // encoded frames [lo, lo + len) of the sequence at `offset` in xb
         std::vector<Eigen::Index> centre;      // masked frames, relative to lo
         Eigen::Index firstSelected;            // their first column in the selections
     };
-    std::vector<Placed> placed;
-    nn::TrainingProblem problem;
-    problem.nets = {&model.net.encoder, &model.net.decoder, &model.ccaFilter};
-    problem.trainFrames = Eigen::Index(tr.spans.size());
-    problem.batchStep = [&](const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
-        placed.clear();
-        Eigen::Index total = 0, m = 0;
+
+    double batchStep(const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
+        Eigen::Index total = 0;
+        const Eigen::Index m = place(b, total);
+        const Eigen::MatrixXf code = enc_.forward(xb_, 0, total);
+        for (const Placed& p : placed_)
+            for (std::size_t j = 0; j < p.centre.size(); ++j)
+                codeSel_.col(p.firstSelected + Eigen::Index(j)) = code.col(p.offset + p.centre[j]);
+        auto recon = dec_.forward(codeSel_, 0, m);
+        const double loss = nn::mseLoss<float>(recon, xSel_.leftCols(m), &dOut_);
+        dec_.backward(dOut_, grads[1], &dCodeSel_);
+        dCode_.leftCols(total).setZero();
+        for (const Placed& p : placed_)
+            for (std::size_t j = 0; j < p.centre.size(); ++j)
+                dCode_.col(p.offset + p.centre[j]) += dCodeSel_.col(p.firstSelected + Eigen::Index(j));
+        grads[2].weight[0].setZero();
+        grads[2].bias[0].setZero();
+        const double c = m >= minCcaBatch_ ? ccaStep(code, m, grads[2]) : 0;
+        enc_.backward(dCode_.leftCols(total), grads[0]);
+        return loss - alpha_ * c;
+    }
+
+    // Lays the batch's spans with their margins side by side in xb (`total` columns) and selects
+    // their masked frames into xSel and ySel; returns how many were selected.
+    Eigen::Index place(const std::vector<Eigen::Index>& b, Eigen::Index& total) {
+        placed_.clear();
+        Eigen::Index m = 0;
         for (Eigen::Index i : b) {
-            const ContextData::Span& s = tr.spans[std::size_t(i)];
-            const Eigen::MatrixXf& x = tr.x[s.seq];
+            const ContextData::Span& s = tr_.spans[std::size_t(i)];
+            const Eigen::MatrixXf& x = tr_.x[s.seq];
             Placed p;
-            p.lo = std::max<Eigen::Index>(0, s.first - k);
-            p.len = std::min<Eigen::Index>(x.cols(), s.first + s.count + k) - p.lo;
+            p.lo = std::max<Eigen::Index>(0, s.first - k_);
+            p.len = std::min<Eigen::Index>(x.cols(), s.first + s.count + k_) - p.lo;
             p.offset = total;
             p.firstSelected = m;
-            xb.middleCols(total, p.len) = x.middleCols(p.lo, p.len);
+            xb_.middleCols(total, p.len) = x.middleCols(p.lo, p.len);
             for (Eigen::Index t = s.first; t < s.first + s.count; ++t)
-                if ((*tr.mask[s.seq])[std::size_t(t)]) {
+                if ((*tr_.mask[s.seq])[std::size_t(t)]) {
                     p.centre.push_back(t - p.lo);
-                    xSel.col(m) = x.col(t);
-                    ySel.col(m) = tr.y[s.seq].col(t);
+                    xSel_.col(m) = x.col(t);
+                    ySel_.col(m) = tr_.y[s.seq].col(t);
                     ++m;
                 }
             total += p.len;
-            placed.push_back(std::move(p));
+            placed_.push_back(std::move(p));
         }
-        const Eigen::MatrixXf code = enc.forward(xb, 0, total);
-        for (const Placed& p : placed)
+        return m;
+    }
+
+    // The CCA of the m selected frames' filtered bottleneck with their motion; with alpha > 0 its
+    // gradient goes into dCode and the filter's gradients.
+    double ccaStep(const Eigen::MatrixXf& code, Eigen::Index m, nn::MlpGradients<float>& filterGrads) {
+        // h for the masked centre frames, span by span (a span's margins are its neighbours;
+        // at a sequence's ends the edge frames repeat, as in embed()).
+        std::vector<Eigen::MatrixXf> spanCode;
+        for (const Placed& p : placed_) {
+            spanCode.push_back(code.middleCols(p.offset, p.len));
             for (std::size_t j = 0; j < p.centre.size(); ++j)
-                codeSel.col(p.firstSelected + Eigen::Index(j)) = code.col(p.offset + p.centre[j]);
-        auto recon = dec.forward(codeSel, 0, m);
-        const double loss = nn::mseLoss<float>(recon, xSel.leftCols(m), &dOut);
-        dec.backward(dOut, grads[1], &dCodeSel);
-        dCode.leftCols(total).setZero();
-        for (const Placed& p : placed)
-            for (std::size_t j = 0; j < p.centre.size(); ++j)
-                dCode.col(p.offset + p.centre[j]) += dCodeSel.col(p.firstSelected + Eigen::Index(j));
-        grads[2].weight[0].setZero();
-        grads[2].bias[0].setZero();
-        double c = 0;
-        if (m >= minCcaBatch) {
-            // h for the masked centre frames, span by span (a span's margins are its neighbours;
-            // at a sequence's ends the edge frames repeat, as in embed()).
-            std::vector<Eigen::MatrixXf> spanCode;
-            for (const Placed& p : placed) {
-                spanCode.push_back(code.middleCols(p.offset, p.len));
+                h_.col(p.firstSelected + Eigen::Index(j)) =
+                    applyContextFilter(model_.ccaFilter.layers[0], spanCode.back(), p.centre[j], 1);
+        }
+        const double c = deepCca(Eigen::Ref<const Eigen::MatrixXf>(h_.leftCols(m)),
+                                 Eigen::Ref<const Eigen::MatrixXf>(ySel_.leftCols(m)), cca_, alpha_ > 0 ? &dH_ : nullptr);
+        if (alpha_ > 0) {
+            dH_ *= -float(alpha_);
+            for (std::size_t q = 0; q < placed_.size(); ++q) {
+                const Placed& p = placed_[q];
+                Eigen::MatrixXf dSpan = Eigen::MatrixXf::Zero(dims_, p.len);
                 for (std::size_t j = 0; j < p.centre.size(); ++j)
-                    h.col(p.firstSelected + Eigen::Index(j)) =
-                        applyContextFilter(model.ccaFilter.layers[0], spanCode.back(), p.centre[j], 1);
+                    contextFilterBackward(model_.ccaFilter.layers[0], spanCode[q], p.centre[j], 1,
+                                          Eigen::MatrixXf(dH_.col(p.firstSelected + Eigen::Index(j))), dSpan, filterGrads);
+                dCode_.middleCols(p.offset, p.len) += dSpan;
             }
-            c = deepCca(Eigen::Ref<const Eigen::MatrixXf>(h.leftCols(m)), Eigen::Ref<const Eigen::MatrixXf>(ySel.leftCols(m)), cca,
-                        alpha > 0 ? &dH : nullptr);
-            if (alpha > 0) {
-                dH *= -float(alpha);
-                for (std::size_t q = 0; q < placed.size(); ++q) {
-                    const Placed& p = placed[q];
-                    Eigen::MatrixXf dSpan = Eigen::MatrixXf::Zero(dims, p.len);
-                    for (std::size_t j = 0; j < p.centre.size(); ++j)
-                        contextFilterBackward(model.ccaFilter.layers[0], spanCode[q], p.centre[j], 1,
-                                              Eigen::MatrixXf(dH.col(p.firstSelected + Eigen::Index(j))), dSpan, grads[2]);
-                    dCode.middleCols(p.offset, p.len) += dSpan;
-                }
-            }
-            ccaSum += c;
-            ++ccaCount;
         }
-        enc.backward(dCode.leftCols(total), grads[0]);
-        return loss - alpha * c;
-    };
-    double lastValidRecon = std::numeric_limits<double>::quiet_NaN(), lastValidCca = lastValidRecon;
-    auto evaluateValid = [&] {
+        metrics_.addCca(c);
+        return c;
+    }
+
+    // Reconstruction MSE and CCA on the validation split's masked frames, into metrics_.
+    void evaluateValid() {
         long n = 0;
-        for (const FrameMask* mk : va.mask)
+        for (const FrameMask* mk : va_.mask)
             for (uint8_t v : *mk) n += v ? 1 : 0;
-        Eigen::MatrixXf xs(kFrameLength, n), cs(dims, n), hs(dims, n), ys(3, n);
+        Eigen::MatrixXf xs(kFrameLength, n), cs(dims_, n), hs(dims_, n), ys(3, n);
         Eigen::Index j = 0;
-        for (std::size_t q = 0; q < va.x.size(); ++q) {
-            const Eigen::MatrixXf code = model.net.encoder.predict(va.x[q], threads);
-            const Eigen::MatrixXf hq = applyContextFilter(model.ccaFilter.layers[0], code, 0, code.cols());
+        for (std::size_t q = 0; q < va_.x.size(); ++q) {
+            const Eigen::MatrixXf code = model_.net.encoder.predict(va_.x[q], threads_);
+            const Eigen::MatrixXf hq = applyContextFilter(model_.ccaFilter.layers[0], code, 0, code.cols());
             for (Eigen::Index t = 0; t < code.cols(); ++t)
-                if ((*va.mask[q])[std::size_t(t)]) {
-                    xs.col(j) = va.x[q].col(t), cs.col(j) = code.col(t), hs.col(j) = hq.col(t), ys.col(j) = va.y[q].col(t);
+                if ((*va_.mask[q])[std::size_t(t)]) {
+                    xs.col(j) = va_.x[q].col(t), cs.col(j) = code.col(t), hs.col(j) = hq.col(t), ys.col(j) = va_.y[q].col(t);
                     ++j;
                 }
         }
-        lastValidRecon = nn::mseLoss<float>(model.net.decoder.predict(cs, threads), xs);
-        lastValidCca = n >= 2 ? deepCca(Eigen::Ref<const Eigen::MatrixXf>(hs), Eigen::Ref<const Eigen::MatrixXf>(ys), cca)
-                              : std::numeric_limits<double>::quiet_NaN();
-    };
-    const bool validating = va.maskedFrames > 2 * config.bottleneck;
-    if (validating)
-        problem.validationLoss = [&] {
-            evaluateValid();
-            return lastValidRecon - alpha * lastValidCca;
-        };
-    problem.addMetrics = [&](nn::EpochReport& r) {
-        r.metrics.push_back({"cca", ccaCount ? ccaSum / double(ccaCount) : std::numeric_limits<double>::quiet_NaN()});
-        if (validating) {
-            r.metrics.push_back({"valid_recon", lastValidRecon});
-            r.metrics.push_back({"valid_cca", lastValidCca});
-        }
-        ccaSum = 0;
-        ccaCount = 0;
-    };
-    nn::TrainOptions opt = trainOptions(config.train, model.name, seed, hooks);
-    opt.batchSize = spansPerBatch;
-    const nn::TrainResult result = nn::train(problem, opt);
-    if (validating) {
-        evaluateValid();
-        *validRecon = lastValidRecon;
-        *validCca = lastValidCca;
+        metrics_.validRecon = nn::mseLoss<float>(model_.net.decoder.predict(cs, threads_), xs);
+        metrics_.validCca = n >= 2 ? deepCca(Eigen::Ref<const Eigen::MatrixXf>(hs), Eigen::Ref<const Eigen::MatrixXf>(ys), cca_)
+                                   : std::numeric_limits<double>::quiet_NaN();
     }
-    return result;
+
+    WaveformEmbedder& model_;
+    const ContextData& tr_;
+    const ContextData& va_;
+    const CccaeConfig& config_;
+    const int k_;
+    const Eigen::Index dims_;
+    const int threads_;
+    const int maxEncoded_, maxDecoded_;
+    nn::MlpPass<float> enc_, dec_;
+    Eigen::MatrixXf xb_, xSel_, codeSel_, h_, ySel_, dCode_, dOut_, dCodeSel_, dH_;
+    const DeepCcaOptions cca_;
+    const double alpha_;
+    const Eigen::Index minCcaBatch_;
+    std::vector<Placed> placed_;
+    FineTuneMetrics metrics_;
+};
+
+nn::TrainResult fineTuneWithContext(WaveformEmbedder& model, const std::vector<SequenceView>& train,
+                                    const std::vector<SequenceView>& valid, const CccaeConfig& config, uint64_t seed,
+                                    const TrainHooks& hooks, double* validRecon, double* validCca) {
+    model.ccaFilter = makeContextFilter(config.bottleneck, config.ccaContext);
+    const ContextData tr = contextData(model, train), va = contextData(model, valid);
+    if (tr.spans.empty()) throw std::invalid_argument("no speaking frames in the training split");
+    const int threads = nn::resolveThreads(hooks.threads);
+    const double meanMasked = double(tr.maskedFrames) / double(tr.spans.size());
+    const int spansPerBatch = std::max(1, int(std::lround(double(config.train.batch) / meanMasked)));
+    ContextFineTune fineTune(model, tr, va, config, threads, spansPerBatch);
+    return fineTune.run(seed, hooks, spansPerBatch, validRecon, validCca);
 }
 
-}  // namespace
-
-EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<SequenceView>& train,
-                               const std::vector<SequenceView>& valid, const CccaeConfig& config, uint64_t seed,
-                               const TrainHooks& hooks, const WaveformEmbedder* pretrained) {
-    if (config.ccaContext < 0) throw std::invalid_argument("cccae.cca_context \"auto\" must be resolved before training");
-    EmbedderTraining result;
-    if (pretrained) {
-        const std::string name = model.name;
-        const double alpha = model.alpha;
-        model = *pretrained;
-        model.name = name;
-        model.alpha = alpha;
-    } else {
-        result.pretraining = pretrainEmbedder(model, train, valid, config, seed, hooks);
-        for (const auto& r : result.pretraining)
-            if (r.cancelled) {
-                result.fineTuning.cancelled = true;
-                return result;
-            }
-    }
-    model.ccaFilter = nn::Mlp{};
-    if (model.alpha > 0 && config.ccaContext > 0) {
-        result.fineTuning = fineTuneWithContext(model, train, valid, config, seed, hooks, &result.validReconstruction, &result.validCca);
-        return result;
-    }
+// Frame-wise fine-tuning of the AE or CCCAE: reconstruction MSE minus alpha times the CCA of
+// each batch's bottleneck with its motion (batches of random frames, or consecutive blocks).
+void fineTuneFrames(WaveformEmbedder& model, const std::vector<SequenceView>& train, const std::vector<SequenceView>& valid,
+                    const CccaeConfig& config, uint64_t seed, const TrainHooks& hooks, EmbedderTraining& result) {
     Eigen::MatrixXf x, y, xv, yv;
     gatherMasked(train, &x, &y);
     gatherMasked(valid, &xv, &yv);
@@ -351,13 +404,10 @@ EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<Sequen
     const int maxBatch = consecutive ? int(frames - (blocks - 1) * batch) : batch;
     nn::MlpPass<float> enc(model.net.encoder, maxBatch, threads), dec(model.net.decoder, maxBatch, threads);
     Eigen::MatrixXf xb(x.rows(), maxBatch), yb(3, maxBatch), dOut, dCode, dCca;
-    DeepCcaOptions cca;
-    cca.components = config.ccaComponents;
-    cca.r1 = cca.r2 = config.ccaReg;
+    const DeepCcaOptions cca = ccaOptions(config);
     const double alpha = model.alpha;
     const Eigen::Index minCcaBatch = std::max<Eigen::Index>(2 * config.bottleneck, batch / 2);
-    double ccaSum = 0;
-    long ccaCount = 0;
+    FineTuneMetrics metrics;
 
     nn::TrainingProblem problem;
     problem.nets = {&model.net.encoder, &model.net.decoder};
@@ -385,42 +435,61 @@ EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<Sequen
             c = deepCca(Eigen::Ref<const Eigen::MatrixXf>(code), Eigen::Ref<const Eigen::MatrixXf>(yb.leftCols(n)), cca,
                         alpha > 0 ? &dCca : nullptr);
             if (alpha > 0) dCode -= float(alpha) * dCca;
-            ccaSum += c;
-            ++ccaCount;
+            metrics.addCca(c);
         }
         enc.backward(dCode, grads[0]);
         return loss - alpha * c;
     };
-    double lastValidRecon = std::numeric_limits<double>::quiet_NaN(), lastValidCca = lastValidRecon;
     auto evaluateValid = [&] {
         const Eigen::MatrixXf code = model.net.encoder.predict(xv, threads);
         const Eigen::MatrixXf recon = model.net.decoder.predict(code, threads);
-        lastValidRecon = nn::mseLoss<float>(recon, xv);
-        lastValidCca = xv.cols() >= 2 ? deepCca(Eigen::Ref<const Eigen::MatrixXf>(code), Eigen::Ref<const Eigen::MatrixXf>(yv), cca)
-                                      : std::numeric_limits<double>::quiet_NaN();
+        metrics.validRecon = nn::mseLoss<float>(recon, xv);
+        metrics.validCca = xv.cols() >= 2 ? deepCca(Eigen::Ref<const Eigen::MatrixXf>(code), Eigen::Ref<const Eigen::MatrixXf>(yv), cca)
+                                          : std::numeric_limits<double>::quiet_NaN();
     };
-    if (xv.cols() > 2 * config.bottleneck)
+    const bool validating = xv.cols() > 2 * config.bottleneck;
+    if (validating)
         problem.validationLoss = [&] {
             evaluateValid();
-            return lastValidRecon - alpha * lastValidCca;
+            return metrics.validRecon - alpha * metrics.validCca;
         };
-    problem.addMetrics = [&](nn::EpochReport& r) {
-        r.metrics.push_back({"cca", ccaCount ? ccaSum / double(ccaCount) : std::numeric_limits<double>::quiet_NaN()});
-        if (problem.validationLoss) {
-            r.metrics.push_back({"valid_recon", lastValidRecon});
-            r.metrics.push_back({"valid_cca", lastValidCca});
-        }
-        ccaSum = 0;
-        ccaCount = 0;
-    };
+    problem.addMetrics = [&](nn::EpochReport& r) { metrics.report(r, validating); };
     nn::TrainOptions opt = trainOptions(config.train, model.name, seed, hooks);
     if (consecutive) opt.batchSize = 1;
     result.fineTuning = nn::train(problem, opt);
-    if (xv.cols() > 2 * config.bottleneck) {
+    if (validating) {
         evaluateValid();
-        result.validReconstruction = lastValidRecon;
-        result.validCca = lastValidCca;
+        result.validReconstruction = metrics.validRecon;
+        result.validCca = metrics.validCca;
     }
+}
+
+}  // namespace
+
+EmbedderTraining trainEmbedder(WaveformEmbedder& model, const std::vector<SequenceView>& train,
+                               const std::vector<SequenceView>& valid, const CccaeConfig& config, uint64_t seed,
+                               const TrainHooks& hooks, const WaveformEmbedder* pretrained) {
+    if (config.ccaContext < 0) throw std::invalid_argument("cccae.cca_context \"auto\" must be resolved before training");
+    EmbedderTraining result;
+    if (pretrained) {
+        const std::string name = model.name;
+        const double alpha = model.alpha;
+        model = *pretrained;
+        model.name = name;
+        model.alpha = alpha;
+    } else {
+        result.pretraining = pretrainEmbedder(model, train, valid, config, seed, hooks);
+        for (const auto& r : result.pretraining)
+            if (r.cancelled) {
+                result.fineTuning.cancelled = true;
+                return result;
+            }
+    }
+    model.ccaFilter = nn::Mlp{};
+    if (model.alpha > 0 && config.ccaContext > 0)
+        result.fineTuning = fineTuneWithContext(model, train, valid, config, seed, hooks, &result.validReconstruction, &result.validCca);
+    else
+        fineTuneFrames(model, train, valid, config, seed, hooks, result);
     return result;
 }
 
@@ -470,6 +539,136 @@ ContextRegressor makeRegressor(const RegressionConfig& config, const std::string
     return m;
 }
 
+namespace {
+
+// Normalised copies of every sequence and the (sequence, frame) list of masked frames, with
+// the context windows around those frames gathered on demand.
+struct RegressionData {
+    std::vector<Eigen::MatrixXf> x, y;
+    std::vector<std::pair<int, Eigen::Index>> frames;
+    int context = 0;
+    Eigen::Index dims = 0;  // feature dimensions
+
+    Eigen::Index windowSize() const { return dims * (2 * context + 1); }
+
+    // The context windows of the listed masked frames into xb's columns (their targets into yb).
+    void gather(const std::vector<Eigen::Index>& which, Eigen::MatrixXf& xb, Eigen::MatrixXf* yb) const {
+        const int span = 2 * context + 1;
+        for (std::size_t j = 0; j < which.size(); ++j) {
+            const auto [s, t] = frames[std::size_t(which[j])];
+            const Eigen::MatrixXf& xs = x[std::size_t(s)];
+            const Eigen::Index n = xs.cols();
+            for (int o = 0; o < span; ++o) {
+                const Eigen::Index f = std::clamp<Eigen::Index>(t + o - context, 0, n - 1);
+                xb.block(Eigen::Index(o) * dims, Eigen::Index(j), dims, 1) = xs.col(f);
+            }
+            if (yb) yb->col(Eigen::Index(j)) = y[std::size_t(s)].col(t);
+        }
+    }
+};
+
+RegressionData regressionData(const ContextRegressor& model, const std::vector<SequenceView>& seqs) {
+    RegressionData p;
+    p.context = model.context;
+    p.dims = model.input.mean.size();
+    for (std::size_t s = 0; s < seqs.size(); ++s) {
+        p.x.push_back(model.input.apply(*seqs[s].features));
+        p.y.push_back(model.target.apply(*seqs[s].motion));
+        for (Eigen::Index t = 0; t < seqs[s].features->cols(); ++t)
+            if ((*seqs[s].mask)[std::size_t(t)]) p.frames.push_back({int(s), t});
+    }
+    return p;
+}
+
+// Greedy layer-wise pre-training of the hidden layers, as autoencoders (mirrored decoder) on a
+// random subset of up to config.pretrainFrames training inputs.
+std::vector<nn::TrainResult> pretrainHiddenLayers(ContextRegressor& model, const RegressionData& tr,
+                                                  const RegressionConfig& config, uint64_t seed, const TrainHooks& hooks,
+                                                  const std::string& modelName) {
+    const std::size_t hidden = model.net.layers.size() - 1;
+    Rng rng(seed, kPretrainPickTag);
+    std::vector<Eigen::Index> pick(tr.frames.size());
+    for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = Eigen::Index(i);
+    for (std::size_t i = pick.size(); i > 1; --i) std::swap(pick[i - 1], pick[rng.uniformBelow(i)]);
+    pick.resize(std::min<std::size_t>(pick.size(), std::size_t(config.pretrainFrames)));
+    std::sort(pick.begin(), pick.end());
+    Eigen::MatrixXf xp(tr.windowSize(), Eigen::Index(pick.size()));
+    tr.gather(pick, xp, nullptr);
+    nn::Autoencoder ae;
+    for (std::size_t i = 0; i < hidden; ++i) ae.encoder.layers.push_back(model.net.layers[i]);
+    std::vector<int> sizes{model.net.inputSize()};
+    for (std::size_t i = 0; i < hidden; ++i) sizes.push_back(model.net.layers[i].outputSize());
+    const nn::Autoencoder mirror =
+        nn::makeAutoencoder(sizes, config.hiddenActivation, config.hiddenActivation, nn::Activation::Linear, seedFor(seed, kMirrorTag));
+    ae.decoder = mirror.decoder;
+    TrainingConfig t = config.train;
+    t.epochs = t.pretrainEpochs;
+    std::vector<nn::TrainResult> results =
+        nn::pretrainAutoencoder(ae, xp, nullptr, trainOptions(t, "pretrain " + modelName, seedFor(seed, kPretrainTag), hooks));
+    for (std::size_t i = 0; i < hidden; ++i) model.net.layers[i] = ae.encoder.layers[i];
+    return results;
+}
+
+// Inverted dropout on the first n columns of the inputs: each value kept with probability
+// 1 - p and scaled by 1/(1 - p), so prediction needs no rescaling.
+void dropInputs(Eigen::MatrixXf& xb, Eigen::Index n, double p, Rng& rng) {
+    const uint64_t keepBelow = uint64_t((1.0 - p) * 0x1.0p32);
+    const float scale = float(1.0 / (1.0 - p));
+    float* v = xb.data();
+    for (Eigen::Index i = 0; i < xb.rows() * n; ++i) v[i] = (rng.next() >> 32) < keepBelow ? v[i] * scale : 0.0f;
+}
+
+// The validation split side by side, for the local-CCA criterion.
+struct SideBySide {
+    Eigen::MatrixXd truth;
+    FrameMask mask;
+};
+
+SideBySide sideBySide(const std::vector<SequenceView>& valid) {
+    SideBySide v;
+    Eigen::Index n = 0;
+    for (const auto& s : valid) n += s.features->cols();
+    v.truth.resize(3, n);
+    n = 0;
+    for (const auto& s : valid) {
+        v.truth.middleCols(n, s.features->cols()) = s.motion->cast<double>();
+        v.mask.insert(v.mask.end(), s.mask->begin(), s.mask->end());
+        n += s.features->cols();
+    }
+    return v;
+}
+
+// Mean local CCA of the model's prediction on the validation split side by side.
+double validationLocalCca(const ContextRegressor& model, const std::vector<SequenceView>& valid, const SideBySide& truth,
+                          const MetricOptions& metric, int threads) {
+    Eigen::MatrixXd pred(3, truth.truth.cols());
+    Eigen::Index j = 0;
+    for (const auto& v : valid) {
+        pred.middleCols(j, v.features->cols()) = model.predict(*v.features, threads).cast<double>();
+        j += v.features->cols();
+    }
+    return localCcaSummary(pred, truth.truth, truth.mask, metric).mean;
+}
+
+// MSE of the (normalised) prediction on the validation split's masked frames, in chunks.
+double validationMse(const nn::Mlp& net, const RegressionData& va, int threads) {
+    const Eigen::Index chunk = 2048;
+    Eigen::MatrixXf xc(va.windowSize(), chunk), yc(3, chunk);
+    std::vector<Eigen::Index> which;
+    double sum = 0;
+    for (std::size_t c = 0; c < va.frames.size(); c += std::size_t(chunk)) {
+        const std::size_t m = std::min<std::size_t>(std::size_t(chunk), va.frames.size() - c);
+        which.resize(m);
+        for (std::size_t i = 0; i < m; ++i) which[i] = Eigen::Index(c + i);
+        va.gather(which, xc, &yc);
+        const Eigen::MatrixXf pred = net.predict(xc.leftCols(Eigen::Index(m)), threads);
+        sum += (pred - yc.leftCols(Eigen::Index(m))).cast<double>().squaredNorm();
+    }
+    return sum / double(3 * va.frames.size());
+}
+
+}  // namespace
+
 RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<SequenceView>& train,
                                  const std::vector<SequenceView>& valid, const RegressionConfig& config, uint64_t seed,
                                  const TrainHooks& hooks, const std::string& modelName, const MetricOptions& metric) {
@@ -477,61 +676,10 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
     model.input = fitMasked(train, false);
     model.target = fitMasked(train, true);
     const int threads = nn::resolveThreads(hooks.threads);
-    const int context = model.context;
+    const RegressionData tr = regressionData(model, train), va = regressionData(model, valid);
 
-    // Normalised copies of every sequence and the (sequence, frame) list of masked frames.
-    struct Prepared {
-        std::vector<Eigen::MatrixXf> x, y;
-        std::vector<std::pair<int, Eigen::Index>> frames;
-    };
-    auto prepare = [&](const std::vector<SequenceView>& seqs) {
-        Prepared p;
-        for (std::size_t s = 0; s < seqs.size(); ++s) {
-            p.x.push_back(model.input.apply(*seqs[s].features));
-            p.y.push_back(model.target.apply(*seqs[s].motion));
-            for (Eigen::Index t = 0; t < seqs[s].features->cols(); ++t)
-                if ((*seqs[s].mask)[std::size_t(t)]) p.frames.push_back({int(s), t});
-        }
-        return p;
-    };
-    const Prepared tr = prepare(train), va = prepare(valid);
-    const Eigen::Index d = model.input.mean.size();
-    const int span = 2 * context + 1;
-    auto gather = [&](const Prepared& p, const std::vector<Eigen::Index>& which, Eigen::MatrixXf& xb, Eigen::MatrixXf* yb) {
-        for (std::size_t j = 0; j < which.size(); ++j) {
-            const auto [s, t] = p.frames[std::size_t(which[j])];
-            const Eigen::MatrixXf& x = p.x[std::size_t(s)];
-            const Eigen::Index n = x.cols();
-            for (int o = 0; o < span; ++o) {
-                const Eigen::Index f = std::clamp<Eigen::Index>(t + o - context, 0, n - 1);
-                xb.block(Eigen::Index(o) * d, Eigen::Index(j), d, 1) = x.col(f);
-            }
-            if (yb) yb->col(Eigen::Index(j)) = p.y[std::size_t(s)].col(t);
-        }
-    };
-
-    // Greedy layer-wise pre-training of the hidden layers on a random subset of inputs.
-    const std::size_t hidden = model.net.layers.size() - 1;
-    if (config.train.pretrainEpochs > 0 && hidden > 0 && !tr.frames.empty()) {
-        Rng rng(seed, kPretrainPickTag);
-        std::vector<Eigen::Index> pick(tr.frames.size());
-        for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = Eigen::Index(i);
-        for (std::size_t i = pick.size(); i > 1; --i) std::swap(pick[i - 1], pick[rng.uniformBelow(i)]);
-        pick.resize(std::min<std::size_t>(pick.size(), std::size_t(config.pretrainFrames)));
-        std::sort(pick.begin(), pick.end());
-        Eigen::MatrixXf xp(d * span, Eigen::Index(pick.size()));
-        gather(tr, pick, xp, nullptr);
-        nn::Autoencoder ae;
-        for (std::size_t i = 0; i < hidden; ++i) ae.encoder.layers.push_back(model.net.layers[i]);
-        std::vector<int> sizes{model.net.inputSize()};
-        for (std::size_t i = 0; i < hidden; ++i) sizes.push_back(model.net.layers[i].outputSize());
-        const nn::Autoencoder mirror =
-            nn::makeAutoencoder(sizes, config.hiddenActivation, config.hiddenActivation, nn::Activation::Linear, seedFor(seed, kMirrorTag));
-        ae.decoder = mirror.decoder;
-        TrainingConfig t = config.train;
-        t.epochs = t.pretrainEpochs;
-        result.pretraining = nn::pretrainAutoencoder(ae, xp, nullptr, trainOptions(t, "pretrain " + modelName, seedFor(seed, kPretrainTag), hooks));
-        for (std::size_t i = 0; i < hidden; ++i) model.net.layers[i] = ae.encoder.layers[i];
+    if (config.train.pretrainEpochs > 0 && model.net.layers.size() > 1 && !tr.frames.empty()) {
+        result.pretraining = pretrainHiddenLayers(model, tr, config, seed, hooks, modelName);
         for (const auto& r : result.pretraining)
             if (r.cancelled) {
                 result.fineTuning.cancelled = true;
@@ -541,71 +689,28 @@ RegressorTraining trainRegressor(ContextRegressor& model, const std::vector<Sequ
 
     const int batch = int(std::min<std::size_t>(std::size_t(config.train.batch), std::max<std::size_t>(1, tr.frames.size())));
     nn::MlpPass<float> pass(model.net, batch, threads);
-    Eigen::MatrixXf xb(d * span, batch), yb(3, batch), dOut;
+    Eigen::MatrixXf xb(tr.windowSize(), batch), yb(3, batch), dOut;
     Rng dropRng(seed, kDropoutTag);
     nn::TrainingProblem problem;
     problem.nets = {&model.net};
     problem.trainFrames = Eigen::Index(tr.frames.size());
     problem.batchStep = [&](const std::vector<Eigen::Index>& b, std::vector<nn::MlpGradients<float>>& grads) {
         const Eigen::Index n = Eigen::Index(b.size());
-        gather(tr, b, xb, &yb);
-        if (config.inputDropout > 0) {
-            // Inverted dropout on the inputs: each value kept with probability 1 - p and
-            // scaled by 1/(1 - p), so prediction needs no rescaling.
-            const uint64_t keepBelow = uint64_t((1.0 - config.inputDropout) * 0x1.0p32);
-            const float scale = float(1.0 / (1.0 - config.inputDropout));
-            float* v = xb.data();
-            for (Eigen::Index i = 0; i < xb.rows() * n; ++i) v[i] = (dropRng.next() >> 32) < keepBelow ? v[i] * scale : 0.0f;
-        }
+        tr.gather(b, xb, &yb);
+        if (config.inputDropout > 0) dropInputs(xb, n, config.inputDropout, dropRng);
         auto out = pass.forward(xb, 0, n);
         const double loss = nn::mseLoss<float>(out, yb.leftCols(n), &dOut);
         pass.backward(dOut, grads[0]);
         return loss;
     };
-    // The validation split side by side, for the local-CCA criterion.
-    Eigen::MatrixXd validTruth;
-    FrameMask validMask;
-    if (config.stopOn == "local_cca") {
-        Eigen::Index n = 0;
-        for (const auto& v : valid) n += v.features->cols();
-        validTruth.resize(3, n);
-        n = 0;
-        for (const auto& v : valid) {
-            validTruth.middleCols(n, v.features->cols()) = v.motion->cast<double>();
-            validMask.insert(validMask.end(), v.mask->begin(), v.mask->end());
-            n += v.features->cols();
-        }
-    }
-    auto validationLocalCca = [&] {
-        Eigen::MatrixXd pred(3, validTruth.cols());
-        Eigen::Index j = 0;
-        for (const auto& v : valid) {
-            pred.middleCols(j, v.features->cols()) = model.predict(*v.features, threads).cast<double>();
-            j += v.features->cols();
-        }
-        return localCcaSummary(pred, validTruth, validMask, metric).mean;
-    };
-    if (!va.frames.empty() && config.stopOn == "local_cca" && validTruth.cols() >= metric.window)
+    const SideBySide validTruth = config.stopOn == "local_cca" ? sideBySide(valid) : SideBySide{};
+    if (!va.frames.empty() && config.stopOn == "local_cca" && validTruth.truth.cols() >= metric.window)
         problem.validationLoss = [&] {
-            const double c = validationLocalCca();
+            const double c = validationLocalCca(model, valid, validTruth, metric, threads);
             return std::isfinite(c) ? 1.0 - c : 1.0;  // no window with enough speech: no information
         };
     else if (!va.frames.empty())
-        problem.validationLoss = [&] {
-            const Eigen::Index chunk = 2048;
-            Eigen::MatrixXf xc(d * span, chunk), yc(3, chunk);
-            std::vector<Eigen::Index> which;
-            double sum = 0;
-            for (std::size_t c = 0; c < va.frames.size(); c += std::size_t(chunk)) {
-                const std::size_t m = std::min<std::size_t>(std::size_t(chunk), va.frames.size() - c);
-                which.resize(m);
-                for (std::size_t i = 0; i < m; ++i) which[i] = Eigen::Index(c + i);
-                gather(va, which, xc, &yc);
-                const Eigen::MatrixXf pred = model.net.predict(xc.leftCols(Eigen::Index(m)), threads);
-                sum += (pred - yc.leftCols(Eigen::Index(m))).cast<double>().squaredNorm();
-            }
-            return sum / double(3 * va.frames.size());
-        };
+        problem.validationLoss = [&] { return validationMse(model.net, va, threads); };
     result.fineTuning = nn::train(problem, trainOptions(config.train, modelName, seed, hooks));
     return result;
 }
