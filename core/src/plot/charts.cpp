@@ -79,6 +79,22 @@ std::string tickLabel(double v, double step) {
     return buf;
 }
 
+// The axis with the chart's own limits where they are finite, its step recomputed for them;
+// refuses limits that leave nothing (`message`, e.g. "yMax must be above yMin").
+Axis limitAxis(Axis axis, double min, double max, int target, const std::string& name, const char* message) {
+    if (std::isfinite(min)) axis.lo = min;
+    if (std::isfinite(max)) axis.hi = max;
+    if (!(axis.hi > axis.lo)) failInput(name, "", message);
+    axis.step = niceStep(axis.hi - axis.lo, target);
+    return axis;
+}
+
+std::vector<std::string> tickLabels(const Axis& a) {
+    std::vector<std::string> labels;
+    for (double v : ticksOf(a)) labels.push_back(tickLabel(v, a.step));
+    return labels;
+}
+
 // Margins and the legend for one chart; the data rectangle is what is left.
 struct Frame {
     PlotArea area;
@@ -257,19 +273,14 @@ Canvas drawBarChart(const BarChart& chart, int width, int height, ChartLayout* l
                              errors ? chart.errorHigh[s][g] : chart.values[s][g]})
                 if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v), any = true;
     if (!any) hi = 1;
-    Axis y = niceAxis(lo, hi, 6, true);
-    if (std::isfinite(chart.yMin)) y.lo = chart.yMin;
-    if (std::isfinite(chart.yMax)) y.hi = chart.yMax;
-    if (!(y.hi > y.lo)) failInput(name, "", "yMax must be above yMin");
-    y.step = niceStep(y.hi - y.lo, 6);
+    const Axis y = limitAxis(niceAxis(lo, hi, 6, true), chart.yMin, chart.yMax, 6, name, "yMax must be above yMin");
 
-    std::vector<std::string> tickLabels;
-    for (double v : ticksOf(y)) tickLabels.push_back(tickLabel(v, y.step));
+    const std::vector<std::string> yTicks = tickLabels(y);
     // Category fit needs the slot width, which depends on the left margin only.
-    Frame probe = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, tickLabels, chart.series, 1);
+    Frame probe = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, chart.series, 1);
     const CategoryLabels fit =
         fitCategories(chart.groups, double(probe.area.right - probe.area.left) / G);
-    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, tickLabels, chart.series, fit.rows);
+    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, chart.series, fit.rows);
     PlotArea& a = f.area;
     a.xMin = 0, a.xMax = static_cast<double>(G), a.yMin = y.lo, a.yMax = y.hi;
 
@@ -316,11 +327,17 @@ Canvas drawBarChart(const BarChart& chart, int width, int height, ChartLayout* l
 
 // ---- line chart -----------------------------------------------------------------------------
 
-Canvas drawLineChart(const LineChart& chart, int width, int height, ChartLayout* layout) {
-    const std::string name = chartName("line chart", chart.title);
-    if (chart.series.empty()) failInput(name, "", "needs at least one series");
-    long total = 0;
+namespace {
+
+struct DataRange {
     double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+};
+
+// Checks each series' sizes and returns the range of the finite data, bands and reference
+// lines included ([0, 1] on an axis without any).
+DataRange lineChartRange(const LineChart& chart, const std::string& name) {
+    long total = 0;
+    DataRange r;
     for (const LineSeries& s : chart.series) {
         const std::string where = "series '" + s.name + "'";
         if (s.y.size() != s.x.size())
@@ -332,104 +349,86 @@ Canvas drawLineChart(const LineChart& chart, int width, int height, ChartLayout*
         if (total > kMaxItems) failInput(name, where, "too many points");
         for (size_t i = 0; i < s.x.size(); ++i) {
             if (!std::isfinite(s.x[i])) continue;
-            xlo = std::min(xlo, s.x[i]), xhi = std::max(xhi, s.x[i]);
+            r.xlo = std::min(r.xlo, s.x[i]), r.xhi = std::max(r.xhi, s.x[i]);
             for (double v : {s.y[i], band ? s.bandLow[i] : NAN, band ? s.bandHigh[i] : NAN})
-                if (std::isfinite(v)) ylo = std::min(ylo, v), yhi = std::max(yhi, v);
+                if (std::isfinite(v)) r.ylo = std::min(r.ylo, v), r.yhi = std::max(r.yhi, v);
         }
     }
     for (const MarkerLine& m : chart.horizontalLines)
-        if (std::isfinite(m.at)) ylo = std::min(ylo, m.at), yhi = std::max(yhi, m.at);
-    if (!std::isfinite(xlo)) xlo = 0, xhi = 1;
-    if (!std::isfinite(ylo)) ylo = 0, yhi = 1;
-    Axis x = niceAxis(xlo, xhi, 8, false);
-    if (std::isfinite(chart.xMin)) x.lo = chart.xMin;
-    if (std::isfinite(chart.xMax)) x.hi = chart.xMax;
-    if (!(x.hi > x.lo)) failInput(name, "", "xMax must be above xMin");
-    x.step = niceStep(x.hi - x.lo, 8);
-    const double pad = 0.05 * (yhi - ylo);
-    Axis y = niceAxis(ylo - pad, yhi + pad, 6, true);
-    if (std::isfinite(chart.yMin)) y.lo = chart.yMin;
-    if (std::isfinite(chart.yMax)) y.hi = chart.yMax;
-    if (!(y.hi > y.lo)) failInput(name, "", "yMax must be above yMin");
-    y.step = niceStep(y.hi - y.lo, 6);
+        if (std::isfinite(m.at)) r.ylo = std::min(r.ylo, m.at), r.yhi = std::max(r.yhi, m.at);
+    if (!std::isfinite(r.xlo)) r.xlo = 0, r.xhi = 1;
+    if (!std::isfinite(r.ylo)) r.ylo = 0, r.yhi = 1;
+    return r;
+}
 
-    std::vector<std::string> tickLabels, names;
-    for (double v : ticksOf(y)) tickLabels.push_back(tickLabel(v, y.step));
-    for (const LineSeries& s : chart.series) names.push_back(s.name);
-    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, tickLabels, names, 1);
-    PlotArea& a = f.area;
-    a.xMin = x.lo, a.xMax = x.hi, a.yMin = y.lo, a.yMax = y.hi;
-
-    Canvas c(width, height);
-    drawYAxis(c, a, y);
-    // x ticks: thin labels out so neighbours never touch.
-    {
-        std::vector<double> xt = ticksOf(x);
-        int maxW = 0;
-        for (double v : xt) maxW = std::max(maxW, Canvas::textWidth(tickLabel(v, x.step), kText));
-        const double spacing = xt.size() > 1 ? a.xPixel(xt[1]) - a.xPixel(xt[0]) : 1e9;
-        const int every = std::max(1, static_cast<int>(std::ceil((maxW + 12) / std::max(spacing, 1.0))));
-        for (size_t i = 0; i < xt.size(); ++i) {
-            const int px = static_cast<int>(std::lround(a.xPixel(xt[i])));
-            if (px > a.left && px < a.right) c.fillRect(px, a.top, px + 1, a.bottom, kGrid);
-            c.fillRect(px, a.bottom, px + 1, a.bottom + 6, kAxis);
-            if (i % every) continue;
-            const std::string s = tickLabel(xt[i], x.step);
-            c.text(px - Canvas::textWidth(s, kText) / 2, a.bottom + 8, s, kBlack, kText);
-        }
-        c.fillRect(a.left - 1, a.bottom, a.right, a.bottom + 1, kAxis);
+// x grid, ticks and labels, the labels thinned out so neighbours never touch; the bottom axis line.
+void drawXAxis(Canvas& c, const PlotArea& a, const Axis& x) {
+    std::vector<double> xt = ticksOf(x);
+    int maxW = 0;
+    for (double v : xt) maxW = std::max(maxW, Canvas::textWidth(tickLabel(v, x.step), kText));
+    const double spacing = xt.size() > 1 ? a.xPixel(xt[1]) - a.xPixel(xt[0]) : 1e9;
+    const int every = std::max(1, static_cast<int>(std::ceil((maxW + 12) / std::max(spacing, 1.0))));
+    for (size_t i = 0; i < xt.size(); ++i) {
+        const int px = static_cast<int>(std::lround(a.xPixel(xt[i])));
+        if (px > a.left && px < a.right) c.fillRect(px, a.top, px + 1, a.bottom, kGrid);
+        c.fillRect(px, a.bottom, px + 1, a.bottom + 6, kAxis);
+        if (i % every) continue;
+        const std::string s = tickLabel(xt[i], x.step);
+        c.text(px - Canvas::textWidth(s, kText) / 2, a.bottom + 8, s, kBlack, kText);
     }
+    c.fillRect(a.left - 1, a.bottom, a.right, a.bottom + 1, kAxis);
+}
 
-    std::vector<Rgb> colours;
-    for (const LineSeries& s : chart.series) colours.push_back(colourOf(s.name, chart.colours));
-    // Bands first, all of them, so no band hides another series' line.
-    for (size_t k = 0; k < chart.series.size(); ++k) {
-        const LineSeries& s = chart.series[k];
-        if (s.bandLow.empty()) continue;
-        for (size_t i = 0; i + 1 < s.x.size(); ++i) {
-            const double xs[2] = {s.x[i], s.x[i + 1]}, l[2] = {s.bandLow[i], s.bandLow[i + 1]},
-                         h[2] = {s.bandHigh[i], s.bandHigh[i + 1]};
-            bool ok = true;
-            for (int j = 0; j < 2; ++j) ok = ok && std::isfinite(xs[j]) && std::isfinite(l[j]) && std::isfinite(h[j]);
-            if (!ok || xs[1] <= xs[0]) continue;
-            const double p0 = a.xPixel(xs[0]), p1 = a.xPixel(xs[1]);
-            const int c0 = std::max(a.left, static_cast<int>(std::ceil(p0)));
-            const int c1 = std::min(a.right, static_cast<int>(std::ceil(p1)) + (i + 2 == s.x.size() ? 1 : 0));
-            for (int px = c0; px < c1; ++px) {
-                const double t = std::clamp((px - p0) / (p1 - p0), 0.0, 1.0);
-                double yl = a.yPixel(l[0] + t * (l[1] - l[0])), yh = a.yPixel(h[0] + t * (h[1] - h[0]));
-                if (yl < yh) std::swap(yl, yh);
-                const int r0 = std::max(a.top, static_cast<int>(std::lround(yh)));
-                const int r1 = std::min(a.bottom, static_cast<int>(std::lround(yl)) + 1);
-                c.blendRect(px, r0, px + 1, r1, colours[k], 0.22);
-            }
+// A series' band, filled column by column between its low and high values.
+void drawBand(Canvas& c, const PlotArea& a, const LineSeries& s, Rgb colour) {
+    for (size_t i = 0; i + 1 < s.x.size(); ++i) {
+        const double xs[2] = {s.x[i], s.x[i + 1]}, l[2] = {s.bandLow[i], s.bandLow[i + 1]},
+                     h[2] = {s.bandHigh[i], s.bandHigh[i + 1]};
+        bool ok = true;
+        for (int j = 0; j < 2; ++j) ok = ok && std::isfinite(xs[j]) && std::isfinite(l[j]) && std::isfinite(h[j]);
+        if (!ok || xs[1] <= xs[0]) continue;
+        const double p0 = a.xPixel(xs[0]), p1 = a.xPixel(xs[1]);
+        const int c0 = std::max(a.left, static_cast<int>(std::ceil(p0)));
+        const int c1 = std::min(a.right, static_cast<int>(std::ceil(p1)) + (i + 2 == s.x.size() ? 1 : 0));
+        for (int px = c0; px < c1; ++px) {
+            const double t = std::clamp((px - p0) / (p1 - p0), 0.0, 1.0);
+            double yl = a.yPixel(l[0] + t * (l[1] - l[0])), yh = a.yPixel(h[0] + t * (h[1] - h[0]));
+            if (yl < yh) std::swap(yl, yh);
+            const int r0 = std::max(a.top, static_cast<int>(std::lround(yh)));
+            const int r1 = std::min(a.bottom, static_cast<int>(std::lround(yl)) + 1);
+            c.blendRect(px, r0, px + 1, r1, colour, 0.22);
         }
     }
-    for (const MarkerLine& m : chart.horizontalLines) {
-        if (!std::isfinite(m.at) || m.at < y.lo || m.at > y.hi) continue;
-        const double py = a.yPixel(m.at);
-        c.line(a.left, py, a.right - 1, py, kAxis, 2, 8);
+}
+
+// A series' line, clipped to the data rectangle; a single point as a dot.
+void drawSeriesLine(Canvas& c, const PlotArea& a, const LineSeries& s, Rgb colour) {
+    for (size_t i = 0; i + 1 < s.x.size(); ++i) {
+        double x0 = a.xPixel(s.x[i]), y0 = a.yPixel(s.y[i]), x1 = a.xPixel(s.x[i + 1]), y1 = a.yPixel(s.y[i + 1]);
+        if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) continue;
+        if (clipSegment(a, x0, y0, x1, y1)) c.line(x0, y0, x1, y1, colour, 2, s.dashed ? 6 : 0);
     }
-    for (size_t k = 0; k < chart.series.size(); ++k) {
-        const LineSeries& s = chart.series[k];
-        for (size_t i = 0; i + 1 < s.x.size(); ++i) {
-            double x0 = a.xPixel(s.x[i]), y0 = a.yPixel(s.y[i]), x1 = a.xPixel(s.x[i + 1]), y1 = a.yPixel(s.y[i + 1]);
-            if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) continue;
-            if (clipSegment(a, x0, y0, x1, y1)) c.line(x0, y0, x1, y1, colours[k], 2, s.dashed ? 6 : 0);
-        }
-        if (s.x.size() == 1 && std::isfinite(s.y[0]))
-            c.circle(static_cast<int>(a.xPixel(s.x[0])), static_cast<int>(a.yPixel(s.y[0])), 3, colours[k], true);
-    }
-    // Reference-line labels over the data, on white, so they stay readable.
-    for (const MarkerLine& m : chart.horizontalLines) {
-        if (!std::isfinite(m.at) || m.at < y.lo || m.at > y.hi || m.label.empty()) continue;
+    if (s.x.size() == 1 && std::isfinite(s.y[0]))
+        c.circle(static_cast<int>(a.xPixel(s.x[0])), static_cast<int>(a.yPixel(s.y[0])), 3, colour, true);
+}
+
+bool inside(const MarkerLine& m, const Axis& axis) { return std::isfinite(m.at) && m.at >= axis.lo && m.at <= axis.hi; }
+
+// Reference-line labels, drawn over the data on white so they stay readable.
+void drawHorizontalLabels(Canvas& c, const PlotArea& a, const std::vector<MarkerLine>& lines, const Axis& y) {
+    for (const MarkerLine& m : lines) {
+        if (!inside(m, y) || m.label.empty()) continue;
         const int w = Canvas::textWidth(m.label, kText), tx = a.right - 8 - w;
         const int ty = static_cast<int>(a.yPixel(m.at)) - Canvas::textHeight(kText) - 4;
         c.fillRect(tx - 3, ty - 2, tx + w + 3, ty + Canvas::textHeight(kText) + 1, kWhite);
         c.text(tx, ty, m.label, kAxis, kText);
     }
-    for (const MarkerLine& m : chart.verticalMarkers) {
-        if (!std::isfinite(m.at) || m.at < x.lo || m.at > x.hi) continue;
+}
+
+// Vertical markers, dashed, each label beside its line (left of it where the right has no room).
+void drawVerticalMarkers(Canvas& c, const PlotArea& a, const std::vector<MarkerLine>& markers, const Axis& x) {
+    for (const MarkerLine& m : markers) {
+        if (!inside(m, x)) continue;
         const double px = a.xPixel(m.at);
         c.line(px, a.top, px, a.bottom - 1, kBlack, 2, 6);
         if (!m.label.empty()) {
@@ -440,6 +439,41 @@ Canvas drawLineChart(const LineChart& chart, int width, int height, ChartLayout*
             c.text(tx, a.top + 4, m.label, kBlack, kText);
         }
     }
+}
+
+}  // namespace
+
+Canvas drawLineChart(const LineChart& chart, int width, int height, ChartLayout* layout) {
+    const std::string name = chartName("line chart", chart.title);
+    if (chart.series.empty()) failInput(name, "", "needs at least one series");
+    const DataRange r = lineChartRange(chart, name);
+    const Axis x = limitAxis(niceAxis(r.xlo, r.xhi, 8, false), chart.xMin, chart.xMax, 8, name, "xMax must be above xMin");
+    const double pad = 0.05 * (r.yhi - r.ylo);
+    const Axis y =
+        limitAxis(niceAxis(r.ylo - pad, r.yhi + pad, 6, true), chart.yMin, chart.yMax, 6, name, "yMax must be above yMin");
+
+    std::vector<std::string> names;
+    for (const LineSeries& s : chart.series) names.push_back(s.name);
+    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, tickLabels(y), names, 1);
+    PlotArea& a = f.area;
+    a.xMin = x.lo, a.xMax = x.hi, a.yMin = y.lo, a.yMax = y.hi;
+
+    Canvas c(width, height);
+    drawYAxis(c, a, y);
+    drawXAxis(c, a, x);
+    std::vector<Rgb> colours;
+    for (const LineSeries& s : chart.series) colours.push_back(colourOf(s.name, chart.colours));
+    // Bands first, all of them, so no band hides another series' line.
+    for (size_t k = 0; k < chart.series.size(); ++k)
+        if (!chart.series[k].bandLow.empty()) drawBand(c, a, chart.series[k], colours[k]);
+    for (const MarkerLine& m : chart.horizontalLines) {
+        if (!inside(m, y)) continue;
+        const double py = a.yPixel(m.at);
+        c.line(a.left, py, a.right - 1, py, kAxis, 2, 8);
+    }
+    for (size_t k = 0; k < chart.series.size(); ++k) drawSeriesLine(c, a, chart.series[k], colours[k]);
+    drawHorizontalLabels(c, a, chart.horizontalLines, y);
+    drawVerticalMarkers(c, a, chart.verticalMarkers, x);
     drawTitleAndLabels(c, f, chart.title, chart.xLabel, chart.yLabel);
     std::vector<LegendStyle> styles;
     for (const LineSeries& s : chart.series) styles.push_back({true, s.dashed, !s.bandLow.empty()});
@@ -489,17 +523,13 @@ Canvas drawBoxPlot(const BoxPlot& chart, int width, int height, ChartLayout* lay
     }
     if (!std::isfinite(lo)) lo = 0, hi = 1;
     const double pad = 0.05 * (hi - lo);
-    Axis y = niceAxis(lo - pad, hi + pad, 6, true);
-    if (std::isfinite(chart.yMin)) y.lo = chart.yMin;
-    if (std::isfinite(chart.yMax)) y.hi = chart.yMax;
-    if (!(y.hi > y.lo)) failInput(name, "", "yMax must be above yMin");
-    y.step = niceStep(y.hi - y.lo, 6);
+    const Axis y =
+        limitAxis(niceAxis(lo - pad, hi + pad, 6, true), chart.yMin, chart.yMax, 6, name, "yMax must be above yMin");
 
-    std::vector<std::string> tickLabels;
-    for (double v : ticksOf(y)) tickLabels.push_back(tickLabel(v, y.step));
-    Frame probe = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, tickLabels, {}, 1);
+    const std::vector<std::string> yTicks = tickLabels(y);
+    Frame probe = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, {}, 1);
     const CategoryLabels fit = fitCategories(chart.names, double(probe.area.right - probe.area.left) / B);
-    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, tickLabels, {}, fit.rows);
+    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, {}, fit.rows);
     PlotArea& a = f.area;
     a.xMin = 0, a.xMax = static_cast<double>(B), a.yMin = y.lo, a.yMax = y.hi;
 
