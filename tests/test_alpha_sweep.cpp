@@ -206,7 +206,7 @@ TEST(AlphaSweep, SavedResultsAreLoadedWhenOpenedAgainNotTrained) {
     // The sweep's table: a row per system, split and take (pooled: empty take).
     again.writeSweep();
     const std::string csv = readFile(dir + "/alpha_sweep.csv");
-    EXPECT_EQ(csv.substr(0, csv.find('\n')), "alpha,system,split,take,nmse,local_cca,ci_low,ci_high");
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), "alpha,system,split,take,nmse,local_cca,ci_low,ci_high,local_cca_fit");
     EXPECT_NE(csv.find("\n0.25,cccae_pf,test,,"), std::string::npos) << csv;
     EXPECT_NE(csv.find("\n0.25,cccae,train,1,"), std::string::npos) << csv;
     EXPECT_TRUE(fileExists(dir + "/figures/alpha_sweep.png"));
@@ -306,11 +306,13 @@ TEST(AlphaSweepCli, WritesTheSweepTableAndFigureWithProgress) {
     EXPECT_NE(r.err.find("left"), std::string::npos) << "no time left in the progress: " << r.err;
     EXPECT_NE(r.out.find("alpha 0.5"), std::string::npos) << r.out;
     const TextTable t = readTextCsv(dir + "/alpha_sweep.csv");
-    EXPECT_EQ(t.columns, (std::vector<std::string>{"alpha", "system", "split", "take", "nmse", "local_cca", "ci_low", "ci_high"}));
+    EXPECT_EQ(t.columns,
+              (std::vector<std::string>{"alpha", "system", "split", "take", "nmse", "local_cca", "ci_low", "ci_high", "local_cca_fit"}));
     EXPECT_EQ(t.rows.size(), 2u * 2 * 3 * 3) << "alphas × systems × splits × (pooled + 2 takes)";
     ASSERT_FALSE(t.rows.empty());
     EXPECT_EQ(t.rows.front()[0], "0.5") << "by alpha";
     const ExperimentFolder folder = openExperimentFolder(dir);
+    for (const auto& row : t.rows) EXPECT_EQ(row[8], localCcaFitName(folder.config.metrics.fit)) << "the definition of every row";
     for (const Table2Row& x : folder.table2())
         if (x.system == "cccae" && x.split == "test" && x.take < 0)
             for (const auto& row : t.rows)

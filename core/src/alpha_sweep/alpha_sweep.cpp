@@ -111,14 +111,16 @@ const Table2Row* AlphaResult::score(const std::string& system, int split, int ta
 
 namespace {
 
-// alpha_sweep.csv: alpha,system,split,take,nmse,local_cca,ci_low,ci_high (12 decimals, as table2.csv).
-void writeSweepRows(const std::string& path, const std::vector<const AlphaResult*>& results) {
+// alpha_sweep.csv: alpha,system,split,take,nmse,local_cca,ci_low,ci_high,local_cca_fit (12
+// decimals, as table2.csv; the last column names the local-CCA definition, metrics.h).
+void writeSweepRows(const std::string& path, const std::vector<const AlphaResult*>& results, LocalCcaFit fit) {
     writeFileAtomically(path, [&](std::ostream& o) {
-        o << "alpha,system,split,take,nmse,local_cca,ci_low,ci_high\n";
+        o << "alpha,system,split,take,nmse,local_cca,ci_low,ci_high,local_cca_fit\n";
         for (const AlphaResult* r : results)
             for (const Table2Row& x : r->scores)
                 o << alphaText(r->alpha) << "," << x.system << "," << x.split << "," << (x.take >= 0 ? std::to_string(x.take) : "") << ","
-                  << fixedText(x.nmse, 12) << "," << fixedText(x.localCca, 12) << "," << fixedText(x.low, 12) << "," << fixedText(x.high, 12) << "\n";
+                  << fixedText(x.nmse, 12) << "," << fixedText(x.localCca, 12) << "," << fixedText(x.low, 12) << "," << fixedText(x.high, 12)
+                  << "," << localCcaFitName(fit) << "\n";
     });
 }
 
@@ -414,14 +416,16 @@ std::unique_ptr<AlphaResult> AlphaSweep::collect(double alpha, CccaeTraining&& t
             r->predictions[s][system] = std::move(m);
         }
     }
-    // Table 2's scores: the pipeline's scorer over the split's pieces, pooled and per take.
-    for (int s = 0; s < kSplitCount; ++s) {
-        if (!folder_.hasSplit(s)) continue;
-        const std::vector<ScoredStretch> st = stretches(s, &r->predictions[s]);
-        std::vector<std::string> systems;
-        for (const auto& [system, m] : st.front().predictions) systems.push_back(system);
-        for (const Table2Row& row : scoreTable2(st, splitBlocks(st), systems, folder_.config.metrics)) r->scores.push_back(row);
-    }
+    // Table 2's scores: the pipeline's scorer over every split's pieces together (the train
+    // split is where local CCA's 'train' fit comes from), pooled and per take.
+    std::vector<ScoredStretch> all;
+    for (int s = 0; s < kSplitCount; ++s)
+        if (folder_.hasSplit(s))
+            for (ScoredStretch& piece : stretches(s, &r->predictions[s])) all.push_back(std::move(piece));
+    if (all.empty()) return r;
+    std::vector<std::string> systems;
+    for (const auto& [system, m] : all.front().predictions) systems.push_back(system);
+    r->scores = scoreTable2(all, splitBlocks(all), systems, folder_.config.metrics);
     return r;
 }
 
@@ -610,13 +614,13 @@ std::map<std::string, Eigen::MatrixXf> AlphaSweep::predict(const CccaeState& sta
 
 void AlphaSweep::writeSweep() const {
     const std::vector<const AlphaResult*> all = results();
-    writeSweepRows(folder_.paths.alphaSweep(), all);
+    writeSweepRows(folder_.paths.alphaSweep(), all, folder_.config.metrics.fit);
 
     // The figure: test local CCA with its interval, and NMSE, against alpha.
     LineChart cca, err;
     cca.title = "test local CCA vs alpha";
     cca.xLabel = err.xLabel = "alpha";
-    cca.yLabel = "local CCA (95 % interval)";
+    cca.yLabel = std::string("local CCA, ") + localCcaFitName(folder_.config.metrics.fit) + " (95 % interval)";
     err.title = "test NMSE vs alpha";
     err.yLabel = "NMSE";
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -651,8 +655,11 @@ void AlphaSweep::writeSweep() const {
         cca.xMax = err.xMax = hi;
         if (folder_.hasSplit(kTest)) {
             try {
-                const std::vector<ScoredStretch> test = stretches(kTest, nullptr);
-                const ChanceDistribution d = pooledChance(stretchesOf(test, {"test", kTest}, ""), folder_.config.metrics);
+                std::vector<ScoredStretch> scored = stretches(kTest, nullptr);
+                if (folder_.hasSplit(kTrain))
+                    for (ScoredStretch& piece : stretches(kTrain, nullptr)) scored.push_back(std::move(piece));
+                TrainingStretches training;
+                const ChanceDistribution d = pooledChance(stretchesOf(scored, {"test", kTest}, "", &training), folder_.config.metrics);
                 LineSeries band;
                 band.name = "chance (mean, p95)";
                 band.x = {lo, hi};
