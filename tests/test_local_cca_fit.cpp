@@ -186,6 +186,14 @@ TEST(LocalCcaFit, TrainAppliesThePairOfTheTrainingSplitUnchanged) {
     const ChanceDistribution c = pooledChance(scored, o);
     EXPECT_EQ(c.values.size(), std::size_t(o.shifts));
     EXPECT_LT(std::abs(c.mean), 0.15);
+    // A training piece too short to shift stays out of the chance fits (the score still uses it).
+    const Eigen::MatrixXd shortX = xt.leftCols(287), shortY = yt.leftCols(287);
+    const std::vector<Stretch> withShort = {{&xt, &yt, nullptr}, {&shortX, &shortY, nullptr}};
+    const std::vector<Stretch> scoredWithShort = {{&x, &y, nullptr, &withShort}};
+    EXPECT_EQ(pooledChance(scoredWithShort, o).values, c.values);
+    const std::vector<Stretch> onlyShort = {{&shortX, &shortY, nullptr}};
+    const std::vector<Stretch> scoredOnlyShort = {{&x, &y, nullptr, &onlyShort}};
+    EXPECT_NE(test::inputErrorOf([&] { pooledChance(scoredOnlyShort, o); }).find("at least two windows"), std::string::npos);
 }
 
 TEST(LocalCcaFit, UnknownDefinitionsAreRefused) {

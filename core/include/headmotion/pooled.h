@@ -25,8 +25,9 @@
 // stretches laid end to end (masked frames only); chance draw i fits its pair on the training
 // stretches paired with their own i-th shift the same way (shifted truth against truth; the
 // feature against shifted motion for Table 1) and applies it to the scored stretches' i-th
-// shift, so every chance value is out of sample as the score is. The draw count is then also
-// bounded by the training stretches' counts.
+// shift, so every chance value is out of sample as the score is. Training stretches shorter than
+// two windows have no shift and stay out of those fits (InputError if none is left); the draw
+// count is then also bounded by the training stretches' counts.
 // A stretch shorter than two windows has no shift: InputError, as chanceShifts.
 #pragma once
 #include <vector>

@@ -117,13 +117,20 @@ std::vector<std::vector<LocalCcaPair>> shiftedPairs(const std::vector<Stretch>& 
     std::vector<std::vector<LocalCcaPair>> pairs;  // [stretch][draw]
     if (o.fit != LocalCcaFit::kTrain) return pairs;
     std::vector<const std::vector<Stretch>*> lists;
+    std::vector<std::vector<Stretch>> shiftable;  // each list's stretches long enough to shift
     std::vector<std::vector<std::vector<long>>> listShifts;
     for (const Stretch& s : stretches) {
         const std::vector<Stretch>* t = &trainingOf(s);
         if (std::find(lists.begin(), lists.end(), t) != lists.end()) continue;
-        std::size_t n = 0;
         lists.push_back(t);
-        listShifts.push_back(shiftsOf(*t, o, n));
+        shiftable.emplace_back();
+        for (const Stretch& piece : *t)
+            if (piece.truth->cols() >= 2L * o.window) shiftable.back().push_back(piece);
+        if (shiftable.back().empty())
+            failInput("chance", "fit", "'train' needs a training stretch of at least two windows (" + std::to_string(2L * o.window) +
+                                           " frames) to shift, and there is none");
+        std::size_t n = 0;
+        listShifts.push_back(shiftsOf(shiftable.back(), o, n));
         draws = std::min(draws, n);
     }
     std::vector<std::vector<LocalCcaPair>> byList(lists.size(), std::vector<LocalCcaPair>(draws));
@@ -134,7 +141,7 @@ std::vector<std::vector<LocalCcaPair>> shiftedPairs(const std::vector<Stretch>& 
         try {
             std::vector<long> shift;
             for (const auto& perStretch : listShifts[l]) shift.push_back(perStretch[i]);
-            byList[l][i] = fitOnTraining(*lists[l], o, &shift, chance);
+            byList[l][i] = fitOnTraining(shiftable[l], o, &shift, chance);
         } catch (...) {
 #pragma omp critical(headmotion_pooled_error)
             if (!error) error = std::current_exception();
