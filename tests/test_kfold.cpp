@@ -1,5 +1,5 @@
-// Cross-validation, --split kfold:K (kfold.h): the fold rule, the whole run on a short synthetic
-// take, bad K on the command line, and the real take. The pooled metrics: test_pooled.cpp.
+// Cross-validation, --split kfold:K (the fold rule: run_spec.h; the run: experiment.h): the fold
+// rule, the whole run on a short synthetic take, bad K on the command line, and the real take. The pooled metrics: test_pooled.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,8 +10,8 @@
 #include "headmotion/error.h"
 #include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
-#include "headmotion/kfold.h"
 #include "headmotion/metrics.h"
+#include "headmotion/run_spec.h"
 #include "headmotion/alpha_sweep.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A cross-validation (kfold.h): the pooled folder lists its folds, each a complete experiment in
+// A cross-validation (experiment.h): the pooled folder lists its folds, each a complete experiment in
 // folds/fold<k> that the viewer opens (its test stretch, its own models and alpha sweep); a
 // fold's folder offers the way back to the pooled one.
 void drawFoldSelector(AppState& app) {

@@ -26,6 +26,15 @@ if(PLANT STREQUAL "source_back_edge")    # a low module's source includes a high
 elseif(PLANT STREQUAL "header_back_edge")  # a header includes one its module may not see
   file(APPEND ${WORK}/include/headmotion/metrics.h "#include \"headmotion/models.h\"\n")
   set(expect "core/include/headmotion/metrics.h: includes headmotion/models.h: metrics -> models is not a declared dependency")
+elseif(PLANT STREQUAL "pipeline_back_edge")  # a stage reaches up to the runner that calls it
+  file(APPEND ${WORK}/src/pipeline/stages.cpp "#include \"headmotion/experiment.h\"\n")
+  set(expect "core/src/pipeline/stages.cpp: includes headmotion/experiment.h: pipeline -> experiment is not a declared dependency")
+elseif(PLANT STREQUAL "folder_back_edge")  # the folder model reaches up to the stages that write it
+  file(APPEND ${WORK}/include/headmotion/experiment_dir.h "#include \"headmotion/pipeline.h\"\n")
+  set(expect "core/include/headmotion/experiment_dir.h: includes headmotion/pipeline.h: experiment_dir -> pipeline is not a declared dependency")
+elseif(PLANT STREQUAL "sweep_back_edge")  # the specs reach up to the alpha sweep
+  file(APPEND ${WORK}/src/run_spec/run_spec.cpp "#include \"headmotion/alpha_sweep.h\"\n")
+  set(expect "core/src/run_spec/run_spec.cpp: includes headmotion/alpha_sweep.h: run_spec -> alpha_sweep is not a declared dependency")
 elseif(PLANT STREQUAL "app_header")      # core includes a header of app/
   file(APPEND ${WORK}/src/lag/lag.cpp "#include \"renderer.h\"\n")
   set(expect "core/src/lag/lag.cpp: includes \"renderer.h\", which is neither in its folder nor a core header")

@@ -8,7 +8,7 @@
 // Steps (each a stage of pipeline.h): load each take (audio → 4 kHz mono; motion → 100 Hz
 // rotation vectors of the head; durations aligned to the shorter), speaking mask (VAD on the
 // audio, or the take's segments file), split into pieces (whole takes, or each take cut in time;
-// kfold:K is K such runs and their pooled test split, kfold.h), features (waveform, MFCC-39,
+// kfold:K is K such runs and their pooled test split, below), features (waveform, MFCC-39,
 // FBank-27, F0+E-6); pre-train the waveform autoencoder once, fine-tune it with alpha = 0 (AE)
 // and with alpha (CCCAE); extract W_AE and W_CCCAE; train M_MFCC, M_AE, M_CCCAE on ±25 frames of
 // their features; the post-filter on clean training motion; predict every piece; score: Table 1
@@ -22,55 +22,34 @@
 // Metrics use only the speaking frames of each split. A split holding several pieces (takes,
 // or one piece per take) is scored by the pipeline's scorer: local-CCA windows inside each
 // piece, pooled window by window, so no window straddles a take boundary.
+//
+// CROSS-VALIDATION (`--split kfold:K`, split.fold == 0; the fold rule: run_spec.h): fold k is an
+// ordinary experiment with the pieces above, written as a complete folder DIR/folds/fold<k>/
+// (its own models, tables, report; the viewer, render and the alpha sweep open it as any
+// experiment: each fold's test stretch with the models that never saw it). DIR itself holds
+// the pooled result:
+//   config.json        the "data" pieces are the folds' test stretches in time order (take,
+//                      start), each with "fold": k; no train/valid pieces
+//   groundtruth_test.csv, predictions/<system>_test.csv   those pieces' rows, each predicted
+//                      by its own fold's models: everything that reads a test split works
+//   table2.csv         pooled rows (split "test", take empty; a row per take when the takes
+//                      are several) and per-fold rows (split "fold1" … "foldK")
+//   table1.csv         the same for the speech features (W features from each fold's own AE
+//                      and CCCAE)
+//   chance.csv         "test" pooled (shift = the draw number: the i-th shift of every
+//                      stretch), "fold<k>" with the fold's own shifts
+//   sd.csv, figures/, report.md   the pooled numbers
+//   no models/         a cross-validation has K models; they are in folds/fold<k>/models
+// POOLING (the pipeline's scorer, pipeline.h, over pooled.h): local-CCA windows are laid in
+// each test piece on its own, so none straddles a fold (or take) boundary, and the pooled mean, bootstrap interval and window count
+// are over all of them; the chance value of draw i pools, window by window, the i-th circular
+// shift within every piece; NMSE and global CCA are over all pooled frames. A fold's row pools
+// that fold's pieces the same way, so the pooled windows are the sum of the folds'.
 #pragma once
-#include <atomic>
-#include <functional>
-#include <stdexcept>
-#include <string>
-#include <vector>
-
-#include "headmotion/config.h"
 #include "headmotion/report.h"
+#include "headmotion/run_spec.h"
 
 namespace headmotion {
-
-struct TakeSpec {
-    std::string audio, motion, segments;  // segments optional ("" = VAD on the audio)
-};
-// "A.wav:M.bvh" or "A.wav:M.bvh:S.csv" (UsageError otherwise).
-TakeSpec parseTake(const std::string& text);
-
-struct SplitSpec {
-    enum class Kind { Takes, Time, Kfold } kind = Kind::Time;
-    std::vector<int> train, valid, test;          // take indices (Kind::Takes)
-    double trainFraction = 0.7, validFraction = 0.15, testFraction = 0.15;  // Kind::Time
-    int folds = 0;                                // Kind::Kfold: K (kfold.h has the fold rule)
-    int fold = 0;                                 // Kind::Kfold: 0 = the whole cross-validation;
-                                                  // 1..K = one fold's ordinary run (kfold.cpp)
-    std::string text;                             // as given
-};
-// "takes:0,1/2/3", "time:0.7,0.15,0.15" or "kfold:K" (integer K >= 2); UsageError naming the
-// problem. validate() checks indices against the take count.
-SplitSpec parseSplit(const std::string& text);
-void validateSplit(const SplitSpec& split, int takes);
-
-// Ctrl-C: the run stopped at the cancel flag; nothing was written to outDir.
-class Cancelled : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
-struct ExperimentOptions {
-    std::vector<TakeSpec> takes;
-    SplitSpec split;
-    ExperimentConfig config;                        // already with --alpha/--seed/--quick applied
-    std::string outDir;
-    std::string commandLine;                        // recorded in the report and log
-    const std::atomic<bool>* cancel = nullptr;      // checked between batches and stages
-    std::function<void(const std::string&)> progress;  // one-line status (stage, epoch, loss, CCA, time left)
-    std::function<void(const std::string&)> log;       // every log line (also written to log.txt)
-    std::function<void(const std::string&)> warning;   // what the user should see (e.g. audio and motion lengths differ)
-};
 
 ExperimentResults runExperiment(const ExperimentOptions& options);
 

@@ -27,17 +27,11 @@
 #include <vector>
 
 #include "headmotion/config.h"
-#include "headmotion/experiment.h"
 #include "headmotion/motion_csv.h"
-#include "headmotion/report.h"
+#include "headmotion/result_rows.h"
+#include "headmotion/run_spec.h"
 
 namespace headmotion {
-
-// The splits, one home for their numbers and names.
-inline constexpr int kTrain = 0, kValid = 1, kTest = 2, kSplitCount = 3;
-const char* splitName(int split);
-// "train" → 0, "valid" → 1, "test" → 2; UsageError naming the text otherwise.
-int splitIndex(const std::string& name);
 
 // One contiguous stretch of a take that belongs to a split.
 struct ExperimentPiece {
@@ -83,7 +77,7 @@ struct ExperimentRecord {
     Eigen::Index frames(int split) const;
     // The rows of a split's CSV (its pieces in order) that belong to `take`.
     std::vector<Eigen::Index> rowsOf(int split, int take) const;
-    // kfold (kfold.h): the folds of a split's pieces, ascending (empty for other splits), and
+    // kfold (experiment.h): the folds of a split's pieces, ascending (empty for other splits), and
     // the rows of the split's CSV that fold `fold` tested.
     std::vector<int> foldsIn(int split) const;
     std::vector<Eigen::Index> rowsOfFold(int split, int fold) const;
@@ -102,7 +96,7 @@ struct ExperimentFolder : ExperimentRecord {
     std::vector<Table2Row> table2() const;
 };
 ExperimentFolder openExperimentFolder(const std::string& dir);
-// kfold: fold k's own complete experiment folder, DIR/folds/fold<k> (kfold.h); and back: DIR
+// kfold: fold k's own complete experiment folder, DIR/folds/fold<k> (experiment.h); and back: DIR
 // for a folder DIR/folds/fold<k> whose DIR is an experiment folder, "" for any other.
 std::string foldFolder(const std::string& dir, int fold);
 std::string pooledFolderOf(const std::string& foldDir);

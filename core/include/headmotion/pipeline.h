@@ -1,5 +1,5 @@
 // The experiment's stages as named functions, in the order a run calls them, and the one scorer
-// of every number the tables show. The experiment (experiment.h), the cross-validation (kfold.h)
+// of every number the tables show. The experiment and the cross-validation (experiment.h)
 // and the alpha sweep (alpha_sweep.h) are built from these and nothing else trains or scores.
 //
 //   RunShell shell(options, stages);                      // staged folder, log.txt, progress
@@ -37,9 +37,7 @@
 
 #include "headmotion/audio.h"
 #include "headmotion/config.h"
-#include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
-#include "headmotion/kfold.h"
 #include "headmotion/lag.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
@@ -47,6 +45,7 @@
 #include "headmotion/motion_csv.h"
 #include "headmotion/pooled.h"
 #include "headmotion/report.h"
+#include "headmotion/run_spec.h"
 
 namespace headmotion {
 
@@ -270,7 +269,7 @@ using ScoreBlocks = std::vector<std::vector<ScoreGroup>>;
 // The experiment's blocks: each split present, pooled, then one group per take when it holds
 // several takes.
 ScoreBlocks splitBlocks(const std::vector<ScoredStretch>& stretches);
-// The cross-validation's one block (kfold.h): "test" of every fold pooled, a group per take when
+// The cross-validation's one block (experiment.h): "test" of every fold pooled, a group per take when
 // there are several, then "fold1" … "foldK".
 ScoreBlocks foldBlocks(const std::vector<ScoredStretch>& stretches, int folds);
 

@@ -227,7 +227,7 @@ std::string trainedOtherwise(const nlohmann::json& saved, const ExperimentConfig
 AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<std::string>& audio)
     : folder_(std::move(folder)), audio_(audio) {
     threads_ = nn::resolveThreads(threads > 0 ? threads : folder_.config.threads);
-    if (!folder_.foldsIn(kTest).empty())  // kfold.h: K models, none of them this folder's
+    if (!folder_.foldsIn(kTest).empty())  // experiment.h: K models, none of them this folder's
         failInput(folder_.paths.config(), "", "a cross-validation (" + folder_.split +
                                                   ") has one model per fold: sweep alpha in one fold's folder, folds/fold<k>");
     models_ = loadModels(folder_.paths.models());

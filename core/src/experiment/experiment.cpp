@@ -6,108 +6,11 @@
 
 #include "headmotion/cca_context.h"
 #include "headmotion/error.h"
-#include "headmotion/kfold.h"
 #include "headmotion/lag.h"
 #include "headmotion/pipeline.h"
+#include "kfold.h"
 
 namespace headmotion {
-
-// ---- parsing ------------------------------------------------------------------------------------
-
-TakeSpec parseTake(const std::string& text) {
-    std::vector<std::string> parts;
-    std::size_t start = 0;
-    while (true) {
-        const std::size_t colon = text.find(':', start);
-        parts.push_back(text.substr(start, colon == std::string::npos ? std::string::npos : colon - start));
-        if (colon == std::string::npos) break;
-        start = colon + 1;
-    }
-    if (parts.size() < 2 || parts.size() > 3 || parts[0].empty() || parts[1].empty())
-        throw UsageError("--take " + text + ": expected AUDIO:MOTION or AUDIO:MOTION:SEGMENTS (e.g. a.wav:a.bvh)");
-    return {parts[0], parts[1], parts.size() == 3 ? parts[2] : ""};
-}
-
-namespace {
-
-std::vector<std::string> splitOn(const std::string& s, char sep) {
-    std::vector<std::string> out;
-    std::string cur;
-    for (char c : s) {
-        if (c == sep) {
-            out.push_back(cur);
-            cur.clear();
-        } else {
-            cur += c;
-        }
-    }
-    out.push_back(cur);
-    return out;
-}
-
-double parseFraction(const std::string& s, const std::string& whole) {
-    try {
-        std::size_t used = 0;
-        const double v = std::stod(s, &used);
-        if (used == s.size() && v >= 0 && v <= 1) return v;
-    } catch (const std::exception&) {
-    }
-    throw UsageError("--split " + whole + ": '" + s + "' is not a fraction in [0, 1]");
-}
-
-}  // namespace
-
-SplitSpec parseSplit(const std::string& text) {
-    SplitSpec s;
-    s.text = text;
-    if (text.rfind("time:", 0) == 0) {
-        s.kind = SplitSpec::Kind::Time;
-        const auto f = splitOn(text.substr(5), ',');
-        if (f.size() != 3) throw UsageError("--split " + text + ": expected time:TRAIN,VALID,TEST fractions, e.g. time:0.7,0.15,0.15");
-        s.trainFraction = parseFraction(f[0], text);
-        s.validFraction = parseFraction(f[1], text);
-        s.testFraction = parseFraction(f[2], text);
-        if (std::abs(s.trainFraction + s.validFraction + s.testFraction - 1.0) > 1e-6)
-            throw UsageError("--split " + text + ": the fractions must add up to 1");
-        if (s.trainFraction <= 0 || s.testFraction <= 0) throw UsageError("--split " + text + ": train and test must not be empty");
-        return s;
-    }
-    if (text.rfind("takes:", 0) == 0) {
-        s.kind = SplitSpec::Kind::Takes;
-        const auto groups = splitOn(text.substr(6), '/');
-        if (groups.size() != 3) throw UsageError("--split " + text + ": expected takes:TRAIN/VALID/TEST, e.g. takes:0,1/2/3");
-        std::vector<int>* lists[3] = {&s.train, &s.valid, &s.test};
-        for (int g = 0; g < 3; ++g) {
-            if (groups[std::size_t(g)].empty()) continue;
-            for (const auto& item : splitOn(groups[std::size_t(g)], ',')) {
-                try {
-                    std::size_t used = 0;
-                    const long v = std::stol(item, &used);
-                    if (used != item.size() || v < 0 || v > 100000) throw std::invalid_argument(item);
-                    lists[g]->push_back(int(v));
-                } catch (const std::exception&) {
-                    throw UsageError("--split " + text + ": '" + item + "' is not a take index");
-                }
-            }
-        }
-        if (s.train.empty() || s.test.empty()) throw UsageError("--split " + text + ": train and test need at least one take each");
-        return s;
-    }
-    if (text.rfind("kfold:", 0) == 0) return parseKfoldSplit(text);
-    throw UsageError("--split " + text + ": expected takes:TRAIN/VALID/TEST, time:TRAIN,VALID,TEST or kfold:K");
-}
-
-void validateSplit(const SplitSpec& split, int takes) {
-    if (split.kind != SplitSpec::Kind::Takes) return;
-    std::vector<int> seen(std::size_t(std::max(0, takes)), 0);
-    for (const auto* list : {&split.train, &split.valid, &split.test})
-        for (int i : *list) {
-            if (i >= takes)
-                throw UsageError("--split " + split.text + ": take " + std::to_string(i) + " does not exist (" + std::to_string(takes) +
-                                 " --take given, indices from 0)");
-            if (seen[std::size_t(i)]++) throw UsageError("--split " + split.text + ": take " + std::to_string(i) + " is in two splits");
-        }
-}
 
 // ---- the run: the pipeline's stages in order (pipeline.h) -----------------------------------------
 

@@ -1,5 +1,5 @@
-// Cross-validation: the fold rule and the pooled run (kfold.h).
-#include "headmotion/kfold.h"
+// Cross-validation: the pooled run of K folds (experiment.h).
+#include "kfold.h"
 
 #include <algorithm>
 #include <cctype>
@@ -12,79 +12,6 @@
 #include "headmotion/pipeline.h"
 
 namespace headmotion {
-
-// ---- the fold rule ------------------------------------------------------------------------------
-
-SplitSpec parseKfoldSplit(const std::string& text) {
-    SplitSpec s;
-    s.text = text;
-    s.kind = SplitSpec::Kind::Kfold;
-    const std::string k = text.substr(6);
-    std::size_t used = 0;
-    long v = 0;
-    try {
-        v = std::stol(k, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (k.empty() || used != k.size() || !std::isdigit(static_cast<unsigned char>(k[0])))
-        throw UsageError("--split " + text + ": '" + k + "' is not a whole number of folds (e.g. kfold:6)");
-    if (v < 2 || v > 1000) throw UsageError("--split " + text + ": the number of folds must be in 2..1000");
-    s.folds = int(v);
-    return s;
-}
-
-std::vector<FoldCut> foldCuts(int folds, int fold, int take, int takes, Eigen::Index n, Eigen::Index minTestFrames,
-                              const std::string& name) {
-    const std::string split = "kfold:" + std::to_string(folds);
-    if (folds < 2) throw UsageError("--split " + split + ": the number of folds must be at least 2");
-    if (fold < 1 || fold > folds) throw UsageError("--split " + split + ": fold " + std::to_string(fold) + " is not in 1.." + std::to_string(folds));
-    // The test stretch [a, b) of this take in this fold (empty: the whole take trains).
-    Eigen::Index a = 0, b = 0;
-    if (takes >= folds) {
-        if (take % folds == fold - 1) a = 0, b = n;
-        if (n < minTestFrames)
-            failInput(name, "", split + " tests this take (take " + std::to_string(take) + ", " + std::to_string(n) +
-                                    " frames) whole, and it is shorter than two local-CCA windows (" + std::to_string(minTestFrames) +
-                                    " frames) that its chance distribution needs: use longer takes, or fewer folds than takes to cut them in time");
-    } else {
-        a = Eigen::Index(std::llround(double(n) * double(fold - 1) / double(folds)));
-        b = Eigen::Index(std::llround(double(n) * double(fold) / double(folds)));
-        // The shortest fold decides; rounding makes folds differ by at most a frame.
-        const Eigen::Index shortest = n / folds;
-        if (shortest < minTestFrames) {
-            const long most = long(n / std::max<Eigen::Index>(1, minTestFrames));
-            failInput(name, "", split + " cuts take " + std::to_string(take) + " (" + std::to_string(n) + " frames) into folds of " +
-                                    std::to_string(shortest) + " frames, fewer than two local-CCA windows (" + std::to_string(minTestFrames) +
-                                    " frames) that each fold's chance distribution needs: " +
-                                    (most >= 2 ? "at most kfold:" + std::to_string(most) + " here" : "the take is too short for cross-validation"));
-        }
-    }
-    std::vector<FoldCut> out;
-    const auto add = [&](int s, Eigen::Index from, Eigen::Index to) {
-        if (to > from) out.push_back({s, from, to});
-    };
-    if (b <= a) {  // a training take: its last 15 % validates
-        const Eigen::Index v = Eigen::Index(std::llround(double(n) * kKfoldValidFraction));
-        add(kTrain, 0, n - v);
-        add(kValid, n - v, n);
-        return out;
-    }
-    const Eigen::Index before = a, after = n - b;
-    const Eigen::Index v = Eigen::Index(std::llround(double(before + after) * kKfoldValidFraction));
-    if (after > v) {  // validation at the end of the take, apart from the test stretch
-        add(kTrain, 0, a);
-        add(kTest, a, b);
-        add(kTrain, b, n - v);
-        add(kValid, n - v, n);
-    } else {  // the test stretch reaches (near) the end: validation at the start
-        add(kValid, 0, v);
-        add(kTrain, v, a);
-        add(kTest, a, b);
-        add(kTrain, b, n);
-    }
-    return out;
-}
 
 // ---- the pooled run -----------------------------------------------------------------------------
 

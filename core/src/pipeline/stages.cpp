@@ -5,7 +5,6 @@
 
 #include "headmotion/error.h"
 #include "headmotion/features.h"
-#include "headmotion/kfold.h"
 #include "headmotion/pipeline.h"
 #include "headmotion/seed.h"
 #include "headmotion/systems.h"

@@ -315,7 +315,7 @@ void reportTable2(std::ostream& o, const ExperimentResults& r) {
                 o << "| " << systemLabel(x.system) << " | " << x.split << " | " << x.take << " | " << num(x.nmse, 3) << " | " << num(x.localCca, 3)
                   << " [" << num(x.low, 3) << ", " << num(x.high, 3) << "] | " << x.windows << " | " << num(x.pValue, 3) << " |\n";
     }
-    // Cross-validation (kfold.h): each fold's own rows; the rows above pool them.
+    // Cross-validation (experiment.h): each fold's own rows; the rows above pool them.
     const bool perFold = hasFolds(r);
     if (perFold) {
         long pooled = 0;

@@ -12,25 +12,13 @@
 #include <unistd.h>
 
 #include "headmotion/error.h"
-#include "headmotion/features.h"
+#include "headmotion/frame_rate.h"
 #include "headmotion/systems.h"
 #include "headmotion/table.h"
 
 namespace headmotion {
 
 namespace fs = std::filesystem;
-
-namespace {
-const char* const kSplitNames[kSplitCount] = {"train", "valid", "test"};
-}
-
-const char* splitName(int split) { return split >= 0 && split < kSplitCount ? kSplitNames[split] : "?"; }
-
-int splitIndex(const std::string& name) {
-    for (int s = 0; s < kSplitCount; ++s)
-        if (name == kSplitNames[s]) return s;
-    throw UsageError("split '" + name + "': expected train, valid or test");
-}
 
 double ExperimentPiece::startSeconds() const { return double(start) / kFrameRate; }
 double ExperimentPiece::endSeconds() const { return double(start + frames) / kFrameRate; }
