@@ -289,6 +289,52 @@ TEST(AlphaSweep, CancelLeavesNoAlphaFolderBehind) {
     }
 }
 
+// The sweep runs in the run shell over the experiment folder (Staging::Keep): a sweep that fails
+// or is cancelled midway leaves what was there before byte for byte (alpha_sweep.csv, its figure
+// and log, every earlier alpha folder), keeps the alphas it finished, and leaves no staged folder.
+TEST(AlphaSweep, Slow_AFailedOrCancelledSweepLeavesEarlierResultsAsTheyWere) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    {
+        AlphaSweep first(openExperimentFolder(dir));
+        ASSERT_EQ(first.run({0.25}, {}, true).size(), 1u);
+    }
+    for (const std::string f : {"alpha/0.25/alpha.json", "alpha_sweep.csv", "figures/alpha_sweep.png", "alpha_sweep_log.txt"})
+        ASSERT_TRUE(fileExists(dir + "/" + f)) << f;
+    const auto before = snapshot(dir);
+    auto noStagedFolder = [&](const std::string& what) {
+        for (const auto& e : fs::directory_iterator(work.path()))
+            EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << what << ": left " << e.path();
+    };
+
+    AlphaSweep sweep(openExperimentFolder(dir));
+    std::atomic<bool> cancel{false};
+    AlphaSweepHooks cancelling;
+    cancelling.cancel = &cancel;
+    cancelling.onEpoch = [&](const nn::EpochReport&, const CccaeState&) { cancel = true; };
+    const auto done = sweep.run({0.25, 3.0}, cancelling, true);
+    ASSERT_EQ(done.size(), 1u) << "the saved 0.25, then the cancel";
+    EXPECT_EQ(snapshot(dir), before) << "a cancelled sweep changed the folder";
+    noStagedFolder("cancelled");
+
+    EXPECT_THROW(sweep.run({0.25, 101.0}, {}, true), InputError);
+    EXPECT_EQ(snapshot(dir), before) << "a sweep with a bad alpha changed the folder";
+
+    // A failure in the second alpha's training: the first (0.5) is in place, nothing else changed.
+    AlphaSweepHooks failing;
+    failing.onEpoch = [&](const nn::EpochReport&, const CccaeState& state) {
+        if (state.alpha == 3.0) throw std::runtime_error("planted failure");
+    };
+    EXPECT_THROW(sweep.run({0.5, 3.0}, failing, true), std::runtime_error);
+    auto after = snapshot(dir);
+    EXPECT_TRUE(after.count("alpha/0.5/alpha.json") && after.count("alpha/0.5/predictions/cccae_test.csv")) << "the finished alpha is kept";
+    EXPECT_FALSE(after.count("alpha/3/"));
+    for (auto it = after.begin(); it != after.end();)
+        it = it->first.rfind("alpha/0.5", 0) == 0 ? after.erase(it) : std::next(it);
+    EXPECT_EQ(after, before) << "a failed sweep changed what was there before";
+    noStagedFolder("failed");
+}
+
 TEST(AlphaSweep, AlphaListsAreNumbersFrom0To100) {
     EXPECT_EQ(parseAlphaList("0, 0.25,1,1.0004,4"), (std::vector<double>{0, 0.25, 1, 4}));
     EXPECT_NE(inputErrorOf([] { parseAlphaList("0.5,abc"); }).find("--alpha:item 2: 'abc' is not a number"), std::string::npos);

@@ -1,6 +1,6 @@
 // headmotion alpha-sweep: the CCCAE and M_CCCAE trained again for several alphas, each from the
 // experiment's pre-trained autoencoder with its own budget, saved under DIR/alpha/<alpha>/
-// (core/alpha_sweep.h).
+// (core/alpha_sweep.h), then DIR/alpha_sweep.csv and its figure, in one run of the run shell.
 #include <cstdio>
 
 #include "commands.h"
@@ -30,18 +30,17 @@ static int runAlphaSweepCommand(const Args& args) {
     std::vector<const AlphaResult*> done;
     try {
         InterruptGuard interrupt;
-        done = sweep.run(alphas, h);
+        done = sweep.run(alphas, h, true);
     } catch (...) {
         std::fprintf(stderr, "\n");
         throw;
     }
     std::fprintf(stderr, "\n");
-    if (done.size() < alphas.size()) {
+    if (done.size() < alphas.size() || h.cancel->load()) {
         std::fprintf(stderr, "alpha-sweep: cancelled; the %zu alpha value(s) finished are saved in %s, nothing else was written\n",
                      done.size(), sweep.folder().paths.alphaRoot().c_str());
         return 130;
     }
-    sweep.writeSweep();
     for (const AlphaResult* r : done)
         for (const char* system : {"cccae", "cccae_pf"})
             if (const Table2Row* row = r->score(system, kTest))

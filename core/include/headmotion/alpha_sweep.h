@@ -31,8 +31,8 @@
 // An alpha counts to the thousandth (alphaKey): 0.2501 is 0.25, trained at 0.25 (the
 // experiment's own alpha keeps its exact value).
 //
-// DIR/alpha/<alphaText>/ ("0.25", "1"), complete or absent (built as DIR/alpha/.tmp-<alpha>-<pid>
-// and renamed; names starting with '.' are not results):
+// DIR/alpha/<alphaText>/ ("0.25", "1"), complete or absent (built in the run shell's staged
+// folder and moved into place whole; names starting with '.' are not results):
 //   models/cccae.hmm, models/regression_cccae.hmm (+ .npz, config.json)    models.h saveModels
 //   predictions/{cccae,cccae_pf}_{train,valid,test}.csv   motion_csv.h, the experiment's rows
 //   table2.csv    table2.csv's columns and rows for cccae and cccae_pf (the pipeline's scorer,
@@ -167,13 +167,20 @@ public:
     // The result at `alpha`: found, or trained and saved to DIR/alpha/<alpha>/ (blocking).
     // nullptr when cancelled (nothing saved). InputError for an alpha outside [0, 100].
     const AlphaResult* result(double alpha, const AlphaSweepHooks& hooks = {});
-    // result() for each alpha in order, progress counted over the list; stops at a cancel.
-    std::vector<const AlphaResult*> run(const std::vector<double>& alphas, const AlphaSweepHooks& hooks = {});
+    // result() for each alpha in order, progress counted over the list, then (`writeSweepFiles`)
+    // writeSweep()'s files. One run of the pipeline's run shell (pipeline.h RunShell) over DIR with
+    // Staging::Keep: everything is written in the staged folder; each trained alpha is put in
+    // place as soon as it is saved, the sweep's files and DIR/alpha_sweep_log.txt (the run's log:
+    // the lines hooks.onLog gets) once every alpha is done. Stops at a cancel and returns the
+    // alphas done before it; nothing else is written then, and a failure (an exception) leaves
+    // the same: DIR as it was but for the alphas already in place.
+    std::vector<const AlphaResult*> run(const std::vector<double>& alphas, const AlphaSweepHooks& hooks = {},
+                                        bool writeSweepFiles = false);
 
     // DIR/alpha_sweep.csv (alpha,system,split,take,nmse,local_cca,ci_low,ci_high for every result,
     // by alpha, 12 decimals) and DIR/figures/alpha_sweep.png (test local CCA with its interval and
-    // NMSE against alpha, the test split's chance mean and 95th percentile as a band).
-    void writeSweep() const;
+    // NMSE against alpha, the test split's chance mean and 95th percentile as a band): run({}, {}, true).
+    void writeSweep();
 
     // The predictions of one split (rows of `take` only; -1: all rows) for these weights: what
     // the regression stage's snapshots show.
@@ -182,11 +189,13 @@ public:
     std::vector<Eigen::Index> rowsOf(int split, int take) const;
 
 private:
-    const WaveformEmbedder& pretrained(double alpha, const AlphaSweepHooks& hooks, int index, int count);
-    const AlphaResult* train(double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter, double secondsPerAlpha);
+    const WaveformEmbedder& pretrained(RunShell& shell, double alpha, const AlphaSweepHooks& hooks, int index, int count);
+    const AlphaResult* train(RunShell& shell, double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter,
+                             double secondsPerAlpha);
     void loadSaved();
     std::unique_ptr<AlphaResult> collect(double alpha, CccaeTraining&& training) const;  // predictions and scores
-    std::string save(const AlphaResult& result, const std::string& budget) const;        // DIR/alpha/<alpha>/
+    std::string save(RunShell& shell, const AlphaResult& result, const std::string& budget) const;  // DIR/alpha/<alpha>/
+    void writeSweep(const ExperimentPaths& into) const;  // writeSweep()'s files, into a staged folder
     // A split's pieces as the scorer sees them, each with its rows of `predictions` (the split's CSV rows).
     std::vector<ScoredStretch> stretches(int split, const std::map<std::string, Eigen::MatrixXf>* predictions) const;
     void ensureData();  // the takes' audio, read at the first training

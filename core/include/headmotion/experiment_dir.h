@@ -8,7 +8,8 @@
 //   DIR/predictions/<system>_<split>.csv   the same columns, one file per system (systems.h)
 //   DIR/table1.csv, table2.csv, sd.csv, chance.csv, report.md, figures/*.png, log.txt
 //   DIR/models/                      the trained models (models.h)
-//   DIR/alpha/<alpha>/               one alpha of the sweep (alpha_sweep.h); DIR/alpha_sweep.csv
+//   DIR/alpha/<alpha>/               one alpha of the sweep (alpha_sweep.h); DIR/alpha_sweep.csv,
+//                                    figures/alpha_sweep.png, alpha_sweep_log.txt (the last sweep's log)
 //
 //   ExperimentFolder e = openExperimentFolder("out/experiment");  // InputError naming what is missing
 //   for (int take : e.takesIn(kTest)) {
@@ -62,6 +63,7 @@ struct ExperimentPaths {
     std::string alphaRoot() const;
     std::string alphaDir(double alpha) const;  // alpha/<alpha, thousandths, trailing zeros dropped>
     std::string alphaSweep() const;
+    std::string alphaSweepLog() const;
 };
 // "0.25", "1", "0.125": an alpha as its folder is named.
 std::string alphaText(double alpha);
@@ -105,21 +107,37 @@ std::string pooledFolderOf(const std::string& foldDir);
 // only once `tmp` is renamed (put back if that fails). InputError naming `out` on failure.
 void publishFolder(const std::string& tmp, const std::string& out);
 
-// A results folder built beside its target, `<out>.tmp-<pid>` (made fresh and empty, with any
-// missing parents), and put in place by publish(). Destroyed unpublished (a failed or cancelled
-// run) it removes itself and the parents it had to make, so a failed run leaves the disk as it
-// found it and any earlier `out` untouched.
+// How a staged folder goes into place.
+//   Replace  the run writes a whole folder: publish() puts it in place of any earlier `out`.
+//   Keep     the run adds to an existing folder `out` (the alpha sweep): publish() merges the
+//            staged tree into it (a staged file replaces its namesake, a staged folder merges into
+//            its namesake, or is moved in whole where `out` has none) and publish(entry) puts one
+//            entry in place at once, a folder replacing its namesake whole. Everything of `out`
+//            the run did not write stays as it was.
+enum class Staging { Replace, Keep };
+
+// A results folder built beside its target, `<out>.tmp-<pid>` (Keep: `<out>.tmp-keep-<pid>-<n>`,
+// so it never meets a Replace run of the same folder), made fresh and empty with any missing
+// parents (Keep: InputError unless `out` is a folder), and put in place by publish().
+// Destroyed unpublished (a failed or cancelled run) it removes itself and the parents it had to
+// make, so a failed run leaves the disk as it found it and any earlier `out` untouched (Keep: but
+// for the entries publish(entry) already put in place).
 class StagedFolder {
 public:
-    explicit StagedFolder(const std::string& out);
+    explicit StagedFolder(const std::string& out, Staging staging = Staging::Replace);
     ~StagedFolder();
     StagedFolder(const StagedFolder&) = delete;
     StagedFolder& operator=(const StagedFolder&) = delete;
     const std::string& path() const { return tmp_; }
-    void publish();  // publishFolder(path(), out)
+    const std::string& out() const { return out_; }
+    void publish();
+    // Keep only: path()/`entry` (relative, e.g. "alpha/0.5") to `out`/`entry` now, replacing a
+    // namesake whole (publishFolder for a folder). InputError when it cannot be moved.
+    void publish(const std::string& entry);
 
 private:
     std::string out_, tmp_, createdParent_;
+    Staging staging_;
     bool published_ = false;
 };
 

@@ -70,9 +70,11 @@ std::string durationText(double seconds);
 
 class RunShell {
 public:
-    // Stages the output folder (StagedFolder) and opens its log.txt; throws UsageError when
-    // options.outDir is empty.
-    RunShell(const ExperimentOptions& options, int stages);
+    // Stages the output folder (StagedFolder, `staging`) and opens its log (`logFile` of the
+    // staged folder's paths: log.txt; the alpha sweep's alpha_sweep_log.txt); throws UsageError
+    // when options.outDir is empty.
+    RunShell(const ExperimentOptions& options, int stages, Staging staging = Staging::Replace,
+             std::string (ExperimentPaths::*logFile)() const = &ExperimentPaths::log);
     const std::string& dir() const { return staged_.path(); }
     const ExperimentOptions& options() const { return options_; }
     void log(const std::string& line);
@@ -85,8 +87,11 @@ public:
     // Train hooks whose epochs are logged and shown under the current stage.
     TrainHooks hooks(int threads);
     double seconds() const;
-    // Logs "done in …; results in OUT", closes the log and renames the folder into place.
+    // Logs "done in …; results in OUT", closes the log and puts the folder in place
+    // (StagedFolder::publish: renamed, or merged into OUT under Staging::Keep).
     void publish();
+    // Staging::Keep: one entry of the staged folder ("alpha/0.5") in place now (StagedFolder).
+    void publish(const std::string& entry) { staged_.publish(entry); }
 
 private:
     const ExperimentOptions& options_;

@@ -11,7 +11,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <unistd.h>
 
 #include "headmotion/audio.h"
 #include "headmotion/error.h"
@@ -339,38 +338,55 @@ const AlphaResult* AlphaSweep::result(double alpha, const AlphaSweepHooks& hooks
     return r.empty() ? nullptr : r.front();
 }
 
-std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alphas, const AlphaSweepHooks& hooks) {
+std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alphas, const AlphaSweepHooks& hooks, bool writeSweepFiles) {
     for (double a : alphas)
         if (!(a >= 0 && a <= 100)) failInput("alpha", "", fixedText(a, 3) + " is outside 0-100");
+    // The run shell over the experiment folder, keeping all it does not write: each trained
+    // alpha goes into place once saved, the sweep's files and its log at the end.
+    ExperimentOptions shellOptions;
+    shellOptions.outDir = folder_.paths.dir;
+    shellOptions.cancel = hooks.cancel;
+    shellOptions.log = hooks.onLog;
+    RunShell shell(shellOptions, int(alphas.size()) + (writeSweepFiles ? 1 : 0), Staging::Keep, &ExperimentPaths::alphaSweepLog);
     std::vector<const AlphaResult*> out;
     double trainedSeconds = 0;
     int trained = 0, toTrain = 0;
     for (double a : alphas) toTrain += find(a) ? 0 : 1;
-    for (std::size_t i = 0; i < alphas.size(); ++i) {
-        // The experiment's own alpha keeps its exact value; any other counts to the thousandth.
-        const double alpha = alphaKey(alphas[i]) == alphaKey(experimentAlpha()) ? experimentAlpha() : double(alphaKey(alphas[i])) / 1000.0;
-        if (const AlphaResult* r = find(alpha)) {
-            if (hooks.onLog) hooks.onLog("alpha " + alphaText(alpha) + ": saved in " + folder_.paths.alphaDir(alpha) + " (not trained again)");
+    try {
+        for (std::size_t i = 0; i < alphas.size(); ++i) {
+            // The experiment's own alpha keeps its exact value; any other counts to the thousandth.
+            const double alpha = alphaKey(alphas[i]) == alphaKey(experimentAlpha()) ? experimentAlpha() : double(alphaKey(alphas[i])) / 1000.0;
+            shell.stage("alpha " + alphaText(alpha));
+            if (const AlphaResult* r = find(alpha)) {
+                shell.log("alpha " + alphaText(alpha) + ": saved in " + folder_.paths.alphaDir(alpha) + " (not trained again)");
+                out.push_back(r);
+                continue;
+            }
+            if (auto st = stale_.find(alphaKey(alpha)); st != stale_.end())
+                shell.log("alpha " + alphaText(alpha) + ": " + folder_.paths.alphaDir(alpha) + " not reused: " + st->second + "; training again");
+            const AlphaResult* r = train(shell, alpha, hooks, int(i), int(alphas.size()), toTrain - trained - 1, trained ? trainedSeconds / trained : -1);
+            if (!r) return out;  // cancelled: the alphas before it are in place, nothing else
+            trainedSeconds += r->seconds;
+            ++trained;
             out.push_back(r);
-            continue;
         }
-        if (auto st = stale_.find(alphaKey(alpha)); st != stale_.end() && hooks.onLog)
-            hooks.onLog("alpha " + alphaText(alpha) + ": " + folder_.paths.alphaDir(alpha) + " not reused: " + st->second + "; training again");
-        const AlphaResult* r = train(alpha, hooks, int(i), int(alphas.size()), toTrain - trained - 1, trained ? trainedSeconds / trained : -1);
-        if (!r) break;  // cancelled
-        trainedSeconds += r->seconds;
-        ++trained;
-        out.push_back(r);
+        if (writeSweepFiles) {
+            shell.stage("writing alpha_sweep.csv and figures/alpha_sweep.png");
+            writeSweep(ExperimentPaths{shell.dir()});
+        }
+        shell.publish();
+    } catch (const Cancelled&) {
+        // Between alphas or before the sweep's files: what is in place stays, nothing else.
     }
     return out;
 }
 
-const WaveformEmbedder& AlphaSweep::pretrained(double alpha, const AlphaSweepHooks& hooks, int index, int count) {
+const WaveformEmbedder& AlphaSweep::pretrained(RunShell& shell, double alpha, const AlphaSweepHooks& hooks, int index, int count) {
     static const WaveformEmbedder none;
     if (pretrained_) return *pretrained_;
     ensureData();
-    if (hooks.onLog) hooks.onLog(folder_.paths.models() + "/" + pretrainedFileName() + " missing: recomputing the layer-wise pre-training from seed " +
-                                 std::to_string(folder_.config.seed));
+    shell.log(folder_.paths.models() + "/" + pretrainedFileName() + " missing: recomputing the layer-wise pre-training from seed " +
+              std::to_string(folder_.config.seed));
     std::vector<SequenceView> train, valid;
     for (const auto& p : data_.pieces)
         if (p.split == kTrain || p.split == kValid) (p.split == kTrain ? train : valid).push_back({&p.waveform, &p.motion, &p.speaking});
@@ -425,69 +441,50 @@ std::unique_ptr<AlphaResult> AlphaSweep::collect(double alpha, CccaeTraining&& t
     return r;
 }
 
-// Saved complete or not at all: built beside, then renamed. Returns where.
-std::string AlphaSweep::save(const AlphaResult& r, const std::string& budget) const {
-    const std::string root = folder_.paths.alphaRoot(), final = folder_.paths.alphaDir(r.alpha);
-    ensureDirectory(root);
-    const std::string tmp = root + "/.tmp-" + alphaText(r.alpha) + "-" + std::to_string(::getpid());
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    try {
-        const ExperimentPaths files{tmp};
-        ensureDirectory(files.predictionsDir());
-        ExperimentConfig c = folder_.config;
-        c.cccae.alpha = r.alpha;
-        c.threads = 0;  // the models do not depend on it, so their files do not either
-        ModelSet m;
-        m.configJson = configJson(c);
-        m.embedders["cccae"] = r.cccae;
-        m.regressors["cccae"] = r.regressor;
-        saveModels(files.models(), m);
-        for (int s = 0; s < kSplitCount; ++s)
-            if (folder_.hasSplit(s)) {
-                MotionCsv track = truth_[s];  // the ground truth's time, speaking and take columns
-                for (const auto& [system, pred] : r.predictions[s]) {
-                    track.rotvec = pred.cast<double>();
-                    writeMotionCsv(files.prediction(system, s), track);
-                }
+// Saved complete or not at all: written in the run shell's staged folder, then put in place
+// whole (an earlier folder of that alpha, trained otherwise, is replaced). Returns where.
+std::string AlphaSweep::save(RunShell& shell, const AlphaResult& r, const std::string& budget) const {
+    const ExperimentPaths staged{shell.dir()};
+    const std::string dir = staged.alphaDir(r.alpha);
+    const ExperimentPaths files{dir};
+    ensureDirectory(files.predictionsDir());
+    ExperimentConfig c = folder_.config;
+    c.cccae.alpha = r.alpha;
+    c.threads = 0;  // the models do not depend on it, so their files do not either
+    ModelSet m;
+    m.configJson = configJson(c);
+    m.embedders["cccae"] = r.cccae;
+    m.regressors["cccae"] = r.regressor;
+    saveModels(files.models(), m);
+    for (int s = 0; s < kSplitCount; ++s)
+        if (folder_.hasSplit(s)) {
+            MotionCsv track = truth_[s];  // the ground truth's time, speaking and take columns
+            for (const auto& [system, pred] : r.predictions[s]) {
+                track.rotvec = pred.cast<double>();
+                writeMotionCsv(files.prediction(system, s), track);
             }
-        writeAlphaTable2(files.table2(), r.scores);
-        nlohmann::ordered_json j;
-        j["alpha"] = r.alpha;
-        j["seed"] = folder_.config.seed;
-        j["config"] = trainedWith(folder_.config);
-        j["threads"] = threads_;
-        j["seconds"] = r.seconds;
-        j["started_from"] = r.startedFrom;
-        j["budget"] = budget;
-        j["training"] = r.training;
-        writeFileAtomically(tmp + "/alpha.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
-        const std::string old = root + "/.old-" + alphaText(r.alpha) + "-" + std::to_string(::getpid());
-        const bool replacing = stale_.count(alphaKey(r.alpha)) && fs::is_directory(final, ec);
-        if (replacing) fs::rename(final, old, ec);
-        fs::rename(tmp, final, ec);
-        if (replacing) {
-            std::error_code ignored;
-            fs::remove_all(old, ignored);
         }
-        if (ec) {
-            // Another process saved this alpha meanwhile (the same result, whatever its thread count): keep it.
-            if (!fs::is_directory(final)) failInput(final, "", "cannot move the result into place: " + ec.message());
-            fs::remove_all(tmp, ec);
-        }
-    } catch (...) {
-        fs::remove_all(tmp, ec);
-        throw;
-    }
-    return final;
+    writeAlphaTable2(files.table2(), r.scores);
+    nlohmann::ordered_json j;
+    j["alpha"] = r.alpha;
+    j["seed"] = folder_.config.seed;
+    j["config"] = trainedWith(folder_.config);
+    j["threads"] = threads_;
+    j["seconds"] = r.seconds;
+    j["started_from"] = r.startedFrom;
+    j["budget"] = budget;
+    j["training"] = r.training;
+    writeFileAtomically(dir + "/alpha.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+    shell.publish(fs::path(dir).lexically_relative(shell.dir()).string());
+    return folder_.paths.alphaDir(r.alpha);
 }
 
-const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter,
+const AlphaResult* AlphaSweep::train(RunShell& shell, double alpha, const AlphaSweepHooks& hooks, int index, int count, int remainingAfter,
                                      double secondsPerAlpha) {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     ensureData();
-    const WaveformEmbedder& start = pretrained(alpha, hooks, index, count);
+    const WaveformEmbedder& start = pretrained(shell, alpha, hooks, index, count);
     if (hooks.cancel && hooks.cancel->load()) return nullptr;
     const auto tTrain = Clock::now();
     const AlphaBudget budget = alphaBudget(folder_.config);
@@ -505,9 +502,7 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
     CccaeHooks ah;
     ah.threads = threads_;
     ah.cancel = hooks.cancel;
-    ah.onStage = [&](const std::string& stage) {
-        if (hooks.onLog) hooks.onLog("alpha " + alphaText(alpha) + ": " + stage);
-    };
+    ah.onStage = [&](const std::string& stage) { shell.log("alpha " + alphaText(alpha) + ": " + stage); };
     ah.onEpoch = [&](const nn::EpochReport& r, const CccaeState& state) {
         const bool pretraining = r.modelName.rfind("pretrain", 0) == 0;
         const std::string now = state.stage + (pretraining ? " pre-training" : "");
@@ -543,12 +538,10 @@ const AlphaResult* AlphaSweep::train(double alpha, const AlphaSweepHooks& hooks,
 
     std::unique_ptr<AlphaResult> r = collect(alpha, std::move(t));
     r->seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    const std::string final = save(*r, budget.describe());
+    const std::string final = save(shell, *r, budget.describe());
     stale_.erase(alphaKey(alpha));
-    if (hooks.onLog) {
-        for (const auto& line : r->training) hooks.onLog("alpha " + alphaText(alpha) + ": " + line);
-        hooks.onLog("alpha " + alphaText(alpha) + ": trained in " + durationText(r->seconds) + ", saved in " + final);
-    }
+    for (const auto& line : r->training) shell.log("alpha " + alphaText(alpha) + ": " + line);
+    shell.log("alpha " + alphaText(alpha) + ": trained in " + durationText(r->seconds) + ", saved in " + final);
     const AlphaResult* out = r.get();
     results_[alphaKey(alpha)] = std::move(r);
     return out;
@@ -608,9 +601,11 @@ std::map<std::string, Eigen::MatrixXf> AlphaSweep::predict(const CccaeState& sta
     return out;
 }
 
-void AlphaSweep::writeSweep() const {
+void AlphaSweep::writeSweep() { run({}, {}, true); }
+
+void AlphaSweep::writeSweep(const ExperimentPaths& into) const {
     const std::vector<const AlphaResult*> all = results();
-    writeSweepRows(folder_.paths.alphaSweep(), all);
+    writeSweepRows(into.alphaSweep(), all);
 
     // The figure: test local CCA with its interval, and NMSE, against alpha.
     LineChart cca, err;
@@ -672,8 +667,8 @@ void AlphaSweep::writeSweep() const {
             err.verticalMarkers.push_back({own, "experiment"});
         }
     }
-    ensureDirectory(folder_.paths.figuresDir());
-    writePng(folder_.paths.figuresDir() + "/alpha_sweep.png", sideBySide({drawLineChart(cca, 900, 520), drawLineChart(err, 900, 520)}, 16));
+    ensureDirectory(into.figuresDir());
+    writePng(into.figuresDir() + "/alpha_sweep.png", sideBySide({drawLineChart(cca, 900, 520), drawLineChart(err, 900, 520)}, 16));
 }
 
 }  // namespace headmotion

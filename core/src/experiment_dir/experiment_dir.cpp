@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +44,7 @@ std::string ExperimentPaths::models() const { return dir + "/models"; }
 std::string ExperimentPaths::alphaRoot() const { return dir + "/alpha"; }
 std::string ExperimentPaths::alphaDir(double alpha) const { return alphaRoot() + "/" + alphaText(alpha); }
 std::string ExperimentPaths::alphaSweep() const { return dir + "/alpha_sweep.csv"; }
+std::string ExperimentPaths::alphaSweepLog() const { return dir + "/alpha_sweep_log.txt"; }
 
 std::string alphaText(double alpha) {
     char buf[64];
@@ -114,34 +116,68 @@ std::string pooledFolderOf(const std::string& foldDir) {
     return fs::exists(pooled / "config.json", ec) ? pooled.string() : "";
 }
 
-void publishFolder(const std::string& tmp, const std::string& target) {
-    const fs::path out = fs::absolute(target).lexically_normal();
+namespace {
+
+// `tmp` into place as `out`, an existing `out` moved to `aside` first and removed once `tmp` is
+// there (put back if that fails).
+void replaceWith(const std::string& tmp, const fs::path& out, const std::string& aside) {
     std::error_code ec;
     const bool existed = fs::exists(out, ec);
-    const std::string old = out.string() + ".old-" + std::to_string(::getpid());
     if (existed) {
-        fs::remove_all(old, ec);
-        fs::rename(out, old, ec);
+        fs::remove_all(aside, ec);
+        fs::rename(out, aside, ec);
         if (ec) failInput(out.string(), "", "cannot move the earlier results aside: " + ec.message());
     }
     fs::rename(tmp, out, ec);
     if (ec) {
         std::error_code ec2;
-        if (existed) fs::rename(old, out, ec2);
+        if (existed) fs::rename(aside, out, ec2);
         failInput(out.string(), "", "cannot move the results into place: " + ec.message());
     }
-    if (existed) fs::remove_all(old, ec);
+    if (existed) fs::remove_all(aside, ec);
 }
 
-StagedFolder::StagedFolder(const std::string& out) : out_(out) {
-    const fs::path target = fs::absolute(out).lexically_normal();
-    for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
-        createdParent_ = p.string();
-        if (p == p.parent_path()) break;
-    }
-    if (target.has_parent_path()) ensureDirectory(target.parent_path().string());
-    tmp_ = target.string() + ".tmp-" + std::to_string(::getpid());
+// Keep's publish(): every entry of `from` into `to`, folders merged into their namesakes.
+void mergeInto(const fs::path& from, const fs::path& to) {
     std::error_code ec;
+    std::vector<fs::path> entries;
+    for (const auto& e : fs::directory_iterator(from, ec)) entries.push_back(e.path());
+    if (ec) failInput(from.string(), "", "cannot be listed: " + ec.message());
+    std::sort(entries.begin(), entries.end());
+    for (const fs::path& e : entries) {
+        const fs::path target = to / e.filename();
+        if (fs::is_directory(e) && fs::is_directory(target)) {
+            mergeInto(e, target);
+            continue;
+        }
+        fs::rename(e, target, ec);
+        if (ec) failInput(target.string(), "", "cannot move the result into place: " + ec.message());
+    }
+}
+
+std::atomic<int> keepStagings{0};
+
+}  // namespace
+
+void publishFolder(const std::string& tmp, const std::string& target) {
+    const fs::path out = fs::absolute(target).lexically_normal();
+    replaceWith(tmp, out, out.string() + ".old-" + std::to_string(::getpid()));
+}
+
+StagedFolder::StagedFolder(const std::string& out, Staging staging) : out_(out), staging_(staging) {
+    const fs::path target = fs::absolute(out).lexically_normal();
+    std::error_code ec;
+    if (staging == Staging::Keep) {
+        if (!fs::is_directory(target, ec)) failInput(out, "", "not a folder");
+        tmp_ = target.string() + ".tmp-keep-" + std::to_string(::getpid()) + "-" + std::to_string(keepStagings++);
+    } else {
+        for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
+            createdParent_ = p.string();
+            if (p == p.parent_path()) break;
+        }
+        if (target.has_parent_path()) ensureDirectory(target.parent_path().string());
+        tmp_ = target.string() + ".tmp-" + std::to_string(::getpid());
+    }
     fs::remove_all(tmp_, ec);
     ensureDirectory(tmp_);
 }
@@ -154,8 +190,22 @@ StagedFolder::~StagedFolder() {
 }
 
 void StagedFolder::publish() {
-    publishFolder(tmp_, out_);
+    if (staging_ == Staging::Keep) {
+        mergeInto(tmp_, fs::absolute(out_).lexically_normal());
+        std::error_code ec;
+        fs::remove_all(tmp_, ec);
+    } else {
+        publishFolder(tmp_, out_);
+    }
     published_ = true;
+}
+
+void StagedFolder::publish(const std::string& entry) {
+    if (staging_ != Staging::Keep) throw std::logic_error("StagedFolder::publish(entry) needs Staging::Keep");
+    const fs::path from = fs::path(tmp_) / entry, to = fs::absolute(fs::path(out_) / entry).lexically_normal();
+    ensureDirectory(to.parent_path().string());
+    // Aside under a name starting with '.', which no reader of the folder takes for a result.
+    replaceWith(from.string(), to, (to.parent_path() / ("." + to.filename().string() + ".old-" + std::to_string(::getpid()))).string());
 }
 
 std::string recordJson(const ExperimentRecord& r) {

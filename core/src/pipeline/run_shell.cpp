@@ -36,9 +36,9 @@ const std::string& requireOut(const ExperimentOptions& o) {
 
 }  // namespace
 
-RunShell::RunShell(const ExperimentOptions& options, int stages)
-    : options_(options), staged_(requireOut(options)), stages_(stages) {
-    file_.open(ExperimentPaths{staged_.path()}.log());
+RunShell::RunShell(const ExperimentOptions& options, int stages, Staging staging, std::string (ExperimentPaths::*logFile)() const)
+    : options_(options), staged_(requireOut(options), staging), stages_(stages) {
+    file_.open((ExperimentPaths{staged_.path()}.*logFile)());
 }
 
 void RunShell::log(const std::string& line) {
