@@ -54,7 +54,7 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         std::string detail;
         if (shown[i]->scored) {
             char text[160];
-            const PredictionScore& sc = shown[i]->score;
+            const Table2Row& sc = shown[i]->score;
             std::snprintf(text, sizeof text, "NMSE %.3f   local CCA %.3f [%.3f, %.3f]", sc.nmse, sc.localCca, sc.low, sc.high);
             detail = text;
         }

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 
 #include "compose.h"
 #include "headmotion/error.h"
 #include "headmotion/frame_rate.h"
-#include "headmotion/pooled.h"
 #include "headmotion/systems.h"
 
 namespace headmotion::gui {
@@ -17,6 +17,62 @@ namespace fs = std::filesystem;
 namespace {
 
 Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) { return clip.motion.rotvec.leftCols(frames); }
+
+// An experiment holds its motion as float32 and writes 9 digits, which read back as float are
+// its values to the bit: the scorer sees them so, as the pipeline did.
+Eigen::MatrixXd asExperimentHeld(const Eigen::MatrixXd& m) { return m.cast<float>().cast<double>(); }
+
+// Every piece of every split of the folder but take `take` of `split`, with the folder's
+// predictions of every system it has for that split.
+std::vector<ScoredStretch> folderStretches(const ExperimentFolder& e, int shownSplit, int shownTake) {
+    std::vector<ScoredStretch> out;
+    for (int split = 0; split < kSplitCount; ++split) {
+        if (!e.hasSplit(split)) continue;
+        const MotionCsv truth = e.truth(split);
+        std::vector<std::pair<std::string, MotionCsv>> predicted;
+        for (const std::string& id : e.predictedSystems(split)) predicted.emplace_back(id, e.prediction(id, split));
+        Eigen::Index row = 0;
+        for (const ExperimentPiece& p : e.pieces) {
+            if (p.split != split) continue;
+            if (!(split == shownSplit && p.take == shownTake)) {
+                ScoredStretch st;
+                st.split = split;
+                st.take = p.take;
+                st.fold = p.fold;
+                st.start = p.start;
+                st.truth = asExperimentHeld(truth.rotvec.middleCols(row, p.frames));
+                st.speaking.assign(truth.speaking.begin() + row, truth.speaking.begin() + row + p.frames);
+                for (const auto& [id, m] : predicted) st.predictions.emplace_back(id, asExperimentHeld(m.rotvec.middleCols(row, p.frames)));
+                out.push_back(std::move(st));
+            }
+            row += p.frames;
+        }
+    }
+    return out;
+}
+
+// The shown take's first `frames` rows as the scorer's stretches, one per piece of the take
+// (one for a session without an experiment): `x` the system's rows, `y` the reference's.
+void appendShown(std::vector<ScoredStretch>& all, const Session& s, const std::string& id, const Eigen::MatrixXd& x, const Eigen::MatrixXd& y,
+                 const FrameMask& mask, long frames) {
+    std::vector<ExperimentPiece> pieces = s.shownPieces;
+    if (pieces.empty()) pieces.push_back({s.split, std::max(0, s.take), 0, frames, 0});
+    long row = 0;
+    for (const ExperimentPiece& p : pieces) {
+        if (row >= frames) break;
+        const long n = std::min(long(p.frames), frames - row);
+        ScoredStretch st;
+        st.split = p.split;
+        st.take = p.take;
+        st.fold = p.fold;
+        st.start = p.start;
+        st.truth = y.middleCols(row, n);
+        st.speaking.assign(mask.begin() + row, mask.begin() + row + n);
+        st.predictions.emplace_back(id, x.middleCols(row, n));
+        all.push_back(std::move(st));
+        row += n;
+    }
+}
 
 SystemTrack trackOf(const std::string& id, render::MotionClip clip) {
     SystemTrack t;
@@ -88,11 +144,9 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, int
                                             }() + ")");
     s.take = take;
     s.metrics = e.config.metrics;
-    if (!e.foldsIn(split).empty()) {  // each piece of a take is one fold's stretch
-        long row = 0;
-        for (const ExperimentPiece& p : e.pieces)
-            if (p.split == split && p.take == take) s.foldStarts.push_back(row), row += long(p.frames);
-    }
+    for (const ExperimentPiece& p : e.pieces)
+        if (p.split == split && p.take == take) s.shownPieces.push_back(p);
+    s.otherStretches = folderStretches(e, split, take);
     const MotionCsv truth = rowsOfTake(e.truth(split), take);
     s.speaking = truth.speaking;
     addTrack(s, trackOf("groundtruth", render::motionClip("groundtruth", e.paths.truth(split), truth)));
@@ -122,21 +176,22 @@ void computeMetrics(Session& session) {
         sys.sd = sd(x, mask, session.metrics.frameRate);
         if (k == 0) continue;
         try {
-            if (session.foldStarts.size() > 1) {  // no window across a fold boundary (pooled.h)
-                std::vector<Eigen::MatrixXd> xs, ys;
-                std::vector<FrameMask> ms;
-                for (std::size_t f = 0; f < session.foldStarts.size() && session.foldStarts[f] < frames; ++f) {
-                    const long a = session.foldStarts[f], b = f + 1 < session.foldStarts.size() ? std::min(frames, session.foldStarts[f + 1]) : frames;
-                    xs.push_back(x.middleCols(a, b - a));
-                    ys.push_back(y.middleCols(a, b - a));
-                    ms.emplace_back(mask.begin() + a, mask.begin() + b);
-                }
-                std::vector<Stretch> stretches;
-                for (std::size_t f = 0; f < xs.size(); ++f) stretches.push_back({&xs[f], &ys[f], &ms[f]});
-                sys.score = pooledScore(stretches, session.metrics);
-            } else {
-                sys.score = scorePrediction(x, y, mask, session.metrics);
+            // The scorer over the experiment's every split, the shown take from the window's tracks.
+            std::vector<ScoredStretch>& all = session.otherStretches;
+            const std::size_t others = all.size();
+            if (session.experiment) appendShown(all, session, sys.id, asExperimentHeld(x), asExperimentHeld(y), mask, frames);
+            else appendShown(all, session, sys.id, x, y, mask, frames);
+            const ScoreGroup shown{splitName(session.split), session.split, session.experiment ? session.take : -1, 0};
+            std::vector<Table2Row> rows;
+            std::exception_ptr failed;
+            try {
+                rows = scoreTable2(all, {{shown}}, {sys.id}, session.metrics);
+            } catch (...) {
+                failed = std::current_exception();
             }
+            all.erase(all.begin() + long(others), all.end());
+            if (failed) std::rethrow_exception(failed);
+            sys.score = rows.front();
             sys.scored = true;
             MetricOptions sliding = session.metrics;
             sliding.window = int(std::min<long>(session.metrics.window, frames));

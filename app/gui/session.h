@@ -7,13 +7,15 @@
 //   addMotion(s, "mine", "mine.csv");                              // one more head
 //   computeMetrics(s);                                             // after the tracks change
 //
-// The numbers beside each head (NMSE, local CCA and its 95 % interval) are Table 2's: the same
-// code (metrics.h scorePrediction) on the same frames with the experiment's metric options, so
-// for the shown split and take they equal table2.csv's row (the per-take row when the split
-// holds several takes, else the pooled one); in a cross-validation's pooled folder each fold's
-// stretch is scored on its own and the windows pooled (pooled.h), as table2.csv's `test` rows
-// are. The curve over time uses sliding windows of the
-// same length every kCurveHop frames, labelled as such.
+// The numbers beside each head (NMSE, local CCA and its 95 % interval) are Table 2's: the
+// pipeline's scorer (pipeline.h scoreTable2) with the experiment's metric options, over every
+// piece of every split of the opened experiment, the shown take's pieces cut from the window's
+// own tracks (a retrained alpha's, a dropped CSV's) and the rest as the folder holds them. Each
+// piece of the shown take is a stretch of its own (a cross-validation's fold stretches, a fold
+// folder's two training pieces), so for the shown split and take the numbers equal table2.csv's
+// row (the per-take row when the split holds several takes, else the pooled one), to the bit: the
+// scorer gets the tracks as the experiment held them, float32. The curve over
+// time uses sliding windows of the same length every kCurveHop frames, labelled as such.
 #pragma once
 #include <optional>
 #include <string>
@@ -23,6 +25,7 @@
 #include "headmotion/audio.h"
 #include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
+#include "headmotion/pipeline.h"
 
 namespace headmotion::gui {
 
@@ -35,7 +38,7 @@ struct SystemTrack {
     bool visible = true;
     MotionSd sd;               // of the speaking frames
     bool scored = false;       // score holds Table 2's numbers (not for the ground truth itself)
-    PredictionScore score;
+    Table2Row score;           // the scorer's row for the shown split and take (p-value NaN)
     std::vector<double> ccaTimes, ccaScores;  // sliding local CCA against the ground truth
 };
 
@@ -51,8 +54,10 @@ struct Session {
     SpeechAudio audio;                    // empty when there is none
     std::vector<float> jaw;               // jawOpen at 100 Hz from the audio's start
     double start = 0, end = 0;            // the span the timeline covers, seconds in the take
-    std::vector<long> foldStarts;         // kfold (kfold.h): the first row of each fold's stretch of
-                                          // the shown take; the numbers pool them as table2.csv does
+    std::vector<ExperimentPiece> shownPieces;  // the shown take's pieces in the split, in row order
+    // Every other piece of every split of the opened experiment (truth, speaking frames, the
+    // folder's predictions): what the scorer sees beside the shown take.
+    std::vector<ScoredStretch> otherStretches;
     std::vector<std::string> warnings;    // e.g. audio shorter than the motion
     bool hasAudio() const { return audio.analysis.rate > 0; }
     float jawAt(double t) const;

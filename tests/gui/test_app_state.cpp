@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <thread>
 
 #include "app_state.h"
+#include "headmotion/alpha_sweep.h"
 #include "headmotion/audio.h"
+#include "headmotion/seed.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
 #include "test_support.h"
@@ -215,4 +218,119 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
     const CommandResult bad = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 0 --print-metrics");
     EXPECT_EQ(bad.exitCode, 2) << bad.err;
     EXPECT_NE(bad.err.find("take 0 is not in the test split (takes 2, 3, 4)"), std::string::npos) << bad.err;
+}
+
+// The alpha slider retrains in the window (AlphaSweepJob at one thread, the window's default)
+// what `headmotion alpha-sweep` (the experiment's two threads) writes for the same alpha, bit
+// for bit: the heads' predictions are the CSV rows of alpha/<alpha>/predictions, the numbers
+// beside them alpha/<alpha>/table2.csv's rows (every digit) and alpha_sweep.csv's (its 12
+// decimals), for every take of every split.
+TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
+    TempDir dir;
+    SynthOptions so;
+    so.voice = "builtin";
+    so.minTakeSeconds = 34;
+    so.maxTakeSeconds = 36;
+    const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, dir.file("c"), so);
+    ExperimentOptions o;
+    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
+    ASSERT_EQ(o.takes.size(), 2u);
+    o.split = parseSplit("time:0.6,0.2,0.2");
+    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
+                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
+                                     "small");
+    o.config = quickConfig(c);
+    o.outDir = dir.file("window");
+    runExperiment(o);
+    const std::string window = dir.file("window"), cli = dir.file("cli");
+    fs::copy(window, cli, fs::copy_options::recursive);
+    const CommandResult swept = runCli("alpha-sweep --experiment " + shellQuote(cli) + " --alpha 0.5");
+    ASSERT_EQ(swept.exitCode, 0) << swept.err;
+    const ExperimentFolder written = openExperimentFolder(cli);
+    ExperimentFolder alphaFolder = written;
+    alphaFolder.paths.dir = written.paths.alphaDir(0.5);
+    const std::vector<Table2Row> table2 = alphaFolder.table2();
+    const TextTable sweepCsv = readTextCsv(written.paths.alphaSweep());
+
+    AppState app;
+    app.openExperiment(window);
+    ASSERT_TRUE(app.errors.empty()) << app.errors.back();
+    ASSERT_TRUE(app.alphaSweep);
+    // Before any retraining, every head's numbers are the experiment's table2.csv's, every digit
+    // it has (12 decimals).
+    const std::vector<Table2Row> own = written.table2();
+    auto digits = [](double v) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.12f", v);
+        return std::string(text);
+    };
+    int exact = 0;
+    for (int split = 0; split < kSplitCount; ++split)
+        for (int take : written.takesIn(split)) {
+            app.showSplit(split, take);
+            for (const SystemTrack& t : app.session.systems)
+                for (const Table2Row& r : own)
+                    if (t.scored && r.system == t.id && r.split == splitName(split) && r.take == app.session.metricsTake()) {
+                        EXPECT_EQ(digits(t.score.nmse), digits(r.nmse)) << t.id << " " << splitName(split) << " take " << take;
+                        EXPECT_EQ(digits(t.score.localCca), digits(r.localCca)) << t.id << " " << splitName(split) << " take " << take;
+                        EXPECT_EQ(digits(t.score.low), digits(r.low)) << t.id << " " << splitName(split) << " take " << take;
+                        EXPECT_EQ(digits(t.score.high), digits(r.high)) << t.id << " " << splitName(split) << " take " << take;
+                        ++exact;
+                    }
+        }
+    EXPECT_EQ(exact, 6 * 3 * 2) << "six systems, three splits of two takes";
+    EXPECT_EQ(app.alphaSweepThreads, 1);
+    app.alpha.alpha = 0.5f;
+    app.requestAlpha();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+    auto trained = [&] {
+        for (const AlphaPoint& p : app.alphaSweep->points())
+            if (alphaKey(p.alpha) == alphaKey(0.5) && p.source == "trained") return true;
+        return false;
+    };
+    while (!(trained() && !app.alphaSweep->busy()) && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_TRUE(trained()) << app.alphaSweep->status();
+
+    int compared = 0;
+    for (int split = 0; split < kSplitCount; ++split)
+        for (int take : written.takesIn(split)) {
+            app.showSplit(split, take);  // the worker re-posts the trained alpha for the new view
+            app.update();
+            ASSERT_TRUE(app.errors.empty()) << app.errors.back();
+            const Session& s = app.session;
+            const std::string where = std::string(splitName(split)) + " take " + std::to_string(take);
+            for (const std::string system : {"cccae", "cccae_pf"}) {
+                const SystemTrack* sys = nullptr;
+                for (const SystemTrack& t : s.systems)
+                    if (t.id == system) sys = &t;
+                ASSERT_NE(sys, nullptr) << system;
+                const MotionCsv file = rowsOfTake(alphaFolder.prediction(system, split), take);
+                // The files hold float32 values in 9 digits: read back as float, bit for bit.
+                EXPECT_TRUE(sys->clip.motion.rotvec.cast<float>() == file.rotvec.cast<float>()) << system << " " << where
+                                                                                                 << ": the head is not the sweep's prediction";
+                ASSERT_TRUE(sys->scored) << system << " " << where;
+                const Table2Row* row = nullptr;
+                for (const Table2Row& r : table2)
+                    if (r.system == system && r.split == splitName(split) && r.take == s.metricsTake()) row = &r;
+                ASSERT_NE(row, nullptr) << system << " " << where;
+                EXPECT_EQ(sys->score.nmse, row->nmse) << system << " " << where;
+                EXPECT_EQ(sys->score.localCca, row->localCca) << system << " " << where;
+                EXPECT_EQ(sys->score.low, row->low) << system << " " << where;
+                EXPECT_EQ(sys->score.high, row->high) << system << " " << where;
+                EXPECT_EQ(sys->score.globalCca, row->globalCca) << system << " " << where;
+                EXPECT_EQ(sys->score.windows, row->windows) << system << " " << where;
+                bool inSweep = false;
+                for (const auto& r : sweepCsv.rows)
+                    if (r[0] == "0.5" && r[1] == system && r[2] == splitName(split) && r[3] == (s.metricsTake() < 0 ? "" : std::to_string(s.metricsTake()))) {
+                        char text[200];
+                        std::snprintf(text, sizeof text, "%.12f,%.12f,%.12f,%.12f", sys->score.nmse, sys->score.localCca, sys->score.low, sys->score.high);
+                        EXPECT_EQ(r[4] + "," + r[5] + "," + r[6] + "," + r[7], text) << system << " " << where;
+                        inSweep = true;
+                    }
+                EXPECT_TRUE(inSweep) << system << " " << where << " is not in alpha_sweep.csv";
+                ++compared;
+            }
+        }
+    EXPECT_EQ(compared, 2 * 3 * 2) << "two systems, three splits of two takes";
 }
