@@ -303,8 +303,9 @@ TEST(AlphaSweep, Slow_AFailedOrCancelledSweepLeavesEarlierResultsAsTheyWere) {
         ASSERT_TRUE(fileExists(dir + "/" + f)) << f;
     const auto before = snapshot(dir);
     auto noStagedFolder = [&](const std::string& what) {
-        for (const auto& e : fs::directory_iterator(work.path()))
-            EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << what << ": left " << e.path();
+        for (const std::string& in : {work.path(), dir})
+            for (const auto& e : fs::directory_iterator(in))
+                EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << what << ": left " << e.path();
     };
 
     AlphaSweep sweep(openExperimentFolder(dir));

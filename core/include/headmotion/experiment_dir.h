@@ -116,9 +116,9 @@ void publishFolder(const std::string& tmp, const std::string& out);
 //            the run did not write stays as it was.
 enum class Staging { Replace, Keep };
 
-// A results folder built beside its target, `<out>.tmp-<pid>` (Keep: `<out>.tmp-keep-<pid>-<n>`,
-// so it never meets a Replace run of the same folder), made fresh and empty with any missing
-// parents (Keep: InputError unless `out` is a folder), and put in place by publish().
+// A results folder built beside its target, `<out>.tmp-<pid>` (Keep: inside it,
+// `<out>/.tmp-keep-<pid>-<n>`), made fresh and empty with any missing parents (Keep: InputError
+// unless `out` is a folder), and put in place by publish().
 // Destroyed unpublished (a failed or cancelled run) it removes itself and the parents it had to
 // make, so a failed run leaves the disk as it found it and any earlier `out` untouched (Keep: but
 // for the entries publish(entry) already put in place).

@@ -169,7 +169,9 @@ StagedFolder::StagedFolder(const std::string& out, Staging staging) : out_(out),
     std::error_code ec;
     if (staging == Staging::Keep) {
         if (!fs::is_directory(target, ec)) failInput(out, "", "not a folder");
-        tmp_ = target.string() + ".tmp-keep-" + std::to_string(::getpid()) + "-" + std::to_string(keepStagings++);
+        // Inside `out`: the run needs no more than `out` writable, and a name starting with '.'
+        // is no reader's.
+        tmp_ = (target / (".tmp-keep-" + std::to_string(::getpid()) + "-" + std::to_string(keepStagings++))).string();
     } else {
         for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
             createdParent_ = p.string();
