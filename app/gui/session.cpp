@@ -18,9 +18,13 @@ namespace {
 
 Eigen::MatrixXd asMatrix(const render::MotionClip& clip, long frames) { return clip.motion.rotvec.leftCols(frames); }
 
-// An experiment holds its motion as float32 and writes 9 digits, which read back as float are
-// its values to the bit: the scorer sees them so, as the pipeline did.
-Eigen::MatrixXd asExperimentHeld(const Eigen::MatrixXd& m) { return m.cast<float>().cast<double>(); }
+// The values table2.csv was scored from. An experiment holds its motion as float32 and writes 9
+// digits, which read back as float are its values to the bit; a cross-validation's pooled folder
+// scored its folds' CSVs as read (the k-fold run collects them so).
+bool scoredAsHeld(const ExperimentFolder& e) { return e.foldsIn(kTest).empty(); }
+Eigen::MatrixXd asScored(const ExperimentFolder& e, const Eigen::MatrixXd& m) {
+    return scoredAsHeld(e) ? Eigen::MatrixXd(m.cast<float>().cast<double>()) : m;
+}
 
 // Every piece of every split of the folder but take `take` of `split`, with the folder's
 // predictions of every system it has for that split.
@@ -40,9 +44,9 @@ std::vector<ScoredStretch> folderStretches(const ExperimentFolder& e, int shownS
                 st.take = p.take;
                 st.fold = p.fold;
                 st.start = p.start;
-                st.truth = asExperimentHeld(truth.rotvec.middleCols(row, p.frames));
+                st.truth = asScored(e, truth.rotvec.middleCols(row, p.frames));
                 st.speaking.assign(truth.speaking.begin() + row, truth.speaking.begin() + row + p.frames);
-                for (const auto& [id, m] : predicted) st.predictions.emplace_back(id, asExperimentHeld(m.rotvec.middleCols(row, p.frames)));
+                for (const auto& [id, m] : predicted) st.predictions.emplace_back(id, asScored(e, m.rotvec.middleCols(row, p.frames)));
                 out.push_back(std::move(st));
             }
             row += p.frames;
@@ -179,7 +183,7 @@ void computeMetrics(Session& session) {
             // The scorer over the experiment's every split, the shown take from the window's tracks.
             std::vector<ScoredStretch>& all = session.otherStretches;
             const std::size_t others = all.size();
-            if (session.experiment) appendShown(all, session, sys.id, asExperimentHeld(x), asExperimentHeld(y), mask, frames);
+            if (session.experiment) appendShown(all, session, sys.id, asScored(*session.experiment, x), asScored(*session.experiment, y), mask, frames);
             else appendShown(all, session, sys.id, x, y, mask, frames);
             const ScoreGroup shown{splitName(session.split), session.split, session.experiment ? session.take : -1, 0};
             std::vector<Table2Row> rows;

@@ -14,7 +14,8 @@
 // piece of the shown take is a stretch of its own (a cross-validation's fold stretches, a fold
 // folder's two training pieces), so for the shown split and take the numbers equal table2.csv's
 // row (the per-take row when the split holds several takes, else the pooled one), to the bit: the
-// scorer gets the tracks as the experiment held them, float32. The curve over
+// scorer gets the tracks as table2.csv was scored from them (float32 as the experiment held
+// them; a cross-validation's pooled folder: its CSVs as read). The curve over
 // time uses sliding windows of the same length every kCurveHop frames, labelled as such.
 #pragma once
 #include <optional>
