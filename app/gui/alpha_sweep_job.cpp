@@ -67,6 +67,7 @@ std::optional<AlphaSweepUpdate> AlphaSweepJob::knownUpdate(long key) const {
     AlphaSweepUpdate u;
     u.alpha = r.alpha;
     u.final = true;
+    u.result = &r;
     u.split = split_;
     u.take = take_;
     const std::vector<Eigen::Index> rows = sweep_->rowsOf(split_, take_);

@@ -36,6 +36,7 @@ struct AlphaSweepUpdate {
     bool final = false;  // the finished (or saved) result; else an epoch's snapshot
     int split = kTest, take = -1;  // what the predictions are of (the show() in force)
     std::map<std::string, Eigen::MatrixXf> predictions;  // "cccae", "cccae_pf": the shown take's rows
+    const AlphaResult* result = nullptr;  // final: the whole result, every split (the job keeps it)
 };
 
 // One alpha trained so far, scored on the shown split and take (Table 2's numbers, scorePrediction:

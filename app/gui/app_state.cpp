@@ -141,6 +141,9 @@ void AppState::update() {
             sys.clip.motion.rotvec.leftCols(n) = m.leftCols(n).cast<double>();
             changed = true;
         }
+        if (changed && u->result && u->split == session.split && u->take == session.take)
+            for (int s = 0; s < kSplitCount; ++s)
+                for (const auto& [system, rows] : u->result->predictions[std::size_t(s)]) setOtherPredictions(session, system, s, rows);
         if (changed) computeMetrics(session);  // the plots follow the predictions
     }
 }

@@ -212,6 +212,28 @@ void computeMetrics(Session& session) {
     }
 }
 
+void setOtherPredictions(Session& session, const std::string& system, int split, const Eigen::MatrixXf& rows) {
+    if (!session.experiment) return;
+    const ExperimentFolder& e = *session.experiment;
+    if (rows.cols() != e.frames(split)) return;
+    // otherStretches holds the split's pieces in CSV order but for the shown take's.
+    auto st = session.otherStretches.begin();
+    while (st != session.otherStretches.end() && st->split != split) ++st;
+    Eigen::Index row = 0;
+    for (const ExperimentPiece& p : e.pieces) {
+        if (p.split != split) continue;
+        if (!(split == session.split && p.take == session.take) && st != session.otherStretches.end()) {
+            const Eigen::MatrixXd m = rows.middleCols(row, p.frames).cast<double>();
+            bool found = false;
+            for (auto& [id, pred] : st->predictions)
+                if (id == system) pred = m, found = true;
+            if (!found) st->predictions.emplace_back(system, m);
+            ++st;
+        }
+        row += p.frames;
+    }
+}
+
 std::string metricsCsv(const Session& s) {
     std::string out = "system,split,take,nmse,local_cca,ci_low,ci_high\n";
     const std::string take = s.metricsTake() >= 0 ? std::to_string(s.metricsTake()) : "";

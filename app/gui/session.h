@@ -76,6 +76,9 @@ void addMotion(Session& session, const std::string& name, const std::string& pat
 void setAudio(Session& session, const std::string& path);
 // SD, Table 2's scores and the sliding local CCA of each system over the speaking frames.
 void computeMetrics(Session& session);
+// A system's predictions of a whole split (the rows of its CSV, e.g. a retrained alpha's) into
+// the scorer's other stretches, so every split the scorer sees is of the same model.
+void setOtherPredictions(Session& session, const std::string& system, int split, const Eigen::MatrixXf& rows);
 // "system,split,take,nmse,local_cca,ci_low,ci_high" and a row per scored system, as shown.
 std::string metricsCsv(const Session& session);
 

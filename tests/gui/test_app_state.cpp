@@ -333,4 +333,14 @@ TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
             }
         }
     EXPECT_EQ(compared, 2 * 3 * 2) << "two systems, three splits of two takes";
+    // What the scorer sees beside the shown take is the retrained alpha's too, every split.
+    int others = 0;
+    for (const ScoredStretch& st : app.session.otherStretches) {
+        const std::vector<Eigen::Index> rows = written.rowsOf(st.split, st.take);
+        ASSERT_EQ(Eigen::Index(rows.size()), st.frames());
+        const Eigen::MatrixXd file = alphaFolder.prediction("cccae", st.split).rotvec.middleCols(rows.front(), st.frames());
+        EXPECT_TRUE(st.prediction("cccae").cast<float>() == file.cast<float>()) << splitName(st.split) << " take " << st.take;
+        ++others;
+    }
+    EXPECT_EQ(others, 3 * 2 - 1) << "every piece but the shown take's";
 }
