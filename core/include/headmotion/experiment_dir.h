@@ -8,7 +8,8 @@
 //   DIR/predictions/<system>_<split>.csv   the same columns, one file per system (systems.h)
 //   DIR/table1.csv, table2.csv, sd.csv, chance.csv, report.md, figures/*.png, log.txt
 //   DIR/models/                      the trained models (models.h)
-//   DIR/alpha/<alpha>/               one alpha of the sweep (alpha_sweep.h); DIR/alpha_sweep.csv
+//   DIR/alpha/<alpha>/               one alpha of the sweep (alpha_sweep.h); DIR/alpha_sweep.csv,
+//                                    figures/alpha_sweep.png, alpha_sweep_log.txt (the last sweep's log)
 //
 //   ExperimentFolder e = openExperimentFolder("out/experiment");  // InputError naming what is missing
 //   for (int take : e.takesIn(kTest)) {
@@ -27,17 +28,11 @@
 #include <vector>
 
 #include "headmotion/config.h"
-#include "headmotion/experiment.h"
 #include "headmotion/motion_csv.h"
-#include "headmotion/report.h"
+#include "headmotion/result_rows.h"
+#include "headmotion/run_spec.h"
 
 namespace headmotion {
-
-// The splits, one home for their numbers and names.
-inline constexpr int kTrain = 0, kValid = 1, kTest = 2, kSplitCount = 3;
-const char* splitName(int split);
-// "train" → 0, "valid" → 1, "test" → 2; UsageError naming the text otherwise.
-int splitIndex(const std::string& name);
 
 // One contiguous stretch of a take that belongs to a split.
 struct ExperimentPiece {
@@ -68,6 +63,7 @@ struct ExperimentPaths {
     std::string alphaRoot() const;
     std::string alphaDir(double alpha) const;  // alpha/<alpha, thousandths, trailing zeros dropped>
     std::string alphaSweep() const;
+    std::string alphaSweepLog() const;
 };
 // "0.25", "1", "0.125": an alpha as its folder is named.
 std::string alphaText(double alpha);
@@ -83,7 +79,7 @@ struct ExperimentRecord {
     Eigen::Index frames(int split) const;
     // The rows of a split's CSV (its pieces in order) that belong to `take`.
     std::vector<Eigen::Index> rowsOf(int split, int take) const;
-    // kfold (kfold.h): the folds of a split's pieces, ascending (empty for other splits), and
+    // kfold (experiment.h): the folds of a split's pieces, ascending (empty for other splits), and
     // the rows of the split's CSV that fold `fold` tested.
     std::vector<int> foldsIn(int split) const;
     std::vector<Eigen::Index> rowsOfFold(int split, int fold) const;
@@ -102,7 +98,7 @@ struct ExperimentFolder : ExperimentRecord {
     std::vector<Table2Row> table2() const;
 };
 ExperimentFolder openExperimentFolder(const std::string& dir);
-// kfold: fold k's own complete experiment folder, DIR/folds/fold<k> (kfold.h); and back: DIR
+// kfold: fold k's own complete experiment folder, DIR/folds/fold<k> (experiment.h); and back: DIR
 // for a folder DIR/folds/fold<k> whose DIR is an experiment folder, "" for any other.
 std::string foldFolder(const std::string& dir, int fold);
 std::string pooledFolderOf(const std::string& foldDir);
@@ -111,21 +107,37 @@ std::string pooledFolderOf(const std::string& foldDir);
 // only once `tmp` is renamed (put back if that fails). InputError naming `out` on failure.
 void publishFolder(const std::string& tmp, const std::string& out);
 
-// A results folder built beside its target, `<out>.tmp-<pid>` (made fresh and empty, with any
-// missing parents), and put in place by publish(). Destroyed unpublished (a failed or cancelled
-// run) it removes itself and the parents it had to make, so a failed run leaves the disk as it
-// found it and any earlier `out` untouched.
+// How a staged folder goes into place.
+//   Replace  the run writes a whole folder: publish() puts it in place of any earlier `out`.
+//   Keep     the run adds to an existing folder `out` (the alpha sweep): publish() merges the
+//            staged tree into it (a staged file replaces its namesake, a staged folder merges into
+//            its namesake, or is moved in whole where `out` has none) and publish(entry) puts one
+//            entry in place at once, a folder replacing its namesake whole. Everything of `out`
+//            the run did not write stays as it was.
+enum class Staging { Replace, Keep };
+
+// A results folder built beside its target, `<out>.tmp-<pid>` (Keep: inside it,
+// `<out>/.tmp-keep-<pid>-<n>`), made fresh and empty with any missing parents (Keep: InputError
+// unless `out` is a folder), and put in place by publish().
+// Destroyed unpublished (a failed or cancelled run) it removes itself and the parents it had to
+// make, so a failed run leaves the disk as it found it and any earlier `out` untouched (Keep: but
+// for the entries publish(entry) already put in place).
 class StagedFolder {
 public:
-    explicit StagedFolder(const std::string& out);
+    explicit StagedFolder(const std::string& out, Staging staging = Staging::Replace);
     ~StagedFolder();
     StagedFolder(const StagedFolder&) = delete;
     StagedFolder& operator=(const StagedFolder&) = delete;
     const std::string& path() const { return tmp_; }
-    void publish();  // publishFolder(path(), out)
+    const std::string& out() const { return out_; }
+    void publish();
+    // Keep only: path()/`entry` (relative, e.g. "alpha/0.5") to `out`/`entry` now, replacing a
+    // namesake whole (publishFolder for a folder). InputError when it cannot be moved.
+    void publish(const std::string& entry);
 
 private:
     std::string out_, tmp_, createdParent_;
+    Staging staging_;
     bool published_ = false;
 };
 

@@ -1,5 +1,5 @@
 // The experiment's stages as named functions, in the order a run calls them, and the one scorer
-// of every number the tables show. The experiment (experiment.h), the cross-validation (kfold.h)
+// of every number the tables show. The experiment and the cross-validation (experiment.h)
 // and the alpha sweep (alpha_sweep.h) are built from these and nothing else trains or scores.
 //
 //   RunShell shell(options, stages);                      // staged folder, log.txt, progress
@@ -39,9 +39,7 @@
 
 #include "headmotion/audio.h"
 #include "headmotion/config.h"
-#include "headmotion/experiment.h"
 #include "headmotion/experiment_dir.h"
-#include "headmotion/kfold.h"
 #include "headmotion/lag.h"
 #include "headmotion/metrics.h"
 #include "headmotion/models.h"
@@ -49,6 +47,7 @@
 #include "headmotion/motion_csv.h"
 #include "headmotion/pooled.h"
 #include "headmotion/report.h"
+#include "headmotion/run_spec.h"
 
 namespace headmotion {
 
@@ -73,9 +72,11 @@ std::string durationText(double seconds);
 
 class RunShell {
 public:
-    // Stages the output folder (StagedFolder) and opens its log.txt; throws UsageError when
-    // options.outDir is empty.
-    RunShell(const ExperimentOptions& options, int stages);
+    // Stages the output folder (StagedFolder, `staging`) and opens its log (`logFile` of the
+    // staged folder's paths: log.txt; the alpha sweep's alpha_sweep_log.txt); throws UsageError
+    // when options.outDir is empty.
+    RunShell(const ExperimentOptions& options, int stages, Staging staging = Staging::Replace,
+             std::string (ExperimentPaths::*logFile)() const = &ExperimentPaths::log);
     const std::string& dir() const { return staged_.path(); }
     const ExperimentOptions& options() const { return options_; }
     void log(const std::string& line);
@@ -88,8 +89,11 @@ public:
     // Train hooks whose epochs are logged and shown under the current stage.
     TrainHooks hooks(int threads);
     double seconds() const;
-    // Logs "done in …; results in OUT", closes the log and renames the folder into place.
+    // Logs "done in …; results in OUT", closes the log and puts the folder in place
+    // (StagedFolder::publish: renamed, or merged into OUT under Staging::Keep).
     void publish();
+    // Staging::Keep: one entry of the staged folder ("alpha/0.5") in place now (StagedFolder).
+    void publish(const std::string& entry) { staged_.publish(entry); }
 
 private:
     const ExperimentOptions& options_;
@@ -272,7 +276,7 @@ using ScoreBlocks = std::vector<std::vector<ScoreGroup>>;
 // The experiment's blocks: each split present, pooled, then one group per take when it holds
 // several takes.
 ScoreBlocks splitBlocks(const std::vector<ScoredStretch>& stretches);
-// The cross-validation's one block (kfold.h): "test" of every fold pooled, a group per take when
+// The cross-validation's one block (experiment.h): "test" of every fold pooled, a group per take when
 // there are several, then "fold1" … "foldK".
 ScoreBlocks foldBlocks(const std::vector<ScoredStretch>& stretches, int folds);
 
