@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app_state.h"
 #include "commands.h"
 #include "headmotion/error.h"
 #include "headmotion/experiment_dir.h"
+#include "headmotion/metrics.h"
 #include "offscreen_frame.h"
 #include "osmesa_context.h"
 
@@ -26,10 +28,12 @@ int runScreenshot(const Args& args) {
     const double gain = args.number("gain", 1.0), lod = args.number("lod", -1);
     if (args.has("lod") && !(lod > 0 && lod <= 1)) args.fail("--lod is a triangle ratio in (0, 1], got '" + args.get("lod") + "'");
     const double askedTime = args.number("time", 0.0);  // read before the folder: a malformed --time is exit 1
+    const std::optional<LocalCcaFit> fit = localCcaFit(args);
 
     gui::AppState app;
     // Errors in the folder are the command's errors (exit 2), not messages in a picture.
-    app.session = gui::loadExperiment(args.get("experiment"), args.get("audio", ""), split, int(take));
+    app.localCcaFit = fit;
+    app.session = gui::loadExperiment(args.get("experiment"), args.get("audio", ""), split, int(take), fit);
     app.folderBox = args.get("experiment");
     // Exactly the numbers the window shows beside the heads (session.h), as CSV on stdout.
     if (print) {
@@ -64,7 +68,9 @@ Command screenshotCommand() {
                  {"experiment", "DIR", "a folder written by `headmotion experiment`"},
                  {"split", "S", "train | valid | test (default test)"},
                  {"take", "K", "the take of the split to show (default its first; config.json's index)"},
-                 {"print-metrics", "", "print system,split,take,nmse,local_cca,ci_low,ci_high as the window shows them (CSV on stdout)"},
+                 {"print-metrics", "", "print system,split,take,nmse,local_cca,ci_low,ci_high,local_cca_fit as the window shows them\n"
+                                       "(CSV on stdout)"},
+                 localCcaFitOption(),
                  {"time", "T", "seconds in the take (default: 2 s after the shown stretch starts)"},
                  {"audio", "A.wav", "the audio, when the take's recorded audio file is gone"},
                  {"head", "H.glb", "the head (default: the ICT head from the assets, else the fallback head)"},

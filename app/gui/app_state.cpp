@@ -36,7 +36,7 @@ void AppState::applyLoop() {
 void AppState::showSplit(int split, int take) {
     if (session.folder.empty()) return;
     try {
-        Session next = loadExperiment(session.folder, audioOption, split, take);
+        Session next = loadExperiment(session.folder, audioOption, split, take, localCcaFit);
         for (SystemTrack& sys : next.systems)  // keep what the user hid
             for (const SystemTrack& old : session.systems)
                 if (old.id == sys.id) sys.visible = old.visible;
@@ -51,7 +51,7 @@ void AppState::showSplit(int split, int take) {
 
 void AppState::openExperiment(const std::string& dir) {
     try {
-        session = loadExperiment(dir, audioOption);
+        session = loadExperiment(dir, audioOption, kTest, -1, localCcaFit);
         folderBox = dir;
         warnings = session.warnings;
         resetClock();

@@ -1,6 +1,7 @@
 // Everything the GUI's panels read and change, in one place (owned by main, passed by reference).
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@ struct AppState {
     std::vector<std::string> warnings;  // shown in yellow: the session's and the last run's
     std::string folderBox;            // the "open experiment" path box
     std::string audioOption;          // --audio, used when the folder names no audio
+    std::optional<LocalCcaFit> localCcaFit;  // --local-cca-fit: instead of the experiment's definition
     TakeInputs take;
     ExperimentJob experiment;
     std::unique_ptr<AlphaSweepJob> alphaSweep;

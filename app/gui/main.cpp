@@ -50,6 +50,7 @@ std::optional<Key> playbackKey(int glfwKey) {
 void openInputs(AppState& app, const Options& o) {
     app.audioOption = o.audio;
     app.alphaSweepThreads = o.threads;
+    app.localCcaFit = o.localCcaFit;
     app.take.outDir = o.out;
     app.take.split = o.split;
     app.take.quick = o.quick;

@@ -36,6 +36,7 @@ const cli::CommandSpec& spec() {
          {"alpha", "A", "retrain the CCCAE and its regressor for alpha A in [0, 100] once loaded (from the pre-trained\n"
                         "autoencoder, the experiment's epochs; saved in DIR/alpha/A)"},
          {"threads", "N", "threads for retraining, 1 to 256 (default 1: the other core draws the window)"},
+         cli::localCcaFitOption(),
          {"benchmark", "S", "loop playback for S seconds (up to 86400); print frames/s and resident memory every minute"},
          {"clock-log", "P.csv", "at exit, per frame: when the playhead was read and when the frame was swapped in\n"
                                 "(monotonic clock, us) and the playhead (s), for bench/av_sync.sh"}}};
@@ -86,6 +87,7 @@ Options parseOptions(int argc, char** argv, bool& help) {
     for (const std::string& m : args.all("motion")) o.motions.push_back(pairOf(args, "motion", '=', "NAME=FILE.csv", m));
     if (args.has("alpha")) o.alpha = args.number("alpha", 1, 0, 100);
     o.threads = int(args.integer("threads", 1, 1, 256));
+    o.localCcaFit = cli::localCcaFit(args);
     o.seconds = positive(args, "seconds", 0, 86400, "a duration");
     o.benchmark = positive(args, "benchmark", 0, 86400, "seconds");
     o.minFps = positive(args, "min-fps", 30, 1e6, "frames per second");

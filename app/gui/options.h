@@ -1,8 +1,11 @@
 // The command line of headmotion-gui.
 #pragma once
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "headmotion/metrics.h"
 
 namespace headmotion::gui {
 
@@ -26,6 +29,7 @@ struct Options {
     double seconds = 0;         // > 0: run this long (wall time) like --frames, then exit
     double benchmark = 0;       // > 0: loop playback this many seconds, print frames/s and memory, exit
     int threads = 1;            // retraining threads (a core stays with the window)
+    std::optional<LocalCcaFit> localCcaFit;  // --local-cca-fit: score with it, not the experiment's
 };
 
 // Parsed by the CLI's option parser (app/args/args.h), so a malformed option is a UsageError with

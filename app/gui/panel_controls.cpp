@@ -53,7 +53,8 @@ void drawControls(AppState& app) {
         ImGui::PopStyleColor();
         if (sys.scored) {
             ImGui::SameLine();
-            ImGui::TextDisabled("NMSE %.3f, local CCA %.3f [%.3f, %.3f]", sys.score.nmse, sys.score.localCca, sys.score.low, sys.score.high);
+            ImGui::TextDisabled("NMSE %.3f, local CCA (%s) %.3f [%.3f, %.3f]", sys.score.nmse, localCcaFitName(app.session.metrics.fit),
+                                sys.score.localCca, sys.score.low, sys.score.high);
         }
     }
 

@@ -82,15 +82,17 @@ void drawCcaPlot(const Session& s, double t) {
     ImGui::Dummy(size);
     ImDrawList* draw = ImGui::GetWindowDrawList();
     draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y), IM_COL32(30, 32, 36, 255));
-    char title[128];
-    std::snprintf(title, sizeof title, "local CCA vs ground truth: sliding %.0f s windows every %.1f s, 0..1", s.metrics.window / s.metrics.frameRate,
-                  kCurveHop / s.metrics.frameRate);
+    // The per-window refit is ≥ 0; the signed definitions span -1..1.
+    const double low = s.metrics.fit == LocalCcaFit::kWindow ? 0.0 : -1.0;
+    char title[160];
+    std::snprintf(title, sizeof title, "local CCA (%s) vs ground truth: sliding %.0f s windows every %.1f s, %.0f..1", localCcaFitName(s.metrics.fit),
+                  s.metrics.window / s.metrics.frameRate, kCurveHop / s.metrics.frameRate, low);
     draw->AddText(ImVec2(origin.x + 4, origin.y + 2), IM_COL32(220, 220, 220, 255), title);
     const double span = s.end - s.start;
     if (span <= 0) return;
     const float top = origin.y + 18, bottom = origin.y + size.y - 4;
     auto at = [&](double time, double v) {
-        return ImVec2(origin.x + float((time - s.start) / span) * size.x, bottom - float(std::clamp(v, 0.0, 1.0)) * (bottom - top));
+        return ImVec2(origin.x + float((time - s.start) / span) * size.x, bottom - float((std::clamp(v, low, 1.0) - low) / (1.0 - low)) * (bottom - top));
     };
     const std::vector<const SystemTrack*> shown = shownSystems(s, false);
     for (const SystemTrack* sys : shown) {

@@ -130,7 +130,7 @@ void setAudio(Session& session, const std::string& path) {
     }
 }
 
-Session loadExperiment(const std::string& dir, const std::string& audioPath, int split, int take) {
+Session loadExperiment(const std::string& dir, const std::string& audioPath, int split, int take, std::optional<LocalCcaFit> fit) {
     Session s;
     s.folder = dir;
     s.experiment = openExperimentFolder(dir);
@@ -148,6 +148,7 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, int
                                             }() + ")");
     s.take = take;
     s.metrics = e.config.metrics;
+    if (fit) s.metrics.fit = *fit;
     for (const ExperimentPiece& p : e.pieces)
         if (p.split == split && p.take == take) s.shownPieces.push_back(p);
     s.otherStretches = folderStretches(e, split, take);
@@ -193,6 +194,12 @@ void computeMetrics(Session& session) {
             } catch (...) {
                 failed = std::current_exception();
             }
+            // The sliding curve under 'train' applies the pair the table's score applies.
+            std::optional<LocalCcaPair> pair;
+            if (!failed && session.metrics.fit == LocalCcaFit::kTrain) {
+                const std::vector<Stretch> training = stretchesOf(all, {"train", kTrain, -1, 0}, sys.id);
+                if (!training.empty()) pair = fitLocalCcaPair(training, session.metrics);
+            }
             all.erase(all.begin() + long(others), all.end());
             if (failed) std::rethrow_exception(failed);
             sys.score = rows.front();
@@ -201,7 +208,7 @@ void computeMetrics(Session& session) {
             sliding.window = int(std::min<long>(session.metrics.window, frames));
             sliding.hop = kCurveHop;
             sliding.bootstrap = 1;
-            const LocalCcaSummary l = localCcaSummary(x, y, mask, sliding);
+            const LocalCcaSummary l = localCcaSummary(x, y, mask, sliding, pair ? &*pair : nullptr);
             for (std::size_t w = 0; w < l.windowScores.size(); ++w) {
                 sys.ccaTimes.push_back(sys.clip.motion.time[std::size_t(l.windowStarts[w])] + 0.5 * sliding.window / session.metrics.frameRate);
                 sys.ccaScores.push_back(l.windowScores[w]);
@@ -235,13 +242,13 @@ void setOtherPredictions(Session& session, const std::string& system, int split,
 }
 
 std::string metricsCsv(const Session& s) {
-    std::string out = "system,split,take,nmse,local_cca,ci_low,ci_high\n";
+    std::string out = "system,split,take,nmse,local_cca,ci_low,ci_high,local_cca_fit\n";
     const std::string take = s.metricsTake() >= 0 ? std::to_string(s.metricsTake()) : "";
     for (const SystemTrack& sys : s.systems) {
         if (!sys.scored) continue;
         char line[256];
-        std::snprintf(line, sizeof line, "%s,%s,%s,%.12f,%.12f,%.12f,%.12f\n", sys.id.c_str(), splitName(s.split), take.c_str(), sys.score.nmse,
-                      sys.score.localCca, sys.score.low, sys.score.high);
+        std::snprintf(line, sizeof line, "%s,%s,%s,%.12f,%.12f,%.12f,%.12f,%s\n", sys.id.c_str(), splitName(s.split), take.c_str(), sys.score.nmse,
+                      sys.score.localCca, sys.score.low, sys.score.high, localCcaFitName(s.metrics.fit));
         out += line;
     }
     return out;

@@ -69,7 +69,9 @@ struct Session {
 
 // `split`'s take `take` (-1: the split's first take) of DIR; the take's recorded audio, else
 // `audioPath` when the recorded file is gone ("" for none). InputError naming the file.
-Session loadExperiment(const std::string& dir, const std::string& audioPath, int split = kTest, int take = -1);
+// `fit`: score local CCA with this definition instead of the experiment's (metrics.h).
+Session loadExperiment(const std::string& dir, const std::string& audioPath, int split = kTest, int take = -1,
+                       std::optional<LocalCcaFit> fit = std::nullopt);
 // A track from a head-motion CSV; the first one added becomes the reference and gives the
 // speaking mask when it has that column.
 void addMotion(Session& session, const std::string& name, const std::string& path);

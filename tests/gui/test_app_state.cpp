@@ -176,10 +176,10 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
             if (!sys.scored) continue;
             for (const Table2Row& r : table2)
                 if (r.system == sys.id && r.split == "test" && r.take == take) {
-                    EXPECT_NEAR(sys.score.nmse, r.nmse, kCsvTolerance) << sys.id;
-                    EXPECT_NEAR(sys.score.localCca, r.localCca, kCsvTolerance) << sys.id;
-                    EXPECT_NEAR(sys.score.low, r.low, kCsvTolerance) << sys.id;
-                    EXPECT_NEAR(sys.score.high, r.high, kCsvTolerance) << sys.id;
+                    EXPECT_NEAR(sys.score.nmse, r.nmse, 1e-9) << sys.id;
+                    EXPECT_NEAR(sys.score.localCca, r.localCca, 1e-9) << sys.id;
+                    EXPECT_NEAR(sys.score.low, r.low, 1e-9) << sys.id;
+                    EXPECT_NEAR(sys.score.high, r.high, 1e-9) << sys.id;
                     ++matched;
                 }
         }
@@ -193,7 +193,7 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
     for (const Table2Row& r : table2)
         if (r.system == "mfcc" && r.split == "valid") {
             EXPECT_EQ(r.take, -1);
-            EXPECT_NEAR(app.session.systems[1].score.localCca, r.localCca, kCsvTolerance);
+            EXPECT_NEAR(app.session.systems[1].score.localCca, r.localCca, 1e-9);
         }
     EXPECT_NE(metricsCsv(app.session).find("\nmfcc,valid,,"), std::string::npos) << metricsCsv(app.session);
 
@@ -201,19 +201,33 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
     const CommandResult r = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 3 --print-metrics");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const TextTable printed = parseTextCsv(r.out, "stdout");
-    ASSERT_EQ(printed.columns, (std::vector<std::string>{"system", "split", "take", "nmse", "local_cca", "ci_low", "ci_high"}));
+    ASSERT_EQ(printed.columns, (std::vector<std::string>{"system", "split", "take", "nmse", "local_cca", "ci_low", "ci_high", "local_cca_fit"}));
     ASSERT_EQ(printed.rows.size(), 6u) << r.out;
     for (const auto& row : printed.rows) {
         bool found = false;
         for (const Table2Row& t : table2)
             if (t.system == row[0] && t.split == "test" && t.take == 3) {
                 found = true;
-                EXPECT_NEAR(std::stod(row[3]), t.nmse, kCsvTolerance) << row[0];
-                EXPECT_NEAR(std::stod(row[4]), t.localCca, kCsvTolerance) << row[0];
-                EXPECT_NEAR(std::stod(row[5]), t.low, kCsvTolerance) << row[0];
-                EXPECT_NEAR(std::stod(row[6]), t.high, kCsvTolerance) << row[0];
+                EXPECT_NEAR(std::stod(row[3]), t.nmse, 1e-9) << row[0];
+                EXPECT_NEAR(std::stod(row[4]), t.localCca, 1e-9) << row[0];
+                EXPECT_NEAR(std::stod(row[5]), t.low, 1e-9) << row[0];
+                EXPECT_NEAR(std::stod(row[6]), t.high, 1e-9) << row[0];
             }
         EXPECT_TRUE(found) << row[0];
+        EXPECT_EQ(row[7], localCcaFitName(ExperimentConfig{}.metrics.fit)) << "the experiment's definition, named";
+    }
+    // Another definition on request: every row scored with it and named so.
+    for (const char* fit : {"window", "train"}) {
+        const CommandResult other =
+            runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 3 --print-metrics --local-cca-fit " + fit);
+        ASSERT_EQ(other.exitCode, 0) << other.err;
+        const TextTable o = parseTextCsv(other.out, "stdout");
+        ASSERT_EQ(o.rows.size(), 6u) << other.out;
+        for (std::size_t i = 0; i < o.rows.size(); ++i) {
+            EXPECT_EQ(o.rows[i][7], fit);
+            EXPECT_EQ(o.rows[i][3], printed.rows[i][3]) << "NMSE does not depend on the definition";
+            EXPECT_NE(o.rows[i][4], printed.rows[i][4]) << fit << " " << o.rows[i][0];
+        }
     }
     const CommandResult bad = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 0 --print-metrics");
     EXPECT_EQ(bad.exitCode, 2) << bad.err;

@@ -50,6 +50,10 @@ LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const Metr
 ChanceDistribution pooledChance(const std::vector<Stretch>& stretches, const MetricOptions& options);
 ChanceCorrected pooledChanceCorrected(const std::vector<Stretch>& stretches, const MetricOptions& options);
 
+// The pair kTrain fits on a list of training stretches: fitLocalCcaPair of their masked frames
+// laid end to end (e.g. for a sliding curve scored as the table is).
+LocalCcaPair fitLocalCcaPair(const std::vector<Stretch>& training, const MetricOptions& options);
+
 // Table 2's scores of the pooled stretches: NMSE and global CCA over all their frames, local
 // CCA pooled as above (scorePrediction's numbers for one stretch).
 PredictionScore pooledScore(const std::vector<Stretch>& stretches, const MetricOptions& options);

@@ -212,6 +212,8 @@ std::vector<double> shiftedDraws(const std::vector<Stretch>& stretches, const Me
 
 }  // namespace
 
+LocalCcaPair fitLocalCcaPair(const std::vector<Stretch>& training, const MetricOptions& o) { return fitOnTraining(training, o); }
+
 LocalCcaSummary pooledLocalCca(const std::vector<Stretch>& stretches, const MetricOptions& o) {
     check("pooled local CCA", stretches, true);
     const std::vector<LocalCcaPair> pairs = trainedPairs(stretches, o);
