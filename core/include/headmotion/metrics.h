@@ -68,6 +68,7 @@ namespace headmotion {
 enum class LocalCcaFit { kWindow, kSequence, kTrain };
 constexpr LocalCcaFit kLocalCcaFits[] = {LocalCcaFit::kWindow, LocalCcaFit::kSequence, LocalCcaFit::kTrain};
 const char* localCcaFitName(LocalCcaFit fit);  // "window", "sequence", "train"
+const char* localCcaFitMeaning(LocalCcaFit fit);  // one phrase, e.g. "a CCA refitted in every window"
 // InputError naming `where` (a config key or an option) for anything but the three names.
 LocalCcaFit parseLocalCcaFit(const std::string& text, const std::string& where);
 

@@ -75,14 +75,22 @@ Eigen::Index ExperimentRecord::frames(int split) const {
     return n;
 }
 
-std::vector<Eigen::Index> ExperimentRecord::rowsOf(int split, int take) const {
+namespace {
+// The rows of `split` (in its CSV's order) whose piece `keep` accepts.
+template <class Keep>
+std::vector<Eigen::Index> rowsWhere(const std::vector<ExperimentPiece>& pieces, int split, Keep keep) {
     std::vector<Eigen::Index> rows;
     Eigen::Index j = 0;
     for (const auto& p : pieces)
         if (p.split == split)
             for (Eigen::Index i = 0; i < p.frames; ++i, ++j)
-                if (p.take == take) rows.push_back(j);
+                if (keep(p)) rows.push_back(j);
     return rows;
+}
+}  // namespace
+
+std::vector<Eigen::Index> ExperimentRecord::rowsOf(int split, int take) const {
+    return rowsWhere(pieces, split, [take](const ExperimentPiece& p) { return p.take == take; });
 }
 
 std::vector<int> ExperimentRecord::foldsIn(int split) const {
@@ -94,13 +102,7 @@ std::vector<int> ExperimentRecord::foldsIn(int split) const {
 }
 
 std::vector<Eigen::Index> ExperimentRecord::rowsOfFold(int split, int fold) const {
-    std::vector<Eigen::Index> rows;
-    Eigen::Index j = 0;
-    for (const auto& p : pieces)
-        if (p.split == split)
-            for (Eigen::Index i = 0; i < p.frames; ++i, ++j)
-                if (p.fold == fold) rows.push_back(j);
-    return rows;
+    return rowsWhere(pieces, split, [fold](const ExperimentPiece& p) { return p.fold == fold; });
 }
 
 std::string foldFolder(const std::string& dir, int fold) { return dir + "/folds/fold" + std::to_string(fold); }

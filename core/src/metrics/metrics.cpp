@@ -121,14 +121,23 @@ std::vector<double> shiftedScores(const char* metric, const Eigen::MatrixXd& fix
 
 }  // namespace
 
-const char* localCcaFitName(LocalCcaFit fit) {
+namespace {
+struct FitText {
+    const char* name;
+    const char* meaning;
+};
+FitText fitText(LocalCcaFit fit) {
     switch (fit) {
-        case LocalCcaFit::kWindow: return "window";
-        case LocalCcaFit::kSequence: return "sequence";
-        case LocalCcaFit::kTrain: return "train";
+        case LocalCcaFit::kWindow: return {"window", "a CCA refitted in every window"};
+        case LocalCcaFit::kSequence: return {"sequence", "the canonical pair fitted once per scored stretch, signed r per window"};
+        case LocalCcaFit::kTrain: return {"train", "the canonical pair fitted on the training split, signed r per window"};
     }
-    return "?";
+    return {"?", ""};
 }
+}  // namespace
+
+const char* localCcaFitName(LocalCcaFit fit) { return fitText(fit).name; }
+const char* localCcaFitMeaning(LocalCcaFit fit) { return fitText(fit).meaning; }
 
 LocalCcaFit parseLocalCcaFit(const std::string& text, const std::string& where) {
     for (LocalCcaFit f : kLocalCcaFits)

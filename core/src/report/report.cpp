@@ -67,16 +67,6 @@ const ChanceRow* findChance(const ExperimentResults& r, const std::string& split
     return nullptr;
 }
 
-// One phrase for a report's heading.
-const char* fitMeaning(LocalCcaFit fit) {
-    switch (fit) {
-        case LocalCcaFit::kWindow: return "a CCA refitted in every window";
-        case LocalCcaFit::kSequence: return "the canonical pair fitted once per scored stretch, signed r per window";
-        case LocalCcaFit::kTrain: return "the canonical pair fitted on the training split, signed r per window";
-    }
-    return "";
-}
-
 std::vector<std::string> systemsOf(const ExperimentResults& r) {
     std::vector<std::string> s;
     for (const auto& x : r.table2)
@@ -272,7 +262,7 @@ void reportTable1(std::ostream& o, const ExperimentResults& r) {
     // Table 1
     o << "## Table 1: local CCA between speech features and head motion\n\n"
          "Paper (Subjects A / B, test; W features also train/valid) beside ours (raw [95 % CI], and chance-corrected), "
-         "ours with local CCA fitted '" << localCcaFitName(r.config.metrics.fit) << "' (" << fitMeaning(r.config.metrics.fit)
+         "ours with local CCA fitted '" << localCcaFitName(r.config.metrics.fit) << "' (" << localCcaFitMeaning(r.config.metrics.fit)
       << "; the paper's own definition is not stated beyond \"local CCA\").\n\n"
          "| feature | paper A test | paper B test | ours train | ours valid | ours test | ours test, chance-corrected |\n"
          "|---|---|---|---|---|---|---|\n";
@@ -348,7 +338,7 @@ void reportFits(std::ostream& o, const ExperimentResults& r) {
 void reportTable2(std::ostream& o, const ExperimentResults& r) {
     // Table 2
     o << "## Table 2: predicted head motion against the ground truth\n\n"
-         "Our local CCA fitted '" << localCcaFitName(r.config.metrics.fit) << "' (" << fitMeaning(r.config.metrics.fit)
+         "Our local CCA fitted '" << localCcaFitName(r.config.metrics.fit) << "' (" << localCcaFitMeaning(r.config.metrics.fit)
       << "); the paper's columns are its own numbers. The other definitions are below the chance table.\n\n"
          "| system | paper A train NMSE / CCA | paper A test NMSE / CCA | paper B test NMSE / CCA | ours train NMSE | ours train "
          "local CCA [CI] | ours test NMSE | ours test local CCA [CI] | ours test global CCA | p (test) |\n"
