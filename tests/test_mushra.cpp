@@ -27,8 +27,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // A tiny experiment-like folder: a 40 s take (tone bursts and pauses), ground truth for
-// train 0-20 s, valid 20-26 s, test 26-40 s, the six systems' predictions (raw and post-filtered).
-void makeExperiment(const std::string& dir) {
+// train 0-20 s, valid 20-26 s, test 26-40 s (or the given pieces), the six systems' predictions
+// (raw and post-filtered).
+void makeExperiment(const std::string& dir,
+                    std::vector<ExperimentPiece> pieces = {{kTrain, 0, 0, 2000}, {kValid, 0, 2000, 600}, {kTest, 0, 2600, 1400}}) {
     fs::create_directories(dir + "/models");
     Signal s;
     s.rate = 16000;
@@ -43,7 +45,7 @@ void makeExperiment(const std::string& dir) {
     writeWav(dir + "/take.wav", s);
     FakeExperiment spec;
     spec.audio = {dir + "/take.wav"};
-    spec.pieces = {{kTrain, 0, 0, 2000}, {kValid, 0, 2000, 600}, {kTest, 0, 2600, 1400}};
+    spec.pieces = std::move(pieces);
     spec.alpha = 0.5;
     spec.systems = {{"mfcc", 3.3}, {"ae", 0.5}, {"cccae", 2.1}, {"mfcc_pf", 3.0}, {"ae_pf", 0.6}, {"cccae_pf", 1.9}};
     writeFakeExperiment(dir, spec);
@@ -239,6 +241,30 @@ TEST(MushraDesign, KnownSha256AndClearErrors) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("groundtruth_test.csv"), std::string::npos) << e.what();
     }
+}
+
+// The main job's experiment (scripts/run.sh: a 69 s take, time split 0.7/0.15/0.15) has a 10.32 s
+// test split starting off the 25 fps grid (at 58.51 s here 26.11 s): segments start on the
+// grid, so the longest that fits is one step shorter than the split. The defaults work; a --min
+// that does not fit is an error naming the value that does.
+TEST(MushraDesign, TheDefaultsFitATestSplitThatStartsOffTheVideoFrameGrid) {
+    TempDir dir;
+    makeExperiment(dir.file("exp"), {{kTrain, 0, 0, 2000}, {kValid, 0, 2000, 611}, {kTest, 0, 2611, 1032}});
+    const mushra::Design d = mushra::planDesign(dir.file("exp"), mushra::DesignOptions{});
+    ASSERT_EQ(d.stimuli.size(), 5u * 3u * 5u);
+    double longest = 0;
+    for (const mushra::Stimulus& s : d.stimuli) {
+        EXPECT_GE(s.segment.start, 26.12 - 1e-9);
+        EXPECT_LE(s.segment.end, 36.43 + 1e-9);
+        longest = std::max(longest, s.segment.length());
+    }
+    EXPECT_NEAR(longest, 10.28, 1e-9) << "the longest grid-aligned segment of 26.11-36.43 s";
+    mushra::DesignOptions o;
+    o.minSeconds = 10.3;
+    o.maxSeconds = 12;
+    const std::string e = inputErrorOf([&] { mushra::planDesign(dir.file("exp"), o); });
+    EXPECT_NE(e.find("groundtruth_test.csv"), std::string::npos) << e;
+    EXPECT_NE(e.find("holds a 10.28 s segment, shorter than --min 10.30 s (try --min 10.28)"), std::string::npos) << e;
 }
 
 TEST(MushraDesign, AFolderWithoutItsRecordOfTakesIsAOneLineErrorNamingConfigJson) {

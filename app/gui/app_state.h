@@ -37,7 +37,7 @@ struct AlphaControl {
 struct AppState {
     Session session;
     std::unique_ptr<PlaybackClock> clock = std::make_unique<SilentClock>(0, 0);
-    std::string clockNotice;          // e.g. "no sound device (...): silent clock", shown once per change
+    ClockNotice clockNotice;          // what plays the take; printed on the terminal when it changes
     OrbitCamera camera;
     float gain = 1.0f;
     std::vector<std::string> errors;    // shown in red on the status line, newest last

@@ -17,9 +17,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 
+#include <fcntl.h>
 #include <portaudio.h>
+#include <unistd.h>
+
+#include "headmotion/error.h"
 
 #include "playback.h"
 #include "stream_clock.h"
@@ -27,6 +32,37 @@
 namespace headmotion::gui {
 
 namespace {
+
+// While alive, the process's stderr goes to /dev/null: PortAudio's ALSA and JACK back-ends print
+// hundreds of lines while probing devices that are not there (HEADMOTION_VERBOSE=1 keeps them).
+// Only held around PortAudio's set-up and tear-down, on the window's thread.
+class QuietStderr {
+public:
+    QuietStderr() {
+        if (libraryDiagnosticsWanted()) return;
+        std::fflush(stderr);
+        saved_ = ::dup(2);
+        const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+        if (saved_ < 0 || null < 0 || ::dup2(null, 2) < 0) {
+            if (null >= 0) ::close(null);
+            if (saved_ >= 0) ::close(saved_);
+            saved_ = -1;
+            return;
+        }
+        ::close(null);
+    }
+    ~QuietStderr() {
+        if (saved_ < 0) return;
+        std::fflush(stderr);
+        ::dup2(saved_, 2);
+        ::close(saved_);
+    }
+    QuietStderr(const QuietStderr&) = delete;
+    QuietStderr& operator=(const QuietStderr&) = delete;
+
+private:
+    int saved_ = -1;
+};
 
 double steadySeconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
@@ -41,6 +77,7 @@ public:
         loopTo_ = long(end * audio_.rate);
     }
     ~PortAudioClock() override {
+        QuietStderr quiet;
         if (stream_) {
             Pa_StopStream(stream_);
             Pa_CloseStream(stream_);
@@ -48,8 +85,10 @@ public:
         Pa_Terminate();
     }
 
-    // paNoError, or the error (the caller then drops this object).
-    PaError open() {
+    // paNoError with `device` naming the output ("default (ALSA)"), or the error (the caller
+    // then drops this object).
+    PaError open(std::string& device) {
+        QuietStderr quiet;
         PaError e = Pa_Initialize();
         if (e != paNoError) return e;
         e = Pa_OpenDefaultStream(&stream_, 0, channels_, paFloat32, audio_.rate, paFramesPerBufferUnspecified, &PortAudioClock::callback,
@@ -60,6 +99,7 @@ public:
         }
         const PaStreamInfo* info = Pa_GetStreamInfo(stream_);
         clock_ = StreamClock(audio_.rate, info ? info->outputLatency : 0.0);  // before the callback runs
+        device = deviceName();
         return Pa_StartStream(stream_);
     }
 
@@ -108,6 +148,14 @@ public:
     long long framesPlayed() const override { return played_; }
 
 private:
+    static std::string deviceName() {
+        const PaDeviceIndex index = Pa_GetDefaultOutputDevice();
+        const PaDeviceInfo* d = index == paNoDevice ? nullptr : Pa_GetDeviceInfo(index);
+        if (!d) return "the default output";
+        const PaHostApiInfo* api = Pa_GetHostApiInfo(d->hostApi);
+        return std::string(d->name ? d->name : "?") + (api && api->name ? std::string(" (") + api->name + ")" : "");
+    }
+
     // Under timing_.
     void startSeek(long frame) {
         pendingSeek_ = clock_.seek(frame, steadySeconds());
@@ -189,11 +237,11 @@ private:
 
 }  // namespace
 
-std::unique_ptr<PlaybackClock> openAudioClock(const Signal& audio, double start, double end, std::string& why) {
+std::unique_ptr<PlaybackClock> openAudioClock(const Signal& audio, double start, double end, std::string& device) {
     auto clock = std::make_unique<PortAudioClock>(audio, start, end);
-    const PaError e = clock->open();
+    const PaError e = clock->open(device);
     if (e != paNoError) {
-        why = std::string("PortAudio: ") + Pa_GetErrorText(e);
+        device = std::string("PortAudio: ") + Pa_GetErrorText(e);
         return nullptr;
     }
     return clock;

@@ -40,9 +40,11 @@ void drawControls(AppState& app) {
     ImGui::SliderFloat("motion gain", &app.gain, 0.0f, 3.0f, "%.2f");
     drawCameraControls(app.camera);
     if (!s.hasAudio()) ImGui::TextDisabled("audio: none (jaw closed)");
-    else if (app.clock->audible()) ImGui::TextDisabled("audio: %s (playing through PortAudio)", s.audio.path.c_str());
     else ImGui::TextDisabled("audio: %s", s.audio.path.c_str());
-    if (!app.clockNotice.empty() && s.hasAudio()) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", app.clockNotice.c_str());
+    if (s.hasAudio()) {
+        if (app.clockNotice.silent) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", app.clockNotice.text.c_str());
+        else ImGui::TextDisabled("%s", app.clockNotice.text.c_str());
+    }
 
     drawViewSelector(app);
     ImGui::Separator();

@@ -47,16 +47,16 @@ void SilentClock::setLoop(double from, double to) {
     if (position_ < loop_.from || position_ >= loop_.to) position_ = loop_.from;
 }
 
-std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end, const Signal* audio, std::string& notice) {
+std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end, const Signal* audio, ClockNotice& notice) {
     if (audio && audio->rate > 0 && !audio->samples.empty()) {
-        std::string why;
-        if (auto clock = openAudioClock(*audio, start, end, why)) {
-            notice.clear();
+        std::string device;
+        if (auto clock = openAudioClock(*audio, start, end, device)) {
+            notice = {"sound: " + device, false};
             return clock;
         }
-        notice = "no sound device (" + why + "): silent clock";
+        notice = {"no sound device (" + device + "): silent clock", true};
     } else {
-        notice = "no audio: silent clock";
+        notice = {"no audio: silent clock", false};
     }
     return std::make_unique<SilentClock>(start, end);
 }

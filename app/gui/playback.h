@@ -53,11 +53,19 @@ private:
 };
 
 // PortAudio on the default output device playing `audio` (file rate and channels) from the
-// span [start, end) of the take's time axis; nullptr with `why` set when no device opens.
-std::unique_ptr<PlaybackClock> openAudioClock(const Signal& audio, double start, double end, std::string& why);
+// span [start, end) of the take's time axis, with `device` naming the device; nullptr with
+// `device` saying why when none opens. The back-ends' own probing messages are kept off stderr
+// (error.h libraryDiagnosticsWanted).
+std::unique_ptr<PlaybackClock> openAudioClock(const Signal& audio, double start, double end, std::string& device);
+
+// What plays the take: one line for the window and the terminal.
+struct ClockNotice {
+    std::string text;     // "sound: default (ALSA)", "no sound device (PortAudio: ...): silent clock"
+    bool silent = false;  // the silent clock, though the take has audio
+};
 
 // The best clock available: the audio clock when `audio` has samples and a device opens, else a
-// SilentClock; `notice` says which (and why not audio), for the window.
-std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end, const Signal* audio, std::string& notice);
+// SilentClock; `notice` says which (and why not audio).
+std::unique_ptr<PlaybackClock> openPlaybackClock(double start, double end, const Signal* audio, ClockNotice& notice);
 
 }  // namespace headmotion::gui

@@ -16,6 +16,7 @@
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 }
 #include <stb_image.h>
@@ -225,6 +226,9 @@ VideoWriter::VideoWriter(const std::string& path, const VideoSettings& settings,
     m.settings = settings;
     if (settings.width <= 0 || settings.height <= 0 || settings.width % 2 || settings.height % 2)
         throw std::runtime_error("video size must be even, got " + std::to_string(settings.width) + "x" + std::to_string(settings.height));
+    // FFmpeg's info lines (x264's settings, the muxer's second pass) are noise between the
+    // progress lines; its errors still print.
+    if (!libraryDiagnosticsWanted()) av_log_set_level(AV_LOG_ERROR);
     try {
         check(avformat_alloc_output_context2(&m.format, nullptr, "mp4", m.tempPath.c_str()), "mp4 muxer");
         const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");

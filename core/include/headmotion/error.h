@@ -26,4 +26,9 @@ std::string atLine(long line);
 std::string atField(long line, long field);
 std::string atFrame(long frame);
 
+// Whether third-party libraries may print their own diagnostics to the terminal (FFmpeg's
+// encoder log, ALSA's and JACK's device probing): only when HEADMOTION_VERBOSE is set and not
+// "0". Without it a user sees the project's one-line messages alone.
+bool libraryDiagnosticsWanted();
+
 }  // namespace headmotion

@@ -1,5 +1,7 @@
 #include "headmotion/error.h"
 
+#include <cstdlib>
+
 namespace headmotion {
 
 void failInput(const std::string& file, const std::string& place, const std::string& what) {
@@ -17,5 +19,10 @@ std::string atField(long line, long field) {
     return "line " + std::to_string(line) + ", field " + std::to_string(field);
 }
 std::string atFrame(long frame) { return "frame " + std::to_string(frame); }
+
+bool libraryDiagnosticsWanted() {
+    const char* v = std::getenv("HEADMOTION_VERBOSE");
+    return v && *v && std::string(v) != "0";
+}
 
 }  // namespace headmotion

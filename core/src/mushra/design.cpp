@@ -229,15 +229,18 @@ struct SegmentSteps {
     long minSteps, maxSteps, longestSteps;
 };
 
+// Segments start on the step grid (candidates), so a run holds the whole steps between its first
+// grid point and its end, which can be one step fewer than its length in steps.
 SegmentSteps segmentSteps(const std::vector<Run>& testRuns, const DesignOptions& o, const std::string& source) {
-    double longest = 0;
-    for (const Run& r : testRuns) longest = std::max(longest, r.end - r.start);
     const double step = o.frameStep;
-    const SegmentSteps s{long(std::ceil(o.minSeconds / step - 1e-6)), long(std::floor(o.maxSeconds / step + 1e-6)),
-                         long(std::floor(longest / step + 1e-6))};
+    long longest = 0;
+    for (const Run& r : testRuns)
+        longest = std::max(longest, long(std::floor(r.end / step + 1e-6)) - long(std::ceil(r.start / step - 1e-6)));
+    const SegmentSteps s{long(std::ceil(o.minSeconds / step - 1e-6)), long(std::floor(o.maxSeconds / step + 1e-6)), longest};
     if (s.longestSteps < s.minSteps || s.maxSteps < s.minSteps) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf, "the longest stretch of the test split is %.2f s, shorter than a %.2f s segment", longest, o.minSeconds);
+        char buf[240];
+        std::snprintf(buf, sizeof buf, "the longest stretch of the test split holds a %.2f s segment, shorter than --min %.2f s (try --min %.2f)",
+                      double(longest) * step, o.minSeconds, std::floor(double(longest) * step * 100.0) / 100.0);
         failInput(source, "", buf);
     }
     return s;
