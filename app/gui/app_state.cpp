@@ -23,7 +23,8 @@ void AppState::report(const std::string& message) {
 void AppState::resetClock() {
     const std::string before = clockNotice.text;
     clock = openPlaybackClock(session.start, session.end, session.hasAudio() ? &session.audio.original : nullptr, clockNotice);
-    if (clockNotice.text != before) std::fprintf(stderr, "headmotion-gui: %s\n", clockNotice.text.c_str());
+    // Unprefixed: "headmotion-gui: ..." lines are the window's error reports.
+    if (clockNotice.text != before && session.hasAudio()) std::fprintf(stderr, "%s\n", clockNotice.text.c_str());
     clock->seek(session.start);
     loop = false;
     loopFrom = loopTo = session.start;

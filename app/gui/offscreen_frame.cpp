@@ -37,7 +37,8 @@ struct OffscreenFramebuffer {
 
 }  // namespace
 
-bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double lod, int width, int height, const std::string& path) {
+bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double lod, int width, int height, const std::string& path,
+                        std::FILE* layout) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
@@ -66,7 +67,7 @@ bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         }
         glFinish();
-        saved = saveScreenshot(path, width, height, drawn, target.fbo);
+        saved = saveScreenshot(path, width, height, drawn, target.fbo, layout);
     }
     ImGui_ImplOpenGL3_Shutdown();
     ImGui::DestroyContext();

@@ -5,6 +5,7 @@
 //   render::OsMesaContext gl;
 //   bool ok = gui::saveOffscreenFrame(app, 12.5, "", -1, 1600, 900, "gui.png");
 #pragma once
+#include <cstdio>
 #include <string>
 
 #include "app_state.h"
@@ -13,7 +14,8 @@ namespace headmotion::gui {
 
 // Draws `app` at time t with the head `head` (empty: the default) at level of detail `lod`
 // (see openHeads) into a width x height picture and writes `path` (saveScreenshot: one
-// "viewport ..." line per head on stdout). false when the file cannot be written.
-bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double lod, int width, int height, const std::string& path);
+// "viewport ..." line per head on `layout`). false when the file cannot be written.
+bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double lod, int width, int height, const std::string& path,
+                        std::FILE* layout = stdout);
 
 }  // namespace headmotion::gui

@@ -10,7 +10,7 @@
 namespace headmotion::gui {
 
 bool saveScreenshot(const std::string& path, int width, int height, const std::vector<LabelledViewport>& heads,
-                    unsigned framebuffer) {
+                    unsigned framebuffer, std::FILE* layout) {
     std::vector<uint8_t> bottomUp(std::size_t(width) * height * 4), rgba(bottomUp.size());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
     glReadBuffer(framebuffer ? GL_COLOR_ATTACHMENT0 : GL_BACK);
@@ -26,8 +26,8 @@ bool saveScreenshot(const std::string& path, int width, int height, const std::v
         return false;
     }
     for (const LabelledViewport& h : heads)
-        std::printf("viewport %s %d %d %d %d\n", h.id.c_str(), h.viewport.x, h.viewport.y, h.viewport.width, h.viewport.height);
-    std::printf("%s: %dx%d\n", path.c_str(), width, height);
+        std::fprintf(layout, "viewport %s %d %d %d %d\n", h.id.c_str(), h.viewport.x, h.viewport.y, h.viewport.width, h.viewport.height);
+    std::fprintf(layout, "%s: %dx%d\n", path.c_str(), width, height);
     return true;
 }
 

@@ -13,6 +13,7 @@
 #include "headmotion/seed.h"
 #include "headmotion/synth.h"
 #include "headmotion/table.h"
+#include "build_paths.h"
 #include "test_support.h"
 
 using namespace headmotion;
@@ -229,6 +230,13 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
             EXPECT_NE(o.rows[i][4], printed.rows[i][4]) << fit << " " << o.rows[i][0];
         }
     }
+    // With a picture as well, stdout is still the CSV alone (the layout lines go to stderr).
+    const CommandResult both = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 3 --print-metrics --head " +
+                                      shellQuote(HEADMOTION_FALLBACK_HEAD) + " --size 640x360 --out " + shellQuote(dir.file("shot.png")));
+    ASSERT_EQ(both.exitCode, 0) << both.err;
+    EXPECT_EQ(both.out, r.out);
+    EXPECT_NE(both.err.find("viewport groundtruth "), std::string::npos) << both.err;
+    EXPECT_TRUE(fs::exists(dir.file("shot.png")));
     const CommandResult bad = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 0 --print-metrics");
     EXPECT_EQ(bad.exitCode, 2) << bad.err;
     EXPECT_NE(bad.err.find("take 0 is not in the test split (takes 2, 3, 4)"), std::string::npos) << bad.err;

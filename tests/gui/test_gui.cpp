@@ -333,7 +333,7 @@ TEST(Gui, AudioClockFallsBackToSilentAndUsesPortAudioWhenADeviceOpens) {
     // A quiet start: the back-ends' probing (ALSA, JACK) stays off the terminal, one line says why
     // the clock is silent.
     EXPECT_EQ(std::count(silent.err.begin(), silent.err.end(), '\n'), 1) << silent.err;
-    EXPECT_EQ(silent.err.rfind("headmotion-gui: no sound device (PortAudio: ", 0), 0u) << silent.err;
+    EXPECT_EQ(silent.err.rfind("no sound device (PortAudio: ", 0), 0u) << silent.err;
     EXPECT_NE(silent.err.find("): silent clock\n"), std::string::npos) << silent.err;
     double start = 0, end = 0;
     EXPECT_NEAR(playhead(silent.out, start, end) - start, 2.0, 0.5) << silent.out;
@@ -345,7 +345,7 @@ TEST(Gui, AudioClockFallsBackToSilentAndUsesPortAudioWhenADeviceOpens) {
     ASSERT_EQ(audio.exitCode, 0) << audio.err;
     if (audio.out.find("portaudio clock") == std::string::npos) GTEST_SKIP() << "ALSA's null device did not open here: " << audio.out;
     EXPECT_EQ(std::count(audio.err.begin(), audio.err.end(), '\n'), 1) << audio.err;
-    EXPECT_EQ(audio.err.rfind("headmotion-gui: sound: ", 0), 0u) << audio.err;
+    EXPECT_EQ(audio.err.rfind("sound: ", 0), 0u) << audio.err;
     long long played = 0;
     const std::size_t at = audio.out.find("portaudio clock, ");
     ASSERT_NE(at, std::string::npos) << audio.out;
