@@ -618,6 +618,18 @@ TEST_F(MushraRatings, BadInputIsOneLineNamingFileAndLineAndWritesNothing) {
     expectRejected(withLine(6, "p1," + s0.trialId + "," + s0.id + ",50,5,"), "line 6", "duplicate");
     expectRejected(withLine(2, "p1,g9t9," + s0.id + ",50,5,"), "line 2, field 2", "belongs to trial");
 
+    // A file in no known format names every column it lacks and the formats that are read.
+    expectRejected("participant,stimulus,score\np1," + s0.id + ",50\n", "line 1",
+                   "missing column 'session_test_id', 'trial_id', 'rating_stimulus', 'rating_score', 'rating_time', 'rating_comment' "
+                   "(the formats read: the test page's ratings CSV and webMUSHRA's mushra.csv");
+    // Older webMUSHRA (no session_uuid, the test's id in session_test_id): two sessions in one
+    // file look like one participant rating twice; the message says why.
+    std::string older = good + good.substr(good.find('\n') + 1);
+    for (std::size_t at; (at = older.find("p1,")) != std::string::npos;) older.replace(at, 3, "headmotion,");
+    expectRejected(older, "line " + std::to_string(design.stimuli.size() + 2),
+                   "duplicate: session_test_id 'headmotion' already rated stimulus " + s0.id +
+                       " (line 2); with no session_uuid column the participant is session_test_id, which older webMUSHRA sets");
+
     // A duplicate across two files names the second file and the first place.
     writeFile(dir.file("a.csv"), good);
     writeFile(dir.file("b.csv"), good);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -188,11 +189,19 @@ std::vector<Rating> parseRatings(const std::string& text, const std::string& nam
     const std::vector<Record> records = parseRecords(text, name);
     if (records.empty()) failInput(name, "", "empty: no header row");
     const auto index = headerIndex(records[0]);
+    std::string missing;
     for (const char* need : {"session_test_id", "trial_id", "rating_stimulus", "rating_score", "rating_time", "rating_comment"})
-        if (!index.count(need)) failInput(name, atLine(records[0].line), std::string("missing column '") + need + "'");
+        if (!index.count(need)) missing += std::string(missing.empty() ? "" : ", ") + "'" + need + "'";
+    if (!missing.empty())
+        failInput(name, atLine(records[0].line),
+                  "missing column " + missing + " (the formats read: the test page's ratings CSV and webMUSHRA's mushra.csv, columns " +
+                      "session_test_id,trial_id,rating_stimulus,rating_score,rating_time,rating_comment[,session_uuid]; HEMVIP's " +
+                      "export, a JSON list of sessions)");
     // webMUSHRA's service/write.php adds session_uuid, one per participant's session, and puts
     // the test's id in session_test_id; our page has no uuid and puts the participant there.
-    const char* participantColumn = index.count("session_uuid") ? "session_uuid" : "session_test_id";
+    const bool haveUuid = index.count("session_uuid") > 0;
+    const char* participantColumn = haveUuid ? "session_uuid" : "session_test_id";
+    std::map<std::pair<std::string, std::string>, long> seenInFile;  // (participant, stimulus) -> line
     std::vector<Rating> out;
     for (std::size_t r = 1; r < records.size(); ++r) {
         const Record& rec = records[r];
@@ -213,6 +222,15 @@ std::vector<Rating> parseRatings(const std::string& text, const std::string& nam
         const std::string time = trim(get("rating_time"));
         if (!time.empty() && (!parseNumber(time, x.timeMs) || x.timeMs < 0)) failInput(name, place("rating_time"), "rating_time '" + time + "' is not a duration");
         detail::checkStimulus(x, manifest, place("rating_stimulus"), place("trial_id"));
+        // Older webMUSHRA writes no session_uuid and the test's id, not the participant, in
+        // session_test_id: a file of several sessions then looks like one participant twice.
+        const auto [first, fresh] = seenInFile.emplace(std::make_pair(x.participant, x.stimulus), rec.line);
+        if (!fresh && !haveUuid)
+            failInput(name, atLine(rec.line),
+                      "duplicate: session_test_id '" + x.participant + "' already rated stimulus " + x.stimulus + " (line " +
+                          std::to_string(first->second) + "); with no session_uuid column the participant is session_test_id, " +
+                          "which older webMUSHRA sets to the test's id for every participant (use a webMUSHRA whose write.php adds " +
+                          "session_uuid)");
         out.push_back(std::move(x));
     }
     if (out.empty()) failInput(name, "", "no ratings");
