@@ -649,8 +649,8 @@ TEST_F(MushraRatings, PostScreeningExcludesWhoRatesTheReferenceBelow90) {
     const std::string report = readFile(dir.file("out/report.md"));
     EXPECT_NE(report.find("Excluded: p2."), std::string::npos) << report;
     const std::string screening = readFile(dir.file("out/screening.csv"));
-    EXPECT_NE(screening.find("p1,2,0,0"), std::string::npos) << screening;
-    EXPECT_NE(screening.find("p2,2,2,1"), std::string::npos) << screening;
+    EXPECT_NE(screening.find("\np1,2,10,0,0,0,\n"), std::string::npos) << screening;
+    EXPECT_NE(screening.find("\np2,2,10,2,0,1,hidden reference below 90 in 2 of 2 trials\n"), std::string::npos) << screening;
     // Only p1's ratings count: the reference's median is 95, not 82.5.
     EXPECT_NE(readFile(dir.file("out/summary.csv")).find("reference,2,95,"), std::string::npos);
     EXPECT_TRUE(fs::exists(dir.file("out/boxplot.png")));
@@ -759,11 +759,34 @@ TEST_F(MushraRatings, WebMushraCsvAndHemvipExportGiveTheSameAnalysisAsOurCsv) {
         EXPECT_NE(r.out.find("30 rating(s) from 3 participant(s)"), std::string::npos) << files[f] << ": " << r.out;
         for (const char* csv : {"summary.csv", "wilcoxon.csv", "screening.csv"}) outputs[f][csv] = readFile(out + "/" + csv);
     }
-    EXPECT_NE(outputs[0]["screening.csv"].find("c9e5f003-1a2b-4c3d-8e9f-0a1b2c3d4e33,2,2,1"), std::string::npos) << outputs[0]["screening.csv"];
+    EXPECT_NE(outputs[0]["screening.csv"].find("c9e5f003-1a2b-4c3d-8e9f-0a1b2c3d4e33,2,10,2,0,1,hidden reference below 90"), std::string::npos)
+        << outputs[0]["screening.csv"];
     EXPECT_NE(outputs[0]["summary.csv"].find("reference,4,95,"), std::string::npos) << "the kept two participants' references"
                                                                                     << outputs[0]["summary.csv"];
     for (int f = 1; f < 3; ++f)
         for (const auto& [name, text] : outputs[0]) EXPECT_EQ(outputs[f][name], text) << files[f] << " " << name;
+}
+
+// HEMVIP lets a session through without a video played or a slider moved (its sliders start at
+// 0): such a session, and one that gave every stimulus the same score, is named with its reason
+// and left out, beside the reference rule.
+TEST_F(MushraRatings, SessionsThatWatchedOrRatedNothingAreNamedAndExcluded) {
+    std::vector<GivenRating> given = givenRatings(design);
+    const std::vector<GivenRating> first(given.begin(), given.begin() + long(design.stimuli.size()));
+    for (GivenRating g : first) given.push_back({"idle-session", g.stimulus, 0});
+    for (GivenRating g : first) given.push_back({"same-score", g.stimulus, 50});
+    writeFile(dir.file("output.json"), hemvipExport(given));
+    const CommandResult r = analyze({dir.file("output.json")});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string screening = readFile(dir.file("out/screening.csv"));
+    EXPECT_NE(screening.find("\nidle-session,2,10,2,1,1,not watched: all 10 ratings at the slider's start (0)\n"), std::string::npos) << screening;
+    EXPECT_NE(screening.find("\nsame-score,2,10,2,1,1,not rated: all 10 ratings are 50\n"), std::string::npos) << screening;
+    EXPECT_NE(screening.find("\n3f1c2a9e-0d4b-4c61-9a57-1e0f4b2c7d11,2,10,0,0,0,\n"), std::string::npos) << screening;
+    const std::string report = readFile(dir.file("out/report.md"));
+    EXPECT_NE(report.find("| idle-session | 2 | 10 | 2 | **yes** | not watched: all 10 ratings at the slider's start (0) |"), std::string::npos)
+        << report;
+    // The statistics are the two kept participants' alone: the reference's median is still 95.
+    EXPECT_NE(readFile(dir.file("out/summary.csv")).find("reference,4,95,"), std::string::npos);
 }
 
 TEST_F(MushraRatings, ABadHemvipExportIsOneLineNamingTheLineAndWritesNothing) {

@@ -21,7 +21,7 @@ int runMushraAnalyze(const Args& args) {
     mushra::writeAnalysis(out, analysis);
     std::printf("%ld rating(s) from %ld participant(s), %ld kept after post-screening\n", long(ratings.size()), analysis.participants, analysis.kept);
     for (const mushra::ScreeningRow& r : analysis.screening)
-        if (r.excluded) std::printf("excluded %s: hidden reference below 90 in %ld of %ld trial(s)\n", r.participant.c_str(), r.referenceBelow90, r.trials);
+        if (r.excluded) std::printf("excluded %s: %s\n", r.participant.c_str(), r.reason.c_str());
     if (analysis.screeningRemovedEveryone) std::printf("warning: every participant failed post-screening; statistics use all of them\n");
     for (const mushra::ConditionSummary& s : analysis.conditions)
         std::printf("  %-14s n %4ld  median %5.1f  mean %5.1f\n", mushra::conditionLabel(s.condition).c_str(), s.n, s.median, s.mean);

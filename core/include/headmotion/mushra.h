@@ -44,8 +44,11 @@
 //
 // Statistics (exact definitions):
 // - Post-screening (ITU-R BS.1534-3, 4.1.2): a participant who rated the hidden reference below
-//   90 in more than 15 % of the trials they took is excluded; every statistic below uses the
-//   remaining participants (all participants, with a warning, if nobody remains).
+//   90 in more than 15 % of the trials they took is excluded. So is one whose ratings (two or
+//   more) are all the same value: all at the slider's start, 0 in HEMVIP, webMUSHRA and our page,
+//   is "not watched" (Next never locks in HEMVIP), any other single value "not rated". Every
+//   statistic below uses the remaining participants (all participants, with a warning, if
+//   nobody remains).
 // - Per condition over all its ratings: median; 95 % interval of the median: the distribution-
 //   free order-statistic interval [x_(k), x_(n+1-k)], k the largest integer with
 //   P(Binomial(n, 1/2) <= k-1) <= 0.025 (its coverage is >= 95 %; whole range when n < 6);
@@ -248,10 +251,15 @@ struct PairTest {
     double pHolm = 1;
     double medianDifference = 0;
 };
+// The slider's value before a participant moves it, in every page the ratings come from.
+constexpr double kSliderStart = 0;
+
 struct ScreeningRow {
     std::string participant;
-    long trials = 0, referenceBelow90 = 0;
+    long trials = 0, ratings = 0, referenceBelow90 = 0;
+    bool allEqual = false;  // two or more ratings, every one the same value
     bool excluded = false;
+    std::string reason;     // why excluded, "" when kept
 };
 struct Analysis {
     std::vector<std::string> files;

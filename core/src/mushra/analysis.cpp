@@ -67,8 +67,12 @@ Analysis analyse(const std::vector<Rating>& ratings, const Manifest& manifest) {
     const bool hasReference = std::find(manifest.conditions.begin(), manifest.conditions.end(), "reference") != manifest.conditions.end();
     std::map<std::string, std::set<std::string>> trials;
     std::map<std::string, long> below;
+    std::map<std::string, std::set<double>> values;
+    std::map<std::string, long> count;
     for (const Rating& r : ratings) {
         trials[r.participant].insert(r.trialId);
+        values[r.participant].insert(r.score);
+        ++count[r.participant];
         if (manifest.entries[manifest.byId.at(r.stimulus)].condition == "reference" && r.score < 90) ++below[r.participant];
     }
     std::set<std::string> excluded;
@@ -76,8 +80,19 @@ Analysis analyse(const std::vector<Rating>& ratings, const Manifest& manifest) {
         ScreeningRow row;
         row.participant = p;
         row.trials = long(trials[p].size());
+        row.ratings = count[p];
         row.referenceBelow90 = below[p];
-        row.excluded = hasReference && double(row.referenceBelow90) > 0.15 * double(row.trials);
+        row.allEqual = row.ratings >= 2 && values[p].size() == 1;
+        const bool referenceRule = hasReference && double(row.referenceBelow90) > 0.15 * double(row.trials);
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", *values[p].begin());
+        if (row.allEqual && *values[p].begin() == kSliderStart)
+            row.reason = "not watched: all " + std::to_string(row.ratings) + " ratings at the slider's start (" + value + ")";
+        else if (row.allEqual)
+            row.reason = "not rated: all " + std::to_string(row.ratings) + " ratings are " + value;
+        else if (referenceRule)
+            row.reason = "hidden reference below 90 in " + std::to_string(row.referenceBelow90) + " of " + std::to_string(row.trials) + " trials";
+        row.excluded = !row.reason.empty();
         if (row.excluded) excluded.insert(p);
         a.screening.push_back(row);
     }
@@ -148,9 +163,10 @@ void writeAnalysis(const std::string& dir, const Analysis& a) {
               << num(t.pHolm, "%.12g") << ',' << (t.test.exact ? "exact" : "normal") << ',' << num(t.medianDifference) << '\n';
     });
     writeFileAtomically(dir + "/screening.csv", [&](std::ostream& o) {
-        o << "participant,trials,reference_below_90,excluded\n";
+        o << "participant,trials,ratings,reference_below_90,all_equal,excluded,reason\n";
         for (const ScreeningRow& r : a.screening)
-            o << csvField(r.participant) << ',' << r.trials << ',' << r.referenceBelow90 << ',' << (r.excluded ? 1 : 0) << '\n';
+            o << csvField(r.participant) << ',' << r.trials << ',' << r.ratings << ',' << r.referenceBelow90 << ',' << (r.allEqual ? 1 : 0) << ','
+              << (r.excluded ? 1 : 0) << ',' << csvField(r.reason) << '\n';
     });
 
     std::ostringstream md;
@@ -160,10 +176,12 @@ void writeAnalysis(const std::string& dir, const Analysis& a) {
     md << ". " << a.participants << " participant(s), " << a.kept << " kept after post-screening.\n\n";
     md << "![boxplot](boxplot.png)\n\n";
     md << "## Post-screening\n\nITU-R BS.1534-3: a participant who rated the hidden reference (the ground truth) below 90 in more than "
-          "15 % of their trials is excluded.\n\n";
-    md << "| participant | trials | reference < 90 | excluded |\n|---|---|---|---|\n";
+          "15 % of their trials is excluded. So is a session whose ratings are all the same value: all at the slider's start (0) means "
+          "the videos were not watched, since HEMVIP lets a session through without playing or rating anything.\n\n";
+    md << "| participant | trials | ratings | reference < 90 | excluded | why |\n|---|---|---|---|---|---|\n";
     for (const ScreeningRow& r : a.screening)
-        md << "| " << mdEscape(r.participant) << " | " << r.trials << " | " << r.referenceBelow90 << " | " << (r.excluded ? "**yes**" : "no") << " |\n";
+        md << "| " << mdEscape(r.participant) << " | " << r.trials << " | " << r.ratings << " | " << r.referenceBelow90 << " | "
+           << (r.excluded ? "**yes**" : "no") << " | " << mdEscape(r.reason) << " |\n";
     std::vector<std::string> out;
     for (const ScreeningRow& r : a.screening)
         if (r.excluded) out.push_back(r.participant);
