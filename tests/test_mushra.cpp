@@ -430,18 +430,28 @@ TEST(MushraHemvip, ConfigsHoldWhatHemvipsPageCodeReads) {
     o.groups = 2;
     o.samples = 2;
     const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
-    // An earlier run's test of 3 groups, and a file of the user's.
+    // An earlier run's configs (per group, as older versions wrote them, and per participant),
+    // and a file of the user's.
     fs::create_directories(dir.file("stim/hemvip"));
-    for (const char* name : {"g1.json", "g3.json", "notes.txt"}) writeFile(dir.file("stim/hemvip/") + name, "old");
+    for (const char* name : {"g1.json", "g3.json", "011_g1.json", "notes.txt"}) writeFile(dir.file("stim/hemvip/") + name, "old");
     mushra::writeHemvipConfigs(dir.file("stim"), d, mushra::videoUrlsFromBase(d, "https://example.org/study/videos/"));
-    EXPECT_FALSE(fs::exists(dir.file("stim/hemvip/g3.json"))) << "a group the design no longer has";
+    for (const char* stale : {"g1.json", "g3.json", "011_g1.json"}) EXPECT_FALSE(fs::exists(dir.file("stim/hemvip/") + stale)) << stale;
     EXPECT_EQ(readFile(dir.file("stim/hemvip/notes.txt")), "old");
+    const std::string readme = readFile(dir.file("stim/hemvip/README.md"));
+    for (const char* step : {"git show a701d384:lib/webmushra/video/VideoVisualizer.js", "--video-urls", "default=str", "mushra-analyze"})
+        EXPECT_NE(readme.find(step), std::string::npos) << step;
     std::map<std::string, const mushra::Stimulus*> byId;
     for (const mushra::Stimulus& s : d.stimuli) byId[s.id] = &s;
     const std::set<std::string> conditions(d.conditions.begin(), d.conditions.end());
-    std::set<std::string> seen;
-    for (int g = 1; g <= 2; ++g) {
-        const std::string path = dir.file("stim/hemvip/g" + std::to_string(g) + ".json");
+    // Four participants per group by default, taking the groups in turn.
+    const std::vector<mushra::ParticipantOrder> orders = mushra::participantOrders(d);
+    ASSERT_EQ(orders.size(), 8u);
+    for (const mushra::ParticipantOrder& p : orders) {
+        EXPECT_EQ(p.group, 1 + (p.participant - 1) % 2);
+        char name[32];
+        std::snprintf(name, sizeof name, "hemvip/%03d_g%d.json", p.participant, p.group);
+        EXPECT_EQ(p.config, name);
+        const std::string path = dir.file("stim/" + p.config);
         ASSERT_TRUE(fs::exists(path)) << path;
         const nlohmann::json c = nlohmann::json::parse(readFile(path));
         // startup.js uses the file as the config itself: no wrapper around it.
@@ -452,27 +462,30 @@ TEST(MushraHemvip, ConfigsHoldWhatHemvipsPageCodeReads) {
         EXPECT_EQ(c.at("stopOnErrors"), true);
         EXPECT_EQ(c.at("showButtonPreviousPage"), false);
         ASSERT_TRUE(c.at("pages").is_array());
-        ASSERT_TRUE(c["pages"].size() >= 2 && c["pages"][1].is_array() && c["pages"][1][0] == "random") << "trials shuffled per participant";
         std::vector<nlohmann::json> pages;
         flattenPages(c["pages"], pages);
+        EXPECT_EQ(pages.size(), c["pages"].size()) << "the participant's order as it is, no \"random\" array";
         // Any other type stops HEMVIP with "Type not specified."
-        for (const nlohmann::json& p : pages) {
-            ASSERT_TRUE(p.is_object() && p.contains("type") && p["type"].is_string()) << p;
-            EXPECT_TRUE((std::set<std::string>{"generic", "volume", "video", "finish"}).count(p["type"].get<std::string>())) << p["type"];
-            EXPECT_TRUE(p.at("name").is_string()) << "the page header";
-            EXPECT_TRUE(p.at("content").is_string());
+        for (const nlohmann::json& page : pages) {
+            ASSERT_TRUE(page.is_object() && page.contains("type") && page["type"].is_string()) << page;
+            EXPECT_TRUE((std::set<std::string>{"generic", "volume", "video", "finish"}).count(page["type"].get<std::string>())) << page["type"];
+            EXPECT_TRUE(page.at("name").is_string()) << "the page header";
+            EXPECT_TRUE(page.at("content").is_string());
         }
         EXPECT_EQ(pages.front()["type"], "generic");
         // PageManager stores the trials' responses when it reaches the finish page: it comes last.
         EXPECT_EQ(pages.back()["type"], "finish");
         EXPECT_EQ(pages.back().at("writeResults"), true);
-        int videoPages = 0;
-        for (const nlohmann::json& p : pages) {
-            if (p["type"] != "video") continue;
-            ++videoPages;
-            EXPECT_TRUE(p.at("question").is_string());
-            const std::string trial = p.at("id").get<std::string>();  // becomes the trial's id in HEMVIP's results
-            const nlohmann::json& stimuli = p.at("stimuli");
+        std::vector<std::string> trialOrder;
+        std::vector<std::vector<std::string>> stimulusOrder;
+        std::set<std::string> seen;
+        for (const nlohmann::json& page : pages) {
+            if (page["type"] != "video") continue;
+            EXPECT_TRUE(page.at("question").is_string());
+            const std::string trial = page.at("id").get<std::string>();  // becomes the trial's id in HEMVIP's results
+            trialOrder.push_back(trial);
+            stimulusOrder.emplace_back();
+            const nlohmann::json& stimuli = page.at("stimuli");
             ASSERT_TRUE(stimuli.is_array());
             EXPECT_LE(stimuli.size(), 8u) << "VideoPage.checkNumConditions";
             std::set<std::string> shown;
@@ -481,20 +494,65 @@ TEST(MushraHemvip, ConfigsHoldWhatHemvipsPageCodeReads) {
                 const std::string id = pair[0].get<std::string>(), url = pair[1].get<std::string>();
                 EXPECT_NE(id, "at") << "\"at\" marks HEMVIP's attention checks";
                 ASSERT_TRUE(byId.count(id)) << id;
-                EXPECT_EQ(byId[id]->group, g);
+                EXPECT_EQ(byId[id]->group, p.group);
                 EXPECT_EQ(byId[id]->trialId, trial);
                 EXPECT_EQ(url, "https://example.org/study/videos/" + id + ".mp4");
                 EXPECT_TRUE(seen.insert(id).second) << id << " in two pages";
+                stimulusOrder.back().push_back(id);
                 shown.insert(byId[id]->condition);
             }
             EXPECT_EQ(shown, conditions) << trial << ": every condition once";
         }
-        EXPECT_EQ(videoPages, 2);
+        EXPECT_EQ(trialOrder.size(), 2u);
+        // The config shows exactly the recorded order, and every stimulus of the group once.
+        EXPECT_EQ(trialOrder, p.trialIds);
+        EXPECT_EQ(stimulusOrder, p.stimulusIds);
+        std::size_t inGroup = 0;
+        for (const mushra::Stimulus& s : d.stimuli) inGroup += s.group == p.group;
+        EXPECT_EQ(seen.size(), inGroup);
         // Names carry hidden ids only.
         const std::string text = readFile(path);
         for (const char* word : {"reference", "anchor", "cccae", "mfcc", "groundtruth"}) EXPECT_EQ(text.find(word), std::string::npos) << word;
     }
-    EXPECT_EQ(seen.size(), d.stimuli.size()) << "every stimulus in its group's config";
+}
+
+// Order effects average out: each participant's order is a permutation of the group's stimuli
+// of their own, the same for the same seed, recorded in manifest.json.
+TEST(MushraHemvip, EachParticipantHasASeededOrderOfTheirOwnRecordedInManifestJson) {
+    TempDir dir;
+    makeExperiment(dir.file("exp"));
+    mushra::DesignOptions o;
+    o.groups = 1;
+    o.samples = 3;
+    o.participants = 6;
+    const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
+    const std::vector<mushra::ParticipantOrder> a = mushra::participantOrders(d);
+    ASSERT_EQ(a.size(), 6u);
+    std::vector<std::string> designed;
+    for (const mushra::Stimulus& s : d.stimuli) designed.push_back(s.id);
+    std::sort(designed.begin(), designed.end());
+    std::set<std::vector<std::string>> distinct;
+    for (const mushra::ParticipantOrder& p : a) {
+        std::vector<std::string> shown;
+        for (const auto& t : p.stimulusIds) shown.insert(shown.end(), t.begin(), t.end());
+        distinct.insert(shown);
+        std::sort(shown.begin(), shown.end());
+        EXPECT_EQ(shown, designed) << "participant " << p.participant << ": a permutation of the group's stimuli";
+    }
+    EXPECT_EQ(distinct.size(), 6u) << "every participant's order differs";
+    const std::vector<mushra::ParticipantOrder> again = mushra::participantOrders(mushra::planDesign(dir.file("exp"), o));
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(again[i].trialIds, a[i].trialIds);
+        EXPECT_EQ(again[i].stimulusIds, a[i].stimulusIds);
+    }
+    o.seed = 2;
+    EXPECT_NE(mushra::participantOrders(mushra::planDesign(dir.file("exp"), o))[0].stimulusIds, a[0].stimulusIds);
+    const nlohmann::json notes = nlohmann::json::parse(mushra::manifestJson(d));
+    EXPECT_EQ(notes.at("participants"), 6);
+    ASSERT_EQ(notes.at("presentation").size(), 6u);
+    EXPECT_EQ(notes["presentation"][2]["config"], "hemvip/003_g1.json");
+    EXPECT_EQ(notes["presentation"][2]["trials"][1]["trial_id"], a[2].trialIds[1]);
+    EXPECT_EQ(notes["presentation"][2]["trials"][1]["stimuli"].get<std::vector<std::string>>(), a[2].stimulusIds[1]);
 }
 
 TEST(MushraHemvip, AVideoUrlMapGivesEachVideoItsUrlAndABadMapIsAOneLineError) {
@@ -514,7 +572,7 @@ TEST(MushraHemvip, AVideoUrlMapGivesEachVideoItsUrlAndABadMapIsAOneLineError) {
     writeFile(dir.file("map.csv"), mapText(rows));
     const mushra::VideoUrls urls = mushra::readVideoUrls(dir.file("map.csv"), d);
     for (std::size_t k = 0; k < d.stimuli.size(); ++k) EXPECT_EQ(urls.at(d.stimuli[k].id), "https://vimeo.com/" + std::to_string(900100 + k));
-    const nlohmann::json config = nlohmann::json::parse(mushra::hemvipConfig(d, 1, urls));
+    const nlohmann::json config = nlohmann::json::parse(mushra::hemvipConfig(d, mushra::participantOrders(d).front(), urls));
     std::vector<nlohmann::json> pages;
     flattenPages(config["pages"], pages);
     for (const nlohmann::json& pair : pages[1].at("stimuli")) EXPECT_EQ(pair[1], urls.at(pair[0].get<std::string>()));

@@ -2,7 +2,7 @@
 // seeded test-set segments, each rendered headless with one head per video for the hidden
 // reference, every system and the anchor, all with the segment's own audio; names carry only
 // hidden ids (manifest.csv maps them, manifest.json holds the notes), plus the participants' page
-// (index.html) and, given the videos' URLs, HEMVIP's configs (hemvip/g<group>.json).
+// (index.html) and, given the videos' URLs, HEMVIP's configs (hemvip/<participant>_g<group>.json).
 // Each MP4 appears under its name only when complete (VideoWriter: temporary name, rename), so
 // a re-run renders only the missing ones. The frames are ClipRenderer's.
 #include <algorithm>
@@ -52,7 +52,9 @@ void reportHemvip(const std::string& out, const mushra::Design& design, const mu
         return;
     }
     mushra::writeHemvipConfigs(out, design, urls);
-    std::printf("%s/hemvip/g1.json .. g%d.json: HEMVIP configs, one per test group\n", out.c_str(), design.options.groups);
+    const int n = mushra::participantCount(design.options);
+    std::printf("%s/hemvip/: %d HEMVIP configs, one per participant, each with its own order of trials and videos (manifest.json); "
+                "copy them all to HEMVIP's configs/<test_id>/ (%s/hemvip/README.md)\n", out.c_str(), n, out.c_str());
     if (fromBase && urls.begin()->second.find("vimeo.com") == std::string::npos)
         std::printf("note: HEMVIP's master branch plays stimuli through the Vimeo player; plain MP4 URLs need a HEMVIP with an HTML5 "
                     "<video> player, or give the Vimeo URLs with --video-urls (docs/mushra.md)\n");
@@ -66,6 +68,7 @@ int runMushra(const Args& args) {
     o.minSeconds = args.number("min", 8.0);
     o.maxSeconds = args.number("max", 12.0);
     o.anchor = args.word("anchor", "shifted", {"shifted", "other-take"});
+    o.participants = int(args.integer("participants", 4 * o.groups, 1, 100000));
     const long seed = args.integer("seed", 1);
     if (seed < 0) args.fail("--seed must be >= 0, got '" + args.get("seed") + "'");
     const double lod = args.number("lod", 1.0);
@@ -179,6 +182,8 @@ Command mushraCommand() {
                  std::vector<OptionSpec>{
                      {"experiment", "DIR", "a finished `headmotion experiment --out DIR`"},
                      {"groups", "N", "test groups, 1 to 1000 (default 5; each participant takes one)"},
+                     {"participants", "N", "HEMVIP configs, one per participant, taking the groups in turn, each in its own seeded order "
+                                           "(default 4 per group)"},
                      {"samples", "N", "test-set segments per group, 1 to 1000 (default 3)"},
                      {"min", "S", "shortest segment in seconds (default 8)"},
                      {"max", "S", "longest segment in seconds (default 12)"},

@@ -206,12 +206,13 @@ try {
     const again = run(cli, [...mushraArgs, "--video-base-url", `http://127.0.0.1:${port}/videos`]);
     check(/0 to render/.test(again.stdout), "a re-run with --video-base-url renders nothing");
     const served = [];
-    for (const g of [1, 2]) {
-      const config = JSON.parse(fs.readFileSync(path.join(stim, "hemvip", `g${g}.json`), "utf8"));
-      for (const trial of config.pages[1].slice(1)) for (const [id, url] of trial.stimuli) served.push([id, url]);
+    // Participants 1 and 2 take groups 1 and 2.
+    for (const name of ["001_g1.json", "002_g2.json"]) {
+      const config = JSON.parse(fs.readFileSync(path.join(stim, "hemvip", name), "utf8"));
+      for (const page of config.pages.filter((p) => p.type === "video")) for (const [id, url] of page.stimuli) served.push([id, url]);
     }
     check(served.length === Object.keys(condition).length && served.every(([id]) => id in condition),
-      `hemvip/g1.json and g2.json hold every stimulus once (${served.length})`);
+      `hemvip/001_g1.json and 002_g2.json hold every stimulus once (${served.length})`);
     let good = 0;
     for (const [id, url] of served) {
       const response = await fetch(url);

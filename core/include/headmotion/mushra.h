@@ -109,6 +109,7 @@ struct DesignOptions {
     double frameStep = 0.04;         // starts and lengths are whole multiples (1 / video fps)
     std::vector<std::string> systems = defaultSystems();
     std::map<int, std::string> audioOverride;
+    int participants = 0;            // HEMVIP configs, one each; 0: four per group
 };
 
 struct Stretch {
@@ -140,6 +141,20 @@ struct Design {
     std::vector<std::string> warnings;    // e.g. forced overlaps
 };
 
+// One participant's test in HEMVIP: participants take the groups in turn (1, 2, .., groups, 1,
+// ...); the group's trials, and each trial's stimuli, come in an order of the participant's own,
+// shuffled (Fisher-Yates) from Rng(seedFor(seed, presentation tag), participant). The config
+// file is hemvip/<participant, 3+ digits>_g<group>.json, so HEMVIP, which hands each new
+// participant the first unused config by name, fills the groups evenly.
+struct ParticipantOrder {
+    int participant = 1, group = 1;
+    std::string config;                             // relative to the stimulus folder
+    std::vector<std::string> trialIds;              // in the order shown
+    std::vector<std::vector<std::string>> stimulusIds;  // per trial, in the order shown
+};
+int participantCount(const DesignOptions& options);  // options.participants, or 4 per group
+std::vector<ParticipantOrder> participantOrders(const Design& design);
+
 // InputError when the experiment lacks a file, the test split has no stretch of minSeconds,
 // or the anchor has no source; UsageError for bad options.
 Design planDesign(const std::string& experimentDir, const DesignOptions& options);
@@ -158,7 +173,8 @@ std::string sha256(const std::string& bytes);
 // id,file,group,trial,trial_id,condition,label,take,start,end,source_take,source_start,
 // source_end,audio,motion_file,alpha,model_files,model_sha256; times in seconds of the take.
 // Beside it (manifest.csv -> manifest.json) the notes: experiment, seed, groups, samples,
-// segment lengths, anchor, time unit, systems, warnings, and the condition -> label map.
+// segment lengths, anchor, time unit, systems, warnings, the condition -> label map, and
+// "presentation": each participant's group, HEMVIP config and order (participantOrders).
 // Both atomically.
 void writeManifest(const std::string& path, const Design& design);
 std::string manifestText(const Design& design);
@@ -199,16 +215,19 @@ VideoUrls videoUrlsFromBase(const Design& design, const std::string& baseUrl);
 // that is not a stimulus of the design, an id given twice, a URL that is not http(s), and
 // "<file>: no row for stimulus ..." for a stimulus the map lacks.
 VideoUrls readVideoUrls(const std::string& path, const Design& design);
-// One group's test as HEMVIP's config (top level: testname, stopOnErrors, showButtonPreviousPage,
-// remoteService "/save", pages: a generic instructions page, ["random", one "video" page per
-// trial with id = trial_id, question and stimuli [[hidden id, url], ...]], a finish page).
-std::string hemvipConfig(const Design& design, int group, const VideoUrls& urls);
-// STIM/hemvip/g<group>.json for every group, atomically; the g<N>.json of groups the design
-// no longer has are removed (removeHemvipConfigs), so the folder holds this test only.
+// One participant's test as HEMVIP's config (top level: testname, stopOnErrors,
+// showButtonPreviousPage, remoteService "/save", pages: a generic instructions page, one "video"
+// page per trial in the participant's order, with id = trial_id, question and stimuli
+// [[hidden id, url], ...] in the participant's order, then a finish page).
+std::string hemvipConfig(const Design& design, const ParticipantOrder& order, const VideoUrls& urls);
+// STIM/<order.config> for every participant and STIM/hemvip/README.md (the steps that run them in
+// HEMVIP), atomically; every other config of ours in
+// STIM/hemvip (an earlier run's) is removed, so the folder holds this test only.
 void writeHemvipConfigs(const std::string& stimDir, const Design& design, const VideoUrls& urls);
-// Removes STIM/hemvip/g<N>.json for every N > keepGroups (0: all of them, and the folder when
-// that leaves it empty): an earlier run's configs name videos that are no longer there.
-void removeHemvipConfigs(const std::string& stimDir, int keepGroups = 0);
+// Removes every config of ours in STIM/hemvip (NNN_gG.json, and the g<N>.json of older
+// versions) and its README.md but those named in `keep`, and the folder when that leaves it empty: an earlier
+// run's configs name videos that are no longer there.
+void removeHemvipConfigs(const std::string& stimDir, const std::vector<std::string>& keep = {});
 
 // ---- ratings and statistics -------------------------------------------------------------------
 

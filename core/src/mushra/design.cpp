@@ -206,6 +206,7 @@ void checkDesignOptions(const DesignOptions& o) {
     if (!(o.frameStep > 0) || o.frameStep > 1) throw UsageError("mushra: the frame step must be in (0, 1] s");
     if (o.anchor != "shifted" && o.anchor != "other-take") throw UsageError("mushra: --anchor is shifted or other-take");
     if (o.systems.empty()) throw UsageError("mushra: give at least one system");
+    if (o.participants < 0 || o.participants > 100000) throw UsageError("mushra: --participants must be 1..100000");
 }
 
 // reference, each system (known, once, with test predictions in the folder), anchor.
@@ -475,7 +476,15 @@ std::string manifestJson(const Design& d) {
         {"systems", o.systems},
         {"conditions", labels},
         {"warnings", d.warnings},
+        {"participants", participantCount(o)},
     };
+    nlohmann::ordered_json presentation = nlohmann::ordered_json::array();
+    for (const ParticipantOrder& p : participantOrders(d)) {
+        nlohmann::ordered_json trials = nlohmann::ordered_json::array();
+        for (std::size_t t = 0; t < p.trialIds.size(); ++t) trials.push_back({{"trial_id", p.trialIds[t]}, {"stimuli", p.stimulusIds[t]}});
+        presentation.push_back({{"participant", p.participant}, {"group", p.group}, {"config", p.config}, {"trials", trials}});
+    }
+    j["presentation"] = presentation;
     return j.dump(2) + "\n";
 }
 

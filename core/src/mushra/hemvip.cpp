@@ -1,4 +1,4 @@
-// HEMVIP (github.com/jonepatr/hemvip), the MUSHRA tool made for video: one config per test group
+// HEMVIP (github.com/jonepatr/hemvip), the MUSHRA tool made for video: one config per participant
 // in its own format, the video URLs it plays, and its exported results read back. The formats
 // are those its code reads and writes (docs/mushra.md names the files and commits): startup.js
 // (page types generic/volume/video/finish, nested page arrays, a leading "random" shuffles one),
@@ -13,6 +13,7 @@
 #include <functional>
 #include <iterator>
 #include <map>
+#include <set>
 #include <unordered_map>
 
 #include "headmotion/error.h"
@@ -42,10 +43,9 @@ bool isHttpUrl(const std::string& s) {
     return scheme > 0 && s.size() > scheme && std::none_of(s.begin(), s.end(), [](unsigned char c) { return c <= ' ' || c == 0x7f; });
 }
 
-// HEMVIP shows a page's stimuli in the order given (VideoPage.js does not shuffle them): by hidden
-// id, which says nothing of the condition.
-ordered_json videoPage(const std::string& trialId, std::vector<const Stimulus*> stimuli, const VideoUrls& urls) {
-    std::sort(stimuli.begin(), stimuli.end(), [](const Stimulus* a, const Stimulus* b) { return a->id < b->id; });
+// HEMVIP shows a page's stimuli in the order given (VideoPage.js does not shuffle them), so the
+// order is the participant's own.
+ordered_json videoPage(const std::string& trialId, const std::vector<const Stimulus*>& stimuli, const VideoUrls& urls) {
     ordered_json pairs = ordered_json::array();
     for (const Stimulus* s : stimuli) {
         const auto url = urls.find(s->id);
@@ -329,22 +329,18 @@ VideoUrls readVideoUrls(const std::string& path, const Design& d) {
 
 // ---- configs ----------------------------------------------------------------------------------
 
-std::string hemvipConfig(const Design& d, int group, const VideoUrls& urls) {
-    if (group < 1 || group > d.options.groups) throw UsageError("mushra: no test group " + std::to_string(group));
-    std::vector<std::string> order;
-    std::map<std::string, std::vector<const Stimulus*>> byTrial;
-    for (const Stimulus& s : d.stimuli) {
-        if (s.group != group) continue;
-        if (!byTrial.count(s.trialId)) order.push_back(s.trialId);
-        byTrial[s.trialId].push_back(&s);
-    }
-    // startup.js shuffles the pages of an array that starts with "random": every participant
-    // sees the group's trials in a new order.
-    ordered_json trials = ordered_json::array({"random"});
-    for (const std::string& t : order) trials.push_back(videoPage(t, byTrial[t], urls));
+std::string hemvipConfig(const Design& d, const ParticipantOrder& order, const VideoUrls& urls) {
+    std::map<std::string, const Stimulus*> byId;
+    for (const Stimulus& s : d.stimuli) byId[s.id] = &s;
+    // The pages in the participant's own order (no "random" array: the order shown is the one
+    // manifest.json records).
     ordered_json pages = ordered_json::array();
     pages.push_back({{"type", "generic"}, {"id", "instructions"}, {"name", "Instructions"}, {"content", kInstructions}});
-    pages.push_back(trials);
+    for (std::size_t t = 0; t < order.trialIds.size(); ++t) {
+        std::vector<const Stimulus*> stimuli;
+        for (const std::string& id : order.stimulusIds[t]) stimuli.push_back(byId.at(id));
+        pages.push_back(videoPage(order.trialIds[t], stimuli, urls));
+    }
     pages.push_back({{"type", "finish"},
                      {"name", "Thank you"},
                      {"content", "Thank you for taking part. Press the button below to send your ratings."},
@@ -359,27 +355,83 @@ std::string hemvipConfig(const Design& d, int group, const VideoUrls& urls) {
     return config.dump(2) + "\n";
 }
 
-void writeHemvipConfigs(const std::string& stimDir, const Design& d, const VideoUrls& urls) {
-    std::vector<std::string> configs;  // every one built (and its URLs checked) before any is written
-    for (int g = 1; g <= d.options.groups; ++g) configs.push_back(hemvipConfig(d, g, urls));
-    ensureDirectory(stimDir + "/hemvip");
-    for (int g = 1; g <= d.options.groups; ++g)
-        writeFileAtomically(stimDir + "/hemvip/g" + std::to_string(g) + ".json", [&](std::ostream& o) { o << configs[std::size_t(g - 1)]; });
-    removeHemvipConfigs(stimDir, d.options.groups);
+namespace {
+
+// STIM/hemvip/README.md: how the configs run in HEMVIP as it is (docs/mushra.md has the reasons).
+std::string hemvipReadme(int participants, int groups, bool vimeo) {
+    std::string r;
+    r += "# Running this test in HEMVIP\n\n";
+    r += "This folder holds " + std::to_string(participants) + " HEMVIP configs, one per participant (`NNN_gG.json`: participant NNN, test group G; "
+         "the participants take the " + std::to_string(groups) + " groups in turn). Each shows its group's trials, and each trial's videos, "
+         "in an order of its own; `../manifest.json` (\"presentation\") records every order. HEMVIP hands each new participant the "
+         "first config by name that nobody has done, so the groups fill evenly.\n\n";
+    r += "1. Get HEMVIP with its history: `git clone https://github.com/jonepatr/hemvip && cd hemvip`.\n";
+    r += "2. The videos. HEMVIP's master plays every stimulus through Vimeo's player, which refuses any URL not on vimeo.com.\n";
+    r += std::string("   - ") + (vimeo ? "**These configs use Vimeo URLs.** " : "") +
+         "Vimeo: upload each MP4 of `../videos/` with its hidden id as the title, list `id,url` in a CSV, and run "
+         "`headmotion mushra --experiment EXP --out STIM --video-urls map.csv` (nothing is rendered again).\n";
+    r += std::string("   - ") + (vimeo ? "" : "**These configs use plain MP4 URLs.** ") +
+         "Plain MP4s (your own web server or bucket, `--video-base-url URL`): upload `../videos/` so that `URL/<id>.mp4` serves each one, "
+         "and put back the HTML5 `<video>` player from HEMVIP's own history: "
+         "`git show a701d384:lib/webmushra/video/VideoVisualizer.js > lib/webmushra/video/VideoVisualizer.js`.\n";
+    r += "3. The configs: `mkdir -p configs/headmotion && cp STIM/hemvip/*_g*.json configs/headmotion/` (the folder name is the test id).\n";
+    r += "4. Start HEMVIP as its README says (`docker-compose -f docker-compose.yml up`, with `MONGO_USERNAME`/`MONGO_PASSWORD` set), and "
+         "insert the completion code its `/save` answers with: `db.codes.insertOne({testId: \"headmotion\", code: \"https://app.prolific.com/"
+         "submissions/complete?cc=XXXX\"})`.\n";
+    r += "5. Participants open `http://HOST/prolific/headmotion?PROLIFIC_PID=...&STUDY_ID=...&SESSION_ID=...` in a window at least 1100 px "
+         "wide.\n";
+    r += "6. Export: `tools/export_data.py` stops on the date `/save` adds (\"Object of type datetime is not JSON serializable\") and leaves "
+         "a truncated `output.json`. Fix it once: `sed -i 's/json.dump(output, f, indent=4)/json.dump(output, f, indent=4, default=str)/' "
+         "tools/export_data.py`, set the MongoDB address and user in its `connect_to_db`, then run `python3 tools/export_data.py headmotion`.\n";
+    r += "7. Analyse: `headmotion mushra-analyze --ratings output.json --manifest STIM/manifest.csv --out RESULTS`.\n\n";
+    r += "HEMVIP's sliders start at 0 and its Next button never locks, so a session can be sent without watching anything: "
+         "`mushra-analyze` names sessions whose ratings are all 0 (or all one value) in `screening.csv` and its report, and leaves them out.\n";
+    return r;
 }
 
-void removeHemvipConfigs(const std::string& stimDir, int keepGroups) {
-    namespace fs = std::filesystem;
+}  // namespace
+
+void writeHemvipConfigs(const std::string& stimDir, const Design& d, const VideoUrls& urls) {
+    const std::vector<ParticipantOrder> orders = participantOrders(d);
+    std::vector<std::string> configs, names;  // every one built (and its URLs checked) before any is written
+    for (const ParticipantOrder& o : orders) configs.push_back(hemvipConfig(d, o, urls)), names.push_back(o.config);
+    ensureDirectory(stimDir + "/hemvip");
+    for (std::size_t i = 0; i < orders.size(); ++i)
+        writeFileAtomically(stimDir + "/" + names[i], [&](std::ostream& o) { o << configs[i]; });
+    const bool vimeo = !urls.empty() && urls.begin()->second.find("vimeo.com") != std::string::npos;
+    writeFileAtomically(stimDir + "/hemvip/README.md", [&](std::ostream& o) { o << hemvipReadme(int(orders.size()), d.options.groups, vimeo); });
+    names.push_back("README.md");
+    removeHemvipConfigs(stimDir, names);
+}
+
+namespace {
+
+// Ours: "g<digits>.json" (older versions) or "<digits>_g<digits>.json".
+bool isOurConfigName(const std::string& name) {
+    auto digits = [&](std::size_t from, std::size_t to) {
+        return to > from && to - from <= 9 && std::all_of(name.begin() + long(from), name.begin() + long(to), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    if (name.size() < 7 || name.substr(name.size() - 5) != ".json") return false;
+    const std::size_t end = name.size() - 5;
+    if (name[0] == 'g') return digits(1, end);
+    const std::size_t g = name.find("_g");
+    return g != std::string::npos && digits(0, g) && digits(g + 2, end);
+}
+
+}  // namespace
+
+void removeHemvipConfigs(const std::string& stimDir, const std::vector<std::string>& keep) {
     const fs::path dir = fs::path(stimDir) / "hemvip";
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return;
+    std::set<std::string> kept;
+    for (const std::string& k : keep) kept.insert(fs::path(k).filename().string());
+    std::vector<fs::path> stale;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();
-        if (name.size() < 7 || name[0] != 'g' || name.substr(name.size() - 5) != ".json") continue;
-        const std::string number = name.substr(1, name.size() - 6);
-        if (number.empty() || !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
-        if (number.size() > 6 || std::stoi(number) > keepGroups) fs::remove(entry.path(), ec);
+        if ((isOurConfigName(name) || name == "README.md") && !kept.count(name)) stale.push_back(entry.path());
     }
+    for (const fs::path& p : stale) fs::remove(p, ec);
     if (fs::is_empty(dir, ec)) fs::remove(dir, ec);
 }
 
