@@ -88,33 +88,89 @@ void AppState::runExperiment() {
         // Leave a core to the window (llvmpipe draws on the CPU): all but one for training.
         if (c.threads <= 0) c.threads = std::max(1, int(std::thread::hardware_concurrency()) - 1);
         o.config = c;
-        o.outDir = take.outDir;
-        o.commandLine = "headmotion-gui --take " + take.audio + ":" + take.motion + " --out " + take.outDir + (take.quick ? " --quick" : "");
+        o.outDir = take.target();
+        o.commandLine = "headmotion-gui --take " + take.audio + ":" + take.motion + " --out " + o.outDir + (take.quick ? " --quick" : "");
         if (experiment.busy()) throw UsageError("an experiment is already running");
         errors.clear();
         warnings.clear();
+        notice.clear();
+        runningInto = o.outDir;
         if (!experiment.start(std::move(o))) report("an experiment is already running");
     } catch (const std::exception& e) {
         report(e.what());
     }
 }
 
-void AppState::dropped(const std::string& path) {
+namespace {
+
+enum class DropKind { Audio, Bvh, MotionCsv, Folder, Other };
+
+DropKind dropKind(const std::string& path) {
+    if (fs::is_directory(path)) return DropKind::Folder;
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (fs::is_directory(path)) openExperiment(path);
-    else if (ext == ".wav" || ext == ".flac" || ext == ".ogg" || ext == ".aiff" || ext == ".aif") take.audio = path;
-    else if (ext == ".bvh") take.motion = path;
-    else if (ext == ".csv") {
-        try {
-            addMotion(session, fs::path(path).stem().string(), path);
-            computeMetrics(session);
-            if (session.systems.size() == 1) resetClock();
-        } catch (const std::exception& e) {
-            report(e.what());
+    if (ext == ".wav" || ext == ".flac" || ext == ".ogg" || ext == ".aiff" || ext == ".aif") return DropKind::Audio;
+    if (ext == ".bvh") return DropKind::Bvh;
+    if (ext == ".csv") return DropKind::MotionCsv;
+    return DropKind::Other;
+}
+
+// The one audio file and the one BVH a folder holds (not searched further down), or false.
+bool takePairIn(const std::string& dir, std::string& audio, std::string& bvh) {
+    std::vector<std::string> audios, bvhs;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        if (!e.is_regular_file(ec)) continue;
+        const DropKind k = dropKind(e.path().string());
+        if (k == DropKind::Audio) audios.push_back(e.path().string());
+        if (k == DropKind::Bvh) bvhs.push_back(e.path().string());
+    }
+    if (audios.size() != 1 || bvhs.size() != 1) return false;
+    audio = audios[0], bvh = bvhs[0];
+    return true;
+}
+
+}  // namespace
+
+std::string TakeInputs::target() const {
+    if (replace || !fs::exists(outDir)) return outDir;
+    for (int k = 2;; ++k) {
+        const std::string next = outDir + "-" + std::to_string(k);
+        if (!fs::exists(next)) return next;
+    }
+}
+
+void AppState::dropped(const std::vector<std::string>& paths) {
+    std::string audio, bvh;
+    for (const std::string& path : paths) {
+        switch (dropKind(path)) {
+            case DropKind::Audio: audio = path; break;
+            case DropKind::Bvh: bvh = path; break;
+            case DropKind::Folder:
+                if (fs::exists(fs::path(path) / "config.json") || !takePairIn(path, audio, bvh)) openExperiment(path);
+                break;
+            case DropKind::MotionCsv:
+                try {
+                    addMotion(session, fs::path(path).stem().string(), path);
+                    computeMetrics(session);
+                    if (session.systems.size() == 1) resetClock();
+                } catch (const std::exception& e) {
+                    report(e.what());
+                }
+                break;
+            case DropKind::Other: report(path + ": not an audio file, a BVH, a motion CSV or an experiment folder"); break;
         }
-    } else {
-        report(path + ": not an audio file, a BVH, a motion CSV or an experiment folder");
+    }
+    if (!audio.empty()) take.audio = audio;
+    if (!bvh.empty()) take.motion = bvh;
+    if (!audio.empty() && !bvh.empty()) {
+        runExperiment();
+        if (experiment.busy()) notice = "dropped " + fs::path(audio).filename().string() + " and " + fs::path(bvh).filename().string() +
+                                        ": running the experiment into " + runningInto;
+    } else if (!audio.empty()) {
+        notice = "audio set; the take's motion (.bvh) is missing: drop it or type it, then run experiment";
+    } else if (!bvh.empty()) {
+        notice = "motion set; the take's audio (.wav) is missing: drop it or type it, then run experiment";
     }
 }
 

@@ -27,6 +27,10 @@ struct TakeInputs {
     std::string audio, motion, outDir = "headmotion-experiment", split = "time:0.7,0.15,0.15";
     bool quick = false;
     std::string configPath;  // --config, "" for the defaults
+    bool replace = false;    // the user confirmed writing into outDir although it exists
+    // The folder the next run writes: outDir, or while it exists and replace is off the first
+    // free "<outDir>-2", "<outDir>-3", ...: a run from the window never replaces one silently.
+    std::string target() const;
 };
 
 struct AlphaControl {
@@ -42,6 +46,8 @@ struct AppState {
     float gain = 1.0f;
     std::vector<std::string> errors;    // shown in red on the status line, newest last
     std::vector<std::string> warnings;  // shown in yellow: the session's and the last run's
+    std::string notice;                 // what the last action did, when no error or warning shows
+    std::string runningInto;            // the folder the running (or last) experiment writes
     std::string folderBox;            // the "open experiment" path box
     std::string audioOption;          // --audio, used when the folder names no audio
     std::optional<LocalCcaFit> localCcaFit;  // --local-cca-fit: instead of the experiment's definition
@@ -64,8 +70,11 @@ struct AppState {
     // Starts the experiment on take.audio + take.motion (errors go to `errors`); clears the
     // earlier messages.
     void runExperiment();
-    // A file or folder dropped on the window: audio/BVH fill the take box, a folder opens.
-    void dropped(const std::string& path);
+    // Files or folders dropped on the window together. An audio file and a BVH (or a folder
+    // holding exactly one of each) start the experiment on them; one of the two fills its field
+    // and `notice` says what is missing; an experiment folder opens; a motion CSV is one more
+    // head; anything else is an error naming the file.
+    void dropped(const std::vector<std::string>& paths);
     // Per frame: a finished experiment is opened, new alpha predictions go into the session.
     void update();
     void requestAlpha();

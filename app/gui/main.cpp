@@ -59,7 +59,9 @@ void openInputs(AppState& app, const Options& o) {
     if (!o.takeAudio.empty()) {
         app.take.audio = o.takeAudio;
         app.take.motion = o.takeMotion;
+        app.take.replace = o.outGiven;  // named on the command line, as `headmotion experiment --out`
         app.runExperiment();
+        app.take.replace = false;
     }
     if (!o.experiment.empty()) app.openExperiment(o.experiment);
     for (const auto& [name, file] : o.motions) {
@@ -107,7 +109,7 @@ int runGui(const Options& o) {
     glfwSetWindowUserPointer(window, &inputs);
     glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
         auto* in = static_cast<WindowInputs*>(glfwGetWindowUserPointer(w));
-        for (int i = 0; i < count; ++i) in->app->dropped(paths[i]);
+        in->app->dropped(std::vector<std::string>(paths, paths + count));
     });
     // Keys as events, so a tap inside one frame still counts: ours replaces the key callback
     // ImGui's backend installed above and calls it first (its Shutdown puts back the one before it).

@@ -81,6 +81,7 @@ Options parseOptions(int argc, char** argv, bool& help) {
     o.quick = args.has("quick");
     o.wait = args.has("wait");
     o.out = args.get("out", o.out);
+    o.outGiven = args.has("out");
     o.split = args.get("split", o.split);
     o.config = args.get("config", "");
     if (args.has("take")) std::tie(o.takeAudio, o.takeMotion) = pairOf(args, "take", ':', "AUDIO:MOTION, e.g. a.wav:a.bvh", args.get("take"));

@@ -23,6 +23,7 @@ struct Options {
     bool play = false;
     std::string takeAudio, takeMotion;  // --take A.wav:M.bvh: run the experiment on it at start
     std::string out = "headmotion-experiment", split = "time:0.7,0.15,0.15", config;
+    bool outGiven = false;  // --out named: the --take run writes there even if it exists
     bool quick = false;
     double alpha = -1;          // >= 0: retrain the CCCAE for this alpha once the models are loaded
     bool wait = false;          // with --frames: count frames only once the experiment/retraining finished

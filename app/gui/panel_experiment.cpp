@@ -74,6 +74,14 @@ void drawExperimentBox(AppState& app) {
     ImGui::InputText("motion##take", &app.take.motion);
     ImGui::SetNextItemWidth(-70);
     ImGui::InputText("out##take", &app.take.outDir);
+    // Where the run will write, said before it starts: an existing folder is kept unless the
+    // user ticks "replace".
+    if (!st.running && !app.take.outDir.empty() && fs::exists(app.take.outDir)) {
+        ImGui::Checkbox("replace it", &app.take.replace);
+        ImGui::SameLine();
+        if (app.take.replace) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "the run replaces %s", app.take.outDir.c_str());
+        else ImGui::TextDisabled("exists: the run writes %s", app.take.target().c_str());
+    }
     if (st.running) {
         ImGui::TextDisabled("running: progress and Cancel on the status line below");
     } else {

@@ -32,7 +32,7 @@ void drawStatusLine(AppState& app) {
         ImGui::SameLine();
         if (ImGui::SmallButton("Cancel")) app.experiment.cancel();
         ImGui::SameLine();
-        ImGui::Text("experiment: %s, %s", st.stage.c_str(), timeLeft(st.secondsLeft).c_str());
+        ImGui::Text("experiment into %s: %s, %s", app.runningInto.c_str(), st.stage.c_str(), timeLeft(st.secondsLeft).c_str());
     } else if (app.alphaSweep && app.alphaSweep->busy()) {
         ImGui::Text("alpha: %s", app.alphaSweep->status().c_str());
     } else {
@@ -42,7 +42,7 @@ void drawStatusLine(AppState& app) {
     const bool error = !app.errors.empty();
     const std::vector<std::string>& list = error ? app.errors : app.warnings;
     if (list.empty()) {
-        ImGui::TextDisabled("no messages");
+        ImGui::TextDisabled("%s", app.notice.empty() ? "no messages" : app.notice.c_str());
         return;
     }
     if (list.size() > 1) {

@@ -49,11 +49,13 @@ TEST(AppState, DroppedFilesFillTheTakeRunItOpenAFolderAndAddAHead) {
     const std::string wav = dir.file("c/take_000.wav"), bvh = dir.file("c/take_000.bvh");
 
     AppState app;
-    app.dropped(wav);
-    app.dropped(bvh);
+    app.dropped({wav});  // one of the pair fills its field and says what is missing
     EXPECT_EQ(app.take.audio, wav);
+    EXPECT_NE(app.notice.find("motion (.bvh) is missing"), std::string::npos) << app.notice;
+    app.dropped({bvh});
     EXPECT_EQ(app.take.motion, bvh);
-    app.dropped(dir.file("notes.txt"));
+    EXPECT_FALSE(app.experiment.busy()) << "a single file never starts a run";
+    app.dropped({dir.file("notes.txt")});
     ASSERT_FALSE(app.errors.empty());
     EXPECT_NE(app.errors.back().find("notes.txt: not an audio file, a BVH"), std::string::npos) << app.errors.back();
 
@@ -74,11 +76,38 @@ TEST(AppState, DroppedFilesFillTheTakeRunItOpenAFolderAndAddAHead) {
     EXPECT_EQ(app.session.systems[0].clip.name, "groundtruth");
 
     // A dropped motion CSV is one more head; a dropped experiment folder replaces the session.
-    app.dropped(dir.file("exp/predictions/cccae_test.csv"));
+    app.dropped({dir.file("exp/predictions/cccae_test.csv")});
     EXPECT_EQ(app.session.systems.size(), 8u);
     EXPECT_EQ(app.session.systems.back().clip.name, "cccae_test");
-    app.dropped(dir.file("exp"));
+    app.dropped({dir.file("exp")});
     EXPECT_EQ(app.session.systems.size(), 7u);
+
+    // The pair dropped together starts the run at once, and never into the first run's folder:
+    // the next free name, said before and while it runs; only "replace" writes over it.
+    const std::string table2 = readFile(dir.file("exp/table2.csv"));
+    const auto stamp = fs::last_write_time(dir.file("exp/table2.csv"));
+    EXPECT_EQ(app.take.target(), dir.file("exp-2"));
+    app.dropped({bvh, wav});
+    EXPECT_TRUE(app.experiment.busy());
+    EXPECT_NE(app.notice.find("running the experiment into " + dir.file("exp-2")), std::string::npos) << app.notice;
+    ASSERT_TRUE(waitForExperiment(app, 600));
+    EXPECT_TRUE(fs::exists(dir.file("exp-2/table2.csv")));
+    EXPECT_EQ(readFile(dir.file("exp/table2.csv")), table2);
+    EXPECT_EQ(fs::last_write_time(dir.file("exp/table2.csv")), stamp) << "the first run's folder was written again";
+    EXPECT_EQ(app.take.target(), dir.file("exp-3"));
+    app.take.replace = true;
+    EXPECT_EQ(app.take.target(), dir.file("exp"));
+    // A folder holding one take's pair runs it too.
+    app.take.replace = false;
+    fs::create_directories(dir.file("pair"));
+    fs::copy_file(wav, dir.file("pair/t.wav"));
+    fs::copy_file(bvh, dir.file("pair/t.bvh"));
+    app.take.outDir = dir.file("pair-exp");
+    app.dropped({dir.file("pair")});
+    EXPECT_TRUE(app.experiment.busy());
+    EXPECT_EQ(app.take.audio, dir.file("pair/t.wav"));
+    app.experiment.cancel();
+    ASSERT_TRUE(waitForExperiment(app, 120));
 }
 
 TEST(AppState, CancelStopsTheRunAndLeavesNothingBehind) {
