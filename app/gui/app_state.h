@@ -20,6 +20,16 @@ struct OrbitCamera {
     float yaw = 0.0f, pitch = 0.0f, zoom = 1.0f;  // radians, radians, > 1 closer
     glm::vec2 pan{0.0f};                          // the picture's shift in cell heights (x right, y up)
     void reset() { *this = OrbitCamera{}; }       // "frame head": the head framed from the front
+    // A drag under way: its button (-1: none), where the button went down (ImGui units), and the
+    // view then. The view follows the pointer's offset from that point, so a pointer that
+    // jumped before the press does not turn it.
+    struct Drag {
+        int button = -1;
+        bool pan = false;
+        glm::vec2 from{0.0f};
+        float yaw = 0.0f, pitch = 0.0f;
+        glm::vec2 pan0{0.0f};
+    } drag;
 };
 
 // The take box and the experiment run from the window.

@@ -79,21 +79,31 @@ render::Camera HeadsView::camera(const render::Bounds& head, const OrbitCamera& 
 
 void HeadsView::handleMouse(OrbitCamera& camera, const render::Viewport& area, int cellHeight, float pixelScale) {
     ImGuiIO& io = ImGui::GetIO();
-    if (io.WantCaptureMouse) return;
-    const ImVec2 m(io.MousePos.x * pixelScale, io.MousePos.y * pixelScale);
-    const bool over = m.x >= area.x && m.x < area.x + area.width && m.y >= area.y && m.y < area.y + area.height;
-    if (!over) return;
-    // Pan as 3-D viewers do: the right or middle button, or shift with the left (a one-button
-    // touchpad); the head moves as far as the pointer.
-    const bool pan = ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.0f) ||
-                     (io.KeyShift && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f));
-    if (pan && cellHeight > 0) {
-        camera.pan += glm::vec2(io.MouseDelta.x, -io.MouseDelta.y) * (pixelScale / float(cellHeight));
-    } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f)) {
-        camera.yaw -= io.MouseDelta.x * 0.01f;
-        camera.pitch = std::clamp(camera.pitch + io.MouseDelta.y * 0.01f, -1.4f, 1.4f);
+    OrbitCamera::Drag& drag = camera.drag;
+    if (drag.button >= 0 && !ImGui::IsMouseDown(drag.button)) drag.button = -1;
+    if (drag.button < 0) {
+        if (io.WantCaptureMouse) return;
+        const ImVec2 m(io.MousePos.x * pixelScale, io.MousePos.y * pixelScale);
+        const bool over = m.x >= area.x && m.x < area.x + area.width && m.y >= area.y && m.y < area.y + area.height;
+        if (!over) return;
+        if (io.MouseWheel != 0.0f) camera.zoom = std::clamp(camera.zoom * (1.0f + 0.1f * io.MouseWheel), 0.3f, 6.0f);
+        // Pan as 3-D viewers do: the right or middle button, or shift with the left (a one-button
+        // touchpad); the head moves as far as the pointer. Left alone orbits.
+        for (int b : {ImGuiMouseButton_Left, ImGuiMouseButton_Right, ImGuiMouseButton_Middle}) {
+            if (!ImGui::IsMouseClicked(b)) continue;
+            drag = {b, b != ImGuiMouseButton_Left || io.KeyShift, glm::vec2(io.MouseClickedPos[b].x, io.MouseClickedPos[b].y), camera.yaw,
+                    camera.pitch, camera.pan};
+            break;
+        }
+        if (drag.button < 0) return;
     }
-    if (io.MouseWheel != 0.0f) camera.zoom = std::clamp(camera.zoom * (1.0f + 0.1f * io.MouseWheel), 0.3f, 6.0f);
+    const glm::vec2 d = glm::vec2(io.MousePos.x, io.MousePos.y) - drag.from;
+    if (drag.pan) {
+        if (cellHeight > 0) camera.pan = drag.pan0 + glm::vec2(d.x, -d.y) * (pixelScale / float(cellHeight));
+    } else {
+        camera.yaw = drag.yaw - d.x * 0.01f;
+        camera.pitch = std::clamp(drag.pitch + d.y * 0.01f, -1.4f, 1.4f);
+    }
 }
 
 void HeadsView::drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale) {

@@ -130,3 +130,27 @@ TEST(CameraInput, PanNeedsThePointerOverTheHeads) {
         imgui.frame(button < 0 ? 700.0f : 720.0f, 400.0f, button, false, [&] { HeadsView::handleMouse(camera, area, 360, 1.0f); });
     EXPECT_EQ(camera.pan, glm::vec2(0.0f));
 }
+
+// A press right after a fast pointer jump (the window saw no motion in between): the view turns
+// by the drag from where the button went down, never by the jump.
+TEST(CameraInput, ADragAfterAPointerJumpTurnsTheViewByTheDragAlone) {
+    ImGuiFrames imgui;
+    OrbitCamera camera;
+    const render::Viewport area{0, 0, 1280, 720};
+    auto mouse = [&](float x, float y, int button) { imgui.frame(x, y, button, false, [&] { HeadsView::handleMouse(camera, area, 360, 1.0f); }); };
+    mouse(100, 100, -1);
+    mouse(600, 400, 0);  // jumped 500 x 300 pixels and pressed in the same frame
+    EXPECT_EQ(camera.yaw, 0.0f);
+    EXPECT_EQ(camera.pitch, 0.0f);
+    mouse(630, 410, 0);
+    mouse(630, 410, -1);
+    EXPECT_FLOAT_EQ(camera.yaw, -0.30f);
+    EXPECT_FLOAT_EQ(camera.pitch, 0.10f);
+    // Released: moving the pointer does nothing; the next drag starts from the view it left.
+    mouse(900, 100, -1);
+    mouse(900, 100, 0);
+    mouse(880, 100, 0);
+    mouse(880, 100, -1);
+    EXPECT_FLOAT_EQ(camera.yaw, -0.10f);
+    EXPECT_FLOAT_EQ(camera.pitch, 0.10f);
+}
