@@ -55,6 +55,7 @@ int runScreenshot(const Args& args) {
     render::OsMesaContext gl;
     // With --print-metrics stdout is the CSV alone; the picture's layout lines go to stderr.
     const bool saved = gui::saveOffscreenFrame(app, t, args.get("head", ""), lod, width, height, out, print ? stderr : stdout);
+    for (const std::string& f : app.headFeatures) std::fprintf(stderr, "%s\n", f.c_str());  // as render and mushra say them
     for (const std::string& e : app.errors) std::fprintf(stderr, "warning: %s\n", e.c_str());
     if (!saved) throw InputError(out + ": cannot write the screenshot");
     return 0;

@@ -57,6 +57,7 @@ struct AppState {
     std::vector<std::string> errors;    // shown in red on the status line, newest last
     std::vector<std::string> warnings;  // shown in yellow: the session's and the last run's
     std::string notice;                 // what the last action did, when no error or warning shows
+    std::vector<std::string> headFeatures;  // the head's jaw and blinks, e.g. "jaw: none (...)"
     std::string runningInto;            // the folder the running (or last) experiment writes
     std::string folderBox;            // the "open experiment" path box
     std::string audioOption;          // --audio, used when the folder names no audio

@@ -90,7 +90,9 @@ std::unique_ptr<HeadsView> openHeads(AppState& app, const HeadLook& look) {
         // llvmpipe's geometry stage is the cost: several small heads use a simplified mesh.
         const double n = double(headCount(app));
         const double detail = look.lod > 0 ? look.lod : (n <= 1 ? 1.0 : std::clamp(0.6 / n, 0.08, 0.5));
-        return std::make_unique<HeadsView>(look, detail);
+        auto view = std::make_unique<HeadsView>(look, detail);
+        app.headFeatures = view->features();
+        return view;
     } catch (const std::exception& e) {
         app.report(std::string("head: ") + e.what());
         return nullptr;

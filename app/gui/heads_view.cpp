@@ -106,6 +106,8 @@ void HeadsView::handleMouse(OrbitCamera& camera, const render::Viewport& area, i
     }
 }
 
+std::vector<std::string> HeadsView::features() const { return {render::jawDescription(model_), render::blinkDescription(model_)}; }
+
 void HeadsView::drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale) {
     ImDrawList* draw = ImGui::GetBackgroundDrawList();
     for (const LabelledViewport& h : heads) {

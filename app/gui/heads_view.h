@@ -57,6 +57,8 @@ public:
     static void handleMouse(OrbitCamera& camera, const render::Viewport& area, int cellHeight, float pixelScale);
     // The names (and numbers) over each head, in window coordinates (framebuffer pixels / pixelScale).
     static void drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale);
+    // How the head opens its mouth and blinks: render::jawDescription, render::blinkDescription.
+    std::vector<std::string> features() const;
 
 private:
     render::HeadModel model_;  // simplified for speed; its headBounds are the full model's

@@ -39,6 +39,13 @@ void drawControls(AppState& app) {
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("motion gain", &app.gain, 0.0f, 3.0f, "%.2f");
     drawCameraControls(app.camera);
+    for (const std::string& f : app.headFeatures) {
+        // A head that cannot open its mouth or blink is worth a warning colour.
+        const bool missing = f.find(": none") != std::string::npos;
+        ImGui::PushStyleColor(ImGuiCol_Text, missing ? ImVec4(1.0f, 0.8f, 0.3f, 1.0f) : ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+        ImGui::TextWrapped("%s", f.c_str());
+        ImGui::PopStyleColor();
+    }
     if (!s.hasAudio()) ImGui::TextDisabled("audio: none (jaw closed)");
     else ImGui::TextDisabled("audio: %s", s.audio.path.c_str());
     if (s.hasAudio()) {

@@ -265,6 +265,9 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
     ASSERT_EQ(both.exitCode, 0) << both.err;
     EXPECT_EQ(both.out, r.out);
     EXPECT_NE(both.err.find("viewport groundtruth "), std::string::npos) << both.err;
+    // The head's features, as the panel shows them (the fallback head's morph targets).
+    EXPECT_NE(both.err.find("\njaw: morph target 'jawOpen'\n"), std::string::npos) << both.err;
+    EXPECT_NE(both.err.find("\nblink: morph targets 'eyeBlink_L', 'eyeBlink_R'\n"), std::string::npos) << both.err;
     EXPECT_TRUE(fs::exists(dir.file("shot.png")));
     const CommandResult bad = runCli("screenshot --experiment " + shellQuote(dir.file("exp")) + " --split test --take 0 --print-metrics");
     EXPECT_EQ(bad.exitCode, 2) << bad.err;
