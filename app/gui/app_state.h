@@ -72,6 +72,7 @@ struct AppState {
     double loopFrom = 0, loopTo = 0;  // the timeline's selection (seconds); empty when equal
     bool loop = false;                // loop the selection
     bool selecting = false;           // a drag on the timeline is under way
+    bool showHelp = false;            // the help overlay (F1, ?, H)
 
     // Replaces the session (the old one stays on error, which goes to `errors`) and starts the
     // alpha worker on the folder's models.

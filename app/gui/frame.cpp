@@ -40,6 +40,7 @@ void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
     ImGui::EndChild();
     ImGui::EndChild();
     ImGui::End();
+    drawHelp(app);
 }
 
 }  // namespace

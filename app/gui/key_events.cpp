@@ -9,6 +9,25 @@ void KeyEvents::push(const KeyEvent& e) {
     queue_.push_back(e);
 }
 
+const std::vector<InputHelp>& inputHelp() {
+    static const std::vector<InputHelp> help = {
+        {"Space", "play / pause"},
+        {"Left / Right", "seek 1 s back / ahead (Shift: 5 s); held down, they repeat"},
+        {"L", "loop the timeline's selection (on / off)"},
+        {"F1, ?, H", "this help (Esc closes it)"},
+        {"click on the timeline", "seek there"},
+        {"drag on the timeline", "select a stretch to loop"},
+        {"drag on the heads", "orbit the view"},
+        {"right- or middle-drag, Shift+drag", "pan"},
+        {"wheel over the heads", "zoom"},
+        {"\"frame head\"", "the head framed from the front again"},
+        {"drop a .wav and a .bvh", "run the experiment on them (one of the two fills its field)"},
+        {"drop a folder", "open the experiment (or run the take pair it holds)"},
+        {"drop a motion CSV", "one more head"},
+    };
+    return help;
+}
+
 std::vector<KeyEvent> KeyEvents::take() {
     std::vector<KeyEvent> events;
     events.swap(queue_);
@@ -35,6 +54,12 @@ void applyKeys(AppState& app, const std::vector<KeyEvent>& events) {
                 app.loop = !app.loop;
                 app.applyLoop();
             }
+            break;
+        case Key::Help:
+            if (press) app.showHelp = !app.showHelp;
+            break;
+        case Key::Escape:
+            app.showHelp = false;
             break;
         }
     }

@@ -11,7 +11,7 @@ namespace headmotion::gui {
 
 struct AppState;
 
-enum class Key { Space, Left, Right, L };
+enum class Key { Space, Left, Right, L, Help, Escape };
 enum class KeyAction { Press, Repeat, Release };  // Repeat: held down (the window system's auto-repeat)
 
 struct KeyEvent {
@@ -33,7 +33,16 @@ private:
 };
 
 // Every press acts, however short: Space plays or pauses, Left/Right seek 1 s (5 s with Shift;
-// held down they repeat), L toggles looping the selection. Releases do nothing.
+// held down they repeat), L toggles looping the selection, Help (F1, ?, H) shows or hides the
+// help overlay, Escape hides it. Releases do nothing.
 void applyKeys(AppState& app, const std::vector<KeyEvent>& events);
+
+// Every key and mouse action of the window, {what to press, what it does}: the help overlay and
+// `headmotion-gui --help` list these.
+struct InputHelp {
+    const char* input;
+    const char* action;
+};
+const std::vector<InputHelp>& inputHelp();
 
 }  // namespace headmotion::gui

@@ -36,12 +36,17 @@ struct WindowInputs {
     GLFWkeyfun imguiKey;  // ImGui's backend's key callback, which ours calls first
 };
 
-std::optional<Key> playbackKey(int glfwKey) {
+// "?" is Shift+/ on the layouts GLFW names keys by (US); F1 and H work on any.
+std::optional<Key> playbackKey(int glfwKey, int mods) {
     switch (glfwKey) {
     case GLFW_KEY_SPACE: return Key::Space;
     case GLFW_KEY_LEFT: return Key::Left;
     case GLFW_KEY_RIGHT: return Key::Right;
     case GLFW_KEY_L: return Key::L;
+    case GLFW_KEY_F1:
+    case GLFW_KEY_H: return Key::Help;
+    case GLFW_KEY_SLASH: return (mods & GLFW_MOD_SHIFT) ? std::optional<Key>(Key::Help) : std::nullopt;
+    case GLFW_KEY_ESCAPE: return Key::Escape;
     default: return std::nullopt;
     }
 }
@@ -116,7 +121,7 @@ int runGui(const Options& o) {
     inputs.imguiKey = glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
         auto* in = static_cast<WindowInputs*>(glfwGetWindowUserPointer(w));
         if (in->imguiKey) in->imguiKey(w, key, scancode, action, mods);
-        if (const std::optional<Key> k = playbackKey(key))
+        if (const std::optional<Key> k = playbackKey(key, mods))
             in->keys.push({*k, action == GLFW_PRESS ? KeyAction::Press : action == GLFW_REPEAT ? KeyAction::Repeat : KeyAction::Release,
                            (mods & GLFW_MOD_SHIFT) != 0});
     });

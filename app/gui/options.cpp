@@ -1,9 +1,11 @@
 #include "options.h"
 
+#include <algorithm>
 #include <string>
 #include <tuple>
 
 #include "args.h"
+#include "key_events.h"
 
 namespace headmotion::gui {
 namespace {
@@ -62,9 +64,13 @@ double positive(const cli::Args& args, const std::string& name, double fallback,
 }  // namespace
 
 std::string usage() {
-    return cli::usageText(spec()) +
-           "keys: space play/pause, left/right seek 1 s (shift: 5 s), L loop the timeline selection; drag on the\n"
-           "timeline selects, a click seeks; mouse drag on the heads orbits, wheel zooms; drop files on the window\n";
+    std::string text = cli::usageText(spec()) + "\nin the window:\n";
+    for (const InputHelp& h : inputHelp()) {
+        std::string input = h.input;
+        input.resize(std::max<std::size_t>(input.size(), 36), ' ');
+        text += "  " + input + h.action + "\n";
+    }
+    return text;
 }
 
 Options parseOptions(int argc, char** argv, bool& help) {

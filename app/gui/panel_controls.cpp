@@ -26,7 +26,28 @@ void handleKeys(AppState& app, KeyEvents& keys) {
 void drawCameraControls(OrbitCamera& camera) {
     if (ImGui::Button("frame head")) camera.reset();
     ImGui::SameLine();
-    ImGui::TextDisabled("drag: orbit, right-drag: pan, wheel: zoom");
+    ImGui::TextDisabled("drag: orbit, right-drag: pan, wheel: zoom; F1: help");
+}
+
+void drawHelp(AppState& app) {
+    if (!app.showHelp) return;
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImGui::SetNextWindowPos(ImVec2(display.x * 0.5f, display.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(display.x * 0.9f, display.y * 0.9f));
+    if (ImGui::Begin("Help", &app.showHelp, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
+        if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
+            for (const InputHelp& h : inputHelp()) {
+                ImGui::TableNextRow();
+                ImGui::TableNextColumn();
+                ImGui::TextUnformatted(h.input);
+                ImGui::TableNextColumn();
+                ImGui::TextUnformatted(h.action);
+            }
+            ImGui::EndTable();
+        }
+        if (ImGui::Button("Close (Esc)")) app.showHelp = false;
+    }
+    ImGui::End();
 }
 
 void drawControls(AppState& app) {

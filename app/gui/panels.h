@@ -22,5 +22,6 @@ void handleKeys(AppState& app, KeyEvents& keys);  // this frame's key presses (k
 void drawTimeline(AppState& app, double t);       // speaking mask, waveform, selection, playhead; click seeks, drag selects
 void drawSdPlot(const Session& session);          // SD and velocity SD per axis, grouped by visible system
 void drawCcaPlot(const Session& session, double t);  // sliding local CCA against ground truth over time, legend
+void drawHelp(AppState& app);                     // the help overlay (app.showHelp): every key and mouse action
 
 }  // namespace headmotion::gui

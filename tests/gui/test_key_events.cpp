@@ -122,3 +122,27 @@ TEST(KeyEvents, AStalledUiKeepsTheNewestEvents) {
     ASSERT_EQ(events.size(), KeyEvents::kMax);
     for (const KeyEvent& e : events) EXPECT_EQ(e.key, Key::Right);
 }
+
+TEST(KeyEvents, HelpOpensAndClosesTheOverlayAndEscapeClosesIt) {
+    ImGuiFrame imgui;
+    AppState app;
+    pauseAt2(app);
+    KeyEvents keys;
+    keys.push(press(Key::Help));
+    keys.push(release(Key::Help));
+    handleKeys(app, keys);
+    EXPECT_TRUE(app.showHelp);
+    keys.push(press(Key::Help));
+    handleKeys(app, keys);
+    EXPECT_FALSE(app.showHelp) << "a second press closes it";
+    keys.push(press(Key::Help));
+    keys.push(press(Key::Escape));
+    handleKeys(app, keys);
+    EXPECT_FALSE(app.showHelp);
+    EXPECT_FALSE(app.clock->playing()) << "help keys do not play";
+    // The overlay and --help list every key the window acts on.
+    std::string listed;
+    for (const InputHelp& h : inputHelp()) listed += std::string(h.input) + "\n";
+    for (const char* key : {"Space", "Left / Right", "L", "F1, ?, H", "drag on the heads", "wheel"})
+        EXPECT_NE(listed.find(key), std::string::npos) << key;
+}
