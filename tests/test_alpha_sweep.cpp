@@ -376,6 +376,85 @@ TEST(AlphaSweepCli, WritesTheSweepTableAndFigureWithProgress) {
     EXPECT_EQ(readFile(dir + "/alpha_sweep.csv"), before);
 }
 
+// The models do not depend on the local-CCA fit: a saved alpha asked for under another fit is
+// loaded, not trained, its folder left as it is, and its rows rescored under that fit. At the
+// experiment's own alpha (its predictions, bit for bit) they are the experiment's own pooled
+// scores under each fit: local_cca_fits.csv.
+TEST(AlphaSweepCli, AnotherLocalCcaFitRescoresASavedAlphaWithoutTrainingIt) {
+    TempDir work;
+    const std::string dir = copyOfTiny(work);
+    const std::string q = shellQuote(dir);
+    const ExperimentFolder folder = openExperimentFolder(dir);
+    ASSERT_EQ(folder.config.metrics.fit, LocalCcaFit::kSequence);
+    const std::string own = alphaText(folder.config.cccae.alpha);
+    const auto first = runCli("alpha-sweep --experiment " + q + " --alpha " + own);
+    ASSERT_EQ(first.exitCode, 0) << first.err;
+    const auto saved = snapshot(dir + "/alpha");
+    const TextTable fits = readTextCsv(dir + "/local_cca_fits.csv");
+    ASSERT_EQ(fits.columns.front(), "fit");
+    const TextTable sequence = readTextCsv(dir + "/alpha_sweep.csv");
+    for (const std::string fit : {"window", "train", "sequence"}) {
+        const auto r = runCli("alpha-sweep --experiment " + q + " --alpha " + own + " --local-cca-fit " + fit);
+        ASSERT_EQ(r.exitCode, 0) << fit << ": " << r.err;
+        EXPECT_NE(r.err.find("(not trained again)"), std::string::npos) << fit << ": " << r.err;
+        EXPECT_EQ(r.err.find(" epoch 1/"), std::string::npos) << fit << ": trained again: " << r.err;
+        EXPECT_EQ(r.err.find("rescored under '" + fit + "'") != std::string::npos, fit != "sequence") << fit << ": " << r.err;
+        EXPECT_NE(r.out.find("local CCA (" + fit + ")"), std::string::npos) << r.out;
+        EXPECT_EQ(snapshot(dir + "/alpha"), saved) << fit << ": the saved alpha changed";
+        const TextTable t = readTextCsv(dir + "/alpha_sweep.csv");
+        ASSERT_EQ(t.rows.size(), 2u * 3 * 3) << fit;
+        int matched = 0;
+        for (const auto& row : t.rows) {
+            EXPECT_EQ(row[8], fit);
+            if (!row[3].empty()) continue;  // local_cca_fits.csv holds the pooled rows
+            for (const auto& f : fits.rows)
+                if (f[0] == fit && f[1] == row[1] && f[2] == row[2]) {
+                    EXPECT_NEAR(std::stod(row[5]), std::stod(f[3]), 1e-9) << fit << " " << row[1] << " " << row[2];
+                    EXPECT_NEAR(std::stod(row[6]), std::stod(f[4]), 1e-9) << fit << " " << row[1] << " " << row[2];
+                    EXPECT_NEAR(std::stod(row[7]), std::stod(f[5]), 1e-9) << fit << " " << row[1] << " " << row[2];
+                    ++matched;
+                }
+        }
+        EXPECT_EQ(matched, 2 * 3) << fit << ": two systems, three splits";
+        int differs = 0;
+        for (std::size_t i = 0; i < t.rows.size(); ++i) differs += t.rows[i][5] != sequence.rows[i][5];
+        EXPECT_EQ(differs > 0, fit != "sequence") << fit << ": local CCA the same as under 'sequence'";
+    }
+    // The API says the same: found as saved, scored under the fit asked for.
+    AlphaSweep window(openExperimentFolder(dir), 0, {}, LocalCcaFit::kWindow);
+    EXPECT_EQ(window.metrics().fit, LocalCcaFit::kWindow);
+    const AlphaResult* r = window.find(folder.config.cccae.alpha);
+    ASSERT_NE(r, nullptr);
+    EXPECT_TRUE(r->saved);
+    const std::vector<Table2Row> rescored = window.score(r->predictions);
+    ASSERT_EQ(rescored.size(), r->scores.size());
+    for (std::size_t i = 0; i < rescored.size(); ++i) EXPECT_EQ(rescored[i].localCca, r->scores[i].localCca) << i;
+}
+
+// A saved alpha rescored under another fit gives what a fresh sweep under that fit writes,
+// byte for byte, and the fresh sweep's models and predictions are the saved ones.
+TEST(AlphaSweepCli, Slow_ARescoredAlphaIsWhatAFreshSweepAtThatFitWrites) {
+    TempDir work;
+    const std::string rescored = copyOfTiny(work, "rescored"), fresh = copyOfTiny(work, "fresh");
+    const auto first = runCli("alpha-sweep --experiment " + shellQuote(rescored) + " --alpha 0.5");
+    ASSERT_EQ(first.exitCode, 0) << first.err;
+    const auto again = runCli("alpha-sweep --experiment " + shellQuote(rescored) + " --alpha 0.5 --local-cca-fit window");
+    ASSERT_EQ(again.exitCode, 0) << again.err;
+    EXPECT_NE(again.err.find("(not trained again)"), std::string::npos) << again.err;
+    const auto direct = runCli("alpha-sweep --experiment " + shellQuote(fresh) + " --alpha 0.5 --local-cca-fit window");
+    ASSERT_EQ(direct.exitCode, 0) << direct.err;
+    EXPECT_NE(direct.err.find(" epoch 1/"), std::string::npos) << "not trained: " << direct.err;
+    EXPECT_EQ(readFile(rescored + "/alpha_sweep.csv"), readFile(fresh + "/alpha_sweep.csv"));
+    int files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(fresh + "/alpha/0.5")) {
+        const std::string rel = fs::relative(e.path(), fresh).string();
+        if (!e.is_regular_file() || rel.find("/models/") == std::string::npos && rel.find("/predictions/") == std::string::npos) continue;
+        EXPECT_EQ(readFile(rescored + "/" + rel), readFile(fresh + "/" + rel)) << rel;
+        ++files;
+    }
+    EXPECT_GE(files, 8) << "models and predictions";
+}
+
 TEST(AlphaSweepCli, BadInputIsOneLineExit2AndChangesNothing) {
     TempDir work;
     const std::string dir = copyOfTiny(work);
@@ -392,6 +471,7 @@ TEST(AlphaSweepCli, BadInputIsOneLineExit2AndChangesNothing) {
     expectBad("--experiment " + q + " --alpha -1", "outside 0-100", 1);
     expectBad("--experiment " + q, "--alpha", 1);
     expectBad("--experiment " + q + " --alpha 1 --threads x", "--threads", 1);
+    expectBad("--experiment " + q + " --alpha 1 --local-cca-fit windowed", "--local-cca-fit", 1);
     EXPECT_EQ(snapshot(dir), untouched);
 
     // A folder without models.
@@ -414,6 +494,17 @@ TEST(AlphaSweepCli, BadInputIsOneLineExit2AndChangesNothing) {
     EXPECT_EQ(snapshot(dir), withOther);
     EXPECT_FALSE(fs::exists(dir + "/alpha/0.5"));
     EXPECT_FALSE(fs::exists(dir + "/alpha_sweep.csv"));
+
+    // A config.json asking for a local-CCA fit there is not: the file, named.
+    fs::remove_all(dir + "/alpha/notes");
+    std::string config = readFile(dir + "/config.json");
+    const std::size_t at = config.find("\"fit\": \"sequence\"");
+    ASSERT_NE(at, std::string::npos) << config;
+    config.replace(at, std::string("\"fit\": \"sequence\"").size(), "\"fit\": \"windowed\"");
+    writeFile(dir + "/config.json", config);
+    const auto withBadFit = snapshot(dir);
+    expectBad("--experiment " + q + " --alpha 0.5", dir + "/config.json", 2);
+    EXPECT_EQ(snapshot(dir), withBadFit);
 }
 
 // The same config and seed give the same bytes at any thread count: every CSV and model file of

@@ -90,6 +90,7 @@ TEST(Cli, AMalformedOptionOfEveryCommandExitsOneWithOneLineNamingIt) {
         {"alpha-sweep", exp + " --alpha 101", "--alpha"},
         {"alpha-sweep", exp + " --alpha 0.5,abc", "--alpha"},
         {"alpha-sweep", exp + " --alpha 1 --threads -1", "--threads"},
+        {"alpha-sweep", exp + " --alpha 1 --local-cca-fit sometimes", "--local-cca-fit"},
         {"predict", " --models " + shellQuote(dir.file("none")) + " --system cccae" + wav + " --threads 9999" + out, "--threads"},
         {"predict", " --models " + shellQuote(dir.file("none")) + " --system nope" + wav + out, "--system"},
         {"export", " --motion " + shellQuote(dir.file("none.csv")) + " --format fbx" + out, "--format"},

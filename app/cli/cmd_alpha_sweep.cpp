@@ -1,6 +1,8 @@
 // headmotion alpha-sweep: the CCCAE and M_CCCAE trained again for several alphas, each from the
 // experiment's pre-trained autoencoder with its own budget, saved under DIR/alpha/<alpha>/
 // (core/alpha_sweep.h), then DIR/alpha_sweep.csv and its figure, in one run of the run shell.
+// --local-cca-fit scores under another fit; the models do not depend on it, so saved alphas
+// are rescored, not trained again.
 #include <cstdio>
 
 #include "commands.h"
@@ -19,10 +21,12 @@ static int runAlphaSweepCommand(const Args& args) {
         args.fail(e.what());
     }
     const int threads = int(args.integer("threads", 0, 0, 1024));
+    const std::optional<LocalCcaFit> fit = localCcaFit(args);
     // Everything is read (models, audio, every saved alpha) before anything is trained or written.
-    AlphaSweep sweep(openExperimentFolder(dir), threads);
+    AlphaSweep sweep(openExperimentFolder(dir), threads, {}, fit);
+    const char* fitName = localCcaFitName(sweep.metrics().fit);
     progress("alpha-sweep: " + std::to_string(alphas.size()) + " alpha value(s), " + std::to_string(sweep.threads()) +
-             " threads; each starts from " + sweep.startsFrom() + ": " + sweep.budget().describe());
+             " threads; each starts from " + sweep.startsFrom() + ": " + sweep.budget().describe() + "; local CCA fitted '" + fitName + "'");
     AlphaSweepHooks h;
     h.cancel = InterruptGuard::flag();
     h.onProgress = [](const AlphaProgress& p) { progress(p.line); };
@@ -44,8 +48,8 @@ static int runAlphaSweepCommand(const Args& args) {
     for (const AlphaResult* r : done)
         for (const char* system : {"cccae", "cccae_pf"})
             if (const Table2Row* row = r->score(system, kTest))
-                std::printf("alpha %-6s test %-9s NMSE %.3f  local CCA %.3f [%.3f, %.3f]  %s\n", alphaText(r->alpha).c_str(), system, row->nmse,
-                            row->localCca, row->low, row->high, r->saved ? "(saved)" : ("(trained in " + std::to_string(long(r->seconds + 0.5)) + " s)").c_str());
+                std::printf("alpha %-6s test %-9s NMSE %.3f  local CCA (%s) %.3f [%.3f, %.3f]  %s\n", alphaText(r->alpha).c_str(), system,
+                            row->nmse, fitName, row->localCca, row->low, row->high, r->saved ? "(saved)" : ("(trained in " + std::to_string(long(r->seconds + 0.5)) + " s)").c_str());
     std::printf("alpha-sweep: %s and %s/alpha_sweep.png\n", sweep.folder().paths.alphaSweep().c_str(), sweep.folder().paths.figuresDir().c_str());
     return 0;
 }
@@ -55,10 +59,12 @@ Command alphaSweepCommand() {
              "Trains the CCCAE and M_CCCAE again for each alpha, every one from the experiment's pre-trained\n"
              "autoencoder with the experiment's epoch budget and seeded by (seed, alpha) alone, so a result does not\n"
              "depend on the order; saves each under DIR/alpha/<alpha>/ (reused when there) and writes DIR/alpha_sweep.csv\n"
-             "and DIR/figures/alpha_sweep.png.",
+             "and DIR/figures/alpha_sweep.png. Another --local-cca-fit rescores a saved alpha (its models do not depend\n"
+             "on the fit), never trains it again.",
              {{"experiment", "DIR", "an experiment folder (headmotion experiment --out DIR)"},
               {"alpha", "A,B,...", "alpha values in 0-100, e.g. 0,0.25,0.5,1,2,4 (to the thousandth)"},
-              {"threads", "N", "threads, 0 to 1024 (default: the experiment's; the results are the same at any)"}}},
+              {"threads", "N", "threads, 0 to 1024 (default: the experiment's; the results are the same at any)"},
+              localCcaFitOption()}},
             runAlphaSweepCommand};
 }
 

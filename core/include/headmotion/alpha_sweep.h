@@ -8,6 +8,7 @@
 //   r->predictions[kTest].at("cccae")                          // 3 × n radians, the CSV's rows
 //   r->score("cccae_pf", kTest)                                // Table 2's numbers for that split
 //   sweep.writeSweep();                                        // alpha_sweep.csv + figures/alpha_sweep.png
+//   AlphaSweep other(folder, 0, {}, LocalCcaFit::kWindow);     // scored under another local-CCA fit
 //
 // WHAT AN ALPHA IS. The experiment makes its own CCCAE with the same stage (pipeline.h trainCccae), so:
 //   start    the pre-trained autoencoder: the alpha-independent greedy layer-wise pre-training of
@@ -36,14 +37,19 @@
 //   models/cccae.hmm, models/regression_cccae.hmm (+ .npz, config.json)    models.h saveModels
 //   predictions/{cccae,cccae_pf}_{train,valid,test}.csv   motion_csv.h, the experiment's rows
 //   table2.csv    table2.csv's columns and rows for cccae and cccae_pf (the pipeline's scorer,
-//                 pooled over the split's pieces, with config.json's metric options; every
+//                 pooled over the split's pieces, with the sweep's metric options; every
 //                 digit, %.17g; p_value nan): pooled rows with an empty take, and a row per take
 //                 for a split of several takes
 //   alpha.json    alpha, seed, config (config.json without threads and format_version: the
-//                 numbers do not depend on the thread count), threads (informative), seconds,
+//                 numbers do not depend on the thread count; metrics.local_cca.fit the fit its
+//                 table2.csv was scored under), threads (informative), seconds,
 //                 what it started from, the training lines
 // A folder there trained with the experiment's seed and config is loaded, never trained again;
 // one trained with another seed or config (or not saying which) is trained again and replaced.
+// metrics.local_cca.fit is not part of that match: the models and predictions do not depend on
+// it (early stopping scores a CCA refitted per window whatever it says), so a folder scored
+// under another fit (alpha.json's config; none recorded: 'window') is loaded, its folder left
+// as it is, and its rows rescored under the sweep's fit.
 // One that cannot be read (or a folder in alpha/
 // whose name is not an alpha) is an InputError naming it when the sweep opens, before anything
 // is trained or written.
@@ -54,6 +60,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -145,14 +152,18 @@ public:
     // there are none), models/pretrained.hmm when there (else recomputed at the first training),
     // the ground truth and every saved DIR/alpha/<alpha>/ (InputError naming the first that
     // cannot be read). The takes' audio (`audio` as loadAlphaSweepData) is read at the first
-    // training. `threads` <= 0: config.json's; the results do not depend on it.
-    explicit AlphaSweep(ExperimentFolder folder, int threads = 0, const std::vector<std::string>& audio = {});
+    // training. `threads` <= 0: config.json's; the results do not depend on it. `fit`: score local
+    // CCA under it instead of config.json's metrics.local_cca.fit (the models are the same).
+    explicit AlphaSweep(ExperimentFolder folder, int threads = 0, const std::vector<std::string>& audio = {},
+                        std::optional<LocalCcaFit> fit = std::nullopt);
     ~AlphaSweep();
     AlphaSweep(const AlphaSweep&) = delete;
     AlphaSweep& operator=(const AlphaSweep&) = delete;
 
     const ExperimentFolder& folder() const { return folder_; }
     double experimentAlpha() const { return folder_.config.cccae.alpha; }
+    // What every score of the sweep is computed with: config.json's, under the fit asked for.
+    const MetricOptions& metrics() const { return metrics_; }
     int threads() const { return threads_; }
     AlphaBudget budget() const { return alphaBudget(folder_.config); }
     // "the pre-trained autoencoder (models/pretrained.hmm)" or "... (recomputed from seed S: the
@@ -187,6 +198,9 @@ public:
     std::map<std::string, Eigen::MatrixXf> predict(const CccaeState& state, int split, int take = -1) const;
     // The rows of a split's CSV that belong to `take` (-1: all).
     std::vector<Eigen::Index> rowsOf(int split, int take) const;
+    // Table 2's rows (AlphaResult::scores) of these predictions of every split ([split][system],
+    // the splits' CSV rows), under metrics().
+    std::vector<Table2Row> score(const std::array<std::map<std::string, Eigen::MatrixXf>, kSplitCount>& predictions) const;
 
 private:
     const WaveformEmbedder& pretrained(RunShell& shell, double alpha, const AlphaSweepHooks& hooks, int index, int count);
@@ -201,6 +215,7 @@ private:
     void ensureData();  // the takes' audio, read at the first training
 
     ExperimentFolder folder_;
+    MetricOptions metrics_;
     int threads_ = 1;
     ModelSet models_;
     std::vector<std::string> audio_;
@@ -211,6 +226,7 @@ private:
     bool pretrainedSaved_ = false;
     std::map<long, std::unique_ptr<AlphaResult>> results_;  // by alphaKey
     std::map<long, std::string> stale_;  // saved with another seed or config: why (trained again, replaced)
+    std::map<long, std::string> rescored_;  // saved under another local-CCA fit: that fit's name
 };
 
 // Parses "0,0.25,0.5,1": every item a number in [0, 100]; InputError naming the item otherwise

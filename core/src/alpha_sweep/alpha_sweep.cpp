@@ -214,19 +214,35 @@ nlohmann::json trainedWith(const ExperimentConfig& config) {
     return j;
 }
 
-// Why a saved alpha.json does not match the experiment, "" when it does.
+// The local-CCA fit a recorded config scored under: a config without one predates the choice,
+// when every local CCA was refitted per window.
+std::string scoredFit(const nlohmann::json& config) {
+    const auto metrics = config.find("metrics");
+    if (metrics == config.end() || !metrics->is_object() || !metrics->contains("local_cca")) return localCcaFitName(LocalCcaFit::kWindow);
+    const nlohmann::json& l = (*metrics)["local_cca"];
+    return l.is_object() && l.contains("fit") && l["fit"].is_string() ? l["fit"].get<std::string>() : localCcaFitName(LocalCcaFit::kWindow);
+}
+
+// A recorded config without what only scores (metrics.local_cca), which trains nothing.
+nlohmann::json trainingPart(nlohmann::json config) {
+    if (config.is_object() && config.contains("metrics") && config["metrics"].is_object()) config["metrics"].erase("local_cca");
+    return config;
+}
+
+// Why a saved alpha.json does not match the experiment, "" when it does (its local-CCA fit aside).
 std::string trainedOtherwise(const nlohmann::json& saved, const ExperimentConfig& config) {
     if (!saved.contains("seed") || !saved.contains("config")) return "it does not record the seed and config it was trained with";
     if (!saved["seed"].is_number_unsigned() || saved["seed"].get<uint64_t>() != config.seed)
         return "it was trained with seed " + saved["seed"].dump() + ", the experiment's is " + std::to_string(config.seed);
-    if (saved["config"] != trainedWith(config)) return "it was trained with another config";
+    if (trainingPart(saved["config"]) != trainingPart(trainedWith(config))) return "it was trained with another config";
     return "";
 }
 
 }  // namespace
 
-AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<std::string>& audio)
-    : folder_(std::move(folder)), audio_(audio) {
+AlphaSweep::AlphaSweep(ExperimentFolder folder, int threads, const std::vector<std::string>& audio, std::optional<LocalCcaFit> fit)
+    : folder_(std::move(folder)), metrics_(folder_.config.metrics), audio_(audio) {
+    if (fit) metrics_.fit = *fit;
     threads_ = nn::resolveThreads(threads > 0 ? threads : folder_.config.threads);
     if (!folder_.foldsIn(kTest).empty())  // experiment.h: K models, none of them this folder's
         failInput(folder_.paths.config(), "", "a cross-validation (" + folder_.split +
@@ -285,6 +301,7 @@ void AlphaSweep::loadSaved() {
         auto r = std::make_unique<AlphaResult>();
         r->alpha = alpha;
         r->saved = true;
+        std::string savedFit;  // what its table2.csv was scored under
         const std::string infoPath = dir + "/alpha.json";
         if (!fs::is_regular_file(infoPath, ec)) failInput(infoPath, "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
         try {
@@ -297,6 +314,7 @@ void AlphaSweep::loadSaved() {
                 stale_[alphaKey(alpha)] = otherwise;
                 continue;
             }
+            savedFit = scoredFit(j["config"]);
             if (j.contains("threads") && j["threads"].is_number_integer()) r->threads = j["threads"];
             if (j.contains("seconds") && j["seconds"].is_number()) r->seconds = j["seconds"];
             if (j.contains("started_from") && j["started_from"].is_string()) r->startedFrom = j["started_from"];
@@ -320,6 +338,10 @@ void AlphaSweep::loadSaved() {
                         r->predictions[s][system] = inside.prediction(system, s).rotvec.cast<float>();
         if (!fs::exists(inside.paths.table2(), ec)) failInput(inside.paths.table2(), "", "missing: the alpha folder is incomplete (remove it to train that alpha again)");
         r->scores = inside.table2();
+        if (savedFit != localCcaFitName(metrics_.fit)) {
+            r->scores = score(r->predictions);
+            rescored_[alphaKey(alpha)] = savedFit;
+        }
         results_[alphaKey(alpha)] = std::move(r);
     }
 }
@@ -360,7 +382,11 @@ std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alpha
             const double alpha = alphaKey(alphas[i]) == alphaKey(experimentAlpha()) ? experimentAlpha() : double(alphaKey(alphas[i])) / 1000.0;
             shell.stage("alpha " + alphaText(alpha));
             if (const AlphaResult* r = find(alpha)) {
-                shell.log("alpha " + alphaText(alpha) + ": saved in " + folder_.paths.alphaDir(alpha) + " (not trained again)");
+                const auto rescored = rescored_.find(alphaKey(alpha));
+                shell.log("alpha " + alphaText(alpha) + ": saved in " + folder_.paths.alphaDir(alpha) + " (not trained again)" +
+                          (rescored == rescored_.end() ? std::string()
+                                                       : ", scored there under local CCA fit '" + rescored->second + "', rescored under '" +
+                                                             localCcaFitName(metrics_.fit) + "'"));
                 out.push_back(r);
                 continue;
             }
@@ -432,17 +458,21 @@ std::unique_ptr<AlphaResult> AlphaSweep::collect(double alpha, CccaeTraining&& t
             r->predictions[s][system] = std::move(m);
         }
     }
-    // Table 2's scores: the pipeline's scorer over every split's pieces together (the train
-    // split is where local CCA's 'train' fit comes from), pooled and per take.
+    r->scores = score(r->predictions);
+    return r;
+}
+
+std::vector<Table2Row> AlphaSweep::score(const std::array<std::map<std::string, Eigen::MatrixXf>, kSplitCount>& predictions) const {
+    // The pipeline's scorer over every split's pieces together (the train split is where local
+    // CCA's 'train' fit comes from), pooled and per take.
     std::vector<ScoredStretch> all;
     for (int s = 0; s < kSplitCount; ++s)
         if (folder_.hasSplit(s))
-            for (ScoredStretch& piece : stretches(s, &r->predictions[s])) all.push_back(std::move(piece));
-    if (all.empty()) return r;
+            for (ScoredStretch& piece : stretches(s, &predictions[std::size_t(s)])) all.push_back(std::move(piece));
+    if (all.empty()) return {};
     std::vector<std::string> systems;
     for (const auto& [system, m] : all.front().predictions) systems.push_back(system);
-    r->scores = scoreTable2(all, splitBlocks(all), systems, folder_.config.metrics);
-    return r;
+    return scoreTable2(all, splitBlocks(all), systems, metrics_);
 }
 
 // Saved complete or not at all: written in the run shell's staged folder, then put in place
@@ -472,7 +502,9 @@ std::string AlphaSweep::save(RunShell& shell, const AlphaResult& r, const std::s
     nlohmann::ordered_json j;
     j["alpha"] = r.alpha;
     j["seed"] = folder_.config.seed;
-    j["config"] = trainedWith(folder_.config);
+    ExperimentConfig scored = folder_.config;  // the models' own config.json keeps the experiment's fit
+    scored.metrics = metrics_;
+    j["config"] = trainedWith(scored);
     j["threads"] = threads_;
     j["seconds"] = r.seconds;
     j["started_from"] = r.startedFrom;
@@ -609,13 +641,13 @@ void AlphaSweep::writeSweep() { run({}, {}, true); }
 
 void AlphaSweep::writeSweep(const ExperimentPaths& into) const {
     const std::vector<const AlphaResult*> all = results();
-    writeSweepRows(into.alphaSweep(), all, folder_.config.metrics.fit);
+    writeSweepRows(into.alphaSweep(), all, metrics_.fit);
 
     // The figure: test local CCA with its interval, and NMSE, against alpha.
     LineChart cca, err;
     cca.title = "test local CCA vs alpha";
     cca.xLabel = err.xLabel = "alpha";
-    cca.yLabel = std::string("local CCA, ") + localCcaFitName(folder_.config.metrics.fit) + " (95 % interval)";
+    cca.yLabel = std::string("local CCA, ") + localCcaFitName(metrics_.fit) + " (95 % interval)";
     err.title = "test NMSE vs alpha";
     err.yLabel = "NMSE";
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -654,7 +686,7 @@ void AlphaSweep::writeSweep(const ExperimentPaths& into) const {
                 if (folder_.hasSplit(kTrain))
                     for (ScoredStretch& piece : stretches(kTrain, nullptr)) scored.push_back(std::move(piece));
                 TrainingStretches training;
-                const ChanceDistribution d = pooledChance(stretchesOf(scored, {"test", kTest}, "", &training), folder_.config.metrics);
+                const ChanceDistribution d = pooledChance(stretchesOf(scored, {"test", kTest}, "", &training), metrics_);
                 LineSeries band;
                 band.name = "chance (mean, p95)";
                 band.x = {lo, hi};
