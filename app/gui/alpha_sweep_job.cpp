@@ -7,7 +7,8 @@
 
 namespace headmotion::gui {
 
-AlphaSweepJob::AlphaSweepJob(const std::string& dir, int threads, const std::vector<std::string>& audio) : threads_(threads) {
+AlphaSweepJob::AlphaSweepJob(const std::string& dir, int threads, const std::vector<std::string>& audio, std::optional<LocalCcaFit> fit)
+    : threads_(threads), fit_(fit) {
     worker_ = std::thread([this, dir, audio] { run(dir, audio); });
 }
 
@@ -140,9 +141,11 @@ void AlphaSweepJob::run(std::string dir, std::vector<std::string> audio) {
             if (folder.hasSplit(s))
                 for (const std::string& system : folder.predictedSystems(s))
                     if (system == "cccae" || system == "cccae_pf") own->predictions[std::size_t(s)][system] = folder.prediction(system, s).rotvec.cast<float>();
+        const LocalCcaFit scoredUnder = folder.config.metrics.fit;
         for (const Table2Row& r : folder.table2())
             if (r.system == "cccae" || r.system == "cccae_pf") own->scores.push_back(r);
-        auto sweep = std::make_unique<AlphaSweep>(std::move(folder), threads_, audio);
+        auto sweep = std::make_unique<AlphaSweep>(std::move(folder), threads_, audio, fit_);
+        if (sweep->metrics().fit != scoredUnder) own->scores = sweep->score(own->predictions);
         std::lock_guard<std::mutex> lock(mutex_);
         sweep_ = std::move(sweep);
         experimentEntry_ = std::move(own);

@@ -6,6 +6,8 @@
 // result whatever was visited before, and it is saved to DIR/alpha/<alpha>/ for the next open.
 // An alpha that is saved, trained in this session, or the experiment's own (its predictions and
 // table2 rows) is answered at once on the calling thread. The window polls every frame.
+// Every score is under the local-CCA fit the window runs at (`fit`, --local-cca-fit; else the
+// experiment's): a saved alpha or the experiment's own rows scored under another are rescored.
 //
 //   AlphaSweepJob job("out/experiment", 1);          // 1 thread: the other core draws the window
 //   job.show(kTest, 2);                           // predictions and scores of take 2 of the test split
@@ -60,8 +62,9 @@ struct AlphaSweepJobProgress {
 class AlphaSweepJob {
 public:
     // Starts opening `dir`'s sweep in the worker; `audio` overrides the takes' recorded audio
-    // (index = take, "" = as recorded).
-    explicit AlphaSweepJob(const std::string& dir, int threads = 1, const std::vector<std::string>& audio = {});
+    // (index = take, "" = as recorded); `fit` the local-CCA fit to score under (AlphaSweep).
+    explicit AlphaSweepJob(const std::string& dir, int threads = 1, const std::vector<std::string>& audio = {},
+                           std::optional<LocalCcaFit> fit = std::nullopt);
     ~AlphaSweepJob();
 
     // The split and take the updates' predictions and the points' scores are for (-1: the
@@ -94,6 +97,7 @@ private:
     void addKnown(const AlphaResult* r, const std::string& source);
 
     int threads_;
+    std::optional<LocalCcaFit> fit_;
     std::unique_ptr<AlphaSweep> sweep_;            // the worker's (read-only for others once ready)
     std::unique_ptr<AlphaResult> experimentEntry_; // the experiment's own alpha, from its folder
     std::thread worker_;

@@ -62,7 +62,7 @@ void AppState::openExperiment(const std::string& dir) {
     alphaSweep.reset();
     alpha.requested = -1;
     if (fs::is_directory(fs::path(dir) / "models")) {
-        alphaSweep = std::make_unique<AlphaSweepJob>(dir, alphaSweepThreads);
+        alphaSweep = std::make_unique<AlphaSweepJob>(dir, alphaSweepThreads, std::vector<std::string>{}, localCcaFit);
         alphaSweep->show(session.split, session.take);
         try {
             const fs::path config = fs::path(dir) / "config.json";

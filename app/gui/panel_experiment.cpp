@@ -93,10 +93,9 @@ void drawAlphaCurve(const std::vector<AlphaPoint>& points, const Session& s) {
     ImGui::Dummy(size);
     ImDrawList* draw = ImGui::GetWindowDrawList();
     draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y), IM_COL32(30, 32, 36, 255));
-    // The sweep scores with the experiment's own definition (alpha_sweep.csv), whatever --local-cca-fit says.
-    const LocalCcaFit fit = s.experiment ? s.experiment->config.metrics.fit : s.metrics.fit;
+    // The sweep scores under the window's fit (--local-cca-fit, else the experiment's), as the panel.
     char title[96];
-    std::snprintf(title, sizeof title, "local CCA (%s) [95 %% CI] against alpha", localCcaFitName(fit));
+    std::snprintf(title, sizeof title, "local CCA (%s) [95 %% CI] against alpha", localCcaFitName(s.metrics.fit));
     draw->AddText(ImVec2(origin.x + 4, origin.y + 2), IM_COL32(220, 220, 220, 255), title);
     if (points.empty()) return;
     double lo = 1, hi = 0, aMax = 0;

@@ -1,10 +1,13 @@
 // The GUI's state without a window: what a dropped file does, an experiment run from the take
 // box, and Cancel (no GL context is needed for any of it).
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <thread>
 
 #include "app_state.h"
@@ -357,4 +360,93 @@ TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
         ++others;
     }
     EXPECT_EQ(others, 3 * 2 - 1) << "every piece but the shown take's";
+}
+
+// The alpha curve's numbers are under the local-CCA fit the window runs at (--local-cca-fit),
+// as the heads' are: the experiment's own alpha (its table2.csv is under the experiment's fit)
+// and a retrained one; a window under the experiment's fit rescores that saved alpha, not
+// training it again.
+TEST(AppState, Slow_TheAlphaCurveScoresUnderTheWindowsLocalCcaFit) {
+    TempDir dir;
+    SynthOptions so;
+    so.voice = "builtin";
+    so.minTakeSeconds = 34;
+    so.maxTakeSeconds = 36;
+    const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, dir.file("c"), so);
+    ExperimentOptions o;
+    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
+    o.split = parseSplit("time:0.6,0.2,0.2");
+    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
+                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
+                                     "small");
+    o.config = quickConfig(c);
+    o.outDir = dir.file("exp");
+    runExperiment(o);
+    const ExperimentFolder folder = openExperimentFolder(dir.file("exp"));
+    ASSERT_EQ(folder.config.metrics.fit, LocalCcaFit::kSequence);
+    const double own = folder.config.cccae.alpha;
+
+    auto waitUntil = [](const std::function<bool()>& done) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+        while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        return done();
+    };
+    auto point = [](const AppState& app, double alpha) -> std::optional<AlphaPoint> {
+        for (const AlphaPoint& p : app.alphaSweep->points())
+            if (alphaKey(p.alpha) == alphaKey(alpha)) return p;
+        return std::nullopt;
+    };
+    auto score = [](const AppState& app, const std::string& id) -> const Table2Row* {
+        for (const SystemTrack& t : app.session.systems)
+            if (t.id == id && t.scored) return &t.score;
+        return nullptr;
+    };
+    // The point at `alpha` is what the heads show for it, system by system, under the window's fit.
+    auto expectHeadsEqualPoint = [&](AppState& app, double alpha, const std::string& source) {
+        app.alpha.alpha = float(alpha);
+        app.requestAlpha();
+        ASSERT_TRUE(waitUntil([&] {
+            const auto p = point(app, alpha);
+            return p && p->source == source && !app.alphaSweep->busy();
+        })) << app.alphaSweep->status();
+        app.update();
+        const AlphaPoint p = *point(app, alpha);
+        for (const auto& [id, row] : {std::pair{"cccae", p.cccae}, {"cccae_pf", p.cccaePf}}) {
+            const Table2Row* shown = score(app, id);
+            ASSERT_TRUE(shown && row) << id << " at alpha " << alpha;
+            EXPECT_NEAR(row->localCca, shown->localCca, 1e-12) << id << " at alpha " << alpha << " (" << source << ")";
+            EXPECT_NEAR(row->low, shown->low, 1e-12) << id << " at alpha " << alpha;
+            EXPECT_NEAR(row->high, shown->high, 1e-12) << id << " at alpha " << alpha;
+            EXPECT_NEAR(row->nmse, shown->nmse, 1e-12) << id << " at alpha " << alpha;
+        }
+    };
+
+    {
+        AppState app;
+        app.localCcaFit = LocalCcaFit::kWindow;
+        app.openExperiment(dir.file("exp"));
+        ASSERT_TRUE(app.errors.empty()) << app.errors.back();
+        ASSERT_TRUE(app.alphaSweep);
+        EXPECT_EQ(app.session.metrics.fit, LocalCcaFit::kWindow);
+        ASSERT_TRUE(waitUntil([&] { return app.alphaSweep->ready(); })) << app.alphaSweep->status();
+        // The experiment's own alpha: rescored, not table2.csv's 'sequence' rows.
+        const auto experiment = point(app, own);
+        ASSERT_TRUE(experiment && experiment->cccae);
+        EXPECT_EQ(experiment->source, "experiment");
+        for (const Table2Row& r : folder.table2())
+            if (r.system == "cccae" && r.split == "test" && r.take == app.session.metricsTake())
+                EXPECT_NE(experiment->cccae->localCca, r.localCca) << "the experiment's alpha keeps its 'sequence' score";
+        expectHeadsEqualPoint(app, own, "experiment");
+        expectHeadsEqualPoint(app, 0.5, "trained");
+    }
+    EXPECT_EQ(nlohmann::json::parse(readFile(folder.paths.alphaDir(0.5) + "/alpha.json"))["config"]["metrics"]["local_cca"]["fit"], "window");
+    const std::string model = readFile(folder.paths.alphaDir(0.5) + "/models/cccae.hmm");
+    // Under the experiment's own fit the saved alpha is rescored, not trained again.
+    AppState app;
+    app.openExperiment(dir.file("exp"));
+    ASSERT_TRUE(app.alphaSweep);
+    ASSERT_TRUE(waitUntil([&] { return app.alphaSweep->ready(); })) << app.alphaSweep->status();
+    EXPECT_EQ(app.session.metrics.fit, LocalCcaFit::kSequence);
+    expectHeadsEqualPoint(app, 0.5, "saved");
+    EXPECT_EQ(readFile(folder.paths.alphaDir(0.5) + "/models/cccae.hmm"), model);
 }
