@@ -278,6 +278,29 @@ TEST(Kfold, Slow_SynthTakeEveryFrameTestedOnceAndTheSameSeedGivesTheSameTables) 
         }
         EXPECT_EQ(seen, 6) << shown.out;
     }
+    // Under another local-CCA fit the pooled numbers are the pooled run's under it
+    // (local_cca_fits.csv); under 'train' each fold's pair comes from its own train split,
+    // which the pooled folder reads from folds/fold<k>.
+    const TextTable fits = readTextCsv(out.file("a/local_cca_fits.csv"));
+    for (const std::string fit : {"window", "train"}) {
+        const auto shown = test::runCli("screenshot --experiment " + out.file("a") + " --split test --print-metrics --local-cca-fit " + fit);
+        if (shown.exitCode != 0 && shown.err.find("unknown command") != std::string::npos) break;  // built without the renderer
+        ASSERT_EQ(shown.exitCode, 0) << shown.err;
+        const TextTable m = parseTextCsv(shown.out, "print-metrics");
+        int seen = 0;
+        for (const auto& row : m.rows) {
+            EXPECT_EQ(row[std::size_t(m.column("local_cca_fit"))], fit);
+            for (const auto& f : fits.rows)
+                if (f[std::size_t(fits.column("fit"))] == fit && f[std::size_t(fits.column("system"))] == row[0] &&
+                    f[std::size_t(fits.column("split"))] == "test") {
+                    for (const std::string column : {"local_cca", "ci_low", "ci_high"})
+                        EXPECT_NEAR(std::stod(row[std::size_t(m.column(column))]), std::stod(f[std::size_t(fits.column(column))]), 1e-9)
+                            << fit << " " << row[0] << " " << column;
+                    ++seen;
+                }
+        }
+        EXPECT_EQ(seen, 6) << fit << ": " << shown.out;
+    }
     // The alpha sweep needs one model: it names the fold folders instead.
     EXPECT_NE(test::inputErrorOf([&] { AlphaSweep s(openExperimentFolder(out.file("a")), 1); }).find("folds/fold<k>"), std::string::npos);
     // The same seed again: the same tables, byte for byte.

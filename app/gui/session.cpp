@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <map>
 
 #include "compose.h"
 #include "headmotion/error.h"
@@ -26,32 +27,45 @@ Eigen::MatrixXd asScored(const ExperimentFolder& e, const Eigen::MatrixXd& m) {
     return scoredAsHeld(e) ? Eigen::MatrixXd(m.cast<float>().cast<double>()) : m;
 }
 
-// Every piece of every split of the folder but take `take` of `split`, with the folder's
-// predictions of every system it has for that split.
-std::vector<ScoredStretch> folderStretches(const ExperimentFolder& e, int shownSplit, int shownTake) {
-    std::vector<ScoredStretch> out;
-    for (int split = 0; split < kSplitCount; ++split) {
-        if (!e.hasSplit(split)) continue;
-        const MotionCsv truth = e.truth(split);
-        std::vector<std::pair<std::string, MotionCsv>> predicted;
-        for (const std::string& id : e.predictedSystems(split)) predicted.emplace_back(id, e.prediction(id, split));
-        Eigen::Index row = 0;
-        for (const ExperimentPiece& p : e.pieces) {
-            if (p.split != split) continue;
-            if (!(split == shownSplit && p.take == shownTake)) {
-                ScoredStretch st;
-                st.split = split;
-                st.take = p.take;
-                st.fold = p.fold;
-                st.start = p.start;
-                st.truth = asScored(e, truth.rotvec.middleCols(row, p.frames));
-                st.speaking.assign(truth.speaking.begin() + row, truth.speaking.begin() + row + p.frames);
-                for (const auto& [id, m] : predicted) st.predictions.emplace_back(id, asScored(e, m.rotvec.middleCols(row, p.frames)));
-                out.push_back(std::move(st));
-            }
-            row += p.frames;
+// The pieces of `split` of folder `f` but take `skipTake`'s, with f's predictions of every system
+// it has for that split, as `scored` (the opened folder) was scored; each in fold `fold` (< 0:
+// the piece's own).
+void appendSplitStretches(std::vector<ScoredStretch>& out, const ExperimentFolder& f, int split, int skipTake, const ExperimentFolder& scored,
+                          int fold = -1) {
+    const MotionCsv truth = f.truth(split);
+    std::vector<std::pair<std::string, MotionCsv>> predicted;
+    for (const std::string& id : f.predictedSystems(split)) predicted.emplace_back(id, f.prediction(id, split));
+    Eigen::Index row = 0;
+    for (const ExperimentPiece& p : f.pieces) {
+        if (p.split != split) continue;
+        if (p.take != skipTake) {
+            ScoredStretch st;
+            st.split = split;
+            st.take = p.take;
+            st.fold = fold < 0 ? p.fold : fold;
+            st.start = p.start;
+            st.truth = asScored(scored, truth.rotvec.middleCols(row, p.frames));
+            st.speaking.assign(truth.speaking.begin() + row, truth.speaking.begin() + row + p.frames);
+            for (const auto& [id, m] : predicted) st.predictions.emplace_back(id, asScored(scored, m.rotvec.middleCols(row, p.frames)));
+            out.push_back(std::move(st));
         }
+        row += p.frames;
     }
+}
+
+// Every piece of every split of the folder but take `take` of `split`, with the folder's
+// predictions of every system it has for that split. Under local CCA fitted on the train split,
+// a cross-validation's pooled folder (test pieces only) adds each fold's train split from its
+// own folder, folds/fold<k>, as the k-fold run scored them.
+std::vector<ScoredStretch> folderStretches(const ExperimentFolder& e, int shownSplit, int shownTake, LocalCcaFit fit) {
+    std::vector<ScoredStretch> out;
+    for (int split = 0; split < kSplitCount; ++split)
+        if (e.hasSplit(split)) appendSplitStretches(out, e, split, split == shownSplit ? shownTake : -1, e);
+    if (fit == LocalCcaFit::kTrain && !e.hasSplit(kTrain))
+        for (int k : e.foldsIn(kTest)) {
+            const ExperimentFolder fold = openExperimentFolder(foldFolder(e.paths.dir, k));
+            if (fold.hasSplit(kTrain)) appendSplitStretches(out, fold, kTrain, -1, e, k);
+        }
     return out;
 }
 
@@ -151,7 +165,7 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, int
     if (fit) s.metrics.fit = *fit;
     for (const ExperimentPiece& p : e.pieces)
         if (p.split == split && p.take == take) s.shownPieces.push_back(p);
-    s.otherStretches = folderStretches(e, split, take);
+    s.otherStretches = folderStretches(e, split, take, s.metrics.fit);
     const MotionCsv truth = rowsOfTake(e.truth(split), take);
     s.speaking = truth.speaking;
     addTrack(s, trackOf("groundtruth", render::motionClip("groundtruth", e.paths.truth(split), truth)));
@@ -194,24 +208,49 @@ void computeMetrics(Session& session) {
             } catch (...) {
                 failed = std::current_exception();
             }
-            // The sliding curve under 'train' applies the pair the table's score applies.
-            std::optional<LocalCcaPair> pair;
-            if (!failed && session.metrics.fit == LocalCcaFit::kTrain) {
-                const std::vector<Stretch> training = stretchesOf(all, {"train", kTrain, -1, 0}, sys.id);
-                if (!training.empty()) pair = fitLocalCcaPair(training, session.metrics);
-            }
+            // The sliding curve under 'train' applies the pair the table's score applies: that of
+            // the shown piece's fold (a cross-validation's take may hold pieces of several).
+            std::map<int, LocalCcaPair> pairs;
+            std::vector<int> folds;
+            for (const ExperimentPiece& p : session.shownPieces)
+                if (std::find(folds.begin(), folds.end(), p.fold) == folds.end()) folds.push_back(p.fold);
+            if (!failed && session.metrics.fit == LocalCcaFit::kTrain)
+                for (int fold : folds.empty() ? std::vector<int>{0} : folds) {
+                    const std::vector<Stretch> training = stretchesOf(all, {"train", kTrain, -1, fold}, sys.id);
+                    if (!training.empty()) pairs.emplace(fold, fitLocalCcaPair(training, session.metrics));
+                }
             all.erase(all.begin() + long(others), all.end());
             if (failed) std::rethrow_exception(failed);
             sys.score = rows.front();
             sys.scored = true;
-            MetricOptions sliding = session.metrics;
-            sliding.window = int(std::min<long>(session.metrics.window, frames));
-            sliding.hop = kCurveHop;
-            sliding.bootstrap = 1;
-            const LocalCcaSummary l = localCcaSummary(x, y, mask, sliding, pair ? &*pair : nullptr);
-            for (std::size_t w = 0; w < l.windowScores.size(); ++w) {
-                sys.ccaTimes.push_back(sys.clip.motion.time[std::size_t(l.windowStarts[w])] + 0.5 * sliding.window / session.metrics.frameRate);
-                sys.ccaScores.push_back(l.windowScores[w]);
+            auto curve = [&](long from, long n, int fold) {
+                const auto pair = pairs.find(fold);
+                MetricOptions sliding = session.metrics;
+                sliding.window = int(std::min<long>(session.metrics.window, n));
+                sliding.hop = kCurveHop;
+                sliding.bootstrap = 1;
+                const FrameMask part(mask.begin() + from, mask.begin() + from + n);
+                const LocalCcaSummary l =
+                    localCcaSummary(x.middleCols(from, n), y.middleCols(from, n), part, sliding, pair == pairs.end() ? nullptr : &pair->second);
+                for (std::size_t w = 0; w < l.windowScores.size(); ++w) {
+                    sys.ccaTimes.push_back(sys.clip.motion.time[std::size_t(from + l.windowStarts[w])] + 0.5 * sliding.window / session.metrics.frameRate);
+                    sys.ccaScores.push_back(l.windowScores[w]);
+                }
+            };
+            if (folds.size() <= 1 || session.metrics.fit != LocalCcaFit::kTrain) {
+                curve(0, frames, folds.empty() ? 0 : folds.front());
+            } else {
+                long row = 0;
+                for (const ExperimentPiece& p : session.shownPieces) {
+                    const long n = std::min(long(p.frames), frames - row);
+                    if (n <= 0) break;
+                    try {
+                        curve(row, n, p.fold);
+                    } catch (const InputError&) {
+                        // A piece too short for a window: no curve there.
+                    }
+                    row += n;
+                }
             }
         } catch (const InputError&) {
             // Too few speaking frames for a window: no numbers for this system.

@@ -15,8 +15,10 @@
 // folder's two training pieces), so for the shown split and take the numbers equal table2.csv's
 // row (the per-take row when the split holds several takes, else the pooled one), to the bit: the
 // scorer gets the tracks as table2.csv was scored from them (float32 as the experiment held
-// them; a cross-validation's pooled folder: its CSVs as read). The curve over
-// time uses sliding windows of the same length every kCurveHop frames, labelled as such.
+// them; a cross-validation's pooled folder: its CSVs as read, and under local CCA fitted on the
+// train split each fold's train split from folds/fold<k>, as the k-fold run scored them). The
+// curve over time uses sliding windows of the same length every kCurveHop frames, labelled as
+// such; under 'train' each piece's windows apply its fold's pair.
 #pragma once
 #include <optional>
 #include <string>
