@@ -42,6 +42,30 @@ bool anyTemporary(const std::string& dir) {
     return false;
 }
 
+// A quick config small enough for a test that runs a whole experiment.
+ExperimentConfig smallQuickConfig() {
+    return quickConfig(parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
+                                   "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
+                                   "small"));
+}
+
+// An experiment into `out` on a 70-second synthetic corpus of two takes, each cut in time, so
+// every split holds both.
+void runTwoTakeExperiment(const TempDir& dir, const std::string& out) {
+    SynthOptions so;
+    so.voice = "builtin";
+    so.minTakeSeconds = 34;
+    so.maxTakeSeconds = 36;
+    const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, dir.file("c"), so);
+    ExperimentOptions o;
+    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
+    ASSERT_EQ(o.takes.size(), 2u);
+    o.split = parseSplit("time:0.6,0.2,0.2");
+    o.config = smallQuickConfig();
+    o.outDir = out;
+    runExperiment(o);
+}
+
 }  // namespace
 
 TEST(AppState, DroppedFilesFillTheTakeRunItOpenAFolderAndAddAHead) {
@@ -152,10 +176,7 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
     ExperimentOptions o;
     for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
     o.split = parseSplit("takes:0/1/2,3,4");
-    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
-                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
-                                     "small");
-    o.config = quickConfig(c);
+    o.config = smallQuickConfig();
     o.outDir = dir.file("exp");
     runExperiment(o);
     const std::vector<Table2Row> table2 = openExperimentFolder(dir.file("exp")).table2();
@@ -244,21 +265,7 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
 // decimals), for every take of every split.
 TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
     TempDir dir;
-    SynthOptions so;
-    so.voice = "builtin";
-    so.minTakeSeconds = 34;
-    so.maxTakeSeconds = 36;
-    const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, dir.file("c"), so);
-    ExperimentOptions o;
-    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
-    ASSERT_EQ(o.takes.size(), 2u);
-    o.split = parseSplit("time:0.6,0.2,0.2");
-    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
-                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
-                                     "small");
-    o.config = quickConfig(c);
-    o.outDir = dir.file("window");
-    runExperiment(o);
+    runTwoTakeExperiment(dir, dir.file("window"));
     const std::string window = dir.file("window"), cli = dir.file("cli");
     fs::copy(window, cli, fs::copy_options::recursive);
     const CommandResult swept = runCli("alpha-sweep --experiment " + shellQuote(cli) + " --alpha 0.5");
@@ -368,20 +375,7 @@ TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
 // training it again.
 TEST(AppState, Slow_TheAlphaCurveScoresUnderTheWindowsLocalCcaFit) {
     TempDir dir;
-    SynthOptions so;
-    so.voice = "builtin";
-    so.minTakeSeconds = 34;
-    so.maxTakeSeconds = 36;
-    const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, dir.file("c"), so);
-    ExperimentOptions o;
-    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
-    o.split = parseSplit("time:0.6,0.2,0.2");
-    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
-                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
-                                     "small");
-    o.config = quickConfig(c);
-    o.outDir = dir.file("exp");
-    runExperiment(o);
+    runTwoTakeExperiment(dir, dir.file("exp"));
     const ExperimentFolder folder = openExperimentFolder(dir.file("exp"));
     ASSERT_EQ(folder.config.metrics.fit, LocalCcaFit::kSequence);
     const double own = folder.config.cccae.alpha;
