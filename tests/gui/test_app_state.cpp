@@ -444,3 +444,54 @@ TEST(AppState, Slow_TheAlphaCurveScoresUnderTheWindowsLocalCcaFit) {
     expectHeadsEqualPoint(app, 0.5, "saved");
     EXPECT_EQ(readFile(folder.paths.alphaDir(0.5) + "/models/cccae.hmm"), model);
 }
+
+// A cross-validation cut in time: the pooled test split's take holds one piece per fold, each
+// predicted by its fold's models. Under local CCA fitted on the train split the pooled folder's
+// numbers are table2.csv's (each fold's pair from folds/fold<k>), and the sliding curve applies
+// each piece's own fold's pair, so no window of it straddles two pieces.
+TEST(AppState, Slow_APooledCrossValidationScoresUnderTheTrainFit) {
+    TempDir dir;
+    SynthOptions so;
+    so.minTakeSeconds = so.maxTakeSeconds = 60;
+    const SynthReport corpus = synthCorpus(1.0, 1, dir.file("c"), so);
+    ASSERT_EQ(corpus.takes.size(), 1u);
+    ExperimentOptions o;
+    o.takes = {{corpus.takes[0].wav, corpus.takes[0].bvh, corpus.takes[0].segments}};
+    o.split = parseSplit("kfold:2");
+    o.config = smallQuickConfig();
+    o.config.metrics.fit = LocalCcaFit::kTrain;
+    o.outDir = dir.file("exp");
+    ASSERT_NO_THROW(runExperiment(o));
+    const ExperimentFolder folder = openExperimentFolder(dir.file("exp"));
+    ASSERT_EQ(folder.foldsIn(kTest), (std::vector<int>{1, 2}));
+    const std::vector<Table2Row> table2 = folder.table2();
+
+    const Session s = loadExperiment(dir.file("exp"), "", kTest, -1);
+    EXPECT_EQ(s.metrics.fit, LocalCcaFit::kTrain);
+    ASSERT_EQ(s.shownPieces.size(), 2u);
+    EXPECT_NE(s.shownPieces[0].fold, s.shownPieces[1].fold);
+    int scored = 0;
+    for (const SystemTrack& sys : s.systems) {
+        if (sys.id == "groundtruth") continue;
+        ASSERT_TRUE(sys.scored) << sys.id << ": no numbers under 'train'";
+        for (const Table2Row& r : table2)
+            if (r.system == sys.id && r.split == "test" && r.take < 0) {
+                EXPECT_NEAR(sys.score.localCca, r.localCca, 1e-9) << sys.id;
+                EXPECT_NEAR(sys.score.low, r.low, 1e-9) << sys.id;
+                EXPECT_NEAR(sys.score.high, r.high, 1e-9) << sys.id;
+                EXPECT_NEAR(sys.score.nmse, r.nmse, 1e-9) << sys.id;
+                ++scored;
+            }
+        ASSERT_FALSE(sys.ccaTimes.empty()) << sys.id;
+        const double half = 0.5 * s.metrics.window / s.metrics.frameRate;
+        for (double t : sys.ccaTimes) {
+            bool inside = false;
+            for (const ExperimentPiece& p : s.shownPieces) {
+                const double from = double(p.start) / s.metrics.frameRate, to = double(p.start + p.frames) / s.metrics.frameRate;
+                inside |= t - half >= from - 1e-6 && t + half <= to + 1e-6;
+            }
+            EXPECT_TRUE(inside) << sys.id << ": the curve's window at " << t << " s straddles two folds' pieces";
+        }
+    }
+    EXPECT_EQ(scored, 6);
+}
