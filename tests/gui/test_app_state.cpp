@@ -1,10 +1,13 @@
 // The GUI's state without a window: what a dropped file does, an experiment run from the take
 // box, and Cancel (no GL context is needed for any of it).
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <thread>
 
 #include "app_state.h"
@@ -38,6 +41,30 @@ bool anyTemporary(const std::string& dir) {
     for (const auto& e : fs::directory_iterator(dir))
         if (e.path().filename().string().find(".tmp-") != std::string::npos) return true;
     return false;
+}
+
+// A quick config small enough for a test that runs a whole experiment.
+ExperimentConfig smallQuickConfig() {
+    return quickConfig(parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
+                                   "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
+                                   "small"));
+}
+
+// An experiment into `out` on a 70-second synthetic corpus of two takes, each cut in time, so
+// every split holds both.
+void runTwoTakeExperiment(const TempDir& dir, const std::string& out) {
+    SynthOptions so;
+    so.voice = "builtin";
+    so.minTakeSeconds = 34;
+    so.maxTakeSeconds = 36;
+    const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, dir.file("c"), so);
+    ExperimentOptions o;
+    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
+    ASSERT_EQ(o.takes.size(), 2u);
+    o.split = parseSplit("time:0.6,0.2,0.2");
+    o.config = smallQuickConfig();
+    o.outDir = out;
+    runExperiment(o);
 }
 
 }  // namespace
@@ -179,10 +206,7 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
     ExperimentOptions o;
     for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
     o.split = parseSplit("takes:0/1/2,3,4");
-    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
-                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
-                                     "small");
-    o.config = quickConfig(c);
+    o.config = smallQuickConfig();
     o.outDir = dir.file("exp");
     runExperiment(o);
     const std::vector<Table2Row> table2 = openExperimentFolder(dir.file("exp")).table2();
@@ -281,21 +305,7 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
 // decimals), for every take of every split.
 TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
     TempDir dir;
-    SynthOptions so;
-    so.voice = "builtin";
-    so.minTakeSeconds = 34;
-    so.maxTakeSeconds = 36;
-    const SynthReport corpus = synthCorpus(70.0 / 60.0, 5, dir.file("c"), so);
-    ExperimentOptions o;
-    for (const auto& t : corpus.takes) o.takes.push_back({t.wav, t.bvh, t.segments});
-    ASSERT_EQ(o.takes.size(), 2u);
-    o.split = parseSplit("time:0.6,0.2,0.2");
-    ExperimentConfig c = parseConfig("{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
-                                     "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50, \"window\": 200, \"hop\": 200}}",
-                                     "small");
-    o.config = quickConfig(c);
-    o.outDir = dir.file("window");
-    runExperiment(o);
+    runTwoTakeExperiment(dir, dir.file("window"));
     const std::string window = dir.file("window"), cli = dir.file("cli");
     fs::copy(window, cli, fs::copy_options::recursive);
     const CommandResult swept = runCli("alpha-sweep --experiment " + shellQuote(cli) + " --alpha 0.5");
@@ -397,4 +407,131 @@ TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
         ++others;
     }
     EXPECT_EQ(others, 3 * 2 - 1) << "every piece but the shown take's";
+}
+
+// The alpha curve's numbers are under the local-CCA fit the window runs at (--local-cca-fit),
+// as the heads' are: the experiment's own alpha (its table2.csv is under the experiment's fit)
+// and a retrained one; a window under the experiment's fit rescores that saved alpha, not
+// training it again.
+TEST(AppState, Slow_TheAlphaCurveScoresUnderTheWindowsLocalCcaFit) {
+    TempDir dir;
+    runTwoTakeExperiment(dir, dir.file("exp"));
+    const ExperimentFolder folder = openExperimentFolder(dir.file("exp"));
+    ASSERT_EQ(folder.config.metrics.fit, LocalCcaFit::kSequence);
+    const double own = folder.config.cccae.alpha;
+
+    auto waitUntil = [](const std::function<bool()>& done) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+        while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        return done();
+    };
+    auto point = [](const AppState& app, double alpha) -> std::optional<AlphaPoint> {
+        for (const AlphaPoint& p : app.alphaSweep->points())
+            if (alphaKey(p.alpha) == alphaKey(alpha)) return p;
+        return std::nullopt;
+    };
+    auto score = [](const AppState& app, const std::string& id) -> const Table2Row* {
+        for (const SystemTrack& t : app.session.systems)
+            if (t.id == id && t.scored) return &t.score;
+        return nullptr;
+    };
+    // The point at `alpha` is what the heads show for it, system by system, under the window's fit.
+    auto expectHeadsEqualPoint = [&](AppState& app, double alpha, const std::string& source) {
+        app.alpha.alpha = float(alpha);
+        app.requestAlpha();
+        ASSERT_TRUE(waitUntil([&] {
+            const auto p = point(app, alpha);
+            return p && p->source == source && !app.alphaSweep->busy();
+        })) << app.alphaSweep->status();
+        app.update();
+        const AlphaPoint p = *point(app, alpha);
+        for (const auto& [id, row] : {std::pair{"cccae", p.cccae}, {"cccae_pf", p.cccaePf}}) {
+            const Table2Row* shown = score(app, id);
+            ASSERT_TRUE(shown && row) << id << " at alpha " << alpha;
+            EXPECT_NEAR(row->localCca, shown->localCca, 1e-12) << id << " at alpha " << alpha << " (" << source << ")";
+            EXPECT_NEAR(row->low, shown->low, 1e-12) << id << " at alpha " << alpha;
+            EXPECT_NEAR(row->high, shown->high, 1e-12) << id << " at alpha " << alpha;
+            EXPECT_NEAR(row->nmse, shown->nmse, 1e-12) << id << " at alpha " << alpha;
+        }
+    };
+
+    {
+        AppState app;
+        app.localCcaFit = LocalCcaFit::kWindow;
+        app.openExperiment(dir.file("exp"));
+        ASSERT_TRUE(app.errors.empty()) << app.errors.back();
+        ASSERT_TRUE(app.alphaSweep);
+        EXPECT_EQ(app.session.metrics.fit, LocalCcaFit::kWindow);
+        ASSERT_TRUE(waitUntil([&] { return app.alphaSweep->ready(); })) << app.alphaSweep->status();
+        // The experiment's own alpha: rescored, not table2.csv's 'sequence' rows.
+        const auto experiment = point(app, own);
+        ASSERT_TRUE(experiment && experiment->cccae);
+        EXPECT_EQ(experiment->source, "experiment");
+        for (const Table2Row& r : folder.table2())
+            if (r.system == "cccae" && r.split == "test" && r.take == app.session.metricsTake())
+                EXPECT_NE(experiment->cccae->localCca, r.localCca) << "the experiment's alpha keeps its 'sequence' score";
+        expectHeadsEqualPoint(app, own, "experiment");
+        expectHeadsEqualPoint(app, 0.5, "trained");
+    }
+    EXPECT_EQ(nlohmann::json::parse(readFile(folder.paths.alphaDir(0.5) + "/alpha.json"))["config"]["metrics"]["local_cca"]["fit"], "window");
+    const std::string model = readFile(folder.paths.alphaDir(0.5) + "/models/cccae.hmm");
+    // Under the experiment's own fit the saved alpha is rescored, not trained again.
+    AppState app;
+    app.openExperiment(dir.file("exp"));
+    ASSERT_TRUE(app.alphaSweep);
+    ASSERT_TRUE(waitUntil([&] { return app.alphaSweep->ready(); })) << app.alphaSweep->status();
+    EXPECT_EQ(app.session.metrics.fit, LocalCcaFit::kSequence);
+    expectHeadsEqualPoint(app, 0.5, "saved");
+    EXPECT_EQ(readFile(folder.paths.alphaDir(0.5) + "/models/cccae.hmm"), model);
+}
+
+// A cross-validation cut in time: the pooled test split's take holds one piece per fold, each
+// predicted by its fold's models. Under local CCA fitted on the train split the pooled folder's
+// numbers are table2.csv's (each fold's pair from folds/fold<k>), and the sliding curve applies
+// each piece's own fold's pair, so no window of it straddles two pieces.
+TEST(AppState, Slow_APooledCrossValidationScoresUnderTheTrainFit) {
+    TempDir dir;
+    SynthOptions so;
+    so.minTakeSeconds = so.maxTakeSeconds = 60;
+    const SynthReport corpus = synthCorpus(1.0, 1, dir.file("c"), so);
+    ASSERT_EQ(corpus.takes.size(), 1u);
+    ExperimentOptions o;
+    o.takes = {{corpus.takes[0].wav, corpus.takes[0].bvh, corpus.takes[0].segments}};
+    o.split = parseSplit("kfold:2");
+    o.config = smallQuickConfig();
+    o.config.metrics.fit = LocalCcaFit::kTrain;
+    o.outDir = dir.file("exp");
+    ASSERT_NO_THROW(runExperiment(o));
+    const ExperimentFolder folder = openExperimentFolder(dir.file("exp"));
+    ASSERT_EQ(folder.foldsIn(kTest), (std::vector<int>{1, 2}));
+    const std::vector<Table2Row> table2 = folder.table2();
+
+    const Session s = loadExperiment(dir.file("exp"), "", kTest, -1);
+    EXPECT_EQ(s.metrics.fit, LocalCcaFit::kTrain);
+    ASSERT_EQ(s.shownPieces.size(), 2u);
+    EXPECT_NE(s.shownPieces[0].fold, s.shownPieces[1].fold);
+    int scored = 0;
+    for (const SystemTrack& sys : s.systems) {
+        if (sys.id == "groundtruth") continue;
+        ASSERT_TRUE(sys.scored) << sys.id << ": no numbers under 'train'";
+        for (const Table2Row& r : table2)
+            if (r.system == sys.id && r.split == "test" && r.take < 0) {
+                EXPECT_NEAR(sys.score.localCca, r.localCca, 1e-9) << sys.id;
+                EXPECT_NEAR(sys.score.low, r.low, 1e-9) << sys.id;
+                EXPECT_NEAR(sys.score.high, r.high, 1e-9) << sys.id;
+                EXPECT_NEAR(sys.score.nmse, r.nmse, 1e-9) << sys.id;
+                ++scored;
+            }
+        ASSERT_FALSE(sys.ccaTimes.empty()) << sys.id;
+        const double half = 0.5 * s.metrics.window / s.metrics.frameRate;
+        for (double t : sys.ccaTimes) {
+            bool inside = false;
+            for (const ExperimentPiece& p : s.shownPieces) {
+                const double from = double(p.start) / s.metrics.frameRate, to = double(p.start + p.frames) / s.metrics.frameRate;
+                inside |= t - half >= from - 1e-6 && t + half <= to + 1e-6;
+            }
+            EXPECT_TRUE(inside) << sys.id << ": the curve's window at " << t << " s straddles two folds' pieces";
+        }
+    }
+    EXPECT_EQ(scored, 6);
 }
