@@ -380,7 +380,7 @@ TEST(AlphaSweepCli, WritesTheSweepTableAndFigureWithProgress) {
 // loaded, not trained, its folder left as it is, and its rows rescored under that fit. At the
 // experiment's own alpha (its predictions, bit for bit) they are the experiment's own pooled
 // scores under each fit: local_cca_fits.csv.
-TEST(AlphaSweepCli, AnotherLocalCcaFitRescoresASavedAlphaWithoutTrainingIt) {
+TEST(AlphaSweepCli, Slow_AnotherLocalCcaFitRescoresASavedAlphaWithoutTrainingIt) {
     TempDir work;
     const std::string dir = copyOfTiny(work);
     const std::string q = shellQuote(dir);
