@@ -34,6 +34,7 @@ std::string AlphaSweepJob::status() const {
 
 void AlphaSweepJob::post(AlphaSweepUpdate u) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (current_ != alphaKey(u.alpha)) return;  // a snapshot of a run no longer wanted
     update_ = std::move(u);
 }
 
@@ -110,6 +111,16 @@ std::vector<AlphaPoint> AlphaSweepJob::points() const {
     return out;
 }
 
+void AlphaSweepJob::cancel() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_ && !progress_.active) return;
+    const double stopped = progress_.active ? progress_.alpha : *pending_;
+    pending_.reset();
+    cancel_ = true;
+    progress_ = AlphaSweepJobProgress{};
+    status_ = "alpha " + alphaText(stopped) + ": retraining cancelled, nothing of it kept";
+}
+
 void AlphaSweepJob::request(double alpha) {
     std::lock_guard<std::mutex> lock(mutex_);
     const long key = alphaKey(alpha);
@@ -126,6 +137,9 @@ void AlphaSweepJob::request(double alpha) {
     pending_ = alpha;
     cancel_ = true;
     busy_ = true;
+    // From now on the panel shows this alpha's state, not a run being stopped.
+    progress_ = AlphaSweepJobProgress{};
+    if (ready_) status_ = "alpha " + alphaText(alpha) + ": starting";
     wake_.notify_all();
 }
 
@@ -189,6 +203,7 @@ void AlphaSweepJob::run(std::string dir, std::vector<std::string> audio) {
         h.cancel = &cancel_;
         h.onProgress = [&](const AlphaProgress& p) {
             std::lock_guard<std::mutex> lock(mutex_);
+            if (current_ != alphaKey(alpha)) return;  // cancelled: its progress would stand under the new alpha
             progress_.stage = p.stage;
             progress_.epoch = p.epoch;
             progress_.maxEpochs = p.maxEpochs;

@@ -71,7 +71,12 @@ public:
     // split's first take). Re-posts the current alpha's result for it when that is not the
     // experiment's own.
     void show(int split, int take);
+    // Trains `alpha` (or answers it at once when known). A run for another alpha is cancelled:
+    // its snapshots and progress are dropped from then on, never reported under the new one.
     void request(double alpha);
+    // Stops the running (or waiting) retrain; nothing of it is kept or reported, and the status
+    // says it was cancelled. The alpha last asked for stays the one shown.
+    void cancel();
     // The window's epochs field is gone from the model: every alpha has the experiment's budget
     // (budget()); the argument is ignored.
     void request(double alpha, int /*epochs*/) { request(alpha); }

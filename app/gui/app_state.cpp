@@ -9,6 +9,8 @@
 
 #include "headmotion/config.h"
 #include "headmotion/error.h"
+#include "headmotion/seed.h"
+#include "headmotion/systems.h"
 
 namespace headmotion::gui {
 
@@ -64,12 +66,13 @@ void AppState::openExperiment(const std::string& dir) {
     }
     alphaSweep.reset();
     alpha.requested = -1;
+    alpha.shown = -1;
     if (fs::is_directory(fs::path(dir) / "models")) {
         alphaSweep = std::make_unique<AlphaSweepJob>(dir, alphaSweepThreads, std::vector<std::string>{}, localCcaFit);
         alphaSweep->show(session.split, session.take);
         try {
             const fs::path config = fs::path(dir) / "config.json";
-            if (fs::exists(config)) alpha.alpha = float(loadConfig(config.string()).cccae.alpha);
+            if (fs::exists(config)) alpha.alpha = alpha.shown = float(loadConfig(config.string()).cccae.alpha);
         } catch (const std::exception&) {
             // The worker reports a bad config.
         }
@@ -179,6 +182,20 @@ void AppState::requestAlpha() {
     if (alpha.alpha == alpha.requested) return;
     alpha.requested = alpha.alpha;
     alphaSweep->request(alpha.alpha);  // every alpha gets the experiment's own budget
+    if (alphaKey(alpha.alpha) == alphaKey(alpha.shown)) return;
+    for (SystemTrack& sys : session.systems)
+        if (std::find(alphaSystemIds().begin(), alphaSystemIds().end(), sys.id) != alphaSystemIds().end()) {
+            sys.scored = false;
+            sys.state = "alpha " + alphaText(alpha.alpha) + ": retraining";
+        }
+}
+
+void AppState::cancelAlpha() {
+    if (!alphaSweep) return;
+    alpha.alpha = alpha.shown >= 0 ? alpha.shown : float(alphaSweep->loadedAlpha());
+    alpha.requested = -1;
+    requestAlpha();  // a finished alpha: answered at once
+    alphaSweep->cancel();  // then the run it replaced is stopped, and the status says so
 }
 
 void AppState::update() {
@@ -189,6 +206,7 @@ void AppState::update() {
     }
     if (!alphaSweep) return;
     if (auto u = alphaSweep->poll()) {
+        if (alpha.requested >= 0 && alphaKey(u->alpha) != alphaKey(alpha.requested)) return;  // not the alpha asked for
         bool changed = false;
         for (SystemTrack& sys : session.systems) {
             auto it = u->predictions.find(sys.id);
@@ -203,7 +221,12 @@ void AppState::update() {
         if (changed && u->result && u->split == session.split && u->take == session.take)
             for (int s = 0; s < kSplitCount; ++s)
                 for (const auto& [system, rows] : u->result->predictions[std::size_t(s)]) setOtherPredictions(session, system, s, rows);
-        if (changed) computeMetrics(session);  // the plots follow the predictions
+        if (changed) {
+            computeMetrics(session);  // the plots follow the predictions
+            if (u->final) alpha.shown = float(u->alpha);
+            for (SystemTrack& sys : session.systems)
+                if (u->predictions.count(sys.id)) sys.state = u->final ? "" : "alpha " + alphaText(u->alpha) + ", training";
+        }
     }
 }
 

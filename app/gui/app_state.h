@@ -43,9 +43,13 @@ struct TakeInputs {
     std::string target() const;
 };
 
+// The alpha slider snaps to these; any other alpha in [0, 100] can be typed.
+inline constexpr float kAlphaStops[] = {0.0f, 0.25f, 0.5f, 1.0f, 2.0f, 4.0f};
+
 struct AlphaControl {
     float alpha = 1.0f;
     float requested = -1.0f;  // the last alpha sent to the worker
+    float shown = -1.0f;      // the alpha whose finished result the heads show (the experiment's at first)
 };
 
 struct AppState {
@@ -89,7 +93,11 @@ struct AppState {
     void dropped(const std::vector<std::string>& paths);
     // Per frame: a finished experiment is opened, new alpha predictions go into the session.
     void update();
+    // Sends alpha.alpha to the worker. Until its result (or a training snapshot of it) comes, the
+    // heads it changes show "alpha A: retraining" instead of numbers that are not alpha A's.
     void requestAlpha();
+    // Stops the retrain and shows the last finished alpha again.
+    void cancelAlpha();
     void resetClock();
     void applyLoop();
     void report(const std::string& message);

@@ -51,12 +51,12 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         p.key.insert(p.key.end(), projection, projection + 16);
         p.boxes.push_back(render::headScreenRect(model_, h.camera, h.pose.rotvec, h.viewport));
         p.heads.push_back(h);
-        std::string detail;
+        std::string detail = shown[i]->state;
         if (shown[i]->scored) {
             char text[160];
             const Table2Row& sc = shown[i]->score;
             std::snprintf(text, sizeof text, "NMSE %.3f   local CCA %.3f [%.3f, %.3f]", sc.nmse, sc.localCca, sc.low, sc.high);
-            detail = text;
+            detail += (detail.empty() ? "" : "   ") + std::string(text);
         }
         p.labels.push_back({shown[i]->id, shown[i]->label, detail, systemColour(*shown[i]), h.viewport});
     }

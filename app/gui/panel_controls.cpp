@@ -57,9 +57,35 @@ void drawControls(AppState& app) {
     ImGui::Text("%7.2f s / %.2f s", app.clock->time(), s.end);
     ImGui::SameLine();
     if (ImGui::Checkbox("loop selection (L)", &app.loop)) app.applyLoop();
+    // What a researcher changes most comes first, so it is in view without scrolling: alpha, the
+    // systems and the split; then the camera, the head, the audio.
+    ImGui::Separator();
+    drawAlphaBox(app);
+    ImGui::Separator();
+    for (std::size_t i = 0; i < s.systems.size(); ++i) {
+        SystemTrack& sys = s.systems[i];
+        ImGui::PushStyleColor(ImGuiCol_Text, systemColour(sys));
+        ImGui::Checkbox((sys.label + "##" + sys.id).c_str(), &sys.visible);
+        ImGui::PopStyleColor();
+        if (!sys.state.empty()) {
+            ImGui::SameLine();
+            ImGui::TextDisabled("%s", sys.state.c_str());
+        }
+        if (sys.scored) {
+            ImGui::SameLine();
+            ImGui::TextDisabled("NMSE %.3f, local CCA (%s) %.3f [%.3f, %.3f]", sys.score.nmse, localCcaFitName(app.session.metrics.fit),
+                                sys.score.localCca, sys.score.low, sys.score.high);
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("%s: NMSE %.3f, local CCA (%s) %.3f, 95 %% interval [%.3f, %.3f]", sys.label.c_str(), sys.score.nmse,
+                                  localCcaFitName(app.session.metrics.fit), sys.score.localCca, sys.score.low, sys.score.high);
+        }
+    }
+    drawViewSelector(app);
+    drawAlphaSweepCurve(app);
+    ImGui::Separator();
+    drawCameraControls(app.camera);
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("motion gain", &app.gain, 0.0f, 3.0f, "%.2f");
-    drawCameraControls(app.camera);
     for (const std::string& f : app.headFeatures) {
         // A head that cannot open its mouth or blink is worth a warning colour.
         const bool missing = f.find(": none") != std::string::npos;
@@ -68,28 +94,13 @@ void drawControls(AppState& app) {
         ImGui::PopStyleColor();
     }
     if (!s.hasAudio()) ImGui::TextDisabled("audio: none (jaw closed)");
-    else ImGui::TextDisabled("audio: %s", s.audio.path.c_str());
+    else ImGui::TextWrapped("audio: %s", s.audio.path.c_str());
     if (s.hasAudio()) {
-        if (app.clockNotice.silent) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", app.clockNotice.text.c_str());
-        else ImGui::TextDisabled("%s", app.clockNotice.text.c_str());
-    }
-
-    drawViewSelector(app);
-    ImGui::Separator();
-    for (std::size_t i = 0; i < s.systems.size(); ++i) {
-        SystemTrack& sys = s.systems[i];
-        ImGui::PushStyleColor(ImGuiCol_Text, systemColour(sys));
-        ImGui::Checkbox((sys.label + "##" + sys.id).c_str(), &sys.visible);
+        if (app.clockNotice.silent) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.3f, 1.0f));
+        else ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+        ImGui::TextWrapped("%s", app.clockNotice.text.c_str());
         ImGui::PopStyleColor();
-        if (sys.scored) {
-            ImGui::SameLine();
-            ImGui::TextDisabled("NMSE %.3f, local CCA (%s) %.3f [%.3f, %.3f]", sys.score.nmse, localCcaFitName(app.session.metrics.fit),
-                                sys.score.localCca, sys.score.low, sys.score.high);
-        }
     }
-
-    ImGui::Separator();
-    drawAlphaBox(app);
     ImGui::Separator();
     drawExperimentBox(app);
     ImGui::Separator();

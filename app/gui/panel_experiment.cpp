@@ -145,26 +145,51 @@ void drawAlphaCurve(const std::vector<AlphaPoint>& points, const Session& s) {
 
 void drawAlphaBox(AppState& app) {
     if (!app.alphaSweep) {
-        ImGui::TextDisabled("alpha: open an experiment with models/ to retrain");
+        // A headless picture (screenshot) opens no retraining worker, though the folder may have models.
+        if (!app.session.folder.empty() && fs::is_directory(fs::path(app.session.folder) / "models"))
+            ImGui::TextWrapped("alpha %s: retrain it in the window (headmotion-gui --experiment)", alphaText(app.alpha.alpha).c_str());
+        else
+            ImGui::TextDisabled("alpha: open an experiment with models/ to retrain");
         return;
     }
     const bool usable = app.alphaSweep->ready();
     if (!usable) ImGui::BeginDisabled();
-    ImGui::SetNextItemWidth(160);
-    ImGui::SliderFloat("alpha", &app.alpha.alpha, 0.0f, 4.0f, "%.2f");
-    const bool released = ImGui::IsItemDeactivatedAfterEdit();
+    // The slider snaps to the usual values; the box beside it takes any other.
+    constexpr int stops = int(sizeof kAlphaStops / sizeof kAlphaStops[0]);
+    int stop = 0;
+    for (int k = 1; k < stops; ++k)
+        if (std::abs(kAlphaStops[k] - app.alpha.alpha) < std::abs(kAlphaStops[stop] - app.alpha.alpha)) stop = k;
+    const bool onStop = std::abs(kAlphaStops[stop] - app.alpha.alpha) < 1e-6f;
+    ImGui::SetNextItemWidth(140);
+    const std::string shown = onStop ? alphaText(kAlphaStops[stop]) : "(" + alphaText(app.alpha.alpha) + ")";
+    bool released = false;
+    if (ImGui::SliderInt("alpha##stops", &stop, 0, stops - 1, shown.c_str(), ImGuiSliderFlags_NoInput)) app.alpha.alpha = kAlphaStops[stop];
+    released |= ImGui::IsItemDeactivatedAfterEdit();
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(70);
+    float typed = app.alpha.alpha;
+    if (ImGui::InputFloat("##alphaTyped", &typed, 0.0f, 0.0f, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) && typed >= 0.0f && typed <= 100.0f) {
+        app.alpha.alpha = typed;
+        released = true;
+    }
     if (!usable) ImGui::EndDisabled();
-    // Retrain when the slider is let go (not on every pixel of a drag).
+    // Retrain when the slider is let go (not on every pixel of a drag) or a typed value is entered.
     if (usable && released) app.requestAlpha();
-    if (usable) ImGui::TextDisabled("each alpha: from %s, %s", app.alphaSweep->startsFrom().c_str(), app.alphaSweep->budget().describe().c_str());
     const AlphaSweepJobProgress p = app.alphaSweep->progress();
     if (p.active) {
+        ImGui::SameLine();
+        if (ImGui::SmallButton("cancel##alpha")) app.cancelAlpha();
         ImGui::ProgressBar(float(p.fraction), ImVec2(-1, 0));
     }
     const std::string status = app.alphaSweep->status();
     if (app.alphaSweep->failed()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status.c_str());
     else ImGui::TextDisabled("%s", status.c_str());
-    drawAlphaCurve(app.alphaSweep->points(), app.session);
+    if (usable && ImGui::IsItemHovered())
+        ImGui::SetTooltip("each alpha: from %s, %s", app.alphaSweep->startsFrom().c_str(), app.alphaSweep->budget().describe().c_str());
+}
+
+void drawAlphaSweepCurve(AppState& app) {
+    if (app.alphaSweep && app.alphaSweep->ready()) drawAlphaCurve(app.alphaSweep->points(), app.session);
 }
 
 }  // namespace headmotion::gui

@@ -17,7 +17,8 @@ void drawStatusLine(AppState& app);               // errors, warnings, progress,
 float statusLineHeight();                          // its height in window units
 void drawViewSelector(AppState& app);             // the split and take shown (an experiment's)
 void drawExperimentBox(AppState& app);            // take paths, run, progress bar, stage, time left, cancel
-void drawAlphaBox(AppState& app);                 // alpha slider + epochs, retraining status
+void drawAlphaBox(AppState& app);                 // alpha slider (snapping), typed alpha, cancel, retraining status
+void drawAlphaSweepCurve(AppState& app);          // local CCA against every alpha trained so far
 void handleKeys(AppState& app, KeyEvents& keys);  // this frame's key presses (key_events.h), unless typing
 void drawTimeline(AppState& app, double t);       // speaking mask, waveform, selection, playhead; click seeks, drag selects
 void drawSdPlot(const Session& session);          // SD and velocity SD per axis, grouped by visible system

@@ -43,6 +43,9 @@ struct SystemTrack {
     bool scored = false;       // score holds Table 2's numbers (not for the ground truth itself)
     Table2Row score;           // the scorer's row for the shown split and take (p-value NaN)
     std::vector<double> ccaTimes, ccaScores;  // sliding local CCA against the ground truth
+    // Shown before (or, when not scored, instead of) the numbers: "alpha 2.00: retraining" while
+    // the motion and numbers are not yet the asked alpha's, "alpha 2.00, training" for a snapshot.
+    std::string state;
 };
 
 struct Session {

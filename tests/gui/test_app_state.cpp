@@ -535,3 +535,65 @@ TEST(AppState, Slow_APooledCrossValidationScoresUnderTheTrainFit) {
     }
     EXPECT_EQ(scored, 6);
 }
+
+// Alpha changed while a retrain runs: from then on the heads and the panel show only the new
+// alpha's state (no number, snapshot or progress line of the cancelled run under it), and
+// cancel brings back the last finished alpha's numbers, the experiment's own here.
+TEST(AppState, Slow_AlphaChangedMidRetrainShowsOnlyTheNewAlphaAndCancelRestoresTheLast) {
+    TempDir dir;
+    runTwoTakeExperiment(dir, dir.file("exp"));
+    AppState app;
+    app.openExperiment(dir.file("exp"));
+    ASSERT_TRUE(app.alphaSweep);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+    while (!app.alphaSweep->ready() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(app.alphaSweep->ready()) << app.alphaSweep->status();
+    const float own = app.alpha.shown;
+    std::map<std::string, Table2Row> before;
+    for (const SystemTrack& t : app.session.systems)
+        if (t.scored) before[t.id] = t.score;
+    auto retrained = [](const SystemTrack& t) { return t.id == "cccae" || t.id == "cccae_pf"; };
+
+    app.alpha.alpha = 2.0f;
+    app.requestAlpha();
+    for (const SystemTrack& t : app.session.systems)
+        if (retrained(t)) {
+            EXPECT_FALSE(t.scored) << t.id << ": the experiment's numbers stood under alpha 2";
+            EXPECT_EQ(t.state, "alpha 2: retraining");
+        }
+    // Wait until alpha 2 is training, then ask for 4 mid-run.
+    while (!app.alphaSweep->progress().active && std::chrono::steady_clock::now() < until) {
+        app.update();
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(app.alphaSweep->progress().active);
+    app.alpha.alpha = 4.0f;
+    app.requestAlpha();
+    // Watched frame by frame until alpha 4 trains (cancel comes while it does).
+    int frames = 0;
+    while (std::chrono::steady_clock::now() < until) {
+        app.update();
+        for (const SystemTrack& t : app.session.systems)
+            if (retrained(t)) EXPECT_EQ(t.state.find("alpha 2"), std::string::npos) << t.state;
+        const std::string status = app.alphaSweep->status();
+        EXPECT_EQ(status.find("alpha 2"), std::string::npos) << "the cancelled run's progress: " << status;
+        const AlphaSweepJobProgress p = app.alphaSweep->progress();
+        if (p.active) EXPECT_EQ(alphaKey(p.alpha), alphaKey(4.0));
+        if (p.active && p.epoch > 0 && ++frames > 3) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_TRUE(app.alphaSweep->progress().active) << "alpha 4 did not train";
+    // Cancel: the retrain stops, the slider and the heads are the experiment's alpha again.
+    app.cancelAlpha();
+    app.update();
+    EXPECT_EQ(app.alpha.alpha, own);
+    EXPECT_FALSE(app.alphaSweep->progress().active);
+    for (const SystemTrack& t : app.session.systems) {
+        if (!before.count(t.id)) continue;
+        EXPECT_TRUE(t.scored) << t.id;
+        EXPECT_EQ(t.state, "") << t.id;
+        EXPECT_EQ(t.score.localCca, before[t.id].localCca) << t.id;
+        EXPECT_EQ(t.score.nmse, before[t.id].nmse) << t.id;
+    }
+    EXPECT_NE(app.alphaSweep->status().find("cancelled"), std::string::npos) << app.alphaSweep->status();
+}
