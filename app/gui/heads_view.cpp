@@ -1,5 +1,7 @@
 #include "heads_view.h"
 
+#include "plot_layout.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -8,6 +10,7 @@
 
 #include "compose.h"
 #include "panels.h"
+#include "plot_layout.h"
 
 namespace headmotion::gui {
 
@@ -108,17 +111,52 @@ void HeadsView::handleMouse(OrbitCamera& camera, const render::Viewport& area, i
 
 std::vector<std::string> HeadsView::features() const { return {render::jawDescription(model_), render::blinkDescription(model_)}; }
 
+namespace {
+
+constexpr float kLabelInset = 8, kSwatch = 14;  // the label's offset in its cell, the swatch and its gap
+
+}  // namespace
+
+std::vector<std::string> HeadsView::labelLines(const LabelledViewport& head, float width, const std::function<float(const std::string&)>& measure) {
+    std::vector<std::string> lines{fitText(head.name, width - kSwatch, measure)};
+    if (head.detail.empty()) return lines;
+    if (measure(head.detail) <= width) {
+        lines.push_back(head.detail);
+        return lines;
+    }
+    for (std::size_t from = 0; from <= head.detail.size();) {
+        const std::size_t gap = head.detail.find("   ", from);
+        const std::string part = head.detail.substr(from, gap == std::string::npos ? std::string::npos : gap - from);
+        if (!part.empty()) lines.push_back(fitText(part, width, measure));
+        if (gap == std::string::npos) break;
+        from = head.detail.find_first_not_of(' ', gap);
+        if (from == std::string::npos) break;
+    }
+    return lines;
+}
+
+std::array<float, 4> HeadsView::labelRect(const LabelledViewport& h, float pixelScale) {
+    const float width = float(h.viewport.width) / pixelScale - 2 * kLabelInset;
+    const std::vector<std::string> lines = labelLines(h, width, textWidth);
+    float w = 0;
+    for (std::size_t i = 0; i < lines.size(); ++i) w = std::max(w, textWidth(lines[i]) + (i == 0 ? kSwatch : 0.0f));
+    const float line = ImGui::GetTextLineHeight() + 1;
+    return {float(h.viewport.x) / pixelScale + kLabelInset, float(h.viewport.y) / pixelScale + 6, w, line * float(lines.size())};
+}
+
 void HeadsView::drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale) {
     ImDrawList* draw = ImGui::GetBackgroundDrawList();
+    const float line = ImGui::GetTextLineHeight() + 1;
     for (const LabelledViewport& h : heads) {
-        const ImVec2 p(float(h.viewport.x) / pixelScale + 8, float(h.viewport.y) / pixelScale + 6);
-        draw->AddRectFilled(ImVec2(p.x, p.y + 3), ImVec2(p.x + 9, p.y + 12), h.colour);
-        draw->AddText(ImVec2(p.x + 15, p.y + 1), IM_COL32(0, 0, 0, 220), h.name.c_str());
-        draw->AddText(ImVec2(p.x + 14, p.y), IM_COL32(255, 255, 255, 255), h.name.c_str());
-        if (h.detail.empty()) continue;
-        const float line = ImGui::GetTextLineHeight();
-        draw->AddText(ImVec2(p.x + 1, p.y + line + 2), IM_COL32(0, 0, 0, 220), h.detail.c_str());
-        draw->AddText(ImVec2(p.x, p.y + line + 1), IM_COL32(225, 225, 225, 255), h.detail.c_str());
+        const std::array<float, 4> rect = labelRect(h, pixelScale);
+        const float x = rect[0], y = rect[1];
+        const std::vector<std::string> lines = labelLines(h, float(h.viewport.width) / pixelScale - 2 * kLabelInset, textWidth);
+        draw->AddRectFilled(ImVec2(x, y + 3), ImVec2(x + 9, y + 12), h.colour);
+        for (std::size_t i = 0; i < lines.size(); ++i) {
+            const float lx = x + (i == 0 ? kSwatch : 0.0f), ly = y + line * float(i);
+            draw->AddText(ImVec2(lx + 1, ly + 1), IM_COL32(0, 0, 0, 220), lines[i].c_str());
+            draw->AddText(ImVec2(lx, ly), i == 0 ? IM_COL32(255, 255, 255, 255) : IM_COL32(225, 225, 225, 255), lines[i].c_str());
+        }
     }
 }
 

@@ -3,6 +3,8 @@
 // region orbits the shared camera, right-drag pans, the wheel zooms; each head is framed by its
 // headBounds (a full-body avatar shows its head).
 #pragma once
+#include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,8 +57,15 @@ public:
     // cells `cellHeight` framebuffer pixels tall) and zoom (wheel) from ImGui's mouse state when
     // the pointer is over `area` (framebuffer pixels; ImGui's are divided by pixelScale).
     static void handleMouse(OrbitCamera& camera, const render::Viewport& area, int cellHeight, float pixelScale);
-    // The names (and numbers) over each head, in window coordinates (framebuffer pixels / pixelScale).
+    // The names (and numbers) over each head, in window coordinates (framebuffer pixels / pixelScale),
+    // each inside its own cell (labelLines), so labels never overlap.
     static void drawLabels(const std::vector<LabelledViewport>& heads, float pixelScale);
+    // A label as the lines drawn in `width` (window units), measured by `measure`: the name, then
+    // the detail whole when it fits, else its parts (split at runs of three spaces) one a line,
+    // and any line still too wide cut with "..".
+    static std::vector<std::string> labelLines(const LabelledViewport& head, float width, const std::function<float(const std::string&)>& measure);
+    // Where drawLabels puts the label's text (window units): x, y, width, height.
+    static std::array<float, 4> labelRect(const LabelledViewport& head, float pixelScale);
     // How the head opens its mouth and blinks: render::jawDescription, render::blinkDescription.
     std::vector<std::string> features() const;
 

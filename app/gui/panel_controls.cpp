@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <imgui.h>
@@ -16,6 +17,36 @@ unsigned systemColour(const SystemTrack& system) {
     const Rgb c = seriesColour(system.id);
     return IM_COL32(c.r, c.g, c.b, 255);
 }
+
+namespace {
+
+double linear(unsigned channel) {
+    const double c = double(channel) / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+double luminance(unsigned c) {
+    return 0.2126 * linear(c >> IM_COL32_R_SHIFT & 0xFF) + 0.7152 * linear(c >> IM_COL32_G_SHIFT & 0xFF) + 0.0722 * linear(c >> IM_COL32_B_SHIFT & 0xFF);
+}
+
+}  // namespace
+
+double contrastRatio(unsigned a, unsigned b) {
+    const double la = luminance(a), lb = luminance(b);
+    return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
+unsigned readableOn(unsigned colour, unsigned background) {
+    auto mix = [&](double w) {
+        auto ch = [&](int shift) { return unsigned(std::lround(double(colour >> shift & 0xFF) * (1 - w) + 255.0 * w)) << shift; };
+        return ch(IM_COL32_R_SHIFT) | ch(IM_COL32_G_SHIFT) | ch(IM_COL32_B_SHIFT) | (colour & IM_COL32_A_MASK);
+    };
+    for (int step = 0; step <= 100; ++step)
+        if (contrastRatio(mix(step / 100.0), background) >= 4.5) return mix(step / 100.0);
+    return IM_COL32_WHITE;
+}
+
+unsigned panelBackground() { return ImGui::GetColorU32(ImGuiCol_WindowBg); }
 
 void handleKeys(AppState& app, KeyEvents& keys) {
     const std::vector<KeyEvent> events = keys.take();  // dropped while typing: those keys went into the text field
@@ -64,7 +95,7 @@ void drawControls(AppState& app) {
     ImGui::Separator();
     for (std::size_t i = 0; i < s.systems.size(); ++i) {
         SystemTrack& sys = s.systems[i];
-        ImGui::PushStyleColor(ImGuiCol_Text, systemColour(sys));
+        ImGui::PushStyleColor(ImGuiCol_Text, readableOn(systemColour(sys), panelBackground()));
         ImGui::Checkbox((sys.label + "##" + sys.id).c_str(), &sys.visible);
         ImGui::PopStyleColor();
         if (!sys.state.empty()) {

@@ -10,6 +10,14 @@ class KeyEvents;
 
 // The system's colour (systems.h, as in the report's figures; the ground truth light grey).
 unsigned systemColour(const SystemTrack& system);
+// WCAG 2 contrast ratio of two ImGui-packed colours: (L1 + 0.05) / (L2 + 0.05) of their relative
+// luminances, 1 to 21.
+double contrastRatio(unsigned a, unsigned b);
+// `colour` as text on `background`: itself when its contrast is at least 4.5:1 (WCAG AA), else
+// mixed towards white just enough to reach it.
+unsigned readableOn(unsigned colour, unsigned background);
+// The panel's background (the window style's), packed.
+unsigned panelBackground();
 
 void drawControls(AppState& app);                 // play, loop, gain, camera, split/take, systems, open
 void drawCameraControls(OrbitCamera& camera);     // "frame head" (orbit, zoom and pan reset) and the mouse's help
