@@ -438,7 +438,7 @@ TEST(Gui, BadCommandLineExitsOneWithOneLineNamingTheOption) {
     const CommandResult help = run(shellQuote(HEADMOTION_GUI) + " --help");
     EXPECT_EQ(help.exitCode, 0);
     EXPECT_NE(help.out.find("usage: headmotion-gui [options]"), std::string::npos) << help.out;
-    EXPECT_NE(help.out.find("keys: space play/pause"), std::string::npos) << help.out;
+    EXPECT_NE(help.out.find("in the window:\n  Space "), std::string::npos) << help.out;
 }
 
 TEST(Gui, JawMorphNamingNoTargetShowsTheErrorInTheWindow) {
