@@ -45,7 +45,12 @@ void AppState::showSplit(int split, int take) {
         for (SystemTrack& sys : next.systems)  // keep what the user hid
             for (const SystemTrack& old : session.systems)
                 if (old.id == sys.id) sys.visible = old.visible;
+        const bool pooled = session.pooled && split == session.split && next.takes.size() > 1;  // another take, same numbers
         session = std::move(next);
+        if (pooled) {
+            session.pooled = true;
+            computeMetrics(session);
+        }
         warnings = session.warnings;
         resetClock();
         if (alphaSweep) alphaSweep->show(session.split, session.take);

@@ -55,6 +55,7 @@ HeadsView::Picture HeadsView::layout(const AppState& app, double t, const render
         p.boxes.push_back(render::headScreenRect(model_, h.camera, h.pose.rotvec, h.viewport));
         p.heads.push_back(h);
         std::string detail = shown[i]->state;
+        if (shown[i]->scored && app.session.pooled) detail += (detail.empty() ? "" : "   ") + std::string("all takes:");
         if (shown[i]->scored) {
             char text[160];
             const Table2Row& sc = shown[i]->score;

@@ -50,16 +50,26 @@ void drawViewSelector(AppState& app) {
     }
     if (s.takes.size() > 1) {
         ImGui::SameLine();
-        ImGui::SetNextItemWidth(110);
-        const std::string current = "take " + std::to_string(s.take);
+        ImGui::SetNextItemWidth(std::max(110.0f, ImGui::GetContentRegionAvail().x));
+        const std::string current = s.takeName(s.take) + (s.pooled ? " (numbers: all takes)" : "");
         if (ImGui::BeginCombo("##take", current.c_str())) {
             for (int k : s.takes)
-                if (ImGui::Selectable(("take " + std::to_string(k)).c_str(), k == s.take)) take = k;
+                if (ImGui::Selectable(s.takeName(k).c_str(), k == s.take && !s.pooled)) {
+                    take = k;
+                    app.session.pooled = false;
+                    if (k == s.take) computeMetrics(app.session);
+                }
+            // The split's pooled row of table2.csv; the heads go on playing the shown take.
+            if (ImGui::Selectable(("all " + std::to_string(s.takes.size()) + " takes (pooled numbers)").c_str(), s.pooled)) {
+                app.session.pooled = true;
+                computeMetrics(app.session);
+            }
             ImGui::EndCombo();
         }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", current.c_str());
     } else {
         ImGui::SameLine();
-        ImGui::TextDisabled("take %d", s.take);
+        ImGui::TextDisabled("%s", s.takeName(s.take).c_str());
     }
     if (split != s.split || take != s.take) app.showSplit(split, take);
     drawFoldSelector(app);

@@ -116,7 +116,14 @@ float Session::jawAt(double t) const {
     return jaw[std::size_t(i)];
 }
 
-int Session::metricsTake() const { return takes.size() > 1 ? take : -1; }
+int Session::metricsTake() const { return takes.size() > 1 && !pooled ? take : -1; }
+
+std::string Session::takeName(int k) const {
+    std::string name = "take " + std::to_string(k);
+    if (experiment && k >= 0 && std::size_t(k) < experiment->takes.size())
+        name += ": " + std::filesystem::path(experiment->takes[std::size_t(k)].audio).stem().string();
+    return name;
+}
 
 void addMotion(Session& session, const std::string& name, const std::string& path) {
     SystemTrack track;
@@ -200,7 +207,7 @@ void computeMetrics(Session& session) {
             const std::size_t others = all.size();
             if (session.experiment) appendShown(all, session, sys.id, asScored(*session.experiment, x), asScored(*session.experiment, y), mask, frames);
             else appendShown(all, session, sys.id, x, y, mask, frames);
-            const ScoreGroup shown{splitName(session.split), session.split, session.experiment ? session.take : -1, 0};
+            const ScoreGroup shown{splitName(session.split), session.split, session.experiment && !session.pooled ? session.take : -1, 0};
             std::vector<Table2Row> rows;
             std::exception_ptr failed;
             try {

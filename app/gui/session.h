@@ -54,6 +54,7 @@ struct Session {
     int split = kTest;                    // shown split and take (experiment only)
     int take = -1;
     std::vector<int> takes;               // the takes of the shown split
+    bool pooled = false;                  // numbers of the split's every take (table2.csv's pooled row); the heads play `take`
     MetricOptions metrics;                // the experiment's options (defaults otherwise)
     std::vector<SystemTrack> systems;     // systems[0] is the reference (ground truth)
     std::vector<uint8_t> speaking;        // per ground-truth row
@@ -68,8 +69,10 @@ struct Session {
     bool hasAudio() const { return audio.analysis.rate > 0; }
     float jawAt(double t) const;
     // The row of table2.csv the shown numbers equal: the take's index for a split of several
-    // takes, -1 (pooled) otherwise.
+    // takes (unless `pooled`), -1 (pooled) otherwise.
     int metricsTake() const;
+    // The take's name in the take box: "take 2: 067_Speech_2" (its audio file's stem).
+    std::string takeName(int take) const;
 };
 
 // `split`'s take `take` (-1: the split's first take) of DIR; the take's recorded audio, else

@@ -240,6 +240,25 @@ TEST(AppState, EachTestTakeShowsItsOwnAudioAndTable2sNumbers) {
         EXPECT_EQ(matched, 6) << "take " << take;
         EXPECT_NE(metricsCsv(s).find("\ncccae_pf,test," + std::to_string(take) + ","), std::string::npos) << metricsCsv(s);
     }
+    // "all takes" in the take box: the split's pooled row of table2.csv beside the heads, while
+    // they play the shown take; kept when another take is shown, named in the take box.
+    EXPECT_EQ(app.session.takeName(3), "take 3: " + fs::path(corpus.takes[3].wav).stem().string());
+    app.session.pooled = true;
+    computeMetrics(app.session);
+    app.showSplit(kTest, 2);
+    EXPECT_TRUE(app.session.pooled);
+    EXPECT_EQ(app.session.metricsTake(), -1);
+    int pooledRows = 0;
+    for (const SystemTrack& sys : app.session.systems)
+        for (const Table2Row& r : table2)
+            if (sys.scored && r.system == sys.id && r.split == "test" && r.take == -1) {
+                EXPECT_NEAR(sys.score.localCca, r.localCca, 1e-9) << sys.id;
+                EXPECT_NEAR(sys.score.nmse, r.nmse, 1e-9) << sys.id;
+                ++pooledRows;
+            }
+    EXPECT_EQ(pooledRows, 6);
+    EXPECT_NE(metricsCsv(app.session).find("\ncccae_pf,test,,"), std::string::npos) << metricsCsv(app.session);
+    app.session.pooled = false;
     // The validation split holds one take: its numbers are the pooled row's (take empty).
     app.showSplit(kValid, -1);
     EXPECT_EQ(app.session.take, 1);
