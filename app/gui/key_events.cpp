@@ -1,5 +1,7 @@
 #include "key_events.h"
 
+#include <algorithm>
+
 #include "app_state.h"
 
 namespace headmotion::gui {
@@ -7,6 +9,21 @@ namespace headmotion::gui {
 void KeyEvents::push(const KeyEvent& e) {
     if (queue_.size() >= kMax) queue_.erase(queue_.begin());
     queue_.push_back(e);
+}
+
+void HeldReleases::pressed(int key) { pressedThisFrame_.push_back(key); }
+
+bool HeldReleases::hold(const Release& r) {
+    if (std::find(pressedThisFrame_.begin(), pressedThisFrame_.end(), r.key) == pressedThisFrame_.end()) return false;
+    held_.push_back(r);
+    return true;
+}
+
+std::vector<HeldReleases::Release> HeldReleases::frameDone() {
+    pressedThisFrame_.clear();
+    std::vector<Release> out;
+    out.swap(held_);
+    return out;
 }
 
 const std::vector<InputHelp>& inputHelp() {

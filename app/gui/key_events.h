@@ -32,6 +32,26 @@ private:
     std::vector<KeyEvent> queue_;
 };
 
+// Dear ImGui 1.86 reads each key's state once a frame, so a key pressed and released between two
+// frames never reaches a text field (an instant Return, Ctrl+A). The window's key callback
+// forwards presses at once and holds back the release of a key pressed since the last frame
+// until that frame has run; releases of keys held longer pass straight through.
+class HeldReleases {
+public:
+    struct Release {
+        int key, scancode, mods;
+    };
+    void pressed(int key);
+    // True when the release is held (forward it from frameDone), false to forward it now.
+    bool hold(const Release& r);
+    // At the end of a frame: the releases held during it, oldest first; a new frame starts.
+    std::vector<Release> frameDone();
+
+private:
+    std::vector<int> pressedThisFrame_;
+    std::vector<Release> held_;
+};
+
 // Every press acts, however short: Space plays or pauses, Left/Right seek 1 s (5 s with Shift;
 // held down they repeat), L toggles looping the selection, Help (F1, ?, H) shows or hides the
 // help overlay, Escape hides it. Releases do nothing.

@@ -34,6 +34,7 @@ struct WindowInputs {
     AppState* app;
     KeyEvents keys;
     GLFWkeyfun imguiKey;  // ImGui's backend's key callback, which ours calls first
+    HeldReleases releases;  // of keys pressed since the last frame, given to ImGui after it
 };
 
 // "?" is Shift+/ on the layouts GLFW names keys by (US); F1 and H work on any.
@@ -110,7 +111,7 @@ int runGui(const Options& o) {
 
     AppState app;
     app.msaa = MsaaPolicy(o.msaa, o.minFps);
-    WindowInputs inputs{&app, {}, nullptr};
+    WindowInputs inputs{&app, {}, nullptr, {}};
     glfwSetWindowUserPointer(window, &inputs);
     glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
         auto* in = static_cast<WindowInputs*>(glfwGetWindowUserPointer(w));
@@ -120,7 +121,9 @@ int runGui(const Options& o) {
     // ImGui's backend installed above and calls it first (its Shutdown puts back the one before it).
     inputs.imguiKey = glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
         auto* in = static_cast<WindowInputs*>(glfwGetWindowUserPointer(w));
-        if (in->imguiKey) in->imguiKey(w, key, scancode, action, mods);
+        if (action == GLFW_PRESS) in->releases.pressed(key);
+        const bool held = action == GLFW_RELEASE && in->releases.hold({key, scancode, mods});
+        if (in->imguiKey && !held) in->imguiKey(w, key, scancode, action, mods);
         if (const std::optional<Key> k = playbackKey(key, mods))
             in->keys.push({*k, action == GLFW_PRESS ? KeyAction::Press : action == GLFW_REPEAT ? KeyAction::Repeat : KeyAction::Release,
                            (mods & GLFW_MOD_SHIFT) != 0});
@@ -168,6 +171,8 @@ int runGui(const Options& o) {
         const std::vector<LabelledViewport> drawn = drawFrame(app, t, heads.get(), *headsTarget, fbWidth, fbHeight, pixelScale);
 
         ImGui::Render();
+        for (const HeldReleases::Release& r : inputs.releases.frameDone())
+            if (inputs.imguiKey) inputs.imguiKey(window, r.key, r.scancode, GLFW_RELEASE, r.mods);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // --wait: frames count once the background work is done (or after 15 minutes).
         // (busy() until the result is opened: counting from the moment the run ends would start the

@@ -146,3 +146,25 @@ TEST(KeyEvents, HelpOpensAndClosesTheOverlayAndEscapeClosesIt) {
     for (const char* key : {"Space", "Left / Right", "L", "F1, ?, H", "drag on the heads", "wheel"})
         EXPECT_NE(listed.find(key), std::string::npos) << key;
 }
+
+// An instant Return or Ctrl+A (pressed and released between two frames) reaches the text field:
+// the release waits until the frame that saw the press has run; a key held over a frame is
+// released at once.
+TEST(KeyEvents, AReleaseOfAKeyPressedThisFrameWaitsForTheFrame) {
+    constexpr int kReturn = 257, kCtrl = 341, kA = 65;
+    HeldReleases r;
+    r.pressed(kCtrl);
+    r.pressed(kA);
+    EXPECT_TRUE(r.hold({kA, 30, 2}));
+    EXPECT_TRUE(r.hold({kCtrl, 37, 0}));
+    const std::vector<HeldReleases::Release> after = r.frameDone();
+    ASSERT_EQ(after.size(), 2u);
+    EXPECT_EQ(after[0].key, kA);
+    EXPECT_EQ(after[0].mods, 2) << "with the modifiers it was released with";
+    EXPECT_EQ(after[1].key, kCtrl);
+    // Held down over a frame: its release is not held.
+    r.pressed(kReturn);
+    EXPECT_TRUE(r.frameDone().empty());
+    EXPECT_FALSE(r.hold({kReturn, 36, 0}));
+    EXPECT_TRUE(r.frameDone().empty());
+}
