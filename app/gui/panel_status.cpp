@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include "panels.h"
+#include "plot_layout.h"
 
 namespace headmotion::gui {
 
@@ -60,7 +61,16 @@ void drawStatusLine(AppState& app) {
         return;
     }
     ImGui::SameLine();
-    ImGui::TextColored(error ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f) : ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", list.back().c_str());
+    // One line always: cut to the window, the whole message in a tooltip.
+    const std::string shown = fitText(list.back(), ImGui::GetContentRegionAvail().x);
+    ImGui::TextColored(error ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f) : ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", shown.c_str());
+    if (shown != list.back() && ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        ImGui::PushTextWrapPos(ImGui::GetIO().DisplaySize.x * 0.8f);
+        ImGui::TextUnformatted(list.back().c_str());
+        ImGui::PopTextWrapPos();
+        ImGui::EndTooltip();
+    }
 }
 
 }  // namespace headmotion::gui

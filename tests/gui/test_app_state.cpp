@@ -82,6 +82,9 @@ TEST(AppState, DroppedFilesFillTheTakeRunItOpenAFolderAndAddAHead) {
     app.dropped({bvh});
     EXPECT_EQ(app.take.motion, bvh);
     EXPECT_FALSE(app.experiment.busy()) << "a single file never starts a run";
+    app.openExperiment(dir.file("nowhere"));
+    ASSERT_FALSE(app.errors.empty());
+    EXPECT_NE(app.errors.back().find("nowhere: no such folder"), std::string::npos) << app.errors.back();
     app.dropped({dir.file("notes.txt")});
     ASSERT_FALSE(app.errors.empty());
     EXPECT_NE(app.errors.back().find("notes.txt: not an audio file, a BVH"), std::string::npos) << app.errors.back();
@@ -487,8 +490,9 @@ TEST(AppState, Slow_TheAlphaCurveScoresUnderTheWindowsLocalCcaFit) {
         ASSERT_TRUE(experiment && experiment->cccae);
         EXPECT_EQ(experiment->source, "experiment");
         for (const Table2Row& r : folder.table2())
-            if (r.system == "cccae" && r.split == "test" && r.take == app.session.metricsTake())
+            if (r.system == "cccae" && r.split == "test" && r.take == app.session.metricsTake()) {
                 EXPECT_NE(experiment->cccae->localCca, r.localCca) << "the experiment's alpha keeps its 'sequence' score";
+            }
         expectHeadsEqualPoint(app, own, "experiment");
         expectHeadsEqualPoint(app, 0.5, "trained");
     }
@@ -593,11 +597,15 @@ TEST(AppState, Slow_AlphaChangedMidRetrainShowsOnlyTheNewAlphaAndCancelRestoresT
     while (std::chrono::steady_clock::now() < until) {
         app.update();
         for (const SystemTrack& t : app.session.systems)
-            if (retrained(t)) EXPECT_EQ(t.state.find("alpha 2"), std::string::npos) << t.state;
+            if (retrained(t)) {
+                EXPECT_EQ(t.state.find("alpha 2"), std::string::npos) << t.state;
+            }
         const std::string status = app.alphaSweep->status();
         EXPECT_EQ(status.find("alpha 2"), std::string::npos) << "the cancelled run's progress: " << status;
         const AlphaSweepJobProgress p = app.alphaSweep->progress();
-        if (p.active) EXPECT_EQ(alphaKey(p.alpha), alphaKey(4.0));
+        if (p.active) {
+            EXPECT_EQ(alphaKey(p.alpha), alphaKey(4.0));
+        }
         if (p.active && p.epoch > 0 && ++frames > 3) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }

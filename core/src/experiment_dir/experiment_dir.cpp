@@ -306,6 +306,7 @@ ExperimentFolder openExperimentFolder(const std::string& dir) {
     ExperimentFolder f;
     f.paths.dir = dir;
     std::error_code ec;
+    if (!fs::exists(dir, ec)) failInput(dir, "", "no such folder (headmotion experiment --out DIR writes one)");
     if (!fs::is_directory(dir, ec)) failInput(dir, "", "not a folder (headmotion experiment --out DIR writes one)");
     if (!fs::exists(f.paths.config(), ec)) failInput(f.paths.config(), "", "missing: not an experiment folder (headmotion experiment --out DIR writes it)");
     static_cast<ExperimentRecord&>(f) = parseRecord(dir, f.paths.config());
