@@ -77,6 +77,10 @@ struct AppState {
     bool loop = false;                // loop the selection
     bool selecting = false;           // a drag on the timeline is under way
     bool showHelp = false;            // the help overlay (F1, ?, H)
+    struct Layout {
+        float headsShare = 0.58f;     // of the window's height, above the panel (its top edge drags)
+        float controlsWidth = 0;      // the panel's left column, window units (0: its default)
+    } layout;
 
     // Replaces the session (the old one stays on error, which goes to `errors`) and starts the
     // alpha worker on the folder's models.

@@ -24,10 +24,24 @@ void drawPanel(AppState& app, double t, float top, const ImVec2& window) {
     ImGui::SetNextWindowPos(ImVec2(0, top));
     ImGui::SetNextWindowSize(ImVec2(window.x, window.y - top - status));
     ImGui::Begin("panel", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
-    ImGui::BeginChild("controls", ImVec2(std::min(420.0f, window.x * 0.3f), 0), false);
+    // The panel's two splitters: its top edge (the heads' share of the window) and the edge
+    // between the controls and the plots, each dragged with the mouse.
+    const ImVec2 panelStart = ImGui::GetCursorPos();
+    ImGui::SetCursorPos(ImVec2(0, 0));
+    ImGui::InvisibleButton("##heads-split", ImVec2(window.x, ImGui::GetStyle().WindowPadding.y));
+    if (ImGui::IsItemHovered() || ImGui::IsItemActive()) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeNS);
+    if (ImGui::IsItemActive()) app.layout.headsShare = std::clamp(app.layout.headsShare + ImGui::GetIO().MouseDelta.y / window.y, 0.2f, 0.85f);
+    ImGui::SetCursorPos(panelStart);
+    if (app.layout.controlsWidth <= 0) app.layout.controlsWidth = std::min(420.0f, window.x * 0.3f);
+    app.layout.controlsWidth = std::clamp(app.layout.controlsWidth, 200.0f, std::max(200.0f, window.x - 300.0f));
+    ImGui::BeginChild("controls", ImVec2(app.layout.controlsWidth, 0), false);
     drawControls(app);
     ImGui::EndChild();
-    ImGui::SameLine();
+    ImGui::SameLine(0, 0);
+    ImGui::InvisibleButton("##controls-split", ImVec2(8, ImGui::GetContentRegionAvail().y));
+    if (ImGui::IsItemHovered() || ImGui::IsItemActive()) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
+    if (ImGui::IsItemActive()) app.layout.controlsWidth += ImGui::GetIO().MouseDelta.x;
+    ImGui::SameLine(0, 0);
     ImGui::BeginChild("plots", ImVec2(0, 0), false);
     drawTimeline(app, t);
     const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
@@ -53,7 +67,7 @@ void applyStyle() {
 
 std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
                                         int fbHeight, float pixelScale, unsigned framebuffer) {
-    const render::Viewport area{0, 0, fbWidth, int(fbHeight * 0.58f)};
+    const render::Viewport area{0, 0, fbWidth, int(float(fbHeight) * app.layout.headsShare)};
     const std::vector<render::Viewport> cells = HeadsView::cells(app, area);
     HeadsView::handleMouse(app.camera, area, cells.empty() ? 0 : cells.front().height, pixelScale);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);

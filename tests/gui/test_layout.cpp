@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "app_state.h"
 #include "compose.h"
 #include "headmotion/systems.h"
 #include "heads_view.h"
@@ -35,7 +36,7 @@ struct ImGuiFont {
 
 // Seven heads (the ground truth and six systems), as drawFrame lays them out over 58 % of the window.
 std::vector<LabelledViewport> sevenHeads(int width, int height) {
-    const std::vector<render::Viewport> cells = render::gridLayout(7, width, int(height * 0.58f));
+    const std::vector<render::Viewport> cells = render::gridLayout(7, width, int(float(height) * AppState::Layout{}.headsShare));
     std::vector<LabelledViewport> heads;
     std::vector<std::string> ids{"groundtruth"};
     for (const SystemInfo& s : systemRegistry()) ids.push_back(s.id);
@@ -101,7 +102,9 @@ TEST(Layout, EverySystemsLabelColourHasAtLeastFourAndAHalfToOneContrast) {
         t.id = s.id;
         const unsigned colour = systemColour(t), text = readableOn(colour, background);
         EXPECT_GE(contrastRatio(text, background), 4.5) << s.id;
-        if (contrastRatio(colour, background) >= 4.5) EXPECT_EQ(text, colour) << s.id << " already reads: kept";
+        if (contrastRatio(colour, background) >= 4.5) {
+            EXPECT_EQ(text, colour) << s.id << " already reads: kept";
+        }
     }
     EXPECT_NEAR(contrastRatio(IM_COL32_WHITE, IM_COL32_BLACK), 21.0, 1e-9);
     EXPECT_NEAR(contrastRatio(IM_COL32(119, 119, 119, 255), IM_COL32_WHITE), 4.48, 0.01) << "WCAG's #777 on white";
