@@ -288,11 +288,9 @@ TEST(BvhErrors, NotABvhAndUnclosedHierarchy) {
 }
 
 TEST(Bvh, HeadSkeletonCarriesTheTrackAndWritesAtomically) {
-    MotionTrack track;
-    track.rate = 100;
-    track.rotvec.resize(3, 50);
-    for (int f = 0; f < 50; ++f) track.rotvec.col(f) << 0.3 * std::sin(f * 0.1), 0.5 * std::cos(f * 0.07), -0.1 + 0.002 * f;
-    track.valid.assign(50, 1);
+    Eigen::Matrix3Xd rotvec(3, 50);
+    for (int f = 0; f < 50; ++f) rotvec.col(f) << 0.3 * std::sin(f * 0.1), 0.5 * std::cos(f * 0.07), -0.1 + 0.002 * f;
+    MotionTrack track = gridTrack(rotvec, 100, 0.0, "");
     track.valid[10] = 0;
     TempDir dir;
     const std::string path = dir.file("head.bvh");

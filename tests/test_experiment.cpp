@@ -136,7 +136,7 @@ TEST(Experiment, Slow_SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
     for (const Table2Row& r : rows) {
         if (r.split != "test" || r.take < 0) continue;
         ++perTake;
-        const MotionCsv truth = rowsOfTake(f.truth(kTest), r.take), pred = rowsOfTake(f.prediction(r.system, kTest), r.take);
+        const MotionTrack truth = rowsOfTake(f.truth(kTest), r.take), pred = rowsOfTake(f.prediction(r.system, kTest), r.take);
         EXPECT_DOUBLE_EQ(truth.time.front(), 0.0) << "a whole-take piece starts at 0 s of its take";
         const PredictionScore sc = scorePrediction(pred.rotvec, truth.rotvec, truth.speaking, f.config.metrics);
         EXPECT_NEAR(sc.nmse, r.nmse, test::kCsvTolerance) << r.system << " take " << r.take;
@@ -149,13 +149,15 @@ TEST(Experiment, Slow_SeveralTestTakesGetPerTakeRowsThatTheFolderReproduces) {
     // The pooled test row pools the two takes' windows, each take's laid inside that take.
     for (const Table2Row& r : rows)
         if (r.split == "test" && r.take < 0 && r.system == "cccae") {
-            std::vector<MotionCsv> truth, pred;
+            std::vector<MotionTrack> truth;
+            std::vector<Eigen::MatrixXd> truthRotvec, predRotvec;
             for (int take : f.takesIn(kTest)) {
                 truth.push_back(rowsOfTake(f.truth(kTest), take));
-                pred.push_back(rowsOfTake(f.prediction("cccae", kTest), take));
+                truthRotvec.push_back(truth.back().rotvec);
+                predRotvec.push_back(rowsOfTake(f.prediction("cccae", kTest), take).rotvec);
             }
             std::vector<Stretch> s;
-            for (std::size_t k = 0; k < truth.size(); ++k) s.push_back({&pred[k].rotvec, &truth[k].rotvec, &truth[k].speaking});
+            for (std::size_t k = 0; k < truth.size(); ++k) s.push_back({&predRotvec[k], &truthRotvec[k], &truth[k].speaking});
             const PredictionScore sc = pooledScore(s, f.config.metrics);
             EXPECT_NEAR(sc.localCca, r.localCca, 1e-9);
             EXPECT_EQ(sc.windows, r.windows);

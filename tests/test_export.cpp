@@ -17,13 +17,10 @@ using headmotion::test::TempDir;
 
 namespace {
 MotionTrack sampleTrack(int n) {
-    MotionTrack m;
-    m.rotvec.resize(3, n);
+    Eigen::Matrix3Xd rotvec(3, n);
     for (int t = 0; t < n; ++t)
-        m.rotvec.col(t) << 0.2 * std::sin(0.05 * t), 0.4 * std::cos(0.03 * t), -0.1 * std::sin(0.11 * t + 1);
-    m.valid.assign(std::size_t(n), 1);
-    m.source = "sample";
-    return m;
+        rotvec.col(t) << 0.2 * std::sin(0.05 * t), 0.4 * std::cos(0.03 * t), -0.1 * std::sin(0.11 * t + 1);
+    return gridTrack(rotvec, kFrameRate, 0.0, "sample");
 }
 
 std::string base64Decode(const std::string& s) {

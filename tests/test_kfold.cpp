@@ -184,12 +184,12 @@ void checkFolder(const std::string& dir, int K) {
         EXPECT_EQ(tests, 1);
         const std::vector<Eigen::Index> rows = f.rowsOfFold(kTest, p.fold);
         ASSERT_EQ(Eigen::Index(rows.size()), p.frames);
-        const MotionCsv mine = f.prediction("cccae_pf", kTest), theirs = fk.prediction("cccae_pf", kTest);
+        const MotionTrack mine = f.prediction("cccae_pf", kTest), theirs = fk.prediction("cccae_pf", kTest);
         for (std::size_t i = 0; i < rows.size(); i += 97)
             EXPECT_EQ(mine.rotvec.col(rows[i]), theirs.rotvec.col(Eigen::Index(i))) << "fold " << p.fold << " row " << i;
     }
     EXPECT_EQ(at, n) << "every frame tested exactly once";
-    EXPECT_EQ(f.truth(kTest).rows(), n);
+    EXPECT_EQ(f.truth(kTest).frames(), n);
     // Pooled windows are the folds' windows together, for every system and feature.
     const std::vector<Table2Row> t2 = f.table2();
     for (const std::string sys : {"mfcc", "ae", "cccae", "mfcc_pf", "ae_pf", "cccae_pf"}) {
@@ -396,7 +396,7 @@ TEST(Kfold, Slow_RealTakeSixFolds) {
     EXPECT_EQ(pooled->windows, folds);
     EXPECT_GE(one->windows, 1);
     // The windows of time:0.7,0.15,0.15's test stretch (the last 15 %), with the same mask.
-    const MotionCsv truth = f.truth(kTest);
+    const MotionTrack truth = f.truth(kTest);
     const Eigen::Index from = std::llround(0.85 * 6883);
     const Eigen::MatrixXd last = truth.rotvec.rightCols(6883 - from);
     const FrameMask mask(truth.speaking.begin() + from, truth.speaking.end());

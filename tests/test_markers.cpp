@@ -44,9 +44,12 @@ TEST(RotationCsv, AtTheTargetRateValuesComeBackUnchanged) {
         text += fmt(i / 100.0) + "," + fmt(r.x()) + "," + fmt(r.y()) + "," + fmt(r.z()) + "\n";
     }
     writeFile(dir.file("r.csv"), text);
-    const MotionTrack m = readRotationCsv(dir.file("r.csv"));
+    const MotionTrack rows = readMotionCsv(dir.file("r.csv"));
+    const MotionTrack m = onFrameGrid(rows);
     ASSERT_EQ(m.frames(), 200);
+    EXPECT_EQ(m.rate, 100);
     EXPECT_EQ(m.validFrames(), 200);
+    EXPECT_EQ(m.rotvec, rows.rotvec) << "rows on the grid keep their values exactly";
     for (int i = 0; i < 200; ++i) EXPECT_LT((m.rotvec.col(i) - trueRotvec(i / 100.0)).norm(), 1e-8);
     // loadMotion picks the rotation reader from the header.
     const MotionTrack viaLoad = loadMotion(dir.file("r.csv"));
@@ -63,7 +66,7 @@ TEST(RotationCsv, OtherSteadyRateIsResampledTo100Hz) {
         text += fmt(i / 30.0) + ", " + fmt(r.x()) + ", " + fmt(r.y()) + ", " + fmt(r.z()) + "\n";
     }
     writeFile(dir.file("r30.csv"), text);
-    const MotionTrack m = readRotationCsv(dir.file("r30.csv"));
+    const MotionTrack m = loadMotion(dir.file("r30.csv"));
     EXPECT_EQ(m.rate, 100);
     EXPECT_EQ(m.frames(), 200);  // 60 frames at 30 fps = 2 s
     for (int k = 0; k < m.frames(); ++k) {
@@ -75,16 +78,16 @@ TEST(RotationCsv, OtherSteadyRateIsResampledTo100Hz) {
 TEST(RotationCsv, NaNIsAnErrorNamingLineAndField) {
     TempDir dir;
     writeFile(dir.file("nan.csv"), "time,rx,ry,rz\n0,0,0,0\n0.01,0.1,0.2,0.3\n0.02,0.1,nan,0.3\n");
-    const std::string msg = errorOf([&] { readRotationCsv(dir.file("nan.csv")); });
+    const std::string msg = errorOf([&] { loadMotion(dir.file("nan.csv")); });
     EXPECT_NE(msg.find(dir.file("nan.csv") + ":line 4, field 3"), std::string::npos) << msg;
     EXPECT_NE(msg.find("ry"), std::string::npos) << msg;
 
     writeFile(dir.file("t.csv"), "time,rx,ry,rz\n0,0,0,0\n0.01,0,0,0\n0.01,0,0,0\n");
-    const std::string t = errorOf([&] { readRotationCsv(dir.file("t.csv")); });
+    const std::string t = errorOf([&] { loadMotion(dir.file("t.csv")); });
     EXPECT_NE(t.find(dir.file("t.csv") + ":line 4, field 1"), std::string::npos) << t;
     EXPECT_NE(t.find("does not increase"), std::string::npos) << t;
 
-    const std::string span = errorOf([&] { parseRotationCsv("time,rx,ry,rz\n0,0,0,0\n1e12,0,0,0\n", "span.csv"); });
+    const std::string span = errorOf([&] { onFrameGrid(parseMotionCsv("time,rx,ry,rz\n0,0,0,0\n1e12,0,0,0\n", "span.csv")); });
     EXPECT_NE(span.find("span.csv"), std::string::npos) << span;
     EXPECT_NE(span.find("48 hours"), std::string::npos) << span;
 }
@@ -208,24 +211,25 @@ TEST(Motion, AlignDurationsReportsMismatchOverATenthOfASecond) {
     EXPECT_NEAR(b.commonSeconds, 68.83, 1e-12);
     EXPECT_NE(describe(b).find("68.83"), std::string::npos);
 
-    MotionTrack t;
-    t.rotvec = Eigen::Matrix3Xd::Random(3, 100);
-    t.valid.assign(100, 1);
+    const MotionTrack t = gridTrack(Eigen::Matrix3Xd::Random(3, 100), 100, 0.5, "t");
     const MotionTrack trimmed = trimFrames(t, 40);
     EXPECT_EQ(trimmed.frames(), 40);
     EXPECT_EQ(trimmed.valid.size(), 40u);
+    EXPECT_EQ(trimmed.speaking.size(), 40u);
+    EXPECT_EQ(trimmed.take.size(), 40u);
+    EXPECT_EQ(trimmed.time.size(), 40u);
+    EXPECT_EQ(trimmed.time.back(), 0.5 + 39 / 100.0);
     EXPECT_EQ((trimmed.rotvec - t.rotvec.leftCols(40)).norm(), 0.0);
     EXPECT_EQ(trimFrames(t, 500).frames(), 100);
 }
 
-TEST(RotationCsv, ValidColumnRoundTripsThroughWriteMotionTable) {
-    MotionTrack t;
-    t.rotvec.resize(3, 50);
-    for (int i = 0; i < 50; ++i) t.rotvec.col(i) = trueRotvec(i / 100.0);
-    t.valid.assign(50, 1);
+TEST(RotationCsv, ValidColumnRoundTripsThroughWriteMotionCsv) {
+    Eigen::Matrix3Xd rotvec(3, 50);
+    for (int i = 0; i < 50; ++i) rotvec.col(i) = trueRotvec(i / 100.0);
+    MotionTrack t = gridTrack(rotvec, 100, 0.0, "t");
     for (int i = 20; i < 25; ++i) t.valid[std::size_t(i)] = 0;
     TempDir dir;
-    writeMotionTable(dir.file("m.csv"), t);
+    writeMotionCsv(dir.file("m.csv"), t);
     std::vector<std::string> notes;
     const MotionTrack back = loadMotion(dir.file("m.csv"), "Head", "", 100, &notes);
     ASSERT_EQ(back.frames(), 50);
@@ -246,8 +250,8 @@ TEST(MotionCsv, ReadsTheMotionCommandsDialect) {
     TempDir dir;
     // `headmotion motion` before the dialect was one: time,rx,ry,rz,valid, NaN in a masked row.
     writeFile(dir.file("motion.csv"), "time,rx,ry,rz,valid\n0,0.1,0.2,0.3,1\n0.01,nan,nan,nan,0\n0.02,0.4,0.5,0.6,1\n");
-    const MotionCsv m = readMotionCsv(dir.file("motion.csv"));
-    ASSERT_EQ(m.rows(), 3);
+    const MotionTrack m = readMotionCsv(dir.file("motion.csv"));
+    ASSERT_EQ(m.frames(), 3);
     EXPECT_TRUE(m.hasValid);
     EXPECT_FALSE(m.hasSpeaking);
     EXPECT_EQ(m.valid, (FrameMask{1, 0, 1}));
@@ -267,8 +271,8 @@ TEST(MotionCsv, ReadsTheExperimentsDialect) {
     TempDir dir;
     // An experiment's predictions before the dialect was one: time,rx,ry,rz,speaking,take.
     writeFile(dir.file("pred.csv"), "time,rx,ry,rz,speaking,take\n0,0.1,0,0,1,0\n0.01,0.2,0,0,0,0\n0,0.3,0,0,1,1\n");
-    const MotionCsv m = readMotionCsv(dir.file("pred.csv"));
-    ASSERT_EQ(m.rows(), 3);
+    const MotionTrack m = readMotionCsv(dir.file("pred.csv"));
+    ASSERT_EQ(m.frames(), 3);
     EXPECT_FALSE(m.hasValid);
     EXPECT_EQ(m.valid, (FrameMask{1, 1, 1})) << "no valid column: every frame is measured";
     EXPECT_EQ(m.speaking, (FrameMask{1, 0, 1}));
@@ -283,9 +287,9 @@ TEST(MotionCsv, ReadsTheExperimentsDialect) {
               dir.file("pred.csv") + ":line 4, field 6: holds rows of several takes; give one take's motion");
 }
 
-TEST(MotionCsv, WritesEveryColumnItHoldsAndWriteMotionTableWritesTheSameDialect) {
+TEST(MotionCsv, WritesEveryColumnItHoldsAndAGridTrackWritesTheMotionCommandsColumns) {
     TempDir dir;
-    MotionCsv m;
+    MotionTrack m;
     m.time = {0.0, 0.01, 0.0};
     m.rotvec = Eigen::MatrixXd::Zero(3, 3);
     m.rotvec(1, 2) = -0.25;
@@ -295,20 +299,21 @@ TEST(MotionCsv, WritesEveryColumnItHoldsAndWriteMotionTableWritesTheSameDialect)
     m.hasValid = m.hasSpeaking = m.hasTake = true;
     writeMotionCsv(dir.file("all.csv"), m);
     EXPECT_EQ(test::readFile(dir.file("all.csv")).substr(0, 33), "time,rx,ry,rz,valid,speaking,take");
-    const MotionCsv back = readMotionCsv(dir.file("all.csv"));
+    const MotionTrack back = readMotionCsv(dir.file("all.csv"));
     EXPECT_EQ(back.valid, m.valid);
     EXPECT_EQ(back.speaking, m.speaking);
     EXPECT_EQ(back.take, m.take);
     EXPECT_EQ(back.rotvec, m.rotvec);
     EXPECT_EQ(rowsOfTake(back, 3).valid, (FrameMask{1}));
 
-    MotionTrack t;
-    t.rotvec = Eigen::Matrix3Xd::Constant(3, 4, 0.125);
+    MotionTrack t = gridTrack(Eigen::Matrix3Xd::Constant(3, 4, 0.125), 100, 0.0, "t");
     t.valid = {1, 1, 0, 1};
-    writeMotionTable(dir.file("t.csv"), t);
-    const MotionCsv fromTable = readMotionCsv(dir.file("t.csv"));
-    EXPECT_TRUE(fromTable.hasValid);
-    EXPECT_FALSE(fromTable.hasSpeaking);
-    EXPECT_EQ(fromTable.valid, (FrameMask{1, 1, 0, 1}));
-    EXPECT_EQ(fromTable.time, (std::vector<double>{0.0, 0.01, 0.02, 0.03}));
+    writeMotionCsv(dir.file("t.csv"), t);
+    EXPECT_EQ(test::readFile(dir.file("t.csv")).substr(0, 20), "time,rx,ry,rz,valid\n");
+    const MotionTrack fromGrid = readMotionCsv(dir.file("t.csv"));
+    EXPECT_TRUE(fromGrid.hasValid);
+    EXPECT_FALSE(fromGrid.hasSpeaking);
+    EXPECT_EQ(fromGrid.rate, 0) << "rows as read";
+    EXPECT_EQ(fromGrid.valid, (FrameMask{1, 1, 0, 1}));
+    EXPECT_EQ(fromGrid.time, (std::vector<double>{0.0, 0.01, 0.02, 0.03}));
 }

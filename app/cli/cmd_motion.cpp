@@ -4,6 +4,7 @@
 #include "headmotion/error.h"
 #include "headmotion/markers.h"
 #include "headmotion/motion.h"
+#include "headmotion/motion_csv.h"
 #include "headmotion/table.h"
 
 namespace headmotion::cli {
@@ -21,7 +22,7 @@ static int runMotion(const Args& args) {
     } else {
         m = loadMotion(mocap, args.get("joint", "Head"), args.get("relative-to", ""), kFrameRate);
     }
-    writeMotionTable(out, m);
+    writeMotionCsv(out, m);
     std::fprintf(stderr, "%s: %lld frames at %.0f Hz (%.2f s, %lld valid) -> %s\n", m.source.c_str(),
                  (long long)m.frames(), m.rate, m.duration(), (long long)m.validFrames(), out.c_str());
     return 0;

@@ -38,8 +38,8 @@ struct TakeAudio {
 };
 
 // The stimulus's motion on the take's timeline (stimulusMotion counts from the segment start).
-MotionClip stimulusClip(const mushra::Stimulus& s, const MotionCsv& track) {
-    MotionCsv m = mushra::stimulusMotion(s, track);
+MotionClip stimulusClip(const mushra::Stimulus& s, const MotionTrack& track) {
+    MotionTrack m = mushra::stimulusMotion(s, track);
     for (double& t : m.time) t += s.segment.start;
     return motionClip(s.id, s.motionFile, m);
 }
@@ -98,7 +98,7 @@ int runMushra(const Args& args) {
                                    : args.has("video-urls")   ? mushra::readVideoUrls(args.get("video-urls"), design)
                                                               : mushra::VideoUrls{};
     for (const std::string& w : design.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    std::map<std::string, MotionCsv> tracks;  // condition -> its motion
+    std::map<std::string, MotionTrack> tracks;  // condition -> its motion
     tracks["reference"] = ex.testTruth;
     tracks["anchor"] = mushra::mergeTracks(ex.allTruth);
     for (const std::string& s : o.systems) tracks[s] = ex.prediction(s);

@@ -31,7 +31,7 @@ static int runPredict(const Args& args) {
     const SpeechAudio audio = loadSpeech(audioPath);
     const Eigen::MatrixXf motion = predictMotion(models, system, audio.analysis, args.has("postfilter"), int(threads));
     const std::vector<uint8_t> speaking = voiceActivity(audio.analysis, vad);
-    MotionCsv t;
+    MotionTrack t;
     t.rotvec = motion.cast<double>();
     t.hasSpeaking = true;
     for (Eigen::Index i = 0; i < motion.cols(); ++i) {

@@ -133,7 +133,7 @@ ExperimentClip readExperimentClip(const Args& args) {
     }
     ExperimentClip c;
     for (const std::string& s : systems) {
-        const MotionCsv m = rowsOfTake(isGroundTruthName(s) ? f.truth(split) : f.prediction(s, split), take);
+        const MotionTrack m = rowsOfTake(isGroundTruthName(s) ? f.truth(split) : f.prediction(s, split), take);
         c.heads.push_back(motionClip(isGroundTruthName(s) ? "ground truth" : systemShortLabel(s),
                                      isGroundTruthName(s) ? f.paths.truth(split) : f.paths.prediction(s, split), m));
     }

@@ -137,7 +137,7 @@ void AppState::update() {
             // The update is of the shown take's rows (AlphaSweepJob::show); an older view's is dropped.
             const Eigen::MatrixXf& m = it->second;
             if (u->split != session.split || u->take != session.take) continue;
-            const Eigen::Index n = std::min(sys.clip.motion.rows(), m.cols());
+            const Eigen::Index n = std::min(sys.clip.motion.frames(), m.cols());
             sys.clip.motion.rotvec.leftCols(n) = m.leftCols(n).cast<double>();
             changed = true;
         }

@@ -32,8 +32,8 @@ std::vector<ScoredStretch> folderStretches(const ExperimentFolder& e, int shownS
     std::vector<ScoredStretch> out;
     for (int split = 0; split < kSplitCount; ++split) {
         if (!e.hasSplit(split)) continue;
-        const MotionCsv truth = e.truth(split);
-        std::vector<std::pair<std::string, MotionCsv>> predicted;
+        const MotionTrack truth = e.truth(split);
+        std::vector<std::pair<std::string, MotionTrack>> predicted;
         for (const std::string& id : e.predictedSystems(split)) predicted.emplace_back(id, e.prediction(id, split));
         Eigen::Index row = 0;
         for (const ExperimentPiece& p : e.pieces) {
@@ -109,7 +109,7 @@ void addMotion(Session& session, const std::string& name, const std::string& pat
     track.id = name;
     track.clip = render::readMotionClip(name, path);
     if (session.systems.empty()) {
-        const MotionCsv m = readMotionCsv(path);
+        const MotionTrack m = readMotionCsv(path);
         session.speaking = m.speaking;
     }
     addTrack(session, std::move(track));
@@ -152,7 +152,7 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, int
     for (const ExperimentPiece& p : e.pieces)
         if (p.split == split && p.take == take) s.shownPieces.push_back(p);
     s.otherStretches = folderStretches(e, split, take);
-    const MotionCsv truth = rowsOfTake(e.truth(split), take);
+    const MotionTrack truth = rowsOfTake(e.truth(split), take);
     s.speaking = truth.speaking;
     addTrack(s, trackOf("groundtruth", render::motionClip("groundtruth", e.paths.truth(split), truth)));
     for (const std::string& id : e.predictedSystems(split))

@@ -74,13 +74,13 @@ glm::vec3 MotionClip::sample(double t) const {
 }
 
 MotionClip readMotionClip(const std::string& name, const std::string& path) {
-    const MotionCsv m = readMotionCsv(path);
+    const MotionTrack m = readMotionCsv(path);
     if (takesOf(m).size() > 1)
         failInput(path, "", "holds rows of several takes; give one take's rows (headmotion render --experiment DIR --take K does)");
     return motionClip(name, path, m);
 }
 
-MotionClip motionClip(const std::string& name, const std::string& path, const MotionCsv& rows) {
+MotionClip motionClip(const std::string& name, const std::string& path, const MotionTrack& rows) {
     MotionClip clip;
     clip.name = name;
     clip.motion = rows;
@@ -88,16 +88,16 @@ MotionClip motionClip(const std::string& name, const std::string& path, const Mo
     // A frame without a measurement (valid 0) takes the slerp of the measured frames around it.
     std::vector<double> times;
     std::vector<Eigen::Index> kept;
-    for (Eigen::Index i = 0; i < rows.rows(); ++i)
+    for (Eigen::Index i = 0; i < rows.frames(); ++i)
         if (rows.valid.empty() || rows.valid[std::size_t(i)]) {
             times.push_back(rows.time[std::size_t(i)]);
             kept.push_back(i);
         }
-    if (kept.size() == std::size_t(rows.rows())) return clip;
+    if (kept.size() == std::size_t(rows.frames())) return clip;
     Eigen::Matrix3Xd measuredRotvecs(3, Eigen::Index(kept.size()));
     for (std::size_t j = 0; j < kept.size(); ++j) measuredRotvecs.col(Eigen::Index(j)) = rows.rotvec.col(kept[j]);
     const MotionClip measured = motionClip(name, times, measuredRotvecs);
-    for (Eigen::Index i = 0; i < rows.rows(); ++i)
+    for (Eigen::Index i = 0; i < rows.frames(); ++i)
         if (!rows.valid[std::size_t(i)]) {
             const glm::vec3 r = measured.sample(rows.time[std::size_t(i)]);
             clip.motion.rotvec.col(i) << r.x, r.y, r.z;

@@ -28,8 +28,8 @@ std::string projectAssetDirectory();
 // measurement already filled in, under the label it is drawn with.
 struct MotionClip {
     std::string name;  // the label
-    MotionCsv motion;  // times strictly increasing; motion.source names the file in messages
-    std::size_t rows() const { return std::size_t(motion.rows()); }
+    MotionTrack motion;  // times strictly increasing; motion.source names the file in messages
+    std::size_t rows() const { return std::size_t(motion.frames()); }
     double start() const { return motion.time.empty() ? 0.0 : motion.time.front(); }
     double end() const;                 // last time + one row spacing
     glm::vec3 row(std::size_t i) const;  // radians, the project's head-motion convention
@@ -46,6 +46,6 @@ MotionClip readMotionClip(const std::string& name, const std::string& path);
 
 // The clip of rows already read (e.g. one take's rows of an experiment track), named `name`,
 // with `path` for messages.
-MotionClip motionClip(const std::string& name, const std::string& path, const MotionCsv& rows);
+MotionClip motionClip(const std::string& name, const std::string& path, const MotionTrack& rows);
 
 }  // namespace headmotion::render

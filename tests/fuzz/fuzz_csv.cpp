@@ -1,10 +1,11 @@
-// libFuzzer entry: the CSV reader and the rotation-CSV reader on arbitrary bytes.
+// libFuzzer entry on arbitrary bytes: the CSV reader, and a head-motion CSV read and put on the frame grid.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "headmotion/error.h"
 #include "headmotion/markers.h"
+#include "headmotion/motion_csv.h"
 #include "headmotion/table.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -14,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     } catch (const headmotion::InputError&) {
     }
     try {
-        (void)headmotion::parseRotationCsv(text, "fuzz.csv");
+        (void)headmotion::onFrameGrid(headmotion::parseMotionCsv(text, "fuzz.csv", headmotion::Takes::one));
     } catch (const headmotion::InputError&) {
     }
     return 0;

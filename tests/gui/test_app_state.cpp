@@ -319,7 +319,7 @@ TEST(AppState, Slow_AlphaRetrainedInTheWindowIsTheAlphaSweepsFilesBitForBit) {
                 for (const SystemTrack& t : s.systems)
                     if (t.id == system) sys = &t;
                 ASSERT_NE(sys, nullptr) << system;
-                const MotionCsv file = rowsOfTake(alphaFolder.prediction(system, split), take);
+                const MotionTrack file = rowsOfTake(alphaFolder.prediction(system, split), take);
                 // The files hold float32 values in 9 digits: read back as float, bit for bit.
                 EXPECT_TRUE(sys->clip.motion.rotvec.cast<float>() == file.rotvec.cast<float>()) << system << " " << where
                                                                                                  << ": the head is not the sweep's prediction";

@@ -110,7 +110,7 @@ void writeFakeExperiment(const std::string& dir, const FakeExperiment& spec) {
     const ExperimentPaths paths{dir};
     writeFileAtomically(paths.config(), [&](std::ostream& o) { o << recordJson(r); });
     auto track = [&](int split, double f) {
-        MotionCsv m;
+        MotionTrack m;
         m.hasSpeaking = m.hasTake = true;
         for (const ExperimentPiece& p : r.pieces)
             if (p.split == split)

@@ -206,7 +206,7 @@ private:
     std::vector<std::string> audio_;
     AlphaSweepData data_;
     bool dataLoaded_ = false;
-    std::array<MotionCsv, kSplitCount> truth_;  // each split's ground truth, as the experiment held it
+    std::array<MotionTrack, kSplitCount> truth_;  // each split's ground truth, as the experiment held it
     std::unique_ptr<WaveformEmbedder> pretrained_;
     bool pretrainedSaved_ = false;
     std::map<long, std::unique_ptr<AlphaResult>> results_;  // by alphaKey

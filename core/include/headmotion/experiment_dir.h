@@ -13,7 +13,7 @@
 //
 //   ExperimentFolder e = openExperimentFolder("out/experiment");  // InputError naming what is missing
 //   for (int take : e.takesIn(kTest)) {
-//       MotionCsv truth = rowsOfTake(e.truth(kTest), take);         // take-local times
+//       MotionTrack truth = rowsOfTake(e.truth(kTest), take);         // take-local times
 //       std::string audio = e.takes[take].audio;
 //   }
 //
@@ -90,8 +90,8 @@ std::string recordJson(const ExperimentRecord& record);
 struct ExperimentFolder : ExperimentRecord {
     ExperimentPaths paths;
     // A split's ground truth / a system's predictions, every piece, take-local times.
-    MotionCsv truth(int split) const;
-    MotionCsv prediction(const std::string& system, int split) const;
+    MotionTrack truth(int split) const;
+    MotionTrack prediction(const std::string& system, int split) const;
     // The systems with a predictions file for `split`, registry order first.
     std::vector<std::string> predictedSystems(int split) const;
     // table2.csv as written (take = -1 for the pooled rows).

@@ -1,16 +1,16 @@
-// Head motion from CSV files: rotation vectors (time,rx,ry,rz) or raw 3-D marker positions.
+// Head motion from CSV files onto the frame grid: rotation vectors (time,rx,ry,rz) or raw 3-D
+// marker positions.
 //
-//   MotionTrack r = readRotationCsv("rot.csv");           // resampled to 100 Hz if needed
+//   MotionTrack r = onFrameGrid(readMotionCsv("rot.csv", Takes::one));  // resampled to 100 Hz if needed
 //   MarkerMotion m = readMarkerMotion("markers.csv");     // rigid-body rotation per frame
 //   for (const MarkerGap& g : m.gaps) if (!g.interpolated) puts(describe(g).c_str());
 //   MotionTrack head = m.track;                           // same as readMarkerCsv(path)
 //
-// Rotation CSV: a header with time, rx, ry, rz (any order, other columns ignored); time in
-// seconds, strictly increasing; rx, ry, rz a rotation vector in radians. NaN/empty/Inf in any
-// of them is an error naming the line and field. If the time steps are not already 1/rate the
-// rotations are resampled by slerp onto a grid t0 + k/rate; output frames inside a time jump
-// longer than 100 ms are masked. Values are kept as given (not re-centred). An optional
-// "valid" column (0/1, as writeMotionTable writes) masks rows; masked rows may hold NaN.
+// Rotation rows (one take's head-motion CSV as readMotionCsv reads it, motion_csv.h): if the
+// time steps are not already 1/rate the rotations of the valid rows are resampled by slerp
+// onto a grid t0 + k/rate; output frames inside a time jump longer than 100 ms (or 1.5 median
+// steps), or next to a row without a measurement, are masked. Values are kept as given (not
+// re-centred), exactly so when the rows are already on the grid. speaking is not resampled.
 //
 // Marker CSV: first column time (seconds, increasing), then x,y,z of each of 3 or more markers
 // rigidly attached to the head (any unit). A marker is missing in a row when any of its three
@@ -36,8 +36,9 @@ struct Table;
 // Gaps longer than this are masked instead of interpolated.
 constexpr double kMaxInterpolatedGapSeconds = 0.100;
 
-MotionTrack readRotationCsv(const std::string& path, double rate = kFrameRate);
-MotionTrack parseRotationCsv(const std::string& text, const std::string& name, double rate = kFrameRate);
+// One take's rows (times increasing; std::invalid_argument otherwise) on the grid of `rate`;
+// InputError naming rows.source for a span over 48 hours or a time column gone wrong.
+MotionTrack onFrameGrid(const MotionTrack& rows, double rate = kFrameRate);
 
 // A run of rows where one marker is missing.
 struct MarkerGap {
@@ -69,7 +70,7 @@ MotionTrack readMarkerCsv(const std::string& path, double rate = kFrameRate);
 // centred point sets (3 x n each), always a proper rotation (det +1).
 Eigen::Matrix3d kabschRotation(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to);
 
-// True when a CSV header (from readCsv/parseCsv) has rx, ry and rz columns.
+// True when a CSV header (from readCsv/parseCsv) has rx, ry and rz columns (motionColumn).
 bool isRotationTable(const Table& table);
 
 }  // namespace headmotion

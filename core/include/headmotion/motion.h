@@ -1,22 +1,29 @@
-// Head motion as the rest of the pipeline sees it: rotation vectors (axis * angle, radians) at a
-// fixed rate (100 Hz), frames as columns, with a per-frame validity mask, and the alignment of a
-// take's audio and motion durations.
+// Head motion, the project's one track type: a rotation vector (axis * angle, radians) per frame
+// with the frame's time and its valid/speaking/take flags, as the head-motion CSV holds them
+// (motion_csv.h); how loadMotion reads any motion file onto the frame grid; and the alignment of
+// a take's audio and motion durations.
 //
-//   MotionTrack head = loadMotion("take.bvh");                       // Head joint, 100 Hz
+//   MotionTrack head = loadMotion("take.bvh");                       // Head joint, 100 Hz grid
 //   MotionTrack rel  = loadMotion("take.bvh", "Head", "Neck");       // relative to the neck
 //   MotionTrack csv  = loadMotion("rot.csv");      // "time,rx,ry,rz" or a marker CSV
 //   Alignment a = alignDurations(audio.duration(), head.duration());
 //   head = trimFrames(head, Eigen::Index(std::floor(a.commonSeconds * head.rate + 1e-6)));
 //
-// Rotation vectors are relative to the take's mean orientation (rotation.h: log(mean^-1 * q)),
-// so a still head is the zero vector and the three components are rotations about the head's
-// own mean x, y, z axes.
+// Two kinds of track, one type: a grid track (rate > 0: time[i] = time[0] + i / rate, what the
+// pipeline, lag and export take; made by gridTrack, loadMotion and onFrameGrid in markers.h) and
+// rows as a file holds them (rate 0: readMotionCsv's predictions and ground truth, times as
+// written, possibly of several takes).
+//
+// loadMotion's rotation vectors are relative to the take's mean orientation (rotation.h:
+// log(mean^-1 * q)) for BVH and markers, so a still head is the zero vector and the three
+// components are rotations about the head's own mean x, y, z axes; a rotation CSV's are kept.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "headmotion/frame_mask.h"
 #include "headmotion/frame_rate.h"
 
 namespace headmotion {
@@ -26,18 +33,29 @@ constexpr double kDurationTolerance = 0.1;
 // Longest take accepted anywhere (48 hours): larger declared sizes are rejected before allocating.
 constexpr double kMaxTakeSeconds = 48.0 * 3600.0;
 
+// time holds frames() entries; valid, speaking and take hold frames() entries, or none where a
+// track made in memory lacks the column (then read as all 1, all 1, all 0). The has-flags say
+// which optional columns a file had and writeMotionCsv writes.
 struct MotionTrack {
-    double rate = kFrameRate;
-    Eigen::Matrix3Xd rotvec;     // 3 x frames, radians
-    std::vector<uint8_t> valid;  // one per frame; 0 marks a masked frame (e.g. a long marker gap)
+    std::vector<double> time;    // seconds in the take's audio; increasing within a take
+    Eigen::Matrix3Xd rotvec;     // 3 x frames, radians (0 where not valid)
+    FrameMask valid;             // 1 = measured, 0 = no measurement (e.g. a long marker gap)
+    FrameMask speaking;          // 1 = the target speaker speaks (all 1 without the column)
+    std::vector<int> take;       // the take index of each frame (all 0 without the column)
+    bool hasValid = false, hasSpeaking = false, hasTake = false;
+    double rate = 0;             // frames per second of a grid track; 0 = rows as read
     std::string source;          // file (and joint) it came from, for messages and exports
-    double startSeconds = 0.0;   // time of frame 0 in the source's clock (CSV time column)
+    // Seconds of a grid track (frames / rate); 0 for rows as read.
     double duration() const { return rate > 0 ? double(rotvec.cols()) / rate : 0.0; }
     Eigen::Index frames() const { return rotvec.cols(); }
     Eigen::Index validFrames() const;
 };
 
-// The first `frames` frames (all of them if there are fewer).
+// A grid track of `rotvec` at `rate` from `startSeconds`: every frame valid (hasValid, as
+// `headmotion motion` writes it), speaking, take 0.
+MotionTrack gridTrack(Eigen::Matrix3Xd rotvec, double rate, double startSeconds, std::string source);
+
+// The first `frames` frames (all of them if there are fewer), every column with them.
 MotionTrack trimFrames(const MotionTrack& track, Eigen::Index frames);
 
 struct Alignment {
@@ -53,7 +71,8 @@ std::string describe(const Alignment& alignment);
 
 // Loads head motion from any supported file, dispatching on its content:
 //   *.bvh                      -> readBvh + headMotion(joint, relativeTo, rate)
-//   CSV with rx, ry, rz columns -> readRotationCsv (joint/relativeTo must be default)
+//   CSV with rx, ry, rz columns -> onFrameGrid(readMotionCsv(path, Takes::one), rate)
+//                                  (joint/relativeTo must be default; speaking is not kept)
 //   other CSV                   -> readMarkerCsv(rate)  (time + x,y,z per marker)
 // InputError naming the file for anything it cannot read; UsageError if joint/relativeTo are
 // given for a CSV. When `notes` is given it receives one line per thing the user should know
@@ -61,8 +80,5 @@ std::string describe(const Alignment& alignment);
 MotionTrack loadMotion(const std::string& path, const std::string& joint = "Head",
                        const std::string& relativeTo = "", double rate = kFrameRate,
                        std::vector<std::string>* notes = nullptr);
-
-// Writes time,rx,ry,rz,valid (CSV, or .npy by extension) through writeMotionCsv.
-void writeMotionTable(const std::string& path, const MotionTrack& track);
 
 }  // namespace headmotion

@@ -12,43 +12,45 @@
 // `headmotion motion` writes valid; an experiment's predictions write speaking and take; each
 // reads the other's files, with these meanings.
 //
-//   MotionCsv m = readMotionCsv("predictions/cccae_test.csv");  // InputError "<file>:line N, field F: ..."
-//   MotionCsv one = rowsOfTake(m, 2);
-//   writeMotionCsv("out.csv", m);                               // atomic, %.9g (float32 exact)
+// The reader keeps the rows as they are (a MotionTrack of rate 0, motion.h); onFrameGrid
+// (markers.h) puts one take's rows on the frame grid, as loadMotion does.
+//
+//   MotionTrack m = readMotionCsv("predictions/cccae_test.csv");  // InputError "<file>:line N, field F: ..."
+//   MotionTrack one = rowsOfTake(m, 2);
+//   writeMotionCsv("out.csv", m);                                 // atomic, %.9g (float32 exact)
 #pragma once
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include "headmotion/frame_mask.h"
+#include "headmotion/motion.h"
 
 namespace headmotion {
 
-struct MotionCsv {
-    std::vector<double> time;        // seconds in the take
-    Eigen::MatrixXd rotvec;          // 3 × n radians
-    FrameMask valid;                 // n
-    FrameMask speaking;              // n
-    std::vector<int> take;           // n
-    bool hasValid = false, hasSpeaking = false, hasTake = false;
-    std::string source;              // the file(s) it came from, for messages
-    Eigen::Index rows() const { return rotvec.cols(); }
-};
+struct Table;
+
+// Rows of any takes, or of one take only (a file of several is refused at the first row of
+// another take: "holds rows of several takes; give one take's motion").
+enum class Takes { any, one };
 
 // Errors name the file and the place: a missing column (line 1), a non-finite value in a valid
 // row (line, field), time not increasing within a take (line), a take that is not an index or a
 // flag that is not 0/1 (line, field), no rows.
-MotionCsv readMotionCsv(const std::string& path);
+MotionTrack readMotionCsv(const std::string& path, Takes takes = Takes::any);
 // The same on text in memory; `name` stands for the file in messages (fuzzing, tests).
-MotionCsv parseMotionCsv(const std::string& text, const std::string& name);
+MotionTrack parseMotionCsv(const std::string& text, const std::string& name, Takes takes = Takes::any);
 // Writes time,rx,ry,rz, then valid, speaking and take when the track has them.
-void writeMotionCsv(const std::string& path, const MotionCsv& track);
+void writeMotionCsv(const std::string& path, const MotionTrack& track);
 
-// The given rows (indices in order), every column with them.
-MotionCsv rowsAt(const MotionCsv& track, const std::vector<Eigen::Index>& rows);
+// The index of a motion file's column `name` (lower case; the header's case, spaces and quotes
+// are ignored), -1 when it has none.
+long motionColumn(const Table& table, const std::string& name);
+
+// The given rows (indices in order), every column with them; rows as read (rate 0).
+MotionTrack rowsAt(const MotionTrack& track, const std::vector<Eigen::Index>& rows);
 // The rows of one take (in order); empty when the take has none.
-MotionCsv rowsOfTake(const MotionCsv& track, int take);
+MotionTrack rowsOfTake(const MotionTrack& track, int take);
 // The distinct takes in order of first appearance.
-std::vector<int> takesOf(const MotionCsv& track);
+std::vector<int> takesOf(const MotionTrack& track);
 
 }  // namespace headmotion

@@ -81,16 +81,16 @@ struct ExperimentInfo {
     ExperimentFolder folder;
     std::map<int, std::string> audio;  // take -> audio file (as recorded, or the override)
     double alpha = 1.0;                // config.json cccae.alpha
-    MotionCsv testTruth;                   // groundtruth_test.csv
-    std::vector<MotionCsv> allTruth;       // every split's ground truth
-    MotionCsv prediction(const std::string& system) const;  // predictions/<system>_test.csv
+    MotionTrack testTruth;                   // groundtruth_test.csv
+    std::vector<MotionTrack> allTruth;       // every split's ground truth
+    MotionTrack prediction(const std::string& system) const;  // predictions/<system>_test.csv
 };
 // Reads DIR; InputError naming the file for anything missing or malformed. `audioOverride`
 // (take -> path) wins over what the folder records.
 ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::string>& audioOverride = {});
 // Rows of several tracks (e.g. every split's ground truth) sorted by take and time, duplicates
 // dropped; `path` lists the sources.
-MotionCsv mergeTracks(const std::vector<MotionCsv>& tracks);
+MotionTrack mergeTracks(const std::vector<MotionTrack>& tracks);
 
 // ---- the design -------------------------------------------------------------------------------
 
@@ -144,7 +144,7 @@ Design planDesign(const ExperimentInfo& experiment, const DesignOptions& options
 
 // The motion of a stimulus: rows of the source stretch (take-local times shifted so the
 // segment starts at 0), 3 x N radians, and their times.
-MotionCsv stimulusMotion(const Stimulus& s, const MotionCsv& track);
+MotionTrack stimulusMotion(const Stimulus& s, const MotionTrack& track);
 
 std::string sha256File(const std::string& path);  // hex; InputError when unreadable
 std::string sha256(const std::string& bytes);

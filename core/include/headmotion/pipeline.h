@@ -305,7 +305,7 @@ std::vector<Stretch> stretchesOf(const std::vector<ScoredStretch>& stretches, co
 // ---- write ---------------------------------------------------------------------------------------
 
 // A split's track as the folder holds it: the stretches' rows, take-local times.
-MotionCsv splitTrack(const std::vector<ScoredStretch>& stretches, int split, const std::string& system);
+MotionTrack splitTrack(const std::vector<ScoredStretch>& stretches, int split, const std::string& system);
 // groundtruth_<split>.csv and predictions/<system>_<split>.csv of every split present,
 // config.json, the tables, figures, report; models/ when `models` is given.
 void writeExperimentFolder(const std::string& dir, const ExperimentRecord& record, const ExperimentResults& results,

@@ -43,7 +43,7 @@ AlphaSweepData loadAlphaSweepData(const ExperimentFolder& folder, const std::vec
         data.audio.push_back(k < audioOverride.size() && !audioOverride[k].empty() ? audioOverride[k] : folder.takes[k].audio);
     for (int s = 0; s < kSplitCount; ++s) {
         if (!folder.hasSplit(s)) continue;
-        const MotionCsv truth = folder.truth(s);
+        const MotionTrack truth = folder.truth(s);
         Eigen::Index row = 0;
         for (const ExperimentPiece& piece : folder.pieces) {
             if (piece.split != s) continue;
@@ -260,8 +260,8 @@ std::string AlphaSweep::startsFrom() const {
 
 std::vector<Eigen::Index> AlphaSweep::rowsOf(int split, int take) const {
     std::vector<Eigen::Index> rows;
-    const MotionCsv& t = truth_[std::size_t(split)];
-    for (Eigen::Index i = 0; i < t.rows(); ++i)
+    const MotionTrack& t = truth_[std::size_t(split)];
+    for (Eigen::Index i = 0; i < t.frames(); ++i)
         if (take < 0 || t.take[std::size_t(i)] == take) rows.push_back(i);
     return rows;
 }
@@ -462,7 +462,7 @@ std::string AlphaSweep::save(RunShell& shell, const AlphaResult& r, const std::s
     saveModels(files.models(), m);
     for (int s = 0; s < kSplitCount; ++s)
         if (folder_.hasSplit(s)) {
-            MotionCsv track = truth_[s];  // the ground truth's time, speaking and take columns
+            MotionTrack track = truth_[s];  // the ground truth's time, speaking and take columns
             for (const auto& [system, pred] : r.predictions[s]) {
                 track.rotvec = pred.cast<double>();
                 writeMotionCsv(files.prediction(system, s), track);
@@ -553,7 +553,7 @@ const AlphaResult* AlphaSweep::train(RunShell& shell, double alpha, const AlphaS
 
 std::vector<ScoredStretch> AlphaSweep::stretches(int split, const std::map<std::string, Eigen::MatrixXf>* predictions) const {
     std::vector<ScoredStretch> out;
-    const MotionCsv& truth = truth_[std::size_t(split)];
+    const MotionTrack& truth = truth_[std::size_t(split)];
     Eigen::Index row = 0;
     for (const ExperimentPiece& p : folder_.pieces) {
         if (p.split != split) continue;

@@ -45,8 +45,8 @@ void KfoldRun::collect(int fold, const ExperimentFolder& f) {
 }
 
 void KfoldRun::collectSplit(int fold, const ExperimentFolder& f, int split, std::vector<ScoredStretch>& into, bool features) {
-    const MotionCsv truth = f.truth(split);
-    std::vector<std::pair<std::string, MotionCsv>> pred;
+    const MotionTrack truth = f.truth(split);
+    std::vector<std::pair<std::string, MotionTrack>> pred;
     for (const std::string& s : f.predictedSystems(split)) pred.emplace_back(s, f.prediction(s, split));
     if (systems_.empty())
         for (const auto& [s, m] : pred) systems_.push_back(s);

@@ -317,10 +317,10 @@ ExperimentFolder openExperimentFolder(const std::string& dir) {
 namespace {
 
 // Checks a split's CSV against the pieces and puts each row at its take-local time.
-MotionCsv placed(const ExperimentFolder& f, MotionCsv m, int split, const std::string& path) {
+MotionTrack placed(const ExperimentFolder& f, MotionTrack m, int split, const std::string& path) {
     const Eigen::Index want = f.frames(split);
-    if (m.rows() != want)
-        failInput(path, "", "has " + std::to_string(m.rows()) + " rows; config.json's pieces of the " + splitName(split) + " split have " +
+    if (m.frames() != want)
+        failInput(path, "", "has " + std::to_string(m.frames()) + " rows; config.json's pieces of the " + splitName(split) + " split have " +
                                 std::to_string(want) + " frames");
     Eigen::Index row = 0;
     for (const auto& p : f.pieces) {
@@ -339,17 +339,17 @@ MotionCsv placed(const ExperimentFolder& f, MotionCsv m, int split, const std::s
 
 }  // namespace
 
-MotionCsv ExperimentFolder::truth(int split) const {
+MotionTrack ExperimentFolder::truth(int split) const {
     const std::string path = paths.truth(split);
     if (!hasSplit(split)) failInput(path, "", std::string("the experiment has no ") + splitName(split) + " split");
     return placed(*this, readMotionCsv(path), split, path);
 }
 
-MotionCsv ExperimentFolder::prediction(const std::string& system, int split) const {
+MotionTrack ExperimentFolder::prediction(const std::string& system, int split) const {
     const std::string path = paths.prediction(system, split);
     std::error_code ec;
     if (!fs::exists(path, ec)) failInput(path, "", "missing: the experiment has no " + std::string(splitName(split)) + " predictions of '" + system + "'");
-    MotionCsv m = placed(*this, readMotionCsv(path), split, path);
+    MotionTrack m = placed(*this, readMotionCsv(path), split, path);
     // Predictions carry the ground truth's speaking mask (the frames that are scored).
     if (!m.hasSpeaking) m.speaking = truth(split).speaking;
     return m;

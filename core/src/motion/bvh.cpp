@@ -555,12 +555,7 @@ MotionTrack headMotion(const Bvh& bvh, const std::string& joint, const std::stri
         failInput(bvh.source, "", "Frame Time " + std::to_string(bvh.frameTime) + " s is too coarse to resample to " +
                                       std::to_string(rate) + " Hz");
     const std::vector<Eigen::Quaterniond> resampled = resampleSlerp(q, bvh.rate(), rate);
-    MotionTrack track;
-    track.rate = rate;
-    track.rotvec = relativeRotvecs(resampled, meanOrientation(resampled));
-    track.valid.assign(resampled.size(), 1);
-    track.source = bvh.source + ":" + what;
-    return track;
+    return gridTrack(relativeRotvecs(resampled, meanOrientation(resampled)), rate, 0.0, bvh.source + ":" + what);
 }
 
 Bvh headSkeletonBvh(const MotionTrack& head) {

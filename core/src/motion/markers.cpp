@@ -1,6 +1,7 @@
 #include "headmotion/markers.h"
 
 #include "headmotion/error.h"
+#include "headmotion/motion_csv.h"
 #include "headmotion/rotation.h"
 #include "headmotion/table.h"
 
@@ -12,24 +13,12 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace headmotion {
 
 namespace {
 
-
-std::string lowerTrim(const std::string& s) {
-    std::string out;
-    for (char c : s)
-        if (c != ' ' && c != '\t' && c != '"') out += char(std::tolower(static_cast<unsigned char>(c)));
-    return out;
-}
-
-int findColumn(const Table& table, const std::string& name) {
-    for (std::size_t i = 0; i < table.columns.size(); ++i)
-        if (lowerTrim(table.columns[i]) == name) return int(i);
-    return -1;
-}
 
 std::string headerList(const Table& table) {
     std::string s;
@@ -42,6 +31,15 @@ std::string number(double v, int decimals = 3) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
     return buf;
+}
+
+// The median of the steps between increasing times; 0 for fewer than two.
+double medianStepOf(const std::vector<double>& times) {
+    if (times.size() < 2) return 0;
+    std::vector<double> steps(times.size() - 1);
+    for (std::size_t i = 1; i < times.size(); ++i) steps[i - 1] = times[i] - times[i - 1];
+    std::nth_element(steps.begin(), steps.begin() + std::ptrdiff_t(steps.size() / 2), steps.end());
+    return steps[steps.size() / 2];
 }
 
 // Checks the time column (finite, strictly increasing) and returns it with the median step.
@@ -58,14 +56,7 @@ std::vector<double> checkedTimes(const Table& table, int column, const std::stri
                       "time " + number(t, 6) + " does not increase (previous row " + number(times[std::size_t(r - 1)], 6) + ")");
         times[std::size_t(r)] = t;
     }
-    if (rows < 2) {
-        medianStep = 0;
-        return times;
-    }
-    std::vector<double> steps(std::size_t(rows - 1));
-    for (std::size_t i = 1; i < times.size(); ++i) steps[i - 1] = times[i] - times[i - 1];
-    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-    medianStep = steps[steps.size() / 2];
+    medianStep = medianStepOf(times);
     return times;
 }
 
@@ -86,12 +77,8 @@ MotionTrack resampleRows(const std::vector<double>& times, const std::vector<Eig
     if (n > 100000 && double(n) > 1000.0 * double(rows))
         failInput(name, "", "time column spans " + number(span, 1) + " s for only " + std::to_string(rows) + " rows");
 
-    MotionTrack track;
-    track.rate = rate;
-    track.source = name;
-    track.startSeconds = times.front();
     std::vector<Eigen::Quaterniond> out;
-    track.valid.assign(std::size_t(n), 0);
+    FrameMask valid(std::size_t(n), 0);
 
     bool steady = Eigen::Index(rows) == n;
     for (std::size_t i = 1; i < rows && steady; ++i)
@@ -99,7 +86,7 @@ MotionTrack resampleRows(const std::vector<double>& times, const std::vector<Eig
     if (steady) {
         // Already on the grid: copy, so a file at the target rate comes back unchanged.
         out = rowQuats;
-        for (std::size_t i = 0; i < rows; ++i) track.valid[i] = usable[i];
+        for (std::size_t i = 0; i < rows; ++i) valid[i] = usable[i];
     } else {
         std::vector<double> tu;
         std::vector<Eigen::Quaterniond> qu;
@@ -123,79 +110,45 @@ MotionTrack resampleRows(const std::vector<double>& times, const std::vector<Eig
             if (std::abs(t - times[i]) <= 1e-9) ok = usable[i];
             else if (i + 1 < rows) ok = usable[i] && usable[i + 1] && times[i + 1] - times[i] <= maxJump;
             else ok = usable[i] && t - times[i] <= step + 1e-9;
-            track.valid[std::size_t(k)] = ok;
+            valid[std::size_t(k)] = ok;
         }
     }
     makeHemisphereContinuous(out);
-    track.rotvec = rotvecsFromQuats(out);
-    return track;
-}
-
-MotionTrack rotationTrack(const Table& table, const std::string& name, const std::vector<long>& lines, double rate) {
-    const int ct = findColumn(table, "time");
-    const int cx = findColumn(table, "rx"), cy = findColumn(table, "ry"), cz = findColumn(table, "rz");
-    if (ct < 0 || cx < 0 || cy < 0 || cz < 0)
-        failInput(name, atLine(1), "a rotation CSV needs columns time,rx,ry,rz (header: " + headerList(table) + ")");
-    const Eigen::Index rows = table.rows.rows();
-    if (rows == 0) failInput(name, "", "no data rows after the header");
-    // One take's motion: an experiment's track of several takes is told apart before its times
-    // restart (motion_csv.h's take column).
-    if (const int ck = findColumn(table, "take"); ck >= 0)
-        for (Eigen::Index r = 1; r < rows; ++r)
-            if (table.rows(r, ck) != table.rows(0, ck))
-                failInput(name, atField(lines[std::size_t(r)], ck + 1), "holds rows of several takes; give one take's motion");
-    double medianStep = 0;
-    const std::vector<double> times = checkedTimes(table, ct, name, lines, medianStep);
-    // A "valid" column (as writeMotionTable writes) masks rows; masked rows may hold NaN.
-    const int cv = findColumn(table, "valid");
-    std::vector<uint8_t> usable(static_cast<std::size_t>(rows), 1);
-    std::vector<Eigen::Quaterniond> q(static_cast<std::size_t>(rows), Eigen::Quaterniond::Identity());
-    for (Eigen::Index r = 0; r < rows; ++r) {
-        if (cv >= 0) {
-            const double flag = table.rows(r, cv);
-            if (flag != 0 && flag != 1)
-                failInput(name, atField(lines[std::size_t(r)], cv + 1), "valid must be 0 or 1");
-            if (flag == 0) {
-                usable[std::size_t(r)] = 0;
-                continue;
-            }
-        }
-        Eigen::Vector3d v;
-        const int cols[3] = {cx, cy, cz};
-        for (int a = 0; a < 3; ++a) {
-            v[a] = table.rows(r, cols[a]);
-            if (!std::isfinite(v[a]))
-                failInput(name, atField(lines[std::size_t(r)], cols[a] + 1),
-                          table.columns[std::size_t(cols[a])] + " is " + (std::isnan(v[a]) ? "NaN or empty" : "infinite"));
-        }
-        q[std::size_t(r)] = quatFromRotvec(v);
-    }
-    const double maxJump = std::max(kMaxInterpolatedGapSeconds, 1.5 * medianStep) + 1e-9;
-    // Keep the file's values exactly when no resampling is needed.
-    MotionTrack track = resampleRows(times, q, usable, medianStep, rate, maxJump, name);
-    bool copied = track.frames() == rows;
-    for (Eigen::Index r = 1; r < rows && copied; ++r)
-        copied = std::abs((times[std::size_t(r)] - times[std::size_t(r - 1)]) * rate - 1.0) < 1e-6;
-    if (copied)
-        for (Eigen::Index r = 0; r < rows; ++r) {
-            if (usable[std::size_t(r)]) track.rotvec.col(r) << table.rows(r, cx), table.rows(r, cy), table.rows(r, cz);
-            else track.rotvec.col(r).setZero();
-        }
+    MotionTrack track = gridTrack(rotvecsFromQuats(out), rate, times.front(), name);
+    track.valid = std::move(valid);
     return track;
 }
 
 }  // namespace
 
 bool isRotationTable(const Table& table) {
-    return findColumn(table, "rx") >= 0 && findColumn(table, "ry") >= 0 && findColumn(table, "rz") >= 0;
+    return motionColumn(table, "rx") >= 0 && motionColumn(table, "ry") >= 0 && motionColumn(table, "rz") >= 0;
 }
 
-MotionTrack parseRotationCsv(const std::string& text, const std::string& name, double rate) {
-    const Table table = parseCsv(text, name);
-    return rotationTrack(table, name, table.lines, rate);
+MotionTrack onFrameGrid(const MotionTrack& rows, double rate) {
+    const Eigen::Index n = rows.frames();
+    if (n == 0) failInput(rows.source, "", "no rows after the header");
+    for (Eigen::Index r = 1; r < n; ++r)
+        if ((!rows.take.empty() && rows.take[std::size_t(r)] != rows.take[0]) || !(rows.time[std::size_t(r)] > rows.time[std::size_t(r - 1)]))
+            throw std::invalid_argument("onFrameGrid: " + rows.source + " is not one take's rows in increasing time");
+    const double medianStep = medianStepOf(rows.time);
+    const FrameMask usable = rows.valid.empty() ? FrameMask(std::size_t(n), 1) : rows.valid;
+    std::vector<Eigen::Quaterniond> q(std::size_t(n), Eigen::Quaterniond::Identity());
+    for (Eigen::Index r = 0; r < n; ++r)
+        if (usable[std::size_t(r)]) q[std::size_t(r)] = quatFromRotvec(rows.rotvec.col(r));
+    const double maxJump = std::max(kMaxInterpolatedGapSeconds, 1.5 * medianStep) + 1e-9;
+    MotionTrack track = resampleRows(rows.time, q, usable, medianStep, rate, maxJump, rows.source);
+    // Rows already on the grid keep their values exactly.
+    bool copied = track.frames() == n;
+    for (Eigen::Index r = 1; r < n && copied; ++r)
+        copied = std::abs((rows.time[std::size_t(r)] - rows.time[std::size_t(r - 1)]) * rate - 1.0) < 1e-6;
+    if (copied)
+        for (Eigen::Index r = 0; r < n; ++r) {
+            if (usable[std::size_t(r)]) track.rotvec.col(r) = rows.rotvec.col(r);
+            else track.rotvec.col(r).setZero();
+        }
+    return track;
 }
-
-MotionTrack readRotationCsv(const std::string& path, double rate) { return parseRotationCsv(readTextFile(path), path, rate); }
 
 Eigen::Matrix3d kabschRotation(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
     const Eigen::Matrix3d h = to * from.transpose();
@@ -218,7 +171,7 @@ namespace {
 // The marker count of a marker CSV's header: time first, then x,y,z per marker, at least 3.
 int checkMarkerColumns(const Table& table, const std::string& name) {
     const int cols = int(table.columns.size());
-    int ct = findColumn(table, "time");
+    int ct = motionColumn(table, "time");
     if (ct < 0) ct = 0;
     if (ct != 0) failInput(name, atLine(1), "the first column of a marker CSV must be time (header: " + headerList(table) + ")");
     const int coords = cols - 1;

@@ -15,16 +15,33 @@
 namespace headmotion {
 
 Eigen::Index MotionTrack::validFrames() const {
-    Eigen::Index n = 0;
-    for (Eigen::Index i = 0; i < frames(); ++i) n += (std::size_t(i) >= valid.size() || valid[std::size_t(i)]) ? 1 : 0;
-    return n;
+    if (valid.empty()) return frames();
+    return Eigen::Index(std::count_if(valid.begin(), valid.end(), [](uint8_t v) { return v != 0; }));
+}
+
+MotionTrack gridTrack(Eigen::Matrix3Xd rotvec, double rate, double startSeconds, std::string source) {
+    MotionTrack track;
+    const Eigen::Index n = rotvec.cols();
+    track.rate = rate;
+    track.rotvec = std::move(rotvec);
+    track.source = std::move(source);
+    track.time.resize(std::size_t(n));
+    for (Eigen::Index i = 0; i < n; ++i) track.time[std::size_t(i)] = startSeconds + double(i) / rate;
+    track.valid.assign(std::size_t(n), 1);
+    track.speaking.assign(std::size_t(n), 1);
+    track.take.assign(std::size_t(n), 0);
+    track.hasValid = true;
+    return track;
 }
 
 MotionTrack trimFrames(const MotionTrack& track, Eigen::Index frames) {
-    MotionTrack out = track;
     const Eigen::Index n = std::clamp<Eigen::Index>(frames, 0, track.frames());
+    MotionTrack out = track;
     out.rotvec = track.rotvec.leftCols(n);
-    out.valid.resize(std::size_t(n), 1);
+    out.time.resize(std::size_t(n));
+    for (std::vector<uint8_t>* mask : {&out.valid, &out.speaking})
+        if (!mask->empty()) mask->resize(std::size_t(n));
+    if (!out.take.empty()) out.take.resize(std::size_t(n));
     return out;
 }
 
@@ -67,7 +84,7 @@ MotionTrack loadMotion(const std::string& path, const std::string& joint, const 
     const Table table = readCsv(path);
     MotionTrack track;
     if (isRotationTable(table)) {
-        track = readRotationCsv(path, rate);
+        track = onFrameGrid(readMotionCsv(path, Takes::one), rate);
     } else {
         MarkerMotion m = readMarkerMotion(path, rate);
         if (notes) {
@@ -83,20 +100,6 @@ MotionTrack loadMotion(const std::string& path, const std::string& joint, const 
         notes->push_back(path + ": " + std::to_string(track.frames() - track.validFrames()) + " of " +
                          std::to_string(track.frames()) + " frames masked");
     return track;
-}
-
-void writeMotionTable(const std::string& path, const MotionTrack& track) {
-    MotionCsv rows;
-    const Eigen::Index n = track.frames();
-    rows.rotvec = track.rotvec;
-    rows.hasValid = true;
-    for (Eigen::Index i = 0; i < n; ++i) {
-        rows.time.push_back(track.startSeconds + double(i) / track.rate);
-        rows.valid.push_back(std::size_t(i) >= track.valid.size() || track.valid[std::size_t(i)] ? 1 : 0);
-    }
-    rows.speaking.assign(std::size_t(n), 1);
-    rows.take.assign(std::size_t(n), 0);
-    writeMotionCsv(path, rows);
 }
 
 }  // namespace headmotion

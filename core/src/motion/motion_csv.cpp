@@ -2,18 +2,36 @@
 #include "headmotion/motion_csv.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "headmotion/error.h"
 #include "headmotion/table.h"
 
 namespace headmotion {
 
+long motionColumn(const Table& table, const std::string& name) {
+    for (std::size_t i = 0; i < table.columns.size(); ++i) {
+        std::string header;
+        for (char c : table.columns[i])
+            if (c != ' ' && c != '\t' && c != '"') header += char(std::tolower(static_cast<unsigned char>(c)));
+        if (header == name) return long(i);
+    }
+    return -1;
+}
+
 namespace {
 
-MotionCsv fromTable(const Table& t, const std::string& name) {
-    const long ct = t.column("time"), cx = t.column("rx"), cy = t.column("ry"), cz = t.column("rz");
-    const long cv = t.column("valid"), cs = t.column("speaking"), ck = t.column("take");
+std::string sixDecimals(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6f", v);
+    return buf;
+}
+
+MotionTrack fromTable(const Table& t, const std::string& name, Takes takes) {
+    const long ct = motionColumn(t, "time"), cx = motionColumn(t, "rx"), cy = motionColumn(t, "ry"), cz = motionColumn(t, "rz");
+    const long cv = motionColumn(t, "valid"), cs = motionColumn(t, "speaking"), ck = motionColumn(t, "take");
     for (const auto& [c, label] : {std::pair{ct, "time"}, {cx, "rx"}, {cy, "ry"}, {cz, "rz"}})
         if (c < 0) {
             std::string header;
@@ -23,7 +41,7 @@ MotionCsv fromTable(const Table& t, const std::string& name) {
         }
     const Eigen::Index n = t.rows.rows();
     if (n == 0) failInput(name, "", "no rows after the header");
-    MotionCsv m;
+    MotionTrack m;
     m.source = name;
     m.hasValid = cv >= 0;
     m.hasSpeaking = cs >= 0;
@@ -48,6 +66,8 @@ MotionCsv fromTable(const Table& t, const std::string& name) {
             const double k = t.rows(i, ck);
             if (!(k >= 0 && k < 1e6 && k == std::floor(k))) failInput(name, atField(line, ck + 1), "take is not a take index (0, 1, ...)");
             m.take[std::size_t(i)] = int(k);
+            if (takes == Takes::one && t.rows(i, ck) != t.rows(0, ck))
+                failInput(name, atField(line, ck + 1), "holds rows of several takes; give one take's motion");
         }
         if (cs >= 0) {
             const double s = t.rows(i, cs);
@@ -58,28 +78,31 @@ MotionCsv fromTable(const Table& t, const std::string& name) {
         if (measured) m.rotvec.col(i) << t.rows(i, cx), t.rows(i, cy), t.rows(i, cz);
         else m.rotvec.col(i).setZero();
         if (i > 0 && m.take[std::size_t(i)] == m.take[std::size_t(i - 1)] && m.time[std::size_t(i)] <= m.time[std::size_t(i - 1)])
-            failInput(name, atField(line, ct + 1), "time does not increase");
+            failInput(name, atField(line, ct + 1), "time " + sixDecimals(m.time[std::size_t(i)]) + " does not increase (previous row " +
+                                                       sixDecimals(m.time[std::size_t(i - 1)]) + ")");
     }
     return m;
 }
 
 }  // namespace
 
-MotionCsv parseMotionCsv(const std::string& text, const std::string& name) { return fromTable(parseCsv(text, name), name); }
-
-MotionCsv readMotionCsv(const std::string& path) {
-    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0)
-        failInput(path, "", "a head-motion track is read from CSV (.npy has no column names)");
-    return fromTable(readCsv(path), path);
+MotionTrack parseMotionCsv(const std::string& text, const std::string& name, Takes takes) {
+    return fromTable(parseCsv(text, name), name, takes);
 }
 
-void writeMotionCsv(const std::string& path, const MotionCsv& m) {
+MotionTrack readMotionCsv(const std::string& path, Takes takes) {
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0)
+        failInput(path, "", "a head-motion track is read from CSV (.npy has no column names)");
+    return fromTable(readCsv(path), path, takes);
+}
+
+void writeMotionCsv(const std::string& path, const MotionTrack& m) {
     Table t;
     t.columns = {"time", "rx", "ry", "rz"};
     if (m.hasValid) t.columns.push_back("valid");
     if (m.hasSpeaking) t.columns.push_back("speaking");
     if (m.hasTake) t.columns.push_back("take");
-    const Eigen::Index n = m.rows();
+    const Eigen::Index n = m.frames();
     t.rows.resize(n, Eigen::Index(t.columns.size()));
     for (Eigen::Index i = 0; i < n; ++i) {
         t.rows(i, 0) = m.time[std::size_t(i)];
@@ -92,8 +115,8 @@ void writeMotionCsv(const std::string& path, const MotionCsv& m) {
     writeTable(path, t);
 }
 
-MotionCsv rowsAt(const MotionCsv& m, const std::vector<Eigen::Index>& rows) {
-    MotionCsv out;
+MotionTrack rowsAt(const MotionTrack& m, const std::vector<Eigen::Index>& rows) {
+    MotionTrack out;
     out.source = m.source;
     out.hasValid = m.hasValid;
     out.hasSpeaking = m.hasSpeaking;
@@ -110,14 +133,14 @@ MotionCsv rowsAt(const MotionCsv& m, const std::vector<Eigen::Index>& rows) {
     return out;
 }
 
-MotionCsv rowsOfTake(const MotionCsv& m, int take) {
+MotionTrack rowsOfTake(const MotionTrack& m, int take) {
     std::vector<Eigen::Index> rows;
-    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index i = 0; i < m.frames(); ++i)
         if (m.take[std::size_t(i)] == take) rows.push_back(i);
     return rowsAt(m, rows);
 }
 
-std::vector<int> takesOf(const MotionCsv& m) {
+std::vector<int> takesOf(const MotionTrack& m) {
     std::vector<int> out;
     for (int k : m.take)
         if (out.empty() || (out.back() != k && std::find(out.begin(), out.end(), k) == out.end())) out.push_back(k);

@@ -31,7 +31,7 @@ struct Run {
     double start = 0, end = 0;  // end = last row + one frame
 };
 
-std::vector<Run> runsOf(const MotionCsv& t) {
+std::vector<Run> runsOf(const MotionTrack& t) {
     std::vector<Run> runs;
     for (std::size_t i = 0; i < t.time.size(); ++i) {
         if (runs.empty() || runs.back().take != t.take[i] || std::abs(t.time[i] - (runs.back().end)) > 0.5 * kFrameSeconds) {
@@ -49,7 +49,7 @@ double overlap(const Stretch& a, const Stretch& b) {
 }
 
 // Speaking and listening seconds of a stretch of the track.
-std::pair<double, double> speakingSeconds(const MotionCsv& t, const Stretch& s) {
+std::pair<double, double> speakingSeconds(const MotionTrack& t, const Stretch& s) {
     double sp = 0, li = 0;
     for (std::size_t i = 0; i < t.time.size(); ++i)
         if (t.take[i] == s.take && t.time[i] >= s.start - 1e-9 && t.time[i] < s.end - 1e-9) (t.speaking[i] ? sp : li) += kFrameSeconds;
@@ -133,23 +133,23 @@ std::string sha256File(const std::string& path) { return sha256(readTextFile(pat
 
 // ---- tracks -----------------------------------------------------------------------------------
 
-static MotionCsv withSource(MotionCsv m, const std::string& path) {
+static MotionTrack withSource(MotionTrack m, const std::string& path) {
     m.source = path;
     return m;
 }
 
-MotionCsv mergeTracks(const std::vector<MotionCsv>& tracks) {
+MotionTrack mergeTracks(const std::vector<MotionTrack>& tracks) {
     struct Row {
         int take;
         double time;
-        const MotionCsv* t;
+        const MotionTrack* t;
         Eigen::Index i;
     };
     std::vector<Row> rows;
-    MotionCsv out;
-    for (const MotionCsv& t : tracks) {
+    MotionTrack out;
+    for (const MotionTrack& t : tracks) {
         out.source += (out.source.empty() ? "" : " ") + t.source;
-        for (Eigen::Index i = 0; i < t.rows(); ++i) rows.push_back({t.take[std::size_t(i)], t.time[std::size_t(i)], &t, i});
+        for (Eigen::Index i = 0; i < t.frames(); ++i) rows.push_back({t.take[std::size_t(i)], t.time[std::size_t(i)], &t, i});
     }
     std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.take != b.take ? a.take < b.take : a.time < b.time; });
     std::vector<const Row*> kept;
@@ -186,7 +186,7 @@ ExperimentInfo readExperiment(const std::string& dir, const std::map<int, std::s
     return info;
 }
 
-MotionCsv ExperimentInfo::prediction(const std::string& system) const {
+MotionTrack ExperimentInfo::prediction(const std::string& system) const {
     return withSource(folder.prediction(system, kTest), folder.paths.prediction(system, kTest));
 }
 
@@ -254,7 +254,7 @@ public:
           testRuns_(std::move(testRuns)),
           testTakes_(test_.take.begin(), test_.take.end()),
           steps_(steps),
-          truthTracks_(ex.allTruth.empty() ? std::vector<MotionCsv>{test_} : ex.allTruth),
+          truthTracks_(ex.allTruth.empty() ? std::vector<MotionTrack>{test_} : ex.allTruth),
           truth_(mergeTracks(truthTracks_)),
           truthRuns_(runsOf(truth_)),
           rng_(o.seed, kDesignTag) {}
@@ -340,7 +340,7 @@ private:
     // The ground-truth files with a row inside the stretch, space separated.
     std::string truthFilesHolding(const Stretch& source) const {
         std::string files;
-        for (const MotionCsv& tr : truthTracks_) {
+        for (const MotionTrack& tr : truthTracks_) {
             bool has = false;
             for (std::size_t i = 0; i < tr.time.size() && !has; ++i)
                 has = tr.take[i] == source.take && tr.time[i] >= source.start - 1e-9 && tr.time[i] < source.end - 1e-9;
@@ -372,12 +372,12 @@ private:
 
     const ExperimentInfo& ex_;
     const DesignOptions& o_;
-    const MotionCsv& test_;
+    const MotionTrack& test_;
     const std::vector<Run> testRuns_;
     const std::set<int> testTakes_;
     const SegmentSteps steps_;
-    const std::vector<MotionCsv> truthTracks_;  // every split's ground truth (the test split's alone if none)
-    const MotionCsv truth_;
+    const std::vector<MotionTrack> truthTracks_;  // every split's ground truth (the test split's alone if none)
+    const MotionTrack truth_;
     const std::vector<Run> truthRuns_;
     Rng rng_;
     std::set<std::string> ids_;
@@ -412,12 +412,12 @@ Design planDesign(const ExperimentInfo& ex, const DesignOptions& o) {
     return d;
 }
 
-MotionCsv stimulusMotion(const Stimulus& s, const MotionCsv& track) {
+MotionTrack stimulusMotion(const Stimulus& s, const MotionTrack& track) {
     std::vector<Eigen::Index> rows;
     for (std::size_t i = 0; i < track.time.size(); ++i)
         if (track.take[i] == s.source.take && track.time[i] >= s.source.start - 0.05 && track.time[i] <= s.source.end + 0.05)
             rows.push_back(Eigen::Index(i));
-    MotionCsv m = rowsAt(track, rows);
+    MotionTrack m = rowsAt(track, rows);
     for (double& t : m.time) t -= s.source.start;
     if (m.time.empty() || m.time.front() > 0.02 || m.time.back() < s.source.length() - 0.02)
         failInput(track.source, "", "does not cover take " + std::to_string(s.source.take) + " " + fixed(s.source.start) + "-" + fixed(s.source.end) + " s");

@@ -44,8 +44,8 @@ std::vector<ScoredStretch> predictPieces(const std::vector<Piece>& pieces, const
     return out;
 }
 
-MotionCsv splitTrack(const std::vector<ScoredStretch>& stretches, int split, const std::string& system) {
-    MotionCsv c;
+MotionTrack splitTrack(const std::vector<ScoredStretch>& stretches, int split, const std::string& system) {
+    MotionTrack c;
     Eigen::Index n = 0;
     for (const ScoredStretch& s : stretches)
         if (s.split == split) n += s.frames();

@@ -415,11 +415,7 @@ TakeSpeech speakTake(Rng& rng, const Speaker& speaker, const std::string& voice,
 MotionTrack headTrack(Rng& rng, const SynthCoupling& coupled, const Sway& sway, const std::string& source) {
     const Eigen::VectorXd& pitch = coupled.pitch;
     const Eigen::Index frames = pitch.size();
-    MotionTrack head;
-    head.rate = kFrameRate;
-    head.rotvec.resize(3, frames);
-    head.valid.assign(std::size_t(frames), 1);
-    head.source = source;
+    MotionTrack head = gridTrack(Eigen::Matrix3Xd(3, frames), kFrameRate, 0.0, source);
     const double rho = std::exp(-1.0 / 5.0);
     double noise = 0;
     for (Eigen::Index k = 0; k < frames; ++k) {
