@@ -92,6 +92,28 @@ TEST(RotationCsv, NaNIsAnErrorNamingLineAndField) {
     EXPECT_NE(span.find("48 hours"), std::string::npos) << span;
 }
 
+// The one reader keeps the rows as they are; onFrameGrid (what loadMotion applies) puts one
+// take's rows on the grid and masks the frames around a row without a measurement.
+TEST(RotationCsv, RowsAsReadAndOnTheFrameGrid) {
+    const MotionTrack rows = parseMotionCsv("Time, RX, ry, \"rz\", valid\n0.5,0,0,0,1\n0.53,0.3,0,0,1\n0.56,nan,0,0,0\n0.59,0.9,0,0,1\n0.62,0.9,0,0,1\n", "h.csv");
+    EXPECT_EQ(rows.rate, 0) << "rows as read";
+    EXPECT_EQ(rows.time, (std::vector<double>{0.5, 0.53, 0.56, 0.59, 0.62})) << "headers by name, case and spaces ignored";
+    const MotionTrack grid = onFrameGrid(rows);
+    EXPECT_EQ(grid.rate, 100);
+    ASSERT_EQ(grid.frames(), 15);  // 0.5 s to 0.65 s in 10 ms steps
+    for (Eigen::Index k = 0; k < grid.frames(); ++k) EXPECT_EQ(grid.time[std::size_t(k)], 0.5 + double(k) / 100) << k;
+    EXPECT_NEAR(grid.rotvec(0, 3), 0.3, 1e-12);
+    EXPECT_NEAR(grid.rotvec(0, 1), 0.1, 1e-9) << "slerp between the rows";
+    for (Eigen::Index k = 4; k < 9; ++k) EXPECT_EQ(grid.valid[std::size_t(k)], 0) << "next to the masked row: " << k;
+    EXPECT_EQ(grid.validFrames(), 10);
+    EXPECT_FALSE(grid.hasSpeaking);
+    // Rows of several takes are the caller's to refuse (readMotionCsv(path, Takes::one) does).
+    const MotionTrack two = parseMotionCsv("time,rx,ry,rz,take\n0,0,0,0,0\n0,0,0,0,1\n", "two.csv");
+    EXPECT_THROW(onFrameGrid(two), std::invalid_argument);
+    EXPECT_EQ(errorOf([] { parseMotionCsv("time,rx,ry,rz,take\n0,0,0,0,0\n0,0,0,0,1\n", "two.csv", Takes::one); }),
+              "two.csv:line 3, field 5: holds rows of several takes; give one take's motion");
+}
+
 TEST(Markers, KabschIsAProperRotationEvenForReflectedData) {
     std::mt19937 gen(5);
     std::normal_distribution<double> n;
