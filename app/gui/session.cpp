@@ -32,8 +32,8 @@ Eigen::MatrixXd asScored(const ExperimentFolder& e, const Eigen::MatrixXd& m) {
 // the piece's own).
 void appendSplitStretches(std::vector<ScoredStretch>& out, const ExperimentFolder& f, int split, int skipTake, const ExperimentFolder& scored,
                           int fold = -1) {
-    const MotionCsv truth = f.truth(split);
-    std::vector<std::pair<std::string, MotionCsv>> predicted;
+    const MotionTrack truth = f.truth(split);
+    std::vector<std::pair<std::string, MotionTrack>> predicted;
     for (const std::string& id : f.predictedSystems(split)) predicted.emplace_back(id, f.prediction(id, split));
     Eigen::Index row = 0;
     for (const ExperimentPiece& p : f.pieces) {
@@ -130,7 +130,7 @@ void addMotion(Session& session, const std::string& name, const std::string& pat
     track.id = name;
     track.clip = render::readMotionClip(name, path);
     if (session.systems.empty()) {
-        const MotionCsv m = readMotionCsv(path);
+        const MotionTrack m = readMotionCsv(path);
         session.speaking = m.speaking;
     }
     addTrack(session, std::move(track));
@@ -173,7 +173,7 @@ Session loadExperiment(const std::string& dir, const std::string& audioPath, int
     for (const ExperimentPiece& p : e.pieces)
         if (p.split == split && p.take == take) s.shownPieces.push_back(p);
     s.otherStretches = folderStretches(e, split, take, s.metrics.fit);
-    const MotionCsv truth = rowsOfTake(e.truth(split), take);
+    const MotionTrack truth = rowsOfTake(e.truth(split), take);
     s.speaking = truth.speaking;
     addTrack(s, trackOf("groundtruth", render::motionClip("groundtruth", e.paths.truth(split), truth)));
     for (const std::string& id : e.predictedSystems(split))
