@@ -9,6 +9,7 @@
 #include "compose.h"
 #include "headmotion/systems.h"
 #include "heads_view.h"
+#include "imgui_frames.h"
 #include "panels.h"
 #include "plot_layout.h"
 
@@ -17,21 +18,11 @@ using namespace headmotion::gui;
 
 namespace {
 
+// A context and an open frame: CalcTextSize needs the frame's font.
 struct ImGuiFont {
-    ImGuiFont() {
-        ImGui::CreateContext();
-        ImGuiIO& io = ImGui::GetIO();
-        io.IniFilename = nullptr;
-        io.DisplaySize = ImVec2(1000, 700);
-        unsigned char* pixels = nullptr;
-        int w = 0, h = 0;
-        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-        ImGui::NewFrame();  // CalcTextSize needs a frame's font
-    }
-    ~ImGuiFont() {
-        ImGui::EndFrame();
-        ImGui::DestroyContext();
-    }
+    ImGuiFont() { ImGui::NewFrame(); }
+    ~ImGuiFont() { ImGui::EndFrame(); }
+    headmotion::gui::test::ImGuiFrames frames;  // constructed first
 };
 
 // Seven heads (the ground truth and six systems), as drawFrame lays them out over 58 % of the window.
