@@ -17,7 +17,8 @@ add_library(headmotion_render STATIC
   ${HM_RENDER_DIR}/renderer.cpp
   ${HM_RENDER_DIR}/compose.cpp
   ${HM_RENDER_DIR}/assets.cpp
-  ${HM_RENDER_DIR}/blinks.cpp)
+  ${HM_RENDER_DIR}/blinks.cpp
+  ${HM_RENDER_DIR}/fxaa.cpp)
 target_include_directories(headmotion_render PUBLIC ${HM_RENDER_DIR} ${GLM_INCLUDE_DIR})
 target_link_libraries(headmotion_render PUBLIC headmotion_core PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer PkgConfig::STB)
 # stb_easy_font is a header of static functions, not all of them used.
@@ -48,7 +49,7 @@ target_link_libraries(headmotion PRIVATE headmotion_clip headmotion_headless)
 target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_RENDER=1)
 
 if(HEADMOTION_TESTS)
-  foreach(name test_render test_render_cli test_clip_renderer test_framing test_eyes)
+  foreach(name test_render test_render_cli test_clip_renderer test_framing test_eyes test_fxaa)
     add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp)
     target_link_libraries(${name} PRIVATE headmotion_test_support headmotion_clip headmotion_headless GTest::gtest_main)
     add_dependencies(${name} headmotion make_fallback_head)

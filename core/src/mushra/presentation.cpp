@@ -2,8 +2,8 @@
 // the order of its trials and of each trial's stimuli, seeded per participant so order effects
 // average out over participants and the same seed gives the same orders.
 #include <algorithm>
-#include <cstdio>
 #include <map>
+#include <string>
 
 #include "headmotion/mushra.h"
 #include "headmotion/seed.h"
@@ -39,9 +39,9 @@ std::vector<ParticipantOrder> participantOrders(const Design& d) {
         ParticipantOrder o;
         o.participant = p;
         o.group = 1 + (p - 1) % d.options.groups;
-        char name[64];
-        std::snprintf(name, sizeof name, "hemvip/%0*d_g%d.json", digits, p, o.group);
-        o.config = name;
+        std::string number = std::to_string(p);
+        number.insert(0, std::size_t(std::max(0, digits - int(number.size()))), '0');
+        o.config = "hemvip/" + number + "_g" + std::to_string(o.group) + ".json";
         Rng rng(seedFor(d.options.seed, kPresentationTag), std::uint64_t(p));
         o.trialIds = trialsOf[o.group];
         shuffle(o.trialIds, rng);

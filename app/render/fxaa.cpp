@@ -1,0 +1,148 @@
+#include "fxaa.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace headmotion::render {
+
+namespace {
+
+// A box of the source picture, read as floats in [0, 1] with clamped bilinear samples; pixel
+// (x, y)'s centre is at (x, y).
+class BoxImage {
+public:
+    BoxImage(const std::vector<uint8_t>& rgba, int width, const FxaaBox& b) : x0_(b.x), y0_(b.y), w_(b.width), h_(b.height) {
+        rgb_.resize(std::size_t(w_) * h_ * 3);
+        luma_.resize(std::size_t(w_) * h_);
+        for (int y = 0; y < h_; ++y)
+            for (int x = 0; x < w_; ++x) {
+                const uint8_t* p = &rgba[(std::size_t(y0_ + y) * width + (x0_ + x)) * 4];
+                float* c = &rgb_[(std::size_t(y) * w_ + x) * 3];
+                for (int k = 0; k < 3; ++k) c[k] = float(p[k]) / 255.0f;
+                // FXAA's luma: green-weighted, as its FxaaLuma on linear-ish RGB.
+                luma_[std::size_t(y) * w_ + x] = c[0] * 0.299f + c[1] * 0.587f + c[2] * 0.114f;
+            }
+    }
+    int width() const { return w_; }
+    int height() const { return h_; }
+    float luma(int x, int y) const { return luma_[std::size_t(std::clamp(y, 0, h_ - 1)) * w_ + std::clamp(x, 0, w_ - 1)]; }
+    float lumaAt(float x, float y) const { return sample(x, y, [&](int xi, int yi) { return luma(xi, yi); }); }
+    std::array<float, 3> rgbAt(float x, float y) const {
+        std::array<float, 3> out{};
+        for (int k = 0; k < 3; ++k) out[std::size_t(k)] = sample(x, y, [&](int xi, int yi) { return channel(xi, yi, k); });
+        return out;
+    }
+
+private:
+    float channel(int x, int y, int k) const { return rgb_[(std::size_t(std::clamp(y, 0, h_ - 1)) * w_ + std::clamp(x, 0, w_ - 1)) * 3 + k]; }
+    template <class F>
+    static float sample(float x, float y, F value) {
+        const float fx = std::floor(x), fy = std::floor(y), ax = x - fx, ay = y - fy;
+        const int ix = int(fx), iy = int(fy);
+        const float top = value(ix, iy) * (1 - ax) + value(ix + 1, iy) * ax;
+        const float bottom = value(ix, iy + 1) * (1 - ax) + value(ix + 1, iy + 1) * ax;
+        return top * (1 - ay) + bottom * ay;
+    }
+    int x0_, y0_, w_, h_;
+    std::vector<float> rgb_, luma_;
+};
+
+constexpr std::array<float, 5> kSteps = {1.0f, 1.5f, 2.0f, 4.0f, 12.0f};  // preset 12's search steps
+
+// FXAA 3.11's FxaaPixelShader (quality path) for pixel (x, y) of the box.
+std::array<float, 3> fxaaPixel(const BoxImage& im, int x, int y, const FxaaOptions& o) {
+    const float lumaM = im.luma(x, y), lumaS = im.luma(x, y + 1), lumaE = im.luma(x + 1, y), lumaN = im.luma(x, y - 1),
+                lumaW = im.luma(x - 1, y);
+    const float maxSM = std::max(lumaS, lumaM), minSM = std::min(lumaS, lumaM);
+    const float maxESM = std::max(lumaE, maxSM), minESM = std::min(lumaE, minSM);
+    const float maxWN = std::max(lumaN, lumaW), minWN = std::min(lumaN, lumaW);
+    const float rangeMax = std::max(maxWN, maxESM), rangeMin = std::min(minWN, minESM);
+    const float range = rangeMax - rangeMin;
+    if (range < std::max(o.edgeThresholdMin, rangeMax * o.edgeThreshold)) return im.rgbAt(float(x), float(y));
+
+    const float lumaNW = im.luma(x - 1, y - 1), lumaSE = im.luma(x + 1, y + 1), lumaNE = im.luma(x + 1, y - 1), lumaSW = im.luma(x - 1, y + 1);
+    const float lumaNS = lumaN + lumaS, lumaWE = lumaW + lumaE;
+    const float subpixRcpRange = 1.0f / range;
+    const float subpixNSWE = lumaNS + lumaWE;
+    const float edgeHorz1 = -2.0f * lumaM + lumaNS, edgeVert1 = -2.0f * lumaM + lumaWE;
+    const float lumaNESE = lumaNE + lumaSE, lumaNWNE = lumaNW + lumaNE;
+    const float edgeHorz2 = -2.0f * lumaE + lumaNESE, edgeVert2 = -2.0f * lumaN + lumaNWNE;
+    const float lumaNWSW = lumaNW + lumaSW, lumaSWSE = lumaSW + lumaSE;
+    const float edgeHorz4 = std::abs(edgeHorz1) * 2.0f + std::abs(edgeHorz2), edgeVert4 = std::abs(edgeVert1) * 2.0f + std::abs(edgeVert2);
+    const float edgeHorz3 = -2.0f * lumaW + lumaNWSW, edgeVert3 = -2.0f * lumaS + lumaSWSE;
+    const float edgeHorz = std::abs(edgeHorz3) + edgeHorz4, edgeVert = std::abs(edgeVert3) + edgeVert4;
+    const float subpixNWSWNESE = lumaNWSW + lumaNESE;
+    const bool horzSpan = edgeHorz >= edgeVert;
+    const float subpixA = subpixNSWE * 2.0f + subpixNWSWNESE;
+    float lumaNear = horzSpan ? lumaN : lumaW, lumaFar = horzSpan ? lumaS : lumaE;  // the two neighbours across the edge
+    float lengthSign = 1.0f;
+    const float subpixB = subpixA * (1.0f / 12.0f) - lumaM;
+    const float gradientN = lumaNear - lumaM, gradientS = lumaFar - lumaM;
+    float lumaNN = lumaNear + lumaM;
+    const float lumaSS = lumaFar + lumaM;
+    const bool pairN = std::abs(gradientN) >= std::abs(gradientS);
+    const float gradient = std::max(std::abs(gradientN), std::abs(gradientS));
+    if (pairN) lengthSign = -lengthSign;
+    const float subpixC = std::clamp(std::abs(subpixB) * subpixRcpRange, 0.0f, 1.0f);
+
+    // Walk along the edge (at the half-pixel between M and the neighbour across it) both ways.
+    float bx = float(x), by = float(y);
+    (horzSpan ? by : bx) += lengthSign * 0.5f;
+    const float ox = horzSpan ? 1.0f : 0.0f, oy = horzSpan ? 0.0f : 1.0f;
+    float nx = bx - ox * kSteps[0], ny = by - oy * kSteps[0], px = bx + ox * kSteps[0], py = by + oy * kSteps[0];
+    const float subpixD = -2.0f * subpixC + 3.0f, subpixE = subpixC * subpixC;
+    float lumaEndN = im.lumaAt(nx, ny), lumaEndP = im.lumaAt(px, py);
+    if (!pairN) lumaNN = lumaSS;
+    const float gradientScaled = gradient * 0.25f;
+    const float lumaMM = lumaM - lumaNN * 0.5f;
+    const float subpixF = subpixD * subpixE;
+    const bool lumaMLTZero = lumaMM < 0.0f;
+    lumaEndN -= lumaNN * 0.5f;
+    lumaEndP -= lumaNN * 0.5f;
+    bool doneN = std::abs(lumaEndN) >= gradientScaled, doneP = std::abs(lumaEndP) >= gradientScaled;
+    if (!doneN) nx -= ox * kSteps[1], ny -= oy * kSteps[1];
+    if (!doneP) px += ox * kSteps[1], py += oy * kSteps[1];
+    for (std::size_t step = 2; step < kSteps.size() && !(doneN && doneP); ++step) {
+        if (!doneN) lumaEndN = im.lumaAt(nx, ny) - lumaNN * 0.5f;
+        if (!doneP) lumaEndP = im.lumaAt(px, py) - lumaNN * 0.5f;
+        doneN = std::abs(lumaEndN) >= gradientScaled;
+        doneP = std::abs(lumaEndP) >= gradientScaled;
+        if (!doneN) nx -= ox * kSteps[step], ny -= oy * kSteps[step];
+        if (!doneP) px += ox * kSteps[step], py += oy * kSteps[step];
+    }
+    const float dstN = horzSpan ? float(x) - nx : float(y) - ny, dstP = horzSpan ? px - float(x) : py - float(y);
+    const bool goodSpanN = (lumaEndN < 0.0f) != lumaMLTZero, goodSpanP = (lumaEndP < 0.0f) != lumaMLTZero;
+    const float spanLength = dstP + dstN;
+    const bool dstNLess = dstN < dstP;
+    const float dst = std::min(dstN, dstP);
+    const bool goodSpan = dstNLess ? goodSpanN : goodSpanP;
+    const float subpixG = subpixF * subpixF;
+    const float pixelOffset = dst * (-1.0f / spanLength) + 0.5f;
+    const float subpixH = subpixG * o.subpix;
+    const float pixelOffsetGood = goodSpan ? pixelOffset : 0.0f;
+    const float pixelOffsetSubpix = std::max(pixelOffsetGood, subpixH);
+    float mx = float(x), my = float(y);
+    (horzSpan ? my : mx) += pixelOffsetSubpix * lengthSign;
+    return im.rgbAt(mx, my);
+}
+
+}  // namespace
+
+void fxaa(std::vector<uint8_t>& rgba, int width, int height, const std::vector<FxaaBox>& boxes, const FxaaOptions& options) {
+    for (FxaaBox b : boxes) {
+        const int x1 = std::min(width, b.x + b.width), y1 = std::min(height, b.y + b.height);
+        b.x = std::max(0, b.x), b.y = std::max(0, b.y);
+        b.width = x1 - b.x, b.height = y1 - b.y;
+        if (b.width < 3 || b.height < 3) continue;
+        const BoxImage im(rgba, width, b);  // every pixel reads the box as it was before the filter
+        for (int y = 0; y < b.height; ++y)
+            for (int x = 0; x < b.width; ++x) {
+                const std::array<float, 3> c = fxaaPixel(im, x, y, options);
+                uint8_t* p = &rgba[(std::size_t(b.y + y) * width + (b.x + x)) * 4];
+                for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::lround(std::clamp(c[std::size_t(k)], 0.0f, 1.0f) * 255.0f));
+            }
+    }
+}
+
+}  // namespace headmotion::render
