@@ -20,7 +20,8 @@ std::vector<OptionSpec> videoOptions(const std::string& defaultSize) {
     return {
         {"size", "WxH", "video frame size in pixels (default " + defaultSize + ")"},
         {"fps", "N", "video frame rate (default 25)"},
-        {"msaa", "N", "multisampling samples, 0 to 16 (default 4)"},
+        {"aa", "auto|fxaa|msaa4|none", "anti-aliasing (default auto: FXAA on a software GL such as llvmpipe, 4x multisampling on a GPU)"},
+        {"msaa", "N", "multisampling with N samples, 0 to 16, instead of --aa (0: none)"},
         {"preset", "NAME", "x264 preset, ultrafast to placebo (default superfast)"},
         {"blink", "on|off", "seeded eye blinks, the same frames in every clip of a take (default on)"},
     };
@@ -41,7 +42,13 @@ render::ClipSettings videoSettings(const Args& args, const std::string& defaultS
     render::ClipSettings s;
     parseFrameSize(args, defaultSize, 16, true, s.width, s.height);
     s.fps = int(args.integer("fps", 25, 1, maxFps));
-    s.msaa = int(args.integer("msaa", 4, 0, 16));
+    const std::string aa = args.word("aa", "auto", {"auto", "fxaa", "msaa4", "none"});
+    render::parseAntiAliasing(aa, s.aa);
+    if (args.has("msaa")) {
+        if (args.has("aa")) args.fail("--aa and --msaa both choose the anti-aliasing: give one");
+        s.msaa = int(args.integer("msaa", 4, 0, 16));
+        s.aa = s.msaa > 0 ? render::AntiAliasing::kMsaa : render::AntiAliasing::kNone;
+    }
     s.preset = args.word("preset", "superfast", {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow", "placebo"});
     const std::string blink = args.word("blink", "on", {"on", "off"});
     s.blinks.enabled = blink == "on";

@@ -143,6 +143,7 @@ int runMushra(const Args& args) {
     // ---- render ----
     OsMesaContext context;
     ClipRenderer renderer(std::move(model), settings);
+    std::fprintf(stderr, "%s\n", renderer.antiAliasingLine().c_str());
     const auto start = std::chrono::steady_clock::now();
     auto secondsSinceStart = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     long framesDone = 0, framesTotal = 0;

@@ -208,6 +208,7 @@ int runRender(const Args& args) {
     std::snprintf(line, sizeof line, "render: %zu head(s), %zu triangles each (LOD %.2f, mouth inside %.2f), %ld frames at %d fps, ",
                   clip.heads.size(), renderer.model().triangleCount(), lod, mouthLod, frames, settings.fps);
     progress(line + glDescription());
+    std::fprintf(stderr, "%s\n", renderer.antiAliasingLine().c_str());
     const ClipStats s = renderer.render(clip, out, [](const ClipProgress& p) {
         char buf[128];
         std::snprintf(buf, sizeof buf, "render: frame %ld/%ld, %.1f fps", p.frame, p.frames, double(p.frame) / p.seconds);

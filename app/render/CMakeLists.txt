@@ -18,7 +18,8 @@ add_library(headmotion_render STATIC
   ${HM_RENDER_DIR}/compose.cpp
   ${HM_RENDER_DIR}/assets.cpp
   ${HM_RENDER_DIR}/blinks.cpp
-  ${HM_RENDER_DIR}/fxaa.cpp)
+  ${HM_RENDER_DIR}/fxaa.cpp
+  ${HM_RENDER_DIR}/anti_aliasing.cpp)
 target_include_directories(headmotion_render PUBLIC ${HM_RENDER_DIR} ${GLM_INCLUDE_DIR})
 target_link_libraries(headmotion_render PUBLIC headmotion_core PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer PkgConfig::STB)
 # stb_easy_font is a header of static functions, not all of them used.

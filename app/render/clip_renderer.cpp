@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "compose.h"
+#include "fxaa.h"
 #include "gl.h"
 #include "headmotion/table.h"
 #include "renderer.h"
@@ -44,11 +45,27 @@ double gridLodRatio(const HeadModel& model, int heads, int width, int height) {
 struct ClipRenderer::Gl {
     HeadRenderer renderer;
     OffscreenTarget target;
-    Gl(const HeadModel& model, const ClipSettings& s) : renderer(model, shaderDirectory()), target(s.width, s.height, s.msaa) {}
+    Gl(const HeadModel& model, const ClipSettings& s)
+        : renderer(model, shaderDirectory()), target(s.width, s.height, s.aa == AntiAliasing::kMsaa ? s.msaa : 0) {}
 };
 
+namespace {
+
+// settings with aa resolved for the current GL context, and the log line saying so.
+ClipSettings resolved(ClipSettings s, std::string& line) {
+    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string gl = renderer ? renderer : "unknown";
+    const AntiAliasing asked = s.aa;
+    s.aa = resolveAntiAliasing(asked, gl);
+    line = std::string("anti-aliasing: ") + (s.aa == AntiAliasing::kMsaa ? "msaa" + std::to_string(s.msaa) : antiAliasingName(s.aa));
+    if (asked == AntiAliasing::kAuto) line += std::string(" (auto: ") + (isSoftwareRenderer(gl) ? "software" : "hardware") + " GL '" + gl + "')";
+    return s;
+}
+
+}  // namespace
+
 ClipRenderer::ClipRenderer(HeadModel model, const ClipSettings& settings)
-    : model_(std::move(model)), settings_(settings), gl_(std::make_unique<Gl>(model_, settings_)) {}
+    : model_(std::move(model)), settings_(resolved(settings, aaLine_)), gl_(std::make_unique<Gl>(model_, settings_)) {}
 
 ClipRenderer::~ClipRenderer() = default;
 
@@ -134,6 +151,11 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
             gl_->target.finishRegions(rgba, regions);
         } else {
             gl_->target.finish(rgba);
+        }
+        if (settings_.aa == AntiAliasing::kFxaa) {
+            std::vector<FxaaBox> boxes;
+            for (const Viewport& r : regions) boxes.push_back({r.x, r.y, r.width, r.height});
+            fxaa(rgba, width, height, boxes);
         }
         const auto t2 = Clock::now();
         if (!settings_.resolveBoxes) drawSeparators(rgba, width, height, cells);

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "anti_aliasing.h"
 #include "assets.h"
 #include "blinks.h"
 #include "head_model.h"
@@ -27,7 +28,9 @@ namespace headmotion::render {
 struct ClipSettings {
     int width = 1280, height = 720;    // pixels; even for an MP4 (yuv420p)
     int fps = 25;
-    int msaa = 4;                      // multisampling samples, 0 for none
+    // auto: resolved when the renderer is made, from the GL_RENDERER string (anti_aliasing.h).
+    AntiAliasing aa = AntiAliasing::kAuto;
+    int msaa = 4;                      // multisampling samples under kMsaa
     std::string preset = "superfast";  // x264 preset of an MP4
     float gain = 1.0f;                 // every rotation angle is multiplied by it
     bool labels = true;                // each head's name in its cell's top-left corner
@@ -92,10 +95,13 @@ public:
     ClipStats render(const Clip& clip, const std::string& out, const std::function<void(const ClipProgress&)>& progress = {});
 
     const HeadModel& model() const { return model_; }
-    const ClipSettings& settings() const { return settings_; }
+    const ClipSettings& settings() const { return settings_; }  // aa resolved (never kAuto)
+    // One line for a command's log: "anti-aliasing: fxaa (auto: software GL 'llvmpipe (...)')".
+    const std::string& antiAliasingLine() const { return aaLine_; }
 
 private:
     HeadModel model_;
+    std::string aaLine_;  // before settings_: resolving settings_ writes it
     ClipSettings settings_;
     struct Gl;
     std::unique_ptr<Gl> gl_;

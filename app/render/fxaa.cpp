@@ -12,17 +12,15 @@ namespace {
 // (x, y)'s centre is at (x, y).
 class BoxImage {
 public:
-    BoxImage(const std::vector<uint8_t>& rgba, int width, const FxaaBox& b) : x0_(b.x), y0_(b.y), w_(b.width), h_(b.height) {
-        rgb_.resize(std::size_t(w_) * h_ * 3);
+    BoxImage(const std::vector<uint8_t>& rgba, int width, const FxaaBox& b) : w_(b.width), h_(b.height) {
+        rgb_.resize(std::size_t(w_) * h_ * 4);
         luma_.resize(std::size_t(w_) * h_);
-        for (int y = 0; y < h_; ++y)
-            for (int x = 0; x < w_; ++x) {
-                const uint8_t* p = &rgba[(std::size_t(y0_ + y) * width + (x0_ + x)) * 4];
-                float* c = &rgb_[(std::size_t(y) * w_ + x) * 3];
-                for (int k = 0; k < 3; ++k) c[k] = float(p[k]) / 255.0f;
-                // FXAA's luma: green-weighted, as its FxaaLuma on linear-ish RGB.
-                luma_[std::size_t(y) * w_ + x] = c[0] * 0.299f + c[1] * 0.587f + c[2] * 0.114f;
-            }
+        for (int y = 0; y < h_; ++y) {
+            const uint8_t* row = &rgba[(std::size_t(b.y + y) * width + b.x) * 4];
+            std::copy_n(row, std::size_t(w_) * 4, &rgb_[std::size_t(y) * w_ * 4]);
+            for (int x = 0; x < w_; ++x)  // FXAA's luma (FxaaLuma): green-weighted
+                luma_[std::size_t(y) * w_ + x] = (float(row[x * 4]) * 0.299f + float(row[x * 4 + 1]) * 0.587f + float(row[x * 4 + 2]) * 0.114f) / 255.0f;
+        }
     }
     int width() const { return w_; }
     int height() const { return h_; }
@@ -35,7 +33,9 @@ public:
     }
 
 private:
-    float channel(int x, int y, int k) const { return rgb_[(std::size_t(std::clamp(y, 0, h_ - 1)) * w_ + std::clamp(x, 0, w_ - 1)) * 3 + k]; }
+    float channel(int x, int y, int k) const {
+        return float(rgb_[(std::size_t(std::clamp(y, 0, h_ - 1)) * w_ + std::clamp(x, 0, w_ - 1)) * 4 + k]) / 255.0f;
+    }
     template <class F>
     static float sample(float x, float y, F value) {
         const float fx = std::floor(x), fy = std::floor(y), ax = x - fx, ay = y - fy;
@@ -44,8 +44,9 @@ private:
         const float bottom = value(ix, iy + 1) * (1 - ax) + value(ix + 1, iy + 1) * ax;
         return top * (1 - ay) + bottom * ay;
     }
-    int x0_, y0_, w_, h_;
-    std::vector<float> rgb_, luma_;
+    int w_, h_;
+    std::vector<uint8_t> rgb_;  // the box as it was before the filter
+    std::vector<float> luma_;
 };
 
 constexpr std::array<float, 5> kSteps = {1.0f, 1.5f, 2.0f, 4.0f, 12.0f};  // preset 12's search steps
@@ -59,7 +60,7 @@ std::array<float, 3> fxaaPixel(const BoxImage& im, int x, int y, const FxaaOptio
     const float maxWN = std::max(lumaN, lumaW), minWN = std::min(lumaN, lumaW);
     const float rangeMax = std::max(maxWN, maxESM), rangeMin = std::min(minWN, minESM);
     const float range = rangeMax - rangeMin;
-    if (range < std::max(o.edgeThresholdMin, rangeMax * o.edgeThreshold)) return im.rgbAt(float(x), float(y));
+    if (range < std::max(o.edgeThresholdMin, rangeMax * o.edgeThreshold)) return {-1.0f, 0.0f, 0.0f};  // not an edge: kept
 
     const float lumaNW = im.luma(x - 1, y - 1), lumaSE = im.luma(x + 1, y + 1), lumaNE = im.luma(x + 1, y - 1), lumaSW = im.luma(x - 1, y + 1);
     const float lumaNS = lumaN + lumaS, lumaWE = lumaW + lumaE;
@@ -139,6 +140,7 @@ void fxaa(std::vector<uint8_t>& rgba, int width, int height, const std::vector<F
         for (int y = 0; y < b.height; ++y)
             for (int x = 0; x < b.width; ++x) {
                 const std::array<float, 3> c = fxaaPixel(im, x, y, options);
+                if (c[0] < 0) continue;
                 uint8_t* p = &rgba[(std::size_t(b.y + y) * width + (b.x + x)) * 4];
                 for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::lround(std::clamp(c[std::size_t(k)], 0.0f, 1.0f) * 255.0f));
             }
