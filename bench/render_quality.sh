@@ -1,56 +1,47 @@
 #!/usr/bin/env bash
-# Picture quality of each anti-aliasing setting against a real reference: the full mesh rendered
-# at 4x the size with no anti-aliasing and box-filtered 4x4 (16 samples a pixel). One 4-up
-# 1280x720 frame of an experiment's test split; the labels and cell separators (drawn at a fixed
-# pixel size, so not comparable across sizes) are masked out. Prints PSNR and a windowed SSIM
-# (8x8 windows of luma that are not flat in the reference), numpy only.
-#   bash bench/render_quality.sh EXPERIMENT_DIR [TIME_S]
+# What each faster setting of the 4-up render costs in picture, next to what it saves in time:
+# renders the same 4 s of four heads (1280x720, 25 fps, 4x MSAA, on the real take's audio when
+# ../shared is there, so the jaw moves) once with every triangle (--lod 1) as the reference and
+# once per setting, all as lossless PNG frames, and prints for each setting its triangles a head,
+# the mean PSNR of its frames against the reference (ffmpeg's psnr filter; the reference's own
+# H.264 encode is printed as a yardstick; a --preset changes only the MP4, not the PNGs) and its
+# CPU time a frame on a 10 s MP4 render.
+#   bench/render_quality.sh [BUILD_DIR]
+#     QUALITY_SETTINGS   ';'-separated option sets (default: the auto LOD and the trades below)
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-hm=${HEADMOTION:-$here/build/headmotion}
-exp=$1
-t=${2:-}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-start=(); [ -n "$t" ] && start=(--start "$t")
-shot() {  # name, size, extra render options...
-  local name=$1 size=$2; shift 2
-  "$hm" render --experiment "$exp" --split test --systems groundtruth,mfcc,ae,cccae "${start[@]}" --duration 0.04 \
-    --size "$size" --out "$work/$name" "$@" >/dev/null 2>"$work/$name.log"
-  ffmpeg -loglevel error -y -i "$work/$name/frame_00000.png" -f rawvideo -pix_fmt rgb24 "$work/$name.rgb"
+# shellcheck source=bench/common.sh
+source "$(dirname "$0")/common.sh"
+wav=$(speech_wav 20)
+four_motions 19
+render() {  # out start end options...
+  local out=$1 t0=$2 t1=$3; shift 3
+  "$cli" render --audio "$wav" --start "$t0" --end "$t1" --size 1280x720 --fps 25 --layout grid \
+    --motion gt="$work/m1.csv" --motion mfcc="$work/m2.csv" --motion ae="$work/m3.csv" --motion cccae="$work/m4.csv" \
+    "$@" --out "$out" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
 }
-shot reference 5120x2880 --aa none --lod 1
-for lod in 1 auto; do
-  lodopt=(); [ "$lod" = 1 ] && lodopt=(--lod 1)
-  for aa in none fxaa msaa4; do shot "${aa}_lod${lod}" 1280x720 --aa "$aa" "${lodopt[@]}"; done
+psnr() {  # reference-frames other-input
+  ffmpeg -v error -i "$1/frame_%05d.png" -i "$2" -lavfi "[0:v][1:v]psnr=stats_file=-" -f null - 2>&1 |
+    awk '{ for (i = 1; i <= NF; i++) if ($i ~ /^psnr_avg:/) { split($i, a, ":"); s += a[2]; n++ } } END { printf "%.2f", s / n }'
+}
+render "$work/ref" 5 9 --lod 1
+render "$work/ref.mp4" 5 9 --lod 1
+echo "reference: every triangle; its own H.264 encode (the default preset) is $(psnr "$work/ref" "$work/ref.mp4") dB from its PNGs"
+IFS=';' read -r -a settings <<< "${QUALITY_SETTINGS:---lod auto;--lod auto --lod-mouth 0.04;--lod 0.18 --lod-mouth 0.06;--lod 0.12 --lod-mouth 0.04;--lod 0.12 --lod-mouth 0.04 --preset ultrafast}"
+n=0
+for s in "${settings[@]}"; do
+  n=$((n + 1))
+  # shellcheck disable=SC2086
+  render "$work/s$n" 5 9 $s
+  tris=$(tr '\r' '\n' < "$work/log" | grep -m1 -o '[0-9]* triangles each')
+  db=$(psnr "$work/ref" "$work/s$n/frame_%05d.png")
+  load=$(cut -d' ' -f1-3 /proc/loadavg)
+  start=$(date +%s.%N)
+  # shellcheck disable=SC2086
+  /usr/bin/time -f "%U %S" -o "$work/cpu" "$cli" render --audio "$wav" --start 0 --end 10 --size 1280x720 --fps 25 --layout grid \
+    --motion gt="$work/m1.csv" --motion mfcc="$work/m2.csv" --motion ae="$work/m3.csv" --motion cccae="$work/m4.csv" \
+    $s --out "$work/t.mp4" > /dev/null 2>&1
+  end=$(date +%s.%N)
+  awk -v s="$s" -v t="$tris" -v db="$db" -v a="$start" -v b="$end" -v cpu="$(cat "$work/cpu")" -v load="$load" 'BEGIN {
+    split(cpu, c, " "); printf "%-52s %s, %s dB from the reference; 10 s in %.1f s wall = %.2fx real time, %.0f ms CPU a frame; load %s\n",
+      s, t, db, b - a, 10 / (b - a), 1000 * (c[1] + c[2]) / 250, load }'
 done
-echo "load: $(cut -d' ' -f1-3 /proc/loadavg); $(grep -o 'OpenGL.*' "$work/reference.log" | head -1)"
-/usr/bin/python3 - "$work" <<'PY'
-import sys
-import numpy as np
-work = sys.argv[1]
-ref = np.fromfile(f"{work}/reference.rgb", np.uint8).reshape(2880, 5120, 3).astype(np.float64).reshape(720, 4, 1280, 4, 3).mean(axis=(1, 3))
-mask = np.ones((720, 1280), bool)
-for y0 in (0, 360):
-    for x0 in (0, 640):
-        mask[y0:y0 + 50, x0:x0 + 320] = False  # the labels
-for v in (0, 359, 360, 361, 719):
-    mask[max(0, v - 2):v + 3, :] = False       # the separators
-for v in (0, 639, 640, 641, 1279):
-    mask[:, max(0, v - 2):v + 3] = False
-luma = np.array([0.299, 0.587, 0.114])
-def ssim(a, b, w=8):
-    a, b = a @ luma, b @ luma
-    A = a.reshape(720 // w, w, 1280 // w, w); B = b.reshape(720 // w, w, 1280 // w, w)
-    ma, mb = A.mean((1, 3)), B.mean((1, 3)); va, vb = A.var((1, 3)), B.var((1, 3))
-    cov = ((A - ma[:, None, :, None]) * (B - mb[:, None, :, None])).mean((1, 3))
-    c1, c2 = (0.01 * 255) ** 2, (0.03 * 255) ** 2
-    s = ((2 * ma * mb + c1) * (2 * cov + c2)) / ((ma ** 2 + mb ** 2 + c1) * (va + vb + c2))
-    keep = mask.reshape(720 // w, w, 1280 // w, w).all((1, 3)) & (vb > 1.0)
-    return s[keep].mean()
-for lod in ("1", "auto"):
-    for aa in ("none", "fxaa", "msaa4"):
-        a = np.fromfile(f"{work}/{aa}_lod{lod}.rgb", np.uint8).reshape(720, 1280, 3).astype(np.float64)
-        d = (a - ref)[mask]
-        print(f"--aa {aa:5s} --lod {lod:4s}  PSNR {10 * np.log10(255 ** 2 / np.mean(d ** 2)):6.2f} dB  SSIM {ssim(a, ref):.4f}")
-PY

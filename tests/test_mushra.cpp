@@ -927,6 +927,16 @@ TEST(MushraStimuli, DurationsStreamsAndIdenticalAudio) {
     EXPECT_EQ(audioHashes.size(), 1u) << "every condition of a segment must have the same decoded audio";
     EXPECT_TRUE(fs::exists(dir.file("stim/index.html")));
     EXPECT_TRUE(fs::exists(dir.file("stim/manifest.json")));
+    // How the videos were drawn: --msaa 0 is no anti-aliasing; the GL is named.
+    const nlohmann::json notes = nlohmann::json::parse(readFile(dir.file("stim/manifest.json")));
+    EXPECT_EQ(notes.at("rendering").at("anti_aliasing"), "none");
+    EXPECT_FALSE(notes.at("rendering").at("gl_renderer").get<std::string>().empty());
+    EXPECT_NE(r.err.find("anti-aliasing: none"), std::string::npos) << r.err;
+    for (const char* bad : {" --aa smaa", " --aa fxaa"}) {  // unknown; and --aa beside --msaa
+        const CommandResult b = runCli(cmd + bad);
+        EXPECT_EQ(b.exitCode, 1) << bad << ": " << b.err;
+        EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    }
     EXPECT_FALSE(fs::exists(dir.file("stim/hemvip.json"))) << "the old config that ran nowhere is gone";
     EXPECT_FALSE(fs::exists(dir.file("stim/hemvip"))) << "no HEMVIP configs without the videos' URLs";
     EXPECT_NE(r.out.find("no HEMVIP configs"), std::string::npos) << r.out;

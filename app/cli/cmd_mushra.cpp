@@ -96,7 +96,7 @@ int runMushra(const Args& args) {
 
     // ---- the design and every input, before any output ----
     const mushra::ExperimentInfo ex = mushra::readExperiment(experiment, o.audioOverride);
-    const mushra::Design design = mushra::planDesign(ex, o);
+    mushra::Design design = mushra::planDesign(ex, o);
     const mushra::VideoUrls urls = args.has("video-base-url") ? mushra::videoUrlsFromBase(design, args.get("video-base-url"))
                                    : args.has("video-urls")   ? mushra::readVideoUrls(args.get("video-urls"), design)
                                                               : mushra::VideoUrls{};
@@ -123,6 +123,12 @@ int runMushra(const Args& args) {
     HeadModel model = loadHead(args);
     if (lod < 1.0) model = simplifyHead(model, float(lod));
 
+    // The GL context first: manifest.json records how the videos are drawn.
+    OsMesaContext context;
+    ClipRenderer renderer(std::move(model), settings);
+    std::fprintf(stderr, "%s\n", renderer.antiAliasingLine().c_str());
+    design.rendering = {{"anti_aliasing", antiAliasingLabel(renderer.settings().aa, renderer.settings().msaa)}, {"gl_renderer", glDescription()}};
+
     // ---- manifest and page ----
     ensureDirectory(out);
     ensureDirectory(out + "/videos");
@@ -141,9 +147,6 @@ int runMushra(const Args& args) {
     if (todo.empty()) return 0;
 
     // ---- render ----
-    OsMesaContext context;
-    ClipRenderer renderer(std::move(model), settings);
-    std::fprintf(stderr, "%s\n", renderer.antiAliasingLine().c_str());
     const auto start = std::chrono::steady_clock::now();
     auto secondsSinceStart = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     long framesDone = 0, framesTotal = 0;

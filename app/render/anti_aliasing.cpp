@@ -15,6 +15,10 @@ const char* antiAliasingName(AntiAliasing aa) {
     return "auto";
 }
 
+std::string antiAliasingLabel(AntiAliasing aa, int msaaSamples) {
+    return aa == AntiAliasing::kMsaa ? "msaa" + std::to_string(msaaSamples) : antiAliasingName(aa);
+}
+
 bool parseAntiAliasing(const std::string& text, AntiAliasing& aa) {
     for (AntiAliasing a : {AntiAliasing::kAuto, AntiAliasing::kFxaa, AntiAliasing::kMsaa, AntiAliasing::kNone})
         if (text == antiAliasingName(a)) {

@@ -10,6 +10,8 @@ enum class AntiAliasing { kAuto, kFxaa, kMsaa, kNone };
 
 // "auto", "fxaa", "msaa4" (the samples in ClipSettings::msaa), "none".
 const char* antiAliasingName(AntiAliasing aa);
+// What is used, for logs and manifests: "fxaa", "none", or "msaa<samples>".
+std::string antiAliasingLabel(AntiAliasing aa, int msaaSamples);
 // The name as given to --aa; false for an unknown one.
 bool parseAntiAliasing(const std::string& text, AntiAliasing& aa);
 // Whether the GL_RENDERER string names a software rasteriser (Mesa's llvmpipe, softpipe,

@@ -57,7 +57,7 @@ ClipSettings resolved(ClipSettings s, std::string& line) {
     const std::string gl = renderer ? renderer : "unknown";
     const AntiAliasing asked = s.aa;
     s.aa = resolveAntiAliasing(asked, gl);
-    line = std::string("anti-aliasing: ") + (s.aa == AntiAliasing::kMsaa ? "msaa" + std::to_string(s.msaa) : antiAliasingName(s.aa));
+    line = "anti-aliasing: " + antiAliasingLabel(s.aa, s.msaa);
     if (asked == AntiAliasing::kAuto) line += std::string(" (auto: ") + (isSoftwareRenderer(gl) ? "software" : "hardware") + " GL '" + gl + "')";
     return s;
 }
@@ -102,7 +102,7 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
     const long firstJawFrame = std::llround(clip.t0 * double(fps));
     const int labelScale = cells.empty() ? 2 : std::max(2, std::min(4, cells.front().height / 110));
     std::vector<uint8_t> rgba;
-    std::vector<Viewport> regions(heads.size()), previousRegions;
+    std::vector<Viewport> regions(heads.size()), previousRegions, headBoxes(heads.size());
     const BlinkSchedule blinks(settings_.blinks, clip.t1 + 1.0);
     auto drawLabels = [&](std::vector<uint8_t>& image) {
         if (settings_.labels)
@@ -134,7 +134,8 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
             heads[h].pose.rotvec = clip.heads[h].sample(t) * settings_.gain;
             heads[h].pose.jawOpen = jaw;
             heads[h].pose.blink = blink;
-            regions[h] = settings_.resolveBoxes ? headScreenRect(model_, heads[h].camera, heads[h].pose.rotvec, cells[h]) : cells[h];
+            headBoxes[h] = headScreenRect(model_, heads[h].camera, heads[h].pose.rotvec, cells[h]);
+            regions[h] = settings_.resolveBoxes ? headBoxes[h] : cells[h];
         }
         const auto t0 = Clock::now();
         gl_->target.begin(heads.empty() ? HeadInstance{}.background : heads.front().background);
@@ -152,9 +153,11 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
         } else {
             gl_->target.finish(rgba);
         }
+        // The filter runs on the heads' boxes whichever regions were read back, so reading back
+        // boxes or whole frames gives the same pictures.
         if (settings_.aa == AntiAliasing::kFxaa) {
             std::vector<FxaaBox> boxes;
-            for (const Viewport& r : regions) boxes.push_back({r.x, r.y, r.width, r.height});
+            for (const Viewport& r : headBoxes) boxes.push_back({r.x, r.y, r.width, r.height});
             fxaa(rgba, width, height, boxes);
         }
         const auto t2 = Clock::now();

@@ -73,6 +73,7 @@ TEST(ClipRenderer, FrameKShowsThePoseAtT0PlusKOverFpsAndItsJawFrame) {
     settings.fps = 10;
     settings.labels = false;
     settings.progressEvery = 3;
+    settings.aa = AntiAliasing::kMsaa;  // as drawDirectly draws
     ClipRenderer clips(model, settings);
 
     std::vector<float> jaw(30);

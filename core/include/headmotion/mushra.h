@@ -139,6 +139,9 @@ struct Design {
     std::vector<std::string> conditions;  // reference, systems..., anchor
     std::vector<Stimulus> stimuli;        // by group, trial, condition
     std::vector<std::string> warnings;    // e.g. forced overlaps
+    // How the videos are drawn, for manifest.json's "rendering" (the command fills it in, e.g.
+    // {"anti_aliasing", "fxaa"}, {"gl_renderer", "llvmpipe (...)"}).
+    std::vector<std::pair<std::string, std::string>> rendering;
 };
 
 // One participant's test in HEMVIP: participants take the groups in turn (1, 2, .., groups, 1,

@@ -478,6 +478,9 @@ std::string manifestJson(const Design& d) {
         {"warnings", d.warnings},
         {"participants", participantCount(o)},
     };
+    nlohmann::ordered_json rendering = nlohmann::ordered_json::object();
+    for (const auto& [key, value] : d.rendering) rendering[key] = value;
+    j["rendering"] = rendering;
     nlohmann::ordered_json presentation = nlohmann::ordered_json::array();
     for (const ParticipantOrder& p : participantOrders(d)) {
         nlohmann::ordered_json trials = nlohmann::ordered_json::array();
