@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
   --out "$tmp/exp" > "$tmp/exp.log" 2>&1
 
 xvfb-run -a -s "-screen 0 1600x900x24" "$build/headmotion-gui" --experiment "$tmp/exp" --audio "$take.wav" \
-  --size 1600x900 --msaa 4 --frames 90 --screenshot "$here/screenshots/gui.png" > /dev/null
+  --size 1600x900 --frames 90 --screenshot "$here/screenshots/gui.png" > /dev/null
 
 # The 4-up render of the test split's first 2 s, from the experiment folder (its own audio).
 mkdir -p "$tmp/frames"

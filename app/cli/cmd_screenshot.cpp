@@ -51,11 +51,13 @@ int runScreenshot(const Args& args) {
     app.clock->seek(t);
     app.loopFrom = app.loopTo = app.session.start;
     app.gain = float(gain);
+    render::parseAntiAliasing(args.word("aa", "auto", {"auto", "fxaa", "msaa4", "none"}), app.antiAliasing);
 
     render::OsMesaContext gl;
     // With --print-metrics stdout is the CSV alone; the picture's layout lines go to stderr.
     const bool saved = gui::saveOffscreenFrame(app, t, args.get("head", ""), lod, width, height, out, print ? stderr : stdout);
     for (const std::string& f : app.headFeatures) std::fprintf(stderr, "%s\n", f.c_str());  // as render and mushra say them
+    std::fprintf(stderr, "%s\n", app.antiAliasingLine.c_str());
     for (const std::string& e : app.errors) std::fprintf(stderr, "warning: %s\n", e.c_str());
     if (!saved) throw InputError(out + ": cannot write the screenshot");
     return 0;
@@ -77,6 +79,7 @@ Command screenshotCommand() {
                  {"audio", "A.wav", "the audio, when the take's recorded audio file is gone"},
                  {"head", "H.glb", "the head (default: the ICT head from the assets, else the fallback head)"},
                  {"lod", "RATIO", "triangle ratio of the head mesh (default: chosen for the number of heads)"},
+                 {"aa", "auto|fxaa|msaa4|none", "the heads' anti-aliasing, as in the window (default auto: FXAA on a software GL)"},
                  {"gain", "G", "motion gain (default 1)"},
                  {"size", "WxH", "picture size in pixels (default 1600x900)"},
                  {"out", "P.png", "the PNG to write"},

@@ -47,7 +47,8 @@ if(HEADMOTION_TESTS)
   # The audio clock's arithmetic fed hostile devices, the keys as events, the camera from the
   # mouse (no window, no sound).
   add_executable(test_gui_input ${CMAKE_SOURCE_DIR}/tests/gui/test_stream_clock.cpp ${CMAKE_SOURCE_DIR}/tests/gui/test_key_events.cpp
-    ${CMAKE_SOURCE_DIR}/tests/gui/test_camera_input.cpp ${CMAKE_SOURCE_DIR}/tests/gui/test_layout.cpp)
+    ${CMAKE_SOURCE_DIR}/tests/gui/test_camera_input.cpp ${CMAKE_SOURCE_DIR}/tests/gui/test_layout.cpp
+    ${CMAKE_SOURCE_DIR}/tests/gui/test_draw_damage.cpp)
   target_link_libraries(test_gui_input PRIVATE headmotion_test_support headmotion_ui OpenGL::GL GTest::gtest_main)
   set_target_properties(test_gui_input PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_gui_input DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
@@ -57,4 +58,15 @@ if(HEADMOTION_TESTS)
   add_test(NAME Gui.HeadsFollowTheSoundAJackServerPlays COMMAND bash ${CMAKE_SOURCE_DIR}/bench/av_sync.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(Gui.HeadsFollowTheSoundAJackServerPlays PROPERTIES
     ENVIRONMENT BENCH_NO_INSTALL=1 SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
+if(HEADMOTION_TESTS)
+  # The canvas against a full redraw, headless (OSMesa), with the OpenGL3 backend built as for
+  # build/headmotion.
+  add_executable(test_frame_canvas ${CMAKE_SOURCE_DIR}/tests/gui/test_frame_canvas.cpp ${HM_IMGUI_GL3})
+  set_source_files_properties(${HM_IMGUI_GL3} TARGET_DIRECTORY test_frame_canvas PROPERTIES COMPILE_OPTIONS
+    "-DIMGUI_IMPL_OPENGL_LOADER_CUSTOM;-include;${CMAKE_SOURCE_DIR}/app/render/gl.h;-w")
+  target_link_libraries(test_frame_canvas PRIVATE headmotion_ui headmotion_headless GTest::gtest_main)
+  set_target_properties(test_frame_canvas PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  gtest_discover_tests(test_frame_canvas DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endif()

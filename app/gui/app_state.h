@@ -7,8 +7,8 @@
 
 #include <glm/vec2.hpp>
 
+#include "anti_aliasing.h"
 #include "experiment_job.h"
-#include "msaa_policy.h"
 #include "playback.h"
 #include "alpha_sweep_job.h"
 #include "session.h"
@@ -72,7 +72,8 @@ struct AppState {
     AlphaControl alpha;
     int alphaSweepThreads = 1;
     bool autoplay = false;            // a new session starts playing (--play, --frames, --benchmark)
-    MsaaPolicy msaa;                  // the heads' samples, frame by frame (--msaa, --min-fps)
+    render::AntiAliasing antiAliasing = render::AntiAliasing::kAuto;  // the heads' (--aa; HeadsTarget resolves auto)
+    std::string antiAliasingLine;     // what it resolved to (HeadsTarget::antiAliasingLine), under the head's features
     double loopFrom = 0, loopTo = 0;  // the timeline's selection (seconds); empty when equal
     bool loop = false;                // loop the selection
     bool selecting = false;           // a drag on the timeline is under way

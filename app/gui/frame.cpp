@@ -65,35 +65,25 @@ void applyStyle() {
     ImGui::GetStyle().Colors[ImGuiCol_WindowBg] = ImVec4(0.0624f, 0.0624f, 0.063f, 1.0f);
 }
 
-std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
-                                        int fbHeight, float pixelScale, unsigned framebuffer) {
-    const render::Viewport area{0, 0, fbWidth, int(float(fbHeight) * app.layout.headsShare)};
+DrawnFrame drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth, int fbHeight, float pixelScale) {
+    DrawnFrame drawn;
+    drawn.headsArea = render::Viewport{0, 0, fbWidth, int(float(fbHeight) * app.layout.headsShare)};
+    const render::Viewport& area = drawn.headsArea;
     const std::vector<render::Viewport> cells = HeadsView::cells(app, area);
     HeadsView::handleMouse(app.camera, area, cells.empty() ? 0 : cells.front().height, pixelScale);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-    glViewport(0, 0, fbWidth, fbHeight);
-    // The heads' picture and the opaque panel cover the window between them, so it is cleared
-    // only when there is no picture: the full clear was 3.6 ms of llvmpipe's CPU a frame at 1600x900.
-    if (!heads || area.width <= 0 || area.height <= 0) {
-        glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT);
-    }
-    std::vector<LabelledViewport> drawn;
     if (heads && area.width > 0 && area.height > 0) {
         HeadsView::Picture picture = heads->layout(app, t, render::Viewport{0, 0, area.width, area.height});
-        const int samples = app.msaa.samples(app.clock->playing());
-        picture.key.push_back(float(samples));
         if (!target.holds(picture.key)) {  // paused or training: the same picture as last frame
-            target.begin(area.width, area.height, samples, picture.key, HeadsView::kBackground);
+            target.begin(area.width, area.height, picture.key, HeadsView::kBackground);
             heads->draw(picture, area.height);
             target.finish(picture.boxes);
         }
-        target.present(area, fbHeight, framebuffer);
-        drawn = std::move(picture.labels);
-        for (LabelledViewport& h : drawn) h.viewport.x += area.x, h.viewport.y += area.y;
-        glViewport(0, 0, fbWidth, fbHeight);
+        drawn.heads = std::move(picture.labels);
+        for (LabelledViewport& h : drawn.heads) h.viewport.x += area.x, h.viewport.y += area.y;
+    } else {
+        drawn.headsArea = {};  // nothing of the heads' to show
     }
-    HeadsView::drawLabels(drawn, pixelScale);
+    HeadsView::drawLabels(drawn.heads, pixelScale);
     drawPanel(app, t, float(area.height) / pixelScale, ImGui::GetIO().DisplaySize);
     return drawn;
 }

@@ -1,7 +1,7 @@
 // One frame of the GUI's picture, the same for the window (GLFW) and for the headless
-// `headmotion screenshot` (OSMesa): the heads in the top 58 % (an MSAA target resolved into the
-// destination framebuffer), their labels, and the panel below (controls, timeline, plots).
-// Call between ImGui::NewFrame() and ImGui::Render().
+// `headmotion screenshot` (OSMesa): the heads in the top 58 % (drawn into a HeadsTarget), their
+// labels, and the panel below (controls, timeline, plots). Call between ImGui::NewFrame() and
+// ImGui::Render(); then FrameCanvas::compose puts the heads' picture and ImGui's together.
 #pragma once
 #include <memory>
 #include <vector>
@@ -12,15 +12,18 @@
 
 namespace headmotion::gui {
 
-// Draws the frame for time t into `framebuffer` (fbWidth x fbHeight pixels; ImGui's display is
-// fbWidth / pixelScale wide) and returns where each head went (y from the top). `heads` may be
-// null (no head could be loaded): the panel is drawn all the same.
-std::vector<LabelledViewport> drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth,
-                                        int fbHeight, float pixelScale, unsigned framebuffer = 0);
+struct DrawnFrame {
+    std::vector<LabelledViewport> heads;  // where each head went (framebuffer pixels, y from the top)
+    render::Viewport headsArea;           // the heads' region (empty when there are no heads)
+};
+// The frame for time t in a fbWidth x fbHeight framebuffer (ImGui's display is fbWidth /
+// pixelScale wide): the heads drawn into `target` unless it holds their picture already, the
+// labels and the panel into ImGui's frame. `heads` may be null (no head could be loaded): the
+// panel is drawn all the same.
+DrawnFrame drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& target, int fbWidth, int fbHeight, float pixelScale);
 
 // ImGui's dark style with an opaque panel background (the colour ImGui's translucent one shows
-// over the window's clear colour), so drawFrame need not clear what the panel covers. Call once
-// after ImGui::CreateContext().
+// over the window's clear colour). Call once after ImGui::CreateContext().
 void applyStyle();
 
 // The head count the level of detail is chosen for (an experiment from --take has none yet).

@@ -16,6 +16,7 @@
 
 #include "app_state.h"
 #include "benchmark_meter.h"
+#include "frame_canvas.h"
 #include "headmotion/error.h"
 #include "headmotion/table.h"
 #include "frame.h"
@@ -110,7 +111,7 @@ int runGui(const Options& o) {
     ImGui_ImplOpenGL3_Init("#version 330 core");
 
     AppState app;
-    app.msaa = MsaaPolicy(o.msaa, o.minFps);
+    app.antiAliasing = o.antiAliasing;
     WindowInputs inputs{&app, {}, nullptr, {}};
     glfwSetWindowUserPointer(window, &inputs);
     glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
@@ -131,13 +132,15 @@ int runGui(const Options& o) {
     openInputs(app, o);
     const HeadLook look{.path = o.head, .lod = o.lod, .jawMorph = o.jawMorph, .blinks = {.enabled = o.blink}};
     std::unique_ptr<HeadsView> heads = openHeads(app, look);
-    auto headsTarget = std::make_unique<HeadsTarget>();
+    auto headsTarget = std::make_unique<HeadsTarget>(app.antiAliasing);
+    auto canvas = std::make_unique<FrameCanvas>();
+    app.antiAliasingLine = headsTarget->antiAliasingLine();
+    if (!o.screenshot.empty() || o.benchmark > 0) std::fprintf(stderr, "%s\n", app.antiAliasingLine.c_str());  // runs that measure or save
     std::size_t lodHeads = headCount(app);
     std::unique_ptr<BenchmarkMeter> meter = o.benchmark > 0 ? std::make_unique<BenchmarkMeter>(o.benchmark) : nullptr;
     bool alphaAsked = o.alpha < 0;
     std::optional<std::chrono::steady_clock::time_point> countingSince;
     const auto started = std::chrono::steady_clock::now();
-    auto lastFrame = started;
     struct ClockSample {
         long long sampledUs, swappedUs;  // when the playhead was read, when its picture was swapped in
         double playhead;
@@ -168,12 +171,12 @@ int runGui(const Options& o) {
         const float pixelScale = windowSize.x > 0 ? float(fbWidth) / windowSize.x : 1.0f;
         const double t = app.clock->time();
         const auto sampledAt = std::chrono::steady_clock::now();
-        const std::vector<LabelledViewport> drawn = drawFrame(app, t, heads.get(), *headsTarget, fbWidth, fbHeight, pixelScale);
+        const DrawnFrame drawn = drawFrame(app, t, heads.get(), *headsTarget, fbWidth, fbHeight, pixelScale);
 
         ImGui::Render();
         for (const HeldReleases::Release& r : inputs.releases.frameDone())
             if (inputs.imguiKey) inputs.imguiKey(window, r.key, r.scancode, GLFW_RELEASE, r.mods);
-        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        canvas->compose(*headsTarget, drawn.headsArea, *ImGui::GetDrawData(), fbWidth, fbHeight, 0);
         // --wait: frames count once the background work is done (or after 15 minutes).
         // (busy() until the result is opened: counting from the moment the run ends would start the
         // clock on the old session, a frame before the new one replaces it.)
@@ -192,7 +195,7 @@ int runGui(const Options& o) {
         const bool timeUp = o.seconds > 0 && countingSince &&
                             std::chrono::duration<double>(std::chrono::steady_clock::now() - *countingSince).count() >= o.seconds;
         if ((o.frames > 0 && frame > o.frames) || timeUp) {
-            if (!o.screenshot.empty()) exitCode = saveScreenshot(o.screenshot, fbWidth, fbHeight, drawn) ? 0 : 2;
+            if (!o.screenshot.empty()) exitCode = saveScreenshot(o.screenshot, fbWidth, fbHeight, drawn.heads) ? 0 : 2;
             std::printf("playhead %.3f s (span %.3f to %.3f s), %ld frames, %s clock, %lld audio frames played\n", t, app.session.start,
                         app.session.end, frame - 1, app.clock->audible() ? "portaudio" : "silent", app.clock->framesPlayed());
             break;
@@ -205,8 +208,6 @@ int runGui(const Options& o) {
             };
             clockLog.push_back({us(sampledAt), us(now), t});
         }
-        app.msaa.frameDone(std::chrono::duration<double>(now - lastFrame).count(), app.clock->playing());
-        lastFrame = now;
     }
     if (!o.clockLog.empty()) {
         // steady_clock is CLOCK_MONOTONIC here, the clock JACK's frame times are in.
@@ -220,6 +221,7 @@ int runGui(const Options& o) {
         });
     }
     heads.reset();  // GL objects go before the context
+    canvas.reset();
     headsTarget.reset();
     app.alphaSweep.reset();
     ImGui_ImplOpenGL3_Shutdown();

@@ -6,6 +6,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include "frame.h"
+#include "frame_canvas.h"
 #include "gl.h"
 #include "screenshot.h"
 
@@ -51,8 +52,10 @@ bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double
         look.path = head;
         look.lod = lod;
         std::unique_ptr<HeadsView> heads = openHeads(app, look);
-        HeadsTarget headsTarget;
-        std::vector<LabelledViewport> drawn;
+        HeadsTarget headsTarget(app.antiAliasing);
+        FrameCanvas canvas;
+        app.antiAliasingLine = headsTarget.antiAliasingLine();
+        DrawnFrame drawn;
         // ImGui lays windows out over a couple of frames (sizes are known after the first).
         for (int frame = 0; frame < 3; ++frame) {
             ImGuiIO& io = ImGui::GetIO();
@@ -60,14 +63,12 @@ bool saveOffscreenFrame(AppState& app, double t, const std::string& head, double
             io.DeltaTime = 1.0f / 30.0f;
             ImGui_ImplOpenGL3_NewFrame();
             ImGui::NewFrame();
-            drawn = drawFrame(app, t, heads.get(), headsTarget, width, height, 1.0f, target.fbo);
+            drawn = drawFrame(app, t, heads.get(), headsTarget, width, height, 1.0f);
             ImGui::Render();
-            glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
-            glViewport(0, 0, width, height);
-            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+            canvas.compose(headsTarget, drawn.headsArea, *ImGui::GetDrawData(), width, height, target.fbo);
         }
         glFinish();
-        saved = saveScreenshot(path, width, height, drawn, target.fbo, layout);
+        saved = saveScreenshot(path, width, height, drawn.heads, target.fbo, layout);
     }
     ImGui_ImplOpenGL3_Shutdown();
     ImGui::DestroyContext();

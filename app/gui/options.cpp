@@ -21,9 +21,8 @@ const cli::CommandSpec& spec() {
          {"lod", "R", "triangle ratio of the head mesh in (0, 1] (default: chosen for the number of heads)"},
          {"jaw-morph", "NAME", "the morph target that opens the mouth (default: jawOpen, mouthOpen, viseme_aa or MouthOpen)"},
          {"blink", "on|off", "seeded eye blinks, the same in every head and in `render` and `mushra` (default on)"},
-         {"msaa", "auto|0|4", "the heads' multisampling (default auto: 4x, but while playing none once 4x falls under\n"
-                              "--min-fps frames/s, as on llvmpipe with several heads; a paused picture is 4x)"},
-         {"min-fps", "F", "with --msaa auto: the frame rate 4x must keep while playing (default 30)"},
+         {"aa", "auto|fxaa|msaa4|none", "the heads' anti-aliasing (default auto: FXAA on a software GL such as llvmpipe, 4x\n"
+                                        "multisampling on a GPU), as in `render` and `mushra`"},
          {"size", "WxH", "window size in pixels, 64 to 8192 each (default 1600x900)"},
          {"play", "", "start playing"},
          {"frames", "N", "run N frames (1 to 10000000) and exit 0; with --screenshot, save the last one as PNG"},
@@ -97,11 +96,9 @@ Options parseOptions(int argc, char** argv, bool& help) {
     o.localCcaFit = cli::localCcaFit(args);
     o.seconds = positive(args, "seconds", 0, 86400, "a duration");
     o.benchmark = positive(args, "benchmark", 0, 86400, "seconds");
-    o.minFps = positive(args, "min-fps", 30, 1e6, "frames per second");
     o.jawMorph = args.get("jaw-morph", "");
     o.blink = args.word("blink", "on", {"on", "off"}) == "on";
-    const std::string msaa = args.word("msaa", "auto", {"auto", "0", "4"});
-    o.msaa = msaa == "auto" ? -1 : std::stoi(msaa);
+    render::parseAntiAliasing(args.word("aa", "auto", {"auto", "fxaa", "msaa4", "none"}), o.antiAliasing);
     if (args.has("lod")) {
         o.lod = args.number("lod", 1);
         if (!(o.lod > 0 && o.lod <= 1)) args.fail("--lod is a triangle ratio in (0, 1], got '" + args.get("lod") + "'");

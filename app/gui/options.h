@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "anti_aliasing.h"
 #include "headmotion/metrics.h"
 
 namespace headmotion::gui {
@@ -16,10 +17,9 @@ struct Options {
     long frames = 0;            // > 0: run this many frames, then exit (with --screenshot: save it)
     int width = 1600, height = 900;
     double lod = -1;            // < 0: chosen from the number of heads
-    int msaa = -1;              // heads' samples 0 or 4; -1 = auto (msaa_policy.h)
+    render::AntiAliasing antiAliasing = render::AntiAliasing::kAuto;  // the heads' (--aa)
     std::string jawMorph;       // the morph target that opens the mouth; empty: found by name
     bool blink = true;          // seeded eye blinks (render/blinks.h)
-    double minFps = 30;         // auto: the frame rate 4x MSAA must keep while playing
     bool play = false;
     std::string takeAudio, takeMotion;  // --take A.wav:M.bvh: run the experiment on it at start
     std::string out = "headmotion-experiment", split = "time:0.7,0.15,0.15", config;

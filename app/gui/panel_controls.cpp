@@ -124,6 +124,7 @@ void drawControls(AppState& app) {
         ImGui::TextWrapped("%s", f.c_str());
         ImGui::PopStyleColor();
     }
+    if (!app.antiAliasingLine.empty()) ImGui::TextDisabled("%s", app.antiAliasingLine.c_str());
     if (!s.hasAudio()) ImGui::TextDisabled("audio: none (jaw closed)");
     else ImGui::TextWrapped("audio: %s", s.audio.path.c_str());
     if (s.hasAudio()) {

@@ -41,4 +41,11 @@ AntiAliasing resolveAntiAliasing(AntiAliasing aa, const std::string& glRenderer)
     return isSoftwareRenderer(glRenderer) ? AntiAliasing::kFxaa : AntiAliasing::kMsaa;
 }
 
+std::string antiAliasingLine(AntiAliasing asked, AntiAliasing used, int msaaSamples, const std::string& glRenderer) {
+    std::string line = "anti-aliasing: " + antiAliasingLabel(used, msaaSamples);
+    if (asked == AntiAliasing::kAuto)
+        line += std::string(" (auto: ") + (isSoftwareRenderer(glRenderer) ? "software" : "hardware") + " GL '" + glRenderer + "')";
+    return line;
+}
+
 }  // namespace headmotion::render

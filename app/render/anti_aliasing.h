@@ -19,5 +19,8 @@ bool parseAntiAliasing(const std::string& text, AntiAliasing& aa);
 bool isSoftwareRenderer(const std::string& glRenderer);
 // auto: FXAA on a software rasteriser, else multisampling; any other choice as it is.
 AntiAliasing resolveAntiAliasing(AntiAliasing aa, const std::string& glRenderer);
+// The log line: "anti-aliasing: fxaa (auto: software GL 'llvmpipe ...')" for `asked` resolved
+// to `used` on `glRenderer`.
+std::string antiAliasingLine(AntiAliasing asked, AntiAliasing used, int msaaSamples, const std::string& glRenderer);
 
 }  // namespace headmotion::render

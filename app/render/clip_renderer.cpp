@@ -57,8 +57,7 @@ ClipSettings resolved(ClipSettings s, std::string& line) {
     const std::string gl = renderer ? renderer : "unknown";
     const AntiAliasing asked = s.aa;
     s.aa = resolveAntiAliasing(asked, gl);
-    line = "anti-aliasing: " + antiAliasingLabel(s.aa, s.msaa);
-    if (asked == AntiAliasing::kAuto) line += std::string(" (auto: ") + (isSoftwareRenderer(gl) ? "software" : "hardware") + " GL '" + gl + "')";
+    line = antiAliasingLine(asked, s.aa, s.msaa, gl);
     return s;
 }
 

@@ -86,6 +86,8 @@ public:
     // is in resolvedFramebuffer().
     void resolve(const std::vector<Viewport>& regions);
     unsigned resolvedFramebuffer() const { return resolveFbo_; }
+    // The framebuffer drawn into: single-sampled when samples() == 0, so it can be read as it is.
+    unsigned drawFramebuffer() const { return msaaFbo_; }
     int width() const { return width_; }
     int height() const { return height_; }
     int samples() const { return samples_; }

@@ -164,36 +164,6 @@ TEST(AppState, CancelStopsTheRunAndLeavesNothingBehind) {
     EXPECT_FALSE(anyTemporary(dir.path())) << "a cancelled run left a temporary folder";
 }
 
-// Auto multisampling keeps 4x while the frames keep up, drops it for the rest of a playback
-// once a block of them comes slower than the frame rate asked for, and is 4x again paused.
-TEST(MsaaPolicy, AutoDropsFourTimesOnlyForAPlaybackThatFallsBehind) {
-    EXPECT_EQ(MsaaPolicy(0).samples(false), 0);
-    EXPECT_EQ(MsaaPolicy(4).samples(true), 4);
-    const int frames = MsaaPolicy::kWarmUpFrames + MsaaPolicy::kWindowFrames;
-
-    MsaaPolicy fast(-1, 30.0);
-    for (int i = 0; i < 5 * frames; ++i) fast.frameDone(1.0 / 40, true);
-    EXPECT_EQ(fast.samples(true), 4) << "40 frames/s is above 30";
-
-    MsaaPolicy slow(-1, 30.0);
-    for (int i = 0; i < frames - 1; ++i) slow.frameDone(1.0 / 20, true);
-    EXPECT_EQ(slow.samples(true), 4) << "decided before a whole block was measured";
-    slow.frameDone(1.0 / 20, true);
-    EXPECT_EQ(slow.samples(true), 0);
-    EXPECT_EQ(slow.samples(false), 4) << "a paused picture is drawn with 4x";
-    for (int i = 0; i < 5 * frames; ++i) slow.frameDone(1.0 / 90, true);
-    EXPECT_EQ(slow.samples(true), 0) << "fast single-sampled frames must not bring 4x back mid-playback";
-    slow.frameDone(0.5, false);
-    EXPECT_EQ(slow.samples(true), 4) << "the next playback starts with 4x";
-
-    // The warm-up frames (shader compiles) do not count; a later slow block still drops it.
-    MsaaPolicy later(-1, 30.0);
-    for (int i = 0; i < MsaaPolicy::kWarmUpFrames; ++i) later.frameDone(1.0, true);
-    for (int i = 0; i < 3 * MsaaPolicy::kWindowFrames; ++i) later.frameDone(1.0 / 40, true);
-    EXPECT_EQ(later.samples(true), 4);
-    for (int i = 0; i < MsaaPolicy::kWindowFrames; ++i) later.frameDone(1.0 / 25, true);
-    EXPECT_EQ(later.samples(true), 0);
-}
 
 // A test split of three takes: each take shown gets its own audio (the samples the clock plays
 // are that take's file's), its own span and mask, and each head's numbers equal table2.csv's

@@ -197,30 +197,32 @@ TEST(Gui, ScreenshotOfAnExperimentShowsEveryHead) {
     expectEveryHeadDrawn(png, heads, 1280, 720);
 }
 
-// --msaa 4 smooths the heads' edges (more silhouette pixels blended with the background), --msaa 0 does not;
-// auto drops 4x while playing when the frames fall under --min-fps (an unreachable 1e6 here)
-// and keeps it when they do not (0.01).
-TEST(Gui, MultisamplingOptionSmoothsTheHeadsAndAutoDropsItWhenPlaybackFallsBehind) {
+// Each --aa smooths the heads' edges as it says (the share of silhouette pixels blended with the
+// background): FXAA and 4x MSAA close to each other and far above none; auto on llvmpipe is FXAA,
+// and says so on stderr.
+TEST(Gui, AntiAliasingOptionSmoothsTheHeadsAndAutoIsFxaaOnLlvmpipe) {
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
     TempDir dir;
     writeExperiment(dir);
     std::map<std::string, double> blends;
-    for (const std::string m : {"0", "4", "auto --min-fps 1e6", "auto --min-fps 0.01"}) {
-        const std::string png = dir.file("msaa-" + std::to_string(blends.size()) + ".png");
+    for (const std::string aa : {"none", "msaa4", "fxaa", "auto"}) {
+        const std::string png = dir.file("aa-" + aa + ".png");
         const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --audio " + shellQuote(dir.file("take.wav")) +
-                                       " --size 640x360 --msaa " + m + " --frames 30 --screenshot " + shellQuote(png));
-        ASSERT_EQ(r.exitCode, 0) << m << r.out << r.err;
+                                       " --size 640x360 --aa " + aa + " --frames 30 --screenshot " + shellQuote(png));
+        ASSERT_EQ(r.exitCode, 0) << aa << r.out << r.err;
         const Picture pic = readPicture(png);
         const std::vector<ViewportLine> heads = viewports(r.out);
-        ASSERT_EQ(heads.size(), 3u) << m << r.out;
-        for (const auto& h : heads) ASSERT_GT(drawnFraction(pic, h), 0.05) << m << ": " << h.name << " not drawn";
-        blends[m] = blendedSilhouetteFraction(pic, heads);
+        ASSERT_EQ(heads.size(), 3u) << aa << r.out;
+        for (const auto& h : heads) ASSERT_GT(drawnFraction(pic, h), 0.05) << aa << ": " << h.name << " not drawn";
+        blends[aa] = blendedSilhouetteFraction(pic, heads);
+        if (aa == "auto") {
+            EXPECT_NE(r.err.find("anti-aliasing: fxaa (auto: software GL"), std::string::npos) << r.err;
+        }
     }
-    const double none = blends["0"], four = blends["4"];
-    const double behind = blends["auto --min-fps 1e6"], keepingUp = blends["auto --min-fps 0.01"];
-    EXPECT_GT(four, none + 0.1) << "no smoother edges with --msaa 4: " << none << " / " << four;
-    EXPECT_LT(std::fabs(behind - none), std::fabs(behind - four)) << none << " / " << behind << " / " << four;
-    EXPECT_LT(std::fabs(keepingUp - four), std::fabs(keepingUp - none)) << none << " / " << keepingUp << " / " << four;
+    const double none = blends["none"], four = blends["msaa4"], fxaa = blends["fxaa"];
+    EXPECT_GT(four, none + 0.1) << "no smoother edges with --aa msaa4: " << none << " / " << four;
+    EXPECT_LT(std::fabs(fxaa - four), std::fabs(fxaa - none)) << none << " / " << fxaa << " / " << four;
+    EXPECT_LT(std::fabs(blends["auto"] - fxaa), std::fabs(blends["auto"] - none)) << none << " / " << blends["auto"] << " / " << fxaa;
 }
 
 // The same UI code drawn headless (OSMesa) by the CLI, no X server involved.
@@ -331,8 +333,9 @@ TEST(Gui, AudioClockFallsBackToSilentAndUsesPortAudioWhenADeviceOpens) {
     ASSERT_EQ(silent.exitCode, 0) << silent.err;
     EXPECT_NE(silent.out.find("silent clock, 0 audio frames played"), std::string::npos) << silent.out;
     // A quiet start: the back-ends' probing (ALSA, JACK) stays off the terminal, one line says why
-    // the clock is silent.
-    EXPECT_EQ(std::count(silent.err.begin(), silent.err.end(), '\n'), 1) << silent.err;
+    // the clock is silent (and, as a picture is saved, one how its heads are anti-aliased).
+    EXPECT_EQ(std::count(silent.err.begin(), silent.err.end(), '\n'), 2) << silent.err;
+    EXPECT_NE(silent.err.find("\nanti-aliasing: "), std::string::npos) << silent.err;
     EXPECT_EQ(silent.err.rfind("no sound device (PortAudio: ", 0), 0u) << silent.err;
     EXPECT_NE(silent.err.find("): silent clock\n"), std::string::npos) << silent.err;
     double start = 0, end = 0;
@@ -420,8 +423,7 @@ TEST(Gui, BadCommandLineExitsOneWithOneLineNamingTheOption) {
              {"--screenshot a.png", "headmotion-gui: --screenshot needs --frames N"},
              {"--take a.wav", "headmotion-gui: --take needs AUDIO:MOTION"},
              {"--benchmark 0", "headmotion-gui: --benchmark needs seconds, more than 0"},
-             {"--msaa 8", "headmotion-gui: --msaa is auto, 0 or 4, not '8'"},
-             {"--min-fps 0", "headmotion-gui: --min-fps needs frames per second"},
+             {"--aa msaa8", "headmotion-gui: --aa is auto, fxaa, msaa4 or none, not 'msaa8'"},
              {"--blink sometimes", "headmotion-gui: --blink is on or off, not 'sometimes'"},
              {"--threads 0", "headmotion-gui: --threads must be a whole number in [1, 256], got '0'"},
              {"--alpha 101", "headmotion-gui: --alpha must be in [0, 100], got '101'"},
