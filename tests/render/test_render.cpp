@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "fxaa.h"
 #include "head_model.h"
 #include "headmotion/error.h"
 #include "osmesa_context.h"
@@ -69,9 +70,9 @@ void checkConvention(const HeadModel& m) {
     EXPECT_LT(std::abs(pitch.x - rest.x), 1.0f);
 }
 
-std::vector<uint8_t> renderOne(const HeadModel& model, const HeadPose& pose, int size = 256) {
+std::vector<uint8_t> renderOne(const HeadModel& model, const HeadPose& pose, int size = 256, int samples = 4) {
     HeadRenderer renderer(model, shaderDirectory());
-    OffscreenTarget target(size, size, 4);
+    OffscreenTarget target(size, size, samples);
     HeadInstance head;
     head.viewport = {0, 0, size, size};
     head.camera = frameHead(model.bounds, 1.0f);
@@ -277,6 +278,18 @@ TEST(RenderGolden, FallbackHeadNeutralAndJawOpen) {
     const std::vector<uint8_t> open = renderOne(m, {{0, 0, 0}, 1.0f});
     EXPECT_GT(compareImages(neutral, open).fractionOver, 0.003) << "jawOpen changes the picture";
     checkGolden("fallback_jaw_open", open, 256);
+}
+
+// The post-process filter's picture (single-sampled, then FXAA over the whole frame), so a change
+// to the filter or to what it is fed shows.
+TEST(RenderGolden, FallbackHeadWithFxaa) {
+    OsMesaContext gl;
+    const HeadModel m = loadHeadModel(fallbackHeadPath());
+    const std::vector<uint8_t> hard = renderOne(m, {{0, 0.3f, 0}, 0.3f}, 256, 0);
+    std::vector<uint8_t> smooth = hard;
+    fxaa(smooth, 256, 256, {{0, 0, 256, 256}});
+    EXPECT_GT(compareImages(hard, smooth).fractionOver, 0.002) << "the filter changes the edges";
+    checkGolden("fallback_fxaa", smooth, 256);
 }
 
 TEST(RenderGolden, IctHeadAtKnownRotations) {
