@@ -56,7 +56,7 @@ void renderDrawDataInside(ImDrawData& data, const Viewport& r) {
         for (ImDrawCmd& cmd : data.CmdLists[l]->CmdBuffer) cmd.ClipRect = clips[k++];
 }
 
-void FrameCanvas::compose(const HeadsTarget& heads, const Viewport& areaAsked, ImDrawData& data, int fbWidth, int fbHeight, unsigned destination) {
+void FrameCanvas::compose(HeadsTarget& heads, const Viewport& areaAsked, ImDrawData& data, int fbWidth, int fbHeight, unsigned destination) {
     const Viewport full{0, 0, fbWidth, fbHeight};
     const bool picture = heads.valid() && areaAsked.width > 0 && areaAsked.height > 0;
     const Viewport area = picture ? areaAsked : Viewport{};

@@ -30,7 +30,7 @@ public:
 
     // The whole frame into `destination` (fbWidth x fbHeight): `heads`' picture at `area` (y from
     // the top) when it has one, else the clear colour, and ImGui's `data` over everything.
-    void compose(const HeadsTarget& heads, const render::Viewport& area, ImDrawData& data, int fbWidth, int fbHeight, unsigned destination);
+    void compose(HeadsTarget& heads, const render::Viewport& area, ImDrawData& data, int fbWidth, int fbHeight, unsigned destination);
     // The canvas rectangles the last compose redrew (framebuffer pixels, y from the top).
     const std::vector<render::Viewport>& redrawn() const { return redrawn_; }
     static constexpr float kClear[3] = {0.10f, 0.10f, 0.11f};

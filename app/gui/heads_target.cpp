@@ -1,7 +1,7 @@
 #include "heads_target.h"
 
 #include <algorithm>
-#include <thread>
+#include <cstdlib>
 
 #include "fxaa.h"
 #include "gl.h"
@@ -42,7 +42,10 @@ void HeadsTarget::finish(const std::vector<render::Viewport>& boxes) {
     // Single-sampled, the drawn picture is kept as it is; multisampled, its boxes are resolved.
     if (target_->samples() > 0) target_->resolve(boxes);
     picture_ = target_->samples() > 0 ? target_->resolvedFramebuffer() : target_->drawFramebuffer();
-    if (antiAliasing() == render::AntiAliasing::kFxaa) filter(boxes);
+    // llvmpipe rasterises once flushed: the heads now, on its threads, while this thread builds
+    // the panel. The filter reads them back later, in present.
+    if (!getenv("HM_NOFLUSH")) glFlush();
+    if (antiAliasing() == render::AntiAliasing::kFxaa) unfiltered_ = boxes;
     valid_ = true;
     ++version_;
 }
@@ -67,18 +70,10 @@ void HeadsTarget::filter(const std::vector<render::Viewport>& boxes) {
         glReadPixels(box.x, box.y, box.w, box.h, GL_RGBA, GL_UNSIGNED_BYTE, box.rgba.data());
         read.push_back(std::move(box));
     }
-    // The boxes are independent (fxaa reads only inside a box): half of them on a second thread,
-    // while llvmpipe's own threads are idle after the read-back.
-    auto run = [&](std::size_t from, std::size_t step) {
-        for (std::size_t i = from; i < read.size(); i += step) render::fxaa(read[i].rgba, read[i].w, read[i].h, {{0, 0, read[i].w, read[i].h}});
-    };
-    if (read.size() > 1) {
-        std::thread other(run, 1, 2);
-        run(0, 2);
-        other.join();
-    } else {
-        run(0, 1);
-    }
+    // Two threads a box, while llvmpipe's own are idle after the read-back.
+    render::FxaaOptions options;
+    options.threads = 2;
+    for (Box& b : read) render::fxaa(b.rgba, b.w, b.h, {{0, 0, b.w, b.h}}, options);
     int needW = 0, needH = 0;
     for (const Box& b : read) needW = std::max(needW, b.w), needH = std::max(needH, b.h);
     if (!filterTexture_ || needW > filterWidth_ || needH > filterHeight_) {
@@ -101,8 +96,12 @@ void HeadsTarget::filter(const std::vector<render::Viewport>& boxes) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-void HeadsTarget::present(const render::Viewport& area, int fbHeight, unsigned destination) const {
+void HeadsTarget::present(const render::Viewport& area, int fbHeight, unsigned destination) {
     if (!valid_) return;
+    if (!unfiltered_.empty()) {
+        filter(unfiltered_);
+        unfiltered_.clear();
+    }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, picture_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination);
     const int w = target_->width(), h = target_->height();

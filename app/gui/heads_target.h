@@ -34,12 +34,13 @@ public:
     // Binds a width x height framebuffer (re-made when the size changes) and clears it to
     // `background`, for a new picture of `key`.
     void begin(int width, int height, std::vector<float> key, const glm::vec3& background);
-    // Resolves what was drawn inside `boxes` (y from the top) into the kept picture, filtered
-    // when the anti-aliasing is FXAA; the rest of it is the background.
+    // Resolves what was drawn inside `boxes` (y from the top) into the kept picture (the rest of
+    // it is the background) and flushes, so the GL can draw it while the caller goes on.
     void finish(const std::vector<render::Viewport>& boxes);
     // Copies the kept picture into `destination` (the window's framebuffer 0, or an offscreen
-    // one; fbHeight tall) at `area` (y from the top). Honours the scissor test.
-    void present(const render::Viewport& area, int fbHeight, unsigned destination = 0) const;
+    // one; fbHeight tall) at `area` (y from the top), filtering its boxes first when the
+    // anti-aliasing is FXAA and they are not yet.
+    void present(const render::Viewport& area, int fbHeight, unsigned destination = 0);
     bool valid() const { return valid_; }
     std::uint64_t version() const { return version_; }
     // What is used (known once a GL context is current: the first begin resolves `auto`).
@@ -55,6 +56,7 @@ private:
     bool valid_ = false;
     std::uint64_t version_ = 0;
     unsigned picture_ = 0;  // the framebuffer holding the kept picture
+    std::vector<render::Viewport> unfiltered_;  // FXAA: the boxes still to filter
     // FXAA: each box read back, filtered, and put back through this texture.
     void filter(const std::vector<render::Viewport>& boxes);
     unsigned filterTexture_ = 0, filterFbo_ = 0;

@@ -152,12 +152,15 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
         } else {
             gl_->target.finish(rgba);
         }
+        const auto tRead = Clock::now();
         // The filter runs on the heads' boxes whichever regions were read back, so reading back
-        // boxes or whole frames gives the same pictures.
+        // boxes or whole frames gives the same pictures; two threads, as llvmpipe's wait now.
         if (settings_.aa == AntiAliasing::kFxaa) {
             std::vector<FxaaBox> boxes;
             for (const Viewport& r : headBoxes) boxes.push_back({r.x, r.y, r.width, r.height});
-            fxaa(rgba, width, height, boxes);
+            FxaaOptions options;
+            options.threads = 2;
+            fxaa(rgba, width, height, boxes, options);
         }
         const auto t2 = Clock::now();
         if (!settings_.resolveBoxes) drawSeparators(rgba, width, height, cells);
@@ -180,7 +183,8 @@ ClipStats ClipRenderer::render(const Clip& clip, const std::string& out, const s
         const auto t4 = Clock::now();
         previousRegions = regions;
         stats.drawSeconds += seconds(t0, t1);
-        stats.readSeconds += seconds(t1, t2);
+        stats.readSeconds += seconds(t1, tRead);
+        stats.filterSeconds += seconds(tRead, t2);
         stats.labelSeconds += seconds(t2, t3);
         stats.writeSeconds += seconds(t3, t4);
         stats.frames = k + 1;

@@ -58,12 +58,12 @@ struct ClipProgress {
 };
 
 // Time spent, for a log line (the loop's thread: drawing includes waiting for the rasteriser,
-// read-back is the resolve and glReadPixels, writing is handing the frame to the encoder's
+// read-back is the resolve and glReadPixels, filter the FXAA pass, writing is handing the frame to the encoder's
 // queue or writing the PNG).
 struct ClipStats {
     long frames = 0;
     double seconds = 0;
-    double drawSeconds = 0, readSeconds = 0, labelSeconds = 0, writeSeconds = 0;
+    double drawSeconds = 0, readSeconds = 0, filterSeconds = 0, labelSeconds = 0, writeSeconds = 0;
     bool video = false;   // an MP4 (else PNG frames)
     VideoStats encoder;   // the MP4 encoder thread's
 };

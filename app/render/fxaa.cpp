@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <thread>
 
 namespace headmotion::render {
 
@@ -137,13 +138,21 @@ void fxaa(std::vector<uint8_t>& rgba, int width, int height, const std::vector<F
         b.width = x1 - b.x, b.height = y1 - b.y;
         if (b.width < 3 || b.height < 3) continue;
         const BoxImage im(rgba, width, b);  // every pixel reads the box as it was before the filter
-        for (int y = 0; y < b.height; ++y)
-            for (int x = 0; x < b.width; ++x) {
-                const std::array<float, 3> c = fxaaPixel(im, x, y, options);
-                if (c[0] < 0) continue;
-                uint8_t* p = &rgba[(std::size_t(b.y + y) * width + (b.x + x)) * 4];
-                for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::lround(std::clamp(c[std::size_t(k)], 0.0f, 1.0f) * 255.0f));
-            }
+        // Rows are written apart and read only the copy: any split of them gives the same bytes.
+        auto rows = [&](int from, int to) {
+            for (int y = from; y < to; ++y)
+                for (int x = 0; x < b.width; ++x) {
+                    const std::array<float, 3> c = fxaaPixel(im, x, y, options);
+                    if (c[0] < 0) continue;
+                    uint8_t* p = &rgba[(std::size_t(b.y + y) * width + (b.x + x)) * 4];
+                    for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::lround(std::clamp(c[std::size_t(k)], 0.0f, 1.0f) * 255.0f));
+                }
+        };
+        const int threads = std::clamp(options.threads, 1, std::max(1, b.height / 16));
+        std::vector<std::thread> others;
+        for (int t = 1; t < threads; ++t) others.emplace_back(rows, b.height * t / threads, b.height * (t + 1) / threads);
+        rows(0, b.height / threads);
+        for (std::thread& t : others) t.join();
     }
 }
 

@@ -86,6 +86,15 @@ TEST(Fxaa, OnlyTheBoxesChangeAndTheSameInputGivesTheSameBytes) {
     fxaa(a, kSize, kSize, {box});
     fxaa(b, kSize, kSize, {box});
     EXPECT_EQ(a, b);
+    for (int threads : {2, 3, 7}) {  // the rows shared among threads: the same bytes
+        std::vector<uint8_t> t = hard;
+        FxaaOptions o;
+        o.threads = threads;
+        fxaa(t, kSize, kSize, {{0, 0, kSize, kSize}, box}, o);
+        std::vector<uint8_t> one = hard;
+        fxaa(one, kSize, kSize, {{0, 0, kSize, kSize}, box});
+        EXPECT_EQ(t, one) << threads << " threads";
+    }
     bool changedInside = false;
     for (int y = 0; y < kSize; ++y)
         for (int x = 0; x < kSize; ++x) {
