@@ -2,7 +2,7 @@
 # Headless 4-up rendering benchmark: `headmotion render` with four heads, 1280x720, 25 fps,
 # H.264 + AAC encode included, on the real take's audio when ../shared is there (else a
 # synthetic tone). Prints the ratio to real time (>= 1 means faster than playback), frames/s,
-# the CPU time, and where the time goes (drawing incl. llvmpipe's rasteriser, resolve+read-back,
+# the CPU time, and where the time goes (drawing incl. llvmpipe's rasteriser, resolve+read-back, FXAA,
 # waiting for the encoder; and on the encoder thread: RGBA->yuv420p, x264+AAC+mux).
 #   bench/render_bench.sh [BUILD_DIR [OLD_BUILD_DIR]]
 #     BENCH_SECONDS=20   how much of the take to render

@@ -1,7 +1,6 @@
 #include "heads_target.h"
 
 #include <algorithm>
-#include <cstdlib>
 
 #include "fxaa.h"
 #include "gl.h"
@@ -44,7 +43,7 @@ void HeadsTarget::finish(const std::vector<render::Viewport>& boxes) {
     picture_ = target_->samples() > 0 ? target_->resolvedFramebuffer() : target_->drawFramebuffer();
     // llvmpipe rasterises once flushed: the heads now, on its threads, while this thread builds
     // the panel. The filter reads them back later, in present.
-    if (!getenv("HM_NOFLUSH")) glFlush();
+    glFlush();
     if (antiAliasing() == render::AntiAliasing::kFxaa) unfiltered_ = boxes;
     valid_ = true;
     ++version_;
