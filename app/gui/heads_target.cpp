@@ -51,11 +51,8 @@ void HeadsTarget::finish(const std::vector<render::Viewport>& boxes) {
 
 void HeadsTarget::filter(const std::vector<render::Viewport>& boxes) {
     const int W = target_->width(), H = target_->height();
-    struct Box {
-        int x, y, w, h;  // GL's: y from the bottom
-        std::vector<std::uint8_t> rgba;
-    };
-    std::vector<Box> read;
+    std::vector<FilterBox>& read = filterBoxes_;  // kept, so their pixels' memory is reused
+    std::size_t n = 0;
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, picture_);
@@ -63,18 +60,20 @@ void HeadsTarget::filter(const std::vector<render::Viewport>& boxes) {
         const int x0 = std::max(0, b.x), x1 = std::min(W, b.x + b.width);
         const int y0 = std::max(0, b.y), y1 = std::min(H, b.y + b.height);
         if (x1 <= x0 || y1 <= y0) continue;
-        Box box{x0, H - y1, x1 - x0, y1 - y0, {}};
+        if (n == read.size()) read.emplace_back();
+        FilterBox& box = read[n++];
+        box.x = x0, box.y = H - y1, box.w = x1 - x0, box.h = y1 - y0;
         box.rgba.resize(std::size_t(box.w) * box.h * 4);
         // Rows bottom to top, as GL reads them: the filter is the same either way up.
         glReadPixels(box.x, box.y, box.w, box.h, GL_RGBA, GL_UNSIGNED_BYTE, box.rgba.data());
-        read.push_back(std::move(box));
     }
+    read.resize(n);
     // Two threads a box, while llvmpipe's own are idle after the read-back.
     render::FxaaOptions options;
     options.threads = 2;
-    for (Box& b : read) render::fxaa(b.rgba, b.w, b.h, {{0, 0, b.w, b.h}}, options);
+    for (FilterBox& b : read) render::fxaa(b.rgba, b.w, b.h, {{0, 0, b.w, b.h}}, options);
     int needW = 0, needH = 0;
-    for (const Box& b : read) needW = std::max(needW, b.w), needH = std::max(needH, b.h);
+    for (const FilterBox& b : read) needW = std::max(needW, b.w), needH = std::max(needH, b.h);
     if (!filterTexture_ || needW > filterWidth_ || needH > filterHeight_) {
         filterWidth_ = std::max(filterWidth_, needW), filterHeight_ = std::max(filterHeight_, needH);
         if (!filterTexture_) glGenTextures(1, &filterTexture_), glGenFramebuffers(1, &filterFbo_);
@@ -84,7 +83,7 @@ void HeadsTarget::filter(const std::vector<render::Viewport>& boxes) {
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, filterTexture_, 0);
     }
     // Back through a texture (the picture is a renderbuffer): upload, then copy into place.
-    for (const Box& b : read) {
+    for (const FilterBox& b : read) {
         glBindTexture(GL_TEXTURE_2D, filterTexture_);
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, b.w, b.h, GL_RGBA, GL_UNSIGNED_BYTE, b.rgba.data());
         glBindFramebuffer(GL_READ_FRAMEBUFFER, filterFbo_);

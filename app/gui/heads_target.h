@@ -59,6 +59,11 @@ private:
     std::vector<render::Viewport> unfiltered_;  // FXAA: the boxes still to filter
     // FXAA: each box read back, filtered, and put back through this texture.
     void filter(const std::vector<render::Viewport>& boxes);
+    struct FilterBox {
+        int x = 0, y = 0, w = 0, h = 0;  // GL's: y from the bottom
+        std::vector<std::uint8_t> rgba;
+    };
+    std::vector<FilterBox> filterBoxes_;
     unsigned filterTexture_ = 0, filterFbo_ = 0;
     int filterWidth_ = 0, filterHeight_ = 0;
 };

@@ -13,7 +13,9 @@ namespace {
 // (x, y)'s centre is at (x, y).
 class BoxImage {
 public:
-    BoxImage(const std::vector<uint8_t>& rgba, int width, const FxaaBox& b) : w_(b.width), h_(b.height) {
+    // The copy lives in this thread's buffers, kept from call to call: a box of a 1280x720 frame
+    // is megabytes, and fresh pages for it cost more than the filter.
+    BoxImage(const std::vector<uint8_t>& rgba, int width, const FxaaBox& b) : w_(b.width), h_(b.height), rgb_(rgbScratch()), luma_(lumaScratch()) {
         rgb_.resize(std::size_t(w_) * h_ * 4);
         luma_.resize(std::size_t(w_) * h_);
         for (int y = 0; y < h_; ++y) {
@@ -25,6 +27,7 @@ public:
     }
     int width() const { return w_; }
     int height() const { return h_; }
+    const float* lumaRow(int y) const { return &luma_[std::size_t(std::clamp(y, 0, h_ - 1)) * w_]; }
     float luma(int x, int y) const { return luma_[std::size_t(std::clamp(y, 0, h_ - 1)) * w_ + std::clamp(x, 0, w_ - 1)]; }
     float lumaAt(float x, float y) const { return sample(x, y, [&](int xi, int yi) { return luma(xi, yi); }); }
     std::array<float, 3> rgbAt(float x, float y) const {
@@ -45,9 +48,17 @@ private:
         const float bottom = value(ix, iy + 1) * (1 - ax) + value(ix + 1, iy + 1) * ax;
         return top * (1 - ay) + bottom * ay;
     }
+    static std::vector<uint8_t>& rgbScratch() {
+        thread_local std::vector<uint8_t> v;
+        return v;
+    }
+    static std::vector<float>& lumaScratch() {
+        thread_local std::vector<float> v;
+        return v;
+    }
     int w_, h_;
-    std::vector<uint8_t> rgb_;  // the box as it was before the filter
-    std::vector<float> luma_;
+    std::vector<uint8_t>& rgb_;  // the box as it was before the filter
+    std::vector<float>& luma_;
 };
 
 constexpr std::array<float, 5> kSteps = {1.0f, 1.5f, 2.0f, 4.0f, 12.0f};  // preset 12's search steps
@@ -140,13 +151,23 @@ void fxaa(std::vector<uint8_t>& rgba, int width, int height, const std::vector<F
         const BoxImage im(rgba, width, b);  // every pixel reads the box as it was before the filter
         // Rows are written apart and read only the copy: any split of them gives the same bytes.
         auto rows = [&](int from, int to) {
-            for (int y = from; y < to; ++y)
+            for (int y = from; y < to; ++y) {
+                const float *up = im.lumaRow(y - 1), *row = im.lumaRow(y), *down = im.lumaRow(y + 1);
                 for (int x = 0; x < b.width; ++x) {
+                    // Most pixels are no edge: fxaaPixel's first test, with the same arithmetic,
+                    // read straight from the rows away from the box's sides.
+                    if (x > 0 && x + 1 < b.width) {
+                        const float lumaM = row[x], lumaS = down[x], lumaE = row[x + 1], lumaN = up[x], lumaW = row[x - 1];
+                        const float rangeMax = std::max(std::max(lumaN, lumaW), std::max(lumaE, std::max(lumaS, lumaM)));
+                        const float rangeMin = std::min(std::min(lumaN, lumaW), std::min(lumaE, std::min(lumaS, lumaM)));
+                        if (rangeMax - rangeMin < std::max(options.edgeThresholdMin, rangeMax * options.edgeThreshold)) continue;
+                    }
                     const std::array<float, 3> c = fxaaPixel(im, x, y, options);
                     if (c[0] < 0) continue;
                     uint8_t* p = &rgba[(std::size_t(b.y + y) * width + (b.x + x)) * 4];
                     for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::lround(std::clamp(c[std::size_t(k)], 0.0f, 1.0f) * 255.0f));
                 }
+            }
         };
         const int threads = std::clamp(options.threads, 1, std::max(1, b.height / 16));
         std::vector<std::thread> others;
