@@ -19,6 +19,7 @@
 #include "headmotion/error.h"
 #include "headmotion/table.h"
 #include "frame.h"
+#include "gl_loader.h"
 #include "key_events.h"
 #include "options.h"
 #include "panels.h"
@@ -101,6 +102,7 @@ int runGui(const Options& o) {
         throw std::runtime_error("cannot open a 3.3 core OpenGL window");
     }
     glfwMakeContextCurrent(window);
+    render::loadGl(glfwGetProcAddress, "GLFW");  // our GL calls (gl.h); ImGui's backend loads its own
     glfwSwapInterval(o.frames > 0 || o.seconds > 0 || o.benchmark > 0 ? 0 : 1);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();

@@ -1,4 +1,4 @@
-# Rendering: glTF heads (headmotion_render, GL entry points called directly, no GL library
+# Rendering: glTF heads (headmotion_render, GL called through gl.h's table, no GL library
 # linked), the OSMesa context (headmotion_headless: only for executables that do not link
 # libGL), the FFmpeg encoder (headmotion_video), the frame loop of a rendered clip
 # (headmotion_clip), the fallback-head tool, and what build/headmotion's `render` and `mushra`
@@ -13,6 +13,7 @@ find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 set(HM_RENDER_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(headmotion_render STATIC
+  ${HM_RENDER_DIR}/gl_loader.cpp
   ${HM_RENDER_DIR}/head_model.cpp
   ${HM_RENDER_DIR}/renderer.cpp
   ${HM_RENDER_DIR}/compose.cpp

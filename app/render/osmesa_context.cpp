@@ -2,8 +2,9 @@
 
 #include <stdexcept>
 
-#include "gl.h"
 #include <GL/osmesa.h>
+
+#include "gl_loader.h"
 
 namespace headmotion::render {
 
@@ -17,6 +18,12 @@ OsMesaContext::OsMesaContext() {
     if (!OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, 16, 16)) {
         OSMesaDestroyContext(ctx);
         throw std::runtime_error("OSMesa: cannot make the context current");
+    }
+    try {
+        loadGl(OSMesaGetProcAddress, "OSMesa");
+    } catch (...) {
+        OSMesaDestroyContext(ctx);
+        throw;
     }
     context_ = ctx;
 }
