@@ -87,7 +87,7 @@ if(HEADMOTION_TESTS)
   target_link_libraries(headmotion_test_support PUBLIC headmotion_core)
 endif()
 
-# ---- rendering (OpenGL through OSMesa for the CLI, GLFW for the GUI): app/render owns it ------
+# ---- rendering (OpenGL through EGL or OSMesa for the CLI, GLFW for the GUI): app/render owns it
 if(EXISTS ${CMAKE_SOURCE_DIR}/app/render/CMakeLists.txt)
   add_subdirectory(app/render)
 endif()

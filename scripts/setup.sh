@@ -12,7 +12,7 @@ packages=(
   clang libclang-rt-14-dev
   nlohmann-json3-dev libstb-dev
   python3-numpy python3-scipy python3-pandas
-  libtinygltf-dev libglm-dev libosmesa6-dev libmeshoptimizer-dev
+  libtinygltf-dev libglm-dev libosmesa6-dev libegl-dev libegl-mesa0 libmeshoptimizer-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
   libglfw3-dev libimgui-dev xvfb xauth
   portaudio19-dev

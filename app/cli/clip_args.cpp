@@ -24,7 +24,18 @@ std::vector<OptionSpec> videoOptions(const std::string& defaultSize) {
         {"msaa", "N", "multisampling with N samples, 0 to 16, instead of --aa (0: none)"},
         {"preset", "NAME", "x264 preset, ultrafast to placebo (default superfast)"},
         {"blink", "on|off", "seeded eye blinks, the same frames in every clip of a take (default on)"},
+        glOption(),
     };
+}
+
+OptionSpec glOption() {
+    return {"gl", "auto|egl|osmesa", "the headless OpenGL (default auto: EGL when it offers a hardware renderer, else OSMesa)"};
+}
+
+render::GlChoice glChoice(const Args& args) {
+    render::GlChoice choice = render::GlChoice::kAuto;
+    render::parseGlChoice(args.word("gl", "auto", {"auto", "egl", "osmesa"}), choice);
+    return choice;
 }
 
 render::HeadModel loadHead(const Args& args, render::LoadOptions load) {

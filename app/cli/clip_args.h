@@ -1,5 +1,6 @@
 // What `headmotion render` and `headmotion mushra` share on their command lines: the head
-// (--head, --assets, --head-node) and the video (--size, --fps, --msaa, --preset).
+// (--head, --assets, --head-node), the video (--size, --fps, --msaa, --preset) and the GL
+// context (--gl, also screenshot's).
 #pragma once
 #include <string>
 #include <vector>
@@ -7,6 +8,7 @@
 #include "args.h"
 #include "clip_renderer.h"
 #include "head_model.h"
+#include "headless_gl.h"
 
 namespace headmotion::cli {
 
@@ -29,5 +31,9 @@ render::HeadModel loadHead(const Args& args, render::LoadOptions load = {});
 // default 4), --preset (an x264 preset) and --blink (on or off); UsageError naming the option
 // otherwise.
 render::ClipSettings videoSettings(const Args& args, const std::string& defaultSize, long maxFps);
+
+// --gl auto|egl|osmesa (default auto; headless_gl.h); UsageError for another word.
+OptionSpec glOption();
+render::GlChoice glChoice(const Args& args);
 
 }  // namespace headmotion::cli

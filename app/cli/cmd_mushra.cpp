@@ -24,7 +24,6 @@
 #include "headmotion/mushra.h"
 #include "headmotion/systems.h"
 #include "headmotion/table.h"
-#include "osmesa_context.h"
 
 namespace headmotion::cli {
 namespace {
@@ -75,6 +74,7 @@ int runMushra(const Args& args) {
     if (!(lod > 0.0 && lod <= 1.0)) args.fail("--lod is a triangle ratio in (0, 1], got '" + args.get("lod") + "'");
     o.seed = std::uint64_t(seed);
     ClipSettings settings = videoSettings(args, "960x720", 120);
+    const GlChoice glAsked = glChoice(args);
     settings.labels = false;  // a label would give the condition away
     settings.progressEvery = 25;
     const int fps = settings.fps;
@@ -120,14 +120,13 @@ int runMushra(const Args& args) {
         }
         a.jaw = jawFromAudio(a.speech.analysis, double(fps), long(std::ceil(a.speech.original.duration() * double(fps))) + 2);
     }
+    // The GL context first: manifest.json records how the videos are drawn.
+    HeadlessGl context(glAsked);
     HeadModel model = loadHead(args);
     if (lod < 1.0) model = simplifyHead(model, float(lod));
-
-    // The GL context first: manifest.json records how the videos are drawn.
-    OsMesaContext context;
     ClipRenderer renderer(std::move(model), settings);
-    std::fprintf(stderr, "%s\n", renderer.antiAliasingLine().c_str());
-    design.rendering = {{"anti_aliasing", antiAliasingLabel(renderer.settings().aa, renderer.settings().msaa)}, {"gl_renderer", glDescription()}};
+    std::fprintf(stderr, "mushra: GL: %s, %s\n", context.description().c_str(), renderer.antiAliasingLine().c_str());
+    design.rendering = {{"anti_aliasing", antiAliasingLabel(renderer.settings().aa, renderer.settings().msaa)}, {"gl", glChoiceName(context.path())}, {"gl_renderer", glDescription()}};
 
     // ---- manifest and page ----
     ensureDirectory(out);

@@ -1,6 +1,6 @@
 // headmotion render: the heads of several systems side by side, driven by their motion CSVs,
 // with the jaw following the audio energy, to an H.264 MP4 with the audio muxed in (or a PNG
-// sequence when --out is a folder). Headless: OSMesa, llvmpipe. The frames are ClipRenderer's.
+// sequence when --out is a folder). Headless: EGL or OSMesa (--gl). The frames are ClipRenderer's.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,7 +15,6 @@
 #include "headmotion/error.h"
 #include "headmotion/experiment_dir.h"
 #include "headmotion/systems.h"
-#include "osmesa_context.h"
 #include "renderer.h"
 
 namespace headmotion::cli {
@@ -145,6 +144,7 @@ ExperimentClip readExperimentClip(const Args& args) {
 int runRender(const Args& args) {
     // ---- options ----
     ClipSettings settings = videoSettings(args, "1280x720", 240);
+    const GlChoice glAsked = glChoice(args);
     settings.gain = float(args.number("gain", 1.0));
     settings.cullBackFaces = onOff(args, "cull");
     settings.resolveBoxes = onOff(args, "boxes");  // resolve, read back and encode only a box around each head
@@ -186,6 +186,7 @@ int runRender(const Args& args) {
     clip.audio = &speech.original;
     const std::string layout = args.get("layout", clip.heads.size() == 1 ? "single" : "grid");
     if (layout == "single" && clip.heads.size() != 1) args.fail("--layout single takes exactly one head");
+    HeadlessGl context(glAsked);  // before the head, whose lines would precede a GL error
     const HeadModel full = loadHead(args, load);
 
     // Level of detail from the head's size on screen: llvmpipe's rasteriser is the cost, so the
@@ -201,14 +202,13 @@ int runRender(const Args& args) {
     clip.jaw = &jaw;
 
     // ---- render ----
-    OsMesaContext context;
     ClipRenderer renderer(lod < 0.999 || mouthLod < 0.999 ? simplifyHead(full, float(lod), float(mouthLod)) : full, settings);
     const long frames = clipFrames(clip.t0, clip.t1, settings.fps);
     char line[160];
     std::snprintf(line, sizeof line, "render: %zu head(s), %zu triangles each (LOD %.2f, mouth inside %.2f), %ld frames at %d fps, ",
                   clip.heads.size(), renderer.model().triangleCount(), lod, mouthLod, frames, settings.fps);
     progress(line + glDescription());
-    std::fprintf(stderr, "%s\n", renderer.antiAliasingLine().c_str());
+    std::fprintf(stderr, "render: GL: %s, %s\n", context.description().c_str(), renderer.antiAliasingLine().c_str());
     const ClipStats s = renderer.render(clip, out, [](const ClipProgress& p) {
         char buf[128];
         std::snprintf(buf, sizeof buf, "render: frame %ld/%ld, %.1f fps", p.frame, p.frames, double(p.frame) / p.seconds);

@@ -1,5 +1,5 @@
 // `headmotion screenshot`: the GUI's own picture (frame.h, the same UI code as headmotion-gui)
-// rendered headless through OSMesa into an offscreen framebuffer and saved as PNG.
+// rendered headless (EGL or OSMesa, --gl) into an offscreen framebuffer and saved as PNG.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -7,12 +7,12 @@
 #include <string>
 
 #include "app_state.h"
+#include "clip_args.h"
 #include "commands.h"
 #include "headmotion/error.h"
 #include "headmotion/experiment_dir.h"
 #include "headmotion/metrics.h"
 #include "offscreen_frame.h"
-#include "osmesa_context.h"
 
 namespace headmotion::cli {
 
@@ -29,6 +29,7 @@ int runScreenshot(const Args& args) {
     if (args.has("lod") && !(lod > 0 && lod <= 1)) args.fail("--lod is a triangle ratio in (0, 1], got '" + args.get("lod") + "'");
     const double askedTime = args.number("time", 0.0);  // read before the folder: a malformed --time is exit 1
     const std::optional<LocalCcaFit> fit = localCcaFit(args);
+    const render::GlChoice glAsked = glChoice(args);
 
     gui::AppState app;
     // Errors in the folder are the command's errors (exit 2), not messages in a picture.
@@ -52,7 +53,8 @@ int runScreenshot(const Args& args) {
     app.loopFrom = app.loopTo = app.session.start;
     app.gain = float(gain);
 
-    render::OsMesaContext gl;
+    render::HeadlessGl gl(glAsked);
+    std::fprintf(stderr, "screenshot: GL: %s\n", gl.description().c_str());
     // With --print-metrics stdout is the CSV alone; the picture's layout lines go to stderr.
     const bool saved = gui::saveOffscreenFrame(app, t, args.get("head", ""), lod, width, height, out, print ? stderr : stdout);
     for (const std::string& f : app.headFeatures) std::fprintf(stderr, "%s\n", f.c_str());  // as render and mushra say them
@@ -65,7 +67,7 @@ int runScreenshot(const Args& args) {
 
 Command screenshotCommand() {
     return {{"screenshot",
-             "the GUI's picture of a finished experiment at one time, rendered headless (OSMesa) to PNG",
+             "the GUI's picture of a finished experiment at one time, rendered headless (EGL or OSMesa) to PNG",
              {
                  {"experiment", "DIR", "a folder written by `headmotion experiment`"},
                  {"split", "S", "train | valid | test (default test)"},
@@ -79,6 +81,7 @@ Command screenshotCommand() {
                  {"lod", "RATIO", "triangle ratio of the head mesh (default: chosen for the number of heads)"},
                  {"gain", "G", "motion gain (default 1)"},
                  {"size", "WxH", "picture size in pixels (default 1600x900)"},
+                 glOption(),
                  {"out", "P.png", "the PNG to write"},
              }},
             runScreenshot};

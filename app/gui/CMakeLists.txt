@@ -8,9 +8,9 @@ pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)  # Debian: p
 
 set(HM_GUI_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # The UI (everything but the GUI's entry point) is compiled once and linked twice: into the
-# windowed GUI (GLFW, libGL) and into build/headmotion for the headless `screenshot` (OSMesa,
-# app/cli/cmd_screenshot.cpp). Its GL calls resolve against whichever GL library the
-# executable links.
+# windowed GUI (GLFW, libGL) and into build/headmotion for the headless `screenshot` (EGL or
+# OSMesa, app/cli/cmd_screenshot.cpp). Its GL calls go through gl.h's table, loaded by whoever
+# made the context.
 file(GLOB HM_GUI_SOURCES CONFIGURE_DEPENDS ${HM_GUI_DIR}/*.cpp)
 list(REMOVE_ITEM HM_GUI_SOURCES ${HM_GUI_DIR}/main.cpp)
 add_library(headmotion_ui OBJECT ${HM_GUI_SOURCES})
@@ -21,8 +21,9 @@ add_executable(headmotion-gui ${HM_GUI_DIR}/main.cpp)
 target_link_libraries(headmotion-gui PRIVATE headmotion_ui PkgConfig::GLFW OpenGL::GL ${CMAKE_DL_LIBS})
 set_target_properties(headmotion-gui PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# Headless: Dear ImGui's OpenGL3 backend compiled here with no loader of its own (the GL entry
-# points come from libOSMesa), so libimgui.a's copy, which dlopens libGL, is never linked.
+# Headless: Dear ImGui's OpenGL3 backend compiled here with no loader of its own (its GL calls
+# go through gl.h's table, from EGL or OSMesa), so libimgui.a's copy, which dlopens libGL, is
+# never linked.
 set(HM_IMGUI_GL3 /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_opengl3.cpp)
 target_sources(headmotion PRIVATE ${HM_IMGUI_GL3})
 set_source_files_properties(${HM_IMGUI_GL3} TARGET_DIRECTORY headmotion PROPERTIES COMPILE_OPTIONS

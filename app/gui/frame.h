@@ -1,5 +1,5 @@
 // One frame of the GUI's picture, the same for the window (GLFW) and for the headless
-// `headmotion screenshot` (OSMesa): the heads in the top 58 % (an MSAA target resolved into the
+// `headmotion screenshot` (EGL or OSMesa): the heads in the top 58 % (an MSAA target resolved into the
 // destination framebuffer), their labels, and the panel below (controls, timeline, plots).
 // Call between ImGui::NewFrame() and ImGui::Render().
 #pragma once

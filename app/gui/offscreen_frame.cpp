@@ -13,7 +13,7 @@ namespace headmotion::gui {
 
 namespace {
 
-// A plain colour + depth framebuffer the size of the picture (the OSMesa default one is tiny).
+// A plain colour + depth framebuffer the size of the picture (a headless context has a tiny one or none).
 struct OffscreenFramebuffer {
     unsigned fbo = 0, colour = 0, depth = 0;
     OffscreenFramebuffer(int w, int h) {

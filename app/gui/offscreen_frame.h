@@ -1,8 +1,8 @@
 // The GUI's picture without a window: drawFrame into an offscreen framebuffer on the current
-// GL context (OSMesa for `headmotion screenshot`), saved as a PNG. Makes and shuts down its own
+// GL context (EGL or OSMesa for `headmotion screenshot`), saved as a PNG. Makes and shuts down its own
 // ImGui context and OpenGL3 backend.
 //
-//   render::OsMesaContext gl;
+//   render::HeadlessGl gl;
 //   bool ok = gui::saveOffscreenFrame(app, 12.5, "", -1, 1600, 900, "gui.png");
 #pragma once
 #include <cstdio>

@@ -1,12 +1,13 @@
 # Rendering: glTF heads (headmotion_render, GL called through gl.h's table, no GL library
-# linked), the OSMesa context (headmotion_headless: only for executables that do not link
-# libGL), the FFmpeg encoder (headmotion_video), the frame loop of a rendered clip
+# linked), the headless contexts, EGL or OSMesa, chosen by headless_gl.h (headmotion_headless),
+# the FFmpeg encoder (headmotion_video), the frame loop of a rendered clip
 # (headmotion_clip), the fallback-head tool, and what build/headmotion's `render` and `mushra`
 # (app/cli) link.
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)  # Debian: libegl-dev (glvnd)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 
@@ -26,9 +27,9 @@ target_link_libraries(headmotion_render PUBLIC headmotion_core PRIVATE TinyGLTF:
 # stb_easy_font is a header of static functions, not all of them used.
 set_source_files_properties(${HM_RENDER_DIR}/compose.cpp PROPERTIES COMPILE_OPTIONS "-Wno-unused-function")
 
-add_library(headmotion_headless STATIC ${HM_RENDER_DIR}/osmesa_context.cpp)
+add_library(headmotion_headless STATIC ${HM_RENDER_DIR}/osmesa_context.cpp ${HM_RENDER_DIR}/egl_context.cpp ${HM_RENDER_DIR}/headless_gl.cpp)
 target_include_directories(headmotion_headless PUBLIC ${HM_RENDER_DIR})
-target_link_libraries(headmotion_headless PUBLIC PkgConfig::OSMESA)
+target_link_libraries(headmotion_headless PUBLIC headmotion_render PkgConfig::OSMESA PkgConfig::EGL)
 
 add_library(headmotion_video STATIC ${HM_RENDER_DIR}/video_writer.cpp)
 target_include_directories(headmotion_video PUBLIC ${HM_RENDER_DIR})
@@ -51,7 +52,7 @@ target_link_libraries(headmotion PRIVATE headmotion_clip headmotion_headless)
 target_compile_definitions(headmotion PRIVATE HEADMOTION_HAVE_RENDER=1)
 
 if(HEADMOTION_TESTS)
-  foreach(name test_render test_render_cli test_clip_renderer test_framing test_eyes test_fxaa)
+  foreach(name test_render test_render_cli test_clip_renderer test_framing test_eyes test_fxaa test_headless_gl)
     add_executable(${name} ${CMAKE_SOURCE_DIR}/tests/render/${name}.cpp)
     target_link_libraries(${name} PRIVATE headmotion_test_support headmotion_clip headmotion_headless GTest::gtest_main)
     add_dependencies(${name} headmotion make_fallback_head)

@@ -3,9 +3,9 @@
 // from the audio; they are drawn side by side (gridLayout), read back, labelled and written as
 // an H.264 MP4 with that stretch of the audio muxed in (VideoWriter: temporary name, renamed
 // when complete), or as frame_NNNNN.png in a folder. Needs a current GL 3.3 core context (the
-// headless OsMesaContext, or a window's); no GL library is linked here.
+// headless HeadlessGl, or a window's); no GL library is linked here.
 //
-//   OsMesaContext gl;
+//   HeadlessGl gl;
 //   ClipRenderer clips(model, {.width = 1280, .height = 720, .fps = 25});
 //   const auto jaw = jawFromAudio(speech.analysis, 25, clipFrames(0, 10, 25));
 //   Clip clip{.heads = {gt, cccae}, .audio = &speech.original, .jaw = &jaw, .t0 = 0, .t1 = 10};

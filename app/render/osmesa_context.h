@@ -1,6 +1,6 @@
 // A headless OpenGL 3.3+ core context through OSMesa (llvmpipe): no window system, no display.
-// Only the headless executable links this (with libOSMesa); the windowed GUI gets its context
-// from GLFW instead and must not link it.
+// Loads gl.h's table from OSMesaGetProcAddress. Chosen through headless_gl.h, beside EGL;
+// tests make one directly.
 //
 //   OsMesaContext gl;          // current on this thread until destroyed
 //   HeadRenderer heads(...);   // any GL from here on

@@ -1,9 +1,9 @@
 // Drawing heads with OpenGL 3.3 core: skinning (any number of joints, 4 weights a vertex) and
 // morph targets on the GPU, key/fill/rim lighting, into an offscreen 4x MSAA target or into
 // whatever framebuffer is bound (the GUI's window). Needs a current 3.3+ core context (see
-// osmesa_context.h for the headless one); GL objects are made and freed on that context.
+// headless_gl.h for the headless one); GL objects are made and freed on that context.
 //
-//   OsMesaContext gl;                                   // or a GLFW window's context
+//   HeadlessGl gl;                                      // or a GLFW window's context
 //   HeadRenderer heads(model, shaderDirectory());       // uploads the model once
 //   OffscreenTarget target(1280, 720);                  // 4x MSAA colour + depth
 //   target.begin();
