@@ -931,8 +931,11 @@ TEST(MushraStimuli, DurationsStreamsAndIdenticalAudio) {
     const nlohmann::json notes = nlohmann::json::parse(readFile(dir.file("stim/manifest.json")));
     EXPECT_EQ(notes.at("rendering").at("anti_aliasing"), "none");
     EXPECT_FALSE(notes.at("rendering").at("gl_renderer").get<std::string>().empty());
+    const std::string gl = notes.at("rendering").at("gl");  // and the path, as the log says
+    EXPECT_TRUE(gl == "egl" || gl == "osmesa") << gl;
+    EXPECT_NE(r.err.find(gl == "egl" ? "mushra: GL: EGL (" : "mushra: GL: OSMesa ("), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("anti-aliasing: none"), std::string::npos) << r.err;
-    for (const char* bad : {" --aa smaa", " --aa fxaa"}) {  // unknown; and --aa beside --msaa
+    for (const char* bad : {" --aa smaa", " --aa fxaa", " --gl foo"}) {  // unknown; --aa beside --msaa; unknown
         const CommandResult b = runCli(cmd + bad);
         EXPECT_EQ(b.exitCode, 1) << bad << ": " << b.err;
         EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
