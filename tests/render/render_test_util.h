@@ -4,6 +4,7 @@
 #include "build_paths.h"
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,17 @@
 namespace headmotion::test {
 
 inline std::string fallbackHeadPath() { return std::string(HEADMOTION_SOURCE_DIR) + "/assets/fallback_head.glb"; }
+
+// Whether glvnd finds an EGL vendor (Debian's libegl-mesa0): what a machine may lack, so the
+// EGL path's tests skip without one and fail when one is there but EGL makes no context.
+inline bool eglVendorInstalled() {
+    for (const char* dir : {"/usr/share/glvnd/egl_vendor.d", "/etc/glvnd/egl_vendor.d"}) {
+        std::error_code ec;
+        for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+            if (e.path().extension() == ".json") return true;
+    }
+    return false;
+}
 
 inline std::string ictHeadPath() {
     const std::string shared = sharedDir();

@@ -1,5 +1,6 @@
 // The headless GL paths (headless_gl.h): `--gl egl` and `--gl osmesa` draw the same frames within
-// a tolerance, auto takes EGL only for a hardware renderer, and the errors: `--gl egl` on a
+// a tolerance (and both the golden images: tests/render/test_render.cpp), auto takes EGL only for
+// a hardware renderer, and the errors: `--gl egl` on a
 // machine whose EGL has no vendor is one line and exit 2, an unknown --gl is a usage error.
 #include <gtest/gtest.h>
 #include "build_paths.h"
@@ -27,16 +28,6 @@ namespace {
 // driver that rounds a blend or a resolve differently, far below what a wrong picture moves.
 constexpr int kMaxChannelDifference = 2;
 constexpr double kMaxMeanDifference = 0.05;
-
-// What the machine may lack: an EGL vendor for glvnd (Debian's libegl-mesa0).
-bool machineHasEglVendor() {
-    for (const char* dir : {"/usr/share/glvnd/egl_vendor.d", "/etc/glvnd/egl_vendor.d"}) {
-        std::error_code ec;
-        for (const auto& e : fs::directory_iterator(dir, ec))
-            if (e.path().extension() == ".json") return true;
-    }
-    return false;
-}
 
 const char* kNoVendor = "env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent ";
 
@@ -66,7 +57,7 @@ std::string renderArgs(const TempDir& dir) {
 }  // namespace
 
 TEST(HeadlessGl, EglAndOsMesaDrawTheSameFrames) {
-    if (!machineHasEglVendor()) GTEST_SKIP() << "no EGL vendor (apt-get install libegl-mesa0)";
+    if (!eglVendorInstalled()) GTEST_SKIP() << "no EGL vendor (apt-get install libegl-mesa0)";
     TempDir dir;
     const std::string args = renderArgs(dir);
     for (const char* aa : {"auto", "msaa4"}) {
@@ -106,7 +97,7 @@ TEST(HeadlessGl, EglAndOsMesaDrawTheSameFrames) {
 }
 
 TEST(HeadlessGl, AutoTakesEglOnlyForAHardwareRenderer) {
-    if (!machineHasEglVendor()) GTEST_SKIP() << "no EGL vendor (apt-get install libegl-mesa0)";
+    if (!eglVendorInstalled()) GTEST_SKIP() << "no EGL vendor (apt-get install libegl-mesa0)";
     std::string eglRenderer;
     {
         render::HeadlessGl egl(render::GlChoice::kEgl);

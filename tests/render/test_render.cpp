@@ -10,6 +10,7 @@
 
 #include "head_model.h"
 #include "headmotion/error.h"
+#include "headless_gl.h"
 #include "osmesa_context.h"
 #include "render_test_util.h"
 #include "renderer.h"
@@ -268,21 +269,29 @@ TEST(HeadModel, JointIndexPastTheSkinIsRejected) {
     EXPECT_THROW(loadHeadModel(dir.file("bad.glb")), InputError);
 }
 
+// The golden images hold on both headless GL paths (headless_gl.h).
+std::vector<GlChoice> glPaths() {
+    if (eglVendorInstalled()) return {GlChoice::kOsMesa, GlChoice::kEgl};
+    return {GlChoice::kOsMesa};
+}
+
 TEST(RenderGolden, FallbackHeadNeutralAndJawOpen) {
-    OsMesaContext gl;
-    const HeadModel m = loadHeadModel(fallbackHeadPath());
-    const std::vector<uint8_t> neutral = renderOne(m, {});
-    EXPECT_GT(foregroundFraction(neutral, 0, 0, 256, 256, 256), 0.15) << "the fallback head is drawn";
-    checkGolden("fallback_neutral", neutral, 256);
-    const std::vector<uint8_t> open = renderOne(m, {{0, 0, 0}, 1.0f});
-    EXPECT_GT(compareImages(neutral, open).fractionOver, 0.003) << "jawOpen changes the picture";
-    checkGolden("fallback_jaw_open", open, 256);
+    for (GlChoice path : glPaths()) {
+        SCOPED_TRACE(glChoiceName(path));
+        HeadlessGl gl(path);
+        const HeadModel m = loadHeadModel(fallbackHeadPath());
+        const std::vector<uint8_t> neutral = renderOne(m, {});
+        EXPECT_GT(foregroundFraction(neutral, 0, 0, 256, 256, 256), 0.15) << "the fallback head is drawn";
+        checkGolden("fallback_neutral", neutral, 256);
+        const std::vector<uint8_t> open = renderOne(m, {{0, 0, 0}, 1.0f});
+        EXPECT_GT(compareImages(neutral, open).fractionOver, 0.003) << "jawOpen changes the picture";
+        checkGolden("fallback_jaw_open", open, 256);
+    }
 }
 
 TEST(RenderGolden, IctHeadAtKnownRotations) {
     const std::string ict = ictHeadPath();
     if (ict.empty()) GTEST_SKIP() << "../shared/assets not here";
-    OsMesaContext gl;
     const HeadModel m = loadHeadModel(ict);
     struct Case { const char* name; HeadPose pose; };
     const Case cases[] = {
@@ -291,13 +300,17 @@ TEST(RenderGolden, IctHeadAtKnownRotations) {
         {"ict_pitch_plus15", {{15 * kDeg, 0, 0}, 0.0f}},
         {"ict_roll_plus15_jaw", {{0, 0, 15 * kDeg}, 0.7f}},
     };
-    std::vector<std::vector<uint8_t>> images;
-    for (const Case& c : cases) {
-        images.push_back(renderOne(m, c.pose));
-        checkGolden(c.name, images.back(), 256);
+    for (GlChoice path : glPaths()) {
+        SCOPED_TRACE(glChoiceName(path));
+        HeadlessGl gl(path);
+        std::vector<std::vector<uint8_t>> images;
+        for (const Case& c : cases) {
+            images.push_back(renderOne(m, c.pose));
+            checkGolden(c.name, images.back(), 256);
+        }
+        // The cases differ from each other far beyond the tolerance, so the comparison has teeth.
+        for (std::size_t i = 1; i < images.size(); ++i) EXPECT_GT(compareImages(images[0], images[i]).fractionOver, 0.03) << cases[i].name;
     }
-    // The cases differ from each other far beyond the tolerance, so the comparison has teeth.
-    for (std::size_t i = 1; i < images.size(); ++i) EXPECT_GT(compareImages(images[0], images[i]).fractionOver, 0.03) << cases[i].name;
 }
 
 TEST(RenderSpeed, LevelOfDetailFollowsTheHeadsSizeOnScreen) {
