@@ -115,10 +115,12 @@ EGLContext makeCurrentContext(EGLDisplay display, std::string& why) {
     return context;
 }
 
+// The display stays initialised until the process exits (a later context reuses it):
+// eglTerminate would unload Mesa's driver, and LeakSanitizer could then name no library for the
+// allocations the driver keeps until exit.
 void destroy(EGLDisplay display, EGLContext context) {
     eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display, context);
-    eglTerminate(display);
     eglReleaseThread();
 }
 

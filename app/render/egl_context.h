@@ -4,6 +4,8 @@
 // calls go through gl.h's table, loaded here with eglGetProcAddress, so they reach whichever
 // vendor made the context (Mesa, NVIDIA).
 //
+// Destroying it leaves the EGL display initialised for the process (egl_context.cpp says why).
+//
 //   EglContext gl;             // current on this thread until destroyed; throws when EGL cannot
 //   gl.renderer();             // "llvmpipe (LLVM 15.0.6, 256 bits)", "NVIDIA GeForce ..."
 #pragma once
