@@ -1,7 +1,7 @@
 // One frame of the GUI's picture, the same for the window (GLFW) and for the headless
-// `headmotion screenshot` (OSMesa): the heads in the top 58 % (drawn into a HeadsTarget), their
-// labels, and the panel below (controls, timeline, plots). Call between ImGui::NewFrame() and
-// ImGui::Render(); then FrameCanvas::compose puts the heads' picture and ImGui's together.
+// `headmotion screenshot` (EGL or OSMesa): the heads in the top 58 % (drawn into a HeadsTarget),
+// their labels, and the panel below (controls, timeline, plots). Call between ImGui::NewFrame()
+// and ImGui::Render(); then FrameCanvas::compose puts the heads' picture and ImGui's together.
 #pragma once
 #include <memory>
 #include <vector>
