@@ -34,77 +34,87 @@ void HeadsTarget::begin(int width, int height, std::vector<float> key, const glm
     }
     key_ = std::move(key);
     valid_ = false;
+    background_ = background;
     target_->begin(background);
 }
 
 void HeadsTarget::finish(const std::vector<render::Viewport>& boxes) {
+    const int W = target_->width(), H = target_->height();
+    boxes_.clear();
+    for (const render::Viewport& b : boxes) {
+        const int x0 = std::max(0, b.x), x1 = std::min(W, b.x + b.width);
+        const int y0 = std::max(0, b.y), y1 = std::min(H, b.y + b.height);
+        if (x1 > x0 && y1 > y0) boxes_.push_back({x0, y0, x1 - x0, y1 - y0});
+    }
     // Single-sampled, the drawn picture is kept as it is; multisampled, its boxes are resolved.
-    if (target_->samples() > 0) target_->resolve(boxes);
+    if (target_->samples() > 0) target_->resolve(boxes_);
     picture_ = target_->samples() > 0 ? target_->resolvedFramebuffer() : target_->drawFramebuffer();
     // llvmpipe rasterises once flushed: the heads now, on its threads, while this thread builds
     // the panel. The filter reads them back later, in present.
     glFlush();
-    if (antiAliasing() == render::AntiAliasing::kFxaa) unfiltered_ = boxes;
+    unfiltered_ = antiAliasing() == render::AntiAliasing::kFxaa;
     valid_ = true;
     ++version_;
 }
 
-void HeadsTarget::filter(const std::vector<render::Viewport>& boxes) {
+void HeadsTarget::filter() {
     const int W = target_->width(), H = target_->height();
-    std::vector<FilterBox>& read = filterBoxes_;  // kept, so their pixels' memory is reused
-    std::size_t n = 0;
+    filterBoxes_.resize(boxes_.size());  // kept, so their pixels' memory is reused
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, picture_);
-    for (const render::Viewport& b : boxes) {
-        const int x0 = std::max(0, b.x), x1 = std::min(W, b.x + b.width);
-        const int y0 = std::max(0, b.y), y1 = std::min(H, b.y + b.height);
-        if (x1 <= x0 || y1 <= y0) continue;
-        if (n == read.size()) read.emplace_back();
-        FilterBox& box = read[n++];
-        box.x = x0, box.y = H - y1, box.w = x1 - x0, box.h = y1 - y0;
-        box.rgba.resize(std::size_t(box.w) * box.h * 4);
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+        const render::Viewport& b = boxes_[i];
         // Rows bottom to top, as GL reads them: the filter is the same either way up.
-        glReadPixels(box.x, box.y, box.w, box.h, GL_RGBA, GL_UNSIGNED_BYTE, box.rgba.data());
+        filterBoxes_[i].resize(std::size_t(b.width) * b.height * 4);
+        glReadPixels(b.x, H - b.y - b.height, b.width, b.height, GL_RGBA, GL_UNSIGNED_BYTE, filterBoxes_[i].data());
     }
-    read.resize(n);
     // Two threads a box, while llvmpipe's own are idle after the read-back.
     render::FxaaOptions options;
     options.threads = 2;
-    for (FilterBox& b : read) render::fxaa(b.rgba, b.w, b.h, {{0, 0, b.w, b.h}}, options);
-    int needW = 0, needH = 0;
-    for (const FilterBox& b : read) needW = std::max(needW, b.w), needH = std::max(needH, b.h);
-    if (!filterTexture_ || needW > filterWidth_ || needH > filterHeight_) {
-        filterWidth_ = std::max(filterWidth_, needW), filterHeight_ = std::max(filterHeight_, needH);
+    for (std::size_t i = 0; i < boxes_.size(); ++i) render::fxaa(filterBoxes_[i], boxes_[i].width, boxes_[i].height, {{0, 0, boxes_[i].width, boxes_[i].height}}, options);
+    // The filtered boxes go to a texture the picture's size, each at its place, and the picture
+    // is read from there (present reads only the boxes).
+    if (!filterTexture_ || filterWidth_ != W || filterHeight_ != H) {
+        filterWidth_ = W, filterHeight_ = H;
         if (!filterTexture_) glGenTextures(1, &filterTexture_), glGenFramebuffers(1, &filterFbo_);
         glBindTexture(GL_TEXTURE_2D, filterTexture_);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, filterWidth_, filterHeight_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, W, H, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
         glBindFramebuffer(GL_FRAMEBUFFER, filterFbo_);
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, filterTexture_, 0);
     }
-    // Back through a texture (the picture is a renderbuffer): upload, then copy into place.
-    for (const FilterBox& b : read) {
-        glBindTexture(GL_TEXTURE_2D, filterTexture_);
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, b.w, b.h, GL_RGBA, GL_UNSIGNED_BYTE, b.rgba.data());
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, filterFbo_);
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, picture_);
-        glBlitFramebuffer(0, 0, b.w, b.h, b.x, b.y, b.x + b.w, b.y + b.h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, filterTexture_);
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+        const render::Viewport& b = boxes_[i];
+        glTexSubImage2D(GL_TEXTURE_2D, 0, b.x, H - b.y - b.height, b.width, b.height, GL_RGBA, GL_UNSIGNED_BYTE, filterBoxes_[i].data());
     }
     glBindTexture(GL_TEXTURE_2D, 0);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    picture_ = filterFbo_;
 }
 
 void HeadsTarget::present(const render::Viewport& area, int fbHeight, unsigned destination) {
     if (!valid_) return;
-    if (!unfiltered_.empty()) {
-        filter(unfiltered_);
-        unfiltered_.clear();
+    if (unfiltered_) {
+        filter();
+        unfiltered_ = false;
     }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, picture_);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination);
-    const int w = target_->width(), h = target_->height();
+    // The background cleared, then only the heads' boxes copied: a blit costs llvmpipe a textured
+    // draw a pixel, a clear next to nothing.
+    const int H = target_->height();
     const int y0 = fbHeight - area.y - area.height;
-    glBlitFramebuffer(0, 0, w, h, area.x, y0, area.x + w, y0 + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(area.x, y0, std::min(area.width, target_->width()), std::min(area.height, H));
+    glClearColor(background_.r, background_.g, background_.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, picture_);
+    for (const render::Viewport& b : boxes_) {
+        const int gy = H - b.y - b.height;
+        glBlitFramebuffer(b.x, gy, b.x + b.width, gy + b.height, area.x + b.x, y0 + gy, area.x + b.x + b.width, y0 + gy + b.height,
+                          GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

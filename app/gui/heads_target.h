@@ -5,9 +5,9 @@
 // `mushra` use), or none. The window itself has no multisampling (llvmpipe's cost of clearing,
 // drawing ImGui into and resolving a full-window MSAA buffer was ~40 ms a frame at 1600x900).
 //
-// Multisampled, only the heads' boxes are resolved and the rest of the picture is filled with
-// the background (at 1600x900 with 4 heads the whole-region resolve was 7 ms of CPU a frame);
-// single-sampled, the drawn picture is kept as it is. FXAA runs on the boxes only.
+// Only the heads' boxes are kept (resolved when multisampled, filtered for FXAA) and copied;
+// the rest of the region is the background colour, cleared: at 1600x900 with 4 heads the
+// whole-region resolve was 7 ms of CPU a frame, and the whole-region copy 5.5 ms.
 //
 // The kept picture is reused while the heads look the same (`holds`): paused, or while the
 // experiment trains, the heads cost nothing; `version` counts the pictures made.
@@ -37,9 +37,10 @@ public:
     // Resolves what was drawn inside `boxes` (y from the top) into the kept picture (the rest of
     // it is the background) and flushes, so the GL can draw it while the caller goes on.
     void finish(const std::vector<render::Viewport>& boxes);
-    // Copies the kept picture into `destination` (the window's framebuffer 0, or an offscreen
-    // one; fbHeight tall) at `area` (y from the top), filtering its boxes first when the
-    // anti-aliasing is FXAA and they are not yet.
+    // Puts the kept picture into `destination` (the window's framebuffer 0, or an offscreen
+    // one; fbHeight tall) at `area` (y from the top): the background, and the heads' boxes copied
+    // (filtered first when the anti-aliasing is FXAA and they are not yet). Leaves the scissor
+    // test off.
     void present(const render::Viewport& area, int fbHeight, unsigned destination = 0);
     bool valid() const { return valid_; }
     std::uint64_t version() const { return version_; }
@@ -55,15 +56,13 @@ private:
     std::vector<float> key_;
     bool valid_ = false;
     std::uint64_t version_ = 0;
-    unsigned picture_ = 0;  // the framebuffer holding the kept picture
-    std::vector<render::Viewport> unfiltered_;  // FXAA: the boxes still to filter
-    // FXAA: each box read back, filtered, and put back through this texture.
-    void filter(const std::vector<render::Viewport>& boxes);
-    struct FilterBox {
-        int x = 0, y = 0, w = 0, h = 0;  // GL's: y from the bottom
-        std::vector<std::uint8_t> rgba;
-    };
-    std::vector<FilterBox> filterBoxes_;
+    unsigned picture_ = 0;                 // the framebuffer holding the kept picture's boxes
+    std::vector<render::Viewport> boxes_;  // the heads' boxes, clipped (y from the top)
+    glm::vec3 background_{0.0f};           // everywhere else
+    bool unfiltered_ = false;              // FXAA: the boxes are still to filter
+    // FXAA: each box read back, filtered, and uploaded to this texture at its place.
+    void filter();
+    std::vector<std::vector<std::uint8_t>> filterBoxes_;
     unsigned filterTexture_ = 0, filterFbo_ = 0;
     int filterWidth_ = 0, filterHeight_ = 0;
 };
