@@ -11,14 +11,23 @@ namespace {
 
 using render::Viewport;
 
-struct Fnv {
+// FNV-1a over 32-bit words (every field hashed is a multiple of 4 bytes): a triangle's key in
+// about 20 multiplies, where a byte at a time was the frame loop's largest cost after the heads.
+struct WordHash {
     std::uint64_t h = 1469598103934665603ull;
     void add(const void* data, std::size_t n) {
         const auto* p = static_cast<const unsigned char*>(data);
-        for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+        for (std::size_t i = 0; i + 4 <= n; i += 4) {
+            std::uint32_t w;
+            std::memcpy(&w, p + i, 4);
+            h = (h ^ w) * 1099511628211ull;
+        }
     }
     template <class T>
-    void add(const T& v) { add(&v, sizeof v); }
+    void add(const T& v) {
+        static_assert(sizeof v % 4 == 0);
+        add(&v, sizeof v);
+    }
 };
 
 long long area(const Viewport& r) { return (long long)r.width * r.height; }
@@ -86,7 +95,7 @@ std::vector<Viewport> DrawDamage::update(const ImDrawData& d) {
             if (cx1 <= cx0 || cy1 <= cy0) continue;  // draws nothing
             const std::uintptr_t texture = reinterpret_cast<std::uintptr_t>(cmd.TextureId);
             for (unsigned e = 0; e + 2 < cmd.ElemCount; e += 3) {
-                Fnv h;
+                WordHash h;
                 h.add(l);
                 h.add(texture);
                 h.add(cmd.ClipRect);

@@ -29,7 +29,18 @@ public:
     int height() const { return h_; }
     const float* lumaRow(int y) const { return &luma_[std::size_t(std::clamp(y, 0, h_ - 1)) * w_]; }
     float luma(int x, int y) const { return luma_[std::size_t(std::clamp(y, 0, h_ - 1)) * w_ + std::clamp(x, 0, w_ - 1)]; }
-    float lumaAt(float x, float y) const { return sample(x, y, [&](int xi, int yi) { return luma(xi, yi); }); }
+    float lumaAt(float x, float y) const {
+        // Inside the box (the edge search mostly is), the same bilinear sum without the clamps.
+        const float fx = std::floor(x), fy = std::floor(y), ax = x - fx, ay = y - fy;
+        const int ix = int(fx), iy = int(fy);
+        if (ix >= 0 && iy >= 0 && ix + 1 < w_ && iy + 1 < h_) {
+            const float* p = &luma_[std::size_t(iy) * w_ + ix];
+            const float top = p[0] * (1 - ax) + p[1] * ax;
+            const float bottom = p[w_] * (1 - ax) + p[w_ + 1] * ax;
+            return top * (1 - ay) + bottom * ay;
+        }
+        return sample(x, y, [&](int xi, int yi) { return luma(xi, yi); });
+    }
     std::array<float, 3> rgbAt(float x, float y) const {
         std::array<float, 3> out{};
         for (int k = 0; k < 3; ++k) out[std::size_t(k)] = sample(x, y, [&](int xi, int yi) { return channel(xi, yi, k); });
