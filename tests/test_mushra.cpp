@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <random>
 #include <regex>
 #include <set>
@@ -950,6 +951,167 @@ TEST(MushraStimuli, DurationsStreamsAndIdenticalAudio) {
     EXPECT_NE(again.out.find("4 already rendered, 1 to render"), std::string::npos) << again.out;
     EXPECT_EQ(fs::last_write_time(first), stamp);
     EXPECT_TRUE(fs::exists(dir.file("stim/" + m.entries[1].file)));
+}
+
+// ---- many processes: shards, --collect, --jobs ----------------------------------------------
+
+TEST(MushraShards, EveryStimulusInOneShardBalancedByFrames) {
+    TempDir dir;
+    makeExperiment(dir.file("exp"));
+    mushra::DesignOptions o;
+    o.groups = 3;
+    o.samples = 2;
+    o.minSeconds = 1;
+    o.maxSeconds = 4;
+    const mushra::Design d = mushra::planDesign(dir.file("exp"), o);
+    auto frames = [&](std::size_t i) { return std::lround(d.stimuli[i].segment.length() / o.frameStep); };
+    long longest = 0;
+    for (std::size_t i = 0; i < d.stimuli.size(); ++i) longest = std::max(longest, frames(i));
+    for (int n : {1, 2, 3, 7, 40}) {
+        std::vector<int> owner(d.stimuli.size(), 0);
+        long lo = 1L << 40, hi = 0;
+        for (int k = 1; k <= n; ++k) {
+            const std::vector<std::size_t> mine = mushra::shardStimuli(d, k, n);
+            EXPECT_EQ(mine, mushra::shardStimuli(d, k, n)) << "the assignment is a function of the design";
+            long sum = 0;
+            for (std::size_t i : mine) {
+                ++owner[i];
+                sum += frames(i);
+            }
+            lo = std::min(lo, sum);
+            hi = std::max(hi, sum);
+        }
+        for (std::size_t i = 0; i < owner.size(); ++i) EXPECT_EQ(owner[i], 1) << "stimulus " << i << " of " << n << " shards";
+        EXPECT_LE(hi - lo, longest) << n << " shards: no shard more than one video's frames behind another";
+    }
+    EXPECT_THROW(mushra::shardStimuli(d, 3, 2), UsageError);
+    EXPECT_THROW(mushra::shardStimuli(d, 0, 2), UsageError);
+}
+
+namespace {
+
+// Every file under `root` (relative path -> bytes), leaving out the folder `skip`.
+std::map<std::string, std::string> filesUnder(const std::string& root, const std::string& skip = "") {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+        const std::string rel = fs::relative(e.path(), root).string();
+        if (!skip.empty() && (rel == skip || rel.rfind(skip + "/", 0) == 0)) continue;
+        if (e.is_regular_file()) files[rel] = readFile(e.path().string());
+    }
+    return files;
+}
+
+void expectSameFolder(const std::string& a, const std::string& b, const std::string& skipInB = "") {
+    const auto fa = filesUnder(a), fb = filesUnder(b, skipInB);
+    std::vector<std::string> na, nb;
+    for (const auto& [k, v] : fa) na.push_back(k);
+    for (const auto& [k, v] : fb) nb.push_back(k);
+    ASSERT_EQ(na, nb) << a << " vs " << b;
+    for (const auto& [k, v] : fa) EXPECT_TRUE(v == fb.at(k)) << k << " differs between " << a << " and " << b;
+}
+
+// A tiny test (5 videos of 64x48 at 10 fps) rendered by one process into TMP/one; `base`
+// is its command line without --jobs and --out.
+std::string renderOneProcess(const TempDir& dir) {
+    makeExperiment(dir.file("exp"));
+    const std::string base = "mushra --experiment " + shellQuote(dir.file("exp")) +
+                             " --groups 1 --samples 1 --min 1 --max 1.6 --fps 10 --size 64x48 --lod 0.15 --msaa 0 --video-base-url https://x.org/v";
+    const CommandResult r = runCli(base + " --jobs 1 --out " + shellQuote(dir.file("one")));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(filesUnder(dir.file("one/videos")).size(), 5u);
+    EXPECT_TRUE(fs::exists(dir.file("one/hemvip/README.md")));
+    return base;
+}
+
+}  // namespace
+
+TEST(MushraShards, UnionOfShardsInAnyOrderEqualsOneProcessByteForByte) {
+    ASSERT_EQ(runCli("mushra --help").exitCode, 0) << "the mushra command is missing";
+    TempDir dir;
+    const std::string base = renderOneProcess(dir);
+    ASSERT_FALSE(HasFailure());
+    const std::string one = dir.file("one"), shards = dir.file("shards");
+    CommandResult r;
+
+    // The shards in any order; only the last one writes the manifest, page and configs.
+    for (const char* k : {"3", "1", "2"}) {
+        EXPECT_FALSE(fs::exists(shards + "/manifest.csv")) << "before shard " << k;
+        r = runCli(base + " --shard " + k + "/3 --out " + shellQuote(shards));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+    EXPECT_NE(r.out.find("every shard done"), std::string::npos) << r.out;
+    expectSameFolder(one, shards, "shards");
+    std::set<std::string> ids;
+    std::size_t listed = 0;
+    for (const mushra::ShardRecord& rec : mushra::readShardRecords(shards)) {
+        EXPECT_TRUE(rec.done) << rec.path;
+        EXPECT_EQ(rec.shards, 3);
+        listed += rec.stimuli.size();
+        ids.insert(rec.stimuli.begin(), rec.stimuli.end());
+    }
+    EXPECT_EQ(ids.size(), 5u);
+    EXPECT_EQ(listed, 5u);
+
+    // --collect writes the same files again; it names what is missing, and refuses mixed splits.
+    fs::remove(shards + "/manifest.csv");
+    r = runCli(base + " --collect --out " + shellQuote(shards));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    expectSameFolder(one, shards, "shards");
+    const mushra::Manifest m = mushra::readManifest(one + "/manifest.csv");
+    fs::remove(shards + "/" + m.entries[3].file);
+    r = runCli(base + " --collect --out " + shellQuote(shards));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("1 video(s) missing: " + m.entries[3].file), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    fs::copy_file(shards + "/shards/1-of-3.json", shards + "/shards/1-of-2.json");
+    r = runCli(base + " --collect --out " + shellQuote(shards));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("1-of-2.json"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    r = runCli(base + " --shard 2/2 --out " + shellQuote(shards));
+    EXPECT_EQ(r.exitCode, 2) << "a shard refuses a folder split another way, before rendering: " << r.err;
+    EXPECT_FALSE(fs::exists(shards + "/shards/2-of-2.json"));
+}
+
+TEST(MushraShards, JobsTwoEqualsOneProcessByteForByte) {
+    ASSERT_EQ(runCli("mushra --help").exitCode, 0) << "the mushra command is missing";
+    TempDir dir;
+    const std::string base = renderOneProcess(dir);
+    ASSERT_FALSE(HasFailure());
+    const std::string one = dir.file("one"), jobs = dir.file("jobs");
+    // Two worker processes: the same folder again, their records gone.
+    CommandResult r = runCli(base + " --jobs 2 --out " + shellQuote(jobs));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("in 2 processes"), std::string::npos) << r.out;
+    expectSameFolder(one, jobs);
+
+    // A folder that cannot take the videos is refused before any worker starts.
+    fs::remove_all(jobs + "/videos");
+    writeFile(jobs + "/videos", "a file where the folder goes");
+    r = runCli(base + " --jobs 2 --out " + shellQuote(jobs));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(jobs + "/videos"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(MushraShards, BadShardAndJobsOptionsAreOneLineUsageErrors) {
+    ASSERT_EQ(runCli("mushra --help").exitCode, 0) << "the mushra command is missing";
+    TempDir dir;
+    makeExperiment(dir.file("exp"));
+    const std::string base = "mushra --experiment " + shellQuote(dir.file("exp")) + " --groups 1 --samples 1 --out " + shellQuote(dir.file("stim"));
+    for (const std::string bad : {" --shard 3/2", " --shard 0/2", " --shard 2", " --shard a/b", " --jobs 0", " --jobs 2 --shard 1/2",
+                                  " --collect --shard 1/2", " --collect --jobs 2"}) {
+        const CommandResult r = runCli(base + bad);
+        EXPECT_EQ(r.exitCode, 1) << bad << ": " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
+        EXPECT_NE(r.err.find(bad.find("collect") != std::string::npos ? "--collect" : bad.find("shard") != std::string::npos ? "--shard" : "--jobs"),
+                  std::string::npos)
+            << r.err;
+    }
+    const CommandResult none = runCli(base + " --collect");
+    EXPECT_EQ(none.exitCode, 2) << none.err;
+    EXPECT_NE(none.err.find("no shard records"), std::string::npos) << none.err;
+    EXPECT_FALSE(fs::exists(dir.file("stim/manifest.csv")));
 }
 
 // ---- the page in headless chromium ------------------------------------------------------------

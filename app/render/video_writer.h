@@ -23,10 +23,13 @@ struct VideoSettings {
     int fps = 25;
     int crf = 20;                    // x264 quality (lower is better)
     std::string preset = "superfast";
-    // x264's threads, 0: x264 chooses (frame threads). One thread measured ~1 ms less CPU a frame
-    // in ffmpeg alone, but in the render loop it was no faster overall and became the slowest
-    // stage on a shared machine.
-    int threads = 0;
+    // x264's frame threads. Fixed, never "auto": x264's output depends on its thread count, and
+    // auto counts the cores this process may use, so the same clip would differ between machines
+    // (or under taskset) and a test spread over a cluster would not be one process's. 3 is what
+    // auto chose on the 2-core machine the results were made on. One thread measured ~1 ms less
+    // CPU a frame in ffmpeg alone, but in the render loop it was no faster overall and became
+    // the slowest stage on a shared machine.
+    int threads = 3;
 };
 
 // Pixels x..x+width, y..y+height, y from the top.

@@ -232,6 +232,46 @@ void writeHemvipConfigs(const std::string& stimDir, const Design& design, const 
 // run's configs name videos that are no longer there.
 void removeHemvipConfigs(const std::string& stimDir, const std::vector<std::string>& keep = {});
 
+// ---- shards: one test's videos spread over processes or machines sharing STIM ----------------
+
+// The stimuli (indices into design.stimuli, ascending) that shard `shard` of `shards` renders
+// (1 <= shard <= shards; UsageError otherwise). The fixed assignment, from the design alone
+// (never from what is already rendered, so every process agrees): the stimuli in order of
+// frames, longest first (ties in design order), each to the shard with the fewest frames so
+// far (ties: the lowest shard). Every stimulus is in exactly one shard.
+std::vector<std::size_t> shardStimuli(const Design& design, int shard, int shards);
+
+// What makes two processes' outputs the same test: SHA-256 of the manifest (without
+// `rendering`, which the shards report) and the HEMVIP URLs.
+std::string designFingerprint(const Design& design, const VideoUrls& urls);
+
+// STIM/shards/<shard>-of-<shards>.json: which stimuli a shard renders and whether it is done.
+struct ShardRecord {
+    int shard = 0, shards = 0;
+    std::string design;                 // designFingerprint
+    std::vector<std::string> stimuli;   // hidden ids
+    bool done = false;                  // every one of them rendered
+    std::vector<std::pair<std::string, std::string>> rendering;  // as Design::rendering
+    std::string path;                   // the file it was read from
+};
+std::string shardRecordPath(const std::string& stimDir, int shard, int shards);
+void writeShardRecord(const std::string& stimDir, const ShardRecord& record);  // atomically
+// Every STIM/shards/K-of-N.json, by N then K; InputError naming the file for a malformed one.
+std::vector<ShardRecord> readShardRecords(const std::string& stimDir);
+
+// Where a sharded test stands. InputError naming the files when the records disagree: shards
+// of different counts (K-of-N with different N), or a record of another design.
+struct ShardStatus {
+    int shards = 0;                          // N of the records; 0: none
+    std::vector<int> unfinished;             // shards 1..N without a done record
+    std::vector<std::string> missingVideos;  // design files (videos/<id>.mp4) not in STIM
+    // From the done records in shard order: a key's value when they agree, else their distinct
+    // values joined by " | "; so it is the same whichever process computes it.
+    std::vector<std::pair<std::string, std::string>> rendering;
+    bool complete() const { return shards > 0 && unfinished.empty() && missingVideos.empty(); }
+};
+ShardStatus shardStatus(const std::string& stimDir, const Design& design, const std::string& fingerprint);
+
 // ---- ratings and statistics -------------------------------------------------------------------
 
 struct Rating {
