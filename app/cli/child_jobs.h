@@ -35,8 +35,9 @@ std::vector<ChildExit> runChildren(const std::vector<std::vector<std::string>>& 
 // In a child: whether its parent merges progress lines, and one such line.
 bool childProgressWanted();
 void childProgress(long done, long total);
-// The environment runChildren's callers give a child so that childProgressWanted() holds.
-std::pair<std::string, std::string> childProgressEnv();
+// The environment of `jobs` rendering workers: progress lines wanted, and llvmpipe's rasteriser
+// threads (LP_NUM_THREADS) the cores shared out among them, unless the environment sets them.
+std::vector<std::pair<std::string, std::string>> workerEnvironment(int jobs);
 
 // `args`' options again as a command line (every value as given, "--name=value"), in the
 // spec's order, leaving out those named in `drop`.

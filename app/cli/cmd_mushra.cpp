@@ -195,14 +195,6 @@ void removeLeftovers(const std::string& out, const mushra::Design& design, const
     }
 }
 
-// The test's processes agree on the GL's threads: llvmpipe's rasteriser threads per worker
-// (LP_NUM_THREADS) unless the environment sets them.
-std::vector<std::pair<std::string, std::string>> workerEnvironment(int jobs) {
-    std::vector<std::pair<std::string, std::string>> env = {childProgressEnv()};
-    if (!std::getenv("LP_NUM_THREADS")) env.emplace_back("LP_NUM_THREADS", std::to_string(std::max(1, defaultJobs() / jobs)));
-    return env;
-}
-
 int runMushra(const Args& args) {
     // ---- options ----
     mushra::DesignOptions o;

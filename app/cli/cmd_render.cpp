@@ -1,10 +1,17 @@
 // headmotion render: the heads of several systems side by side, driven by their motion CSVs,
 // with the jaw following the audio energy, to an H.264 MP4 with the audio muxed in (or a PNG
 // sequence when --out is a folder). Headless: OSMesa, llvmpipe. The frames are ClipRenderer's.
+// --batch JOBS.csv renders one video per row, each row a render of its own in a worker process
+// (child_jobs.h), --jobs at a time.
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 
 #include "clip_args.h"
@@ -15,6 +22,8 @@
 #include "headmotion/error.h"
 #include "headmotion/experiment_dir.h"
 #include "headmotion/systems.h"
+#include "headmotion/table.h"
+#include "child_jobs.h"
 #include "osmesa_context.h"
 #include "renderer.h"
 
@@ -142,7 +151,139 @@ ExperimentClip readExperimentClip(const Args& args) {
     return c;
 }
 
+// ---- --batch ------------------------------------------------------------------------------
+
+// The columns of a jobs file, each the option of the same name for its row's render.
+const std::vector<std::string> kBatchColumns = {"out", "audio", "motion", "start", "end", "duration", "head", "size"};
+// What a row must give, and the options that only a row can give.
+const std::vector<std::string> kBatchRequired = {"out", "audio", "motion"};
+const std::vector<std::string> kRowOnly = {"out", "audio", "motion", "start", "end", "duration", "experiment", "split", "take", "systems"};
+
+std::string trimmed(const std::string& s) {
+    const std::size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+// A worker's one-line message without its program or "error:" prefix, to follow "FILE:line N: ".
+std::string rowMessage(const std::string& line) {
+    for (const std::string prefix : {"error: ", "headmotion render: "})
+        if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
+    return line.empty() ? "failed with no message" : line;
+}
+
+int runBatch(const Args& args) {
+    for (const std::string& o : kRowOnly)
+        if (args.has(o)) args.fail("--batch takes --" + o + " from its rows (or gives none): not with --" + o);
+    const int jobs = jobsOption(args);
+    const std::string file = args.get("batch");
+    const TextTable table = readTextCsv(file);
+    std::string known;
+    for (const std::string& c : kBatchColumns) known += (known.empty() ? "" : ", ") + c;
+    for (const std::string& c : table.columns)
+        if (std::find(kBatchColumns.begin(), kBatchColumns.end(), trimmed(c)) == kBatchColumns.end())
+            failInput(file, atLine(table.headerLine), "unknown column '" + c + "' (the columns: " + known + ")");
+    for (const std::string& c : kBatchRequired)
+        if (std::none_of(table.columns.begin(), table.columns.end(), [&](const std::string& k) { return trimmed(k) == c; }))
+            failInput(file, atLine(table.headerLine), "missing column '" + c + "' (the columns: " + known + ")");
+
+    // Each row as a render command line: its cells, then the shared options it does not set.
+    const std::vector<std::string> shared = optionsOf(args, {"batch", "jobs"});
+    std::vector<std::vector<std::string>> children;
+    std::vector<long> childLine;
+    std::map<std::string, long> outLine;
+    long failed = 0;
+    int code = 0;
+    auto badRow = [&](long line, const std::string& what, int exitCode) {
+        std::fprintf(stderr, "error: %s:line %ld: %s\n", file.c_str(), line, what.c_str());
+        ++failed;
+        code = std::max(code, exitCode);
+    };
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+        const long line = table.lines[r];
+        std::vector<std::string> c = {"render"};
+        std::set<std::string> given;
+        std::string out;
+        for (std::size_t k = 0; k < table.columns.size(); ++k) {
+            const std::string column = trimmed(table.columns[k]), value = trimmed(table.rows[r][k]);
+            if (value.empty()) continue;
+            if (column == "motion") {  // NAME=FILE, several separated by ';'
+                for (std::size_t from = 0; from <= value.size();) {
+                    const std::size_t to = std::min(value.find(';', from), value.size());
+                    const std::string m = trimmed(value.substr(from, to - from));
+                    if (!m.empty()) c.push_back("--motion=" + m), given.insert(column);
+                    from = to + 1;
+                }
+                continue;
+            }
+            if (given.count(column)) {
+                c.clear();
+                badRow(line, "column '" + column + "' given twice", 2);
+                break;
+            }
+            c.push_back("--" + column + "=" + value);
+            given.insert(column);
+            if (column == "out") out = value;
+        }
+        if (c.empty()) continue;
+        std::string lacking;
+        for (const std::string& req : kBatchRequired)
+            if (!given.count(req)) lacking += (lacking.empty() ? "" : ", ") + req;
+        if (!lacking.empty()) {
+            badRow(line, "no " + lacking, 2);
+            continue;
+        }
+        if (outLine.count(out)) {
+            badRow(line, "out " + out + " is also the row on line " + std::to_string(outLine[out]) + "'s", 2);
+            continue;
+        }
+        outLine[out] = line;
+        for (const std::string& o : shared) {
+            const std::string name = o.substr(2, o.find('=') == std::string::npos ? std::string::npos : o.find('=') - 2);
+            if (!given.count(name)) c.push_back(o);
+        }
+        children.push_back(std::move(c));
+        childLine.push_back(line);
+    }
+
+    const std::size_t rows = table.rows.size();
+    std::size_t finished = 0;
+    std::map<std::size_t, std::pair<long, long>> frames;  // running job -> frame, frames
+    auto showProgress = [&] {
+        std::string text = "render --batch: " + std::to_string(finished) + "/" + std::to_string(children.size()) + " rows done";
+        for (const auto& [job, f] : frames)
+            text += ", line " + std::to_string(childLine[job]) + " frame " + std::to_string(f.first) + "/" + std::to_string(f.second);
+        progress(text);
+    };
+    ChildEvents events;
+    events.progress = [&](std::size_t job, long d, long t) {
+        frames[job] = {d, t};
+        showProgress();
+    };
+    events.line = [&](std::size_t, const std::string& line) { std::printf("%s\n", line.c_str()); };
+    events.exited = [&](std::size_t job, const ChildExit& e) {
+        frames.erase(job);
+        ++finished;
+        if (e.code != 0) {
+            if (::isatty(2)) std::fprintf(stderr, "\r\033[K");
+            // A row's malformed cell is bad input of the jobs file; other failures keep theirs.
+            badRow(childLine[job], rowMessage(e.lastLine), e.code == 1 ? 2 : e.code);
+        }
+        showProgress();
+    };
+    const auto start = std::chrono::steady_clock::now();
+    runChildren(children, jobs, false, events, workerEnvironment(std::min<int>(jobs, int(std::max<std::size_t>(1, children.size())))));
+    if (!children.empty()) std::fprintf(stderr, "\n");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (failed > 0) {
+        std::fprintf(stderr, "render --batch: %ld of %zu rows failed (above); the other %zu written\n", failed, rows, rows - std::size_t(failed));
+        return code;
+    }
+    std::printf("%s: %zu videos in %.1f s (%d at a time)\n", file.c_str(), rows, seconds, jobs);
+    return 0;
+}
+
 int runRender(const Args& args) {
+    if (args.has("batch")) return runBatch(args);
     // ---- options ----
     ClipSettings settings = videoSettings(args, "1280x720", 240);
     settings.gain = float(args.number("gain", 1.0));
@@ -244,6 +385,12 @@ Command renderCommand() {
                      {"audio", "A.wav", "the take's audio: muxed into the video, and the jaw follows its energy"},
                      {"motion", "NAME=R.csv", "a system's head motion (time,rx,ry,rz at 100 Hz), labelled NAME; repeat for more heads", true},
                      {"layout", "grid|single", "heads side by side (default for several) or one head filling the frame"},
+                     {"batch", "JOBS.csv",
+                      "one video per row of a CSV with a header; columns (any order): out, audio, motion (NAME=FILE.csv, several\n"
+                      "separated by ';'; or several motion columns), start, end, duration, head, size: each the option of its name\n"
+                      "for that row (paths as from here), the other options shared by every row; a bad row is named by its line\n"
+                      "and written nothing, the others complete, the exit is non-zero"},
+                     {"jobs", "N", "with --batch: rows rendered at once, each in a process of its own, 1 to 1024 (default: the cores)"},
                  },
                  videoOptions("1280x720"),
                  std::vector<OptionSpec>{

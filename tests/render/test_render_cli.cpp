@@ -293,3 +293,69 @@ TEST(RenderCli, UsageErrors) {
     EXPECT_NE(range.err.find("--start 0.2 is not before --end 0.1"), std::string::npos) << range.err;
     EXPECT_FALSE(fileExists(dir.file("v.mp4")));
 }
+
+// ---- --batch --------------------------------------------------------------------------------
+
+TEST(RenderCli, BatchWritesEveryGoodRowAndNamesEachBadRowsLine) {
+    TempDir dir;
+    const std::string wav = writeClickWav(dir, 1.2, 0.5);
+    const std::string a = writeMotion(dir, "a.csv", 1.2, 0.4), b = writeMotion(dir, "b.csv", 1.2);
+    const std::string jobs = dir.file("jobs.csv");
+    auto out = [&](int k) { return dir.file("v" + std::to_string(k) + ".mp4"); };
+    writeFile(jobs, "out,audio,motion,start,end,size\n" +                                          // line 1
+                        out(1) + "," + wav + ",gt=" + a + ",0,0.8,64x48\n" +                       // 2: good
+                        out(2) + "," + wav + ",gt=" + dir.file("missing.csv") + ",0,0.8,\n" +      // 3: a missing file
+                        out(3) + "," + wav + ",gt=" + a + ";x=" + b + ",0.6,0.2,\n" +              // 4: end before start
+                        out(4) + "," + wav + ",gt=" + a + ";x=" + b + ",0,0.8,big\n" +             // 5: an unknown size
+                        out(5) + "," + wav + ",gt=" + a + ";x=" + b + ",0.2,1,\n");                // 6: good, two heads
+    const CommandResult r = runCli("render --batch " + shellQuote(jobs) + " --jobs 2" + fallbackArgs() + " --size 96x64 --fps 10");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(jobs + ":line 3: " + dir.file("missing.csv")), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(jobs + ":line 4: --start 0.6 is not before --end 0.2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(jobs + ":line 5: --size"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("3 of 5 rows failed"), std::string::npos) << r.err;
+    for (int k : {2, 3, 4}) EXPECT_FALSE(fileExists(out(k))) << "a bad row writes nothing: " << out(k);
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+
+    // A row is the render its cells and the shared options make, byte for byte.
+    ASSERT_TRUE(fileExists(out(1)) && fileExists(out(5))) << r.err;
+    const std::string alone = dir.file("alone.mp4");
+    ASSERT_EQ(runCli("render" + fallbackArgs() + " --size 96x64 --fps 10 --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(a) + " --motion x=" +
+                     shellQuote(b) + " --start 0.2 --end 1 --out " + shellQuote(alone))
+                  .exitCode,
+              0);
+    EXPECT_TRUE(readFile(alone) == readFile(out(5))) << "row 6 differs from the same render on its own";
+    EXPECT_EQ(probeNumber(out(1), "v:0", "width"), 64) << "the row's size wins over the shared --size";
+    EXPECT_EQ(probeNumber(out(5), "v:0", "width"), 96);
+}
+
+TEST(RenderCli, BatchRefusesAFileWithAnUnknownColumnAndOptionsTheRowsGive) {
+    TempDir dir;
+    const std::string wav = writeClickWav(dir, 0.4, 0.1);
+    const std::string a = writeMotion(dir, "a.csv", 0.4);
+    const std::string jobs = dir.file("jobs.csv");
+    writeFile(jobs, "out,audio,motion,colour\n" + dir.file("v.mp4") + "," + wav + ",gt=" + a + ",red\n");
+    CommandResult r = runCli("render --batch " + shellQuote(jobs) + fallbackArgs());
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(jobs + ":line 1: unknown column 'colour'"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fileExists(dir.file("v.mp4")));
+    for (const std::string& bad : std::vector<std::string>{" --jobs 0", " --motion gt=" + a, " --out x.mp4", " --start 1"}) {
+        r = runCli("render --batch " + shellQuote(jobs) + bad);
+        EXPECT_EQ(r.exitCode, 1) << bad << ": " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+}
+
+// x264's output depends on its thread count; the encoder fixes it, so the cores a process may
+// use (a cluster's machines, taskset) do not change a video.
+TEST(RenderCli, AVideoDoesNotDependOnTheCoresItIsEncodedOn) {
+    if (run("taskset -c 0 true").exitCode != 0) GTEST_SKIP() << "taskset (util-linux) cannot pin here";
+    TempDir dir;
+    const std::string wav = writeClickWav(dir, 1.0, 0.5);
+    const std::string a = writeMotion(dir, "a.csv", 1.0, 0.3);
+    const std::string args = " render" + fallbackArgs() + " --size 160x120 --audio " + shellQuote(wav) + " --motion gt=" + shellQuote(a) + " --out ";
+    ASSERT_EQ(run(shellQuote(HEADMOTION_CLI) + args + shellQuote(dir.file("all.mp4"))).exitCode, 0);
+    ASSERT_EQ(run("taskset -c 0 " + shellQuote(HEADMOTION_CLI) + args + shellQuote(dir.file("one.mp4"))).exitCode, 0);
+    EXPECT_TRUE(readFile(dir.file("all.mp4")) == readFile(dir.file("one.mp4")));
+}
