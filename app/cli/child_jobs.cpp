@@ -44,6 +44,12 @@ std::string lastLineOf(const std::string& text) {
     return "";
 }
 
+std::string jobLine(const std::vector<std::string>& args) {
+    std::string s = "headmotion";
+    for (const std::string& a : args) s += " " + a;
+    return s;
+}
+
 pid_t spawn(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env, int& outFd, int& errFd) {
     int out[2], err[2];
     if (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
@@ -139,7 +145,9 @@ std::vector<ChildExit> runChildren(const std::vector<std::vector<std::string>>& 
             while (::waitpid(r.pid, &status, 0) < 0 && errno == EINTR) {}
             ChildExit& e = exits[r.job];
             e.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-            e.lastLine = lastLineOf(r.errBuffer);
+            e.lastLine = WIFEXITED(status) ? lastLineOf(r.errBuffer)
+                                           : "error: worker process '" + jobLine(jobs[r.job]) + "' stopped by signal " + std::to_string(WTERMSIG(status)) +
+                                                 " (" + ::strsignal(WTERMSIG(status)) + ")";
             if (events.exited) events.exited(r.job, e);
             if (e.code != 0 && stopOnFailure && !stopping) {
                 stopping = true;

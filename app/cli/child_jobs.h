@@ -17,7 +17,7 @@ namespace headmotion::cli {
 
 struct ChildExit {
     int code = -1;          // the exit code; 128 + signal when killed; -1: never started
-    std::string lastLine;   // the last non-empty line of its stderr (progress lines split at '\r')
+    std::string lastLine;   // the last non-empty line of its stderr (split at '\r' too), or which signal stopped it
 };
 
 struct ChildEvents {

@@ -11,6 +11,8 @@
 // video present (or --collect) writes the manifest, page and HEMVIP configs. --jobs N runs N
 // shards of this binary as worker processes into STIM and merges their progress
 // (docs/mushra.md says why processes, not threads).
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -54,13 +56,14 @@ MotionClip stimulusClip(const mushra::Stimulus& s, const MotionTrack& track) {
 }
 
 // HEMVIP plays every stimulus from a URL, so its configs are written only when the URLs are known.
-void reportHemvip(const std::string& out, const mushra::Design& design, const mushra::VideoUrls& urls, bool fromBase) {
+// `write` false: only what writing them says (a worker process wrote them).
+void reportHemvip(const std::string& out, const mushra::Design& design, const mushra::VideoUrls& urls, bool fromBase, bool write = true) {
     if (urls.empty()) {
-        mushra::removeHemvipConfigs(out);  // an earlier run's would name videos no longer there
+        if (write) mushra::removeHemvipConfigs(out);  // an earlier run's would name videos no longer there
         std::printf("%s: no HEMVIP configs (give --video-base-url or --video-urls once the videos are uploaded; docs/mushra.md)\n", out.c_str());
         return;
     }
-    mushra::writeHemvipConfigs(out, design, urls);
+    if (write) mushra::writeHemvipConfigs(out, design, urls);
     const int n = mushra::participantCount(design.options);
     std::printf("%s/hemvip/: %d HEMVIP configs, one per participant, each with its own order of trials and videos (manifest.json); "
                 "copy them all to HEMVIP's configs/<test_id>/ (%s/hemvip/README.md)\n", out.c_str(), n, out.c_str());
@@ -258,7 +261,7 @@ int runMushra(const Args& args) {
     std::vector<std::size_t> todo;
     for (std::size_t i = 0; i < design.stimuli.size(); ++i)
         if (!fs::exists(out + "/" + design.stimuli[i].file)) todo.push_back(i);
-    jobs = int(std::min<std::size_t>(std::size_t(jobs), design.stimuli.size()));
+    jobs = int(std::min<std::size_t>(std::size_t(jobs), todo.size()));  // the files do not depend on it
 
     const Inputs inputs = readInputs(ex, design, fps);
 
@@ -266,7 +269,10 @@ int runMushra(const Args& args) {
     if (jobs > 1 && !todo.empty()) {
         ensureDirectory(out);
         ensureDirectory(out + "/videos");
-        loadHead(args);  // a bad head is refused here, not by every worker
+        {
+            OsMesaContext context;  // a bad head or no GL is refused here, once, and the log names how the workers draw
+            makeDrawing(args, settings, lod);
+        }
         fs::remove_all(out + "/shards");  // this run's shards are its own; an earlier split's records would refuse them
         std::vector<std::vector<std::string>> children;
         for (int k = 1; k <= jobs; ++k) {
@@ -280,31 +286,37 @@ int runMushra(const Args& args) {
                     todo.size(), jobs);
         std::fflush(stdout);
         const auto start = std::chrono::steady_clock::now();
-        std::vector<long> done(std::size_t(jobs), 0), total(std::size_t(jobs), 0);
+        long framesTotal = 0;
+        for (std::size_t i : todo) framesTotal += clipFrames(design.stimuli[i].segment.start, design.stimuli[i].segment.end, fps);
+        std::vector<long> done(std::size_t(jobs), 0);
         ChildEvents events;
-        events.progress = [&](std::size_t job, long d, long t) {
+        events.progress = [&](std::size_t job, long d, long) {
             done[job] = d;
-            total[job] = t;
-            long sd = 0, st = 0;
-            for (std::size_t k = 0; k < done.size(); ++k) sd += done[k], st += total[k];
+            long sd = 0;
+            const long st = framesTotal;
+            for (long k : done) sd += k;
             const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             char buf[200];
             std::snprintf(buf, sizeof buf, "mushra: %d processes, frame %ld/%ld, %.1f fps, about %.0f s left", jobs, sd, st, double(sd) / secs,
                           double(st - sd) * secs / double(std::max(1L, sd)));
             progress(buf);
         };
-        const std::vector<ChildExit> exits = runChildren(children, jobs, true, events, workerEnvironment(jobs));
-        for (const ChildExit& e : exits)
-            if (e.code > 0) {
-                std::fprintf(stderr, "\n%s\n", e.lastLine.c_str());
-                return e.code;
-            }
+        ChildExit firstFailure;  // the others, stopped after it, only echo it
+        events.exited = [&](std::size_t, const ChildExit& e) {
+            if (e.code != 0 && firstFailure.code <= 0) firstFailure = e;
+        };
+        runChildren(children, jobs, true, events, workerEnvironment(jobs));
+        if (firstFailure.code > 0) {
+            if (::isatty(2)) std::fprintf(stderr, "\r\033[K");
+            std::fprintf(stderr, "%s\n", firstFailure.lastLine.c_str());
+            return firstFailure.code;
+        }
         std::fprintf(stderr, "\n");
         const mushra::ShardStatus st = mushra::shardStatus(out, design, fingerprint);
         if (!st.complete()) throw std::runtime_error("the worker processes finished, yet " + whatIsMissing(out, st));
         fs::remove_all(out + "/shards");  // the workers' bookkeeping: the folder is one process's
-        long frames = 0;
-        for (long t : total) frames += t;
+        reportHemvip(out, design, urls, fromBase, false);
+        const long frames = framesTotal;
         std::printf("%s: rendered %zu video(s), %ld frames in %.1f s in %d processes; open %s/index.html\n", out.c_str(), todo.size(), frames,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), jobs, out.c_str());
         return 0;

@@ -351,6 +351,7 @@ int runRender(const Args& args) {
     progress(line + glDescription());
     std::fprintf(stderr, "%s\n", renderer.antiAliasingLine().c_str());
     const ClipStats s = renderer.render(clip, out, [](const ClipProgress& p) {
+        if (childProgressWanted()) return childProgress(p.frame, p.frames);  // a --batch row: its parent's line
         char buf[128];
         std::snprintf(buf, sizeof buf, "render: frame %ld/%ld, %.1f fps", p.frame, p.frames, double(p.frame) / p.seconds);
         progress(buf);
