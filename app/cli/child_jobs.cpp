@@ -170,11 +170,7 @@ void childProgress(long done, long total) {
     std::fflush(stdout);
 }
 
-std::vector<std::pair<std::string, std::string>> workerEnvironment(int jobs) {
-    std::vector<std::pair<std::string, std::string>> env = {{kProgressEnv, "1"}};
-    if (!std::getenv("LP_NUM_THREADS")) env.emplace_back("LP_NUM_THREADS", std::to_string(std::max(1, defaultJobs() / std::max(1, jobs))));
-    return env;
-}
+std::vector<std::pair<std::string, std::string>> workerEnvironment() { return {{kProgressEnv, "1"}}; }
 
 std::vector<std::string> optionsOf(const Args& args, const std::set<std::string>& drop) {
     std::vector<std::string> out;

@@ -35,9 +35,11 @@ std::vector<ChildExit> runChildren(const std::vector<std::vector<std::string>>& 
 // In a child: whether its parent merges progress lines, and one such line.
 bool childProgressWanted();
 void childProgress(long done, long total);
-// The environment of `jobs` rendering workers: progress lines wanted, and llvmpipe's rasteriser
-// threads (LP_NUM_THREADS) the cores shared out among them, unless the environment sets them.
-std::vector<std::pair<std::string, std::string>> workerEnvironment(int jobs);
+// The environment of rendering workers: progress lines wanted. llvmpipe keeps its own
+// rasteriser threads (one per core, or LP_NUM_THREADS as set): on 2 cores two workers with 2
+// threads each rendered the default MUSHRA set in 163 s, with 1 each in 282 s, one process in
+// 233-256 s (bench/RESULTS.md).
+std::vector<std::pair<std::string, std::string>> workerEnvironment();
 
 // `args`' options again as a command line (every value as given, "--name=value"), in the
 // spec's order, leaving out those named in `drop`.

@@ -305,7 +305,7 @@ int runMushra(const Args& args) {
         events.exited = [&](std::size_t, const ChildExit& e) {
             if (e.code != 0 && firstFailure.code <= 0) firstFailure = e;
         };
-        runChildren(children, jobs, true, events, workerEnvironment(jobs));
+        runChildren(children, jobs, true, events, workerEnvironment());
         if (firstFailure.code > 0) {
             if (::isatty(2)) std::fprintf(stderr, "\r\033[K");
             std::fprintf(stderr, "%s\n", firstFailure.lastLine.c_str());

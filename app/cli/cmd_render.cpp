@@ -271,7 +271,7 @@ int runBatch(const Args& args) {
         showProgress();
     };
     const auto start = std::chrono::steady_clock::now();
-    runChildren(children, jobs, false, events, workerEnvironment(std::min<int>(jobs, int(std::max<std::size_t>(1, children.size())))));
+    runChildren(children, jobs, false, events, workerEnvironment());
     if (!children.empty()) std::fprintf(stderr, "\n");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (failed > 0) {
