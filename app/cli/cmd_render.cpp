@@ -360,8 +360,8 @@ int runRender(const Args& args) {
 
     // Where the time went, on the GL thread and (for an MP4) on the encoder's.
     const double ms = 1e3 / double(s.frames);
-    std::fprintf(stderr, "\nrender: per frame %.2f ms drawing, %.2f ms resolve+read-back, %.2f ms labels, %.2f ms %s", s.drawSeconds * ms,
-                 s.readSeconds * ms, s.labelSeconds * ms, s.writeSeconds * ms, s.video ? "waiting for the encoder" : "writing PNGs");
+    std::fprintf(stderr, "\nrender: per frame %.2f ms drawing, %.2f ms resolve+read-back, %.2f ms FXAA, %.2f ms labels, %.2f ms %s", s.drawSeconds * ms,
+                 s.readSeconds * ms, s.filterSeconds * ms, s.labelSeconds * ms, s.writeSeconds * ms, s.video ? "waiting for the encoder" : "writing PNGs");
     if (s.video)
         std::fprintf(stderr, "; encoder thread %.2f ms RGBA->yuv420p, %.2f ms x264+AAC+mux", s.encoder.convertSeconds * ms, s.encoder.encodeSeconds * ms);
     std::fprintf(stderr, "\n");
