@@ -115,7 +115,9 @@ ShardStatus shardStatus(const std::string& stimDir, const Design& design, const 
     std::vector<std::pair<std::string, std::vector<std::string>>> values;  // key -> distinct values, in shard order
     for (int k = 1; k <= s.shards; ++k) {
         if (!done[std::size_t(k)]) continue;
-        for (const auto& [key, value] : done[std::size_t(k)]->rendering) {
+        for (const auto& entry : done[std::size_t(k)]->rendering) {
+            const std::string& key = entry.first;
+            const std::string& value = entry.second;
             auto at = std::find_if(values.begin(), values.end(), [&](const auto& kv) { return kv.first == key; });
             if (at == values.end()) at = values.insert(values.end(), {key, {}});
             if (std::find(at->second.begin(), at->second.end(), value) == at->second.end()) at->second.push_back(value);
