@@ -46,7 +46,9 @@ cmake --build "$asan" -j "$jobs"
 # test run here.
 stage "tests (ASan+UBSan, without the slow ones)"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$here/tests/lsan.supp \
+# print_suppressions=0: a run that exits with Mesa's suppressed allocations alive (an error after the
+# GL context is made) would otherwise end its stderr with LeakSanitizer's table of them.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$here/tests/lsan.supp:print_suppressions=0 \
   ctest --test-dir "$asan" --output-on-failure -j "$jobs" -LE slow -E '^Gui\.'
 # The GUI links libGL, which dlopens Mesa's driver and unloads it at exit, so LeakSanitizer sees
 # the driver's allocations as an "<unknown module>" that no suppression can name: the GUI tests
