@@ -14,8 +14,7 @@ HeadsTarget::~HeadsTarget() {
 
 render::AntiAliasing HeadsTarget::antiAliasing() const {
     if (resolved_ == render::AntiAliasing::kAuto) {
-        const GLubyte* name = glGetString(GL_RENDERER);
-        renderer_ = name ? reinterpret_cast<const char*>(name) : "";
+        renderer_ = render::glRenderer();
         resolved_ = render::resolveAntiAliasing(requested_, renderer_);
     }
     return resolved_;

@@ -53,8 +53,7 @@ namespace {
 
 // settings with aa resolved for the current GL context, and the log line saying so.
 ClipSettings resolved(ClipSettings s, std::string& line) {
-    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    const std::string gl = renderer ? renderer : "unknown";
+    const std::string gl = glRenderer();
     const AntiAliasing asked = s.aa;
     s.aa = resolveAntiAliasing(asked, gl);
     line = antiAliasingLine(asked, s.aa, s.msaa, gl);

@@ -12,6 +12,7 @@
 #include <EGL/eglext.h>
 
 #include "gl_loader.h"
+#include "renderer.h"
 
 namespace headmotion::render {
 
@@ -149,8 +150,7 @@ EglContext::EglContext() {
         destroy(display_, context_);
         throw;
     }
-    const GLubyte* r = glGetString(GL_RENDERER);
-    renderer_ = r ? reinterpret_cast<const char*>(r) : "unknown";
+    renderer_ = glRenderer();
 }
 
 EglContext::~EglContext() {

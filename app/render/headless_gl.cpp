@@ -7,6 +7,7 @@
 #include "anti_aliasing.h"
 #include "egl_context.h"
 #include "headmotion/error.h"
+#include "renderer.h"
 #include "osmesa_context.h"
 
 namespace headmotion::render {
@@ -49,8 +50,7 @@ HeadlessGl::HeadlessGl(GlChoice choice) {
     }
     osmesa_ = std::make_unique<OsMesaContext>();
     path_ = GlChoice::kOsMesa;
-    const GLubyte* r = glGetString(GL_RENDERER);
-    renderer_ = r ? reinterpret_cast<const char*>(r) : "unknown";
+    renderer_ = glRenderer();
 }
 
 HeadlessGl::~HeadlessGl() = default;

@@ -81,8 +81,13 @@ std::string shaderDirectory() {
 }
 
 std::string glDescription() {
-    auto str = [](GLenum e) { const GLubyte* s = glGetString(e); return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?"); };
-    return "OpenGL " + str(GL_VERSION) + " / " + str(GL_RENDERER);
+    const GLubyte* version = glGetString(GL_VERSION);
+    return "OpenGL " + (version ? std::string(reinterpret_cast<const char*>(version)) : std::string("?")) + " / " + glRenderer();
+}
+
+std::string glRenderer() {
+    const GLubyte* r = glGetString(GL_RENDERER);
+    return r ? reinterpret_cast<const char*>(r) : "unknown";
 }
 
 struct HeadRenderer::Gpu {

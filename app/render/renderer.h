@@ -102,5 +102,7 @@ private:
 
 // "OpenGL 4.5 (Core Profile) Mesa 22.3.6 / llvmpipe ..." for logs.
 std::string glDescription();
+// The current context's GL_RENDERER ("llvmpipe (LLVM 15.0.6, 256 bits)"), or "unknown".
+std::string glRenderer();
 
 }  // namespace headmotion::render
