@@ -53,7 +53,7 @@ render::ClipSettings videoSettings(const Args& args, const std::string& defaultS
     render::ClipSettings s;
     parseFrameSize(args, defaultSize, 16, true, s.width, s.height);
     s.fps = int(args.integer("fps", 25, 1, maxFps));
-    const std::string aa = args.word("aa", "auto", {"auto", "fxaa", "msaa4", "none"});
+    const std::string aa = args.word("aa", "auto", render::antiAliasingNames());
     render::parseAntiAliasing(aa, s.aa);
     if (args.has("msaa")) {
         if (args.has("aa")) args.fail("--aa and --msaa both choose the anti-aliasing: give one");

@@ -52,7 +52,7 @@ int runScreenshot(const Args& args) {
     app.clock->seek(t);
     app.loopFrom = app.loopTo = app.session.start;
     app.gain = float(gain);
-    render::parseAntiAliasing(args.word("aa", "auto", {"auto", "fxaa", "msaa4", "none"}), app.antiAliasing);
+    render::parseAntiAliasing(args.word("aa", "auto", render::antiAliasingNames()), app.antiAliasing);
 
     render::HeadlessGl gl(glAsked);
     std::fprintf(stderr, "screenshot: GL: %s\n", gl.description().c_str());

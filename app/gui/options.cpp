@@ -98,7 +98,7 @@ Options parseOptions(int argc, char** argv, bool& help) {
     o.benchmark = positive(args, "benchmark", 0, 86400, "seconds");
     o.jawMorph = args.get("jaw-morph", "");
     o.blink = args.word("blink", "on", {"on", "off"}) == "on";
-    render::parseAntiAliasing(args.word("aa", "auto", {"auto", "fxaa", "msaa4", "none"}), o.antiAliasing);
+    render::parseAntiAliasing(args.word("aa", "auto", render::antiAliasingNames()), o.antiAliasing);
     if (args.has("lod")) {
         o.lod = args.number("lod", 1);
         if (!(o.lod > 0 && o.lod <= 1)) args.fail("--lod is a triangle ratio in (0, 1], got '" + args.get("lod") + "'");

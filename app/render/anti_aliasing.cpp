@@ -19,8 +19,18 @@ std::string antiAliasingLabel(AntiAliasing aa, int msaaSamples) {
     return aa == AntiAliasing::kMsaa ? "msaa" + std::to_string(msaaSamples) : antiAliasingName(aa);
 }
 
+namespace {
+constexpr AntiAliasing kEvery[] = {AntiAliasing::kAuto, AntiAliasing::kFxaa, AntiAliasing::kMsaa, AntiAliasing::kNone};
+}  // namespace
+
+std::vector<std::string> antiAliasingNames() {
+    std::vector<std::string> names;
+    for (AntiAliasing a : kEvery) names.push_back(antiAliasingName(a));
+    return names;
+}
+
 bool parseAntiAliasing(const std::string& text, AntiAliasing& aa) {
-    for (AntiAliasing a : {AntiAliasing::kAuto, AntiAliasing::kFxaa, AntiAliasing::kMsaa, AntiAliasing::kNone})
+    for (AntiAliasing a : kEvery)
         if (text == antiAliasingName(a)) {
             aa = a;
             return true;

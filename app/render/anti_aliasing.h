@@ -3,6 +3,7 @@
 // hardware one, where it is cheap; either on request, or none.
 #pragma once
 #include <string>
+#include <vector>
 
 namespace headmotion::render {
 
@@ -12,6 +13,8 @@ enum class AntiAliasing { kAuto, kFxaa, kMsaa, kNone };
 const char* antiAliasingName(AntiAliasing aa);
 // What is used, for logs and manifests: "fxaa", "none", or "msaa<samples>".
 std::string antiAliasingLabel(AntiAliasing aa, int msaaSamples);
+// Every name --aa takes, in the enum's order: "auto", "fxaa", "msaa4", "none".
+std::vector<std::string> antiAliasingNames();
 // The name as given to --aa; false for an unknown one.
 bool parseAntiAliasing(const std::string& text, AntiAliasing& aa);
 // Whether the GL_RENDERER string names a software rasteriser (Mesa's llvmpipe, softpipe,
