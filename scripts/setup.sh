@@ -11,6 +11,7 @@ packages=(
   sptk espeak-ng sox bc
   clang libclang-rt-14-dev
   nlohmann-json3-dev libstb-dev
+  libcairo2-dev fonts-dejavu-core poppler-utils
   python3-numpy python3-scipy python3-pandas
   libtinygltf-dev libglm-dev libosmesa6-dev libegl-dev libegl-mesa0 libmeshoptimizer-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg

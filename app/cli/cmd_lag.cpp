@@ -1,5 +1,5 @@
 // headmotion lag: how far the head motion lags the speech (headmotion/lag.h), as a CSV, a
-// summary line per feature and axis, and lag.png beside the CSV.
+// summary line per feature and axis, and lag.pdf, lag.svg and lag.png beside the CSV.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -45,9 +45,10 @@ int runLag(const Args& args) {
 
     writeLagCsv(out, curves);
     for (const LagCurve& c : curves) std::printf("%s\n", describe(c).c_str());
-    std::string png = (std::filesystem::path(out).parent_path() / "lag.png").string();
-    if (std::filesystem::path(out).parent_path().empty()) png = "lag.png";
-    writeLagPng(png, curves);
+    std::string stem = (std::filesystem::path(out).parent_path() / "lag").string();
+    if (std::filesystem::path(out).parent_path().empty()) stem = "lag";
+    writeFigure(stem, lagFigure(curves).figure);
+    const std::string png = stem + ".png";
     std::fprintf(stderr, "lag: %lld frames (%lld speaking) -> %s, %s\n", (long long)input.motion.cols(),
                  (long long)std::count(speaking.begin(), speaking.begin() + input.motion.cols(), 1), out.c_str(), png.c_str());
     return 0;
@@ -67,7 +68,7 @@ Command lagCommand() {
               {"max-lag", "S", "largest lag in seconds (default 1)"},
               {"segments", "S.csv", "speaking stretches (start,end seconds) instead of the energy VAD"},
               {"prewhiten", "diff|none", "correlate frame-to-frame changes (default: diff; the peak is not smeared by each signal's smoothness) or levels"},
-              {"out", "L.csv", "feature,axis,lag_ms,r,chance_low,chance_high per lag; lag.png beside it"}}},
+              {"out", "L.csv", "feature,axis,lag_ms,r,chance_low,chance_high per lag; lag.pdf/.svg/.png beside it"}}},
             runLag};
 }
 

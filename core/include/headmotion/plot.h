@@ -1,20 +1,31 @@
-// Small software plotting to PNG for the report's figures: no GL, no outside plot library.
+// The report's figures, drawn once and written as PDF, SVG and PNG with Cairo.
 //
-//   Canvas c(640, 480);                        // RGB, white; (0,0) is the top-left pixel
-//   c.fillRect(10, 10, 50, 80, {200, 0, 0});   // half-open [x0,x1) x [y0,y1), clipped
-//   c.line(0, 0, 639, 479, kBlack, 2);         // thickness in pixels, optional dash length
-//   c.text(20, 20, "local CCA", kBlack, 2);    // built-in 5x7 bitmap font, integer scale
-//   writePng("fig.png", c);                    // atomic: an earlier file survives a failure
+//   BarChart b; b.groups = {"rx", "ry", "rz"}; b.series = {"M_MFCC", "M_CCCAE"}; ...
+//   Figure f = drawBarChart(b);                 // a recorded drawing, in points (1/72 inch)
+//   writeFigure("figures/sd", f);               // sd.pdf, sd.svg, sd.png (atomic, each)
 //
-// Charts render into a Canvas (compose several with sideBySide, write with writePng):
-//   drawBarChart   grouped bars, e.g. the paper's Figure 2 (SD per axis per system);
-//   drawLineChart  several series over x with optional shaded bands, vertical markers and
-//                  horizontal reference lines (local CCA over time per system);
-//   drawBoxPlot    Tukey boxplots (median, quartile box, whiskers at 1.5 IQR, outliers), e.g.
-//                  MUSHRA ratings per system.
-// Each series is coloured by seriesColour(name), so a system has the same colour in every
-// chart of a report; an explicit colour in the chart overrides it. NaN values are not drawn.
-// Bad input (mismatched shapes, hostile sizes) throws InputError naming the chart.
+// Units and style. A Figure is measured in points; the default chart is one column of a
+// two-column paper wide (kColumnWidth, 8.5 cm) and figureStyle() is the one style every chart
+// uses (DejaVu Sans, 7 pt ticks and legend, 8 pt axis titles and title, 0.9 pt series lines),
+// so figures read at 100 % in a paper and match each other. Side-by-side panels (sideBySide)
+// make a figure for the full text width. The PNG is rasterised at kPngPixelsPerPoint (2x a
+// 96-dpi screen, 192 dpi), the PDF and SVG are vector with real text.
+//
+// Charts:
+//   drawBarChart   grouped bars with optional error bars (Figure 2: SD per axis per system);
+//   drawLineChart  series over x with optional bands, vertical markers and horizontal
+//                  reference lines (local CCA over time); fewer than 4 points get markers;
+//   drawBoxPlot    Tukey boxplots (MUSHRA ratings).
+// Layout is measured, never guessed: titles wrap to the width, tick labels thin out, category
+// labels wrap at spaces and then shrink, legends and reference-line labels sit outside the data
+// (right of it, or below it in rows when the right has no room). Text that still cannot fit is
+// an InputError naming the chart. A name's "_X" with X upper-case letters is a subscript, as in
+// the paper's M_CCCAE; the recorded text is the name as given.
+//
+// Series colours come from seriesColour(name): system ids and the paper's labels (systems.h)
+// get the registry's colour, so a system looks the same in every figure and in the viewer.
+// Bad input (an empty chart, mismatched shapes, no finite value, a size below the labels' room
+// or above 5000 pt) throws InputError naming the chart. NaN values are not drawn.
 #pragma once
 #include <cstdint>
 #include <limits>
@@ -31,71 +42,135 @@ struct Rgb {
 inline constexpr Rgb kBlack{0, 0, 0};
 inline constexpr Rgb kWhite{255, 255, 255};
 
-class Canvas {
+constexpr double kColumnWidth = 241.0;       // 8.5 cm in points: one column of a two-column paper
+constexpr double kDefaultHeight = 180.0;     // 6.35 cm
+constexpr double kPngPixelsPerPoint = 192.0 / 72.0;
+
+struct Point {
+    double x = 0, y = 0;
+};
+// A box in figure coordinates (points, y down), half-open.
+struct Box {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+    bool contains(const Box& o) const { return o.x0 >= x0 && o.x1 <= x1 && o.y0 >= y0 && o.y1 <= y1; }
+    bool contains(Point p) const { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
+};
+
+// The one style of every figure.
+struct FigureStyle {
+    std::string font = "DejaVu Sans";
+    double titleSize = 8, labelSize = 8, tickSize = 7, legendSize = 7;
+    double seriesWidth = 0.9, axisWidth = 0.6, gridWidth = 0.35, markerRadius = 1.8;
+    double dash = 3, dot = 1;  // dash and gap length of dashed and dotted lines
+    double pad = 4;    // around the figure and between blocks
+    Rgb axis{60, 60, 60}, grid{225, 225, 225}, text = kBlack;
+};
+const FigureStyle& figureStyle();
+
+enum class TextRole { Title, AxisTitle, Tick, Category, Legend, Label };
+struct TextItem {
+    std::string text;
+    Box box;           // the measured extent as drawn (font ascent to descent, advance width)
+    double size = 8;   // points
+    bool vertical = false;  // rotated to read bottom to top
+    TextRole role = TextRole::Label;
+};
+
+// A recorded drawing: shapes and text in points, replayed on each output surface, so the PDF,
+// the SVG and the PNG are the same drawing. Also keeps where its text, legends and data went,
+// for layout checks.
+class Figure {
 public:
-    // 1..16384 pixels each way, else InputError.
-    Canvas(int width, int height, Rgb background = kWhite);
+    Figure(double width, double height);  // 1..5000 points each way, else InputError
+    double width() const { return width_; }
+    double height() const { return height_; }
 
-    int width() const { return width_; }
-    int height() const { return height_; }
-    Rgb pixel(int x, int y) const;  // background colour outside the canvas
-    const std::vector<uint8_t>& rgb() const { return rgb_; }  // row-major, 3 bytes a pixel
+    void fillRect(const Box& b, Rgb c, double alpha = 1);
+    void strokeRect(const Box& b, Rgb c, double lineWidth);
+    // dash > 0: dashes and gaps of that length (points).
+    void polyline(const std::vector<Point>& pts, Rgb c, double lineWidth, double dash = 0);
+    void fillPolygon(const std::vector<Point>& pts, Rgb c, double alpha);
+    void circle(Point centre, double radius, Rgb c, bool filled, double lineWidth = 0.6);
+    // Text with its box's top-left at (x, y) (vertical: the rotated box's top-left); returns the box.
+    Box text(const std::string& s, double x, double y, double size, TextRole role, Rgb c = kBlack, bool vertical = false);
+    // Clips later shapes to `b` until unclip() (text is never clipped: it is laid out to fit).
+    void clip(const Box& b);
+    void unclip();
 
-    // All drawing is clipped to the canvas.
-    void setPixel(int x, int y, Rgb c);
-    void blendPixel(int x, int y, Rgb c, double alpha);  // alpha in [0,1]
-    void fillRect(int x0, int y0, int x1, int y1, Rgb c);
-    void blendRect(int x0, int y0, int x1, int y1, Rgb c, double alpha);
-    void rect(int x0, int y0, int x1, int y1, Rgb c);  // 1-pixel outline of the same box
-    // A line through pixel centres; dash > 0 draws dash pixels on, dash pixels off.
-    void line(double x0, double y0, double x1, double y1, Rgb c, int thickness = 1, int dash = 0);
-    void circle(int cx, int cy, int radius, Rgb c, bool filled);
-    // Text with its top-left corner at (x, y); '\n' is not special; non-ASCII shows as '?'.
-    void text(int x, int y, const std::string& s, Rgb c, int scale = 1);
-    // Text rotated 90 degrees counter-clockwise (reads bottom to top), its bounding box's
-    // top-left at (x, y): textHeight wide, textWidth tall.
-    void textVertical(int x, int y, const std::string& s, Rgb c, int scale = 1);
-    static int textWidth(const std::string& s, int scale = 1);
-    static int textHeight(int scale = 1);  // including descenders
-    // Copies `other` with its top-left at (x, y).
-    void blit(const Canvas& other, int x, int y);
+    // What was laid out: every text box, legend boxes and each series' drawn points.
+    const std::vector<TextItem>& texts() const { return texts_; }
+    std::vector<Box> legends;
+    std::vector<std::vector<Point>> dataPoints;
+    // Copies `other` into this figure with its top-left at (x, y).
+    void place(const Figure& other, double x, double y);
+
+    struct Op;
+    const std::vector<Op>& ops() const { return ops_; }
 
 private:
-    int width_, height_;
-    std::vector<uint8_t> rgb_;
+    double width_, height_;
+    std::vector<Op> ops_;
+    std::vector<TextItem> texts_;
 };
 
-// PNG bytes of the canvas (8-bit RGB).
-std::vector<uint8_t> encodePng(const Canvas& canvas);
-// Writes the PNG via writeFileAtomically; InputError naming the path on failure.
-void writePng(const std::string& path, const Canvas& canvas);
+struct Figure::Op {
+    enum Kind { FillRect, StrokeRect, Polyline, FillPolygon, Circle, Text, Clip, Unclip } kind;
+    std::vector<Point> pts;
+    Rgb colour;
+    double alpha = 1, width = 0, size = 0, dash = 0;
+    bool filled = false, vertical = false;
+    std::string text;
+};
 
-// The colour of a named series, the same in every chart. Known systems get fixed colours
-// (ground truth "truth"/"groundtruth"/"gt": near-black, "chance": grey, "mfcc": blue, "ae":
-// orange, "cccae": green, "fbank", "f0e", "waveform"/"wave"); a suffix "_pf", "-pf", "+pf" or
-// "_postfilter" gives a darker shade of the same hue; other names hash into a fixed palette.
-// Matching ignores case.
+// Advance width and line height (ascent + descent) of text at `size` points, as drawn.
+double textWidth(const std::string& s, double size);
+double lineHeight(double size);
+
+// 8-bit RGB pixels of the figure at `pixelsPerPoint`.
+struct RgbImage {
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgb;  // row-major, 3 bytes a pixel
+    Rgb at(int x, int y) const;
+};
+RgbImage rasterize(const Figure& f, double pixelsPerPoint = kPngPixelsPerPoint);
+
+// Writes stem.pdf, stem.svg and stem.png, each through writeFileAtomically, so an earlier file
+// survives a failure; InputError naming the path. The bytes depend only on the drawing.
+void writeFigure(const std::string& stem, const Figure& f);
+// The three files writeFigure writes, in that order.
+std::vector<std::string> figureFiles(const std::string& stem);
+
+// The colour of a named series, the same in every chart and in the viewer: a system id or the
+// paper's label (systems.h) gets the registry's colour; ground truth ("truth", "groundtruth",
+// "gt", "Ground truth") near-black, "chance" grey, features (fbank, f0e, waveform) fixed hues;
+// a suffix "_pf", "-pf", "+pf", "_postfilter" or " + post-filter" a darker shade of the same hue;
+// other names hash into a fixed palette. Matching ignores case.
 Rgb seriesColour(const std::string& name);
 
-// Canvases placed left to right (top-aligned) on a white canvas, `gap` pixels apart.
-Canvas sideBySide(const std::vector<Canvas>& panels, int gap = 0);
+// Panels placed left to right (top-aligned), `gap` points apart.
+Figure sideBySide(const std::vector<Figure>& panels, double gap = 8);
+// Panels in rows of `columns`, left to right then top to bottom, each row as tall as its tallest.
+Figure gridOf(const std::vector<Figure>& panels, int columns, double gap = 8);
 
-// Where a chart put its data, so callers (and tests) can map values to pixels.
+// Where a chart put its data, so callers (and tests) can map values to points.
 struct PlotArea {
-    int left = 0, top = 0, right = 0, bottom = 0;  // the data rectangle, half-open in pixels
+    double left = 0, top = 0, right = 0, bottom = 0;  // the data rectangle in points
     double xMin = 0, xMax = 1, yMin = 0, yMax = 1;
-    double xPixel(double x) const;  // continuous pixel coordinate of a data value
-    double yPixel(double y) const;
-};
-struct PixelRect {
-    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open
+    double xAt(double x) const;
+    double yAt(double y) const;
+    Box box() const { return {left, top, right, bottom}; }
 };
 struct ChartLayout {
     PlotArea area;
-    std::vector<std::vector<PixelRect>> bars;  // bar charts: [series][group]; boxes: [0][box]
+    std::vector<std::vector<Box>> bars;  // bar charts: [series][group]; box plots: [0][box]
 };
 
 constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
+
+struct FigureSize {
+    double width = kColumnWidth, height = kDefaultHeight;
+};
 
 struct BarChart {
     std::string title, xLabel, yLabel;
@@ -116,7 +191,9 @@ struct LineSeries {
 };
 struct MarkerLine {
     double at = 0;      // x for vertical markers, y for horizontal reference lines
-    std::string label;  // drawn beside the line
+    std::string label;  // vertical: above the data at its x; horizontal: in the legend
+    Rgb colour{110, 110, 110};
+    bool dotted = false;  // horizontal lines: dotted instead of dashed, to tell two apart
 };
 struct LineChart {
     std::string title, xLabel, yLabel;
@@ -144,8 +221,8 @@ struct BoxSummary {
 };
 BoxSummary boxSummary(std::vector<double> samples);
 
-Canvas drawBarChart(const BarChart& chart, int width = 960, int height = 600, ChartLayout* layout = nullptr);
-Canvas drawLineChart(const LineChart& chart, int width = 960, int height = 600, ChartLayout* layout = nullptr);
-Canvas drawBoxPlot(const BoxPlot& chart, int width = 960, int height = 600, ChartLayout* layout = nullptr);
+Figure drawBarChart(const BarChart& chart, FigureSize size = {}, ChartLayout* layout = nullptr);
+Figure drawLineChart(const LineChart& chart, FigureSize size = {}, ChartLayout* layout = nullptr);
+Figure drawBoxPlot(const BoxPlot& chart, FigureSize size = {}, ChartLayout* layout = nullptr);
 
 }  // namespace headmotion

@@ -1,11 +1,14 @@
 // The experiment's results as values, and their files: table1.csv, table2.csv, sd.csv,
-// chance.csv, report.md (the paper's tables beside ours, the metric definitions) and the PNG
-// figures (Figure-2-style SD bars, local CCA over time) via plot.h.
+// chance.csv, report.md (the paper's tables beside ours, the metric definitions) and the
+// figures (plot.h: each as PDF, SVG and PNG), each with its caption.
 //
 //   ExperimentResults r = ...;            // filled by runExperiment (experiment.h)
 //   writeResultTables(dir, r);            // table1.csv, table2.csv, sd.csv, chance.csv, lag.csv
-//   writeFigures(dir + "/figures", r);    // sd.png, local_cca_test.png, chance_test.png, lag.png
+//   writeFigures(dir + "/figures", r);    // sd, local_cca_test, table1_test, table2_test, lag
 //   writeReportMarkdown(dir + "/report.md", r);
+//
+// Figures label systems by the paper's names (systems.h) and are sized for one column of a
+// two-column paper (two panels side by side: the text width); docs/figures.md.
 #pragma once
 #include <string>
 #include <vector>
@@ -13,6 +16,7 @@
 #include "headmotion/config.h"
 #include "headmotion/lag.h"
 #include "headmotion/metrics.h"
+#include "headmotion/plot.h"
 #include "headmotion/result_rows.h"
 
 namespace headmotion {
@@ -39,10 +43,24 @@ struct ExperimentResults {
 };
 
 void writeResultTables(const std::string& dir, const ExperimentResults& results);
-void writeFigures(const std::string& dir, const ExperimentResults& results);
 void writeReportMarkdown(const std::string& path, const ExperimentResults& results);
-// The lag analysis as a figure (lag.png): a panel per feature, r against the lag per axis, the
-// chance band's top, the zero lag.
-void writeLagPng(const std::string& path, const std::vector<LagCurve>& curves);
+
+// A figure of a report: its file stem, the drawing and a one-sentence caption saying what it
+// shows and how it was computed (split, frames, windows).
+struct ReportFigure {
+    std::string name;  // "sd": written as sd.pdf, sd.svg, sd.png
+    Figure figure;
+    std::string caption;
+};
+// The experiment's figures: those the results have data for, in report order.
+std::vector<ReportFigure> reportFigures(const ExperimentResults& results);
+// Writes reportFigures into `dir` (created).
+void writeFigures(const std::string& dir, const ExperimentResults& results);
+// report.md's lines for a figure in `folder` (relative to the report): the PNG, the caption,
+// links to the PDF and SVG.
+std::string figureMarkdown(const ReportFigure& figure, const std::string& folder);
+// The lag analysis ("lag"): a panel per feature, r against the lag per axis, each axis's chance
+// 97.5 % line, the zero lag.
+ReportFigure lagFigure(const std::vector<LagCurve>& curves);
 
 }  // namespace headmotion

@@ -399,7 +399,7 @@ std::vector<const AlphaResult*> AlphaSweep::run(const std::vector<double>& alpha
             out.push_back(r);
         }
         if (writeSweepFiles) {
-            shell.stage("writing alpha_sweep.csv and figures/alpha_sweep.png");
+            shell.stage("writing alpha_sweep.csv and figures/alpha_sweep.pdf, .svg, .png");
             writeSweep(ExperimentPaths{shell.dir()});
         }
         shell.publish();
@@ -645,10 +645,10 @@ void AlphaSweep::writeSweep(const ExperimentPaths& into) const {
 
     // The figure: test local CCA with its interval, and NMSE, against alpha.
     LineChart cca, err;
-    cca.title = "test local CCA vs alpha";
-    cca.xLabel = err.xLabel = "alpha";
-    cca.yLabel = std::string("local CCA, ") + localCcaFitName(metrics_.fit) + " (95 % interval)";
-    err.title = "test NMSE vs alpha";
+    cca.title = "Local CCA (test split)";
+    cca.xLabel = err.xLabel = "\xCE\xB1 (CCA weight of the CCCAE)";
+    cca.yLabel = std::string("local CCA (") + localCcaFitName(metrics_.fit) + ")";
+    err.title = "NMSE (test split)";
     err.yLabel = "NMSE";
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const std::string& system : alphaSystemIds()) {
@@ -688,7 +688,7 @@ void AlphaSweep::writeSweep(const ExperimentPaths& into) const {
                 TrainingStretches training;
                 const ChanceDistribution d = pooledChance(stretchesOf(scored, {"test", kTest}, "", &training), metrics_);
                 LineSeries band;
-                band.name = "chance (mean, p95)";
+                band.name = "chance (mean to 95th pct.)";
                 band.x = {lo, hi};
                 band.y = {d.mean, d.mean};
                 band.bandLow = {d.mean, d.mean};
@@ -702,12 +702,13 @@ void AlphaSweep::writeSweep(const ExperimentPaths& into) const {
         }
         const double own = experimentAlpha();
         if (own >= lo && own <= hi) {
-            cca.verticalMarkers.push_back({own, "experiment"});
-            err.verticalMarkers.push_back({own, "experiment"});
+            cca.verticalMarkers.push_back({own, "experiment's \xCE\xB1"});
+            err.verticalMarkers.push_back({own, "experiment's \xCE\xB1"});
         }
     }
     ensureDirectory(into.figuresDir());
-    writePng(into.figuresDir() + "/alpha_sweep.png", sideBySide({drawLineChart(cca, 900, 520), drawLineChart(err, 900, 520)}, 16));
+    const FigureSize panel{kColumnWidth, 190};
+    writeFigure(into.figuresDir() + "/alpha_sweep", sideBySide({drawLineChart(cca, panel), drawLineChart(err, panel)}));
 }
 
 }  // namespace headmotion

@@ -53,24 +53,30 @@ std::string cell(const MetricValue& v, int digits) {
     return fixedText(v.value, digits) + " [" + fixedText(v.low, digits) + ", " + fixedText(v.high, digits) + "]";
 }
 
-void writeFieldFigure(const std::string& path, const std::vector<FieldRow>& rows) {
-    std::vector<Canvas> panels;
+// The field's metrics, a panel each, two panels a row (the text width of a two-column paper).
+ReportFigure fieldFigure(const std::vector<FieldRow>& rows, FieldFrames frames) {
+    std::vector<Figure> panels;
     for (const FieldMetric& m : kFieldMetrics) {
         BarChart b;
-        b.title = std::string(m.label) + " (test)";
-        b.yLabel = m.unit;
-        b.groups = {"test"};
+        b.title = m.label;
+        b.yLabel = *m.unit ? std::string(m.label) + " (" + m.unit + ")" : std::string(m.label);
+        b.groups = {"test split"};
         for (const FieldRow& r : rows) {
-            if (r.take >= 0) continue;
+            if (r.take >= 0 || !std::isfinite((r.scores.*m.value).value)) continue;
             const MetricValue& v = r.scores.*m.value;
-            b.series.push_back(r.system);
+            b.series.push_back(systemLabel(r.system));
             b.values.push_back({v.value});
             b.errorLow.push_back({v.low});
             b.errorHigh.push_back({v.high});
         }
-        if (!b.series.empty()) panels.push_back(drawBarChart(b, 420, 420));
+        if (!b.series.empty()) panels.push_back(drawBarChart(b, {kColumnWidth, 170}));
     }
-    if (!panels.empty()) writePng(path, sideBySide(panels, 10));
+    return {"field_metrics", panels.empty() ? Figure(1, 1) : gridOf(panels, 2),
+            std::string("The field's metrics of each system on the test split's ") +
+                (frames == FieldFrames::kAll ? "every frame" : "speaking frames") +
+                " (BC: beat consistency with the audio onsets; jerk and acceleration: mean magnitudes; Hellinger: distance of "
+                "the speed histogram from the ground truth's; L1div: mean distance from the mean pose), with 95 % block-bootstrap "
+                "intervals (docs/metrics.md)."};
 }
 
 void writeReport(const std::string& path, const Evaluation& ev) {
@@ -101,7 +107,10 @@ void writeReport(const std::string& path, const Evaluation& ev) {
             if (r.take < 0)
                 o << "| " << systemLabel(r.system) << " | " << cell(r.scores.beatConsistency, 3) << " | " << cell(r.scores.jerk, 1) << " | "
                   << cell(r.scores.acceleration, 2) << " | " << cell(r.scores.hellinger, 3) << " | " << cell(r.scores.diversity, 4) << " |\n";
-        o << "\n![Table 2](figures/table2_test.png)\n\n![field metrics](figures/field_metrics.png)\n\n![SD](figures/sd.png)\n\n";
+        o << "\n";
+        for (const ReportFigure& f : reportFigures(ev.results))
+            if (f.name == "table2_test" || f.name == "sd") o << figureMarkdown(f, "figures");
+        if (const ReportFigure f = fieldFigure(ev.field, ev.fieldFrames); !f.figure.ops().empty()) o << figureMarkdown(f, "figures");
         o << "## Options\n\n" << describeOptions(m) << "\n\n" << describeFieldOptions(ev.fieldOptions) << "\n";
         o << "\nPer take: table2.csv and field_metrics.csv.\n";
     });
@@ -115,7 +124,7 @@ void writeEvaluation(const std::string& out, const Evaluation& ev) {
     writeResultTables(dir, ev.results);
     writeFieldCsv(dir + "/field_metrics.csv", ev.field);
     writeFigures(dir + "/figures", ev.results);
-    writeFieldFigure(dir + "/figures/field_metrics.png", ev.field);
+    if (const ReportFigure f = fieldFigure(ev.field, ev.fieldFrames); !f.figure.ops().empty()) writeFigure(dir + "/figures/" + f.name, f.figure);
     writeReport(dir + "/report.md", ev);
     staged.publish();
 }

@@ -50,7 +50,7 @@ std::string pText(double p) {
 std::string conditionLabel(const std::string& c) {
     if (c == "reference") return "Ground truth";
     if (c == "anchor") return "Anchor";
-    return systemShortLabel(c);
+    return systemLabel(c);
 }
 
 Analysis analyse(const std::vector<Rating>& ratings, const Manifest& manifest) {
@@ -148,7 +148,8 @@ void writeAnalysis(const std::string& dir, const Analysis& a) {
         box.samples.push_back(it == a.scores.end() ? std::vector<double>{} : it->second);
         box.colours[label] = seriesColour(s.condition == "reference" ? "gt" : s.condition == "anchor" ? "chance" : s.condition);
     }
-    writePng(dir + "/boxplot.png", drawBoxPlot(box, 900, 560));
+    box.xLabel = "condition";
+    writeFigure(dir + "/boxplot", drawBoxPlot(box, {2 * kColumnWidth + 8, 200}));
 
     writeFileAtomically(dir + "/summary.csv", [&](std::ostream& o) {
         o << "condition,n,median,median_low,median_high,mean,mean_low,mean_high,sd\n";
@@ -174,7 +175,8 @@ void writeAnalysis(const std::string& dir, const Analysis& a) {
     md << "Ratings: ";
     for (std::size_t i = 0; i < a.files.size(); ++i) md << (i ? ", " : "") << "`" << a.files[i] << "`";
     md << ". " << a.participants << " participant(s), " << a.kept << " kept after post-screening.\n\n";
-    md << "![boxplot](boxplot.png)\n\n";
+    md << "![boxplot](boxplot.png)\n\nMUSHRA scores (0-100) per condition over the kept participants' trials: median line, "
+          "quartile box, whiskers at 1.5 IQR, outliers as rings. ([PDF](boxplot.pdf), [SVG](boxplot.svg))\n\n";
     md << "## Post-screening\n\nITU-R BS.1534-3: a participant who rated the hidden reference (the ground truth) below 90 in more than "
           "15 % of their trials is excluded. So is a session whose ratings are all the same value: all at the slider's start (0) means "
           "the videos were not watched, since HEMVIP lets a session through without playing or rating anything.\n\n";

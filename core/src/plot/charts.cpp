@@ -1,6 +1,6 @@
-// Bar, line and box charts drawn on a Canvas: axes with "nice" ticks, a legend to the right of
-// the data, labels in the built-in font. Layout is computed, never guessed, so labels do not
-// overlap the data at the default sizes.
+// Bar, line and box charts on a Figure. Every block (title, legend, axis titles, tick and
+// category labels, marker labels) is measured first and the data rectangle is what is left, so
+// no text leaves the figure or sits on the data.
 #include "headmotion/plot.h"
 
 #include "headmotion/error.h"
@@ -12,12 +12,11 @@
 namespace headmotion {
 namespace {
 
-constexpr int kText = 2;   // scale of tick labels, axis labels and legend
-constexpr int kTitle = 3;  // scale of the title
-constexpr int kPad = 12;
-constexpr Rgb kGrid{225, 225, 225};
-constexpr Rgb kAxis{60, 60, 60};
 constexpr long kMaxItems = 10'000'000;
+constexpr double kTickLen = 3, kSwatch = 12, kSwatchGap = 3, kLegendGap = 8, kMinArea = 20;
+const char* const kEllipsis = "\xE2\x80\xA6";
+
+const FigureStyle& st() { return figureStyle(); }
 
 std::string chartName(const char* kind, const std::string& title) {
     return std::string(kind) + (title.empty() ? "" : " '" + title + "'");
@@ -33,9 +32,47 @@ Rgb lighten(Rgb c, double amount) {
     return {f(c.r), f(c.g), f(c.b)};
 }
 
+// ---- text fitting ---------------------------------------------------------------------------
+
+// `s` as it fits in `maxWidth`: whole, or cut at a character boundary with an ellipsis.
+std::string shortened(const std::string& s, double size, double maxWidth) {
+    if (textWidth(s, size) <= maxWidth) return s;
+    std::string cut = s;
+    while (!cut.empty()) {
+        do cut.pop_back();
+        while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80);
+        if (textWidth(cut + kEllipsis, size) <= maxWidth) return cut + kEllipsis;
+    }
+    return "";
+}
+
+// Greedy word wrap to `maxWidth`; a word longer than a line is shortened.
+std::vector<std::string> wrapped(const std::string& s, double size, double maxWidth) {
+    std::vector<std::string> lines;
+    std::string line;
+    size_t i = 0;
+    while (i < s.size()) {
+        size_t j = s.find(' ', i);
+        if (j == std::string::npos) j = s.size();
+        const std::string word = s.substr(i, j - i);
+        i = j + 1;
+        if (word.empty()) continue;
+        const std::string candidate = line.empty() ? word : line + " " + word;
+        if (textWidth(candidate, size) <= maxWidth) line = candidate;
+        else {
+            if (!line.empty()) lines.push_back(line);
+            line = shortened(word, size, maxWidth);
+        }
+    }
+    if (!line.empty()) lines.push_back(line);
+    return lines;
+}
+
+// ---- axes -----------------------------------------------------------------------------------
+
 double niceStep(double range, int target) {
     if (!(range > 0) || !std::isfinite(range)) return 1;
-    const double raw = range / target;
+    const double raw = range / std::max(target, 1);
     const double mag = std::pow(10.0, std::floor(std::log10(raw)));
     const double norm = raw / mag;
     return (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * mag;
@@ -61,6 +98,15 @@ Axis niceAxis(double lo, double hi, int target, bool roundEnds) {
     return {lo, hi, step};
 }
 
+// The axis with the chart's own limits where they are finite, its step recomputed for them.
+Axis limitAxis(Axis axis, double min, double max, int target, const std::string& name, const char* message) {
+    if (std::isfinite(min)) axis.lo = min;
+    if (std::isfinite(max)) axis.hi = max;
+    if (!(axis.hi > axis.lo)) failInput(name, "", message);
+    axis.step = niceStep(axis.hi - axis.lo, target);
+    return axis;
+}
+
 std::vector<double> ticksOf(const Axis& a) {
     std::vector<double> t;
     const double first = std::ceil(a.lo / a.step - 1e-9) * a.step;
@@ -79,157 +125,230 @@ std::string tickLabel(double v, double step) {
     return buf;
 }
 
-// The axis with the chart's own limits where they are finite, its step recomputed for them;
-// refuses limits that leave nothing (`message`, e.g. "yMax must be above yMin").
-Axis limitAxis(Axis axis, double min, double max, int target, const std::string& name, const char* message) {
-    if (std::isfinite(min)) axis.lo = min;
-    if (std::isfinite(max)) axis.hi = max;
-    if (!(axis.hi > axis.lo)) failInput(name, "", message);
-    axis.step = niceStep(axis.hi - axis.lo, target);
-    return axis;
+// How the y axis is ticked: from the chart's own limits or the data's range, with as many ticks
+// as the data rectangle's height has room for (two label heights apart).
+struct YSpec {
+    double lo, hi, min, max;
+    bool round;
+};
+Axis yAxisFor(const YSpec& s, double plotHeight, const std::string& name) {
+    const int target = std::clamp(static_cast<int>(plotHeight / (2.2 * lineHeight(st().tickSize))), 2, 6);
+    return limitAxis(niceAxis(s.lo, s.hi, target, s.round), s.min, s.max, target, name, "yMax must be above yMin");
 }
 
-std::vector<std::string> tickLabels(const Axis& a) {
-    std::vector<std::string> labels;
-    for (double v : ticksOf(a)) labels.push_back(tickLabel(v, a.step));
-    return labels;
-}
+// ---- legend ---------------------------------------------------------------------------------
 
-// Margins and the legend for one chart; the data rectangle is what is left.
-struct Frame {
-    PlotArea area;
-    int legendX = 0;
-    bool legend = false;
+struct LegendEntry {
+    std::string name;
+    Rgb colour;
+    enum Kind { Swatch, Line } kind = Swatch;
+    double dash = 0;
+    bool band = false, markers = false;
 };
 
-Frame layoutFrame(int width, int height, const std::string& title, const std::string& xLabel,
-                  const std::string& yLabel, const std::vector<std::string>& yTickLabels,
-                  const std::vector<std::string>& legendNames, int xTickRows) {
+double entryWidth(const LegendEntry& e) { return kSwatch + kSwatchGap + textWidth(e.name, st().legendSize); }
+
+// ---- the frame: every block measured, the data rectangle what is left --------------------------
+
+struct FrameSpec {
+    std::string name, title, xLabel, yLabel;
+    std::vector<std::string> yTicks;     // labels of the y ticks
+    std::vector<LegendEntry> legend;
+    double xBlock = 0;                   // height of the x tick or category labels under the axis
+    double rightOverhang = 0;            // how far the last x tick label reaches past the data
+    int markerRows = 0;                  // rows of vertical-marker labels above the data
+};
+
+struct Frame {
+    PlotArea area;
+    std::vector<std::string> titleLines;
+    bool legendRight = false;
+    std::vector<std::vector<size_t>> legendRows;  // entries per row when below
+    double legendTop = 0, legendLeft = 0;
+};
+
+Frame layoutFrame(const FrameSpec& s, double width, double height) {
+    const double pad = st().pad;
+    const double lhTitle = lineHeight(st().titleSize), lhLabel = lineHeight(st().labelSize);
+    const double lhTick = lineHeight(st().tickSize), lhLegend = lineHeight(st().legendSize);
     Frame f;
-    int top = kPad + (title.empty() ? 0 : Canvas::textHeight(kTitle) + kPad);
-    int maxTick = 0;
-    for (const auto& s : yTickLabels) maxTick = std::max(maxTick, Canvas::textWidth(s, kText));
-    int left = kPad + (yLabel.empty() ? 0 : Canvas::textHeight(kText) + 10) + maxTick + 10;
-    int right = width - kPad;
-    if (!legendNames.empty()) {
-        int maxName = 0;
-        for (const auto& s : legendNames) maxName = std::max(maxName, Canvas::textWidth(s, kText));
-        const int legendW = 16 + 22 + 8 + maxName;
-        if (right - legendW - left > width / 3) {  // only if the data keeps most of the room
-            right -= legendW;
-            f.legendX = right + 16;
-            f.legend = true;
+    double top = pad;
+    if (!s.title.empty()) {
+        f.titleLines = wrapped(s.title, st().titleSize, width - 2 * pad);
+        top += f.titleLines.size() * lhTitle + pad;
+    }
+    top += s.markerRows * (lhTick + 1);
+    top += lhTick / 2;  // the top y tick label is centred on the top edge
+    double maxTick = 0;
+    for (const auto& t : s.yTicks) maxTick = std::max(maxTick, textWidth(t, st().tickSize));
+    const double left = pad + (s.yLabel.empty() ? 0 : lhLabel + 2) + maxTick + 2 + kTickLen;
+    double right = width - pad - s.rightOverhang;
+    double bottom = height - pad - (s.xLabel.empty() ? 0 : lhLabel + 2) - s.xBlock - kTickLen;
+
+    // Legend: one column right of the data when it is narrow, else rows under everything.
+    if (!s.legend.empty()) {
+        double widest = 0;
+        for (const auto& e : s.legend) widest = std::max(widest, entryWidth(e));
+        const double rows = double(s.legend.size()) * (lhLegend + 1);
+        if (widest + pad <= 0.32 * width && rows <= bottom - top) {
+            f.legendRight = true;
+            f.legendLeft = width - pad - widest;
+            right = std::min(right, f.legendLeft - pad);
+            f.legendTop = top;
+        } else {
+            std::vector<size_t> row;
+            double x = 0;
+            for (size_t i = 0; i < s.legend.size(); ++i) {
+                const double w = entryWidth(s.legend[i]);
+                if (w > width - 2 * pad)
+                    failInput(s.name, "", "legend entry '" + s.legend[i].name + "' is wider than the figure");
+                if (!row.empty() && x + kLegendGap + w > width - 2 * pad) {
+                    f.legendRows.push_back(row);
+                    row.clear(), x = 0;
+                }
+                x += (row.empty() ? 0 : kLegendGap) + w;
+                row.push_back(i);
+            }
+            f.legendRows.push_back(row);
+            bottom -= f.legendRows.size() * (lhLegend + 1) + pad;
+            f.legendTop = height - pad - f.legendRows.size() * (lhLegend + 1);
+            f.legendLeft = pad;
         }
     }
-    int bottom = height - kPad - xTickRows * (Canvas::textHeight(kText) + 4) - 8 -
-                 (xLabel.empty() ? 0 : Canvas::textHeight(kText) + 8);
-    if (right - left < 20 || bottom - top < 20)
-        failInput("chart", "", "canvas " + std::to_string(width) + "x" + std::to_string(height) +
-                                   " is too small for the labels");
+    if (right - left < kMinArea || bottom - top < kMinArea) {
+        char size[64];
+        std::snprintf(size, sizeof size, "%.0f x %.0f pt", width, height);
+        failInput(s.name, "", std::string("figure ") + size + " is too small for its labels");
+    }
     f.area.left = left, f.area.top = top, f.area.right = right, f.area.bottom = bottom;
     return f;
 }
 
-void drawTitleAndLabels(Canvas& c, const Frame& f, const std::string& title, const std::string& xLabel,
-                        const std::string& yLabel) {
+void drawLegendSample(Figure& fig, const LegendEntry& e, double x, double y) {
+    const double mid = y + lineHeight(st().legendSize) / 2;
+    if (e.kind == LegendEntry::Swatch) {
+        fig.fillRect({x, mid - 3, x + kSwatch, mid + 3}, e.colour);
+        return;
+    }
+    if (e.band) fig.fillRect({x, mid - 3, x + kSwatch, mid + 3}, e.colour, 0.22);
+    fig.polyline({{x, mid}, {x + kSwatch, mid}}, e.colour, st().seriesWidth, e.dash);
+    if (e.markers) fig.circle({x + kSwatch / 2, mid}, st().markerRadius, e.colour, true);
+}
+
+void drawFrame(Figure& fig, const FrameSpec& s, const Frame& f) {
+    const double pad = st().pad;
     const PlotArea& a = f.area;
-    if (!title.empty()) {
-        const int w = Canvas::textWidth(title, kTitle);
-        c.text(std::max(kPad, (a.left + a.right - w) / 2), kPad, title, kBlack, kTitle);
+    double y = pad;
+    for (const std::string& line : f.titleLines) {
+        const double w = textWidth(line, st().titleSize);
+        const double x = std::clamp((a.left + a.right - w) / 2, pad, fig.width() - pad - w);
+        y = fig.text(line, x, y, st().titleSize, TextRole::Title).y1;
     }
-    if (!xLabel.empty()) {
-        const int w = Canvas::textWidth(xLabel, kText);
-        c.text((a.left + a.right - w) / 2, c.height() - kPad - Canvas::textHeight(kText), xLabel, kBlack, kText);
+    const double lhLabel = lineHeight(st().labelSize);
+    if (!s.xLabel.empty()) {
+        const std::string label = shortened(s.xLabel, st().labelSize, fig.width() - 2 * pad);
+        const double w = textWidth(label, st().labelSize);
+        const double x = std::clamp((a.left + a.right - w) / 2, pad, fig.width() - pad - w);
+        fig.text(label, x, a.bottom + kTickLen + s.xBlock + 2, st().labelSize, TextRole::AxisTitle);
     }
-    if (!yLabel.empty()) {
-        const int len = Canvas::textWidth(yLabel, kText);
-        c.textVertical(kPad, std::max(a.top, (a.top + a.bottom - len) / 2), yLabel, kBlack, kText);
+    if (!s.yLabel.empty()) {
+        const std::string label = shortened(s.yLabel, st().labelSize, a.bottom - a.top + lhLabel);
+        const double len = textWidth(label, st().labelSize);
+        const double y0 = std::clamp((a.top + a.bottom - len) / 2, pad, fig.height() - pad - len);
+        fig.text(label, pad, y0, st().labelSize, TextRole::AxisTitle, kBlack, true);
     }
-}
-
-// Horizontal grid, left axis with ticks and labels, bottom axis line.
-void drawYAxis(Canvas& c, const PlotArea& a, const Axis& y) {
-    const int glyphH = 7 * kText;  // cap height: centre numbers on it, not on the descenders
-    for (double v : ticksOf(y)) {
-        const int py = static_cast<int>(std::lround(a.yPixel(v)));
-        if (py > a.top && py < a.bottom) c.fillRect(a.left, py, a.right, py + 1, kGrid);
-        c.fillRect(a.left - 6, py, a.left - 1, py + 1, kAxis);
-        const std::string s = tickLabel(v, y.step);
-        c.text(a.left - 10 - Canvas::textWidth(s, kText), py - glyphH / 2, s, kBlack, kText);
-    }
-    c.fillRect(a.left - 1, a.top, a.left, a.bottom + 1, kAxis);
-    c.fillRect(a.left - 1, a.bottom, a.right, a.bottom + 1, kAxis);
-}
-
-// Legend entries: a filled swatch (bars), or a line sample, dashed and over a band as drawn.
-struct LegendStyle {
-    bool line = false, dashed = false, band = false;
-};
-void drawLegend(Canvas& c, const Frame& f, const std::vector<std::string>& names, const std::vector<Rgb>& colours,
-                const std::vector<LegendStyle>& styles) {
-    if (!f.legend) return;
-    int y = f.area.top + 4;
-    const int rowH = Canvas::textHeight(kText) + 10;
-    for (size_t i = 0; i < names.size(); ++i, y += rowH) {
-        if (y + rowH > c.height()) break;
-        const int mid = y + 7 * kText / 2;
-        const LegendStyle st = i < styles.size() ? styles[i] : LegendStyle{};
-        if (st.line) {
-            if (st.band) c.blendRect(f.legendX, mid - 7, f.legendX + 22, mid + 8, colours[i], 0.22);
-            c.line(f.legendX, mid, f.legendX + 22, mid, colours[i], 3, st.dashed ? 5 : 0);
-        } else
-            c.fillRect(f.legendX, mid - 7, f.legendX + 22, mid + 8, colours[i]);
-        c.text(f.legendX + 30, y, names[i], kBlack, kText);
-    }
-}
-
-// Category labels centred under slots; smaller, then staggered, when they do not fit.
-struct CategoryLabels {
-    int scale = kText;
-    int rows = 1;
-};
-CategoryLabels fitCategories(const std::vector<std::string>& names, double slot) {
-    int maxW2 = 0, maxW1 = 0;
-    for (const auto& s : names) {
-        maxW2 = std::max(maxW2, Canvas::textWidth(s, 2));
-        maxW1 = std::max(maxW1, Canvas::textWidth(s, 1));
-    }
-    if (maxW2 <= slot - 6) return {2, 1};
-    if (maxW2 <= 2 * slot - 6) return {2, 2};
-    if (maxW1 <= slot - 4) return {1, 1};
-    return {1, 2};
-}
-void drawCategories(Canvas& c, const PlotArea& a, const std::vector<std::string>& names, const CategoryLabels& fit) {
-    const double slot = double(a.right - a.left) / names.size();
-    for (size_t i = 0; i < names.size(); ++i) {
-        const int w = Canvas::textWidth(names[i], fit.scale);
-        const int cx = static_cast<int>(a.left + slot * (i + 0.5));
-        const int row = fit.rows == 2 ? static_cast<int>(i % 2) : 0;
-        const int y = a.bottom + 8 + row * (Canvas::textHeight(kText) + 4);
-        c.fillRect(cx, a.bottom, cx + 1, a.bottom + 5 + row * (Canvas::textHeight(kText) + 4), kAxis);
-        c.text(cx - w / 2, y, names[i], kBlack, fit.scale);
-    }
-}
-
-// Liang–Barsky: clips the segment to the data rectangle; false when nothing is left.
-bool clipSegment(const PlotArea& a, double& x0, double& y0, double& x1, double& y1) {
-    const double xmin = a.left, xmax = a.right - 1, ymin = a.top, ymax = a.bottom - 1;
-    double t0 = 0, t1 = 1;
-    const double dx = x1 - x0, dy = y1 - y0;
-    const double p[4] = {-dx, dx, -dy, dy}, q[4] = {x0 - xmin, xmax - x0, y0 - ymin, ymax - y0};
-    for (int i = 0; i < 4; ++i) {
-        if (p[i] == 0) {
-            if (q[i] < 0) return false;
-        } else {
-            const double t = q[i] / p[i];
-            if (p[i] < 0) t0 = std::max(t0, t);
-            else t1 = std::min(t1, t);
+    if (s.legend.empty()) return;
+    const double rowH = lineHeight(st().legendSize) + 1;
+    Box box{1e9, 1e9, -1e9, -1e9};
+    auto entry = [&](const LegendEntry& e, double x, double yy) {
+        drawLegendSample(fig, e, x, yy);
+        const Box t = fig.text(e.name, x + kSwatch + kSwatchGap, yy, st().legendSize, TextRole::Legend);
+        box = {std::min(box.x0, x), std::min(box.y0, t.y0), std::max(box.x1, t.x1), std::max(box.y1, t.y1)};
+    };
+    if (f.legendRight) {
+        for (size_t i = 0; i < s.legend.size(); ++i) entry(s.legend[i], f.legendLeft, f.legendTop + i * rowH);
+    } else {
+        for (size_t r = 0; r < f.legendRows.size(); ++r) {
+            double x = f.legendLeft;
+            for (size_t i : f.legendRows[r]) {
+                entry(s.legend[i], x, f.legendTop + r * rowH);
+                x += entryWidth(s.legend[i]) + kLegendGap;
+            }
         }
     }
-    if (t0 > t1) return false;
-    const double nx0 = x0 + t0 * dx, ny0 = y0 + t0 * dy, nx1 = x0 + t1 * dx, ny1 = y0 + t1 * dy;
-    x0 = nx0, y0 = ny0, x1 = nx1, y1 = ny1;
-    return true;
+    fig.legends.push_back(box);
+}
+
+// Horizontal grid, the left axis with its ticks and labels, the bottom axis line.
+void drawYAxis(Figure& fig, const PlotArea& a, const Axis& y) {
+    const double lh = lineHeight(st().tickSize);
+    for (double v : ticksOf(y)) {
+        const double py = a.yAt(v);
+        if (py > a.top + 0.5 && py < a.bottom - 0.5) fig.polyline({{a.left, py}, {a.right, py}}, st().grid, st().gridWidth);
+        fig.polyline({{a.left - kTickLen, py}, {a.left, py}}, st().axis, st().axisWidth);
+        const std::string s = tickLabel(v, y.step);
+        fig.text(s, a.left - kTickLen - 2 - textWidth(s, st().tickSize), py - lh / 2, st().tickSize, TextRole::Tick);
+    }
+    fig.polyline({{a.left, a.top}, {a.left, a.bottom}}, st().axis, st().axisWidth);
+    fig.polyline({{a.left, a.bottom}, {a.right, a.bottom}}, st().axis, st().axisWidth);
+}
+
+// ---- category labels (bar groups, box names) ------------------------------------------------
+
+struct Categories {
+    double size = 7;
+    std::vector<std::vector<std::string>> lines;  // per category
+    double height = 0;
+};
+Categories fitCategories(const std::vector<std::string>& names, double slot) {
+    Categories c;
+    for (double size : {st().tickSize, st().tickSize - 1}) {
+        c.size = size;
+        c.lines.clear();
+        bool fits = true;
+        size_t most = 1;
+        for (const auto& n : names) {
+            c.lines.push_back(wrapped(n, size, slot - 2));
+            most = std::max(most, c.lines.back().size());
+            for (const auto& l : c.lines.back()) fits = fits && l.find(kEllipsis) == std::string::npos;
+        }
+        c.height = most * lineHeight(size) + 2;
+        if (fits) break;
+    }
+    return c;
+}
+void drawCategories(Figure& fig, const PlotArea& a, const Categories& c) {
+    const double slot = (a.right - a.left) / c.lines.size();
+    for (size_t i = 0; i < c.lines.size(); ++i) {
+        const double cx = a.left + slot * (i + 0.5);
+        fig.polyline({{cx, a.bottom}, {cx, a.bottom + kTickLen}}, st().axis, st().axisWidth);
+        double y = a.bottom + kTickLen + 1;
+        for (const auto& line : c.lines[i]) {
+            const double w = textWidth(line, c.size);
+            y = fig.text(line, cx - w / 2, y, c.size, TextRole::Category).y1;
+        }
+    }
+}
+
+// Runs a layout twice: once to learn the data rectangle's height (which sets how many y ticks
+// fit), once with those ticks.
+template <class Measure>
+Frame settle(FrameSpec& spec, const YSpec& ys, double width, double height, Axis& y, Measure&& measure) {
+    y = yAxisFor(ys, height / 2, spec.name);
+    Frame f;
+    for (int pass = 0; pass < 2; ++pass) {
+        spec.yTicks.clear();
+        for (double v : ticksOf(y)) spec.yTicks.push_back(tickLabel(v, y.step));
+        measure(spec, f, pass);
+        f = layoutFrame(spec, width, height);
+        y = yAxisFor(ys, f.area.bottom - f.area.top, spec.name);
+    }
+    spec.yTicks.clear();
+    for (double v : ticksOf(y)) spec.yTicks.push_back(tickLabel(v, y.step));
+    measure(spec, f, 2);
+    f = layoutFrame(spec, width, height);
+    f.area.yMin = y.lo, f.area.yMax = y.hi;
+    return f;
 }
 
 double quantileSorted(const std::vector<double>& s, double q) {
@@ -242,12 +361,12 @@ double quantileSorted(const std::vector<double>& s, double q) {
 
 }  // namespace
 
-double PlotArea::xPixel(double x) const { return left + (x - xMin) / (xMax - xMin) * (right - left); }
-double PlotArea::yPixel(double y) const { return bottom - (y - yMin) / (yMax - yMin) * (bottom - top); }
+double PlotArea::xAt(double x) const { return left + (x - xMin) / (xMax - xMin) * (right - left); }
+double PlotArea::yAt(double y) const { return bottom - (y - yMin) / (yMax - yMin) * (bottom - top); }
 
 // ---- bar chart ------------------------------------------------------------------------------
 
-Canvas drawBarChart(const BarChart& chart, int width, int height, ChartLayout* layout) {
+Figure drawBarChart(const BarChart& chart, FigureSize size, ChartLayout* layout) {
     const std::string name = chartName("bar chart", chart.title);
     const size_t S = chart.series.size(), G = chart.groups.size();
     if (S == 0 || G == 0) failInput(name, "", "needs at least one series and one group");
@@ -272,57 +391,62 @@ Canvas drawBarChart(const BarChart& chart, int width, int height, ChartLayout* l
             for (double v : {chart.values[s][g], errors ? chart.errorLow[s][g] : chart.values[s][g],
                              errors ? chart.errorHigh[s][g] : chart.values[s][g]})
                 if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v), any = true;
-    if (!any) hi = 1;
-    const Axis y = limitAxis(niceAxis(lo, hi, 6, true), chart.yMin, chart.yMax, 6, name, "yMax must be above yMin");
+    if (!any) failInput(name, "", "no finite value to draw");
 
-    const std::vector<std::string> yTicks = tickLabels(y);
-    // Category fit needs the slot width, which depends on the left margin only.
-    Frame probe = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, chart.series, 1);
-    const CategoryLabels fit =
-        fitCategories(chart.groups, double(probe.area.right - probe.area.left) / G);
-    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, chart.series, fit.rows);
+    FrameSpec spec;
+    spec.name = name, spec.title = chart.title, spec.xLabel = chart.xLabel, spec.yLabel = chart.yLabel;
+    for (size_t s = 0; s < S; ++s) spec.legend.push_back({chart.series[s], colourOf(chart.series[s], chart.colours)});
+    if (S == 1 && G > 1) spec.legend.clear();  // one series: its colour says nothing the axis does not
+    Categories cats;
+    Axis y{};
+    Frame f = settle(spec, {lo, hi, chart.yMin, chart.yMax, true}, size.width, size.height, y,
+                     [&](FrameSpec& sp, const Frame& prev, int pass) {
+                         const double slot = pass == 0 ? (size.width * 0.6) / G : (prev.area.right - prev.area.left) / G;
+                         cats = fitCategories(chart.groups, slot);
+                         sp.xBlock = cats.height;
+                     });
     PlotArea& a = f.area;
-    a.xMin = 0, a.xMax = static_cast<double>(G), a.yMin = y.lo, a.yMax = y.hi;
+    a.xMin = 0, a.xMax = static_cast<double>(G);
 
-    Canvas c(width, height);
-    drawYAxis(c, a, y);
-    std::vector<Rgb> colours;
-    for (const auto& s : chart.series) colours.push_back(colourOf(s, chart.colours));
-
+    Figure fig(size.width, size.height);
+    drawYAxis(fig, a, y);
     ChartLayout out;
-    out.bars.assign(S, std::vector<PixelRect>(G));
-    const double slot = double(a.right - a.left) / G;
+    out.bars.assign(S, std::vector<Box>(G));
+    const double slot = (a.right - a.left) / G;
     const double inner = slot * 0.8, barW = inner / S;
     const double base = std::clamp(0.0, y.lo, y.hi);
+    fig.dataPoints.assign(S, {});
     for (size_t g = 0; g < G; ++g)
         for (size_t s = 0; s < S; ++s) {
             const double v = chart.values[s][g];
-            const int x0 = static_cast<int>(std::lround(a.left + slot * g + (slot - inner) / 2 + barW * s));
-            const int x1 = std::max(x0 + 1, static_cast<int>(std::lround(a.left + slot * g + (slot - inner) / 2 + barW * (s + 1))) - (S > 1 ? 1 : 0));
-            PixelRect r{x0, 0, x1, 0};
+            const double x0 = a.left + slot * g + (slot - inner) / 2 + barW * s;
+            const double x1 = x0 + barW - (S > 1 ? std::min(0.5, barW * 0.1) : 0);
+            Box r{x0, base, x1, base};
             if (std::isfinite(v)) {
                 const double vc = std::clamp(v, y.lo, y.hi);
-                r.y0 = static_cast<int>(std::lround(a.yPixel(std::max(vc, base))));
-                r.y1 = static_cast<int>(std::lround(a.yPixel(std::min(vc, base))));
-                c.fillRect(r.x0, r.y0, r.x1, r.y1, colours[s]);
+                r.y0 = a.yAt(std::max(vc, base));
+                r.y1 = a.yAt(std::min(vc, base));
+                fig.fillRect(r, spec.legend.empty() ? colourOf(chart.series[s], chart.colours) : spec.legend[s].colour);
+                fig.dataPoints[s].push_back({(x0 + x1) / 2, a.yAt(vc)});
             }
             out.bars[s][g] = r;
             if (errors && std::isfinite(chart.errorLow[s][g]) && std::isfinite(chart.errorHigh[s][g])) {
-                const double cx = (x0 + x1 - 1) / 2.0;
-                const double yl = a.yPixel(std::clamp(chart.errorLow[s][g], y.lo, y.hi));
-                const double yh = a.yPixel(std::clamp(chart.errorHigh[s][g], y.lo, y.hi));
-                const double cap = std::max(2.0, (x1 - x0) / 4.0);
-                c.line(cx, yl, cx, yh, kBlack, 2);
-                c.line(cx - cap, yl, cx + cap, yl, kBlack, 2);
-                c.line(cx - cap, yh, cx + cap, yh, kBlack, 2);
+                const double cx = (x0 + x1) / 2;
+                const double yl = a.yAt(std::clamp(chart.errorLow[s][g], y.lo, y.hi));
+                const double yh = a.yAt(std::clamp(chart.errorHigh[s][g], y.lo, y.hi));
+                const double cap = std::max(1.0, (x1 - x0) / 4.0);
+                fig.polyline({{cx, yl}, {cx, yh}}, kBlack, st().axisWidth);
+                fig.polyline({{cx - cap, yl}, {cx + cap, yl}}, kBlack, st().axisWidth);
+                fig.polyline({{cx - cap, yh}, {cx + cap, yh}}, kBlack, st().axisWidth);
+                fig.dataPoints[s].push_back({cx, yl});
+                fig.dataPoints[s].push_back({cx, yh});
             }
         }
-    drawCategories(c, a, chart.groups, fit);
-    drawTitleAndLabels(c, f, chart.title, chart.xLabel, chart.yLabel);
-    drawLegend(c, f, chart.series, colours, {});
+    drawCategories(fig, a, cats);
+    drawFrame(fig, spec, f);
     out.area = a;
     if (layout) *layout = out;
-    return c;
+    return fig;
 }
 
 // ---- line chart -----------------------------------------------------------------------------
@@ -334,12 +458,14 @@ struct DataRange {
 };
 
 // Checks each series' sizes and returns the range of the finite data, bands and reference
-// lines included ([0, 1] on an axis without any).
+// lines included.
 DataRange lineChartRange(const LineChart& chart, const std::string& name) {
     long total = 0;
     DataRange r;
+    bool any = false;
     for (const LineSeries& s : chart.series) {
         const std::string where = "series '" + s.name + "'";
+        if (s.x.empty()) failInput(name, where, "is empty");
         if (s.y.size() != s.x.size())
             failInput(name, where, std::to_string(s.x.size()) + " x values, " + std::to_string(s.y.size()) + " y values");
         const bool band = !s.bandLow.empty() || !s.bandHigh.empty();
@@ -349,137 +475,171 @@ DataRange lineChartRange(const LineChart& chart, const std::string& name) {
         if (total > kMaxItems) failInput(name, where, "too many points");
         for (size_t i = 0; i < s.x.size(); ++i) {
             if (!std::isfinite(s.x[i])) continue;
-            r.xlo = std::min(r.xlo, s.x[i]), r.xhi = std::max(r.xhi, s.x[i]);
             for (double v : {s.y[i], band ? s.bandLow[i] : NAN, band ? s.bandHigh[i] : NAN})
-                if (std::isfinite(v)) r.ylo = std::min(r.ylo, v), r.yhi = std::max(r.yhi, v);
+                if (std::isfinite(v)) {
+                    r.ylo = std::min(r.ylo, v), r.yhi = std::max(r.yhi, v), any = true;
+                    r.xlo = std::min(r.xlo, s.x[i]), r.xhi = std::max(r.xhi, s.x[i]);
+                }
         }
     }
+    if (!any) failInput(name, "", "no finite value to draw");
     for (const MarkerLine& m : chart.horizontalLines)
         if (std::isfinite(m.at)) r.ylo = std::min(r.ylo, m.at), r.yhi = std::max(r.yhi, m.at);
-    if (!std::isfinite(r.xlo)) r.xlo = 0, r.xhi = 1;
-    if (!std::isfinite(r.ylo)) r.ylo = 0, r.yhi = 1;
     return r;
 }
 
-// x grid, ticks and labels, the labels thinned out so neighbours never touch; the bottom axis line.
-void drawXAxis(Canvas& c, const PlotArea& a, const Axis& x) {
-    std::vector<double> xt = ticksOf(x);
-    int maxW = 0;
-    for (double v : xt) maxW = std::max(maxW, Canvas::textWidth(tickLabel(v, x.step), kText));
-    const double spacing = xt.size() > 1 ? a.xPixel(xt[1]) - a.xPixel(xt[0]) : 1e9;
-    const int every = std::max(1, static_cast<int>(std::ceil((maxW + 12) / std::max(spacing, 1.0))));
-    for (size_t i = 0; i < xt.size(); ++i) {
-        const int px = static_cast<int>(std::lround(a.xPixel(xt[i])));
-        if (px > a.left && px < a.right) c.fillRect(px, a.top, px + 1, a.bottom, kGrid);
-        c.fillRect(px, a.bottom, px + 1, a.bottom + 6, kAxis);
-        if (i % every) continue;
-        const std::string s = tickLabel(xt[i], x.step);
-        c.text(px - Canvas::textWidth(s, kText) / 2, a.bottom + 8, s, kBlack, kText);
+bool inside(const MarkerLine& m, double lo, double hi) { return std::isfinite(m.at) && m.at >= lo && m.at <= hi; }
+
+// x ticks for a data width: as many as fit with their labels a gap apart.
+Axis xAxisFor(const LineChart& chart, const DataRange& r, double plotWidth, const std::string& name) {
+    Axis x{};
+    for (int target = 8; target >= 2; --target) {
+        x = limitAxis(niceAxis(r.xlo, r.xhi, target, false), chart.xMin, chart.xMax, target, name, "xMax must be above xMin");
+        const std::vector<double> t = ticksOf(x);
+        double widest = 0;
+        for (double v : t) widest = std::max(widest, textWidth(tickLabel(v, x.step), st().tickSize));
+        const double spacing = t.size() > 1 ? plotWidth * x.step / (x.hi - x.lo) : 1e9;
+        if (spacing >= widest + 6) break;
     }
-    c.fillRect(a.left - 1, a.bottom, a.right, a.bottom + 1, kAxis);
+    return x;
 }
 
-// A series' band, filled column by column between its low and high values.
-void drawBand(Canvas& c, const PlotArea& a, const LineSeries& s, Rgb colour) {
-    for (size_t i = 0; i + 1 < s.x.size(); ++i) {
-        const double xs[2] = {s.x[i], s.x[i + 1]}, l[2] = {s.bandLow[i], s.bandLow[i + 1]},
-                     h[2] = {s.bandHigh[i], s.bandHigh[i + 1]};
-        bool ok = true;
-        for (int j = 0; j < 2; ++j) ok = ok && std::isfinite(xs[j]) && std::isfinite(l[j]) && std::isfinite(h[j]);
-        if (!ok || xs[1] <= xs[0]) continue;
-        const double p0 = a.xPixel(xs[0]), p1 = a.xPixel(xs[1]);
-        const int c0 = std::max(a.left, static_cast<int>(std::ceil(p0)));
-        const int c1 = std::min(a.right, static_cast<int>(std::ceil(p1)) + (i + 2 == s.x.size() ? 1 : 0));
-        for (int px = c0; px < c1; ++px) {
-            const double t = std::clamp((px - p0) / (p1 - p0), 0.0, 1.0);
-            double yl = a.yPixel(l[0] + t * (l[1] - l[0])), yh = a.yPixel(h[0] + t * (h[1] - h[0]));
-            if (yl < yh) std::swap(yl, yh);
-            const int r0 = std::max(a.top, static_cast<int>(std::lround(yh)));
-            const int r1 = std::min(a.bottom, static_cast<int>(std::lround(yl)) + 1);
-            c.blendRect(px, r0, px + 1, r1, colour, 0.22);
+// Vertical marker labels above the data: each centred on its line within the data's width,
+// moved to a further row while it would touch a label already placed.
+struct MarkerLabel {
+    std::string text;
+    double x;
+    int row;
+};
+std::vector<MarkerLabel> placeMarkerLabels(const LineChart& chart, const PlotArea& a, const Axis& x) {
+    std::vector<MarkerLabel> out;
+    std::vector<std::vector<std::pair<double, double>>> rows;
+    for (const MarkerLine& m : chart.verticalMarkers) {
+        if (!inside(m, x.lo, x.hi) || m.label.empty()) continue;
+        const std::string text = shortened(m.label, st().tickSize, a.right - a.left);
+        const double w = textWidth(text, st().tickSize);
+        const double x0 = std::clamp(a.xAt(m.at) - w / 2, a.left, a.right - w);
+        int row = 0;
+        for (;; ++row) {
+            if (row == int(rows.size())) rows.emplace_back();
+            bool clash = false;
+            for (auto [l, r] : rows[size_t(row)]) clash = clash || (x0 < r + 3 && l < x0 + w + 3);
+            if (!clash) break;
         }
+        rows[size_t(row)].push_back({x0, x0 + w});
+        out.push_back({text, x0, row});
     }
-}
-
-// A series' line, clipped to the data rectangle; a single point as a dot.
-void drawSeriesLine(Canvas& c, const PlotArea& a, const LineSeries& s, Rgb colour) {
-    for (size_t i = 0; i + 1 < s.x.size(); ++i) {
-        double x0 = a.xPixel(s.x[i]), y0 = a.yPixel(s.y[i]), x1 = a.xPixel(s.x[i + 1]), y1 = a.yPixel(s.y[i + 1]);
-        if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) continue;
-        if (clipSegment(a, x0, y0, x1, y1)) c.line(x0, y0, x1, y1, colour, 2, s.dashed ? 6 : 0);
-    }
-    if (s.x.size() == 1 && std::isfinite(s.y[0]))
-        c.circle(static_cast<int>(a.xPixel(s.x[0])), static_cast<int>(a.yPixel(s.y[0])), 3, colour, true);
-}
-
-bool inside(const MarkerLine& m, const Axis& axis) { return std::isfinite(m.at) && m.at >= axis.lo && m.at <= axis.hi; }
-
-// Reference-line labels, drawn over the data on white so they stay readable.
-void drawHorizontalLabels(Canvas& c, const PlotArea& a, const std::vector<MarkerLine>& lines, const Axis& y) {
-    for (const MarkerLine& m : lines) {
-        if (!inside(m, y) || m.label.empty()) continue;
-        const int w = Canvas::textWidth(m.label, kText), tx = a.right - 8 - w;
-        const int ty = static_cast<int>(a.yPixel(m.at)) - Canvas::textHeight(kText) - 4;
-        c.fillRect(tx - 3, ty - 2, tx + w + 3, ty + Canvas::textHeight(kText) + 1, kWhite);
-        c.text(tx, ty, m.label, kAxis, kText);
-    }
-}
-
-// Vertical markers, dashed, each label beside its line (left of it where the right has no room).
-void drawVerticalMarkers(Canvas& c, const PlotArea& a, const std::vector<MarkerLine>& markers, const Axis& x) {
-    for (const MarkerLine& m : markers) {
-        if (!inside(m, x)) continue;
-        const double px = a.xPixel(m.at);
-        c.line(px, a.top, px, a.bottom - 1, kBlack, 2, 6);
-        if (!m.label.empty()) {
-            const int w = Canvas::textWidth(m.label, kText);
-            int tx = static_cast<int>(px) + 6;
-            if (tx + w > a.right) tx = static_cast<int>(px) - 6 - w;
-            c.fillRect(tx - 2, a.top + 2, tx + w + 2, a.top + 4 + Canvas::textHeight(kText), kWhite);
-            c.text(tx, a.top + 4, m.label, kBlack, kText);
-        }
-    }
+    return out;
 }
 
 }  // namespace
 
-Canvas drawLineChart(const LineChart& chart, int width, int height, ChartLayout* layout) {
+Figure drawLineChart(const LineChart& chart, FigureSize size, ChartLayout* layout) {
     const std::string name = chartName("line chart", chart.title);
     if (chart.series.empty()) failInput(name, "", "needs at least one series");
     const DataRange r = lineChartRange(chart, name);
-    const Axis x = limitAxis(niceAxis(r.xlo, r.xhi, 8, false), chart.xMin, chart.xMax, 8, name, "xMax must be above xMin");
     const double pad = 0.05 * (r.yhi - r.ylo);
-    const Axis y =
-        limitAxis(niceAxis(r.ylo - pad, r.yhi + pad, 6, true), chart.yMin, chart.yMax, 6, name, "yMax must be above yMin");
 
-    std::vector<std::string> names;
-    for (const LineSeries& s : chart.series) names.push_back(s.name);
-    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, tickLabels(y), names, 1);
-    PlotArea& a = f.area;
-    a.xMin = x.lo, a.xMax = x.hi, a.yMin = y.lo, a.yMax = y.hi;
-
-    Canvas c(width, height);
-    drawYAxis(c, a, y);
-    drawXAxis(c, a, x);
+    FrameSpec spec;
+    spec.name = name, spec.title = chart.title, spec.xLabel = chart.xLabel, spec.yLabel = chart.yLabel;
     std::vector<Rgb> colours;
-    for (const LineSeries& s : chart.series) colours.push_back(colourOf(s.name, chart.colours));
-    // Bands first, all of them, so no band hides another series' line.
-    for (size_t k = 0; k < chart.series.size(); ++k)
-        if (!chart.series[k].bandLow.empty()) drawBand(c, a, chart.series[k], colours[k]);
-    for (const MarkerLine& m : chart.horizontalLines) {
-        if (!inside(m, y)) continue;
-        const double py = a.yPixel(m.at);
-        c.line(a.left, py, a.right - 1, py, kAxis, 2, 8);
+    for (const LineSeries& s : chart.series) {
+        colours.push_back(colourOf(s.name, chart.colours));
+        const bool few = std::count_if(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); }) < 4;
+        spec.legend.push_back({s.name, colours.back(), LegendEntry::Line, s.dashed ? st().dash : 0, !s.bandLow.empty(), few});
     }
-    for (size_t k = 0; k < chart.series.size(); ++k) drawSeriesLine(c, a, chart.series[k], colours[k]);
-    drawHorizontalLabels(c, a, chart.horizontalLines, y);
-    drawVerticalMarkers(c, a, chart.verticalMarkers, x);
-    drawTitleAndLabels(c, f, chart.title, chart.xLabel, chart.yLabel);
-    std::vector<LegendStyle> styles;
-    for (const LineSeries& s : chart.series) styles.push_back({true, s.dashed, !s.bandLow.empty()});
-    drawLegend(c, f, names, colours, styles);
+    for (const MarkerLine& m : chart.horizontalLines)
+        if (!m.label.empty() && std::isfinite(m.at))
+            spec.legend.push_back({m.label, m.colour, LegendEntry::Line, m.dotted ? st().dot : st().dash});
+    Axis x{}, y{};
+    std::vector<MarkerLabel> markerLabels;
+    Frame f = settle(spec, {r.ylo - pad, r.yhi + pad, chart.yMin, chart.yMax, true}, size.width, size.height, y,
+                     [&](FrameSpec& sp, const Frame& prev, int pass) {
+                         PlotArea guess = prev.area;
+                         if (pass == 0) guess = {size.width * 0.15, 0, size.width * 0.75, 1};
+                         x = xAxisFor(chart, r, guess.right - guess.left, name);
+                         guess.xMin = x.lo, guess.xMax = x.hi;
+                         markerLabels = placeMarkerLabels(chart, guess, x);
+                         sp.markerRows = 0;
+                         for (const auto& m : markerLabels) sp.markerRows = std::max(sp.markerRows, m.row + 1);
+                         const std::vector<double> t = ticksOf(x);
+                         sp.xBlock = lineHeight(st().tickSize) / 2 + 1 + lineHeight(st().tickSize);
+                         sp.rightOverhang = t.empty() ? 0 : std::max(0.0, textWidth(tickLabel(t.back(), x.step), st().tickSize) / 2 -
+                                                                             (guess.right - guess.left) * (x.hi - t.back()) / (x.hi - x.lo));
+                     });
+    PlotArea& a = f.area;
+    a.xMin = x.lo, a.xMax = x.hi;
+    markerLabels = placeMarkerLabels(chart, a, x);
+
+    Figure fig(size.width, size.height);
+    drawYAxis(fig, a, y);
+    // x grid, ticks and labels.
+    const double lhTick = lineHeight(st().tickSize);
+    for (double v : ticksOf(x)) {
+        const double px = a.xAt(v);
+        if (px > a.left + 0.5 && px < a.right - 0.5) fig.polyline({{px, a.top}, {px, a.bottom}}, st().grid, st().gridWidth);
+        fig.polyline({{px, a.bottom}, {px, a.bottom + kTickLen}}, st().axis, st().axisWidth);
+        const std::string s = tickLabel(v, x.step);
+        const double w = textWidth(s, st().tickSize);
+        fig.text(s, std::clamp(px - w / 2, st().pad, size.width - st().pad - w), a.bottom + lhTick / 2 + 1,
+                 st().tickSize, TextRole::Tick);
+    }
+    fig.clip(a.box());
+    // Bands first, all of them, so no band hides another series' line.
+    for (size_t k = 0; k < chart.series.size(); ++k) {
+        const LineSeries& s = chart.series[k];
+        if (s.bandLow.empty()) continue;
+        std::vector<Point> upper, lower;
+        auto flush = [&] {
+            if (upper.size() >= 2) {
+                std::vector<Point> poly = upper;
+                poly.insert(poly.end(), lower.rbegin(), lower.rend());
+                fig.fillPolygon(poly, colours[k], 0.22);
+            }
+            upper.clear(), lower.clear();
+        };
+        for (size_t i = 0; i < s.x.size(); ++i) {
+            if (!std::isfinite(s.x[i]) || !std::isfinite(s.bandLow[i]) || !std::isfinite(s.bandHigh[i])) {
+                flush();
+                continue;
+            }
+            upper.push_back({a.xAt(s.x[i]), a.yAt(s.bandHigh[i])});
+            lower.push_back({a.xAt(s.x[i]), a.yAt(s.bandLow[i])});
+        }
+        flush();
+    }
+    for (const MarkerLine& m : chart.horizontalLines)
+        if (inside(m, y.lo, y.hi))
+            fig.polyline({{a.left, a.yAt(m.at)}, {a.right, a.yAt(m.at)}}, m.colour, st().axisWidth, m.dotted ? st().dot : st().dash);
+    fig.dataPoints.assign(chart.series.size(), {});
+    for (size_t k = 0; k < chart.series.size(); ++k) {
+        const LineSeries& s = chart.series[k];
+        std::vector<Point> run;
+        auto flush = [&] {
+            fig.polyline(run, colours[k], st().seriesWidth, s.dashed ? st().dash : 0);
+            run.clear();
+        };
+        for (size_t i = 0; i < s.x.size(); ++i) {
+            if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+                flush();
+                continue;
+            }
+            const Point p{a.xAt(s.x[i]), a.yAt(s.y[i])};
+            run.push_back(p);
+            if (a.box().contains(p)) fig.dataPoints[k].push_back(p);
+        }
+        flush();
+        if (spec.legend[k].markers)
+            for (const Point& p : fig.dataPoints[k]) fig.circle(p, st().markerRadius, colours[k], true);
+    }
+    for (const MarkerLine& m : chart.verticalMarkers)
+        if (inside(m, x.lo, x.hi)) fig.polyline({{a.xAt(m.at), a.top}, {a.xAt(m.at), a.bottom}}, kBlack, st().axisWidth, st().dash);
+    fig.unclip();
+    for (const MarkerLabel& m : markerLabels)
+        fig.text(m.text, m.x, a.top - lhTick / 2 - (spec.markerRows - m.row) * (lhTick + 1), st().tickSize, TextRole::Label);
+    drawFrame(fig, spec, f);
     if (layout) *layout = ChartLayout{a, {}};
-    return c;
+    return fig;
 }
 
 // ---- box plot -------------------------------------------------------------------------------
@@ -505,7 +665,7 @@ BoxSummary boxSummary(std::vector<double> samples) {
     return b;
 }
 
-Canvas drawBoxPlot(const BoxPlot& chart, int width, int height, ChartLayout* layout) {
+Figure drawBoxPlot(const BoxPlot& chart, FigureSize size, ChartLayout* layout) {
     const std::string name = chartName("box plot", chart.title);
     const size_t B = chart.names.size();
     if (B == 0) failInput(name, "", "needs at least one box");
@@ -521,52 +681,55 @@ Canvas drawBoxPlot(const BoxPlot& chart, int width, int height, ChartLayout* lay
         for (double v : s)
             if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     }
-    if (!std::isfinite(lo)) lo = 0, hi = 1;
+    if (!std::isfinite(lo)) failInput(name, "", "no finite value to draw");
     const double pad = 0.05 * (hi - lo);
-    const Axis y =
-        limitAxis(niceAxis(lo - pad, hi + pad, 6, true), chart.yMin, chart.yMax, 6, name, "yMax must be above yMin");
 
-    const std::vector<std::string> yTicks = tickLabels(y);
-    Frame probe = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, {}, 1);
-    const CategoryLabels fit = fitCategories(chart.names, double(probe.area.right - probe.area.left) / B);
-    Frame f = layoutFrame(width, height, chart.title, chart.xLabel, chart.yLabel, yTicks, {}, fit.rows);
+    FrameSpec spec;
+    spec.name = name, spec.title = chart.title, spec.xLabel = chart.xLabel, spec.yLabel = chart.yLabel;
+    Categories cats;
+    Axis y{};
+    Frame f = settle(spec, {lo - pad, hi + pad, chart.yMin, chart.yMax, true}, size.width, size.height, y,
+                     [&](FrameSpec& sp, const Frame& prev, int pass) {
+                         const double slot = pass == 0 ? (size.width * 0.8) / B : (prev.area.right - prev.area.left) / B;
+                         cats = fitCategories(chart.names, slot);
+                         sp.xBlock = cats.height;
+                     });
     PlotArea& a = f.area;
-    a.xMin = 0, a.xMax = static_cast<double>(B), a.yMin = y.lo, a.yMax = y.hi;
+    a.xMin = 0, a.xMax = static_cast<double>(B);
 
-    Canvas c(width, height);
-    drawYAxis(c, a, y);
+    Figure fig(size.width, size.height);
+    drawYAxis(fig, a, y);
     ChartLayout out;
-    out.bars.assign(1, std::vector<PixelRect>(B));
-    const double slot = double(a.right - a.left) / B;
-    auto py = [&](double v) { return static_cast<int>(std::lround(a.yPixel(std::clamp(v, y.lo, y.hi)))); };
+    out.bars.assign(1, std::vector<Box>(B));
+    fig.dataPoints.assign(B, {});
+    const double slot = (a.right - a.left) / B;
+    const double w = st().seriesWidth;
+    auto py = [&](double v) { return a.yAt(std::clamp(v, y.lo, y.hi)); };
     for (size_t i = 0; i < B; ++i) {
         const BoxSummary& b = boxes[i];
         if (b.count == 0) continue;
         const Rgb col = colourOf(chart.names[i], chart.colours);
         const double cx = a.left + slot * (i + 0.5);
-        const double half = std::min(slot * 0.3, 50.0);
-        const int x0 = static_cast<int>(std::lround(cx - half)), x1 = static_cast<int>(std::lround(cx + half));
-        const int xc = static_cast<int>(std::lround(cx));
+        const double half = std::min(slot * 0.3, 20.0);
         // Whiskers behind the box.
-        c.line(xc, py(b.whiskerLow), xc, py(b.q1), col, 2);
-        c.line(xc, py(b.q3), xc, py(b.whiskerHigh), col, 2);
-        c.line(cx - half / 2, py(b.whiskerLow), cx + half / 2, py(b.whiskerLow), col, 2);
-        c.line(cx - half / 2, py(b.whiskerHigh), cx + half / 2, py(b.whiskerHigh), col, 2);
-        PixelRect r{x0, py(b.q3), x1, py(b.q1) + 1};
-        c.fillRect(r.x0, r.y0, r.x1, r.y1, lighten(col, 0.55));
-        c.rect(r.x0, r.y0, r.x1, r.y1, col);
-        c.rect(r.x0 + 1, r.y0 + 1, r.x1 - 1, r.y1 - 1, col);
-        const int ym = py(b.median);
-        c.fillRect(x0, ym - 1, x1, ym + 2, kBlack);
+        fig.polyline({{cx, py(b.whiskerLow)}, {cx, py(b.q1)}}, col, w);
+        fig.polyline({{cx, py(b.q3)}, {cx, py(b.whiskerHigh)}}, col, w);
+        fig.polyline({{cx - half / 2, py(b.whiskerLow)}, {cx + half / 2, py(b.whiskerLow)}}, col, w);
+        fig.polyline({{cx - half / 2, py(b.whiskerHigh)}, {cx + half / 2, py(b.whiskerHigh)}}, col, w);
+        const Box r{cx - half, py(b.q3), cx + half, py(b.q1)};
+        fig.fillRect(r, lighten(col, 0.55));
+        fig.strokeRect(r, col, w);
+        fig.polyline({{r.x0, py(b.median)}, {r.x1, py(b.median)}}, kBlack, 1.2);
         for (double v : b.outliers)
-            if (v >= y.lo && v <= y.hi) c.circle(xc, py(v), 4, col, false);
+            if (v >= y.lo && v <= y.hi) fig.circle({cx, py(v)}, st().markerRadius, col, false);
         out.bars[0][i] = r;
+        fig.dataPoints[i] = {{cx, py(b.whiskerLow)}, {cx, py(b.whiskerHigh)}};
     }
-    drawCategories(c, a, chart.names, fit);
-    drawTitleAndLabels(c, f, chart.title, chart.xLabel, chart.yLabel);
+    drawCategories(fig, a, cats);
+    drawFrame(fig, spec, f);
     out.area = a;
     if (layout) *layout = out;
-    return c;
+    return fig;
 }
 
 }  // namespace headmotion

@@ -1,5 +1,6 @@
-// lag.png: the lag analysis (lag.h) drawn with plot.h; the lag module computes, this draws.
+// The lag figure (lag.h's curves drawn with plot.h): the lag module computes, this draws.
 #include <cmath>
+#include <cstdio>
 
 #include "headmotion/lag.h"
 #include "headmotion/plot.h"
@@ -7,13 +8,18 @@
 
 namespace headmotion {
 
-void writeLagPng(const std::string& path, const std::vector<LagCurve>& curves) {
-    std::vector<Canvas> panels;
+ReportFigure lagFigure(const std::vector<LagCurve>& curves) {
+    std::vector<Figure> panels;
+    const std::size_t features = (curves.size() + 2) / 3;
+    // The panels share the text width of a two-column paper (two columns and their gap).
+    const double width = (2 * kColumnWidth + 8 - 8 * double(features - 1)) / double(std::max<std::size_t>(features, 1));
+    double maxLag = 0;
     for (std::size_t i = 0; i < curves.size(); i += 3) {
         LineChart chart;
-        chart.title = curves[i].feature + (curves[i].feature == "mfcc" ? ": first canonical correlation" : ": correlation");
-        chart.xLabel = "lag (ms; > 0: the motion follows the speech)";
-        chart.yLabel = "r";
+        const std::string& f = curves[i].feature;
+        chart.title = f == "mfcc" ? "MFCC" : f == "f0" ? "F0" : f;
+        chart.xLabel = "lag (ms)";
+        chart.yLabel = f == "mfcc" ? "first canonical correlation" : "correlation r";
         for (std::size_t a = i; a < i + 3 && a < curves.size(); ++a) {
             LineSeries s;
             s.name = curves[a].axis;
@@ -21,14 +27,21 @@ void writeLagPng(const std::string& path, const std::vector<LagCurve>& curves) {
                 if (std::isfinite(curves[a].r[k])) {
                     s.x.push_back(10.0 * curves[a].lagFrames[k]);
                     s.y.push_back(curves[a].r[k]);
+                    maxLag = std::max(maxLag, std::abs(s.x.back()));
                 }
-            chart.series.push_back(std::move(s));
-            chart.horizontalLines.push_back({curves[a].chanceHigh, curves[a].axis + " chance 97.5%"});
+            if (s.x.empty()) continue;
+            chart.series.push_back(s);
+            chart.horizontalLines.push_back({curves[a].chanceHigh, curves[a].axis + " chance", seriesColour(curves[a].axis), true});
         }
-        chart.verticalMarkers.push_back({0.0, "0"});
-        panels.push_back(drawLineChart(chart, 640, 420));
+        chart.verticalMarkers.push_back({0.0, ""});
+        if (!chart.series.empty()) panels.push_back(drawLineChart(chart, {width, 190}));
     }
-    writePng(path, sideBySide(panels, 8));
+    char lags[64];
+    std::snprintf(lags, sizeof lags, "%.0f", maxLag);
+    return {"lag", sideBySide(panels),
+            std::string("Correlation of each speech feature's frame-to-frame change with each rotation axis's at lags of -") + lags +
+                " to +" + lags + " ms over the speaking frames (> 0: the motion follows the speech); dotted: each axis's "
+                "97.5th percentile of circularly shifted motion; dashed: zero lag."};
 }
 
 }  // namespace headmotion

@@ -111,21 +111,36 @@ void writeResultTables(const std::string& dir, const ExperimentResults& r) {
     });
 }
 
-void writeFigures(const std::string& dir, const ExperimentResults& r) {
-    ensureDirectory(dir);
-    if (!r.lag.empty()) writeLagPng(dir + "/lag.png", r.lag);
+namespace {
+
+std::string paperName(const std::string& id) { return id == "chance" ? "chance" : systemLabel(id); }
+
+std::string windowsText(const MetricOptions& m) {
+    const double rate = m.frameRate;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "windows of %d frames (%.3g s) every %d frames (%.3g s)", m.window, m.window / rate, m.hop,
+                  m.hop / rate);
+    return buf;
+}
+
+}  // namespace
+
+std::vector<ReportFigure> reportFigures(const ExperimentResults& r) {
+    std::vector<ReportFigure> out;
+    const std::string fit = localCcaFitName(r.config.metrics.fit);
+    const FigureSize panel{kColumnWidth, kDefaultHeight};
     // Figure 2: SD of each axis and of its velocity, per system (test split).
     {
         std::vector<std::string> series;
         for (const auto& x : r.sd)
             if (std::find(series.begin(), series.end(), x.system) == series.end()) series.push_back(x.system);
         BarChart pos, vel;
-        pos.title = "SD of rotation (test, speaking)";
-        pos.yLabel = "rad";
-        vel.title = "SD of velocity (test, speaking)";
-        vel.yLabel = "rad/s";
+        pos.title = "SD of rotation";
+        pos.yLabel = "SD (rad)";
+        vel.title = "SD of velocity";
+        vel.yLabel = "SD (rad/s)";
+        pos.xLabel = vel.xLabel = "rotation axis";
         pos.groups = vel.groups = {"rx", "ry", "rz"};
-        pos.series = vel.series = series;
         for (const auto& s : series) {
             std::vector<double> a(3, std::nan("")), b(3, std::nan(""));
             for (const auto& x : r.sd)
@@ -133,40 +148,53 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
                     a[std::size_t(x.axis)] = x.sd;
                     b[std::size_t(x.axis)] = x.sdVelocity;
                 }
+            pos.series.push_back(paperName(s));
+            vel.series.push_back(paperName(s));
             pos.values.push_back(a);
             vel.values.push_back(b);
         }
-        if (!series.empty()) writePng(dir + "/sd.png", sideBySide({drawBarChart(pos, 720, 480), drawBarChart(vel, 720, 480)}, 10));
+        if (!series.empty())
+            out.push_back({"sd", sideBySide({drawBarChart(pos, panel), drawBarChart(vel, panel)}),
+                           "Figure 2: standard deviation of the head's rotation (left) and of its velocity (right) per axis, for "
+                           "the ground truth and each system, over the test split's speaking frames."});
     }
     // Local CCA over time on the test split, with the chance mean and 95th percentile.
     if (!r.curves.empty()) {
         LineChart c;
-        c.title = "local CCA per window (test, speaking frames)";
-        c.xLabel = "seconds from the start of the test split";
-        c.yLabel = std::string("local CCA (") + localCcaFitName(r.config.metrics.fit) + ")";
-        c.yMin = 0;  // the per-window fit is ≥ 0; the signed ones go down to their lowest window
+        c.xLabel = "time from the start of the test split (s)";
+        c.yLabel = "local CCA (" + fit + ")";
+        c.yMin = 0;  // the per-window fit is >= 0; the signed ones go down to their lowest window
         c.yMax = 1;
+        std::size_t windows = 0;
         for (const auto& curve : r.curves)
             for (double v : curve.scores)
                 if (std::isfinite(v) && v < c.yMin) c.yMin = std::floor(v * 10) / 10;
         for (const auto& curve : r.curves) {
             LineSeries s;
-            s.name = curve.system;
+            s.name = paperName(curve.system);
             s.x = curve.seconds;
             s.y = curve.scores;
-            s.dashed = curve.system.size() > 3 && curve.system.substr(curve.system.size() - 3) == "_pf";
-            c.series.push_back(s);
+            const SystemInfo* info = findSystem(curve.system);
+            s.dashed = info && info->postfiltered;
+            windows = std::max(windows, s.x.size());
+            if (!s.x.empty()) c.series.push_back(s);
         }
         if (const ChanceRow* ch = findChance(r, "test"); ch && std::isfinite(ch->mean)) {
             c.horizontalLines.push_back({ch->mean, "chance mean"});
-            c.horizontalLines.push_back({ch->p95, "chance 95th pct"});
+            c.horizontalLines.push_back({ch->p95, "chance 95th percentile", {110, 110, 110}, true});
         }
-        writePng(dir + "/local_cca_test.png", drawLineChart(c, 1100, 520));
+        if (!c.series.empty())
+            out.push_back({"local_cca_test", drawLineChart(c, {kColumnWidth, 200}),
+                           "Local CCA (" + fit + ") of each system's predicted rotation with the ground truth per window over "
+                           "the test split's speaking frames (" + windowsText(r.config.metrics) + ", " + std::to_string(windows) +
+                           " windows; a point per window, at its centre), with the chance mean and 95th percentile of the "
+                           "ground truth against its own circular shifts."});
     }
     // Table 1 as bars: raw and chance-corrected local CCA on the test split.
     {
         BarChart b;
-        b.title = std::string("Table 1 (test): local CCA (") + localCcaFitName(r.config.metrics.fit) + ") of features with motion";
+        b.yLabel = "local CCA (" + fit + ")";
+        b.xLabel = "speech feature";
         b.series = {"raw", "chance-corrected"};
         b.colours = {{"raw", {90, 90, 200}}, {"chance-corrected", {40, 160, 70}}};
         std::vector<double> raw, corr, lo, hi, lo2, hi2;
@@ -187,16 +215,22 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
         for (double v : lo2)
             if (std::isfinite(v)) lowest = std::min(lowest, v);
         b.yMin = lowest < 0 ? lowest - 0.05 : 0;
-        if (!b.groups.empty()) writePng(dir + "/table1_test.png", drawBarChart(b, 960, 520));
+        bool any = false;
+        for (double v : raw) any = any || std::isfinite(v);
+        if (any)
+            out.push_back({"table1_test", drawBarChart(b, {kColumnWidth, 200}),
+                           "Table 1: local CCA (" + fit + ") of each speech feature with the head's rotation over the test split's "
+                           "speaking frames, raw and corrected for chance, with 95 % bootstrap intervals (" +
+                               windowsText(r.config.metrics) + ")."});
     }
     // Table 2 local CCA per system with intervals, against chance (test).
     {
         BarChart b;
-        b.title = std::string("Table 2 (test): local CCA (") + localCcaFitName(r.config.metrics.fit) + ") with 95 % CI";
-        b.groups = {"test"};
+        b.yLabel = "local CCA (" + fit + ")";
+        b.groups = {"test split"};
         for (const auto& s : systemsOf(r))
-            if (const Table2Row* x = find2(r, s, "test")) {
-                b.series.push_back(s);
+            if (const Table2Row* x = find2(r, s, "test"); x && std::isfinite(x->localCca)) {
+                b.series.push_back(paperName(s));
                 b.values.push_back({x->localCca});
                 b.errorLow.push_back({x->low});
                 b.errorHigh.push_back({x->high});
@@ -212,8 +246,34 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
             for (double v : low)
                 if (std::isfinite(v) && v < b.yMin) b.yMin = std::floor(v * 10) / 10;
         b.yMax = 1;
-        if (!b.series.empty()) writePng(dir + "/table2_test.png", drawBarChart(b, 960, 520));
+        if (!b.series.empty())
+            out.push_back({"table2_test", drawBarChart(b, {kColumnWidth, 200}),
+                           "Table 2: local CCA (" + fit + ") of each system's predicted rotation with the ground truth over the "
+                           "test split's speaking frames with 95 % bootstrap intervals (" + windowsText(r.config.metrics) +
+                               "); chance: the mean of the ground truth against its own circular shifts, its bar up to the 95th "
+                               "percentile."});
     }
+    if (!r.lag.empty()) out.push_back(lagFigure(r.lag));
+    return out;
+}
+
+void writeFigures(const std::string& dir, const ExperimentResults& r) {
+    ensureDirectory(dir);
+    for (const ReportFigure& f : reportFigures(r)) writeFigure(dir + "/" + f.name, f.figure);
+}
+
+namespace {
+// The figure's markdown under figures/, or nothing when the results have no such figure.
+std::string embedFigure(const ExperimentResults& r, const std::string& name) {
+    for (const ReportFigure& f : reportFigures(r))
+        if (f.name == name) return figureMarkdown(f, "figures");
+    return "";
+}
+}  // namespace
+
+std::string figureMarkdown(const ReportFigure& f, const std::string& folder) {
+    const std::string stem = (folder.empty() ? "" : folder + "/") + f.name;
+    return "![" + f.name + "](" + stem + ".png)\n\n" + f.caption + " ([PDF](" + stem + ".pdf), [SVG](" + stem + ".svg))\n\n";
 }
 
 namespace {
@@ -281,7 +341,7 @@ void reportTable1(std::ostream& o, const ExperimentResults& r) {
         const Table1Row* t = find1(r, f, "test");
         o << " | " << (t ? num(t->chanceCorrected, 3) : "–") << " |\n";
     }
-    o << "\n(Paper W rows: train / valid / test.) ![Table 1](figures/table1_test.png)\n\n";
+    o << "\n(Paper W rows: train / valid / test.)\n\n" << embedFigure(r, "table1_test");
     bool lagged = false;
     for (const auto& x : r.table1)
         if (x.lagMs != 0 && x.split == "test") {
@@ -399,7 +459,7 @@ void reportTable2(std::ostream& o, const ExperimentResults& r) {
     for (const auto& c : r.chance)
         o << "| " << c.split << " | " << num(c.mean, 3) << " | " << num(c.p95, 3) << " | " << c.values.size() << " |\n";
     o << "\nA system is distinguishable from unsynchronised motion only when its score is above the 95th percentile "
-         "(p < 0.05). ![Table 2](figures/table2_test.png)\n\n";
+         "(p < 0.05).\n\n" << embedFigure(r, "table2_test");
     reportFits(o, r);
 
 }
@@ -408,20 +468,19 @@ void reportTable2(std::ostream& o, const ExperimentResults& r) {
 void reportFiguresAndTraining(std::ostream& o, const ExperimentResults& r) {
     const bool perFold = hasFolds(r);
     // SD
-    o << "## Figure 2: SD of rotation and velocity (test split)\n\n![SD](figures/sd.png)\n\n"
-         "| system | axis | SD (rad) | SD velocity (rad/s) |\n|---|---|---|---|\n";
+    o << "## Figure 2: SD of rotation and velocity (test split)\n\n" << embedFigure(r, "sd")
+      << "| system | axis | SD (rad) | SD velocity (rad/s) |\n|---|---|---|---|\n";
     for (const auto& x : r.sd)
         o << "| " << (x.system == "groundtruth" ? "ground truth" : systemLabel(x.system)) << " | " << kAxes[x.axis] << " | "
           << num(x.sd, 4) << " | " << num(x.sdVelocity, 4) << " |\n";
-    o << "\n## Local CCA over time (test split)\n\n![local CCA](figures/local_cca_test.png)\n\n";
+    o << "\n## Local CCA over time (test split)\n\n" << embedFigure(r, "local_cca_test");
     if (!r.lag.empty()) {
         o << "## Lag of the motion behind the speech (" << (perFold ? "fold 1's training split" : "training split") << ")\n\n"
              "Correlation of each speech feature's frame-to-frame change at frame t with each axis's at t + lag, over "
              "speaking frames (`headmotion lag`; > 0: the motion follows the speech); the peak per feature and axis, and "
              "the 95 % band of circularly shifted motion, and the chance peak (95th percentile of the shifted motion's largest "
-             "|r| over all lags: a peak above it is not one of the many lags' chance excursions). `lag.csv` has every lag. "
-             "![lag](figures/lag.png)\n\n"
-             "| feature | axis | peak lag (ms) | r | chance 95 % | chance peak |\n|---|---|---|---|---|---|\n";
+             "|r| over all lags: a peak above it is not one of the many lags' chance excursions). `lag.csv` has every lag.\n\n"
+          << embedFigure(r, "lag") << "| feature | axis | peak lag (ms) | r | chance 95 % | chance peak |\n|---|---|---|---|---|---|\n";
         for (const LagCurve& c : r.lag)
             o << "| " << c.feature << " | " << c.axis << " | " << num(c.peakLagMs(), 0) << " | " << num(c.peakR(), 3) << " | "
               << num(c.chanceLow, 3) << " .. " << num(c.chanceHigh, 3) << " | " << num(c.chancePeak, 3)
