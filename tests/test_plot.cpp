@@ -1,16 +1,23 @@
-// Plotting: PNG validity (decoded back), bar heights at the right pixels, atomic writes,
-// and a figure set written for a human to look at (HEADMOTION_PLOT_DIR keeps them).
+// Plotting: the PDF, SVG and PNG are one drawing (pdfinfo reads the PDF, the SVG parses as XML,
+// the PNG decodes to the rasteriser's pixels), bars land at their values, every figure of a
+// report keeps its text inside and apart and its legends off the data, the paper's names label
+// the systems, and bad input fails naming the chart while earlier files survive.
+// HEADMOTION_PLOT_DIR keeps the figures for a person to look at.
 #include "headmotion/error.h"
 #include "headmotion/plot.h"
+#include "headmotion/report.h"
+#include "headmotion/systems.h"
 
 #include "test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <set>
 
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
@@ -31,25 +38,26 @@ using headmotion::test::writeFile;
 
 namespace {
 
-struct Decoded {
-    int w = 0, h = 0;
-    std::vector<uint8_t> rgb;
-    Rgb at(int x, int y) const {
-        const uint8_t* p = &rgb[(static_cast<size_t>(y) * w + x) * 3];
-        return {p[0], p[1], p[2]};
-    }
-};
-
-Decoded decodePng(const std::string& path) {
+RgbImage decodePng(const std::string& path) {
     const std::string bytes = readFile(path);
-    Decoded d;
+    RgbImage d;
     int comp = 0;
     unsigned char* px = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
-                                              static_cast<int>(bytes.size()), &d.w, &d.h, &comp, 3);
+                                              static_cast<int>(bytes.size()), &d.width, &d.height, &comp, 3);
     if (!px) return d;
-    d.rgb.assign(px, px + static_cast<size_t>(d.w) * d.h * 3);
+    d.rgb.assign(px, px + static_cast<size_t>(d.width) * d.height * 3);
     stbi_image_free(px);
     return d;
+}
+
+std::string run(const std::string& command) {
+    std::string out;
+    if (FILE* p = popen((command + " 2>&1").c_str(), "r")) {
+        char buf[512];
+        while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+        if (pclose(p) != 0) out += "\n(exit non-zero)";
+    }
+    return out;
 }
 
 // Where to leave figures for a person to inspect; a temp folder otherwise.
@@ -67,134 +75,232 @@ BarChart sdChart() {
     c.title = "SD of head rotation";
     c.yLabel = "SD (rad)";
     c.groups = {"rx", "ry", "rz"};
-    c.series = {"truth", "mfcc", "ae", "cccae", "cccae_pf"};
+    c.series = {"Ground truth", "M_MFCC", "M_AE", "M_CCCAE", "M_CCCAE + post-filter"};
     c.values = {{0.10, 0.20, 0.05}, {0.04, 0.08, 0.02}, {0.06, 0.11, 0.03}, {0.09, 0.17, 0.045}, {0.085, 0.16, 0.04}};
     c.yMin = 0;
     c.yMax = 0.25;
     return c;
 }
 
+// The layout properties every figure must have.
+void expectCleanLayout(const Figure& f, const std::string& name) {
+    SCOPED_TRACE(name);
+    const Box canvas{0, 0, f.width(), f.height()};
+    const auto& texts = f.texts();
+    ASSERT_FALSE(texts.empty());
+    for (size_t i = 0; i < texts.size(); ++i) {
+        EXPECT_TRUE(canvas.contains(texts[i].box)) << "'" << texts[i].text << "' leaves the canvas";
+        EXPECT_EQ(texts[i].text.find("\xE2\x80\xA6"), std::string::npos) << "'" << texts[i].text << "' was shortened";
+        for (size_t j = i + 1; j < texts.size(); ++j)
+            EXPECT_FALSE(texts[i].box.overlaps(texts[j].box)) << "'" << texts[i].text << "' overlaps '" << texts[j].text << "'";
+    }
+    for (const Box& legend : f.legends)
+        for (const auto& series : f.dataPoints)
+            for (const Point& p : series) EXPECT_FALSE(legend.contains(p)) << "a legend covers a data point";
+}
+
+// A report's results with every system, the chance, a long test split and the lag analysis.
+ExperimentResults sampleResults(std::size_t windows) {
+    ExperimentResults r;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0.2, 0.9);
+    std::vector<std::string> systems = {"groundtruth"};
+    for (const SystemInfo& s : systemRegistry()) systems.push_back(s.id);
+    for (const std::string& s : systems)
+        for (int axis = 0; axis < 3; ++axis) r.sd.push_back({s, axis, 0.01 * u(rng), u(rng)});
+    for (const SystemInfo& s : systemRegistry()) {
+        Table2Row t;
+        t.system = s.id, t.split = "test", t.localCca = u(rng), t.low = t.localCca - 0.05, t.high = t.localCca + 0.05;
+        r.table2.push_back(t);
+        LocalCcaCurve c;
+        c.system = s.id;
+        for (std::size_t w = 0; w < windows; ++w) c.seconds.push_back(1.5 + 3.0 * w), c.scores.push_back(u(rng));
+        r.curves.push_back(c);
+    }
+    r.chance.push_back({"test", 0.16, 0.31, {1, 2}, {0.1, 0.2}});
+    for (const std::string f : {"f0e", "fbank", "mfcc", "waveform", "w_ae", "w_cccae"})
+        r.table1.push_back({f, "test", u(rng), 0.1, 0.6, 0.1, u(rng) - 0.1, 10, 0});
+    for (const std::string f : {"energy", "f0", "mfcc"})
+        for (const std::string axis : {"rx", "ry", "rz"}) {
+            LagCurve c;
+            c.feature = f, c.axis = axis;
+            for (int k = -100; k <= 100; ++k) c.lagFrames.push_back(k), c.r.push_back(0.3 * std::sin(k / 20.0) * u(rng));
+            c.chanceLow = -0.1, c.chanceHigh = 0.1 + 0.01 * axis.back();
+            r.lag.push_back(c);
+        }
+    return r;
+}
+
 }  // namespace
 
-TEST(Plot, PngDecodesToTheCanvasPixels) {
+TEST(Plot, ThePdfSvgAndPngAreOneDrawing) {
     TempDir tmp;
-    Canvas c(37, 23, {10, 20, 30});
-    c.fillRect(5, 6, 9, 11, {200, 100, 50});
-    c.setPixel(36, 22, {1, 2, 3});
-    const std::string path = tmp.file("c.png");
-    writePng(path, c);
-    const std::string bytes = readFile(path);
-    ASSERT_GE(bytes.size(), 8u);
-    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-    Decoded d = decodePng(path);
-    ASSERT_EQ(d.w, 37);
-    ASSERT_EQ(d.h, 23);
-    EXPECT_EQ(d.rgb, c.rgb());  // lossless, byte for byte
-    EXPECT_EQ(d.at(5, 6), (Rgb{200, 100, 50}));
-    EXPECT_EQ(d.at(9, 6), (Rgb{10, 20, 30}));  // half-open rectangle
-    EXPECT_EQ(d.at(36, 22), (Rgb{1, 2, 3}));
+    const Figure f = drawBarChart(sdChart());
+    const std::string stem = figureDir(tmp) + "/bars";
+    writeFigure(stem, f);
+    const std::vector<std::string> files = figureFiles(stem);
+    ASSERT_EQ(files.size(), 3u);
+    const std::string info = run("pdfinfo '" + files[0] + "'");
+    EXPECT_NE(info.find("Pages:           1\n"), std::string::npos) << info;
+    EXPECT_NE(info.find("Page size:       241 x 180 pts\n"), std::string::npos) << info;
+    const std::string xml = run("python3 -c \"import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); "
+                                "print(d.documentElement.tagName, d.documentElement.getAttribute('width'))\" '" + files[1] + "'");
+    EXPECT_EQ(xml, "svg 241pt\n") << xml;
+    // Text is text in the vector forms (SVG keeps glyph outlines; the PDF embeds DejaVu).
+    EXPECT_NE(run("pdffonts '" + files[0] + "'").find("DejaVuSans"), std::string::npos);
+    const RgbImage png = decodePng(files[2]), drawn = rasterize(f);
+    ASSERT_EQ(png.width, int(std::ceil(241 * kPngPixelsPerPoint)));
+    EXPECT_EQ(png.width, drawn.width);
+    EXPECT_EQ(png.height, drawn.height);
+    EXPECT_EQ(png.rgb, drawn.rgb) << "the PNG is the rasterised drawing, pixel for pixel";
+}
+
+TEST(Plot, TheBytesDependOnlyOnTheDrawing) {
+    TempDir tmp;
+    writeFigure(tmp.file("a"), drawBarChart(sdChart()));
+    writeFigure(tmp.file("other"), drawBoxPlot({"x", "", "", {"a"}, {{1, 2, 3}}}));  // Cairo numbers SVG surfaces per process
+    writeFigure(tmp.file("b"), drawBarChart(sdChart()));
+    for (const char* ext : {".pdf", ".svg", ".png"}) EXPECT_EQ(readFile(tmp.file(std::string("a") + ext)), readFile(tmp.file(std::string("b") + ext))) << ext;
 }
 
 TEST(Plot, BarsHaveTheHeightOfTheirValues) {
-    TempDir tmp;
     const BarChart chart = sdChart();
     ChartLayout layout;
-    Canvas canvas = drawBarChart(chart, 960, 600, &layout);
-    const std::string path = figureDir(tmp) + "/bars.png";
-    writePng(path, canvas);
-    Decoded d = decodePng(path);
-    ASSERT_EQ(d.w, 960);
-    ASSERT_EQ(d.h, 600);
+    const Figure f = drawBarChart(chart, {}, &layout);
+    const RgbImage img = rasterize(f);
+    const double k = kPngPixelsPerPoint;
     const PlotArea& a = layout.area;
-    ASSERT_GT(a.bottom - a.top, 300);  // the data keeps most of the height
+    ASSERT_GT(a.bottom - a.top, 80);  // the data keeps most of the height
     for (size_t s = 0; s < chart.series.size(); ++s)
         for (size_t g = 0; g < chart.groups.size(); ++g) {
-            const PixelRect& r = layout.bars[s][g];
-            const Rgb colour = seriesColour(chart.series[s]);
-            const int x = (r.x0 + r.x1) / 2;
-            // Scan the column from the axis upwards: the run of bar colour must end at the
-            // height the value maps to (y range 0..0.25 over the data rectangle), ±1 pixel.
-            int y = a.bottom - 1;
-            while (y >= a.top && d.at(x, y) == colour) --y;
-            const double expectedTop = a.bottom - chart.values[s][g] / 0.25 * (a.bottom - a.top);
-            EXPECT_NEAR(y + 1, expectedTop, 1.0) << chart.series[s] << " " << chart.groups[g];
-            EXPECT_GT(a.bottom - 1 - y, 20);  // a visible bar, not a stray pixel
+            const Box& r = layout.bars[s][g];
+            EXPECT_NEAR(r.y0, a.bottom - chart.values[s][g] / 0.25 * (a.bottom - a.top), 1e-9);
+            const int x = int((r.x0 + r.x1) / 2 * k);
+            const int top = int(std::ceil(r.y0 * k)) + 1, below = int(std::floor(r.y1 * k)) - 2;
+            EXPECT_EQ(img.at(x, top), seriesColour(chart.series[s])) << chart.series[s] << " " << chart.groups[g];
+            EXPECT_EQ(img.at(x, below), seriesColour(chart.series[s]));
+            EXPECT_NE(img.at(x, int(std::floor(r.y0 * k)) - 2), seriesColour(chart.series[s])) << "above the bar's top";
         }
-    // Bars of one group are side by side, in series order, and do not overlap.
     for (size_t s = 1; s < chart.series.size(); ++s) EXPECT_LE(layout.bars[s - 1][0].x1, layout.bars[s][0].x0);
 }
 
 TEST(Plot, ConsistentColoursPerSystem) {
     EXPECT_EQ(seriesColour("cccae"), seriesColour("CCCAE"));
+    EXPECT_EQ(seriesColour("cccae"), seriesColour(systemLabel("cccae")));
+    EXPECT_EQ(seriesColour("cccae_pf"), seriesColour("M_CCCAE + post-filter"));
+    EXPECT_EQ(seriesColour("groundtruth"), seriesColour("Ground truth"));
     EXPECT_NE(seriesColour("cccae"), seriesColour("mfcc"));
-    EXPECT_NE(seriesColour("cccae"), seriesColour("ae"));
     EXPECT_NE(seriesColour("cccae"), seriesColour("cccae_pf"));
     const Rgb base = seriesColour("mfcc"), post = seriesColour("mfcc_pf");
     EXPECT_LT(post.r + post.g + post.b, base.r + base.g + base.b);  // darker shade, same system
     EXPECT_EQ(seriesColour("some new system"), seriesColour("some new system"));
 }
 
-TEST(Plot, FailedWriteLeavesTheEarlierFileUntouched) {
+TEST(Plot, EveryFigureOfAReportKeepsItsTextInsideAndApart) {
     TempDir tmp;
-    const std::string path = tmp.file("fig.png");
-    writeFile(path, "earlier figure");
-    // Block the temporary name writeFileAtomically uses, so the write itself fails.
-    const std::string blocker = path + ".tmp-" + std::to_string(::getpid());
-    std::filesystem::create_directory(blocker);
-    EXPECT_THROW(writePng(path, drawBarChart(sdChart())), InputError);
-    EXPECT_EQ(readFile(path), "earlier figure");
-    // Into a folder that does not exist: an error naming the path, nothing created.
-    const std::string missing = tmp.file("no/such/dir/fig.png");
+    const std::string dir = figureDir(tmp);
+    for (std::size_t windows : {2u, 3u, 40u}) {
+        const std::vector<ReportFigure> figures = reportFigures(sampleResults(windows));
+        std::set<std::string> names;
+        for (const ReportFigure& f : figures) {
+            names.insert(f.name);
+            expectCleanLayout(f.figure, f.name + " with " + std::to_string(windows) + " windows");
+            EXPECT_FALSE(f.caption.empty());
+            EXPECT_EQ(f.caption.find('\n'), std::string::npos) << "one sentence, one line";
+            if (windows == 2) writeFigure(dir + "/" + f.name, f.figure);
+        }
+        EXPECT_EQ(names, (std::set<std::string>{"sd", "local_cca_test", "table1_test", "table2_test", "lag"}));
+    }
+    // A MUSHRA-like boxplot with the paper's names, and a chart squeezed to half a column.
+    BoxPlot box;
+    box.title = "MUSHRA scores (12 participants)";
+    box.yLabel = "score";
+    box.yMin = 0, box.yMax = 100;
+    for (const SystemInfo& s : systemRegistry()) box.names.push_back(s.label), box.samples.push_back({10, 40, 50, 60, 95});
+    expectCleanLayout(drawBoxPlot(box, {2 * kColumnWidth + 8, 200}), "boxplot");
+    BarChart narrow = sdChart();
+    narrow.title = "Table 2 (test): local CCA of predictions with ground truth, a title longer than its figure";
+    expectCleanLayout(drawBarChart(narrow, {130, 200}), "narrow bar chart");
+}
+
+TEST(Plot, FewPointsGetMarkersAndTheLabelsAreThePapersNames) {
+    const std::vector<ReportFigure> figures = reportFigures(sampleResults(2));
+    std::set<std::string> allowed = {"Ground truth", "chance", "chance mean", "chance 95th percentile"};
+    for (const SystemInfo& s : systemRegistry()) allowed.insert(s.label);
+    for (const ReportFigure& f : figures) {
+        if (f.name == "lag" || f.name == "table1_test") continue;
+        std::set<std::string> legend;
+        for (const TextItem& t : f.figure.texts())
+            if (t.role == TextRole::Legend) legend.insert(t.text);
+        for (const std::string& l : legend) EXPECT_TRUE(allowed.count(l)) << f.name << ": '" << l << "' is not a paper name";
+        for (const SystemInfo& s : systemRegistry()) EXPECT_TRUE(legend.count(s.label)) << f.name << " lacks " << s.label;
+        if (f.name == "local_cca_test") {
+            int circles = 0;
+            for (const Figure::Op& op : f.figure.ops()) circles += op.kind == Figure::Op::Circle;
+            EXPECT_EQ(circles, int(systemRegistry().size()) * (2 + 1)) << "a marker per window and per legend entry";
+        }
+    }
+    // A subscript is drawn smaller than the letters it replaces, and the recorded text is the name.
+    EXPECT_LT(figureTextWidth("M_MFCC", 8), figureTextWidth("MMFCC", 8));
+}
+
+TEST(Plot, FailedWriteLeavesTheEarlierFilesUntouched) {
+    TempDir tmp;
+    const std::string stem = tmp.file("fig");
+    for (const std::string& f : figureFiles(stem)) writeFile(f, "earlier figure");
+    // Block the temporary name writeFileAtomically uses for the PNG, so its write fails.
+    std::filesystem::create_directory(stem + ".png.tmp-" + std::to_string(::getpid()));
+    EXPECT_THROW(writeFigure(stem, drawBarChart(sdChart())), InputError);
+    EXPECT_EQ(readFile(stem + ".png"), "earlier figure");
+    const std::string missing = tmp.file("no/such/dir/fig");
     try {
-        writePng(missing, Canvas(4, 4));
+        writeFigure(missing, drawBarChart(sdChart()));
         FAIL() << "expected InputError";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
     }
-    EXPECT_FALSE(std::filesystem::exists(missing));
+    EXPECT_FALSE(std::filesystem::exists(tmp.file("no")));
 }
 
 TEST(Plot, BadInputIsRejectedWithTheChartNamed) {
-    EXPECT_THROW(Canvas(0, 10), InputError);
-    EXPECT_THROW(Canvas(100000, 100000), InputError);
+    auto message = [](auto&& draw) {
+        try {
+            draw();
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message([] { Figure(0, 10); }).find("outside 1..5000 pt"), std::string::npos);
+    EXPECT_NE(message([] { Figure(1e6, 10); }).find("outside"), std::string::npos);
     BarChart c = sdChart();
     c.values[2].pop_back();
-    try {
-        drawBarChart(c);
-        FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-        const std::string m = e.what();
-        EXPECT_NE(m.find("SD of head rotation"), std::string::npos) << m;
-        EXPECT_NE(m.find("ae"), std::string::npos) << m;
-    }
+    std::string m = message([&] { drawBarChart(c); });
+    EXPECT_NE(m.find("bar chart 'SD of head rotation'"), std::string::npos) << m;
+    EXPECT_NE(m.find("M_AE"), std::string::npos) << m;
+    BarChart nan = sdChart();
+    for (auto& row : nan.values) row.assign(3, std::nan(""));
+    m = message([&] { drawBarChart(nan); });
+    EXPECT_NE(m.find("no finite value"), std::string::npos) << m;
     LineChart l;
-    l.series.push_back({"mfcc", {1, 2, 3}, {1, 2}, {}, {}, false});
-    EXPECT_THROW(drawLineChart(l), InputError);
+    l.title = "curves";
+    l.series.push_back({"M_MFCC", {}, {}, {}, {}, false});
+    m = message([&] { drawLineChart(l); });
+    EXPECT_NE(m.find("line chart 'curves'"), std::string::npos) << m;
+    EXPECT_NE(m.find("series 'M_MFCC'"), std::string::npos) << m;
+    EXPECT_NE(m.find("empty"), std::string::npos) << m;
+    l.series[0] = {"M_MFCC", {1, 2, 3}, {NAN, NAN, NAN}, {}, {}, false};
+    EXPECT_NE(message([&] { drawLineChart(l); }).find("no finite value"), std::string::npos);
+    l.series[0] = {"M_MFCC", {1, 2, 3}, {1, 2}, {}, {}, false};
+    EXPECT_NE(message([&] { drawLineChart(l); }).find("2 y values"), std::string::npos);
     BoxPlot b;
     b.names = {"a", "b"};
     b.samples = {{1, 2}};
-    EXPECT_THROW(drawBoxPlot(b), InputError);
-    EXPECT_THROW(drawBarChart(sdChart(), 40, 30), InputError);  // no room for the labels
-}
-
-TEST(Plot, TextAndLinesLandWhereAsked) {
-    Canvas c(60, 30);
-    c.text(2, 3, "I", kBlack);
-    // 'I' is ".###." on its top row: ink at x = 2+1..2+3 on row 3, none at x = 2.
-    EXPECT_EQ(c.pixel(3, 3), kBlack);
-    EXPECT_EQ(c.pixel(5, 3), kBlack);
-    EXPECT_EQ(c.pixel(2, 3), kWhite);
-    EXPECT_EQ(Canvas::textWidth("ab", 2), (2 * 6 - 1) * 2);
-    Canvas v(30, 40);
-    v.textVertical(0, 0, "I", kBlack, 1);  // the top of the glyph faces left
-    EXPECT_EQ(v.pixel(0, 5 - 1 - 1), kBlack);
-    EXPECT_EQ(v.pixel(0, 5 - 1 - 0), kWhite);
-    Canvas l(20, 20);
-    l.line(0, 10, 19, 10, {255, 0, 0}, 3);
-    EXPECT_EQ(l.pixel(10, 9), (Rgb{255, 0, 0}));
-    EXPECT_EQ(l.pixel(10, 11), (Rgb{255, 0, 0}));
-    EXPECT_EQ(l.pixel(10, 12), kWhite);
-    l.line(-1e300, 0, 1e300, 19, kBlack);  // absurd coordinates: clipped, no endless loop
+    EXPECT_NE(message([&] { drawBoxPlot(b); }).find("box plot"), std::string::npos);
+    m = message([] { drawBarChart(sdChart(), {40, 30}); });
+    EXPECT_NE(m.find("too small for its labels"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << "one line";
+    EXPECT_NE(message([] { drawBarChart(sdChart(), {0, 0}); }).find("outside 1..5000 pt"), std::string::npos);
 }
 
 TEST(Plot, BoxSummaryMatchesTukey) {
@@ -210,99 +316,31 @@ TEST(Plot, BoxSummaryMatchesTukey) {
     EXPECT_EQ(b.count, 10);
 }
 
-TEST(Plot, LineChartAndBoxPlotRender) {
-    TempDir tmp;
-    const std::string dir = figureDir(tmp);
-    std::mt19937 rng(3);
-    std::normal_distribution<double> n(0, 1);
-    LineChart l;
-    l.title = "Local CCA over time";
-    l.xLabel = "time (s)";
-    l.yLabel = "local CCA";
-    for (const char* name : {"mfcc", "ae", "cccae"}) {
-        LineSeries s;
-        s.name = name;
-        for (int i = 0; i < 23; ++i) {
-            s.x.push_back(1.5 + 3 * i);
-            s.y.push_back(std::clamp(0.55 + 0.1 * n(rng), 0.0, 1.0));
-        }
-        l.series.push_back(s);
-    }
-    LineSeries chance;
-    chance.name = "chance";
-    chance.dashed = true;
-    for (int i = 0; i < 23; ++i) {
-        chance.x.push_back(1.5 + 3 * i);
-        chance.y.push_back(0.6);
-        chance.bandLow.push_back(0.45);
-        chance.bandHigh.push_back(0.78);
-    }
-    l.series.push_back(chance);
-    l.verticalMarkers.push_back({48.0, "test split"});
-    l.horizontalLines.push_back({0.6, "chance mean"});
-    l.yMin = 0;
-    l.yMax = 1;
-    ChartLayout layout;
-    Canvas lc = drawLineChart(l, 960, 600, &layout);
-    // The marker is drawn at its x (dashed black), the band tints the chance range.
-    const int mx = static_cast<int>(std::lround(layout.area.xPixel(48.0)));
-    int black = 0;
-    for (int y = layout.area.top; y < layout.area.bottom; ++y)
-        for (int dx = -1; dx <= 1; ++dx) black += lc.pixel(mx + dx, y) == kBlack;
-    EXPECT_GT(black, (layout.area.bottom - layout.area.top) / 3);
-    writePng(dir + "/lines.png", lc);
-    EXPECT_EQ(decodePng(dir + "/lines.png").w, 960);
-
-    // Two boxes of known quartiles (numpy's linear interpolation): {10..50} has 20, 30, 40 and no
-    // outliers; the second 42.5, 50, 57.5, whiskers at 40 and 60 and the outliers 0 and 100.
+TEST(Plot, BoxesSitAtTheirQuartiles) {
     BoxPlot b;
     b.title = "MUSHRA";
     b.yLabel = "rating";
-    b.names = {"truth", "cccae"};
+    b.names = {"Ground truth", "M_CCCAE"};
     b.samples = {{10, 20, 30, 40, 50}, {0, 40, 45, 50, 55, 60, 100}};
     const Rgb colours[2] = {{200, 30, 30}, {30, 60, 200}};
-    b.colours = {{"truth", colours[0]}, {"cccae", colours[1]}};
-    b.yMin = 0;
-    b.yMax = 100;
-    ChartLayout boxLayout;
-    const Canvas box = drawBoxPlot(b, 960, 600, &boxLayout);
-    const PlotArea& area = boxLayout.area;
-    const double quartiles[2][5] = {{10, 20, 30, 40, 50}, {40, 42.5, 50, 57.5, 60}};  // whisker, q1, median, q3, whisker
-    const double slot = double(area.right - area.left) / 2;
+    b.colours = {{"Ground truth", colours[0]}, {"M_CCCAE", colours[1]}};
+    b.yMin = 0, b.yMax = 100;
+    ChartLayout layout;
+    const Figure f = drawBoxPlot(b, {}, &layout);
+    const double quartiles[2][2] = {{20, 40}, {42.5, 57.5}};  // q1, q3
     for (int i = 0; i < 2; ++i) {
-        SCOPED_TRACE(b.names[std::size_t(i)]);
-        auto row = [&](double v) { return int(std::lround(area.yPixel(v))); };
-        const int q1 = row(quartiles[i][1]), median = row(quartiles[i][2]), q3 = row(quartiles[i][3]);
-        const int centre = int(std::lround(area.left + slot * (i + 0.5)));
-        const int x = centre + int(0.7 * std::min(slot * 0.3, 50.0));  // inside the box, beside the whisker caps
-        const Rgb edge = colours[i], fill = box.pixel(x, (q3 + median) / 2);
-        EXPECT_EQ(box.pixel(x, q3), edge) << "the box's top edge at q3";
-        EXPECT_EQ(box.pixel(x, q1), edge) << "the box's bottom edge at q1";
-        EXPECT_EQ(box.pixel(x, median), kBlack) << "the median line";
-        EXPECT_EQ(box.pixel(x, q3 - 3), kWhite) << "nothing above q3 beside the whisker";
-        EXPECT_EQ(box.pixel(x, q1 + 3), kWhite) << "nothing below q1 beside the whisker";
-        EXPECT_FALSE(fill == kWhite || fill == edge || fill == kBlack);
-        EXPECT_TRUE(fill.r >= edge.r && fill.g >= edge.g && fill.b >= edge.b) << "the fill is the box's colour lightened";
-        for (int y = q3 + 3; y <= q1 - 3; ++y)
-            if (std::abs(y - median) > 2) ASSERT_EQ(box.pixel(x, y), fill) << "row " << y << " inside the box";
-        // The whiskers run from the box to their ends along the centre, and stop there.
-        EXPECT_EQ(box.pixel(centre, (row(quartiles[i][4]) + q3) / 2), edge);
-        EXPECT_EQ(box.pixel(centre, (row(quartiles[i][0]) + q1) / 2), edge);
-        EXPECT_EQ(box.pixel(centre + 3, row(quartiles[i][4]) - 6), kWhite) << "above the upper whisker";
+        const Box& r = layout.bars[0][size_t(i)];
+        EXPECT_NEAR(r.y1, layout.area.yAt(quartiles[i][0]), 1e-9);
+        EXPECT_NEAR(r.y0, layout.area.yAt(quartiles[i][1]), 1e-9);
     }
-    // The second box's outliers are drawn as rings around their values.
-    const int secondCentre = int(std::lround(area.left + slot * 1.5));
-    for (double outlier : {0.0, 100.0}) {
-        int ring = 0;
-        for (int dy = -5; dy <= 5; ++dy)
-            for (int dx = -5; dx <= 5; ++dx) ring += box.pixel(secondCentre + dx, int(std::lround(area.yPixel(outlier))) + dy) == colours[1];
-        EXPECT_GT(ring, 8) << "outlier " << outlier;
-    }
-    writePng(dir + "/box.png", box);
-    BarChart v = sdChart();
-    v.title = "SD of velocity";
-    v.yLabel = "SD (rad/s)";
-    v.yMax = kAuto;
-    writePng(dir + "/figure2.png", sideBySide({drawBarChart(sdChart(), 640, 480), drawBarChart(v, 640, 480)}, 10));
-    EXPECT_EQ(decodePng(dir + "/figure2.png").w, 1290);
+    const RgbImage img = rasterize(f);
+    const double k = kPngPixelsPerPoint;
+    const Box& r = layout.bars[0][1];
+    const Rgb fill = img.at(int((r.x0 + r.x1) / 2 * k), int((r.y0 * 0.25 + r.y1 * 0.75) * k));
+    EXPECT_TRUE(fill.r >= colours[1].r && fill.b >= colours[1].b && !(fill == kWhite)) << "the fill is the box's colour lightened";
+    int ring = 0;  // the outlier 100 drawn as a ring at its value
+    const int cx = int((r.x0 + r.x1) / 2 * k), cy = int(layout.area.yAt(100) * k);
+    for (int dy = -6; dy <= 6; ++dy)
+        for (int dx = -6; dx <= 6; ++dx) ring += !(img.at(cx + dx, cy + dy) == kWhite);
+    EXPECT_GT(ring, 8);
 }

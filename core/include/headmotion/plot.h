@@ -124,8 +124,8 @@ struct Figure::Op {
 };
 
 // Advance width and line height (ascent + descent) of text at `size` points, as drawn.
-double textWidth(const std::string& s, double size);
-double lineHeight(double size);
+double figureTextWidth(const std::string& s, double size);
+double figureLineHeight(double size);
 
 // 8-bit RGB pixels of the figure at `pixelsPerPoint`.
 struct RgbImage {

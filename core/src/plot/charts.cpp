@@ -36,12 +36,12 @@ Rgb lighten(Rgb c, double amount) {
 
 // `s` as it fits in `maxWidth`: whole, or cut at a character boundary with an ellipsis.
 std::string shortened(const std::string& s, double size, double maxWidth) {
-    if (textWidth(s, size) <= maxWidth) return s;
+    if (figureTextWidth(s, size) <= maxWidth) return s;
     std::string cut = s;
     while (!cut.empty()) {
         do cut.pop_back();
         while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80);
-        if (textWidth(cut + kEllipsis, size) <= maxWidth) return cut + kEllipsis;
+        if (figureTextWidth(cut + kEllipsis, size) <= maxWidth) return cut + kEllipsis;
     }
     return "";
 }
@@ -58,7 +58,7 @@ std::vector<std::string> wrapped(const std::string& s, double size, double maxWi
         i = j + 1;
         if (word.empty()) continue;
         const std::string candidate = line.empty() ? word : line + " " + word;
-        if (textWidth(candidate, size) <= maxWidth) line = candidate;
+        if (figureTextWidth(candidate, size) <= maxWidth) line = candidate;
         else {
             if (!line.empty()) lines.push_back(line);
             line = shortened(word, size, maxWidth);
@@ -132,7 +132,7 @@ struct YSpec {
     bool round;
 };
 Axis yAxisFor(const YSpec& s, double plotHeight, const std::string& name) {
-    const int target = std::clamp(static_cast<int>(plotHeight / (2.2 * lineHeight(st().tickSize))), 2, 6);
+    const int target = std::clamp(static_cast<int>(plotHeight / (2.2 * figureLineHeight(st().tickSize))), 2, 6);
     return limitAxis(niceAxis(s.lo, s.hi, target, s.round), s.min, s.max, target, name, "yMax must be above yMin");
 }
 
@@ -146,7 +146,7 @@ struct LegendEntry {
     bool band = false, markers = false;
 };
 
-double entryWidth(const LegendEntry& e) { return kSwatch + kSwatchGap + textWidth(e.name, st().legendSize); }
+double entryWidth(const LegendEntry& e) { return kSwatch + kSwatchGap + figureTextWidth(e.name, st().legendSize); }
 
 // ---- the frame: every block measured, the data rectangle what is left --------------------------
 
@@ -169,8 +169,8 @@ struct Frame {
 
 Frame layoutFrame(const FrameSpec& s, double width, double height) {
     const double pad = st().pad;
-    const double lhTitle = lineHeight(st().titleSize), lhLabel = lineHeight(st().labelSize);
-    const double lhTick = lineHeight(st().tickSize), lhLegend = lineHeight(st().legendSize);
+    const double lhTitle = figureLineHeight(st().titleSize), lhLabel = figureLineHeight(st().labelSize);
+    const double lhTick = figureLineHeight(st().tickSize), lhLegend = figureLineHeight(st().legendSize);
     Frame f;
     double top = pad;
     if (!s.title.empty()) {
@@ -180,7 +180,7 @@ Frame layoutFrame(const FrameSpec& s, double width, double height) {
     top += s.markerRows * (lhTick + 1);
     top += lhTick / 2;  // the top y tick label is centred on the top edge
     double maxTick = 0;
-    for (const auto& t : s.yTicks) maxTick = std::max(maxTick, textWidth(t, st().tickSize));
+    for (const auto& t : s.yTicks) maxTick = std::max(maxTick, figureTextWidth(t, st().tickSize));
     const double left = pad + (s.yLabel.empty() ? 0 : lhLabel + 2) + maxTick + 2 + kTickLen;
     double right = width - pad - s.rightOverhang;
     double bottom = height - pad - (s.xLabel.empty() ? 0 : lhLabel + 2) - s.xBlock - kTickLen;
@@ -200,8 +200,12 @@ Frame layoutFrame(const FrameSpec& s, double width, double height) {
             double x = 0;
             for (size_t i = 0; i < s.legend.size(); ++i) {
                 const double w = entryWidth(s.legend[i]);
-                if (w > width - 2 * pad)
-                    failInput(s.name, "", "legend entry '" + s.legend[i].name + "' is wider than the figure");
+                if (w > width - 2 * pad) {
+                    char size[64];
+                    std::snprintf(size, sizeof size, "%.0f x %.0f pt", width, height);
+                    failInput(s.name, "", std::string("figure ") + size + " is too small for its labels (legend entry '" +
+                                              s.legend[i].name + "')");
+                }
                 if (!row.empty() && x + kLegendGap + w > width - 2 * pad) {
                     f.legendRows.push_back(row);
                     row.clear(), x = 0;
@@ -225,7 +229,7 @@ Frame layoutFrame(const FrameSpec& s, double width, double height) {
 }
 
 void drawLegendSample(Figure& fig, const LegendEntry& e, double x, double y) {
-    const double mid = y + lineHeight(st().legendSize) / 2;
+    const double mid = y + figureLineHeight(st().legendSize) / 2;
     if (e.kind == LegendEntry::Swatch) {
         fig.fillRect({x, mid - 3, x + kSwatch, mid + 3}, e.colour);
         return;
@@ -240,25 +244,25 @@ void drawFrame(Figure& fig, const FrameSpec& s, const Frame& f) {
     const PlotArea& a = f.area;
     double y = pad;
     for (const std::string& line : f.titleLines) {
-        const double w = textWidth(line, st().titleSize);
+        const double w = figureTextWidth(line, st().titleSize);
         const double x = std::clamp((a.left + a.right - w) / 2, pad, fig.width() - pad - w);
         y = fig.text(line, x, y, st().titleSize, TextRole::Title).y1;
     }
-    const double lhLabel = lineHeight(st().labelSize);
+    const double lhLabel = figureLineHeight(st().labelSize);
     if (!s.xLabel.empty()) {
         const std::string label = shortened(s.xLabel, st().labelSize, fig.width() - 2 * pad);
-        const double w = textWidth(label, st().labelSize);
+        const double w = figureTextWidth(label, st().labelSize);
         const double x = std::clamp((a.left + a.right - w) / 2, pad, fig.width() - pad - w);
         fig.text(label, x, a.bottom + kTickLen + s.xBlock + 2, st().labelSize, TextRole::AxisTitle);
     }
     if (!s.yLabel.empty()) {
         const std::string label = shortened(s.yLabel, st().labelSize, a.bottom - a.top + lhLabel);
-        const double len = textWidth(label, st().labelSize);
+        const double len = figureTextWidth(label, st().labelSize);
         const double y0 = std::clamp((a.top + a.bottom - len) / 2, pad, fig.height() - pad - len);
         fig.text(label, pad, y0, st().labelSize, TextRole::AxisTitle, kBlack, true);
     }
     if (s.legend.empty()) return;
-    const double rowH = lineHeight(st().legendSize) + 1;
+    const double rowH = figureLineHeight(st().legendSize) + 1;
     Box box{1e9, 1e9, -1e9, -1e9};
     auto entry = [&](const LegendEntry& e, double x, double yy) {
         drawLegendSample(fig, e, x, yy);
@@ -281,13 +285,13 @@ void drawFrame(Figure& fig, const FrameSpec& s, const Frame& f) {
 
 // Horizontal grid, the left axis with its ticks and labels, the bottom axis line.
 void drawYAxis(Figure& fig, const PlotArea& a, const Axis& y) {
-    const double lh = lineHeight(st().tickSize);
+    const double lh = figureLineHeight(st().tickSize);
     for (double v : ticksOf(y)) {
         const double py = a.yAt(v);
         if (py > a.top + 0.5 && py < a.bottom - 0.5) fig.polyline({{a.left, py}, {a.right, py}}, st().grid, st().gridWidth);
         fig.polyline({{a.left - kTickLen, py}, {a.left, py}}, st().axis, st().axisWidth);
         const std::string s = tickLabel(v, y.step);
-        fig.text(s, a.left - kTickLen - 2 - textWidth(s, st().tickSize), py - lh / 2, st().tickSize, TextRole::Tick);
+        fig.text(s, a.left - kTickLen - 2 - figureTextWidth(s, st().tickSize), py - lh / 2, st().tickSize, TextRole::Tick);
     }
     fig.polyline({{a.left, a.top}, {a.left, a.bottom}}, st().axis, st().axisWidth);
     fig.polyline({{a.left, a.bottom}, {a.right, a.bottom}}, st().axis, st().axisWidth);
@@ -298,34 +302,42 @@ void drawYAxis(Figure& fig, const PlotArea& a, const Axis& y) {
 struct Categories {
     double size = 7;
     std::vector<std::vector<std::string>> lines;  // per category
+    bool staggered = false;  // odd categories a row block lower, so each label has two slots
+    double rowBlock = 0;     // height of one block of lines
     double height = 0;
 };
+// Wrapped at spaces to the slot, then one point smaller, then staggered; shortened only when
+// nothing else fits.
 Categories fitCategories(const std::vector<std::string>& names, double slot) {
     Categories c;
-    for (double size : {st().tickSize, st().tickSize - 1}) {
-        c.size = size;
-        c.lines.clear();
-        bool fits = true;
-        size_t most = 1;
-        for (const auto& n : names) {
-            c.lines.push_back(wrapped(n, size, slot - 2));
-            most = std::max(most, c.lines.back().size());
-            for (const auto& l : c.lines.back()) fits = fits && l.find(kEllipsis) == std::string::npos;
+    for (bool stagger : {false, true})
+        for (double size : {st().tickSize, st().tickSize - 1}) {
+            c.size = size;
+            c.staggered = stagger && names.size() > 1;
+            c.lines.clear();
+            bool fits = true;
+            size_t most = 1;
+            for (const auto& n : names) {
+                c.lines.push_back(wrapped(n, size, (c.staggered ? 2 * slot : slot) - 2));
+                most = std::max(most, c.lines.back().size());
+                for (const auto& l : c.lines.back()) fits = fits && l.find(kEllipsis) == std::string::npos;
+            }
+            c.rowBlock = most * figureLineHeight(size);
+            c.height = c.rowBlock * (c.staggered ? 2 : 1) + 2;
+            if (fits) return c;
         }
-        c.height = most * lineHeight(size) + 2;
-        if (fits) break;
-    }
     return c;
 }
 void drawCategories(Figure& fig, const PlotArea& a, const Categories& c) {
     const double slot = (a.right - a.left) / c.lines.size();
     for (size_t i = 0; i < c.lines.size(); ++i) {
         const double cx = a.left + slot * (i + 0.5);
-        fig.polyline({{cx, a.bottom}, {cx, a.bottom + kTickLen}}, st().axis, st().axisWidth);
-        double y = a.bottom + kTickLen + 1;
+        const double drop = c.staggered && i % 2 ? c.rowBlock : 0;
+        fig.polyline({{cx, a.bottom}, {cx, a.bottom + kTickLen + drop}}, st().axis, st().axisWidth);
+        double y = a.bottom + kTickLen + 1 + drop;
         for (const auto& line : c.lines[i]) {
-            const double w = textWidth(line, c.size);
-            y = fig.text(line, cx - w / 2, y, c.size, TextRole::Category).y1;
+            const double w = figureTextWidth(line, c.size);
+            y = fig.text(line, std::clamp(cx - w / 2, st().pad, fig.width() - st().pad - w), y, c.size, TextRole::Category).y1;
         }
     }
 }
@@ -351,6 +363,15 @@ Frame settle(FrameSpec& spec, const YSpec& ys, double width, double height, Axis
     return f;
 }
 
+// The chart's canvas, its size checked before any layout.
+Figure blankFigure(FigureSize size, const std::string& name) {
+    try {
+        return Figure(size.width, size.height);
+    } catch (const InputError& e) {
+        failInput(name, "", e.what());
+    }
+}
+
 double quantileSorted(const std::vector<double>& s, double q) {
     if (s.empty()) return std::nan("");
     const double pos = q * (s.size() - 1);
@@ -368,6 +389,7 @@ double PlotArea::yAt(double y) const { return bottom - (y - yMin) / (yMax - yMin
 
 Figure drawBarChart(const BarChart& chart, FigureSize size, ChartLayout* layout) {
     const std::string name = chartName("bar chart", chart.title);
+    Figure fig = blankFigure(size, name);
     const size_t S = chart.series.size(), G = chart.groups.size();
     if (S == 0 || G == 0) failInput(name, "", "needs at least one series and one group");
     if (static_cast<double>(S) * G > 100000) failInput(name, "", "too many bars");
@@ -408,7 +430,6 @@ Figure drawBarChart(const BarChart& chart, FigureSize size, ChartLayout* layout)
     PlotArea& a = f.area;
     a.xMin = 0, a.xMax = static_cast<double>(G);
 
-    Figure fig(size.width, size.height);
     drawYAxis(fig, a, y);
     ChartLayout out;
     out.bars.assign(S, std::vector<Box>(G));
@@ -497,7 +518,7 @@ Axis xAxisFor(const LineChart& chart, const DataRange& r, double plotWidth, cons
         x = limitAxis(niceAxis(r.xlo, r.xhi, target, false), chart.xMin, chart.xMax, target, name, "xMax must be above xMin");
         const std::vector<double> t = ticksOf(x);
         double widest = 0;
-        for (double v : t) widest = std::max(widest, textWidth(tickLabel(v, x.step), st().tickSize));
+        for (double v : t) widest = std::max(widest, figureTextWidth(tickLabel(v, x.step), st().tickSize));
         const double spacing = t.size() > 1 ? plotWidth * x.step / (x.hi - x.lo) : 1e9;
         if (spacing >= widest + 6) break;
     }
@@ -517,7 +538,7 @@ std::vector<MarkerLabel> placeMarkerLabels(const LineChart& chart, const PlotAre
     for (const MarkerLine& m : chart.verticalMarkers) {
         if (!inside(m, x.lo, x.hi) || m.label.empty()) continue;
         const std::string text = shortened(m.label, st().tickSize, a.right - a.left);
-        const double w = textWidth(text, st().tickSize);
+        const double w = figureTextWidth(text, st().tickSize);
         const double x0 = std::clamp(a.xAt(m.at) - w / 2, a.left, a.right - w);
         int row = 0;
         for (;; ++row) {
@@ -536,6 +557,7 @@ std::vector<MarkerLabel> placeMarkerLabels(const LineChart& chart, const PlotAre
 
 Figure drawLineChart(const LineChart& chart, FigureSize size, ChartLayout* layout) {
     const std::string name = chartName("line chart", chart.title);
+    Figure fig = blankFigure(size, name);
     if (chart.series.empty()) failInput(name, "", "needs at least one series");
     const DataRange r = lineChartRange(chart, name);
     const double pad = 0.05 * (r.yhi - r.ylo);
@@ -563,24 +585,23 @@ Figure drawLineChart(const LineChart& chart, FigureSize size, ChartLayout* layou
                          sp.markerRows = 0;
                          for (const auto& m : markerLabels) sp.markerRows = std::max(sp.markerRows, m.row + 1);
                          const std::vector<double> t = ticksOf(x);
-                         sp.xBlock = lineHeight(st().tickSize) / 2 + 1 + lineHeight(st().tickSize);
-                         sp.rightOverhang = t.empty() ? 0 : std::max(0.0, textWidth(tickLabel(t.back(), x.step), st().tickSize) / 2 -
+                         sp.xBlock = figureLineHeight(st().tickSize) / 2 + 1 + figureLineHeight(st().tickSize);
+                         sp.rightOverhang = t.empty() ? 0 : std::max(0.0, figureTextWidth(tickLabel(t.back(), x.step), st().tickSize) / 2 -
                                                                              (guess.right - guess.left) * (x.hi - t.back()) / (x.hi - x.lo));
                      });
     PlotArea& a = f.area;
     a.xMin = x.lo, a.xMax = x.hi;
     markerLabels = placeMarkerLabels(chart, a, x);
 
-    Figure fig(size.width, size.height);
     drawYAxis(fig, a, y);
     // x grid, ticks and labels.
-    const double lhTick = lineHeight(st().tickSize);
+    const double lhTick = figureLineHeight(st().tickSize);
     for (double v : ticksOf(x)) {
         const double px = a.xAt(v);
         if (px > a.left + 0.5 && px < a.right - 0.5) fig.polyline({{px, a.top}, {px, a.bottom}}, st().grid, st().gridWidth);
         fig.polyline({{px, a.bottom}, {px, a.bottom + kTickLen}}, st().axis, st().axisWidth);
         const std::string s = tickLabel(v, x.step);
-        const double w = textWidth(s, st().tickSize);
+        const double w = figureTextWidth(s, st().tickSize);
         fig.text(s, std::clamp(px - w / 2, st().pad, size.width - st().pad - w), a.bottom + lhTick / 2 + 1,
                  st().tickSize, TextRole::Tick);
     }
@@ -629,12 +650,14 @@ Figure drawLineChart(const LineChart& chart, FigureSize size, ChartLayout* layou
             if (a.box().contains(p)) fig.dataPoints[k].push_back(p);
         }
         flush();
-        if (spec.legend[k].markers)
-            for (const Point& p : fig.dataPoints[k]) fig.circle(p, st().markerRadius, colours[k], true);
     }
     for (const MarkerLine& m : chart.verticalMarkers)
         if (inside(m, x.lo, x.hi)) fig.polyline({{a.xAt(m.at), a.top}, {a.xAt(m.at), a.bottom}}, kBlack, st().axisWidth, st().dash);
     fig.unclip();
+    // Markers unclipped: a point on the data's edge shows whole.
+    for (size_t k = 0; k < chart.series.size(); ++k)
+        if (spec.legend[k].markers)
+            for (const Point& p : fig.dataPoints[k]) fig.circle(p, st().markerRadius, colours[k], true);
     for (const MarkerLabel& m : markerLabels)
         fig.text(m.text, m.x, a.top - lhTick / 2 - (spec.markerRows - m.row) * (lhTick + 1), st().tickSize, TextRole::Label);
     drawFrame(fig, spec, f);
@@ -667,6 +690,7 @@ BoxSummary boxSummary(std::vector<double> samples) {
 
 Figure drawBoxPlot(const BoxPlot& chart, FigureSize size, ChartLayout* layout) {
     const std::string name = chartName("box plot", chart.title);
+    Figure fig = blankFigure(size, name);
     const size_t B = chart.names.size();
     if (B == 0) failInput(name, "", "needs at least one box");
     if (chart.samples.size() != B)
@@ -697,7 +721,6 @@ Figure drawBoxPlot(const BoxPlot& chart, FigureSize size, ChartLayout* layout) {
     PlotArea& a = f.area;
     a.xMin = 0, a.xMax = static_cast<double>(B);
 
-    Figure fig(size.width, size.height);
     drawYAxis(fig, a, y);
     ChartLayout out;
     out.bars.assign(1, std::vector<Box>(B));

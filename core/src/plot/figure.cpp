@@ -234,13 +234,13 @@ const FigureStyle& figureStyle() {
     return style;
 }
 
-double textWidth(const std::string& s, double size) {
+double figureTextWidth(const std::string& s, double size) {
     Measurer& m = measurer();
     std::lock_guard<std::mutex> lock(m.m);
     return advance(m.cr, s, size);
 }
 
-double lineHeight(double size) {
+double figureLineHeight(double size) {
     Measurer& m = measurer();
     std::lock_guard<std::mutex> lock(m.m);
     const LineMetrics lm = metricsOf(m.cr, size);
@@ -287,7 +287,7 @@ void Figure::circle(Point centre, double radius, Rgb c, bool filled, double line
     ops_.push_back(op);
 }
 Box Figure::text(const std::string& s, double x, double y, double size, TextRole role, Rgb c, bool vertical) {
-    const double w = textWidth(s, size), h = lineHeight(size);
+    const double w = figureTextWidth(s, size), h = figureLineHeight(size);
     Op op = makeOp(Op::Text, {{x, y}}, c);
     op.text = s;
     op.size = size;
