@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the PNGs in screenshots/ from the real take (../shared): the GUI after an
-# experiment (under Xvfb) and one frame of the headless 4-up render. Needs a built tree.
+# experiment (under Xvfb), one frame of the headless 4-up render and the experiment's figures. Needs a built tree.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
@@ -21,4 +21,7 @@ mkdir -p "$tmp/frames"
 "$build/headmotion" render --experiment "$tmp/exp" --split test --systems groundtruth,mfcc_pf,ae_pf,cccae_pf \
   --duration 2 --out "$tmp/frames" > /dev/null 2>&1
 cp "$tmp/frames/$(ls "$tmp/frames" | tail -n 1)" "$here/screenshots/render_4up.png"
-echo "screenshots: $here/screenshots/gui.png, $here/screenshots/render_4up.png"
+# The experiment's figures as a paper gets them (the PNGs; the PDFs and SVGs are the same drawing).
+mkdir -p "$here/screenshots/figures"
+cp "$tmp/exp/figures/"*.png "$here/screenshots/figures/"
+echo "screenshots: $here/screenshots/gui.png, $here/screenshots/render_4up.png, $here/screenshots/figures/"

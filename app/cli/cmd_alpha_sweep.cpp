@@ -50,7 +50,7 @@ static int runAlphaSweepCommand(const Args& args) {
             if (const Table2Row* row = r->score(system, kTest))
                 std::printf("alpha %-6s test %-9s NMSE %.3f  local CCA (%s) %.3f [%.3f, %.3f]  %s\n", alphaText(r->alpha).c_str(), system,
                             row->nmse, fitName, row->localCca, row->low, row->high, r->saved ? "(saved)" : ("(trained in " + std::to_string(long(r->seconds + 0.5)) + " s)").c_str());
-    std::printf("alpha-sweep: %s and %s/alpha_sweep.png\n", sweep.folder().paths.alphaSweep().c_str(), sweep.folder().paths.figuresDir().c_str());
+    std::printf("alpha-sweep: %s and %s/alpha_sweep.pdf, .svg, .png\n", sweep.folder().paths.alphaSweep().c_str(), sweep.folder().paths.figuresDir().c_str());
     return 0;
 }
 
@@ -59,7 +59,7 @@ Command alphaSweepCommand() {
              "Trains the CCCAE and M_CCCAE again for each alpha, every one from the experiment's pre-trained\n"
              "autoencoder with the experiment's epoch budget and seeded by (seed, alpha) alone, so a result does not\n"
              "depend on the order; saves each under DIR/alpha/<alpha>/ (reused when there) and writes DIR/alpha_sweep.csv\n"
-             "and DIR/figures/alpha_sweep.png. Another --local-cca-fit rescores a saved alpha (its models do not depend\n"
+             "and DIR/figures/alpha_sweep.{pdf,svg,png}. Another --local-cca-fit rescores a saved alpha (its models do not depend\n"
              "on the fit), never trains it again.",
              {{"experiment", "DIR", "an experiment folder (headmotion experiment --out DIR)"},
               {"alpha", "A,B,...", "alpha values in 0-100, e.g. 0,0.25,0.5,1,2,4 (to the thousandth)"},

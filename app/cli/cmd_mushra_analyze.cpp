@@ -25,7 +25,7 @@ int runMushraAnalyze(const Args& args) {
     if (analysis.screeningRemovedEveryone) std::printf("warning: every participant failed post-screening; statistics use all of them\n");
     for (const mushra::ConditionSummary& s : analysis.conditions)
         std::printf("  %-14s n %4ld  median %5.1f  mean %5.1f\n", mushra::conditionLabel(s.condition).c_str(), s.n, s.median, s.mean);
-    std::printf("%s/report.md, boxplot.png, summary.csv, wilcoxon.csv, screening.csv\n", out.c_str());
+    std::printf("%s/report.md, boxplot.pdf/.svg/.png, summary.csv, wilcoxon.csv, screening.csv\n", out.c_str());
     return 0;
 }
 
@@ -38,7 +38,7 @@ Command mushraAnalyzeCommand() {
                  {"ratings", "FILE",
                   "ratings: the test page's CSV, webMUSHRA's mushra.csv or HEMVIP's export (output.json)", true},
                  {"manifest", "STIM/manifest.csv", "the manifest written by headmotion mushra"},
-                 {"out", "DIR", "output folder (report.md, boxplot.png, summary.csv, wilcoxon.csv, screening.csv)"},
+                 {"out", "DIR", "output folder (report.md, boxplot.pdf/.svg/.png, summary.csv, wilcoxon.csv, screening.csv)"},
              }},
             runMushraAnalyze};
 }

@@ -7,7 +7,7 @@
 //   const AlphaResult* r = sweep.result(0.5, hooks);           // saved: loaded; else trained + saved
 //   r->predictions[kTest].at("cccae")                          // 3 × n radians, the CSV's rows
 //   r->score("cccae_pf", kTest)                                // Table 2's numbers for that split
-//   sweep.writeSweep();                                        // alpha_sweep.csv + figures/alpha_sweep.png
+//   sweep.writeSweep();                                        // alpha_sweep.csv + figures/alpha_sweep.{pdf,svg,png}
 //   AlphaSweep other(folder, 0, {}, LocalCcaFit::kWindow);     // scored under another local-CCA fit
 //
 // WHAT AN ALPHA IS. The experiment makes its own CCCAE with the same stage (pipeline.h trainCccae), so:
@@ -189,7 +189,7 @@ public:
                                         bool writeSweepFiles = false);
 
     // DIR/alpha_sweep.csv (alpha,system,split,take,nmse,local_cca,ci_low,ci_high for every result,
-    // by alpha, 12 decimals) and DIR/figures/alpha_sweep.png (test local CCA with its interval and
+    // by alpha, 12 decimals) and DIR/figures/alpha_sweep.{pdf,svg,png} (test local CCA with its interval and
     // NMSE against alpha, the test split's chance mean and 95th percentile as a band): run({}, {}, true).
     void writeSweep();
 

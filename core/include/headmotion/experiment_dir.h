@@ -9,7 +9,7 @@
 //   DIR/table1.csv, table2.csv, sd.csv, chance.csv, report.md, figures/*.png, log.txt
 //   DIR/models/                      the trained models (models.h)
 //   DIR/alpha/<alpha>/               one alpha of the sweep (alpha_sweep.h); DIR/alpha_sweep.csv,
-//                                    figures/alpha_sweep.png, alpha_sweep_log.txt (the last sweep's log)
+//                                    figures/alpha_sweep.{pdf,svg,png}, alpha_sweep_log.txt (the last sweep's log)
 //
 //   ExperimentFolder e = openExperimentFolder("out/experiment");  // InputError naming what is missing
 //   for (int take : e.takesIn(kTest)) {
