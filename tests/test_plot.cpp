@@ -133,26 +133,55 @@ ExperimentResults sampleResults(std::size_t windows) {
 
 }  // namespace
 
-TEST(Plot, ThePdfSvgAndPngAreOneDrawing) {
-    TempDir tmp;
-    const Figure f = drawBarChart(sdChart());
-    const std::string stem = figureDir(tmp) + "/bars";
+LineChart lineChart() {
+    LineChart l;
+    l.title = "Local CCA over time";
+    l.xLabel = "time (s)";
+    l.yLabel = "local CCA";
+    for (const char* name : {"M_MFCC", "M_CCCAE"}) l.series.push_back({name, {1.5, 4.5, 7.5, 10.5}, {0.2, 0.5, 0.4, 0.6}, {}, {}, false});
+    l.horizontalLines.push_back({0.16, "chance mean"});
+    return l;
+}
+
+BoxPlot boxPlot() {
+    BoxPlot b;
+    b.title = "MUSHRA";
+    b.names = {"Ground truth", "M_CCCAE"};
+    b.samples = {{90, 95, 100}, {20, 50, 60, 70}};
+    return b;
+}
+
+// The three forms of one chart: pdfinfo reads the PDF at the figure's size, the SVG parses as
+// XML at that size, the PNG is the rasterised drawing pixel for pixel.
+void expectThreeForms(const Figure& f, const std::string& stem) {
+    SCOPED_TRACE(stem);
     writeFigure(stem, f);
     const std::vector<std::string> files = figureFiles(stem);
     ASSERT_EQ(files.size(), 3u);
+    char size[64];
+    std::snprintf(size, sizeof size, "%g x %g pts", f.width(), f.height());
     const std::string info = run("pdfinfo '" + files[0] + "'");
     EXPECT_NE(info.find("Pages:           1\n"), std::string::npos) << info;
-    EXPECT_NE(info.find("Page size:       241 x 180 pts\n"), std::string::npos) << info;
+    EXPECT_NE(info.find(std::string("Page size:       ") + size + "\n"), std::string::npos) << info;
     const std::string xml = run("python3 -c \"import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); "
                                 "print(d.documentElement.tagName, d.documentElement.getAttribute('width'))\" '" + files[1] + "'");
-    EXPECT_EQ(xml, "svg 241pt\n") << xml;
-    // Text is text in the vector forms (SVG keeps glyph outlines; the PDF embeds DejaVu).
-    EXPECT_NE(run("pdffonts '" + files[0] + "'").find("DejaVuSans"), std::string::npos);
+    char width[32];
+    std::snprintf(width, sizeof width, "%gpt", f.width());
+    EXPECT_EQ(xml, std::string("svg ") + width + "\n") << xml;
+    EXPECT_NE(run("pdffonts '" + files[0] + "'").find("DejaVuSans"), std::string::npos) << "text is text in the PDF";
     const RgbImage png = decodePng(files[2]), drawn = rasterize(f);
-    ASSERT_EQ(png.width, int(std::ceil(241 * kPngPixelsPerPoint)));
+    EXPECT_EQ(png.width, int(std::ceil(f.width() * kPngPixelsPerPoint)));
     EXPECT_EQ(png.width, drawn.width);
     EXPECT_EQ(png.height, drawn.height);
     EXPECT_EQ(png.rgb, drawn.rgb) << "the PNG is the rasterised drawing, pixel for pixel";
+}
+
+TEST(Plot, ThePdfSvgAndPngAreOneDrawing) {
+    TempDir tmp;
+    expectThreeForms(drawBarChart(sdChart()), figureDir(tmp) + "/bars");
+    expectThreeForms(drawLineChart(lineChart()), figureDir(tmp) + "/lines");
+    expectThreeForms(drawBoxPlot(boxPlot()), figureDir(tmp) + "/box");
+    EXPECT_EQ(drawBarChart(sdChart()).width(), 241.0) << "8.5 cm: one column of a two-column paper";
 }
 
 TEST(Plot, TheBytesDependOnlyOnTheDrawing) {
@@ -301,6 +330,13 @@ TEST(Plot, BadInputIsRejectedWithTheChartNamed) {
     EXPECT_NE(m.find("too small for its labels"), std::string::npos) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos) << "one line";
     EXPECT_NE(message([] { drawBarChart(sdChart(), {0, 0}); }).find("outside 1..5000 pt"), std::string::npos);
+    // A chart that cannot be drawn replaces nothing.
+    TempDir tmp;
+    const std::string stem = tmp.file("fig");
+    writeFigure(stem, drawLineChart(lineChart()));
+    const std::string before = readFile(stem + ".pdf") + readFile(stem + ".svg") + readFile(stem + ".png");
+    EXPECT_THROW(writeFigure(stem, drawLineChart(l)), InputError);
+    EXPECT_EQ(readFile(stem + ".pdf") + readFile(stem + ".svg") + readFile(stem + ".png"), before);
 }
 
 TEST(Plot, BoxSummaryMatchesTukey) {

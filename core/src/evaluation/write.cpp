@@ -59,7 +59,10 @@ ReportFigure fieldFigure(const std::vector<FieldRow>& rows, FieldFrames frames) 
     for (const FieldMetric& m : kFieldMetrics) {
         BarChart b;
         b.title = m.label;
-        b.yLabel = *m.unit ? std::string(m.label) + " (" + m.unit + ")" : std::string(m.label);
+        std::string unit = m.unit;  // the CSV's ASCII unit, with real superscripts in print
+        for (auto [ascii, sup] : {std::pair{"^2", "\xC2\xB2"}, std::pair{"^3", "\xC2\xB3"}})
+            if (auto at = unit.find(ascii); at != std::string::npos) unit.replace(at, 2, sup);
+        b.yLabel = unit.empty() ? std::string(m.label) : std::string(m.label) + " (" + unit + ")";
         b.groups = {"test split"};
         for (const FieldRow& r : rows) {
             if (r.take >= 0 || !std::isfinite((r.scores.*m.value).value)) continue;

@@ -1,6 +1,7 @@
 // Result tables (CSV), figures (PNG via plot.h) and report.md (report.h).
 #include "headmotion/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -153,7 +154,9 @@ std::vector<ReportFigure> reportFigures(const ExperimentResults& r) {
             pos.values.push_back(a);
             vel.values.push_back(b);
         }
-        if (!series.empty())
+        bool any = false;
+        for (const auto& row : pos.values) any = any || std::any_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); });
+        if (any)
             out.push_back({"sd", sideBySide({drawBarChart(pos, panel), drawBarChart(vel, panel)}),
                            "Figure 2: standard deviation of the head's rotation (left) and of its velocity (right) per axis, for "
                            "the ground truth and each system, over the test split's speaking frames."});
@@ -177,7 +180,7 @@ std::vector<ReportFigure> reportFigures(const ExperimentResults& r) {
             const SystemInfo* info = findSystem(curve.system);
             s.dashed = info && info->postfiltered;
             windows = std::max(windows, s.x.size());
-            if (!s.x.empty()) c.series.push_back(s);
+            if (std::any_of(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); })) c.series.push_back(s);
         }
         if (const ChanceRow* ch = findChance(r, "test"); ch && std::isfinite(ch->mean)) {
             c.horizontalLines.push_back({ch->mean, "chance mean"});
