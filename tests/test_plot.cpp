@@ -246,7 +246,9 @@ TEST(Plot, EveryFigureOfAReportKeepsItsTextInsideAndApart) {
     box.yLabel = "score";
     box.yMin = 0, box.yMax = 100;
     for (const SystemInfo& s : systemRegistry()) box.names.push_back(s.label), box.samples.push_back({10, 40, 50, 60, 95});
-    expectCleanLayout(drawBoxPlot(box, {2 * kColumnWidth + 8, 200}), "boxplot");
+    const Figure boxes = drawBoxPlot(box, {2 * kColumnWidth + 8, 200});
+    expectCleanLayout(boxes, "boxplot");
+    writeFigure(dir + "/boxplot", boxes);
     BarChart narrow = sdChart();
     narrow.title = "Table 2 (test): local CCA of predictions with ground truth, a title longer than its figure";
     expectCleanLayout(drawBarChart(narrow, {130, 200}), "narrow bar chart");
