@@ -368,6 +368,11 @@ TEST(AlphaSweepCli, WritesTheSweepTableAndFigureWithProgress) {
                     EXPECT_NEAR(std::stod(row[4]), x.nmse, 1e-9);
                 }
     EXPECT_EQ(readFile(dir + "/figures/alpha_sweep.png").substr(1, 3), "PNG");
+    EXPECT_EQ(readFile(dir + "/figures/alpha_sweep.pdf").substr(0, 5), "%PDF-");
+    EXPECT_NE(readFile(dir + "/figures/alpha_sweep.svg").find("<svg"), std::string::npos);
+    if (const char* keep = std::getenv("HEADMOTION_PLOT_DIR"))  // for a person to look at
+        std::filesystem::copy_file(dir + "/figures/alpha_sweep.png", std::string(keep) + "/alpha_sweep.png",
+                                   std::filesystem::copy_options::overwrite_existing);
     // Again: both are saved, nothing is trained, the table is the same.
     const std::string before = readFile(dir + "/alpha_sweep.csv");
     const auto again = runCli("alpha-sweep --experiment " + shellQuote(dir) + " --alpha 0.5,1");

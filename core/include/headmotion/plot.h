@@ -188,6 +188,7 @@ struct LineSeries {
     std::vector<double> x, y;
     std::vector<double> bandLow, bandHigh;  // optional shaded band, same length as x
     bool dashed = false;
+    bool reference = false;  // a level drawn across, not measured points: no markers however few
 };
 struct MarkerLine {
     double at = 0;      // x for vertical markers, y for horizontal reference lines

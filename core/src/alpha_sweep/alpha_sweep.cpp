@@ -694,6 +694,7 @@ void AlphaSweep::writeSweep(const ExperimentPaths& into) const {
                 band.bandLow = {d.mean, d.mean};
                 band.bandHigh = {d.p95, d.p95};
                 band.dashed = true;
+                band.reference = true;
                 cca.colours[band.name] = seriesColour("chance");
                 cca.series.push_back(band);
             } catch (const InputError&) {

@@ -567,7 +567,7 @@ Figure drawLineChart(const LineChart& chart, FigureSize size, ChartLayout* layou
     std::vector<Rgb> colours;
     for (const LineSeries& s : chart.series) {
         colours.push_back(colourOf(s.name, chart.colours));
-        const bool few = std::count_if(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); }) < 4;
+        const bool few = !s.reference && std::count_if(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); }) < 4;
         spec.legend.push_back({s.name, colours.back(), LegendEntry::Line, s.dashed ? st().dash : 0, !s.bandLow.empty(), few});
     }
     for (const MarkerLine& m : chart.horizontalLines)
