@@ -187,7 +187,7 @@ TEST(Plot, ThePdfSvgAndPngAreOneDrawing) {
 TEST(Plot, TheBytesDependOnlyOnTheDrawing) {
     TempDir tmp;
     writeFigure(tmp.file("a"), drawBarChart(sdChart()));
-    writeFigure(tmp.file("other"), drawBoxPlot({"x", "", "", {"a"}, {{1, 2, 3}}}));  // Cairo numbers SVG surfaces per process
+    writeFigure(tmp.file("other"), drawBoxPlot(boxPlot()));  // Cairo numbers SVG surfaces per process
     writeFigure(tmp.file("b"), drawBarChart(sdChart()));
     for (const char* ext : {".pdf", ".svg", ".png"}) EXPECT_EQ(readFile(tmp.file(std::string("a") + ext)), readFile(tmp.file(std::string("b") + ext))) << ext;
 }
