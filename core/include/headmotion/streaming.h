@@ -1,0 +1,233 @@
+// Speech in, head motion out, block by block: the offline path (loadSpeech -> features ->
+// ContextRegressor::predict -> PostFilter::apply) run incrementally on a live talker's samples.
+//
+//   MotionStream live(models, 48000, {.systems = {"mfcc", "cccae"}});
+//   for (each captured block)  for (const StreamFrame& f : live.push(block, n))  show(f);
+//   for (const StreamFrame& f : live.flush()) show(f);          // the tail, at end of input
+//
+// Contract: pushing the samples of a take in blocks of ANY sizes and then calling flush() gives,
+// frame for frame and bit for bit, what the offline functions give on the whole take:
+//   AnalysisResampler   resample(mono, kAnalysisRate)      (libsamplerate, SRC_SINC_BEST_QUALITY)
+//   FeatureStream       waveformFrames, mfcc39, fbank27 of the analysis signal, and the jaw's
+//                       energy (frameEnergyDb)
+//   MotionStream        systemFeatures / predictMotion for each system, with the post-filter
+//                       when the system id says so ("cccae_pf", systems.h)
+// There is no warm-up: the first frames equal offline ones too (the offline edge handling, a
+// repeat of the first frame into the past, is what a stream can do from its start). f0e6 is not
+// streamable (its Viterbi path and silence threshold use the whole take) and no saved system
+// uses it; it has no stream.
+//
+// Delays. A stage emits a frame once every input sample it depends on has arrived; the
+// look-ahead of each stage (StreamDelays) says how far into the future that is:
+//   resampler      analysis sample j (time j/4000 s) depends on input up to j/4000 s +
+//                  resamplerLookaheadSeconds (the sinc filter's half length, ~36 ms);
+//                  libsamplerate also buffers internally, so its output may come later still
+//                  (it is exact whenever it comes)
+//   framing        frame t (time t/100 s) covers analysis samples [40t-50, 40t+50): 50 samples
+//   deltas         mfcc39's delta and delta-delta use frame t+1: 1 frame
+//   energy (jaw)   samples [40t-80, 40t+80): 80 samples
+//   regression     ±context frames; the future half is `lookahead` frames (25 = the paper)
+//   post-filter    windows of `window` frames every hop: frame t waits for t+window-1 (49)
+// frameNeedsInputUntil() adds them up: the device-rate sample index after which frame t of a
+// system can be emitted (libsamplerate's own buffering aside).
+//
+// Lower latency (NOT the paper's model): StreamOptions::lookahead < context feeds the
+// regression only `lookahead` future frames and fills the rest of its window with the last
+// available one, as if the input ended there. The model was trained with 25 future frames, so
+// this changes its output (bench/RESULTS.md: local CCA per look-ahead). Default: the
+// regressor's own context (the paper's model, exact). predictMotionWithLookahead is the same
+// thing offline, for measuring it.
+//
+// Bad input: InputError for a rate <= 0 or above kMaxStreamRate, and for NaN or Inf samples
+// (naming the sample index); the stream is unchanged by a refused block.
+#pragma once
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "headmotion/audio.h"
+#include "headmotion/features.h"
+#include "headmotion/models.h"
+
+namespace headmotion {
+
+// Highest device rate a stream accepts (384 kHz covers every audio interface).
+constexpr int kMaxStreamRate = 384000;
+// The paper's future context: the regression's own ±context (25 frames).
+constexpr int kPaperLookahead = -1;
+
+// ---- stage 1: device rate -> the 4 kHz analysis signal -------------------------------------------
+
+class AnalysisResampler {
+public:
+    // InputError for a rate outside 1..kMaxStreamRate.
+    explicit AnalysisResampler(int inputRate);
+    ~AnalysisResampler();
+    AnalysisResampler(AnalysisResampler&&) noexcept;
+    AnalysisResampler& operator=(AnalysisResampler&&) noexcept;
+
+    // Mono samples in [-1, 1] at inputRate; appends the analysis samples now final to `out`.
+    void push(const float* samples, std::size_t count, std::vector<float>& out);
+    // End of input: appends the rest, so that the whole output has exactly the length and
+    // values of resample(): llround(inputSamples * 4000 / inputRate) samples.
+    void flush(std::vector<float>& out);
+
+    int inputRate() const { return rate_; }
+    long inputSamples() const { return in_; }
+    long outputSamples() const { return out_; }
+    // How far past analysis sample j's time its value depends on the input (the sinc filter's
+    // half length in seconds; 0 when inputRate is already 4000).
+    double lookaheadSeconds() const;
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+    int rate_ = 0;
+    long in_ = 0, out_ = 0;
+    bool flushed_ = false;
+};
+
+// ---- stage 2: the analysis signal -> per-frame features ------------------------------------------
+
+// The jaw's input: 20 log10(rms + 1e-9) of the mono signal over the 40 ms window centred on
+// frame time k/fps (samples [c - h, c + h) with c = llround(k / fps * rate), h = max(1, 0.02 rate),
+// clipped to the signal), for k in [0, frames). The offline viewer's jaw follows it.
+std::vector<double> frameEnergyDb(const Signal& mono, double fps, long frames);
+
+// One frame of every streamable feature set (columns of the offline matrices).
+struct FeatureFrame {
+    long index = 0;               // frame t: centred on analysis sample 40t, time t/100 s
+    Eigen::VectorXf waveform;     // 100: waveformFrames' column t
+    Eigen::VectorXf mfcc39;       // 39: mfcc39's column t
+    Eigen::VectorXf fbank27;      // 27: fbank27's column t (only with FeatureStream::Sets::fbank)
+    double energyDb = 0;          // frameEnergyDb(analysis, 100, ...)[t]
+};
+
+class FeatureStream {
+public:
+    struct Sets {
+        bool waveform = true, mfcc = true, fbank = false;
+    };
+    explicit FeatureStream(Sets sets);
+    FeatureStream() : FeatureStream(Sets{}) {}
+    // Analysis samples (4 kHz mono); returns the frames now final, in order.
+    std::vector<FeatureFrame> push(const float* samples, std::size_t count);
+    // End of input: the remaining frames, frameCount(total samples) in all.
+    std::vector<FeatureFrame> flush();
+    long samples() const { return total_; }
+    long framesEmitted() const { return emitted_; }
+
+    // Look-ahead in analysis samples past frame t's centre (40t) for the features (50, or
+    // 90 = 50 + one frame for mfcc39's deltas) and for the energy (80).
+    static constexpr int kFramingLookahead = kFrameLength / 2;
+    static constexpr int kDeltaLookaheadFrames = 1;
+    static constexpr int kEnergyLookahead = 80;
+
+private:
+    Sets sets_;
+    std::vector<float> buf_;       // analysis samples from bufStart_ on
+    long bufStart_ = 0, total_ = 0;
+    long emitted_ = 0;             // frames emitted
+    long staticDone_ = 0;          // frames whose statics are computed
+    Eigen::MatrixXf statics_;      // 13 x 2 ring: mfcc statics of frames staticDone_-2, -1
+    std::vector<FeatureFrame> pendingDelta_;  // frames waiting for the next frame's statics
+    bool flushed_ = false;
+    std::vector<FeatureFrame> emit(bool atEnd);
+};
+
+// ---- stage 3: features -> motion ------------------------------------------------------------------
+
+struct StreamOptions {
+    // Registry ids (systems.h): "mfcc", "ae", "cccae" and the post-filtered "mfcc_pf", ... .
+    std::vector<std::string> systems = {"mfcc", "cccae"};
+    // Future frames the regression sees; kPaperLookahead = its context (25, the paper's model).
+    // A smaller value is NOT the paper's model (see the top of this file).
+    int lookahead = kPaperLookahead;
+    int threads = 1;
+};
+
+// One system's regression (+ post-filter) on a stream of its input features.
+class RegressionStream {
+public:
+    // lookahead: kPaperLookahead or 0..regressor.context; `postfilter` may be null (none).
+    RegressionStream(const ContextRegressor& regressor, const PostFilter* postfilter, int lookahead = kPaperLookahead,
+                     int threads = 1);
+    // One raw feature column per frame, in order (d x k, k >= 0); returns the motion columns now
+    // final (3 x m radians, frames firstFrame()... in order).
+    Eigen::MatrixXf push(const Eigen::MatrixXf& features);
+    Eigen::MatrixXf flush();
+    long framesIn() const { return in_; }
+    long framesOut() const { return out_; }
+    int lookahead() const { return lookahead_; }
+    // Frames past t whose input frame t's output waits for: lookahead, plus window - 1 with
+    // the post-filter.
+    int delayFrames() const;
+
+private:
+    const ContextRegressor* reg_;
+    const PostFilter* pf_;
+    int lookahead_, threads_;
+    long in_ = 0, out_ = 0, regOut_ = 0;
+    Eigen::MatrixXf x_;          // normalised input columns from xStart_ on
+    long xStart_ = 0;
+    Eigen::MatrixXf raw_;        // regression output not yet emitted / needed by the post-filter
+    long rawStart_ = 0;
+    Eigen::MatrixXf pfSum_;      // post-filter sums and counts from pfStart_ on
+    Eigen::VectorXf pfCount_;
+    long pfStart_ = 0, nextWindow_ = 0;
+    bool flushed_ = false;
+    Eigen::MatrixXf regress(long upTo, bool atEnd);
+    Eigen::MatrixXf postfilter(const Eigen::MatrixXf& motion, bool atEnd);
+};
+
+// What each stage adds, for the caller's latency budget.
+struct StreamDelays {
+    double resamplerSeconds = 0;  // AnalysisResampler::lookaheadSeconds
+    int framingSamples = FeatureStream::kFramingLookahead;  // at 4 kHz
+    int deltaFrames = 0;          // 1 when a system uses mfcc39
+    int lookaheadFrames = 25;     // the regression's future frames
+    int postfilterFrames = 0;     // window - 1 when a system is post-filtered
+    // Seconds from frame t's time (t/100 s) to the last input it depends on (the sum of the above).
+    double totalSeconds() const;
+};
+
+// One output frame: each system's rotation (radians) in StreamOptions::systems order.
+struct StreamFrame {
+    long index = 0;               // frame t, time t/100 s of the input
+    std::vector<Eigen::Vector3f> rotation;
+    double energyDb = 0;          // the jaw's input for frame t (frameEnergyDb)
+};
+
+class MotionStream {
+public:
+    // UsageError for an unknown system or a model the set lacks (as predictMotion); InputError
+    // for a bad rate; std::invalid_argument for a lookahead outside kPaperLookahead..context.
+    MotionStream(const ModelSet& models, int inputRate, const StreamOptions& options = {});
+    ~MotionStream();
+    // Device-rate mono samples, any block size; the frames every system has now finished.
+    std::vector<StreamFrame> push(const float* samples, std::size_t count);
+    // End of input: the remaining frames (frameCount of the analysis signal in all).
+    std::vector<StreamFrame> flush();
+    StreamDelays delays() const;
+    // The device-rate sample count after which frame t can be emitted (every dependency of it
+    // has arrived; libsamplerate's internal buffering may add a little more).
+    long frameNeedsInputUntil(long t) const;
+    const StreamOptions& options() const { return options_; }
+    // The analysis samples so far (for recording the take).
+    long analysisSamples() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    StreamOptions options_;
+};
+
+// Offline equivalent of a RegressionStream with `lookahead` (no post-filter): frame t's window
+// sees frames up to min(t + lookahead, n - 1), later ones replaced by that frame. lookahead =
+// context is exactly ContextRegressor::predict. NOT the paper's model for lookahead < context.
+Eigen::MatrixXf predictWithLookahead(const ContextRegressor& regressor, const Eigen::MatrixXf& features, int lookahead,
+                                     int threads = 1);
+
+}  // namespace headmotion

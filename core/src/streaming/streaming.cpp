@@ -1,0 +1,545 @@
+// The offline path run block by block (streaming.h). Exactness comes from computing every value
+// with the offline functions themselves, on the few samples or frames it depends on, laid out
+// so that the offline edge handling (zeros outside the signal, repeated edge frames) is the same.
+#include "headmotion/streaming.h"
+
+#include <samplerate.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <stdexcept>
+
+#include "headmotion/error.h"
+#include "headmotion/systems.h"
+
+namespace headmotion {
+
+namespace {
+
+void requireFinite(const float* samples, std::size_t count, long offset) {
+    for (std::size_t i = 0; i < count; ++i)
+        if (!std::isfinite(samples[i]))
+            throw InputError("stream: sample " + std::to_string(offset + long(i)) + " is not a finite number");
+}
+
+void requireRate(int rate) {
+    if (rate <= 0 || rate > kMaxStreamRate)
+        throw InputError("stream: sample rate " + std::to_string(rate) + " Hz is outside 1.." +
+                         std::to_string(kMaxStreamRate));
+}
+
+// libsamplerate's SRC_SINC_BEST_QUALITY filter: coefficient table length and increment (its
+// high_qual_coeffs.h); the filter reaches (half length / increment) zero crossings each side.
+constexpr double kSincHalfCrossings = 340237.0 / 2381.0;
+
+// Samples [centre - half, centre + half) clipped to [0, n); s holds the samples from `first` on.
+double energyDb(const float* s, long first, long n, long centre, long half) {
+    double sum = 0.0;
+    long count = 0;
+    for (long i = std::max(0L, centre - half); i < std::min(n, centre + half); ++i, ++count)
+        sum += double(s[i - first]) * s[i - first];
+    const double rms = count > 0 ? std::sqrt(sum / count) : 0.0;
+    return 20.0 * std::log10(rms + 1e-9);
+}
+
+}  // namespace
+
+// ---- AnalysisResampler -----------------------------------------------------------------------------
+
+struct AnalysisResampler::State {
+    SRC_STATE* src = nullptr;
+    std::vector<float> out;
+    ~State() {
+        if (src) src_delete(src);
+    }
+};
+
+AnalysisResampler::AnalysisResampler(int inputRate) : rate_(inputRate) {
+    requireRate(inputRate);
+    state_ = std::make_unique<State>();
+    if (rate_ != kAnalysisRate) {
+        int err = 0;
+        state_->src = src_new(SRC_SINC_BEST_QUALITY, 1, &err);
+        if (!state_->src) throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+    }
+    state_->out.resize(8192);
+}
+
+AnalysisResampler::~AnalysisResampler() = default;
+AnalysisResampler::AnalysisResampler(AnalysisResampler&&) noexcept = default;
+AnalysisResampler& AnalysisResampler::operator=(AnalysisResampler&&) noexcept = default;
+
+double AnalysisResampler::lookaheadSeconds() const {
+    if (rate_ == kAnalysisRate) return 0.0;
+    // Downsampling stretches the filter to the output's band: its reach is fixed in output
+    // samples; upsampling keeps it in input samples.
+    return kSincHalfCrossings / double(std::min(rate_, kAnalysisRate));
+}
+
+void AnalysisResampler::push(const float* samples, std::size_t count, std::vector<float>& out) {
+    if (flushed_) throw std::logic_error("AnalysisResampler::push after flush");
+    requireFinite(samples, count, in_);
+    if (rate_ == kAnalysisRate) {
+        out.insert(out.end(), samples, samples + count);
+        in_ += long(count);
+        out_ += long(count);
+        return;
+    }
+    const double ratio = double(kAnalysisRate) / double(rate_);
+    std::size_t used = 0;
+    do {
+        SRC_DATA d{};
+        d.data_in = samples + used;
+        d.input_frames = long(count - used);
+        d.data_out = state_->out.data();
+        d.output_frames = long(state_->out.size());
+        d.src_ratio = ratio;
+        d.end_of_input = 0;
+        if (int err = src_process(state_->src, &d))
+            throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        used += std::size_t(d.input_frames_used);
+        out.insert(out.end(), state_->out.begin(), state_->out.begin() + d.output_frames_gen);
+        out_ += d.output_frames_gen;
+        if (d.input_frames_used == 0 && d.output_frames_gen == 0) break;
+    } while (used < count);
+    in_ += long(count);
+}
+
+void AnalysisResampler::flush(std::vector<float>& out) {
+    if (flushed_) return;
+    flushed_ = true;
+    if (rate_ == kAnalysisRate) return;
+    const double ratio = double(kAnalysisRate) / double(rate_);
+    const long target = long(std::llround(double(in_) * ratio));
+    for (;;) {
+        // A null data_in makes libsamplerate skip the zero padding of the tail: any pointer.
+        static const float none = 0.0f;
+        SRC_DATA d{};
+        d.data_in = &none;
+        d.input_frames = 0;
+        d.data_out = state_->out.data();
+        d.output_frames = long(state_->out.size());
+        d.src_ratio = ratio;
+        d.end_of_input = 1;
+        if (int err = src_process(state_->src, &d))
+            throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        if (d.output_frames_gen == 0) break;
+        const long keep = std::clamp<long>(target - out_, 0, d.output_frames_gen);
+        out.insert(out.end(), state_->out.begin(), state_->out.begin() + keep);
+        out_ += keep;
+    }
+    // resample() pads what libsamplerate did not deliver with zeros, so durations agree.
+    if (out_ < target) {
+        out.insert(out.end(), std::size_t(target - out_), 0.0f);
+        out_ = target;
+    }
+}
+
+// ---- FeatureStream -----------------------------------------------------------------------------------
+
+std::vector<double> frameEnergyDb(const Signal& mono, double fps, long frames) {
+    std::vector<double> db(std::size_t(std::max(0L, frames)));
+    const long n = long(mono.samples.size());
+    const long half = std::max(1L, long(0.02 * mono.rate));
+    for (long k = 0; k < frames; ++k)
+        db[std::size_t(k)] = energyDb(mono.samples.data(), 0, n, long(std::llround(double(k) / fps * mono.rate)), half);
+    return db;
+}
+
+FeatureStream::FeatureStream(Sets sets) : sets_(sets) {}
+
+std::vector<FeatureFrame> FeatureStream::push(const float* samples, std::size_t count) {
+    if (flushed_) throw std::logic_error("FeatureStream::push after flush");
+    requireFinite(samples, count, total_);
+    buf_.insert(buf_.end(), samples, samples + count);
+    total_ += long(count);
+    return emit(false);
+}
+
+std::vector<FeatureFrame> FeatureStream::flush() {
+    if (flushed_) return {};
+    flushed_ = true;
+    return emit(true);
+}
+
+std::vector<FeatureFrame> FeatureStream::emit(bool atEnd) {
+    const long frames = frameCount(std::size_t(total_));
+    // Frames whose own window (and energy window) is complete.
+    long ready = 0;
+    if (atEnd) {
+        ready = frames;
+    } else {
+        const long byFraming = total_ >= kFramingLookahead ? (total_ - kFramingLookahead) / kFrameShift + 1 : 0;
+        const long byEnergy = total_ >= kEnergyLookahead ? (total_ - kEnergyLookahead) / kFrameShift + 1 : 0;
+        ready = std::min({byFraming, byEnergy, frames});
+    }
+    std::vector<FeatureFrame> done;
+    if (ready > staticDone_) {
+        const long first = staticDone_, count = ready - first;
+        // The samples from 40(first - 2) on, zero outside the signal: frame first + j of the
+        // offline signal is frame j + 2 of this piece, with the same zeros at the edges.
+        const long begin = (first - 2) * kFrameShift;
+        const long end = (ready - 1) * kFrameShift + kFrameLength / 2 + 2 * kFrameShift;
+        Signal piece;
+        piece.rate = kAnalysisRate;
+        piece.samples.assign(std::size_t(end - begin), 0.0f);
+        for (long i = std::max(begin, bufStart_); i < std::min(end, total_); ++i)
+            piece.samples[std::size_t(i - begin)] = buf_[std::size_t(i - bufStart_)];
+        Eigen::MatrixXf wave, stat, fb;
+        if (sets_.waveform) wave = waveformFrames(piece);
+        if (sets_.mfcc) stat = mfccStatic(piece);
+        if (sets_.fbank) fb = fbank27(piece);
+        for (long j = 0; j < count; ++j) {
+            FeatureFrame f;
+            f.index = first + j;
+            if (sets_.waveform) f.waveform = wave.col(j + 2);
+            if (sets_.mfcc) f.mfcc39 = stat.col(j + 2);  // statics now, deltas below
+            if (sets_.fbank) f.fbank27 = fb.col(j + 2);
+            f.energyDb = energyDb(buf_.data(), bufStart_, total_, f.index * kFrameShift, kEnergyLookahead);
+            pendingDelta_.push_back(std::move(f));
+        }
+        staticDone_ = ready;
+    }
+    // Deltas: frame t needs statics t-1 and t+1 (edge frames repeated, as deltas() does).
+    const MfccConfig mc;
+    const Eigen::Index nStatic = mc.order + 1;
+    while (!pendingDelta_.empty()) {
+        FeatureFrame& f = pendingDelta_.front();
+        const long t = f.index;
+        if (sets_.mfcc) {
+            const bool last = atEnd && t == frames - 1;
+            if (!last && t + 1 >= staticDone_) break;
+            Eigen::MatrixXf three(nStatic, 3);
+            three.col(0) = t == 0 ? f.mfcc39 : statics_.col(1);
+            three.col(1) = f.mfcc39;
+            three.col(2) = last ? f.mfcc39 : Eigen::VectorXf(pendingDelta_[1].mfcc39.head(nStatic));
+            const Eigen::MatrixXf d = deltas(three, mc.deltaWindows);
+            Eigen::VectorXf full(nStatic + d.rows());
+            full << f.mfcc39, d.col(1);
+            if (statics_.cols() != 2) statics_.resize(nStatic, 2);
+            statics_.col(1) = f.mfcc39;
+            f.mfcc39 = std::move(full);
+        }
+        done.push_back(std::move(f));
+        pendingDelta_.erase(pendingDelta_.begin());
+        ++emitted_;
+    }
+    // Keep only the samples later frames can still reach (their window and energy window).
+    const long keepFrom = std::max(0L, (staticDone_ - 2) * kFrameShift - kEnergyLookahead);
+    if (keepFrom > bufStart_) {
+        buf_.erase(buf_.begin(), buf_.begin() + (keepFrom - bufStart_));
+        bufStart_ = keepFrom;
+    }
+    return done;
+}
+
+// ---- RegressionStream ------------------------------------------------------------------------------
+
+namespace {
+Eigen::MatrixXf denormalise(const Normaliser& n, const Eigen::MatrixXf& x) {
+    return (x.array().colwise() / n.scale.array()).colwise() + n.mean.array();
+}
+int resolveLookahead(const ContextRegressor& r, int lookahead) {
+    if (lookahead == kPaperLookahead) return r.context;
+    if (lookahead < 0 || lookahead > r.context)
+        throw std::invalid_argument("stream: lookahead " + std::to_string(lookahead) + " is outside 0.." +
+                                    std::to_string(r.context) + " (the regression's context)");
+    return lookahead;
+}
+}  // namespace
+
+RegressionStream::RegressionStream(const ContextRegressor& regressor, const PostFilter* postfilter, int lookahead,
+                                   int threads)
+    : reg_(&regressor), pf_(postfilter), lookahead_(resolveLookahead(regressor, lookahead)), threads_(threads) {
+    x_.resize(regressor.input.mean.size(), 0);
+    raw_.resize(3, 0);
+    if (pf_) {
+        pfSum_.resize(3, 0);
+        pfCount_.resize(0);
+    }
+}
+
+int RegressionStream::delayFrames() const { return lookahead_ + (pf_ ? pf_->window - 1 : 0); }
+
+Eigen::MatrixXf RegressionStream::push(const Eigen::MatrixXf& features) {
+    if (flushed_) throw std::logic_error("RegressionStream::push after flush");
+    if (features.rows() != x_.rows())
+        throw std::invalid_argument("stream: " + std::to_string(features.rows()) + "-d features, the regression takes " +
+                                    std::to_string(x_.rows()));
+    if (features.cols() > 0) {
+        const Eigen::MatrixXf norm = reg_->input.apply(features);
+        Eigen::MatrixXf grown(x_.rows(), x_.cols() + norm.cols());
+        grown << x_, norm;
+        x_.swap(grown);
+        in_ += features.cols();
+    }
+    const Eigen::MatrixXf motion = regress(in_ - lookahead_, false);
+    return pf_ ? postfilter(motion, false) : (out_ += motion.cols(), motion);
+}
+
+Eigen::MatrixXf RegressionStream::flush() {
+    if (flushed_) return Eigen::MatrixXf(3, 0);
+    flushed_ = true;
+    const Eigen::MatrixXf motion = regress(in_, true);
+    return pf_ ? postfilter(motion, true) : (out_ += motion.cols(), motion);
+}
+
+// Regression output for frames regOut_ .. upTo-1: frame t's window is t-context .. t+context
+// with frames outside 0 .. last replaced by the nearest (last = t + lookahead, or the final frame).
+Eigen::MatrixXf RegressionStream::regress(long upTo, bool atEnd) {
+    upTo = std::min(upTo, in_);
+    if (upTo <= regOut_) return Eigen::MatrixXf(3, 0);
+    const int context = reg_->context, span = 2 * context + 1;
+    const Eigen::Index d = x_.rows();
+    const long count = upTo - regOut_;
+    Eigen::MatrixXf windows(d * span, count);
+    for (long j = 0; j < count; ++j) {
+        const long t = regOut_ + j;
+        const long last = atEnd ? std::min(t + lookahead_, in_ - 1) : t + lookahead_;
+        for (int o = 0; o < span; ++o) {
+            const long f = std::clamp<long>(t + o - context, 0, last);
+            windows.block(Eigen::Index(o) * d, j, d, 1) = x_.col(f - xStart_);
+        }
+    }
+    const Eigen::MatrixXf out = denormalise(reg_->target, reg_->net.predict(windows, threads_));
+    regOut_ = upTo;
+    // Later frames reach back `context` frames.
+    const long keepFrom = std::max(0L, regOut_ - context);
+    if (keepFrom > xStart_) {
+        const Eigen::MatrixXf rest = x_.rightCols(x_.cols() - (keepFrom - xStart_));
+        x_ = rest;
+        xStart_ = keepFrom;
+    }
+    return out;
+}
+
+// PostFilter::apply on the stream: the same windows (every hop, the last ending at the final
+// frame), their outputs added per frame in the same order, a frame emitted once no later window
+// can cover it.
+Eigen::MatrixXf RegressionStream::postfilter(const Eigen::MatrixXf& motion, bool atEnd) {
+    const int window = pf_->window, hop = pf_->hop;
+    if (motion.cols() > 0) {
+        const Eigen::MatrixXf norm = pf_->motion.apply(motion);
+        Eigen::MatrixXf grown(3, raw_.cols() + norm.cols());
+        grown << raw_, norm;
+        raw_.swap(grown);
+        Eigen::MatrixXf sums(3, pfSum_.cols() + norm.cols());
+        sums << pfSum_, Eigen::MatrixXf::Zero(3, norm.cols());
+        pfSum_.swap(sums);
+        Eigen::VectorXf counts(pfCount_.size() + norm.cols());
+        counts << pfCount_, Eigen::VectorXf::Zero(norm.cols());
+        pfCount_.swap(counts);
+    }
+    const long avail = regOut_;  // normalised frames rawStart_ .. avail-1 are in raw_
+    std::vector<long> starts;
+    for (; nextWindow_ + window <= avail; nextWindow_ += hop) starts.push_back(nextWindow_);
+    bool padded = false;
+    if (atEnd) {
+        if (avail < window) {
+            if (avail > 0) padded = true;
+        } else if (starts.empty() ? nextWindow_ - hop != avail - window : starts.back() != avail - window) {
+            starts.push_back(avail - window);
+        }
+    }
+    Eigen::MatrixXf in(3 * window, Eigen::Index(starts.size() + (padded ? 1 : 0)));
+    for (std::size_t i = 0; i < starts.size(); ++i)
+        in.col(Eigen::Index(i)) = Eigen::Map<const Eigen::VectorXf>(raw_.data() + 3 * (starts[i] - rawStart_), 3 * window);
+    if (padded) {
+        // A track shorter than the window: padded by repeating its last frame (PostFilter::apply).
+        Eigen::MatrixXf p(3, window);
+        p.leftCols(raw_.cols()) = raw_;
+        for (Eigen::Index c = raw_.cols(); c < window; ++c) p.col(c) = raw_.col(raw_.cols() - 1);
+        in.col(0) = Eigen::Map<const Eigen::VectorXf>(p.data(), 3 * window);
+        starts.push_back(0);
+        Eigen::MatrixXf sums = Eigen::MatrixXf::Zero(3, window);
+        Eigen::VectorXf counts = Eigen::VectorXf::Zero(window);
+        sums.leftCols(pfSum_.cols()) = pfSum_;
+        pfSum_.swap(sums);
+        pfCount_.swap(counts);
+    }
+    if (in.cols() > 0) {
+        const Eigen::MatrixXf out = pf_->net.reconstruct(in, threads_);
+        for (std::size_t i = 0; i < starts.size(); ++i) {
+            const long s = starts[i] - pfStart_;
+            pfSum_.middleCols(s, window) += Eigen::Map<const Eigen::MatrixXf>(out.col(Eigen::Index(i)).data(), 3, window);
+            pfCount_.segment(s, window).array() += 1.0f;
+        }
+    }
+    // Frames no later window covers: before the next window, and (with hop > 1) clear of the
+    // possible extra last window.
+    long finalUpTo = atEnd ? avail : std::min(nextWindow_, hop == 1 ? nextWindow_ : avail - window);
+    finalUpTo = std::max(finalUpTo, out_);
+    const long m = finalUpTo - out_;
+    if (m <= 0) return Eigen::MatrixXf(3, 0);
+    const Eigen::MatrixXf filtered =
+        pfSum_.leftCols(m).array().rowwise() / pfCount_.head(m).transpose().array();
+    Eigen::MatrixXf result = denormalise(pf_->motion, filtered);
+    out_ += m;
+    // Drop what is emitted; windows still to come start at nextWindow_.
+    const long dropSums = m;
+    pfSum_ = Eigen::MatrixXf(pfSum_.rightCols(pfSum_.cols() - dropSums));
+    pfCount_ = Eigen::VectorXf(pfCount_.tail(pfCount_.size() - dropSums));
+    pfStart_ += dropSums;
+    const long keepRaw = std::max(rawStart_, std::min(nextWindow_, avail));
+    if (keepRaw > rawStart_ && !atEnd) {
+        raw_ = Eigen::MatrixXf(raw_.rightCols(raw_.cols() - (keepRaw - rawStart_)));
+        rawStart_ = keepRaw;
+    }
+    return result;
+}
+
+Eigen::MatrixXf predictWithLookahead(const ContextRegressor& regressor, const Eigen::MatrixXf& features, int lookahead,
+                                     int threads) {
+    RegressionStream s(regressor, nullptr, lookahead, threads);
+    Eigen::MatrixXf a = s.push(features);
+    Eigen::MatrixXf b = s.flush();
+    Eigen::MatrixXf out(3, a.cols() + b.cols());
+    out << a, b;
+    return out;
+}
+
+// ---- MotionStream ------------------------------------------------------------------------------------
+
+double StreamDelays::totalSeconds() const {
+    return resamplerSeconds + double(framingSamples) / kAnalysisRate +
+           double(deltaFrames + lookaheadFrames + postfilterFrames) / kFrameRate;
+}
+
+struct MotionStream::Impl {
+    struct System {
+        const WaveformEmbedder* embedder = nullptr;  // null: mfcc39
+        std::unique_ptr<RegressionStream> regression;
+        std::deque<Eigen::Vector3f> ready;
+    };
+    AnalysisResampler resampler;
+    FeatureStream features;
+    std::vector<System> systems;
+    std::deque<double> energy;
+    long nextFrame = 0;
+    int threads = 1;
+    std::vector<float> analysis;
+    Impl(int rate, FeatureStream::Sets sets) : resampler(rate), features(sets) {}
+
+    std::vector<StreamFrame> take(const std::vector<FeatureFrame>& frames, bool atEnd) {
+        for (const FeatureFrame& f : frames) energy.push_back(f.energyDb);
+        for (System& s : systems) {
+            Eigen::MatrixXf input;
+            if (!frames.empty()) {
+                const Eigen::Index d = s.embedder ? kFrameLength : frames[0].mfcc39.size();
+                Eigen::MatrixXf cols(d, Eigen::Index(frames.size()));
+                for (std::size_t i = 0; i < frames.size(); ++i)
+                    cols.col(Eigen::Index(i)) = s.embedder ? frames[i].waveform : frames[i].mfcc39;
+                input = s.embedder ? s.embedder->embed(cols, threads) : cols;
+            }
+            Eigen::MatrixXf motion;
+            if (input.cols() > 0) motion = s.regression->push(input);
+            if (atEnd) {
+                Eigen::MatrixXf tail = s.regression->flush();
+                Eigen::MatrixXf both(3, motion.cols() + tail.cols());
+                if (motion.cols()) both.leftCols(motion.cols()) = motion;
+                both.rightCols(tail.cols()) = tail;
+                motion.swap(both);
+            }
+            for (Eigen::Index c = 0; c < motion.cols(); ++c) s.ready.push_back(motion.col(c));
+        }
+        std::vector<StreamFrame> out;
+        for (;;) {
+            bool all = !energy.empty();
+            for (const System& s : systems) all = all && !s.ready.empty();
+            if (!all) break;
+            StreamFrame f;
+            f.index = nextFrame++;
+            f.energyDb = energy.front();
+            energy.pop_front();
+            for (System& s : systems) {
+                f.rotation.push_back(s.ready.front());
+                s.ready.pop_front();
+            }
+            out.push_back(std::move(f));
+        }
+        return out;
+    }
+};
+
+MotionStream::MotionStream(const ModelSet& models, int inputRate, const StreamOptions& options) : options_(options) {
+    requireRate(inputRate);
+    FeatureStream::Sets sets;
+    sets.waveform = false;
+    sets.mfcc = false;
+    std::vector<Impl::System> systems;
+    for (const std::string& id : options.systems) {
+        const SystemInfo* info = findSystem(id);
+        if (!info) throw UsageError("stream: unknown system '" + id + "' (" + systemIdList() + ")");
+        auto r = models.regressors.find(info->regressor);
+        if (r == models.regressors.end())
+            throw UsageError("no regression model for system '" + info->regressor + "' (" +
+                             regressorFileName(info->regressor) + ") in the models folder");
+        if (info->postfiltered && !models.hasPostfilter)
+            throw UsageError("stream: " + id + " needs " + postfilterFileName() + ", not in the models folder");
+        Impl::System s;
+        if (info->regressor == "mfcc") {
+            sets.mfcc = true;
+        } else {
+            auto e = models.embedders.find(info->regressor);
+            if (e == models.embedders.end())
+                throw UsageError("no " + info->regressor + " embedder (" + embedderFileName(info->regressor) +
+                                 ") in the models folder");
+            s.embedder = &e->second;
+            sets.waveform = true;
+        }
+        s.regression = std::make_unique<RegressionStream>(r->second, info->postfiltered ? &models.postfilter : nullptr,
+                                                          options.lookahead, options.threads);
+        systems.push_back(std::move(s));
+    }
+    impl_ = std::make_unique<Impl>(inputRate, sets);
+    impl_->systems = std::move(systems);
+    impl_->threads = options.threads;
+}
+
+MotionStream::~MotionStream() = default;
+
+std::vector<StreamFrame> MotionStream::push(const float* samples, std::size_t count) {
+    impl_->analysis.clear();
+    impl_->resampler.push(samples, count, impl_->analysis);
+    return impl_->take(impl_->features.push(impl_->analysis.data(), impl_->analysis.size()), false);
+}
+
+std::vector<StreamFrame> MotionStream::flush() {
+    impl_->analysis.clear();
+    impl_->resampler.flush(impl_->analysis);
+    std::vector<FeatureFrame> frames = impl_->features.push(impl_->analysis.data(), impl_->analysis.size());
+    std::vector<FeatureFrame> tail = impl_->features.flush();
+    frames.insert(frames.end(), std::make_move_iterator(tail.begin()), std::make_move_iterator(tail.end()));
+    return impl_->take(frames, true);
+}
+
+StreamDelays MotionStream::delays() const {
+    StreamDelays d;
+    d.resamplerSeconds = impl_->resampler.lookaheadSeconds();
+    d.deltaFrames = 0;
+    d.lookaheadFrames = 0;
+    d.postfilterFrames = 0;
+    for (std::size_t i = 0; i < impl_->systems.size(); ++i) {
+        const auto& s = impl_->systems[i];
+        if (!s.embedder) d.deltaFrames = FeatureStream::kDeltaLookaheadFrames;
+        d.lookaheadFrames = std::max(d.lookaheadFrames, s.regression->lookahead());
+        d.postfilterFrames = std::max(d.postfilterFrames, s.regression->delayFrames() - s.regression->lookahead());
+    }
+    return d;
+}
+
+long MotionStream::frameNeedsInputUntil(long t) const {
+    long analysisNeeded = t * kFrameShift + FeatureStream::kEnergyLookahead;
+    for (const auto& s : impl_->systems) {
+        const long u = t + s.regression->delayFrames() + (s.embedder ? 0 : FeatureStream::kDeltaLookaheadFrames);
+        analysisNeeded = std::max(analysisNeeded, u * kFrameShift + FeatureStream::kFramingLookahead);
+    }
+    // The last analysis sample needed is analysisNeeded - 1; the input it reaches.
+    const double seconds = double(analysisNeeded - 1) / kAnalysisRate + impl_->resampler.lookaheadSeconds();
+    return long(std::floor(seconds * impl_->resampler.inputRate())) + 1;
+}
+
+long MotionStream::analysisSamples() const { return impl_->features.samples(); }
+
+}  // namespace headmotion

@@ -1,0 +1,110 @@
+// The streaming path (streaming.h) equals the offline one byte for byte, whatever the blocks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "headmotion/audio.h"
+#include "headmotion/error.h"
+#include "headmotion/features.h"
+#include "headmotion/models.h"
+#include "headmotion/streaming.h"
+#include "test_support.h"
+
+using namespace headmotion;
+
+namespace {
+
+// Speech-like test audio at `rate`: voiced bursts (a few harmonics of a gliding F0 under noise),
+// pauses of digital silence between them, 16-bit-quantised as a WAV would be.
+std::vector<float> talk(int rate, double seconds, uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<float> noise(0.0f, 1.0f);
+    std::vector<float> x(std::size_t(seconds * rate), 0.0f);
+    double phase = 0;
+    std::size_t i = 0;
+    while (i < x.size()) {
+        const std::size_t burst = std::size_t(rate * (0.15 + 0.4 * double(rng() % 1000) / 1000.0));
+        const double f0 = 90 + double(rng() % 150);
+        for (std::size_t j = 0; j < burst && i < x.size(); ++j, ++i) {
+            const double env = std::sin(3.14159265 * double(j) / double(burst));
+            phase += 2 * 3.14159265 * f0 * (1.0 + 0.2 * double(j) / double(burst)) / rate;
+            const double v = 0.3 * std::sin(phase) + 0.15 * std::sin(2 * phase) + 0.08 * std::sin(3 * phase) + 0.05 * noise(rng);
+            x[i] = float(std::lround(env * v * 32767.0)) / 32768.0f;
+        }
+        i += std::size_t(rate * 0.05 * double(rng() % 6));  // silence
+    }
+    return x;
+}
+
+// Random block sizes, 1 .. maxBlock samples.
+template <class F>
+void inBlocks(const std::vector<float>& x, uint64_t seed, std::size_t maxBlock, F push) {
+    std::mt19937_64 rng(seed);
+    for (std::size_t at = 0; at < x.size();) {
+        const std::size_t n = std::min(x.size() - at, std::size_t(1 + rng() % maxBlock));
+        push(x.data() + at, n);
+        at += n;
+    }
+}
+
+bool sameBytes(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           std::memcmp(a.data(), b.data(), sizeof(float) * std::size_t(a.size())) == 0;
+}
+
+Signal mono(std::vector<float> x, int rate) {
+    Signal s;
+    s.samples = std::move(x);
+    s.rate = rate;
+    return s;
+}
+
+}  // namespace
+
+TEST(Streaming, ResamplerEqualsOfflineInRandomBlocks) {
+    for (int rate : {16000, 44100, 48000, 4000, 8000}) {
+        const std::vector<float> x = talk(rate, 3.0, 1);
+        const Signal offline = resample(mono(x, rate), kAnalysisRate);
+        for (std::size_t maxBlock : {std::size_t(7), std::size_t(1000), std::size_t(30000)}) {
+            AnalysisResampler r(rate);
+            std::vector<float> out;
+            inBlocks(x, rate + maxBlock, maxBlock, [&](const float* p, std::size_t n) { r.push(p, n, out); });
+            r.flush(out);
+            ASSERT_EQ(out.size(), offline.samples.size()) << rate;
+            std::size_t first = 0;
+            while (first < out.size() && std::memcmp(&out[first], &offline.samples[first], sizeof(float)) == 0) ++first;
+            EXPECT_EQ(first, out.size()) << rate << " Hz, blocks up to " << maxBlock << ": first difference at sample "
+                                         << first << " of " << out.size();
+        }
+    }
+}
+
+TEST(Streaming, FeaturesEqualOfflineInRandomBlocks) {
+    const Signal a = resample(mono(talk(16000, 4.0, 2), 16000), kAnalysisRate);
+    FeatureStream::Sets sets;
+    sets.fbank = true;
+    FeatureStream s(sets);
+    std::vector<FeatureFrame> frames;
+    inBlocks(a.samples, 5, 300, [&](const float* p, std::size_t n) {
+        auto f = s.push(p, n);
+        frames.insert(frames.end(), f.begin(), f.end());
+    });
+    auto tail = s.flush();
+    frames.insert(frames.end(), tail.begin(), tail.end());
+    const Eigen::MatrixXf w = waveformFrames(a), m = mfcc39(a), fb = fbank27(a);
+    const std::vector<double> e = frameEnergyDb(a, kFrameRate, w.cols());
+    ASSERT_EQ(long(frames.size()), w.cols());
+    Eigen::MatrixXf sw(w.rows(), w.cols()), sm(m.rows(), m.cols()), sf(fb.rows(), fb.cols());
+    for (std::size_t t = 0; t < frames.size(); ++t) {
+        ASSERT_EQ(frames[t].index, long(t));
+        sw.col(Eigen::Index(t)) = frames[t].waveform;
+        sm.col(Eigen::Index(t)) = frames[t].mfcc39;
+        sf.col(Eigen::Index(t)) = frames[t].fbank27;
+        EXPECT_EQ(frames[t].energyDb, e[t]) << t;
+    }
+    EXPECT_TRUE(sameBytes(sw, w));
+    EXPECT_TRUE(sameBytes(sm, m));
+    EXPECT_TRUE(sameBytes(sf, fb));
+}
