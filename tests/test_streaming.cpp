@@ -61,6 +61,36 @@ Signal mono(std::vector<float> x, int rate) {
     return s;
 }
 
+// A small untrained set (random weights exercise the same arithmetic as trained ones).
+ModelSet tinyModels(const Signal& analysis) {
+    ModelSet m;
+    CccaeConfig cc;
+    cc.encoderHidden = {48};
+    cc.bottleneck = 8;
+    WaveformEmbedder e = makeEmbedder(cc, "cccae", 1.0, 7);
+    e.muLaw = 255;
+    const Eigen::MatrixXf w = waveformFrames(analysis);
+    e.input = Normaliser::fit(muLaw(w, e.muLaw), {});
+    const Eigen::MatrixXf code = e.embed(w);
+    m.embedders["cccae"] = e;
+    RegressionConfig rc;
+    rc.hidden = {40, 24};
+    const Eigen::MatrixXf f = mfcc39(analysis);
+    Eigen::MatrixXf motion = Eigen::MatrixXf::Random(3, f.cols()) * 0.2f;
+    for (const auto& [id, x] : {std::pair<std::string, const Eigen::MatrixXf*>{"mfcc", &f}, {"cccae", &code}}) {
+        ContextRegressor r = makeRegressor(rc, id, int(x->rows()), id == "mfcc" ? 11 : 12);
+        r.input = Normaliser::fit(*x, {});
+        r.target = Normaliser::fit(motion, {});
+        m.regressors[id] = r;
+    }
+    PostFilterConfig pc;
+    pc.hidden = {32, 8};
+    m.postfilter = makePostFilter(pc, 13);
+    m.postfilter.motion = Normaliser::fit(motion, {});
+    m.hasPostfilter = true;
+    return m;
+}
+
 }  // namespace
 
 TEST(Streaming, ResamplerEqualsOfflineInRandomBlocks) {
@@ -107,4 +137,31 @@ TEST(Streaming, FeaturesEqualOfflineInRandomBlocks) {
     EXPECT_TRUE(sameBytes(sw, w));
     EXPECT_TRUE(sameBytes(sm, m));
     EXPECT_TRUE(sameBytes(sf, fb));
+}
+
+TEST(Streaming, PredictionsEqualPredictMotion) {
+    for (int rate : {16000, 44100}) {
+        const std::vector<float> x = talk(rate, 3.0, 3);
+        const Signal a = resample(mono(x, rate), kAnalysisRate);
+        const ModelSet models = tinyModels(a);
+        StreamOptions o;
+        o.systems = {"mfcc", "cccae", "mfcc_pf", "cccae_pf"};
+        MotionStream s(models, rate, o);
+        std::vector<StreamFrame> frames;
+        inBlocks(x, rate, 2000, [&](const float* p, std::size_t n) {
+            auto f = s.push(p, n);
+            frames.insert(frames.end(), f.begin(), f.end());
+        });
+        auto tail = s.flush();
+        frames.insert(frames.end(), tail.begin(), tail.end());
+        for (std::size_t k = 0; k < o.systems.size(); ++k) {
+            const bool pf = o.systems[k].find("_pf") != std::string::npos;
+            const Eigen::MatrixXf off = predictMotion(models, o.systems[k].substr(0, o.systems[k].find('_')), a, pf);
+            ASSERT_EQ(long(frames.size()), off.cols());
+            Eigen::MatrixXf got(3, off.cols());
+            for (std::size_t t = 0; t < frames.size(); ++t) got.col(Eigen::Index(t)) = frames[t].rotation[k];
+            EXPECT_TRUE(sameBytes(got, off)) << o.systems[k] << " at " << rate << " Hz: max diff "
+                                             << (got - off).cwiseAbs().maxCoeff();
+        }
+    }
 }

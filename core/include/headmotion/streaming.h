@@ -25,8 +25,10 @@
 //                  (it is exact whenever it comes)
 //   framing        frame t (time t/100 s) covers analysis samples [40t-50, 40t+50): 50 samples
 //   deltas         mfcc39's delta and delta-delta use frame t+1: 1 frame
+//   embedders      the bottleneck of frame t waits for frame t+3 (kHeldFrames: exactness)
 //   energy (jaw)   samples [40t-80, 40t+80): 80 samples
-//   regression     ±context frames; the future half is `lookahead` frames (25 = the paper)
+//   regression     ±context frames; the future half is `lookahead` frames (25 = the paper;
+//                  the output waits for at least kHeldFrames)
 //   post-filter    windows of `window` frames every hop: frame t waits for t+window-1 (49)
 // frameNeedsInputUntil() adds them up: the device-rate sample index after which frame t of a
 // system can be emitted (libsamplerate's own buffering aside).
@@ -57,6 +59,11 @@ namespace headmotion {
 constexpr int kMaxStreamRate = 384000;
 // The paper's future context: the regression's own ±context (25 frames).
 constexpr int kPaperLookahead = -1;
+// A net's input frame waits until this many later frames have arrived (or the input ends): a
+// float matrix product sums a batch's last (width % 4) columns differently, so the last
+// n % 4 frames of a take are known only at its end (streaming.cpp says more). It adds to the
+// look-ahead only where that is shorter: the embedders (ae, cccae) and a regression look-ahead < 3.
+constexpr int kHeldFrames = 3;
 
 // ---- stage 1: device rate -> the 4 kHz analysis signal -------------------------------------------
 
@@ -161,8 +168,8 @@ public:
     long framesIn() const { return in_; }
     long framesOut() const { return out_; }
     int lookahead() const { return lookahead_; }
-    // Frames past t whose input frame t's output waits for: lookahead, plus window - 1 with
-    // the post-filter.
+    // Frames past t whose input frame t's output waits for: max(lookahead, kHeldFrames), plus
+    // window - 1 with the post-filter.
     int delayFrames() const;
 
 private:
@@ -176,7 +183,7 @@ private:
     long rawStart_ = 0;
     Eigen::MatrixXf pfSum_;      // post-filter sums and counts from pfStart_ on
     Eigen::VectorXf pfCount_;
-    long pfStart_ = 0, nextWindow_ = 0;
+    long pfStart_ = 0, nextWindow_ = 0, windowsDone_ = 0;
     bool flushed_ = false;
     Eigen::MatrixXf regress(long upTo, bool atEnd);
     Eigen::MatrixXf postfilter(const Eigen::MatrixXf& motion, bool atEnd);
@@ -186,7 +193,7 @@ private:
 struct StreamDelays {
     double resamplerSeconds = 0;  // AnalysisResampler::lookaheadSeconds
     int framingSamples = FeatureStream::kFramingLookahead;  // at 4 kHz
-    int deltaFrames = 0;          // 1 when a system uses mfcc39
+    int deltaFrames = 0;          // mfcc39's delta look-ahead (1) or an embedder's kHeldFrames (3)
     int lookaheadFrames = 25;     // the regression's future frames
     int postfilterFrames = 0;     // window - 1 when a system is post-filtered
     // Seconds from frame t's time (t/100 s) to the last input it depends on (the sum of the above).

@@ -234,6 +234,63 @@ std::vector<FeatureFrame> FeatureStream::emit(bool atEnd) {
     return done;
 }
 
+// ---- matrix products as in the offline batch ----------------------------------------------------
+//
+// A float matrix product does not sum every column alike: Eigen's kernel works on groups of 4
+// columns, and a batch's last (width % 4) columns go through another kernel (a 1-column batch
+// through a matrix-vector product), which changes their last bits. Offline, each net runs on a
+// whole take cut into chunks whose widths are multiples of 16 but for the last, so only the
+// take's last n % 4 columns are summed the other way, and the width of the product they are in
+// depends on n. A stream computes every other column in full groups of 4 (padded with copies)
+// and, at the end of the take, the last n % 4 as the offline product did. The chunk sizes are
+// those of Mlp::predict (1024), MlpPass (>= 64, multiples of 16, about 4 per pass) and the
+// callers (ContextRegressor::predict 2048, PostFilter::apply 4096); test_streaming checks them.
+namespace {
+
+long lastChunk(long n, long chunk) { return n - chunk * ((n - 1) / chunk); }
+
+// Width of the product the last column of an offline batch of n columns is summed in.
+long lastProductWidth(long n, long outerChunk) {
+    if (outerChunk > 0) n = lastChunk(n, outerChunk);
+    n = lastChunk(n, std::min(1024L, n));
+    const long pass = (std::max(64L, (n + 3) / 4) + 15) / 16 * 16;
+    return lastChunk(n, pass);
+}
+
+// run(x) column by column as the offline batch of `takeWidth` columns would give it, when x's
+// columns are that batch's last (atEnd) or come before its last 3 (!atEnd).
+template <class Run>
+Eigen::MatrixXf runAsOffline(const Eigen::MatrixXf& x, bool atEnd, long takeWidth, long outerChunk, Run run) {
+    const Eigen::Index w = x.cols();
+    const Eigen::Index tail = atEnd ? Eigen::Index(takeWidth % 4) : 0;
+    const bool ownProduct = tail > 0 && lastProductWidth(takeWidth, outerChunk) < 4;
+    const Eigen::Index groups = w - tail;
+    Eigen::MatrixXf out;
+    Eigen::Index rows = -1;
+    Eigen::MatrixXf y;
+    if (groups > 0 || (tail > 0 && !ownProduct)) {
+        const Eigen::Index padded = std::max<Eigen::Index>(4, (groups + 3) / 4 * 4);
+        const Eigen::Index extra = ownProduct ? 0 : tail;
+        Eigen::MatrixXf b(x.rows(), padded + extra);
+        if (groups > 0) b.leftCols(groups) = x.leftCols(groups);
+        for (Eigen::Index c = groups; c < padded; ++c) b.col(c) = x.col(std::max<Eigen::Index>(0, groups - 1));
+        if (extra > 0) b.rightCols(extra) = x.rightCols(extra);
+        y = run(b);
+        rows = y.rows();
+        out.resize(rows, w);
+        if (groups > 0) out.leftCols(groups) = y.leftCols(groups);
+        if (extra > 0) out.rightCols(extra) = y.rightCols(extra);
+    }
+    if (ownProduct) {
+        const Eigen::MatrixXf t = run(Eigen::MatrixXf(x.rightCols(tail)));
+        if (rows < 0) out.resize(t.rows(), w);
+        out.rightCols(tail) = t;
+    }
+    return out;
+}
+
+}  // namespace
+
 // ---- RegressionStream ------------------------------------------------------------------------------
 
 namespace {
@@ -260,7 +317,7 @@ RegressionStream::RegressionStream(const ContextRegressor& regressor, const Post
     }
 }
 
-int RegressionStream::delayFrames() const { return lookahead_ + (pf_ ? pf_->window - 1 : 0); }
+int RegressionStream::delayFrames() const { return std::max(lookahead_, kHeldFrames) + (pf_ ? pf_->window - 1 : 0); }
 
 Eigen::MatrixXf RegressionStream::push(const Eigen::MatrixXf& features) {
     if (flushed_) throw std::logic_error("RegressionStream::push after flush");
@@ -274,7 +331,7 @@ Eigen::MatrixXf RegressionStream::push(const Eigen::MatrixXf& features) {
         x_.swap(grown);
         in_ += features.cols();
     }
-    const Eigen::MatrixXf motion = regress(in_ - lookahead_, false);
+    const Eigen::MatrixXf motion = regress(in_ - std::max(lookahead_, kHeldFrames), false);
     return pf_ ? postfilter(motion, false) : (out_ += motion.cols(), motion);
 }
 
@@ -302,7 +359,9 @@ Eigen::MatrixXf RegressionStream::regress(long upTo, bool atEnd) {
             windows.block(Eigen::Index(o) * d, j, d, 1) = x_.col(f - xStart_);
         }
     }
-    const Eigen::MatrixXf out = denormalise(reg_->target, reg_->net.predict(windows, threads_));
+    const Eigen::MatrixXf out = denormalise(reg_->target, runAsOffline(windows, atEnd, in_, 2048, [&](const Eigen::MatrixXf& b) {
+                                                  return reg_->net.predict(b, threads_);
+                                              }));
     regOut_ = upTo;
     // Later frames reach back `context` frames.
     const long keepFrom = std::max(0L, regOut_ - context);
@@ -358,8 +417,11 @@ Eigen::MatrixXf RegressionStream::postfilter(const Eigen::MatrixXf& motion, bool
         pfSum_.swap(sums);
         pfCount_.swap(counts);
     }
+    windowsDone_ += long(starts.size());
     if (in.cols() > 0) {
-        const Eigen::MatrixXf out = pf_->net.reconstruct(in, threads_);
+        const Eigen::MatrixXf out = runAsOffline(in, atEnd, windowsDone_, 4096, [&](const Eigen::MatrixXf& b) {
+            return pf_->net.reconstruct(b, threads_);
+        });
         for (std::size_t i = 0; i < starts.size(); ++i) {
             const long s = starts[i] - pfStart_;
             pfSum_.middleCols(s, window) += Eigen::Map<const Eigen::MatrixXf>(out.col(Eigen::Index(i)).data(), 3, window);
@@ -409,6 +471,8 @@ double StreamDelays::totalSeconds() const {
 struct MotionStream::Impl {
     struct System {
         const WaveformEmbedder* embedder = nullptr;  // null: mfcc39
+        Eigen::MatrixXf wave;                        // waveform frames not yet embedded
+        long frames = 0;                             // feature frames in
         std::unique_ptr<RegressionStream> regression;
         std::deque<Eigen::Vector3f> ready;
     };
@@ -425,12 +489,22 @@ struct MotionStream::Impl {
         for (const FeatureFrame& f : frames) energy.push_back(f.energyDb);
         for (System& s : systems) {
             Eigen::MatrixXf input;
-            if (!frames.empty()) {
-                const Eigen::Index d = s.embedder ? kFrameLength : frames[0].mfcc39.size();
-                Eigen::MatrixXf cols(d, Eigen::Index(frames.size()));
-                for (std::size_t i = 0; i < frames.size(); ++i)
-                    cols.col(Eigen::Index(i)) = s.embedder ? frames[i].waveform : frames[i].mfcc39;
-                input = s.embedder ? s.embedder->embed(cols, threads) : cols;
+            const Eigen::Index d = s.embedder ? kFrameLength : (frames.empty() ? 0 : frames[0].mfcc39.size());
+            Eigen::MatrixXf cols(d, Eigen::Index(frames.size()));
+            for (std::size_t i = 0; i < frames.size(); ++i)
+                cols.col(Eigen::Index(i)) = s.embedder ? frames[i].waveform : frames[i].mfcc39;
+            s.frames += long(frames.size());
+            if (s.embedder) {
+                // The last kHeldFrames wait: one of them may be the take's last (see runAsOffline).
+                Eigen::MatrixXf all(kFrameLength, s.wave.cols() + cols.cols());
+                all << s.wave, cols;
+                const Eigen::Index now = atEnd ? all.cols() : std::max<Eigen::Index>(0, all.cols() - kHeldFrames);
+                if (now > 0)
+                    input = runAsOffline(Eigen::MatrixXf(all.leftCols(now)), atEnd, s.frames, 0,
+                                         [&](const Eigen::MatrixXf& b) { return s.embedder->embed(b, threads); });
+                s.wave = all.rightCols(all.cols() - now);
+            } else {
+                input.swap(cols);
             }
             Eigen::MatrixXf motion;
             if (input.cols() > 0) motion = s.regression->push(input);
@@ -522,7 +596,7 @@ StreamDelays MotionStream::delays() const {
     d.postfilterFrames = 0;
     for (std::size_t i = 0; i < impl_->systems.size(); ++i) {
         const auto& s = impl_->systems[i];
-        if (!s.embedder) d.deltaFrames = FeatureStream::kDeltaLookaheadFrames;
+        d.deltaFrames = std::max(d.deltaFrames, s.embedder ? kHeldFrames : FeatureStream::kDeltaLookaheadFrames);
         d.lookaheadFrames = std::max(d.lookaheadFrames, s.regression->lookahead());
         d.postfilterFrames = std::max(d.postfilterFrames, s.regression->delayFrames() - s.regression->lookahead());
     }
@@ -532,7 +606,7 @@ StreamDelays MotionStream::delays() const {
 long MotionStream::frameNeedsInputUntil(long t) const {
     long analysisNeeded = t * kFrameShift + FeatureStream::kEnergyLookahead;
     for (const auto& s : impl_->systems) {
-        const long u = t + s.regression->delayFrames() + (s.embedder ? 0 : FeatureStream::kDeltaLookaheadFrames);
+        const long u = t + s.regression->delayFrames() + (s.embedder ? kHeldFrames : FeatureStream::kDeltaLookaheadFrames);
         analysisNeeded = std::max(analysisNeeded, u * kFrameShift + FeatureStream::kFramingLookahead);
     }
     // The last analysis sample needed is analysisNeeded - 1; the input it reaches.
