@@ -139,16 +139,17 @@ TEST(Streaming, FeaturesEqualOfflineInRandomBlocks) {
     EXPECT_TRUE(sameBytes(sf, fb));
 }
 
-TEST(Streaming, PredictionsEqualPredictMotion) {
-    for (int rate : {16000, 44100}) {
-        const std::vector<float> x = talk(rate, 3.0, 3);
+namespace {
+// Streams x through every system of `models` and compares with predictMotion.
+void expectStreamEqualsOffline(const ModelSet& models, const std::vector<float>& x, int rate, std::size_t maxBlock,
+                               const std::string& what) {
+    {
         const Signal a = resample(mono(x, rate), kAnalysisRate);
-        const ModelSet models = tinyModels(a);
         StreamOptions o;
         o.systems = {"mfcc", "cccae", "mfcc_pf", "cccae_pf"};
         MotionStream s(models, rate, o);
         std::vector<StreamFrame> frames;
-        inBlocks(x, rate, 2000, [&](const float* p, std::size_t n) {
+        inBlocks(x, rate + x.size(), maxBlock, [&](const float* p, std::size_t n) {
             auto f = s.push(p, n);
             frames.insert(frames.end(), f.begin(), f.end());
         });
@@ -160,8 +161,32 @@ TEST(Streaming, PredictionsEqualPredictMotion) {
             ASSERT_EQ(long(frames.size()), off.cols());
             Eigen::MatrixXf got(3, off.cols());
             for (std::size_t t = 0; t < frames.size(); ++t) got.col(Eigen::Index(t)) = frames[t].rotation[k];
-            EXPECT_TRUE(sameBytes(got, off)) << o.systems[k] << " at " << rate << " Hz: max diff "
+            EXPECT_TRUE(sameBytes(got, off)) << o.systems[k] << " at " << rate << " Hz, " << what << ": max diff "
                                              << (got - off).cwiseAbs().maxCoeff();
         }
+    }
+}
+}  // namespace
+
+TEST(Streaming, PredictionsEqualPredictMotion) {
+    for (int rate : {16000, 44100, 48000}) {
+        const std::vector<float> x = talk(rate, 3.0, 3);
+        const ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+        expectStreamEqualsOffline(models, x, rate, 2000, "3 s");
+    }
+}
+
+// Take lengths where the offline products end differently: n % 4 = 1, 2, 3, a last pass of
+// 1..3 columns (65, 66, 67 frames: Mlp passes of 64 + 1..3), takes shorter than the
+// post-filter's window or than one group, and longer than one Mlp::predict chunk.
+TEST(Streaming, PredictionsEqualPredictMotionAtEveryTakeLength) {
+    const int rate = 16000;
+    const std::vector<float> x = talk(rate, 11.0, 4);
+    const ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+    for (long frames : {1L, 2L, 3L, 4L, 5L, 30L, 49L, 50L, 51L, 65L, 66L, 67L, 113L, 1026L, 1027L}) {
+        // frames * 40 analysis samples = frames * 160 at 16 kHz, a few samples less so that the
+        // frame count is exact.
+        const std::vector<float> piece(x.begin() + 3000, x.begin() + 3000 + frames * 160 - 7);
+        expectStreamEqualsOffline(models, piece, rate, frames > 200 ? 3000 : 97, std::to_string(frames) + " frames");
     }
 }

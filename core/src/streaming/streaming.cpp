@@ -3,6 +3,7 @@
 // so that the offline edge handling (zeros outside the signal, repeated edge frames) is the same.
 #include "headmotion/streaming.h"
 
+#include <omp.h>
 #include <samplerate.h>
 
 #include <algorithm>
@@ -28,6 +29,19 @@ void requireRate(int rate) {
         throw InputError("stream: sample rate " + std::to_string(rate) + " Hz is outside 1.." +
                          std::to_string(kMaxStreamRate));
 }
+
+// The offline feature functions open an OpenMP team per call; on a stream's few frames a team
+// costs more than the work (and spins on a busy machine), so they run on the calling thread.
+class OneThread {
+public:
+    OneThread() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
+    ~OneThread() { omp_set_num_threads(saved_); }
+    OneThread(const OneThread&) = delete;
+    OneThread& operator=(const OneThread&) = delete;
+
+private:
+    int saved_;
+};
 
 // libsamplerate's SRC_SINC_BEST_QUALITY filter: coefficient table length and increment (its
 // high_qual_coeffs.h); the filter reaches (half length / increment) zero crossings each side.
@@ -187,6 +201,7 @@ std::vector<FeatureFrame> FeatureStream::emit(bool atEnd) {
         for (long i = std::max(begin, bufStart_); i < std::min(end, total_); ++i)
             piece.samples[std::size_t(i - begin)] = buf_[std::size_t(i - bufStart_)];
         Eigen::MatrixXf wave, stat, fb;
+        const OneThread oneThread;
         if (sets_.waveform) wave = waveformFrames(piece);
         if (sets_.mfcc) stat = mfccStatic(piece);
         if (sets_.fbank) fb = fbank27(piece);
