@@ -190,3 +190,136 @@ TEST(Streaming, PredictionsEqualPredictMotionAtEveryTakeLength) {
         expectStreamEqualsOffline(models, piece, rate, frames > 200 ? 3000 : 97, std::to_string(frames) + " frames");
     }
 }
+
+// The same through a WAV file: 16-bit, as a recorder writes it, read by loadSpeech offline.
+TEST(Streaming, WavFileStreamedEqualsLoadSpeech) {
+    test::TempDir dir;
+    for (int rate : {16000, 48000}) {
+        const std::string wav = dir.path() + "/talk" + std::to_string(rate) + ".wav";
+        writeWav(wav, mono(talk(rate, 2.5, 5), rate));
+        const SpeechAudio offline = loadSpeech(wav);
+        const Signal device = readAudio(wav);
+        AnalysisResampler r(device.rate);
+        std::vector<float> out;
+        inBlocks(device.samples, 9, 4096, [&](const float* p, std::size_t n) { r.push(p, n, out); });
+        r.flush(out);
+        ASSERT_EQ(out.size(), offline.analysis.samples.size());
+        EXPECT_EQ(std::memcmp(out.data(), offline.analysis.samples.data(), out.size() * sizeof(float)), 0) << rate;
+        const ModelSet models = tinyModels(offline.analysis);
+        expectStreamEqualsOffline(models, device.samples, device.rate, 4096, wav);
+    }
+}
+
+TEST(Streaming, BadInputIsRefusedWithAClearMessage) {
+    for (int rate : {0, -16000, kMaxStreamRate + 1, 2147483647}) {
+        const std::string e = test::inputErrorOf([&] { AnalysisResampler r(rate); });
+        EXPECT_NE(e.find("sample rate"), std::string::npos) << e;
+        EXPECT_NE(e.find(std::to_string(rate)), std::string::npos) << e;
+    }
+    const std::vector<float> x = talk(16000, 0.5, 6);
+    const ModelSet models = tinyModels(resample(mono(x, 16000), kAnalysisRate));
+    EXPECT_NE(test::inputErrorOf([&] { MotionStream s(models, 0); }).find("sample rate"), std::string::npos);
+    // A NaN or Inf anywhere in a block refuses the whole block, naming the sample, and leaves
+    // the stream as it was: the rest of the take still equals offline.
+    MotionStream s(models, 16000, StreamOptions{.systems = {"mfcc"}});
+    std::vector<StreamFrame> frames;
+    auto f = s.push(x.data(), 1000);
+    frames.insert(frames.end(), f.begin(), f.end());
+    std::vector<float> bad(x.begin() + 1000, x.begin() + 2000);
+    bad[17] = std::nanf("");
+    std::string e = test::inputErrorOf([&] { s.push(bad.data(), bad.size()); });
+    EXPECT_NE(e.find("sample 1017"), std::string::npos) << e;
+    bad[17] = INFINITY;
+    e = test::inputErrorOf([&] { s.push(bad.data(), bad.size()); });
+    EXPECT_NE(e.find("not a finite number"), std::string::npos) << e;
+    f = s.push(x.data() + 1000, x.size() - 1000);
+    frames.insert(frames.end(), f.begin(), f.end());
+    f = s.flush();
+    frames.insert(frames.end(), f.begin(), f.end());
+    const Eigen::MatrixXf off = predictMotion(models, "mfcc", resample(mono(x, 16000), kAnalysisRate), false);
+    ASSERT_EQ(long(frames.size()), off.cols());
+    for (std::size_t t = 0; t < frames.size(); ++t)
+        ASSERT_EQ(std::memcmp(frames[t].rotation[0].data(), off.col(Eigen::Index(t)).data(), 3 * sizeof(float)), 0) << t;
+    // Unknown systems and look-aheads beyond the context.
+    EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"nope"}}), UsageError);
+    EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"ae"}}), UsageError);
+    EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"mfcc"}, .lookahead = 26}), std::invalid_argument);
+}
+
+// An impulse at input sample k first changes the frame the API says, and frames are emitted
+// when it says.
+TEST(Streaming, ReportedDelaysAreTheOnesObserved) {
+    for (int rate : {16000, 44100, 4000}) {
+        const std::vector<float> x = talk(rate, 2.0, 7);
+        const ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+        for (const std::string system : {"mfcc", "cccae", "cccae_pf"}) {
+            for (int lookahead : {kPaperLookahead, 10, 0}) {
+                const StreamOptions o{.systems = {system}, .lookahead = lookahead};
+                // Frame by frame, in blocks of 32 samples: when does each frame come out?
+                MotionStream s(models, rate, o);
+                std::vector<StreamFrame> base;
+                std::vector<long> emittedAt;
+                for (std::size_t at = 0; at < x.size(); at += 32) {
+                    const std::size_t n = std::min<std::size_t>(32, x.size() - at);
+                    for (auto& f : s.push(x.data() + at, n)) {
+                        base.push_back(f);
+                        emittedAt.push_back(long(at + n));
+                    }
+                }
+                for (auto& f : s.flush()) base.push_back(f);
+                const std::string what = system + " at " + std::to_string(rate) + " Hz, look-ahead " + std::to_string(lookahead);
+                for (std::size_t t = 0; t < emittedAt.size(); ++t) {
+                    const long need = s.frameNeedsInputUntil(long(t));
+                    // Emitted in the block that brought sample `need` (libsamplerate: a few more).
+                    ASSERT_GE(emittedAt[t], need) << what << ", frame " << t;
+                    ASSERT_LT(emittedAt[t], need + 32 + 4) << what << ", frame " << t;
+                }
+                for (const long k : {long(rate * 1.0), long(rate * 1.2) + 7}) {
+                    std::vector<float> y = x;
+                    y[std::size_t(k)] += 0.9f;
+                    MotionStream s2(models, rate, o);
+                    std::vector<StreamFrame> hit = s2.push(y.data(), y.size());
+                    for (auto& f : s2.flush()) hit.push_back(f);
+                    ASSERT_EQ(hit.size(), base.size());
+                    std::size_t first = 0;
+                    while (first < hit.size() && hit[first].rotation[0] == base[first].rotation[0] &&
+                           hit[first].energyDb == base[first].energyDb)
+                        ++first;
+                    ASSERT_LT(first, hit.size()) << what;
+                    long stated = 0;
+                    while (s.frameDependsOnInputBefore(stated) <= k) ++stated;
+                    // Never earlier than stated; later by at most a frame (the filter's outermost taps).
+                    EXPECT_GE(long(first), stated) << what << ", impulse at " << k;
+                    EXPECT_LE(long(first), stated + 1) << what << ", impulse at " << k;
+                }
+            }
+        }
+    }
+}
+
+// The shorter look-ahead: predictWithLookahead is the stream's output; at the full context it
+// is ContextRegressor::predict, shorter it is not (a different model).
+TEST(Streaming, ShorterLookaheadIsTheStreamsOutputAndNotThePapersModel) {
+    const std::vector<float> x = talk(16000, 2.0, 8);
+    const Signal a = resample(mono(x, 16000), kAnalysisRate);
+    const ModelSet models = tinyModels(a);
+    const ContextRegressor& reg = models.regressors.at("mfcc");
+    const Eigen::MatrixXf f = mfcc39(a);
+    EXPECT_TRUE(sameBytes(predictWithLookahead(reg, f, reg.context), reg.predict(f)));
+    EXPECT_TRUE(sameBytes(predictWithLookahead(reg, f, kPaperLookahead), reg.predict(f)));
+    for (int lookahead : {15, 5, 0}) {
+        const Eigen::MatrixXf off = predictWithLookahead(reg, f, lookahead);
+        EXPECT_FALSE(sameBytes(off, reg.predict(f))) << lookahead;
+        MotionStream s(models, 16000, StreamOptions{.systems = {"mfcc"}, .lookahead = lookahead});
+        std::vector<StreamFrame> frames;
+        inBlocks(x, 10 + lookahead, 500, [&](const float* p, std::size_t n) {
+            for (auto& fr : s.push(p, n)) frames.push_back(fr);
+        });
+        for (auto& fr : s.flush()) frames.push_back(fr);
+        ASSERT_EQ(long(frames.size()), off.cols());
+        Eigen::MatrixXf got(3, off.cols());
+        for (std::size_t t = 0; t < frames.size(); ++t) got.col(Eigen::Index(t)) = frames[t].rotation[0];
+        EXPECT_TRUE(sameBytes(got, off)) << lookahead;
+        EXPECT_EQ(s.delays().lookaheadFrames, lookahead);
+    }
+}

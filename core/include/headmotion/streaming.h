@@ -30,8 +30,9 @@
 //   regression     ±context frames; the future half is `lookahead` frames (25 = the paper;
 //                  the output waits for at least kHeldFrames)
 //   post-filter    windows of `window` frames every hop: frame t waits for t+window-1 (49)
-// frameNeedsInputUntil() adds them up: the device-rate sample index after which frame t of a
-// system can be emitted (libsamplerate's own buffering aside).
+// frameDependsOnInputBefore() adds them up: no input sample at or after it changes frame t.
+// frameNeedsInputUntil() adds the waits on top (kHeldFrames, mfcc39's next frame before a
+// frame leaves the feature stage): the input count after which frame t is emitted.
 //
 // Lower latency (NOT the paper's model): StreamOptions::lookahead < context feeds the
 // regression only `lookahead` future frames and fills the rest of its window with the last
@@ -124,6 +125,7 @@ public:
     // End of input: the remaining frames, frameCount(total samples) in all.
     std::vector<FeatureFrame> flush();
     long samples() const { return total_; }
+    const Sets& sets() const { return sets_; }
     long framesEmitted() const { return emitted_; }
 
     // Look-ahead in analysis samples past frame t's centre (40t) for the features (50, or
@@ -171,6 +173,9 @@ public:
     // Frames past t whose input frame t's output waits for: max(lookahead, kHeldFrames), plus
     // window - 1 with the post-filter.
     int delayFrames() const;
+    // Frames past t that frame t's output depends on: lookahead, plus window - 1 with the
+    // post-filter (delayFrames() without the wait).
+    int dependsOnFrames() const;
 
 private:
     const ContextRegressor* reg_;
@@ -218,8 +223,13 @@ public:
     // End of input: the remaining frames (frameCount of the analysis signal in all).
     std::vector<StreamFrame> flush();
     StreamDelays delays() const;
-    // The device-rate sample count after which frame t can be emitted (every dependency of it
-    // has arrived; libsamplerate's internal buffering may add a little more).
+    // Frame t (every system's rotation and the energy) depends on no input sample at or after
+    // this device-rate index. An upper bound by less than a frame: the sinc filter's outermost
+    // taps can be too small to change a sample.
+    long frameDependsOnInputBefore(long t) const;
+    // The device-rate sample count after which push() returns frame t: the dependency above
+    // plus the waits (kHeldFrames, the feature stage's). libsamplerate asks for a sample or two
+    // more than its filter reaches before it emits.
     long frameNeedsInputUntil(long t) const;
     const StreamOptions& options() const { return options_; }
     // The analysis samples so far (for recording the take).
@@ -229,6 +239,7 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     StreamOptions options_;
+    long inputCountFor(long analysisCount) const;
 };
 
 // Offline equivalent of a RegressionStream with `lookahead` (no post-filter): frame t's window

@@ -179,14 +179,12 @@ std::vector<FeatureFrame> FeatureStream::flush() {
 
 std::vector<FeatureFrame> FeatureStream::emit(bool atEnd) {
     const long frames = frameCount(std::size_t(total_));
-    // Frames whose own window (and energy window) is complete.
-    long ready = 0;
-    if (atEnd) {
-        ready = frames;
-    } else {
+    // Frames whose own window is complete get their features now, their energy (a wider
+    // window) and mfcc39's deltas (the next frame) when those are in.
+    long ready = frames;
+    if (!atEnd) {
         const long byFraming = total_ >= kFramingLookahead ? (total_ - kFramingLookahead) / kFrameShift + 1 : 0;
-        const long byEnergy = total_ >= kEnergyLookahead ? (total_ - kEnergyLookahead) / kFrameShift + 1 : 0;
-        ready = std::min({byFraming, byEnergy, frames});
+        ready = std::min(byFraming, frames);
     }
     std::vector<FeatureFrame> done;
     if (ready > staticDone_) {
@@ -211,7 +209,6 @@ std::vector<FeatureFrame> FeatureStream::emit(bool atEnd) {
             if (sets_.waveform) f.waveform = wave.col(j + 2);
             if (sets_.mfcc) f.mfcc39 = stat.col(j + 2);  // statics now, deltas below
             if (sets_.fbank) f.fbank27 = fb.col(j + 2);
-            f.energyDb = energyDb(buf_.data(), bufStart_, total_, f.index * kFrameShift, kEnergyLookahead);
             pendingDelta_.push_back(std::move(f));
         }
         staticDone_ = ready;
@@ -222,6 +219,7 @@ std::vector<FeatureFrame> FeatureStream::emit(bool atEnd) {
     while (!pendingDelta_.empty()) {
         FeatureFrame& f = pendingDelta_.front();
         const long t = f.index;
+        if (!atEnd && t * kFrameShift + kEnergyLookahead > total_) break;
         if (sets_.mfcc) {
             const bool last = atEnd && t == frames - 1;
             if (!last && t + 1 >= staticDone_) break;
@@ -236,12 +234,14 @@ std::vector<FeatureFrame> FeatureStream::emit(bool atEnd) {
             statics_.col(1) = f.mfcc39;
             f.mfcc39 = std::move(full);
         }
+        f.energyDb = energyDb(buf_.data(), bufStart_, total_, t * kFrameShift, kEnergyLookahead);
         done.push_back(std::move(f));
         pendingDelta_.erase(pendingDelta_.begin());
         ++emitted_;
     }
-    // Keep only the samples later frames can still reach (their window and energy window).
-    const long keepFrom = std::max(0L, (staticDone_ - 2) * kFrameShift - kEnergyLookahead);
+    // Keep only the samples later frames can still reach: the next statics' piece and the
+    // energy windows of the frames not yet emitted.
+    const long keepFrom = std::max(0L, std::min((staticDone_ - 2) * kFrameShift, emitted_ * kFrameShift - kEnergyLookahead));
     if (keepFrom > bufStart_) {
         buf_.erase(buf_.begin(), buf_.begin() + (keepFrom - bufStart_));
         bufStart_ = keepFrom;
@@ -331,6 +331,8 @@ RegressionStream::RegressionStream(const ContextRegressor& regressor, const Post
         pfCount_.resize(0);
     }
 }
+
+int RegressionStream::dependsOnFrames() const { return lookahead_ + (pf_ ? pf_->window - 1 : 0); }
 
 int RegressionStream::delayFrames() const { return std::max(lookahead_, kHeldFrames) + (pf_ ? pf_->window - 1 : 0); }
 
@@ -618,15 +620,33 @@ StreamDelays MotionStream::delays() const {
     return d;
 }
 
-long MotionStream::frameNeedsInputUntil(long t) const {
-    long analysisNeeded = t * kFrameShift + FeatureStream::kEnergyLookahead;
+long MotionStream::inputCountFor(long analysisCount) const {
+    // The last analysis sample needed is analysisCount - 1; the last input sample it reaches.
+    const double seconds = double(analysisCount - 1) / kAnalysisRate + impl_->resampler.lookaheadSeconds();
+    return long(std::floor(seconds * impl_->resampler.inputRate() + 1e-9)) + 1;
+}
+
+long MotionStream::frameDependsOnInputBefore(long t) const {
+    long analysis = t * kFrameShift + FeatureStream::kEnergyLookahead;
     for (const auto& s : impl_->systems) {
-        const long u = t + s.regression->delayFrames() + (s.embedder ? kHeldFrames : FeatureStream::kDeltaLookaheadFrames);
-        analysisNeeded = std::max(analysisNeeded, u * kFrameShift + FeatureStream::kFramingLookahead);
+        const long u = t + s.regression->dependsOnFrames() + (s.embedder ? 0 : FeatureStream::kDeltaLookaheadFrames);
+        analysis = std::max(analysis, u * kFrameShift + FeatureStream::kFramingLookahead);
     }
-    // The last analysis sample needed is analysisNeeded - 1; the input it reaches.
-    const double seconds = double(analysisNeeded - 1) / kAnalysisRate + impl_->resampler.lookaheadSeconds();
-    return long(std::floor(seconds * impl_->resampler.inputRate())) + 1;
+    return inputCountFor(analysis);
+}
+
+long MotionStream::frameNeedsInputUntil(long t) const {
+    // A feature frame u leaves the FeatureStream once its energy window (and, with mfcc39, the
+    // next frame's statics) is in.
+    const long featureWait = impl_->features.sets().mfcc
+                                 ? FeatureStream::kFramingLookahead + FeatureStream::kDeltaLookaheadFrames * kFrameShift
+                                 : FeatureStream::kEnergyLookahead;
+    long analysis = t * kFrameShift + std::max<long>(featureWait, FeatureStream::kEnergyLookahead);
+    for (const auto& s : impl_->systems) {
+        const long u = t + s.regression->delayFrames() + (s.embedder ? kHeldFrames : 0);
+        analysis = std::max(analysis, u * kFrameShift + std::max<long>(featureWait, FeatureStream::kEnergyLookahead));
+    }
+    return inputCountFor(analysis);
 }
 
 long MotionStream::analysisSamples() const { return impl_->features.samples(); }
