@@ -31,9 +31,10 @@ Viewport headScreenRect(const HeadModel& model, const Camera& camera, const glm:
 float headPixelHeight(const HeadModel& model, const Camera& camera, int height);
 
 // The jawOpen weight (0..maxOpen) per video frame from the short-time energy of `audio`
-// (mono): RMS over a 40 ms window centred on each frame time, in dB relative to the loud
-// end of the take (its 98th percentile), mapped linearly from -35 dB (closed) to 0 dB
-// (maxOpen). The same for every head, so it does not favour any system.
+// (mixed to mono): RMS over a 40 ms window centred on each frame time (frameEnergyDb,
+// streaming.h, which a live stream gives per frame), in dB relative to the loud end of the take
+// (its 98th percentile), mapped linearly from -35 dB (closed) to 0 dB (maxOpen). The same for
+// every head, so it does not favour any system.
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen = 0.6f);
 
 // Light lines in the gaps between cells (the frame was cleared whole, gaps included).
