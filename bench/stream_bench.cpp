@@ -64,9 +64,9 @@ int speed(const std::string& dir, const std::string& audio, int rate, const std:
                 names.c_str(), rate, ms.size(), double(ms.size()) / 100.0, mean, sorted[sorted.size() / 2],
                 sorted[std::size_t(0.99 * double(sorted.size()))], sorted.back(), double(frames) / total);
     const StreamDelays d = s.delays();
-    std::printf("  look-ahead: resampler %.1f ms, framing %.1f ms, deltas/hold %d frames, regression %d frames, "
-                "post-filter %d frames: %.0f ms in all\n",
-                1000 * d.resamplerSeconds, 1000.0 * d.framingSamples / kAnalysisRate, d.deltaFrames, d.lookaheadFrames,
+    std::printf("  a frame waits for: resampler %.1f ms, features %.1f ms, regression look-ahead %d frames, hold %d, "
+                "post-filter %d: %.1f ms in all\n",
+                1000 * d.resamplerSeconds, 1000.0 * d.featureSamples / kAnalysisRate, d.lookaheadFrames, d.holdFrames,
                 d.postfilterFrames, 1000 * d.totalSeconds());
     return 0;
 }

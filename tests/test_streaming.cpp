@@ -270,6 +270,10 @@ TEST(Streaming, ReportedDelaysAreTheOnesObserved) {
                 const std::string what = system + " at " + std::to_string(rate) + " Hz, look-ahead " + std::to_string(lookahead);
                 for (std::size_t t = 0; t < emittedAt.size(); ++t) {
                     const long need = s.frameNeedsInputUntil(long(t));
+                    // delays() adds up to the same wait, to within an analysis sample.
+                    ASSERT_NEAR(double(need) / rate, double(t) / kFrameRate + s.delays().totalSeconds(),
+                                1.0 / kAnalysisRate + 1.0 / rate)
+                        << what << ", frame " << t;
                     // Emitted in the block that brought sample `need` (libsamplerate: a few more).
                     ASSERT_GE(emittedAt[t], need) << what << ", frame " << t;
                     ASSERT_LT(emittedAt[t], need + 32 + 4) << what << ", frame " << t;

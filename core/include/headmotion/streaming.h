@@ -20,9 +20,8 @@
 // Delays. A stage emits a frame once every input sample it depends on has arrived; the
 // look-ahead of each stage (StreamDelays) says how far into the future that is:
 //   resampler      analysis sample j (time j/4000 s) depends on input up to j/4000 s +
-//                  resamplerLookaheadSeconds (the sinc filter's half length, ~36 ms);
-//                  libsamplerate also buffers internally, so its output may come later still
-//                  (it is exact whenever it comes)
+//                  lookaheadSeconds (the sinc filter's half length, 142.9 samples = 35.7 ms);
+//                  libsamplerate emits a sample once that input is in (within a sample or two)
 //   framing        frame t (time t/100 s) covers analysis samples [40t-50, 40t+50): 50 samples
 //   deltas         mfcc39's delta and delta-delta use frame t+1: 1 frame
 //   embedders      the bottleneck of frame t waits for frame t+3 (kHeldFrames: exactness)
@@ -194,14 +193,17 @@ private:
     Eigen::MatrixXf postfilter(const Eigen::MatrixXf& motion, bool atEnd);
 };
 
-// What each stage adds, for the caller's latency budget.
+// How long a frame waits for input, stage by stage, for the caller's latency budget: frame t
+// (time t/100 s) comes out of push() once the input reaches t/100 s + totalSeconds() (to
+// within an analysis sample, 0.25 ms: frameNeedsInputUntil is exact). The waits are the look-aheads of the top of this file plus the holds.
 struct StreamDelays {
-    double resamplerSeconds = 0;  // AnalysisResampler::lookaheadSeconds
-    int framingSamples = FeatureStream::kFramingLookahead;  // at 4 kHz
-    int deltaFrames = 0;          // mfcc39's delta look-ahead (1) or an embedder's kHeldFrames (3)
-    int lookaheadFrames = 25;     // the regression's future frames
+    double resamplerSeconds = 0;  // AnalysisResampler::lookaheadSeconds (0 at 4 kHz)
+    // Analysis samples past frame t's centre (40t) before the feature stage lets frame t go:
+    // the energy window's 80, or 90 with mfcc39 (the next frame's window, for the deltas).
+    int featureSamples = FeatureStream::kEnergyLookahead;
+    int lookaheadFrames = 25;     // the regression's future frames (StreamOptions::lookahead)
+    int holdFrames = 0;           // kHeldFrames waits beyond the look-ahead (embedders; lookahead < 3)
     int postfilterFrames = 0;     // window - 1 when a system is post-filtered
-    // Seconds from frame t's time (t/100 s) to the last input it depends on (the sum of the above).
     double totalSeconds() const;
 };
 
@@ -240,6 +242,7 @@ private:
     std::unique_ptr<Impl> impl_;
     StreamOptions options_;
     long inputCountFor(long analysisCount) const;
+    int featureWaitSamples() const;
 };
 
 // Offline equivalent of a RegressionStream with `lookahead` (no post-filter): frame t's window

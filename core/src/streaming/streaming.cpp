@@ -481,8 +481,8 @@ Eigen::MatrixXf predictWithLookahead(const ContextRegressor& regressor, const Ei
 // ---- MotionStream ------------------------------------------------------------------------------------
 
 double StreamDelays::totalSeconds() const {
-    return resamplerSeconds + double(framingSamples) / kAnalysisRate +
-           double(deltaFrames + lookaheadFrames + postfilterFrames) / kFrameRate;
+    return resamplerSeconds + double(featureSamples) / kAnalysisRate +
+           double(lookaheadFrames + holdFrames + postfilterFrames) / kFrameRate;
 }
 
 struct MotionStream::Impl {
@@ -605,18 +605,30 @@ std::vector<StreamFrame> MotionStream::flush() {
     return impl_->take(frames, true);
 }
 
+// Frames past t a system's output t waits for in feature frames: the regression's wait, and
+// an embedder's hold before it.
+static int systemWaitFrames(const RegressionStream& r, bool embedder) {
+    return r.delayFrames() + (embedder ? kHeldFrames : 0);
+}
+
+int MotionStream::featureWaitSamples() const {
+    return impl_->features.sets().mfcc
+               ? FeatureStream::kFramingLookahead + FeatureStream::kDeltaLookaheadFrames * kFrameShift
+               : FeatureStream::kEnergyLookahead;
+}
+
 StreamDelays MotionStream::delays() const {
     StreamDelays d;
     d.resamplerSeconds = impl_->resampler.lookaheadSeconds();
-    d.deltaFrames = 0;
+    d.featureSamples = featureWaitSamples();
     d.lookaheadFrames = 0;
-    d.postfilterFrames = 0;
-    for (std::size_t i = 0; i < impl_->systems.size(); ++i) {
-        const auto& s = impl_->systems[i];
-        d.deltaFrames = std::max(d.deltaFrames, s.embedder ? kHeldFrames : FeatureStream::kDeltaLookaheadFrames);
+    int wait = 0;
+    for (const auto& s : impl_->systems) {
         d.lookaheadFrames = std::max(d.lookaheadFrames, s.regression->lookahead());
-        d.postfilterFrames = std::max(d.postfilterFrames, s.regression->delayFrames() - s.regression->lookahead());
+        d.postfilterFrames = std::max(d.postfilterFrames, s.regression->dependsOnFrames() - s.regression->lookahead());
+        wait = std::max(wait, systemWaitFrames(*s.regression, s.embedder != nullptr));
     }
+    d.holdFrames = std::max(0, wait - d.lookaheadFrames - d.postfilterFrames);
     return d;
 }
 
@@ -636,17 +648,9 @@ long MotionStream::frameDependsOnInputBefore(long t) const {
 }
 
 long MotionStream::frameNeedsInputUntil(long t) const {
-    // A feature frame u leaves the FeatureStream once its energy window (and, with mfcc39, the
-    // next frame's statics) is in.
-    const long featureWait = impl_->features.sets().mfcc
-                                 ? FeatureStream::kFramingLookahead + FeatureStream::kDeltaLookaheadFrames * kFrameShift
-                                 : FeatureStream::kEnergyLookahead;
-    long analysis = t * kFrameShift + std::max<long>(featureWait, FeatureStream::kEnergyLookahead);
-    for (const auto& s : impl_->systems) {
-        const long u = t + s.regression->delayFrames() + (s.embedder ? kHeldFrames : 0);
-        analysis = std::max(analysis, u * kFrameShift + std::max<long>(featureWait, FeatureStream::kEnergyLookahead));
-    }
-    return inputCountFor(analysis);
+    long wait = 0;
+    for (const auto& s : impl_->systems) wait = std::max<long>(wait, systemWaitFrames(*s.regression, s.embedder != nullptr));
+    return inputCountFor((t + wait) * kFrameShift + featureWaitSamples());
 }
 
 long MotionStream::analysisSamples() const { return impl_->features.samples(); }
