@@ -211,7 +211,7 @@ TEST(Streaming, WavFileStreamedEqualsLoadSpeech) {
 }
 
 TEST(Streaming, BadInputIsRefusedWithAClearMessage) {
-    for (int rate : {0, -16000, kMaxStreamRate + 1, 2147483647}) {
+    for (int rate : {0, -16000, 1, 999, kMaxStreamRate + 1, 2147483647}) {
         const std::string e = test::inputErrorOf([&] { AnalysisResampler r(rate); });
         EXPECT_NE(e.find("sample rate"), std::string::npos) << e;
         EXPECT_NE(e.find(std::to_string(rate)), std::string::npos) << e;
@@ -240,64 +240,88 @@ TEST(Streaming, BadInputIsRefusedWithAClearMessage) {
     ASSERT_EQ(long(frames.size()), off.cols());
     for (std::size_t t = 0; t < frames.size(); ++t)
         ASSERT_EQ(std::memcmp(frames[t].rotation[0].data(), off.col(Eigen::Index(t)).data(), 3 * sizeof(float)), 0) << t;
+    // Empty blocks are nothing.
+    MotionStream empty(models, 16000, StreamOptions{.systems = {"mfcc"}});
+    EXPECT_TRUE(empty.push(nullptr, 0).empty());
+    EXPECT_TRUE(empty.flush().empty());
     // Unknown systems and look-aheads beyond the context.
     EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"nope"}}), UsageError);
     EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"ae"}}), UsageError);
     EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"mfcc"}, .lookahead = 26}), std::invalid_argument);
 }
 
-// An impulse at input sample k first changes the frame the API says, and frames are emitted
-// when it says.
+namespace {
+// Frame by frame, in blocks of 32 samples: each frame comes out when frameNeedsInputUntil says;
+// an impulse first changes the frame frameDependsOnInputBefore says.
+void expectDelaysAsReported(const ModelSet& models, const std::vector<float>& x, int rate, const StreamOptions& o,
+                            const std::string& what) {
+    MotionStream s(models, rate, o);
+    std::vector<StreamFrame> base;
+    std::vector<long> emittedAt;
+    for (std::size_t at = 0; at < x.size(); at += 32) {
+        const std::size_t n = std::min<std::size_t>(32, x.size() - at);
+        for (auto& f : s.push(x.data() + at, n)) {
+            base.push_back(f);
+            emittedAt.push_back(long(at + n));
+        }
+    }
+    for (auto& f : s.flush()) base.push_back(f);
+    for (std::size_t t = 0; t < emittedAt.size(); ++t) {
+        const long need = s.frameNeedsInputUntil(long(t));
+        // delays() adds up to the same wait, to within an analysis sample.
+        ASSERT_NEAR(double(need) / rate, double(t) / kFrameRate + s.delays().totalSeconds(),
+                    1.0 / kAnalysisRate + 1.0 / rate)
+            << what << ", frame " << t;
+        // Emitted in the block that brought sample `need` (libsamplerate: a few more).
+        ASSERT_GE(emittedAt[t], need) << what << ", frame " << t;
+        ASSERT_LT(emittedAt[t], need + 32 + 4) << what << ", frame " << t;
+    }
+    for (const long k : {long(rate * 1.0), long(rate * 1.2) + 7}) {
+        std::vector<float> y = x;
+        y[std::size_t(k)] += 0.9f;
+        MotionStream s2(models, rate, o);
+        std::vector<StreamFrame> hit = s2.push(y.data(), y.size());
+        for (auto& f : s2.flush()) hit.push_back(f);
+        ASSERT_EQ(hit.size(), base.size());
+        std::size_t first = 0;
+        while (first < hit.size() && hit[first].rotation == base[first].rotation &&
+               hit[first].energyDb == base[first].energyDb)
+            ++first;
+        ASSERT_LT(first, hit.size()) << what;
+        long stated = 0;
+        while (s.frameDependsOnInputBefore(stated) <= k) ++stated;
+        // Never earlier than stated; later by at most a frame (the filter's outermost taps).
+        EXPECT_GE(long(first), stated) << what << ", impulse at " << k;
+        EXPECT_LE(long(first), stated + 1) << what << ", impulse at " << k;
+    }
+}
+}  // namespace
+
 TEST(Streaming, ReportedDelaysAreTheOnesObserved) {
     for (int rate : {16000, 44100, 4000}) {
         const std::vector<float> x = talk(rate, 2.0, 7);
-        const ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
-        for (const std::string system : {"mfcc", "cccae", "cccae_pf"}) {
-            for (int lookahead : {kPaperLookahead, 10, 0}) {
-                const StreamOptions o{.systems = {system}, .lookahead = lookahead};
-                // Frame by frame, in blocks of 32 samples: when does each frame come out?
-                MotionStream s(models, rate, o);
-                std::vector<StreamFrame> base;
-                std::vector<long> emittedAt;
-                for (std::size_t at = 0; at < x.size(); at += 32) {
-                    const std::size_t n = std::min<std::size_t>(32, x.size() - at);
-                    for (auto& f : s.push(x.data() + at, n)) {
-                        base.push_back(f);
-                        emittedAt.push_back(long(at + n));
-                    }
-                }
-                for (auto& f : s.flush()) base.push_back(f);
-                const std::string what = system + " at " + std::to_string(rate) + " Hz, look-ahead " + std::to_string(lookahead);
-                for (std::size_t t = 0; t < emittedAt.size(); ++t) {
-                    const long need = s.frameNeedsInputUntil(long(t));
-                    // delays() adds up to the same wait, to within an analysis sample.
-                    ASSERT_NEAR(double(need) / rate, double(t) / kFrameRate + s.delays().totalSeconds(),
-                                1.0 / kAnalysisRate + 1.0 / rate)
-                        << what << ", frame " << t;
-                    // Emitted in the block that brought sample `need` (libsamplerate: a few more).
-                    ASSERT_GE(emittedAt[t], need) << what << ", frame " << t;
-                    ASSERT_LT(emittedAt[t], need + 32 + 4) << what << ", frame " << t;
-                }
-                for (const long k : {long(rate * 1.0), long(rate * 1.2) + 7}) {
-                    std::vector<float> y = x;
-                    y[std::size_t(k)] += 0.9f;
-                    MotionStream s2(models, rate, o);
-                    std::vector<StreamFrame> hit = s2.push(y.data(), y.size());
-                    for (auto& f : s2.flush()) hit.push_back(f);
-                    ASSERT_EQ(hit.size(), base.size());
-                    std::size_t first = 0;
-                    while (first < hit.size() && hit[first].rotation[0] == base[first].rotation[0] &&
-                           hit[first].energyDb == base[first].energyDb)
-                        ++first;
-                    ASSERT_LT(first, hit.size()) << what;
-                    long stated = 0;
-                    while (s.frameDependsOnInputBefore(stated) <= k) ++stated;
-                    // Never earlier than stated; later by at most a frame (the filter's outermost taps).
-                    EXPECT_GE(long(first), stated) << what << ", impulse at " << k;
-                    EXPECT_LE(long(first), stated + 1) << what << ", impulse at " << k;
-                }
-            }
-        }
+        ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+        for (const std::string system : {"mfcc", "cccae", "cccae_pf"})
+            for (int lookahead : {kPaperLookahead, 10, 0})
+                expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {system}, .lookahead = lookahead},
+                                       system + " at " + std::to_string(rate) + " Hz, look-ahead " + std::to_string(lookahead));
+        if (rate != 16000) continue;
+        expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {"mfcc", "cccae_pf"}}, "mfcc and cccae_pf");
+        models.postfilter.hop = 3;
+        expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {"mfcc_pf"}}, "mfcc_pf, hop 3");
+    }
+}
+
+// A post-filter applied every 3 frames: its last window (ending at the take's end) is off the
+// grid, so the stream keeps its last frames until the end.
+TEST(Streaming, PostFilterWithAHopEqualsOffline) {
+    const int rate = 16000;
+    const std::vector<float> x = talk(rate, 3.0, 9);
+    ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+    models.postfilter.hop = 3;
+    for (long frames : {49L, 50L, 51L, 53L, 130L, 250L}) {
+        const std::vector<float> piece(x.begin() + 1000, x.begin() + 1000 + frames * 160 - 3);
+        expectStreamEqualsOffline(models, piece, rate, 211, std::to_string(frames) + " frames, hop 3");
     }
 }
 

@@ -28,7 +28,9 @@
 //   energy (jaw)   samples [40t-80, 40t+80): 80 samples
 //   regression     ±context frames; the future half is `lookahead` frames (25 = the paper;
 //                  the output waits for at least kHeldFrames)
-//   post-filter    windows of `window` frames every hop: frame t waits for t+window-1 (49)
+//   post-filter    windows of `window` frames every hop: frame t depends on t+window-1 (49);
+//                  with a hop > 1 it waits for t+window (the last window, ending at the end of
+//                  input, is off the grid and may still cover it)
 // frameDependsOnInputBefore() adds them up: no input sample at or after it changes frame t.
 // frameNeedsInputUntil() adds the waits on top (kHeldFrames, mfcc39's next frame before a
 // frame leaves the feature stage): the input count after which frame t is emitted.
@@ -40,7 +42,7 @@
 // regressor's own context (the paper's model, exact). predictMotionWithLookahead is the same
 // thing offline, for measuring it.
 //
-// Bad input: InputError for a rate <= 0 or above kMaxStreamRate, and for NaN or Inf samples
+// Bad input: InputError for a rate outside kMinStreamRate..kMaxStreamRate, and for NaN or Inf samples
 // (naming the sample index); the stream is unchanged by a refused block.
 #pragma once
 #include <Eigen/Core>
@@ -55,8 +57,9 @@
 
 namespace headmotion {
 
-// Highest device rate a stream accepts (384 kHz covers every audio interface).
-constexpr int kMaxStreamRate = 384000;
+// Device rates a stream accepts: 1 kHz (below any microphone's) to 384 kHz (every audio
+// interface's highest).
+constexpr int kMinStreamRate = 1000, kMaxStreamRate = 384000;
 // The paper's future context: the regression's own ±context (25 frames).
 constexpr int kPaperLookahead = -1;
 // A net's input frame waits until this many later frames have arrived (or the input ends): a
@@ -69,7 +72,7 @@ constexpr int kHeldFrames = 3;
 
 class AnalysisResampler {
 public:
-    // InputError for a rate outside 1..kMaxStreamRate.
+    // InputError for a rate outside kMinStreamRate..kMaxStreamRate.
     explicit AnalysisResampler(int inputRate);
     ~AnalysisResampler();
     AnalysisResampler(AnalysisResampler&&) noexcept;
@@ -170,7 +173,7 @@ public:
     long framesOut() const { return out_; }
     int lookahead() const { return lookahead_; }
     // Frames past t whose input frame t's output waits for: max(lookahead, kHeldFrames), plus
-    // window - 1 with the post-filter.
+    // the post-filter's window - 1 (window with a hop > 1).
     int delayFrames() const;
     // Frames past t that frame t's output depends on: lookahead, plus window - 1 with the
     // post-filter (delayFrames() without the wait).

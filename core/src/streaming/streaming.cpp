@@ -25,9 +25,9 @@ void requireFinite(const float* samples, std::size_t count, long offset) {
 }
 
 void requireRate(int rate) {
-    if (rate <= 0 || rate > kMaxStreamRate)
-        throw InputError("stream: sample rate " + std::to_string(rate) + " Hz is outside 1.." +
-                         std::to_string(kMaxStreamRate));
+    if (rate < kMinStreamRate || rate > kMaxStreamRate)
+        throw InputError("stream: sample rate " + std::to_string(rate) + " Hz is outside " + std::to_string(kMinStreamRate) +
+                         ".." + std::to_string(kMaxStreamRate));
 }
 
 // The offline feature functions open an OpenMP team per call; on a stream's few frames a team
@@ -94,6 +94,7 @@ double AnalysisResampler::lookaheadSeconds() const {
 void AnalysisResampler::push(const float* samples, std::size_t count, std::vector<float>& out) {
     if (flushed_) throw std::logic_error("AnalysisResampler::push after flush");
     requireFinite(samples, count, in_);
+    if (count == 0) return;
     if (rate_ == kAnalysisRate) {
         out.insert(out.end(), samples, samples + count);
         in_ += long(count);
@@ -334,7 +335,10 @@ RegressionStream::RegressionStream(const ContextRegressor& regressor, const Post
 
 int RegressionStream::dependsOnFrames() const { return lookahead_ + (pf_ ? pf_->window - 1 : 0); }
 
-int RegressionStream::delayFrames() const { return std::max(lookahead_, kHeldFrames) + (pf_ ? pf_->window - 1 : 0); }
+// With a hop > 1 the post-filter keeps `window` frames (the off-grid last window may cover them).
+int RegressionStream::delayFrames() const {
+    return std::max(lookahead_, kHeldFrames) + (pf_ ? (pf_->hop == 1 ? pf_->window - 1 : pf_->window) : 0);
+}
 
 Eigen::MatrixXf RegressionStream::push(const Eigen::MatrixXf& features) {
     if (flushed_) throw std::logic_error("RegressionStream::push after flush");
