@@ -64,8 +64,21 @@ double energyDb(const float* s, long first, long n, long centre, long half) {
 struct AnalysisResampler::State {
     SRC_STATE* src = nullptr;
     std::vector<float> out;
+    double ratio = 1;
     ~State() {
         if (src) src_delete(src);
+    }
+    // One src_process call into `out`; the frames it used and made.
+    SRC_DATA process(const float* in, long count, bool endOfInput) {
+        SRC_DATA d{};
+        d.data_in = in;
+        d.input_frames = count;
+        d.data_out = out.data();
+        d.output_frames = long(out.size());
+        d.src_ratio = ratio;
+        d.end_of_input = endOfInput ? 1 : 0;
+        if (int err = src_process(src, &d)) throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        return d;
     }
 };
 
@@ -78,6 +91,7 @@ AnalysisResampler::AnalysisResampler(int inputRate) : rate_(inputRate) {
         if (!state_->src) throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
     }
     state_->out.resize(8192);
+    state_->ratio = double(kAnalysisRate) / double(rate_);
 }
 
 AnalysisResampler::~AnalysisResampler() = default;
@@ -101,18 +115,9 @@ void AnalysisResampler::push(const float* samples, std::size_t count, std::vecto
         out_ += long(count);
         return;
     }
-    const double ratio = double(kAnalysisRate) / double(rate_);
     std::size_t used = 0;
     do {
-        SRC_DATA d{};
-        d.data_in = samples + used;
-        d.input_frames = long(count - used);
-        d.data_out = state_->out.data();
-        d.output_frames = long(state_->out.size());
-        d.src_ratio = ratio;
-        d.end_of_input = 0;
-        if (int err = src_process(state_->src, &d))
-            throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        const SRC_DATA d = state_->process(samples + used, long(count - used), false);
         used += std::size_t(d.input_frames_used);
         out.insert(out.end(), state_->out.begin(), state_->out.begin() + d.output_frames_gen);
         out_ += d.output_frames_gen;
@@ -125,20 +130,11 @@ void AnalysisResampler::flush(std::vector<float>& out) {
     if (flushed_) return;
     flushed_ = true;
     if (rate_ == kAnalysisRate) return;
-    const double ratio = double(kAnalysisRate) / double(rate_);
-    const long target = long(std::llround(double(in_) * ratio));
+    const long target = long(std::llround(double(in_) * state_->ratio));
     for (;;) {
         // A null data_in makes libsamplerate skip the zero padding of the tail: any pointer.
         static const float none = 0.0f;
-        SRC_DATA d{};
-        d.data_in = &none;
-        d.input_frames = 0;
-        d.data_out = state_->out.data();
-        d.output_frames = long(state_->out.size());
-        d.src_ratio = ratio;
-        d.end_of_input = 1;
-        if (int err = src_process(state_->src, &d))
-            throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        const SRC_DATA d = state_->process(&none, 0, true);
         if (d.output_frames_gen == 0) break;
         const long keep = std::clamp<long>(target - out_, 0, d.output_frames_gen);
         out.insert(out.end(), state_->out.begin(), state_->out.begin() + keep);
