@@ -61,34 +61,47 @@ Signal mono(std::vector<float> x, int rate) {
     return s;
 }
 
-// A small untrained set (random weights exercise the same arithmetic as trained ones).
-ModelSet tinyModels(const Signal& analysis) {
-    ModelSet m;
-    CccaeConfig cc;
-    cc.encoderHidden = {48};
-    cc.bottleneck = 8;
-    WaveformEmbedder e = makeEmbedder(cc, "cccae", 1.0, 7);
-    e.muLaw = 255;
-    const Eigen::MatrixXf w = waveformFrames(analysis);
-    e.input = Normaliser::fit(muLaw(w, e.muLaw), {});
-    const Eigen::MatrixXf code = e.embed(w);
-    m.embedders["cccae"] = e;
-    RegressionConfig rc;
-    rc.hidden = {40, 24};
-    const Eigen::MatrixXf f = mfcc39(analysis);
-    Eigen::MatrixXf motion = Eigen::MatrixXf::Random(3, f.cols()) * 0.2f;
-    for (const auto& [id, x] : {std::pair<std::string, const Eigen::MatrixXf*>{"mfcc", &f}, {"cccae", &code}}) {
-        ContextRegressor r = makeRegressor(rc, id, int(x->rows()), id == "mfcc" ? 11 : 12);
-        r.input = Normaliser::fit(*x, {});
-        r.target = Normaliser::fit(motion, {});
-        m.regressors[id] = r;
-    }
-    PostFilterConfig pc;
-    pc.hidden = {32, 8};
-    m.postfilter = makePostFilter(pc, 13);
-    m.postfilter.motion = Normaliser::fit(motion, {});
-    m.hasPostfilter = true;
-    return m;
+// A small set trained for an epoch or two on 4 s of test audio with a planted motion (the head
+// nods with the smoothed energy), built once: every test streams other audio through it.
+const ModelSet& tinyModels() {
+    static const ModelSet set = [] {
+        const Signal a = resample(mono(talk(16000, 4.0, 99), 16000), kAnalysisRate);
+        const Eigen::MatrixXf w = waveformFrames(a), f = mfcc39(a);
+        const Eigen::Index n = f.cols();
+        Eigen::MatrixXf motion(3, n);
+        float smooth = 0;
+        for (Eigen::Index t = 0; t < n; ++t) {
+            smooth = 0.9f * smooth + 0.1f * f(12, t);
+            motion.col(t) << 0.01f * smooth, 0.05f * std::sin(0.03f * float(t)), -0.005f * smooth;
+        }
+        const FrameMask all(std::size_t(n), 1);
+        ModelSet m;
+        CccaeConfig cc;
+        cc.encoderHidden = {48};
+        cc.bottleneck = 8;
+        cc.train = {1, 256, 1, 1, 1e-3};
+        WaveformEmbedder e = makeEmbedder(cc, "cccae", 1.0, 7);
+        trainEmbedder(e, {{&w, &motion, &all}}, {{&w, &motion, &all}}, cc, 7, {});
+        const Eigen::MatrixXf code = e.embed(w);
+        m.embedders["cccae"] = e;
+        RegressionConfig rc;
+        rc.hidden = {40, 24};
+        rc.pretrainFrames = 512;
+        rc.train = {1, 256, 1, 1, 1e-3};
+        for (const auto& [id, x] : {std::pair<std::string, const Eigen::MatrixXf*>{"mfcc", &f}, {"cccae", &code}}) {
+            ContextRegressor r = makeRegressor(rc, id, int(x->rows()), id == "mfcc" ? 11 : 12);
+            trainRegressor(r, {{x, &motion, &all}}, {{x, &motion, &all}}, rc, 11, {}, "M_" + id);
+            m.regressors[id] = r;
+        }
+        PostFilterConfig pc;
+        pc.hidden = {32, 8};
+        pc.train = {2, 256, 0, 1, 1e-3};
+        m.postfilter = makePostFilter(pc, 13);
+        trainPostFilter(m.postfilter, {{&motion, &motion, &all}}, {}, pc, 13, {});
+        m.hasPostfilter = true;
+        return m;
+    }();
+    return set;
 }
 
 }  // namespace
@@ -171,7 +184,7 @@ void expectStreamEqualsOffline(const ModelSet& models, const std::vector<float>&
 TEST(Streaming, PredictionsEqualPredictMotion) {
     for (int rate : {16000, 44100, 48000}) {
         const std::vector<float> x = talk(rate, 3.0, 3);
-        const ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+        const ModelSet& models = tinyModels();
         expectStreamEqualsOffline(models, x, rate, 2000, "3 s");
     }
 }
@@ -182,7 +195,7 @@ TEST(Streaming, PredictionsEqualPredictMotion) {
 TEST(Streaming, PredictionsEqualPredictMotionAtEveryTakeLength) {
     const int rate = 16000;
     const std::vector<float> x = talk(rate, 11.0, 4);
-    const ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+    const ModelSet& models = tinyModels();
     for (long frames : {1L, 2L, 3L, 4L, 5L, 30L, 49L, 50L, 51L, 65L, 66L, 67L, 113L, 1026L, 1027L}) {
         // frames * 40 analysis samples = frames * 160 at 16 kHz, a few samples less so that the
         // frame count is exact.
@@ -205,7 +218,7 @@ TEST(Streaming, WavFileStreamedEqualsLoadSpeech) {
         r.flush(out);
         ASSERT_EQ(out.size(), offline.analysis.samples.size());
         EXPECT_EQ(std::memcmp(out.data(), offline.analysis.samples.data(), out.size() * sizeof(float)), 0) << rate;
-        const ModelSet models = tinyModels(offline.analysis);
+        const ModelSet& models = tinyModels();
         expectStreamEqualsOffline(models, device.samples, device.rate, 4096, wav);
     }
 }
@@ -217,7 +230,7 @@ TEST(Streaming, BadInputIsRefusedWithAClearMessage) {
         EXPECT_NE(e.find(std::to_string(rate)), std::string::npos) << e;
     }
     const std::vector<float> x = talk(16000, 0.5, 6);
-    const ModelSet models = tinyModels(resample(mono(x, 16000), kAnalysisRate));
+    const ModelSet& models = tinyModels();
     EXPECT_NE(test::inputErrorOf([&] { MotionStream s(models, 0); }).find("sample rate"), std::string::npos);
     // A NaN or Inf anywhere in a block refuses the whole block, naming the sample, and leaves
     // the stream as it was: the rest of the take still equals offline.
@@ -299,8 +312,8 @@ void expectDelaysAsReported(const ModelSet& models, const std::vector<float>& x,
 
 TEST(Streaming, ReportedDelaysAreTheOnesObserved) {
     for (int rate : {16000, 44100, 4000}) {
-        const std::vector<float> x = talk(rate, 2.0, 7);
-        ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+        const std::vector<float> x = talk(rate, 1.5, 7);
+        ModelSet models = tinyModels();
         for (const std::string system : {"mfcc", "cccae", "cccae_pf"})
             for (int lookahead : {kPaperLookahead, 10, 0})
                 expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {system}, .lookahead = lookahead},
@@ -317,7 +330,7 @@ TEST(Streaming, ReportedDelaysAreTheOnesObserved) {
 TEST(Streaming, PostFilterWithAHopEqualsOffline) {
     const int rate = 16000;
     const std::vector<float> x = talk(rate, 3.0, 9);
-    ModelSet models = tinyModels(resample(mono(x, rate), kAnalysisRate));
+    ModelSet models = tinyModels();
     models.postfilter.hop = 3;
     for (long frames : {49L, 50L, 51L, 53L, 130L, 250L}) {
         const std::vector<float> piece(x.begin() + 1000, x.begin() + 1000 + frames * 160 - 3);
@@ -330,7 +343,7 @@ TEST(Streaming, PostFilterWithAHopEqualsOffline) {
 TEST(Streaming, ShorterLookaheadIsTheStreamsOutputAndNotThePapersModel) {
     const std::vector<float> x = talk(16000, 2.0, 8);
     const Signal a = resample(mono(x, 16000), kAnalysisRate);
-    const ModelSet models = tinyModels(a);
+    const ModelSet& models = tinyModels();
     const ContextRegressor& reg = models.regressors.at("mfcc");
     const Eigen::MatrixXf f = mfcc39(a);
     EXPECT_TRUE(sameBytes(predictWithLookahead(reg, f, reg.context), reg.predict(f)));

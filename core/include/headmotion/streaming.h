@@ -39,11 +39,15 @@
 // regression only `lookahead` future frames and fills the rest of its window with the last
 // available one, as if the input ended there. The model was trained with 25 future frames, so
 // this changes its output (bench/RESULTS.md: local CCA per look-ahead). Default: the
-// regressor's own context (the paper's model, exact). predictMotionWithLookahead is the same
-// thing offline, for measuring it.
+// regressor's own context (the paper's model, exact). predictWithLookahead is the same thing
+// offline, for measuring it.
 //
-// Bad input: InputError for a rate outside kMinStreamRate..kMaxStreamRate, and for NaN or Inf samples
-// (naming the sample index); the stream is unchanged by a refused block.
+// Input is mono (mix a device's channels first, as mixToMono does). The jaw: StreamFrame::energyDb
+// is the value the offline jaw maps by the take's 98th percentile (render::jawFromAudio); a live
+// caller, without the take, chooses its own loud level (e.g. a running percentile).
+//
+// Bad input: InputError for a rate outside kMinStreamRate..kMaxStreamRate, and for NaN or Inf
+// samples (naming the sample index); the stream is unchanged by a refused block.
 #pragma once
 #include <Eigen/Core>
 #include <cstddef>
@@ -122,7 +126,9 @@ public:
     };
     explicit FeatureStream(Sets sets);
     FeatureStream() : FeatureStream(Sets{}) {}
-    // Analysis samples (4 kHz mono); returns the frames now final, in order.
+    // Analysis samples (4 kHz mono); returns the frames now final, in order: frame t leaves once
+    // its energy window (80 samples past its centre) and, with mfcc39, the next frame's window
+    // (90) are in.
     std::vector<FeatureFrame> push(const float* samples, std::size_t count);
     // End of input: the remaining frames, frameCount(total samples) in all.
     std::vector<FeatureFrame> flush();
@@ -165,8 +171,10 @@ public:
     // lookahead: kPaperLookahead or 0..regressor.context; `postfilter` may be null (none).
     RegressionStream(const ContextRegressor& regressor, const PostFilter* postfilter, int lookahead = kPaperLookahead,
                      int threads = 1);
-    // One raw feature column per frame, in order (d x k, k >= 0); returns the motion columns now
-    // final (3 x m radians, frames firstFrame()... in order).
+    // The regressor and post-filter must outlive the stream. One raw feature column per frame,
+    // in order (d x k, k >= 0), equal to the offline features (an embedder's bottleneck batched
+    // as MotionStream does, see kHeldFrames); returns the motion columns now final (3 x m
+    // radians, frames framesOut() on, in order).
     Eigen::MatrixXf push(const Eigen::MatrixXf& features);
     Eigen::MatrixXf flush();
     long framesIn() const { return in_; }
@@ -198,14 +206,16 @@ private:
 
 // How long a frame waits for input, stage by stage, for the caller's latency budget: frame t
 // (time t/100 s) comes out of push() once the input reaches t/100 s + totalSeconds() (to
-// within an analysis sample, 0.25 ms: frameNeedsInputUntil is exact). The waits are the look-aheads of the top of this file plus the holds.
+// within an analysis sample, 0.25 ms: frameNeedsInputUntil is exact). The waits are the
+// look-aheads at the top of this file plus the holds.
 struct StreamDelays {
     double resamplerSeconds = 0;  // AnalysisResampler::lookaheadSeconds (0 at 4 kHz)
     // Analysis samples past frame t's centre (40t) before the feature stage lets frame t go:
     // the energy window's 80, or 90 with mfcc39 (the next frame's window, for the deltas).
     int featureSamples = FeatureStream::kEnergyLookahead;
     int lookaheadFrames = 25;     // the regression's future frames (StreamOptions::lookahead)
-    int holdFrames = 0;           // kHeldFrames waits beyond the look-ahead (embedders; lookahead < 3)
+    int holdFrames = 0;           // waits beyond the look-ahead for exactness (kHeldFrames: the
+                                  // embedders, a look-ahead < 3; a post-filter hop > 1)
     int postfilterFrames = 0;     // window - 1 when a system is post-filtered
     double totalSeconds() const;
 };
@@ -219,10 +229,13 @@ struct StreamFrame {
 
 class MotionStream {
 public:
-    // UsageError for an unknown system or a model the set lacks (as predictMotion); InputError
-    // for a bad rate; std::invalid_argument for a lookahead outside kPaperLookahead..context.
+    // `models` must outlive the stream. UsageError for an unknown system or a model the set
+    // lacks (as predictMotion); InputError for a bad rate; std::invalid_argument for a
+    // lookahead outside kPaperLookahead..context.
     MotionStream(const ModelSet& models, int inputRate, const StreamOptions& options = {});
     ~MotionStream();
+    MotionStream(MotionStream&&) noexcept;
+    MotionStream& operator=(MotionStream&&) noexcept;
     // Device-rate mono samples, any block size; the frames every system has now finished.
     std::vector<StreamFrame> push(const float* samples, std::size_t count);
     // End of input: the remaining frames (frameCount of the analysis signal in all).

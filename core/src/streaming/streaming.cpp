@@ -589,6 +589,8 @@ MotionStream::MotionStream(const ModelSet& models, int inputRate, const StreamOp
 }
 
 MotionStream::~MotionStream() = default;
+MotionStream::MotionStream(MotionStream&&) noexcept = default;
+MotionStream& MotionStream::operator=(MotionStream&&) noexcept = default;
 
 std::vector<StreamFrame> MotionStream::push(const float* samples, std::size_t count) {
     impl_->analysis.clear();
