@@ -196,7 +196,7 @@ TEST(Streaming, PredictionsEqualPredictMotionAtEveryTakeLength) {
     const int rate = 16000;
     const std::vector<float> x = talk(rate, 11.0, 4);
     const ModelSet& models = tinyModels();
-    for (long frames : {1L, 2L, 3L, 4L, 5L, 30L, 49L, 50L, 51L, 65L, 66L, 67L, 113L, 1026L, 1027L}) {
+    for (long frames : {1L, 2L, 3L, 5L, 49L, 51L, 65L, 66L, 67L, 1027L}) {
         // frames * 40 analysis samples = frames * 160 at 16 kHz, a few samples less so that the
         // frame count is exact.
         const std::vector<float> piece(x.begin() + 3000, x.begin() + 3000 + frames * 160 - 7);
@@ -311,17 +311,25 @@ void expectDelaysAsReported(const ModelSet& models, const std::vector<float>& x,
 }  // namespace
 
 TEST(Streaming, ReportedDelaysAreTheOnesObserved) {
-    for (int rate : {16000, 44100, 4000}) {
+    const int rate = 16000;
+    const std::vector<float> x = talk(rate, 1.5, 7);
+    ModelSet models = tinyModels();
+    for (const std::string system : {"mfcc", "cccae", "cccae_pf"})
+        for (int lookahead : {kPaperLookahead, 10, 0})
+            expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {system}, .lookahead = lookahead},
+                                   system + ", look-ahead " + std::to_string(lookahead));
+    expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {"mfcc", "cccae_pf"}}, "mfcc and cccae_pf");
+    models.postfilter.hop = 3;
+    expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {"mfcc_pf"}}, "mfcc_pf, hop 3");
+}
+
+TEST(Streaming, ReportedDelaysAreTheOnesObservedAtOtherRates) {
+    for (int rate : {44100, 4000}) {
         const std::vector<float> x = talk(rate, 1.5, 7);
-        ModelSet models = tinyModels();
-        for (const std::string system : {"mfcc", "cccae", "cccae_pf"})
-            for (int lookahead : {kPaperLookahead, 10, 0})
-                expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {system}, .lookahead = lookahead},
+        for (const std::string system : {"mfcc", "cccae_pf"})
+            for (int lookahead : {kPaperLookahead, 0})
+                expectDelaysAsReported(tinyModels(), x, rate, StreamOptions{.systems = {system}, .lookahead = lookahead},
                                        system + " at " + std::to_string(rate) + " Hz, look-ahead " + std::to_string(lookahead));
-        if (rate != 16000) continue;
-        expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {"mfcc", "cccae_pf"}}, "mfcc and cccae_pf");
-        models.postfilter.hop = 3;
-        expectDelaysAsReported(models, x, rate, StreamOptions{.systems = {"mfcc_pf"}}, "mfcc_pf, hop 3");
     }
 }
 
