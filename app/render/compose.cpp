@@ -73,18 +73,25 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height) 
     return std::isfinite(y1 - y0) ? y1 - y0 : float(height);
 }
 
+double jawLoudDb(const std::vector<double>& db) {
+    if (db.empty()) return -80.0;
+    std::vector<double> sorted = db;
+    const std::size_t at = std::min(sorted.size() - 1, std::size_t(0.98 * double(sorted.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
+    return std::max(sorted[at], -80.0);
+}
+
+float jawFromEnergy(double db, double loudDb, float maxOpen) {
+    const double t = std::clamp((db - (loudDb - 35.0)) / 35.0, 0.0, 1.0);
+    return float(t) * maxOpen;
+}
+
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen) {
     std::vector<float> jaw(std::max(0L, frames), 0.0f);
     if (audio.rate <= 0 || audio.frames() == 0 || frames <= 0) return jaw;
     const std::vector<double> db = frameEnergyDb(audio.channels == 1 ? audio : mixToMono(audio), fps, frames);
-    std::vector<double> sorted = db;
-    const std::size_t at = std::min(sorted.size() - 1, std::size_t(0.98 * double(sorted.size())));
-    std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
-    const double loud = std::max(sorted[at], -80.0);
-    for (long k = 0; k < frames; ++k) {
-        const double t = std::clamp((db[k] - (loud - 35.0)) / 35.0, 0.0, 1.0);
-        jaw[k] = float(t) * maxOpen;
-    }
+    const double loud = jawLoudDb(db);
+    for (long k = 0; k < frames; ++k) jaw[k] = jawFromEnergy(db[k], loud, maxOpen);
     return jaw;
 }
 

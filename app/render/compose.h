@@ -36,6 +36,10 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height);
 // (its 98th percentile), mapped linearly from -35 dB (closed) to 0 dB (maxOpen). The same for
 // every head, so it does not favour any system.
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen = 0.6f);
+// Its two steps, for a live stream's frames (StreamFrame::energyDb): the loud end of a set of
+// frames' dB (the 98th percentile, at least -80 dB), and one frame's jawOpen weight against it.
+double jawLoudDb(const std::vector<double>& db);
+float jawFromEnergy(double db, double loudDb, float maxOpen = 0.6f);
 
 // Light lines in the gaps between cells (the frame was cleared whole, gaps included).
 void drawSeparators(std::vector<uint8_t>& rgba, int width, int height, const std::vector<Viewport>& cells);

@@ -4,6 +4,7 @@
 // there is one and nothing moves where there is none. Rendered headless (OSMesa).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -11,6 +12,8 @@
 #include "compose.h"
 #include "head_model.h"
 #include "headmotion/audio.h"
+#include "headmotion/features.h"
+#include "headmotion/streaming.h"
 #include "osmesa_context.h"
 #include "render_test_util.h"
 #include "renderer.h"
@@ -254,4 +257,26 @@ TEST(HeadFraming, AJawBoneOpensTheMouthByTurning) {
     joint.jawJoint = "chin";
     EXPECT_NE(inputErrorOf([&] { loadHeadModel(both, joint); }).find("no node named 'chin' for the jaw (--jaw-joint); the nodes are: Avatar, Hips"),
               std::string::npos);
+}
+
+// A live stream's jaw: its per-frame energy (streaming.h) mapped against the take's loud level
+// is the offline jaw, value for value.
+TEST(HeadFraming, StreamedEnergyGivesTheOfflineJaw) {
+    Signal audio;
+    audio.rate = 48000;
+    for (int i = 0; i < 2 * audio.rate; ++i)
+        audio.samples.push_back(float(0.4 * std::sin(2 * M_PI * 170.0 * i / audio.rate) * std::max(0.0, std::sin(2 * M_PI * 1.5 * i / audio.rate))));
+    const SpeechAudio speech{audio, resample(audio, kAnalysisRate), ""};
+    const long frames = frameCount(speech.analysis.samples.size());
+    const std::vector<float> offline = jawFromAudio(speech.analysis, kFrameRate, frames);
+    const ModelSet none;  // energy only
+    MotionStream stream(none, audio.rate, StreamOptions{.systems = {}});
+    std::vector<StreamFrame> live = stream.push(audio.samples.data(), audio.samples.size());
+    for (auto& f : stream.flush()) live.push_back(f);
+    ASSERT_EQ(long(live.size()), frames);
+    std::vector<double> db;
+    for (const StreamFrame& f : live) db.push_back(f.energyDb);
+    const double loud = jawLoudDb(db);
+    for (long t = 0; t < frames; ++t) ASSERT_EQ(jawFromEnergy(db[std::size_t(t)], loud), offline[std::size_t(t)]) << t;
+    EXPECT_GT(*std::max_element(offline.begin(), offline.end()), 0.5f);
 }
