@@ -43,8 +43,9 @@
 // offline, for measuring it.
 //
 // Input is mono (mix a device's channels first, as mixToMono does). The jaw: StreamFrame::energyDb
-// is the value the offline jaw maps by the take's 98th percentile (render::jawFromAudio); a live
-// caller, without the take, chooses its own loud level (e.g. a running percentile).
+// is the value the offline jaw maps against the take's 98th percentile (app/render compose.h:
+// jawFromAudio = jawLoudDb + jawFromEnergy); a live caller, without the take, takes the loud
+// level of the frames so far.
 //
 // Bad input: InputError for a rate outside kMinStreamRate..kMaxStreamRate, and for NaN or Inf
 // samples (naming the sample index); the stream is unchanged by a refused block.
