@@ -257,6 +257,11 @@ TEST(Streaming, BadInputIsRefusedWithAClearMessage) {
     MotionStream empty(models, 16000, StreamOptions{.systems = {"mfcc"}});
     EXPECT_TRUE(empty.push(nullptr, 0).empty());
     EXPECT_TRUE(empty.flush().empty());
+    // A regressor that takes other features than its system gives, as predictMotion says.
+    ModelSet wrong = models;
+    wrong.regressors["mfcc"] = wrong.regressors.at("cccae");
+    e = test::inputErrorOf([&] { MotionStream(wrong, 16000, StreamOptions{.systems = {"mfcc"}}); });
+    EXPECT_NE(e.find("expects 8-d features, got 39"), std::string::npos) << e;
     // Unknown systems and look-aheads beyond the context.
     EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"nope"}}), UsageError);
     EXPECT_THROW(MotionStream(models, 16000, StreamOptions{.systems = {"ae"}}), UsageError);

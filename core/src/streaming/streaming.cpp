@@ -579,6 +579,13 @@ MotionStream::MotionStream(const ModelSet& models, int inputRate, const StreamOp
             s.embedder = &e->second;
             sets.waveform = true;
         }
+        // As predictMotion: a regressor that takes other features than the system gives.
+        const MfccConfig mfcc;
+        const Eigen::Index dims = s.embedder ? Eigen::Index(s.embedder->net.encoder.outputSize())
+                                             : Eigen::Index(mfcc.order + 1) * Eigen::Index(1 + mfcc.deltaWindows.size());
+        if (r->second.input.mean.size() != dims)
+            failInput(regressorFileName(info->regressor), "entry input_mean",
+                      "expects " + std::to_string(r->second.input.mean.size()) + "-d features, got " + std::to_string(dims));
         s.regression = std::make_unique<RegressionStream>(r->second, info->postfiltered ? &models.postfilter : nullptr,
                                                           options.lookahead, options.threads);
         systems.push_back(std::move(s));
