@@ -1,5 +1,7 @@
 #include "compose.h"
 
+#include "headmotion/streaming.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -71,29 +73,25 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height) 
     return std::isfinite(y1 - y0) ? y1 - y0 : float(height);
 }
 
-std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen) {
-    std::vector<float> jaw(std::max(0L, frames), 0.0f);
-    if (audio.rate <= 0 || audio.frames() == 0 || frames <= 0) return jaw;
-    const Signal mono = audio.channels == 1 ? audio : mixToMono(audio);
-    const long n = long(mono.samples.size());
-    const long half = std::max(1L, long(0.02 * mono.rate));
-    std::vector<double> db(jaw.size());
-    for (long k = 0; k < frames; ++k) {
-        const long centre = long(std::llround(double(k) / fps * mono.rate));
-        double sum = 0.0;
-        long count = 0;
-        for (long i = std::max(0L, centre - half); i < std::min(n, centre + half); ++i, ++count) sum += double(mono.samples[i]) * mono.samples[i];
-        const double rms = count > 0 ? std::sqrt(sum / count) : 0.0;
-        db[k] = 20.0 * std::log10(rms + 1e-9);
-    }
+double jawLoudDb(const std::vector<double>& db) {
+    if (db.empty()) return -80.0;
     std::vector<double> sorted = db;
     const std::size_t at = std::min(sorted.size() - 1, std::size_t(0.98 * double(sorted.size())));
     std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
-    const double loud = std::max(sorted[at], -80.0);
-    for (long k = 0; k < frames; ++k) {
-        const double t = std::clamp((db[k] - (loud - 35.0)) / 35.0, 0.0, 1.0);
-        jaw[k] = float(t) * maxOpen;
-    }
+    return std::max(sorted[at], -80.0);
+}
+
+float jawFromEnergy(double db, double loudDb, float maxOpen) {
+    const double t = std::clamp((db - (loudDb - 35.0)) / 35.0, 0.0, 1.0);
+    return float(t) * maxOpen;
+}
+
+std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen) {
+    std::vector<float> jaw(std::max(0L, frames), 0.0f);
+    if (audio.rate <= 0 || audio.frames() == 0 || frames <= 0) return jaw;
+    const std::vector<double> db = frameEnergyDb(audio.channels == 1 ? audio : mixToMono(audio), fps, frames);
+    const double loud = jawLoudDb(db);
+    for (long k = 0; k < frames; ++k) jaw[k] = jawFromEnergy(db[k], loud, maxOpen);
     return jaw;
 }
 
