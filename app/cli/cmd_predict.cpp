@@ -22,25 +22,11 @@ static int runPredict(const Args& args) {
     const long threads = args.integer("threads", 0, 0, 1024);
     const MotionStrength strength = motionStrength(args);
     const ModelSet models = loadModels(dir);
-    VadConfig vad;
-    if (!models.configJson.empty()) {
-        try {
-            vad = parseConfig(models.configJson, dir + "/config").vad;
-        } catch (const InputError&) {
-            // A config from another version: the speaking column falls back to the default VAD.
-        }
-    }
+    const VadConfig vad = vadOfConfig(models.configJson, dir + "/config");
     const SpeechAudio audio = loadSpeech(audioPath);
     const Eigen::MatrixXf motion = predictMotion(models, system, audio.analysis, args.has("postfilter"), int(threads));
     const std::vector<uint8_t> speaking = voiceActivity(audio.analysis, vad);
-    MotionTrack t;
-    t.rotvec = motion.cast<double>();
-    t.hasSpeaking = true;
-    for (Eigen::Index i = 0; i < motion.cols(); ++i) {
-        t.time.push_back(double(i) / kFrameRate);
-        t.speaking.push_back(i < Eigen::Index(speaking.size()) && speaking[std::size_t(i)] ? 1 : 0);
-    }
-    t.take.assign(t.time.size(), 0);
+    const MotionTrack t = predictedTrack(motion.cast<double>(), speaking);
     writeMotionCsv(out, applyStrength(t, strength));
     std::fprintf(stderr, "predict: %s, %lld frames (%.2f s) with %s -> %s\n", audioPath.c_str(), (long long)motion.cols(),
                  double(motion.cols()) / kFrameRate, systemLabel(systemId(system, args.has("postfilter"))).c_str(), out.c_str());

@@ -153,6 +153,9 @@ inline constexpr unsigned kConfigFormatVersion = 2;
 // The defaults, with `overrides` (a JSON file) applied; InputError naming the key and file.
 ExperimentConfig loadConfig(const std::string& path);
 ExperimentConfig parseConfig(const std::string& json, const std::string& name, const ExperimentConfig& base = {});
+// The VAD of a saved config (a models folder's, ModelSet::configJson): the default VAD when the
+// text is empty or from another version, so speaking frames can always be marked.
+VadConfig vadOfConfig(const std::string& json, const std::string& name);
 // Every key, pretty-printed JSON (2-space indent, trailing newline).
 std::string configJson(const ExperimentConfig& config);
 // --quick: every epochs ≤ quickEpochs, pre-training ≤ 1 epoch, patience ≤ 2, bootstrap ≤ 200.

@@ -55,6 +55,9 @@ struct MotionTrack {
 // A grid track of `rotvec` at `rate` from `startSeconds`: every frame valid (hasValid, as
 // `headmotion motion` writes it), speaking, take 0.
 MotionTrack gridTrack(Eigen::Matrix3Xd rotvec, double rate, double startSeconds, std::string source);
+// A predicted take as `predict` writes it: frame i at i / 100 s, speaking from `speaking` (0 past
+// its end), take 0, no valid column.
+MotionTrack predictedTrack(Eigen::Matrix3Xd rotvec, const std::vector<uint8_t>& speaking);
 
 // The first `frames` frames (all of them if there are fewer), every column with them.
 MotionTrack trimFrames(const MotionTrack& track, Eigen::Index frames);

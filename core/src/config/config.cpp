@@ -265,6 +265,15 @@ void validateConfig(const ExperimentConfig& c, const std::string& name) {
                                                   std::to_string(c.metrics.shifts));
 }
 
+VadConfig vadOfConfig(const std::string& json, const std::string& name) {
+    if (json.empty()) return {};
+    try {
+        return parseConfig(json, name).vad;
+    } catch (const InputError&) {
+        return {};  // a config from another version
+    }
+}
+
 ExperimentConfig parseConfig(const std::string& text, const std::string& name, const ExperimentConfig& base) {
     ordered_json j;
     try {

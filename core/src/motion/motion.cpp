@@ -2,6 +2,7 @@
 
 #include "headmotion/bvh.h"
 #include "headmotion/error.h"
+#include "headmotion/frame_rate.h"
 #include "headmotion/markers.h"
 #include "headmotion/motion_csv.h"
 #include "headmotion/rotation.h"
@@ -34,6 +35,18 @@ MotionTrack gridTrack(Eigen::Matrix3Xd rotvec, double rate, double startSeconds,
     track.take.assign(std::size_t(n), 0);
     track.hasValid = true;
     return track;
+}
+
+MotionTrack predictedTrack(Eigen::Matrix3Xd rotvec, const std::vector<uint8_t>& speaking) {
+    MotionTrack t;
+    t.rotvec = std::move(rotvec);
+    t.hasSpeaking = true;
+    for (Eigen::Index i = 0; i < t.rotvec.cols(); ++i) {
+        t.time.push_back(double(i) / kFrameRate);
+        t.speaking.push_back(i < Eigen::Index(speaking.size()) && speaking[std::size_t(i)] ? 1 : 0);
+    }
+    t.take.assign(t.time.size(), 0);
+    return t;
 }
 
 MotionTrack trimFrames(const MotionTrack& track, Eigen::Index frames) {
