@@ -1,5 +1,7 @@
 #include "compose.h"
 
+#include "headmotion/streaming.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -74,27 +76,21 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height) 
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen) {
     std::vector<float> jaw(std::max(0L, frames), 0.0f);
     if (audio.rate <= 0 || audio.frames() == 0 || frames <= 0) return jaw;
-    const Signal mono = audio.channels == 1 ? audio : mixToMono(audio);
-    const long n = long(mono.samples.size());
-    const long half = std::max(1L, long(0.02 * mono.rate));
-    std::vector<double> db(jaw.size());
-    for (long k = 0; k < frames; ++k) {
-        const long centre = long(std::llround(double(k) / fps * mono.rate));
-        double sum = 0.0;
-        long count = 0;
-        for (long i = std::max(0L, centre - half); i < std::min(n, centre + half); ++i, ++count) sum += double(mono.samples[i]) * mono.samples[i];
-        const double rms = count > 0 ? std::sqrt(sum / count) : 0.0;
-        db[k] = 20.0 * std::log10(rms + 1e-9);
-    }
-    std::vector<double> sorted = db;
-    const std::size_t at = std::min(sorted.size() - 1, std::size_t(0.98 * double(sorted.size())));
-    std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
-    const double loud = std::max(sorted[at], -80.0);
-    for (long k = 0; k < frames; ++k) {
-        const double t = std::clamp((db[k] - (loud - 35.0)) / 35.0, 0.0, 1.0);
-        jaw[k] = float(t) * maxOpen;
-    }
+    const std::vector<double> db = frameEnergyDb(audio.channels == 1 ? audio : mixToMono(audio), fps, frames);
+    const double loud = jawLoudLevel(db);
+    for (long k = 0; k < frames; ++k) jaw[k] = jawOpening(db[k], loud, maxOpen);
     return jaw;
+}
+
+double jawLoudLevel(std::vector<double> db) {
+    if (db.empty()) return kJawFloorDb;
+    const std::size_t at = std::min(db.size() - 1, std::size_t(kJawLoudFraction * double(db.size())));
+    std::nth_element(db.begin(), db.begin() + long(at), db.end());
+    return std::max(db[at], kJawFloorDb);
+}
+
+float jawOpening(double db, double loud, float maxOpen) {
+    return float(std::clamp((db - (loud - kJawRangeDb)) / kJawRangeDb, 0.0, 1.0)) * maxOpen;
 }
 
 void drawSeparators(std::vector<uint8_t>& rgba, int width, int height, const std::vector<Viewport>& cells) {

@@ -35,6 +35,12 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height);
 // end of the take (its 98th percentile), mapped linearly from -35 dB (closed) to 0 dB
 // (maxOpen). The same for every head, so it does not favour any system.
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen = 0.6f);
+// Its two steps, for a live stream that knows only the energies so far: the loud end of frame
+// energies (dB; the element at index min(n - 1, 0.98 n) in order, floored at -80 dB), and the
+// jawOpen of a frame's energy against it.
+inline constexpr double kJawLoudFraction = 0.98, kJawFloorDb = -80.0, kJawRangeDb = 35.0;
+double jawLoudLevel(std::vector<double> db);
+float jawOpening(double db, double loud, float maxOpen = 0.6f);
 
 // Light lines in the gaps between cells (the frame was cleared whole, gaps included).
 void drawSeparators(std::vector<uint8_t>& rgba, int width, int height, const std::vector<Viewport>& cells);
