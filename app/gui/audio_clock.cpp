@@ -20,51 +20,17 @@
 #include <cstdio>
 #include <mutex>
 
-#include <fcntl.h>
 #include <portaudio.h>
-#include <unistd.h>
 
 #include "headmotion/error.h"
 
 #include "playback.h"
+#include "quiet_stderr.h"
 #include "stream_clock.h"
 
 namespace headmotion::gui {
 
 namespace {
-
-// While alive, the process's stderr goes to /dev/null: PortAudio's ALSA and JACK back-ends print
-// hundreds of lines while probing devices that are not there (HEADMOTION_VERBOSE=1 keeps them).
-// Only held around PortAudio's set-up and tear-down, on the window's thread.
-class QuietStderr {
-public:
-    QuietStderr() {
-        if (libraryDiagnosticsWanted()) return;
-        std::fflush(stderr);
-        saved_ = ::dup(2);
-        const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-        if (saved_ < 0 || null < 0 || ::dup2(null, 2) < 0) {
-            if (null >= 0) ::close(null);
-            if (saved_ >= 0) ::close(saved_);
-            saved_ = -1;
-            return;
-        }
-        ::close(null);
-    }
-    ~QuietStderr() {
-        if (saved_ < 0) return;
-        std::fflush(stderr);
-        ::dup2(saved_, 2);
-        ::close(saved_);
-    }
-    QuietStderr(const QuietStderr&) = delete;
-    QuietStderr& operator=(const QuietStderr&) = delete;
-
-private:
-    int saved_ = -1;
-};
-
-double steadySeconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 class PortAudioClock : public PlaybackClock {
 public:
