@@ -49,7 +49,7 @@ if(HEADMOTION_TESTS)
   # mouse (no window, no sound).
   add_executable(test_gui_input ${CMAKE_SOURCE_DIR}/tests/gui/test_stream_clock.cpp ${CMAKE_SOURCE_DIR}/tests/gui/test_key_events.cpp
     ${CMAKE_SOURCE_DIR}/tests/gui/test_camera_input.cpp ${CMAKE_SOURCE_DIR}/tests/gui/test_layout.cpp
-    ${CMAKE_SOURCE_DIR}/tests/gui/test_draw_damage.cpp)
+    ${CMAKE_SOURCE_DIR}/tests/gui/test_draw_damage.cpp ${CMAKE_SOURCE_DIR}/tests/gui/test_live_capture.cpp)
   target_link_libraries(test_gui_input PRIVATE headmotion_test_support headmotion_ui OpenGL::GL GTest::gtest_main)
   set_target_properties(test_gui_input PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   gtest_discover_tests(test_gui_input DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -60,6 +60,7 @@ void AppState::showSplit(int split, int take) {
 }
 
 void AppState::openExperiment(const std::string& dir) {
+    stopLive();  // the heads go back to the folder's
     try {
         session = loadExperiment(dir, audioOption, kTest, -1, localCcaFit, externalSystems);
         folderBox = dir;
@@ -149,6 +150,7 @@ std::string TakeInputs::target() const {
 }
 
 void AppState::dropped(const std::vector<std::string>& paths) {
+    stopLive();
     std::string audio, bvh;
     for (const std::string& path : paths) {
         switch (dropKind(path)) {
@@ -203,7 +205,83 @@ void AppState::cancelAlpha() {
     alphaSweep->cancel();  // then the run it replaced is stopped, and the status says so
 }
 
+void AppState::startLive() {
+    if (live) return;
+    liveControl.on = false;
+    liveControl.problem.clear();
+    liveControl.saved = false;
+    const std::string folder = session.folder;
+    if (folder.empty()) {
+        liveControl.problem = "live mode needs an experiment's models: --experiment DIR, or open one";
+        report(liveControl.problem);
+        return;
+    }
+    try {
+        std::unique_ptr<CaptureSource> source;
+        if (!liveControl.from.empty()) {
+            std::string note;
+            source = openFileCapture(liveControl.from, liveControl.play, note);
+            if (!note.empty()) warnings.push_back(note);
+        } else {
+            std::string why;
+            source = openMicrophone(liveControl.device, why);
+            if (!source) {
+                liveControl.problem = "microphone: " + why + "; the viewer stays offline";
+                report(liveControl.problem);
+                return;
+            }
+        }
+        LiveOptions options;
+        options.postfilter = liveControl.postfilter;
+        options.lookahead = liveControl.lookahead >= 25 ? LiveOptions{}.lookahead : liveControl.lookahead;
+        const std::string device = source->device();
+        live = std::make_unique<LiveSession>(std::move(source), (fs::path(folder) / "models").string(), options);
+        std::fprintf(stderr, "live: %s\n", device.c_str());
+        notice = "live: " + device;
+    } catch (const std::exception& e) {
+        liveControl.problem = std::string("live: ") + e.what();
+        report(liveControl.problem);
+        return;
+    }
+    clock->pause();
+    offline = std::move(session);
+    session = Session{};
+    live->pump(session);
+    liveControl.on = true;
+}
+
+void AppState::saveLive(const std::string& dir) {
+    if (!live || dir.empty()) return;
+    try {
+        live->save(dir);
+        liveControl.saved = true;
+        notice = "live take saved into " + dir;
+        std::fprintf(stderr, "live: take saved into %s\n", dir.c_str());
+    } catch (const std::exception& e) {
+        report(e.what());
+    }
+}
+
+void AppState::stopLive() {
+    if (!live) return;
+    if (!liveControl.saved) saveLive(liveControl.record);
+    const LiveStats st = live->stats();
+    std::printf("live: %ld frames on screen in %.1f s (%.1f frames/s), %ld motion frames (%ld came on screen), latency p50 %.1f ms p95 %.1f ms p99 %.1f ms, "
+                "look-ahead %.1f ms, %lld overruns, %lld underruns\n",
+                st.framesShown, st.seconds, st.framesPerSecond, st.motionFrames, st.motionFramesShown, st.p50 * 1e3, st.p95 * 1e3, st.p99 * 1e3,
+                st.lookaheadSeconds * 1e3, st.overruns, st.underruns);
+    std::fflush(stdout);
+    live.reset();
+    session = std::move(offline);
+    offline = Session{};
+    liveControl.on = false;
+}
+
 void AppState::update() {
+    if (live) {
+        live->pump(session);
+        if (live->ended() && !liveControl.saved && !liveControl.record.empty()) saveLive(liveControl.record);
+    }
     if (auto done = experiment.takeOutcome()) {
         if (done->ok) openExperiment(done->folder);
         else report(done->message);

@@ -11,6 +11,7 @@
 #include "experiment_job.h"
 #include "playback.h"
 #include "alpha_sweep_job.h"
+#include "live_session.h"
 #include "session.h"
 
 namespace headmotion::gui {
@@ -52,6 +53,19 @@ struct AlphaControl {
     float shown = -1.0f;      // the alpha whose finished result the heads show (the experiment's at first)
 };
 
+// The live mode's controls (the "microphone" toggle and its settings).
+struct LiveControl {
+    bool on = false;              // the toggle: a LiveSession runs
+    std::string from;             // a file in real time instead of the microphone (--live-from)
+    bool play = false;            // ... heard on the default output (--live-play)
+    std::string device;           // the microphone's name ("": the default input)
+    std::string record;           // the take is saved here when the session stops ("": not saved)
+    bool postfilter = false;      // the post-filtered heads too
+    int lookahead = 25;           // future frames; under the regression's 25 it is NOT the paper's model
+    std::string problem;          // why the last start failed (the device problem), one line
+    bool saved = false;           // the running session's take is saved
+};
+
 struct AppState {
     Session session;
     std::unique_ptr<PlaybackClock> clock = std::make_unique<SilentClock>(0, 0);
@@ -72,6 +86,9 @@ struct AppState {
     ExperimentJob experiment;
     std::unique_ptr<AlphaSweepJob> alphaSweep;
     AlphaControl alpha;
+    LiveControl liveControl;
+    std::unique_ptr<LiveSession> live;  // while the toggle is on; `session` then holds its heads
+    Session offline;                    // the session live mode put aside, back when it stops
     int alphaSweepThreads = 1;
     bool autoplay = false;            // a new session starts playing (--play, --frames, --benchmark)
     render::AntiAliasing antiAliasing = render::AntiAliasing::kAuto;  // the heads' (--aa; HeadsTarget resolves auto)
@@ -105,6 +122,15 @@ struct AppState {
     void requestAlpha();
     // Stops the retrain and shows the last finished alpha again.
     void cancelAlpha();
+    // The toggle: a LiveSession on the open experiment's models from the microphone (or the
+    // file), the offline session put aside; a device or model problem goes to `errors` (and
+    // stderr) and to liveControl.problem, and the viewer stays offline. stopLive saves the take
+    // into liveControl.record when set, prints the session's numbers on stdout and brings the
+    // offline session back.
+    void startLive();
+    void stopLive();
+    // Saves the running live take into `dir` (errors go to `errors`).
+    void saveLive(const std::string& dir);
     void resetClock();
     void applyLoop();
     void report(const std::string& message);

@@ -56,6 +56,7 @@ void applyKeys(AppState& app, const std::vector<KeyEvent>& events) {
         if (e.action == KeyAction::Release) continue;
         const bool press = e.action == KeyAction::Press;
         const double step = e.shift ? 5.0 : 1.0;
+        if (app.live && e.key != Key::Help && e.key != Key::Escape) continue;  // live: nothing to play or seek
         switch (e.key) {
         case Key::Space:
             if (press) app.clock->playing() ? app.clock->pause() : app.clock->play();

@@ -24,6 +24,7 @@
 #include "key_events.h"
 #include "options.h"
 #include "panels.h"
+#include "quiet_stderr.h"
 #include "screenshot.h"
 
 using namespace headmotion;
@@ -91,7 +92,14 @@ void openInputs(AppState& app, const Options& o) {
     }
     computeMetrics(app.session);
     app.resetClock();
-    if (app.autoplay) app.clock->play();
+    app.liveControl.from = o.liveFrom;
+    app.liveControl.play = o.livePlay;
+    app.liveControl.device = o.inputDevice;
+    app.liveControl.record = o.record;
+    app.liveControl.postfilter = o.livePostfilter;
+    if (o.lookahead >= 0) app.liveControl.lookahead = o.lookahead;
+    if (o.live || !o.liveFrom.empty()) app.startLive();
+    else if (app.autoplay) app.clock->play();
 }
 
 int runGui(const Options& o) {
@@ -164,7 +172,7 @@ int runGui(const Options& o) {
             lodHeads = headCount(app);
             heads = openHeads(app, look);
         }
-        if (o.benchmark > 0 && !app.clock->playing()) app.clock->play();
+        if (o.benchmark > 0 && !app.live && !app.clock->playing()) app.clock->play();
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -174,7 +182,7 @@ int runGui(const Options& o) {
         glfwGetFramebufferSize(window, &fbWidth, &fbHeight);
         const ImVec2 windowSize = ImGui::GetIO().DisplaySize;
         const float pixelScale = windowSize.x > 0 ? float(fbWidth) / windowSize.x : 1.0f;
-        const double t = app.clock->time();
+        const double t = app.live ? app.live->shownTime() : app.clock->time();
         const auto sampledAt = std::chrono::steady_clock::now();
         const DrawnFrame drawn = drawFrame(app, t, heads.get(), *headsTarget, fbWidth, fbHeight, pixelScale);
 
@@ -206,6 +214,7 @@ int runGui(const Options& o) {
             break;
         }
         glfwSwapBuffers(window);
+        if (app.live) app.live->presented(steadySeconds());
         const auto now = std::chrono::steady_clock::now();
         if (!o.clockLog.empty() && counting) {
             auto us = [](std::chrono::steady_clock::time_point p) {
@@ -225,6 +234,7 @@ int runGui(const Options& o) {
             }
         });
     }
+    app.stopLive();  // saves the take (--record) and prints the live numbers
     heads.reset();  // GL objects go before the context
     canvas.reset();
     headsTarget.reset();

@@ -42,6 +42,13 @@ const cli::CommandSpec& spec() {
                         "autoencoder, the experiment's epochs; saved in DIR/alpha/A)"},
          {"threads", "N", "threads for retraining, 1 to 256 (default 1: the other core draws the window)"},
          cli::localCcaFitOption(),
+         {"live", "", "live mode: the experiment's (--experiment DIR) models driving M_MFCC and M_CCCAE from the microphone"},
+         {"live-from", "A.wav", "live mode fed this file in real time, blocks as a device delivers them"},
+         {"live-play", "", "with --live-from: also play the file on the default output (it then paces the blocks)"},
+         {"input-device", "NAME", "the microphone (here and for the window's microphone toggle): the first input device whose name contains NAME (default: the default input)"},
+         {"record", "DIR", "save the live take into DIR when it stops: audio.wav, <system>.csv (as predict writes), frames.csv"},
+         {"live-postfilter", "", "live mode also shows the post-filtered heads (49 frames later)"},
+         {"lookahead", "L", "live mode's future frames, 0 to 25 (default 25, the paper's model; less is NOT the paper's model)"},
          {"benchmark", "S", "loop playback for S seconds (up to 86400); print frames/s and resident memory every minute"},
          {"clock-log", "P.csv", "at exit, per frame: when the playhead was read and when the frame was swapped in\n"
                                 "(monotonic clock, us) and the playhead (s), for bench/av_sync.sh"}}};
@@ -102,6 +109,15 @@ Options parseOptions(int argc, char** argv, bool& help) {
     o.localCcaFit = cli::localCcaFit(args);
     o.seconds = positive(args, "seconds", 0, 86400, "a duration");
     o.benchmark = positive(args, "benchmark", 0, 86400, "seconds");
+    o.live = args.has("live");
+    o.liveFrom = args.get("live-from", "");
+    o.livePlay = args.has("live-play");
+    o.inputDevice = args.get("input-device", "");
+    o.record = args.get("record", "");
+    o.livePostfilter = args.has("live-postfilter");
+    if (args.has("lookahead")) o.lookahead = int(args.integer("lookahead", 25, 0, 25));
+    if (o.live && !o.liveFrom.empty()) args.fail("--live and --live-from contradict each other: the microphone or a file");
+    if (o.livePlay && o.liveFrom.empty()) args.fail("--live-play goes with --live-from");
     o.jawMorph = args.get("jaw-morph", "");
     o.blink = args.word("blink", "on", {"on", "off"}) == "on";
     o.strength = cli::motionStrength(args);

@@ -35,6 +35,14 @@ struct Options {
     double benchmark = 0;       // > 0: loop playback this many seconds, print frames/s and memory, exit
     int threads = 1;            // retraining threads (a core stays with the window)
     std::optional<LocalCcaFit> localCcaFit;  // --local-cca-fit: score with it, not the experiment's
+    // Live mode (live_session.h): the experiment's models driven by a microphone or a file.
+    bool live = false;          // --live: start with the microphone on
+    std::string liveFrom;       // --live-from A.wav: the file through the same path, in real time
+    bool livePlay = false;      // --live-play: and heard on the default output
+    std::string inputDevice;    // --input-device NAME: the microphone (default: the default input)
+    std::string record;         // --record DIR: the live take saved there when it stops
+    bool livePostfilter = false;  // --live-postfilter: the post-filtered heads too
+    int lookahead = -1;         // --lookahead L: future frames (< 0: the paper's 25; less is not the paper's model)
 };
 
 // Parsed by the CLI's option parser (app/args/args.h), so a malformed option is a UsageError with

@@ -83,16 +83,25 @@ void drawHelp(AppState& app) {
 
 void drawControls(AppState& app) {
     Session& s = app.session;
-    if (ImGui::Button(app.clock->playing() ? "Pause" : "Play ")) app.clock->playing() ? app.clock->pause() : app.clock->play();
-    ImGui::SameLine();
-    ImGui::Text("%7.2f s / %.2f s", app.clock->time(), s.end);
-    ImGui::SameLine();
-    if (ImGui::Checkbox("loop selection (L)", &app.loop)) app.applyLoop();
+    if (app.live) {
+        ImGui::Text("live %7.2f s", app.live->shownTime());
+    } else {
+        if (ImGui::Button(app.clock->playing() ? "Pause" : "Play ")) app.clock->playing() ? app.clock->pause() : app.clock->play();
+        ImGui::SameLine();
+        ImGui::Text("%7.2f s / %.2f s", app.clock->time(), s.end);
+        ImGui::SameLine();
+        if (ImGui::Checkbox("loop selection (L)", &app.loop)) app.applyLoop();
+    }
     // What a researcher changes most comes first, so it is in view without scrolling: alpha, the
-    // systems and the split; then the camera, the head, the audio.
+    // systems and the split; then the camera, the head, the audio. Live, the live box replaces
+    // what belongs to the experiment's takes.
     ImGui::Separator();
-    drawAlphaBox(app);
+    drawLiveBox(app);
     ImGui::Separator();
+    if (!app.live) {
+        drawAlphaBox(app);
+        ImGui::Separator();
+    }
     for (std::size_t i = 0; i < s.systems.size(); ++i) {
         SystemTrack& sys = s.systems[i];
         ImGui::PushStyleColor(ImGuiCol_Text, readableOn(systemColour(sys), panelBackground()));
@@ -123,8 +132,10 @@ void drawControls(AppState& app) {
                                   f.hellinger.high, f.diversity.value, f.diversity.low, f.diversity.high);
         }
     }
-    drawViewSelector(app);
-    drawAlphaSweepCurve(app);
+    if (!app.live) {
+        drawViewSelector(app);
+        drawAlphaSweepCurve(app);
+    }
     ImGui::Separator();
     drawCameraControls(app.camera);
     ImGui::SetNextItemWidth(160);
@@ -150,6 +161,7 @@ void drawControls(AppState& app) {
         ImGui::TextWrapped("%s", app.clockNotice.text.c_str());
         ImGui::PopStyleColor();
     }
+    if (app.live) return;
     ImGui::Separator();
     drawExperimentBox(app);
     ImGui::Separator();

@@ -19,7 +19,8 @@ unsigned readableOn(unsigned colour, unsigned background);
 // The panel's background (the window style's), packed.
 unsigned panelBackground();
 
-void drawControls(AppState& app);                 // play, loop, gain, camera, split/take, systems, open
+void drawControls(AppState& app);
+void drawLiveBox(AppState& app);                  // the microphone toggle, live numbers, look-ahead, post-filter, save take                 // play, loop, gain, camera, split/take, systems, open
 void drawCameraControls(OrbitCamera& camera);     // "frame head" (orbit, zoom and pan reset) and the mouse's help
 void drawStatusLine(AppState& app);               // errors, warnings, progress, time left, retrain state: always visible
 float statusLineHeight();                          // its height in window units
