@@ -78,6 +78,7 @@ DrawnFrame drawFrame(AppState& app, double t, HeadsView* heads, HeadsTarget& tar
             heads->draw(picture, area.height);
             target.finish(picture.boxes);
         }
+        for (std::size_t i = 0; i < picture.heads.size(); ++i) drawn.poses.emplace_back(picture.labels[i].id, picture.heads[i].pose.rotvec);
         drawn.heads = std::move(picture.labels);
         for (LabelledViewport& h : drawn.heads) h.viewport.x += area.x, h.viewport.y += area.y;
     } else {

@@ -4,6 +4,8 @@
 // and ImGui::Render(); then FrameCanvas::compose puts the heads' picture and ImGui's together.
 #pragma once
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "app_state.h"
@@ -15,6 +17,7 @@ namespace headmotion::gui {
 struct DrawnFrame {
     std::vector<LabelledViewport> heads;  // where each head went (framebuffer pixels, y from the top)
     render::Viewport headsArea;           // the heads' region (empty when there are no heads)
+    std::vector<std::pair<std::string, glm::vec3>> poses;  // per head drawn: its system's id and rotation vector
 };
 // The frame for time t in a fbWidth x fbHeight framebuffer (ImGui's display is fbWidth /
 // pixelScale wide): the heads drawn into `target` unless it holds their picture already, the

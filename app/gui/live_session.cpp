@@ -182,7 +182,7 @@ double LiveSession::shownTime() const {
     return n > 0 ? double(n - 1) / kFrameRate : 0.0;
 }
 
-void LiveSession::presented(double now) {
+void LiveSession::presented(double now, const std::vector<std::pair<std::string, glm::vec3>>& poses) {
     const Group& g = *groups_.front();
     if (g.frames == 0) return;
     const long frame = g.frames - 1;
@@ -198,7 +198,14 @@ void LiveSession::presented(double now) {
     s.latency = now - captureTime(needs - 1);
     s.lag = now - captureTime(own);
     s.frame = frame;
-    shown_.push_back(s);
+    const std::vector<std::string> ids = systems();
+    s.poses.assign(ids.size() * 3, std::nanf(""));
+    for (const auto& [id, rotvec] : poses) {
+        const auto at = std::find(ids.begin(), ids.end(), id);
+        if (at == ids.end()) continue;
+        for (int c = 0; c < 3; ++c) s.poses[std::size_t(at - ids.begin()) * 3 + std::size_t(c)] = rotvec[c];
+    }
+    shown_.push_back(std::move(s));
 }
 
 LiveStats LiveSession::stats() const {
@@ -242,11 +249,18 @@ void LiveSession::save(const std::string& dir) const {
         }
     const double origin = origin_;
     writeFileAtomically((fs::path(dir) / "frames.csv").string(), [&](std::ostream& out) {
-        out << "present_s,frame,latency_s,lag_s\n";
+        out << "present_s,frame,latency_s,lag_s";
+        for (const std::string& id : systems()) out << "," << id << "_rx," << id << "_ry," << id << "_rz";
+        out << "\n";
         char line[128];
         for (const Shown& s : shown_) {
-            std::snprintf(line, sizeof line, "%.6f,%ld,%.6f,%.6f\n", s.present - origin, s.frame, s.latency, s.lag);
+            std::snprintf(line, sizeof line, "%.6f,%ld,%.6f,%.6f", s.present - origin, s.frame, s.latency, s.lag);
             out << line;
+            for (float v : s.poses) {
+                std::snprintf(line, sizeof line, ",%.9g", double(v));
+                out << line;
+            }
+            out << "\n";
         }
     });
 }

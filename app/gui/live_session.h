@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "live_capture.h"
 #include "session.h"
 
@@ -78,8 +80,9 @@ public:
     void pump(Session& session);
     // The time the heads show: the first stream's newest frame (s on the capture's time axis).
     double shownTime() const;
-    // The frame drawn at shownTime() is on screen now (steady_clock seconds).
-    void presented(double now);
+    // The frame drawn at shownTime() is on screen now (steady_clock seconds), with the heads'
+    // poses as drawn (system id, rotation vector; frame.h DrawnFrame::poses).
+    void presented(double now, const std::vector<std::pair<std::string, glm::vec3>>& poses);
     LiveStats stats() const;
     const CaptureSource& source() const { return *source_; }
     const LiveOptions& options() const { return options_; }
@@ -88,7 +91,8 @@ public:
     // Writes into `dir` (made if missing): audio.wav (the captured samples, float WAV at the
     // device rate), <system>.csv per system (the motion CSV predict writes: time, rx, ry, rz,
     // speaking by the experiment's VAD, take), and frames.csv (per frame on screen: present_s
-    // on the capture's time axis, frame, latency_s, lag_s). Atomic per file.
+    // on the capture's time axis, frame, latency_s, lag_s, and <system>_rx, _ry, _rz as drawn).
+    // Atomic per file.
     void save(const std::string& dir) const;
     std::vector<std::string> systems() const;
 
@@ -116,6 +120,7 @@ private:
     struct Shown {
         double present, latency, lag;
         long frame;
+        std::vector<float> poses;  // rx, ry, rz per system (systems() order) as drawn; NaN when hidden
     };
     std::vector<Shown> shown_;
     double firstPresent_ = -1, lastPresent_ = -1;

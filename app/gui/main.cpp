@@ -214,7 +214,7 @@ int runGui(const Options& o) {
             break;
         }
         glfwSwapBuffers(window);
-        if (app.live) app.live->presented(steadySeconds());
+        if (app.live) app.live->presented(steadySeconds(), drawn.poses);
         const auto now = std::chrono::steady_clock::now();
         if (!o.clockLog.empty() && counting) {
             auto us = [](std::chrono::steady_clock::time_point p) {

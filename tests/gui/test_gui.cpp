@@ -21,6 +21,7 @@
 
 using namespace headmotion;
 using namespace headmotion::test;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -430,6 +431,9 @@ TEST(Gui, BadCommandLineExitsOneWithOneLineNamingTheOption) {
              {"--size 10x10", "headmotion-gui: --size needs WIDTHxHEIGHT"},
              {"--lod", "headmotion-gui: --lod needs a value"},
              {"--play --play", "headmotion-gui: --play given twice"},
+             {"--lookahead 26", "headmotion-gui: --lookahead must be a whole number in [0, 25], got '26'"},
+             {"--live-play", "headmotion-gui: --live-play goes with --live-from"},
+             {"--live --live-from a.wav", "headmotion-gui: --live and --live-from contradict each other"},
              {"--bogus", "headmotion-gui: unknown option --bogus"},
              {"stray", "headmotion-gui: unexpected argument 'stray'"}}) {
         const CommandResult r = run(shellQuote(HEADMOTION_GUI) + " " + options);
@@ -453,4 +457,124 @@ TEST(Gui, JawMorphNamingNoTargetShowsTheErrorInTheWindow) {
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("no morph target named 'frown' (--jaw-morph); the targets are: jawOpen, eyeBlink_L, eyeBlink_R"), std::string::npos)
         << r.err;
+}
+
+// No microphone: a named input device that is not there (the same path as a machine without any
+// input: PortAudio opens, the device does not). One line on stderr and in the window names the
+// problem, and the viewer goes on with the experiment offline: it plays and saves its picture.
+TEST(Gui, LiveWithoutTheInputDeviceSaysWhyAndStaysOffline) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    writeExperiment(dir);
+    const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --live --input-device no-such-microphone-here --seconds 1 " +
+                                   "--screenshot " + shellQuote(dir.file("offline.png")));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string line = "headmotion-gui: microphone: no input device named 'no-such-microphone-here'; the viewer stays offline\n";
+    EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("live: "), std::string::npos) << r.err;  // nothing started
+    double start = 0, end = 0;
+    EXPECT_GT(playhead(r.out, start, end) - start, 0.3) << r.out;  // the offline take played on
+    EXPECT_EQ(viewports(r.out).size(), 3u) << r.out;                // its three heads
+    EXPECT_EQ(r.out.find("live: "), std::string::npos) << r.out;
+}
+
+// --live-from: a file through the live path in real time, recorded as a take. The take's motion
+// CSVs are byte for byte what `headmotion predict` writes on the same WAV (every system, with and
+// without the post-filter), its WAV holds the file's samples, and every motion frame on screen
+// drew predict's pose of the frame its reported lag points to (within one frame); evaluate,
+// render and the viewer take the recording. A quick experiment on a 30 s synthetic take gives
+// the models.
+TEST(Gui, Slow_LiveFromAFileRecordsWhatPredictGivesDelayedByTheReportedLag) {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    TempDir dir;
+    const std::string cli = shellQuote(HEADMOTION_CLI);
+    ASSERT_EQ(run(cli + " synth --minutes 0.5 --voice builtin --out " + shellQuote(dir.file("corpus"))).exitCode, 0);
+    writeFile(dir.file("small.json"), "{\"quick_epochs\": 1, \"threads\": 2, \"cccae\": {\"encoder_hidden\": [32]}, \"regression\": {\"hidden\": [32], "
+                                      "\"pretrain_frames\": 512}, \"postfilter\": {\"hidden\": [16, 8]}, \"metrics\": {\"bootstrap\": 50}}\n");
+    const CommandResult exp = run(cli + " experiment --take " + shellQuote(dir.file("corpus/take_000.wav")) + ":" +
+                                  shellQuote(dir.file("corpus/take_000.bvh")) + " --quick --config " + shellQuote(dir.file("small.json")) +
+                                  " --out " + shellQuote(dir.file("exp")));
+    ASSERT_EQ(exp.exitCode, 0) << exp.err;
+    // 3 s of the take's speech, at its 16 kHz.
+    Signal take = readAudio(dir.file("corpus/take_000.wav")), piece;
+    piece.rate = take.rate;
+    piece.samples.assign(take.samples.begin() + 2 * take.rate, take.samples.begin() + 5 * take.rate);
+    writeWav(dir.file("a.wav"), piece);
+
+    const CommandResult live = runGui("--experiment " + shellQuote(dir.file("exp")) + " --live-from " + shellQuote(dir.file("a.wav")) +
+                                      " --live-postfilter --record " + shellQuote(dir.file("rec")) + " --seconds 4.5 --size 800x600");
+    ASSERT_EQ(live.exitCode, 0) << live.err;
+    EXPECT_NE(live.err.find("live: take saved into " + dir.file("rec")), std::string::npos) << live.err;
+    EXPECT_NE(live.out.find(", 300 motion frames ("), std::string::npos) << live.out;  // 3 s, flushed at the end
+
+    EXPECT_EQ(readAudio(dir.file("rec/audio.wav")).samples, readAudio(dir.file("a.wav")).samples);
+    std::map<std::string, std::vector<std::vector<double>>> predicted;
+    for (const std::string system : {"mfcc", "cccae"})
+        for (const bool pf : {false, true}) {
+            const std::string id = system + (pf ? "_pf" : ""), out = dir.file("predict_" + id + ".csv");
+            const CommandResult p = run(cli + " predict --models " + shellQuote(dir.file("exp/models")) + " --system " + system +
+                                        (pf ? " --postfilter" : "") + " --audio " + shellQuote(dir.file("a.wav")) + " --out " + shellQuote(out));
+            ASSERT_EQ(p.exitCode, 0) << p.err;
+            EXPECT_EQ(readFile(dir.file("rec/" + id + ".csv")), readFile(out)) << id << ": the live take's motion is not predict's";
+            std::istringstream in(readFile(out));
+            std::string line;
+            std::getline(in, line);
+            while (std::getline(in, line)) {
+                std::vector<double> row;
+                std::istringstream cells(line);
+                for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+                predicted[id].push_back(row);  // time, rx, ry, rz, speaking
+            }
+        }
+
+    // frames.csv: present_s, frame, latency_s, lag_s, then rx, ry, rz per system as drawn.
+    std::istringstream frames(readFile(dir.file("rec/frames.csv")));
+    std::string header;
+    std::getline(frames, header);
+    ASSERT_EQ(header.rfind("present_s,frame,latency_s,lag_s,mfcc_rx,mfcc_ry,mfcc_rz,cccae_rx,cccae_ry,cccae_rz,mfcc_pf_rx", 0), 0u) << header;
+    std::size_t rows = 0, matched = 0;
+    for (std::string line; std::getline(frames, line); ++rows) {
+        std::vector<double> v;
+        std::istringstream cells(line);
+        for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+        ASSERT_EQ(v.size(), 16u) << line;
+        const double present = v[0], latency = v[2], lag = v[3];
+        EXPECT_GT(latency, 0.0) << line;
+        EXPECT_GE(lag, 0.25) << line;  // the regression's 25 future frames at least
+        EXPECT_LT(lag, 2.0) << line;
+        // The frame the lag points to: the heads drew predict's pose of it, or of a neighbour.
+        const long k = std::lround((present - lag) * 100.0);
+        bool found = false;
+        for (long f = std::max(0L, k - 1); f <= k + 1 && !found; ++f) {
+            bool all = true;
+            for (int s = 0; s < 2; ++s) {
+                const auto& rowsOf = predicted[s == 0 ? "mfcc" : "cccae"];
+                if (f >= long(rowsOf.size())) { all = false; break; }
+                for (int c = 0; c < 3; ++c) all = all && std::abs(v[std::size_t(4 + 3 * s + c)] - rowsOf[std::size_t(f)][std::size_t(1 + c)]) < 1e-6;
+            }
+            found = all;
+        }
+        matched += found;
+        EXPECT_TRUE(found) << "frame on screen at " << present << " s, lag " << lag << " s: not predict's pose of frame " << k << " +-1";
+    }
+    EXPECT_GE(rows, 30u);  // 3 s of new motion frames on screen (bursts of a few)
+    EXPECT_EQ(matched, rows);
+
+    // The take opens in the viewer, and evaluate and render accept it.
+    const CommandResult view = runGui("--audio " + shellQuote(dir.file("rec/audio.wav")) + " --motion mfcc=" + shellQuote(dir.file("rec/mfcc.csv")) +
+                                      " --motion cccae=" + shellQuote(dir.file("rec/cccae.csv")) + " --frames 3 --size 800x600 --screenshot " +
+                                      shellQuote(dir.file("take.png")));
+    EXPECT_EQ(view.exitCode, 0) << view.err;
+    EXPECT_EQ(view.err.find("headmotion-gui: "), std::string::npos) << view.err;  // no error in the window
+    EXPECT_EQ(viewports(view.out).size(), 2u) << view.out;
+    const CommandResult eval = run(cli + " evaluate --reference " + shellQuote(dir.file("rec/mfcc.csv")) + " --audio " +
+                                   shellQuote(dir.file("rec/audio.wav")) + " --system cccae=" + shellQuote(dir.file("rec/cccae.csv")) +
+                                   " --out " + shellQuote(dir.file("eval")));
+    EXPECT_EQ(eval.exitCode, 0) << eval.err;
+    EXPECT_TRUE(fs::exists(dir.file("eval/table2.csv"))) << eval.err;
+    const CommandResult render = run(cli + " render --motion mfcc=" + shellQuote(dir.file("rec/mfcc.csv")) + " --motion cccae_pf=" +
+                                     shellQuote(dir.file("rec/cccae_pf.csv")) + " --audio " + shellQuote(dir.file("rec/audio.wav")) +
+                                     " --start 1 --end 1.2 --out " + shellQuote(dir.file("frames/")));
+    EXPECT_EQ(render.exitCode, 0) << render.err;
+    EXPECT_TRUE(fs::exists(dir.file("frames/frame_00000.png"))) << render.err;
 }
