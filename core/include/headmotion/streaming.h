@@ -20,16 +20,17 @@
 // Delays. A stage emits a frame once every input sample it depends on has arrived; the
 // look-ahead of each stage (StreamDelays) says how far into the future that is:
 //   resampler      analysis sample j (time j/4000 s) depends on input up to j/4000 s +
-//                  resamplerLookaheadSeconds (the sinc filter's half length, ~36 ms);
-//                  libsamplerate also buffers internally, so its output may come later still
-//                  (it is exact whenever it comes)
+//                  lookaheadSeconds (the sinc filter's half length, 142.9 samples = 35.7 ms);
+//                  libsamplerate emits a sample once that input is in (within a sample or two)
 //   framing        frame t (time t/100 s) covers analysis samples [40t-50, 40t+50): 50 samples
 //   deltas         mfcc39's delta and delta-delta use frame t+1: 1 frame
 //   embedders      the bottleneck of frame t waits for frame t+3 (kHeldFrames: exactness)
 //   energy (jaw)   samples [40t-80, 40t+80): 80 samples
 //   regression     ±context frames; the future half is `lookahead` frames (25 = the paper;
 //                  the output waits for at least kHeldFrames)
-//   post-filter    windows of `window` frames every hop: frame t waits for t+window-1 (49)
+//   post-filter    windows of `window` frames every hop: frame t depends on t+window-1 (49);
+//                  with a hop > 1 it waits for t+window (the last window, ending at the end of
+//                  input, is off the grid and may still cover it)
 // frameDependsOnInputBefore() adds them up: no input sample at or after it changes frame t.
 // frameNeedsInputUntil() adds the waits on top (kHeldFrames, mfcc39's next frame before a
 // frame leaves the feature stage): the input count after which frame t is emitted.
@@ -41,7 +42,7 @@
 // regressor's own context (the paper's model, exact). predictMotionWithLookahead is the same
 // thing offline, for measuring it.
 //
-// Bad input: InputError for a rate <= 0 or above kMaxStreamRate, and for NaN or Inf samples
+// Bad input: InputError for a rate outside kMinStreamRate..kMaxStreamRate, and for NaN or Inf samples
 // (naming the sample index); the stream is unchanged by a refused block.
 #pragma once
 #include <Eigen/Core>
@@ -56,8 +57,9 @@
 
 namespace headmotion {
 
-// Highest device rate a stream accepts (384 kHz covers every audio interface).
-constexpr int kMaxStreamRate = 384000;
+// Device rates a stream accepts: 1 kHz (below any microphone's) to 384 kHz (every audio
+// interface's highest).
+constexpr int kMinStreamRate = 1000, kMaxStreamRate = 384000;
 // The paper's future context: the regression's own ±context (25 frames).
 constexpr int kPaperLookahead = -1;
 // A net's input frame waits until this many later frames have arrived (or the input ends): a
@@ -70,7 +72,7 @@ constexpr int kHeldFrames = 3;
 
 class AnalysisResampler {
 public:
-    // InputError for a rate outside 1..kMaxStreamRate.
+    // InputError for a rate outside kMinStreamRate..kMaxStreamRate.
     explicit AnalysisResampler(int inputRate);
     ~AnalysisResampler();
     AnalysisResampler(AnalysisResampler&&) noexcept;
@@ -171,7 +173,7 @@ public:
     long framesOut() const { return out_; }
     int lookahead() const { return lookahead_; }
     // Frames past t whose input frame t's output waits for: max(lookahead, kHeldFrames), plus
-    // window - 1 with the post-filter.
+    // the post-filter's window - 1 (window with a hop > 1).
     int delayFrames() const;
     // Frames past t that frame t's output depends on: lookahead, plus window - 1 with the
     // post-filter (delayFrames() without the wait).
@@ -194,14 +196,17 @@ private:
     Eigen::MatrixXf postfilter(const Eigen::MatrixXf& motion, bool atEnd);
 };
 
-// What each stage adds, for the caller's latency budget.
+// How long a frame waits for input, stage by stage, for the caller's latency budget: frame t
+// (time t/100 s) comes out of push() once the input reaches t/100 s + totalSeconds() (to
+// within an analysis sample, 0.25 ms: frameNeedsInputUntil is exact). The waits are the look-aheads of the top of this file plus the holds.
 struct StreamDelays {
-    double resamplerSeconds = 0;  // AnalysisResampler::lookaheadSeconds
-    int framingSamples = FeatureStream::kFramingLookahead;  // at 4 kHz
-    int deltaFrames = 0;          // mfcc39's delta look-ahead (1) or an embedder's kHeldFrames (3)
-    int lookaheadFrames = 25;     // the regression's future frames
+    double resamplerSeconds = 0;  // AnalysisResampler::lookaheadSeconds (0 at 4 kHz)
+    // Analysis samples past frame t's centre (40t) before the feature stage lets frame t go:
+    // the energy window's 80, or 90 with mfcc39 (the next frame's window, for the deltas).
+    int featureSamples = FeatureStream::kEnergyLookahead;
+    int lookaheadFrames = 25;     // the regression's future frames (StreamOptions::lookahead)
+    int holdFrames = 0;           // kHeldFrames waits beyond the look-ahead (embedders; lookahead < 3)
     int postfilterFrames = 0;     // window - 1 when a system is post-filtered
-    // Seconds from frame t's time (t/100 s) to the last input it depends on (the sum of the above).
     double totalSeconds() const;
 };
 
@@ -240,6 +245,7 @@ private:
     std::unique_ptr<Impl> impl_;
     StreamOptions options_;
     long inputCountFor(long analysisCount) const;
+    int featureWaitSamples() const;
 };
 
 // Offline equivalent of a RegressionStream with `lookahead` (no post-filter): frame t's window

@@ -25,9 +25,9 @@ void requireFinite(const float* samples, std::size_t count, long offset) {
 }
 
 void requireRate(int rate) {
-    if (rate <= 0 || rate > kMaxStreamRate)
-        throw InputError("stream: sample rate " + std::to_string(rate) + " Hz is outside 1.." +
-                         std::to_string(kMaxStreamRate));
+    if (rate < kMinStreamRate || rate > kMaxStreamRate)
+        throw InputError("stream: sample rate " + std::to_string(rate) + " Hz is outside " + std::to_string(kMinStreamRate) +
+                         ".." + std::to_string(kMaxStreamRate));
 }
 
 // The offline feature functions open an OpenMP team per call; on a stream's few frames a team
@@ -64,8 +64,21 @@ double energyDb(const float* s, long first, long n, long centre, long half) {
 struct AnalysisResampler::State {
     SRC_STATE* src = nullptr;
     std::vector<float> out;
+    double ratio = 1;
     ~State() {
         if (src) src_delete(src);
+    }
+    // One src_process call into `out`; the frames it used and made.
+    SRC_DATA process(const float* in, long count, bool endOfInput) {
+        SRC_DATA d{};
+        d.data_in = in;
+        d.input_frames = count;
+        d.data_out = out.data();
+        d.output_frames = long(out.size());
+        d.src_ratio = ratio;
+        d.end_of_input = endOfInput ? 1 : 0;
+        if (int err = src_process(src, &d)) throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        return d;
     }
 };
 
@@ -78,6 +91,7 @@ AnalysisResampler::AnalysisResampler(int inputRate) : rate_(inputRate) {
         if (!state_->src) throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
     }
     state_->out.resize(8192);
+    state_->ratio = double(kAnalysisRate) / double(rate_);
 }
 
 AnalysisResampler::~AnalysisResampler() = default;
@@ -94,24 +108,16 @@ double AnalysisResampler::lookaheadSeconds() const {
 void AnalysisResampler::push(const float* samples, std::size_t count, std::vector<float>& out) {
     if (flushed_) throw std::logic_error("AnalysisResampler::push after flush");
     requireFinite(samples, count, in_);
+    if (count == 0) return;
     if (rate_ == kAnalysisRate) {
         out.insert(out.end(), samples, samples + count);
         in_ += long(count);
         out_ += long(count);
         return;
     }
-    const double ratio = double(kAnalysisRate) / double(rate_);
     std::size_t used = 0;
     do {
-        SRC_DATA d{};
-        d.data_in = samples + used;
-        d.input_frames = long(count - used);
-        d.data_out = state_->out.data();
-        d.output_frames = long(state_->out.size());
-        d.src_ratio = ratio;
-        d.end_of_input = 0;
-        if (int err = src_process(state_->src, &d))
-            throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        const SRC_DATA d = state_->process(samples + used, long(count - used), false);
         used += std::size_t(d.input_frames_used);
         out.insert(out.end(), state_->out.begin(), state_->out.begin() + d.output_frames_gen);
         out_ += d.output_frames_gen;
@@ -124,20 +130,11 @@ void AnalysisResampler::flush(std::vector<float>& out) {
     if (flushed_) return;
     flushed_ = true;
     if (rate_ == kAnalysisRate) return;
-    const double ratio = double(kAnalysisRate) / double(rate_);
-    const long target = long(std::llround(double(in_) * ratio));
+    const long target = long(std::llround(double(in_) * state_->ratio));
     for (;;) {
         // A null data_in makes libsamplerate skip the zero padding of the tail: any pointer.
         static const float none = 0.0f;
-        SRC_DATA d{};
-        d.data_in = &none;
-        d.input_frames = 0;
-        d.data_out = state_->out.data();
-        d.output_frames = long(state_->out.size());
-        d.src_ratio = ratio;
-        d.end_of_input = 1;
-        if (int err = src_process(state_->src, &d))
-            throw std::runtime_error(std::string("libsamplerate: ") + src_strerror(err));
+        const SRC_DATA d = state_->process(&none, 0, true);
         if (d.output_frames_gen == 0) break;
         const long keep = std::clamp<long>(target - out_, 0, d.output_frames_gen);
         out.insert(out.end(), state_->out.begin(), state_->out.begin() + keep);
@@ -334,7 +331,10 @@ RegressionStream::RegressionStream(const ContextRegressor& regressor, const Post
 
 int RegressionStream::dependsOnFrames() const { return lookahead_ + (pf_ ? pf_->window - 1 : 0); }
 
-int RegressionStream::delayFrames() const { return std::max(lookahead_, kHeldFrames) + (pf_ ? pf_->window - 1 : 0); }
+// With a hop > 1 the post-filter keeps `window` frames (the off-grid last window may cover them).
+int RegressionStream::delayFrames() const {
+    return std::max(lookahead_, kHeldFrames) + (pf_ ? (pf_->hop == 1 ? pf_->window - 1 : pf_->window) : 0);
+}
 
 Eigen::MatrixXf RegressionStream::push(const Eigen::MatrixXf& features) {
     if (flushed_) throw std::logic_error("RegressionStream::push after flush");
@@ -481,8 +481,8 @@ Eigen::MatrixXf predictWithLookahead(const ContextRegressor& regressor, const Ei
 // ---- MotionStream ------------------------------------------------------------------------------------
 
 double StreamDelays::totalSeconds() const {
-    return resamplerSeconds + double(framingSamples) / kAnalysisRate +
-           double(deltaFrames + lookaheadFrames + postfilterFrames) / kFrameRate;
+    return resamplerSeconds + double(featureSamples) / kAnalysisRate +
+           double(lookaheadFrames + holdFrames + postfilterFrames) / kFrameRate;
 }
 
 struct MotionStream::Impl {
@@ -605,18 +605,30 @@ std::vector<StreamFrame> MotionStream::flush() {
     return impl_->take(frames, true);
 }
 
+// Frames past t a system's output t waits for in feature frames: the regression's wait, and
+// an embedder's hold before it.
+static int systemWaitFrames(const RegressionStream& r, bool embedder) {
+    return r.delayFrames() + (embedder ? kHeldFrames : 0);
+}
+
+int MotionStream::featureWaitSamples() const {
+    return impl_->features.sets().mfcc
+               ? FeatureStream::kFramingLookahead + FeatureStream::kDeltaLookaheadFrames * kFrameShift
+               : FeatureStream::kEnergyLookahead;
+}
+
 StreamDelays MotionStream::delays() const {
     StreamDelays d;
     d.resamplerSeconds = impl_->resampler.lookaheadSeconds();
-    d.deltaFrames = 0;
+    d.featureSamples = featureWaitSamples();
     d.lookaheadFrames = 0;
-    d.postfilterFrames = 0;
-    for (std::size_t i = 0; i < impl_->systems.size(); ++i) {
-        const auto& s = impl_->systems[i];
-        d.deltaFrames = std::max(d.deltaFrames, s.embedder ? kHeldFrames : FeatureStream::kDeltaLookaheadFrames);
+    int wait = 0;
+    for (const auto& s : impl_->systems) {
         d.lookaheadFrames = std::max(d.lookaheadFrames, s.regression->lookahead());
-        d.postfilterFrames = std::max(d.postfilterFrames, s.regression->delayFrames() - s.regression->lookahead());
+        d.postfilterFrames = std::max(d.postfilterFrames, s.regression->dependsOnFrames() - s.regression->lookahead());
+        wait = std::max(wait, systemWaitFrames(*s.regression, s.embedder != nullptr));
     }
+    d.holdFrames = std::max(0, wait - d.lookaheadFrames - d.postfilterFrames);
     return d;
 }
 
@@ -636,17 +648,9 @@ long MotionStream::frameDependsOnInputBefore(long t) const {
 }
 
 long MotionStream::frameNeedsInputUntil(long t) const {
-    // A feature frame u leaves the FeatureStream once its energy window (and, with mfcc39, the
-    // next frame's statics) is in.
-    const long featureWait = impl_->features.sets().mfcc
-                                 ? FeatureStream::kFramingLookahead + FeatureStream::kDeltaLookaheadFrames * kFrameShift
-                                 : FeatureStream::kEnergyLookahead;
-    long analysis = t * kFrameShift + std::max<long>(featureWait, FeatureStream::kEnergyLookahead);
-    for (const auto& s : impl_->systems) {
-        const long u = t + s.regression->delayFrames() + (s.embedder ? kHeldFrames : 0);
-        analysis = std::max(analysis, u * kFrameShift + std::max<long>(featureWait, FeatureStream::kEnergyLookahead));
-    }
-    return inputCountFor(analysis);
+    long wait = 0;
+    for (const auto& s : impl_->systems) wait = std::max<long>(wait, systemWaitFrames(*s.regression, s.embedder != nullptr));
+    return inputCountFor((t + wait) * kFrameShift + featureWaitSamples());
 }
 
 long MotionStream::analysisSamples() const { return impl_->features.samples(); }
