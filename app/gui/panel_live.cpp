@@ -48,11 +48,13 @@ void drawLiveBox(AppState& app) {
             ImGui::TextDisabled("(the file has played)");
         }
     }
-    // Settings: a change restarts a running live session with them (a new take).
+    // Settings: a change restarts a running live session with them (a new take, saved over the
+    // last one when recording).
     bool restart = ImGui::Checkbox("post-filtered heads", &c.postfilter);
     ImGui::SameLine();
     ImGui::SetNextItemWidth(120);
-    restart |= ImGui::SliderInt("look-ahead (frames)", &c.lookahead, 0, 25);
+    ImGui::SliderInt("look-ahead (frames)", &c.lookahead, 0, 25);
+    restart |= ImGui::IsItemDeactivatedAfterEdit();  // once the slider is let go, not at every step of the drag
     if (c.lookahead < 25) {
         ImGui::SameLine();
         ImGui::TextColored(kWarning, "not the paper's model");

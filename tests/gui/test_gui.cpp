@@ -469,8 +469,13 @@ TEST(Gui, LiveWithoutTheInputDeviceSaysWhyAndStaysOffline) {
     const CommandResult r = runGui("--experiment " + shellQuote(dir.file("exp")) + " --live --input-device no-such-microphone-here --seconds 1 " +
                                    "--screenshot " + shellQuote(dir.file("offline.png")));
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    const std::string line = "headmotion-gui: microphone: no input device named 'no-such-microphone-here'; the viewer stays offline\n";
-    EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
+    // The device is not there, or PortAudio itself did not start: either is named.
+    const std::size_t at = r.err.find("headmotion-gui: microphone: ");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+    EXPECT_TRUE(line == "headmotion-gui: microphone: no input device named 'no-such-microphone-here'; the viewer stays offline" ||
+                line.rfind("headmotion-gui: microphone: PortAudio: ", 0) == 0)
+        << line;
     EXPECT_EQ(r.err.find("live: "), std::string::npos) << r.err;  // nothing started
     double start = 0, end = 0;
     EXPECT_GT(playhead(r.out, start, end) - start, 0.3) << r.out;  // the offline take played on
