@@ -110,7 +110,7 @@ void LiveSession::onFrames(Group& g, const std::vector<StreamFrame>& frames) {
         if (&g == groups_.front().get()) {
             loud_.push(f.energyDb);
             energyDb_.push_back(f.energyDb);
-            jaw_.push_back(render::jawOpening(f.energyDb, loud_.level()));
+            jaw_.push_back(render::jawFromEnergy(f.energyDb, loud_.level()));
         }
     }
 }

@@ -9,7 +9,7 @@
 // The heads: M_MFCC and M_CCCAE, and with `postfilter` their post-filtered versions, each
 // showing the newest frame the stream has finished (the post-filtered ones from a second stream,
 // so they do not hold the others back by their 49-frame window); the jaw from the stream's
-// energy, normalised as the offline viewer's (compose.h jawOpening) against the loud end of the
+// energy, normalised as the offline viewer's (compose.h jawFromEnergy) against the loud end of the
 // energies so far.
 //
 // Latency, per frame on screen: from the capture time (live_capture.h) of the newest sample the
@@ -45,7 +45,7 @@ struct LiveOptions {
     int lookahead = -1;
 };
 
-// The loud end of the energies so far, the same order statistic as jawLoudLevel (compose.h)
+// The loud end of the energies so far, the same order statistic as jawLoudDb (compose.h)
 // over the frames pushed, kept in two heaps.
 class RunningLoudLevel {
 public:

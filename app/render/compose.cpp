@@ -73,24 +73,26 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height) 
     return std::isfinite(y1 - y0) ? y1 - y0 : float(height);
 }
 
+double jawLoudDb(const std::vector<double>& db) {
+    if (db.empty()) return kJawFloorDb;
+    std::vector<double> sorted = db;
+    const std::size_t at = std::min(sorted.size() - 1, std::size_t(kJawLoudFraction * double(sorted.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + long(at), sorted.end());
+    return std::max(sorted[at], kJawFloorDb);
+}
+
+float jawFromEnergy(double db, double loudDb, float maxOpen) {
+    const double t = std::clamp((db - (loudDb - kJawRangeDb)) / kJawRangeDb, 0.0, 1.0);
+    return float(t) * maxOpen;
+}
+
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen) {
     std::vector<float> jaw(std::max(0L, frames), 0.0f);
     if (audio.rate <= 0 || audio.frames() == 0 || frames <= 0) return jaw;
     const std::vector<double> db = frameEnergyDb(audio.channels == 1 ? audio : mixToMono(audio), fps, frames);
-    const double loud = jawLoudLevel(db);
-    for (long k = 0; k < frames; ++k) jaw[k] = jawOpening(db[k], loud, maxOpen);
+    const double loud = jawLoudDb(db);
+    for (long k = 0; k < frames; ++k) jaw[k] = jawFromEnergy(db[k], loud, maxOpen);
     return jaw;
-}
-
-double jawLoudLevel(std::vector<double> db) {
-    if (db.empty()) return kJawFloorDb;
-    const std::size_t at = std::min(db.size() - 1, std::size_t(kJawLoudFraction * double(db.size())));
-    std::nth_element(db.begin(), db.begin() + long(at), db.end());
-    return std::max(db[at], kJawFloorDb);
-}
-
-float jawOpening(double db, double loud, float maxOpen) {
-    return float(std::clamp((db - (loud - kJawRangeDb)) / kJawRangeDb, 0.0, 1.0)) * maxOpen;
 }
 
 void drawSeparators(std::vector<uint8_t>& rgba, int width, int height, const std::vector<Viewport>& cells) {

@@ -107,6 +107,6 @@ TEST(LiveJaw, RunningLoudLevelEqualsTheOfflineOneOnEveryPrefix) {
         const double v = i % 97 == 0 ? -180.0 : db(rng);  // silent frames too (1e-9 floor)
         live.push(v);
         seen.push_back(v);
-        ASSERT_EQ(live.level(), render::jawLoudLevel(seen)) << "after " << seen.size() << " frames";
+        ASSERT_EQ(live.level(), render::jawLoudDb(seen)) << "after " << seen.size() << " frames";
     }
 }
