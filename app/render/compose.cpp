@@ -74,15 +74,15 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height) 
 }
 
 double jawLoudDb(const std::vector<double>& db) {
-    if (db.empty()) return -80.0;
+    if (db.empty()) return kJawFloorDb;
     std::vector<double> sorted = db;
-    const std::size_t at = std::min(sorted.size() - 1, std::size_t(0.98 * double(sorted.size())));
-    std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
-    return std::max(sorted[at], -80.0);
+    const std::size_t at = std::min(sorted.size() - 1, std::size_t(kJawLoudFraction * double(sorted.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + long(at), sorted.end());
+    return std::max(sorted[at], kJawFloorDb);
 }
 
 float jawFromEnergy(double db, double loudDb, float maxOpen) {
-    const double t = std::clamp((db - (loudDb - 35.0)) / 35.0, 0.0, 1.0);
+    const double t = std::clamp((db - (loudDb - kJawRangeDb)) / kJawRangeDb, 0.0, 1.0);
     return float(t) * maxOpen;
 }
 

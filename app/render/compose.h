@@ -38,6 +38,7 @@ float headPixelHeight(const HeadModel& model, const Camera& camera, int height);
 std::vector<float> jawFromAudio(const Signal& audio, double fps, long frames, float maxOpen = 0.6f);
 // Its two steps, for a live stream's frames (StreamFrame::energyDb): the loud end of a set of
 // frames' dB (the 98th percentile, at least -80 dB), and one frame's jawOpen weight against it.
+inline constexpr double kJawLoudFraction = 0.98, kJawFloorDb = -80.0, kJawRangeDb = 35.0;  // the mapping's numbers
 double jawLoudDb(const std::vector<double>& db);
 float jawFromEnergy(double db, double loudDb, float maxOpen = 0.6f);
 
