@@ -51,8 +51,7 @@ void drawLiveBox(AppState& app) {
     // Settings: a change restarts a running live session with them (a new take, saved over the
     // last one when recording).
     bool restart = ImGui::Checkbox("post-filtered heads", &c.postfilter);
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(120);
+    ImGui::SetNextItemWidth(120);  // its own line: the panel is narrow
     ImGui::SliderInt("look-ahead (frames)", &c.lookahead, 0, 25);
     restart |= ImGui::IsItemDeactivatedAfterEdit();  // once the slider is let go, not at every step of the drag
     if (c.lookahead < 25) {
