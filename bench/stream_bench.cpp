@@ -75,15 +75,19 @@ int lookahead(const std::string& dir, const std::string& outDir, const std::vect
     const ExperimentFolder folder = openExperimentFolder(dir);
     const ModelSet models = loadModels(folder.paths.models());
     const MotionTrack templ = folder.truth(kTest);
-    // Whole-take features, cut into the test pieces (the pipeline's cutPieces).
-    std::vector<Eigen::MatrixXf> mfcc, ae, cccae;
+    // Whole-take features cut into the test pieces, as the pipeline does (cutPieces); the
+    // embedders run on each piece's own waveform frames, as the pipeline's do (a float net's
+    // last n % 4 columns depend on the batch, streaming.h).
+    std::vector<Eigen::MatrixXf> mfcc, wave;
     for (const TakeSpec& t : folder.takes) {
         const SpeechAudio a = loadSpeech(t.audio);
         mfcc.push_back(mfcc39(a.analysis));
-        const Eigen::MatrixXf w = waveformFrames(a.analysis);
-        ae.push_back(models.embedders.at("ae").embed(w));
-        cccae.push_back(models.embedders.at("cccae").embed(w));
+        wave.push_back(waveformFrames(a.analysis));
     }
+    auto pieceFeatures = [&](const std::string& reg, const ExperimentPiece& p) -> Eigen::MatrixXf {
+        if (reg == "mfcc") return mfcc[std::size_t(p.take)].middleCols(p.start, p.frames);
+        return models.embedders.at(reg).embed(wave[std::size_t(p.take)].middleCols(p.start, p.frames));
+    };
     for (const std::string& text : lookaheads) {
         const int L = std::atoi(text.c_str());
         for (const std::string& reg : regressionIds())
@@ -92,8 +96,7 @@ int lookahead(const std::string& dir, const std::string& outDir, const std::vect
                 Eigen::Index row = 0;
                 for (const ExperimentPiece& p : folder.pieces) {
                     if (p.split != kTest) continue;
-                    const auto& all = reg == "mfcc" ? mfcc : reg == "ae" ? ae : cccae;
-                    const Eigen::MatrixXf f = all[std::size_t(p.take)].middleCols(p.start, p.frames);
+                    const Eigen::MatrixXf f = pieceFeatures(reg, p);
                     Eigen::MatrixXf m = predictWithLookahead(models.regressors.at(reg), f, L);
                     if (pf) m = models.postfilter.apply(m);
                     track.rotvec.middleCols(row, p.frames) = m.cast<double>();

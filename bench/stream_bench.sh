@@ -8,7 +8,9 @@
 #      frames, the missing frames padded with the last available one. L < 25 is NOT the paper's
 #      model. The L = 25 files are checked to equal the experiment's own predictions.
 # The experiment is `headmotion experiment --quick` on the real take (../shared), else on a
-# 3-minute synthetic corpus. Nothing is written into the source tree.
+# 3-minute synthetic corpus; STREAM_BENCH_SYNTH_MINUTES=N takes an N-minute synthetic corpus
+# even with the real take (a test split of many windows, for the look-ahead table). Nothing is
+# written into the source tree.
 #   bench/stream_bench.sh [BUILD_DIR]
 set -euo pipefail
 # shellcheck source=bench/common.sh
@@ -16,13 +18,15 @@ source "$(dirname "$0")/common.sh"
 bench=$build/stream_bench
 [ -x "$bench" ] || { echo "stream_bench: build the stream_bench target in $build first" >&2; exit 1; }
 
-if [ -f "$real_take.wav" ]; then
+minutes=${STREAM_BENCH_SYNTH_MINUTES:-}
+if [ -f "$real_take.wav" ] && [ -z "$minutes" ]; then
   corpus="the real take (ZEGGS 067_Speech_2)"
   takes=(--take "$real_take.wav:$real_take.bvh")
   wav=$real_take.wav
 else
-  corpus="a 3-minute synthetic corpus"
-  "$cli" synth --minutes 3 --seed 1 --out "$work/synth" > /dev/null
+  minutes=${minutes:-3}
+  corpus="a $minutes-minute synthetic corpus"
+  "$cli" synth --minutes "$minutes" --seed 1 --out "$work/synth" > /dev/null
   takes=()
   for w in "$work"/synth/take_*.wav; do takes+=(--take "$w:${w%.wav}.bvh"); done
   wav=$(ls "$work"/synth/take_*.wav | head -1)
