@@ -1,5 +1,6 @@
 // The evaluation's files (evaluation.h writeEvaluation).
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <fstream>
 
@@ -53,8 +54,9 @@ std::string cell(const MetricValue& v, int digits) {
     return fixedText(v.value, digits) + " [" + fixedText(v.low, digits) + ", " + fixedText(v.high, digits) + "]";
 }
 
-// The field's metrics, a panel each, two panels a row (the text width of a two-column paper).
-ReportFigure fieldFigure(const std::vector<FieldRow>& rows, FieldFrames frames) {
+// The field's metrics, a panel each, two panels a row (the text width of a two-column paper);
+// none without a finite value.
+std::optional<ReportFigure> fieldFigure(const std::vector<FieldRow>& rows, FieldFrames frames) {
     std::vector<Figure> panels;
     for (const FieldMetric& m : kFieldMetrics) {
         BarChart b;
@@ -74,7 +76,8 @@ ReportFigure fieldFigure(const std::vector<FieldRow>& rows, FieldFrames frames) 
         }
         if (!b.series.empty()) panels.push_back(drawBarChart(b, {kColumnWidth, 170}));
     }
-    return {"field_metrics", panels.empty() ? Figure(1, 1) : gridOf(panels, 2),
+    if (panels.empty()) return std::nullopt;
+    return ReportFigure{"field_metrics", gridOf(panels, 2),
             std::string("The field's metrics of each system on the test split's ") +
                 (frames == FieldFrames::kAll ? "every frame" : "speaking frames") +
                 " (BC: beat consistency with the audio onsets; jerk and acceleration: mean magnitudes; Hellinger: distance of "
@@ -82,7 +85,8 @@ ReportFigure fieldFigure(const std::vector<FieldRow>& rows, FieldFrames frames) 
                 "intervals (docs/metrics.md)."};
 }
 
-void writeReport(const std::string& path, const Evaluation& ev) {
+// `figures`: what the evaluation's figures/ holds, in report order.
+void writeReport(const std::string& path, const Evaluation& ev, const std::vector<ReportFigure>& figures) {
     writeFileAtomically(path, [&](std::ostream& o) {
         const MetricOptions& m = ev.results.config.metrics;
         o << "# Evaluation\n\n";
@@ -111,9 +115,8 @@ void writeReport(const std::string& path, const Evaluation& ev) {
                 o << "| " << systemLabel(r.system) << " | " << cell(r.scores.beatConsistency, 3) << " | " << cell(r.scores.jerk, 1) << " | "
                   << cell(r.scores.acceleration, 2) << " | " << cell(r.scores.hellinger, 3) << " | " << cell(r.scores.diversity, 4) << " |\n";
         o << "\n";
-        for (const ReportFigure& f : reportFigures(ev.results))
-            if (f.name == "table2_test" || f.name == "sd") o << figureMarkdown(f, "figures");
-        if (const ReportFigure f = fieldFigure(ev.field, ev.fieldFrames); !f.figure.ops().empty()) o << figureMarkdown(f, "figures");
+        for (const ReportFigure& f : figures)
+            if (f.name == "table2_test" || f.name == "sd" || f.name == "field_metrics") o << figureMarkdown(f, "figures");
         o << "## Options\n\n" << describeOptions(m) << "\n\n" << describeFieldOptions(ev.fieldOptions) << "\n";
         o << "\nPer take: table2.csv and field_metrics.csv.\n";
     });
@@ -126,9 +129,11 @@ void writeEvaluation(const std::string& out, const Evaluation& ev) {
     const std::string& dir = staged.path();
     writeResultTables(dir, ev.results);
     writeFieldCsv(dir + "/field_metrics.csv", ev.field);
-    writeFigures(dir + "/figures", ev.results);
-    if (const ReportFigure f = fieldFigure(ev.field, ev.fieldFrames); !f.figure.ops().empty()) writeFigure(dir + "/figures/" + f.name, f.figure);
-    writeReport(dir + "/report.md", ev);
+    std::vector<ReportFigure> figures = reportFigures(ev.results);
+    if (std::optional<ReportFigure> field = fieldFigure(ev.field, ev.fieldFrames)) figures.push_back(std::move(*field));
+    ensureDirectory(dir + "/figures");
+    for (const ReportFigure& f : figures) writeFigure(dir + "/figures/" + f.name, f.figure);
+    writeReport(dir + "/report.md", ev, figures);
     staged.publish();
 }
 

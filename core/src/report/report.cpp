@@ -267,8 +267,9 @@ void writeFigures(const std::string& dir, const ExperimentResults& r) {
 
 namespace {
 // The figure's markdown under figures/, or nothing when the results have no such figure.
-std::string embedFigure(const ExperimentResults& r, const std::string& name) {
-    for (const ReportFigure& f : reportFigures(r))
+using Figures = std::vector<ReportFigure>;
+std::string embedFigure(const Figures& figures, const std::string& name) {
+    for (const ReportFigure& f : figures)
         if (f.name == name) return figureMarkdown(f, "figures");
     return "";
 }
@@ -321,7 +322,7 @@ void reportIntro(std::ostream& o, const ExperimentResults& r) {
 
 }
 
-void reportTable1(std::ostream& o, const ExperimentResults& r) {
+void reportTable1(std::ostream& o, const ExperimentResults& r, const Figures& figs) {
     // Table 1
     o << "## Table 1: local CCA between speech features and head motion\n\n"
          "Paper (Subjects A / B, test; W features also train/valid) beside ours (raw [95 % CI], and chance-corrected), "
@@ -344,7 +345,7 @@ void reportTable1(std::ostream& o, const ExperimentResults& r) {
         const Table1Row* t = find1(r, f, "test");
         o << " | " << (t ? num(t->chanceCorrected, 3) : "–") << " |\n";
     }
-    o << "\n(Paper W rows: train / valid / test.)\n\n" << embedFigure(r, "table1_test");
+    o << "\n(Paper W rows: train / valid / test.)\n\n" << embedFigure(figs, "table1_test");
     bool lagged = false;
     for (const auto& x : r.table1)
         if (x.lagMs != 0 && x.split == "test") {
@@ -398,7 +399,7 @@ void reportFits(std::ostream& o, const ExperimentResults& r) {
     o << " |\n\n";
 }
 
-void reportTable2(std::ostream& o, const ExperimentResults& r) {
+void reportTable2(std::ostream& o, const ExperimentResults& r, const Figures& figs) {
     // Table 2
     o << "## Table 2: predicted head motion against the ground truth\n\n"
          "Our local CCA fitted '" << localCcaFitName(r.config.metrics.fit) << "' (" << localCcaFitMeaning(r.config.metrics.fit)
@@ -462,28 +463,28 @@ void reportTable2(std::ostream& o, const ExperimentResults& r) {
     for (const auto& c : r.chance)
         o << "| " << c.split << " | " << num(c.mean, 3) << " | " << num(c.p95, 3) << " | " << c.values.size() << " |\n";
     o << "\nA system is distinguishable from unsynchronised motion only when its score is above the 95th percentile "
-         "(p < 0.05).\n\n" << embedFigure(r, "table2_test");
+         "(p < 0.05).\n\n" << embedFigure(figs, "table2_test");
     reportFits(o, r);
 
 }
 
 // Figure 2, the curves, the lag analysis and the training lines.
-void reportFiguresAndTraining(std::ostream& o, const ExperimentResults& r) {
+void reportFiguresAndTraining(std::ostream& o, const ExperimentResults& r, const Figures& figs) {
     const bool perFold = hasFolds(r);
     // SD
-    o << "## Figure 2: SD of rotation and velocity (test split)\n\n" << embedFigure(r, "sd")
+    o << "## Figure 2: SD of rotation and velocity (test split)\n\n" << embedFigure(figs, "sd")
       << "| system | axis | SD (rad) | SD velocity (rad/s) |\n|---|---|---|---|\n";
     for (const auto& x : r.sd)
         o << "| " << (x.system == "groundtruth" ? "ground truth" : systemLabel(x.system)) << " | " << kAxes[x.axis] << " | "
           << num(x.sd, 4) << " | " << num(x.sdVelocity, 4) << " |\n";
-    o << "\n## Local CCA over time (test split)\n\n" << embedFigure(r, "local_cca_test");
+    o << "\n## Local CCA over time (test split)\n\n" << embedFigure(figs, "local_cca_test");
     if (!r.lag.empty()) {
         o << "## Lag of the motion behind the speech (" << (perFold ? "fold 1's training split" : "training split") << ")\n\n"
              "Correlation of each speech feature's frame-to-frame change at frame t with each axis's at t + lag, over "
              "speaking frames (`headmotion lag`; > 0: the motion follows the speech); the peak per feature and axis, and "
              "the 95 % band of circularly shifted motion, and the chance peak (95th percentile of the shifted motion's largest "
              "|r| over all lags: a peak above it is not one of the many lags' chance excursions). `lag.csv` has every lag.\n\n"
-          << embedFigure(r, "lag") << "| feature | axis | peak lag (ms) | r | chance 95 % | chance peak |\n|---|---|---|---|---|---|\n";
+          << embedFigure(figs, "lag") << "| feature | axis | peak lag (ms) | r | chance 95 % | chance peak |\n|---|---|---|---|---|---|\n";
         for (const LagCurve& c : r.lag)
             o << "| " << c.feature << " | " << c.axis << " | " << num(c.peakLagMs(), 0) << " | " << num(c.peakR(), 3) << " | "
               << num(c.chanceLow, 3) << " .. " << num(c.chanceHigh, 3) << " | " << num(c.chancePeak, 3)
@@ -511,9 +512,10 @@ void reportFiguresAndTraining(std::ostream& o, const ExperimentResults& r) {
 void writeReportMarkdown(const std::string& path, const ExperimentResults& r) {
     std::ostringstream o;
     reportIntro(o, r);
-    reportTable1(o, r);
-    reportTable2(o, r);
-    reportFiguresAndTraining(o, r);
+    const Figures figs = reportFigures(r);  // laid out once: report.md needs their names and captions
+    reportTable1(o, r, figs);
+    reportTable2(o, r, figs);
+    reportFiguresAndTraining(o, r, figs);
     const std::string text = o.str();
     writeFileAtomically(path, [&](std::ostream& out) { out << text; });
 }
